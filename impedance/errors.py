@@ -1,0 +1,75 @@
+"""The package's exception hierarchy.
+
+Every error this package raises on purpose derives from :class:`ImpedanceError`,
+so ``except impedance.ImpedanceError`` catches them all. Errors about bad input
+also derive from :class:`ValueError`. Messages say what was wrong, where, and
+what to do about it.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "GainsError",
+    "ImpedanceError",
+    "InvalidInputError",
+    "ModelLoadError",
+    "OutputError",
+    "ScenarioError",
+    "SimulationError",
+    "SingularConfigurationError",
+    "UnknownFrameError",
+    "WorkspaceError",
+]
+
+
+class ImpedanceError(Exception):
+    """Base class of every error raised by :mod:`impedance`."""
+
+
+class InvalidInputError(ImpedanceError, ValueError):
+    """An argument has the wrong type, shape or value (NaN, infinite, out of range)."""
+
+
+class ModelLoadError(ImpedanceError):
+    """A robot description could not be loaded or is not supported (missing or
+    malformed URDF, joints with nq != nv, a task dimension the model cannot have)."""
+
+
+class UnknownFrameError(ModelLoadError, KeyError):
+    """The end-effector frame named is not in the model."""
+
+    def __str__(self) -> str:  # KeyError would quote the message
+        return str(self.args[0]) if self.args else ""
+
+
+class SingularConfigurationError(ImpedanceError):
+    """The task Jacobian is (nearly) singular where its inverse is needed."""
+
+
+class WorkspaceError(ImpedanceError):
+    """A task-space point cannot be reached (inverse kinematics has no solution)."""
+
+
+class GainsError(InvalidInputError):
+    """Controller gains violate the paper's requirements (e.g. not positive definite)."""
+
+
+class ScenarioError(InvalidInputError):
+    """A scenario file or dictionary is invalid (unknown key, wrong type or shape)."""
+
+
+class SimulationError(ImpedanceError):
+    """A simulation could not be completed.
+
+    ``result`` holds the partial :class:`~impedance.result.SimulationResult`
+    up to the last good sample (marked incomplete), when there is one.
+    """
+
+    def __init__(self, message: str, *, t_fail: float | None = None, result=None) -> None:
+        super().__init__(message)
+        self.t_fail = t_fail
+        self.result = result
+
+
+class OutputError(ImpedanceError):
+    """A result or figure could not be written (folder not writable, would overwrite)."""
