@@ -79,7 +79,8 @@ def check_positive_definite(
     if eig[0] <= 0.0:
         raise error(
             f"{name} must be positive definite; its smallest eigenvalue "
-            f"{'' if symmetric else '(of the symmetric part) '}is {eig[0]:.6g}. Got {matrix.tolist()}"
+            f"{'' if symmetric else '(of the symmetric part) '}is {eig[0]:.6g}. "
+            f"Got {matrix.tolist()}"
         )
 
 

@@ -372,6 +372,23 @@ class RobotModel:
         J = pin.computeFrameJacobian(model, data, q, fid, _LWA)[rows]
         return r, J @ dq, J, drift
 
+    def rnea(self, q: np.ndarray, dq: np.ndarray, ddq: np.ndarray) -> np.ndarray:
+        """``M ddq + C dq + G`` [N m] (RNEA). No validation: the hot-path twin of
+        :meth:`inverse_dynamics` for float arrays of length n."""
+        return pin.rnea(self._model, self._data, q, dq, ddq).copy()
+
+    def aba(self, q: np.ndarray, dq: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """Joint acceleration [rad/s^2] under joint torque ``tau`` (ABA), no contact.
+        No validation: the hot-path twin of :meth:`forward_dynamics`."""
+        return pin.aba(self._model, self._data, q, dq, tau).copy()
+
+    def position_and_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(r, J)`` at ``q`` in one pass. No validation (hot path)."""
+        model, data, fid = self._model, self._data, self._frame_id
+        J = pin.computeFrameJacobian(model, data, q, fid, _LWA)[self._rows]
+        pin.updateFramePlacement(model, data, fid)
+        return data.oMf[fid].translation[self._rows], J
+
     def _fk(self, q: np.ndarray) -> np.ndarray:
         pin.framesForwardKinematics(self._model, self._data, q)
         return self._data.oMf[self._frame_id].translation[self._rows]
@@ -380,8 +397,7 @@ class RobotModel:
         """Joint torque [N m] that produces ``ddq`` at ``(q, dq)`` with no contact (RNEA):
         ``M ddq + C dq + G``."""
         q, dq = self.check_q(q), self.check_q(dq, "dq [rad/s]")
-        ddq = self.check_q(ddq, "ddq [rad/s^2]")
-        return pin.rnea(self._model, self._data, q, dq, ddq).copy()
+        return self.rnea(q, dq, self.check_q(ddq, "ddq [rad/s^2]"))
 
     def forward_dynamics(self, q, dq, tau, f=None) -> np.ndarray:
         """Joint acceleration [rad/s^2] from eq. (1), ``M ddq + C dq + G = tau + J^T f``
@@ -390,7 +406,7 @@ class RobotModel:
         tau = self.check_q(tau, "tau [N m]")
         if f is not None:
             tau = tau + self.jacobian(q).T @ self.check_r(f, "f [N]")
-        return pin.aba(self._model, self._data, q, dq, tau).copy()
+        return self.aba(q, dq, tau)
 
     def kinetic_energy(self, q, dq) -> float:
         """``0.5 dq^T M dq`` [J]."""
@@ -468,14 +484,13 @@ class RobotModel:
         self, target: np.ndarray, q: np.ndarray, tol: float, max_iter: int
     ) -> tuple[np.ndarray, float]:
         q = q.copy()
-        damping = 1e-10
+        regulariser = 1e-10 * np.eye(self.nq)
         for _ in range(max_iter):
-            err = target - self._fk(q)
-            error = float(np.linalg.norm(err))
-            if error <= tol:
+            r, J = self.position_and_jacobian(q)
+            err = target - r
+            if float(np.linalg.norm(err)) <= tol:
                 break
-            J = self.jacobian(q)
-            step = np.linalg.solve(J.T @ J + damping * np.eye(self.nq), J.T @ err)
+            step = np.linalg.solve(J.T @ J + regulariser, J.T @ err)
             q += np.clip(step, -0.5, 0.5)
         q = np.mod(q + np.pi, 2.0 * np.pi) - np.pi
         return q, float(np.linalg.norm(target - self._fk(q)))

@@ -1,0 +1,121 @@
+"""The adaptive impedance controller's constant parameters (Section 4, Theorem 1)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+from typing import Any
+
+import numpy as np
+
+from ._validate import as_matrix, as_vector, check_positive_definite, readonly
+from .errors import GainsError
+from .lyapunov import LyapunovDesign, recover_Q
+
+__all__ = ["AdaptiveGains"]
+
+_MATRIX_FIELDS = ("Q_a", "Q_b", "Q_c", "A_m", "B_m", "P_1", "P_2", "A_hat0", "B_hat0")
+
+
+@dataclass(frozen=True, eq=False)
+class AdaptiveGains:
+    """Gains of the adaptive impedance law, every matrix m x m (m = task dimension).
+
+    Build with :meth:`create`, which broadcasts a scalar ``s`` to ``s I`` and a
+    length-m vector to a diagonal matrix. Construction validates what Theorem 1
+    requires: ``Q_a, Q_b, Q_c`` symmetric positive definite (adaptation rates),
+    ``A_m, B_m`` positive definite (reference model (8)), and ``P_1, P_2`` the
+    blocks of a positive definite ``P`` solving eq. (11) with a positive
+    definite ``Q`` (see :mod:`impedance.lyapunov`). ``A_hat0``, ``B_hat0`` and
+    ``c_hat0`` are the initial estimates and are only checked for shape and
+    finiteness. The paper's units: ``A`` [1/s], ``B`` [1/s^2], ``c`` [m/s^2].
+    """
+
+    Q_a: np.ndarray
+    """Adaptation rate of A_hat, eq. (22)."""
+    Q_b: np.ndarray
+    """Adaptation rate of B_hat, eq. (23)."""
+    Q_c: np.ndarray
+    """Adaptation rate of c_hat, eq. (21)."""
+    A_m: np.ndarray
+    """Reference-model damping, eq. (8) [1/s]."""
+    B_m: np.ndarray
+    """Reference-model stiffness, eq. (8) [1/s^2]."""
+    P_1: np.ndarray
+    """Off-diagonal block of P, eq. (11)."""
+    P_2: np.ndarray
+    """Lower diagonal block of P, eq. (11)."""
+    A_hat0: np.ndarray
+    """Initial estimate A_hat(0) [1/s]."""
+    B_hat0: np.ndarray
+    """Initial estimate B_hat(0) [1/s^2]."""
+    c_hat0: np.ndarray
+    """Initial estimate c_hat(0) [m/s^2], (m,)."""
+
+    def __post_init__(self) -> None:
+        dim = np.shape(self.c_hat0)[0] if np.ndim(self.c_hat0) == 1 else None
+        if dim is None:
+            raise GainsError(f"c_hat0 must be a vector, got {self.c_hat0!r}")
+        for name in _MATRIX_FIELDS:
+            value = as_matrix(getattr(self, name), dim, name, error=GainsError)
+            object.__setattr__(self, name, readonly(value))
+        object.__setattr__(
+            self, "c_hat0", readonly(as_vector(self.c_hat0, dim, "c_hat0", error=GainsError))
+        )
+        for name in ("Q_a", "Q_b", "Q_c"):
+            check_positive_definite(getattr(self, name), name, error=GainsError)
+        for name in ("A_m", "B_m"):
+            check_positive_definite(getattr(self, name), name, symmetric=False, error=GainsError)
+        recover_Q(self.A_m, self.B_m, self.P_1, self.P_2)
+
+    @classmethod
+    def create(cls, dim: int, **values: Any) -> AdaptiveGains:
+        """Gains of task dimension ``dim`` from scalars, diagonals or matrices.
+
+        Every field must be given: ``Q_a, Q_b, Q_c, A_m, B_m, P_1, P_2, A_hat0,
+        B_hat0`` (scalar, length-dim vector or dim x dim) and ``c_hat0``
+        (scalar or length-dim vector).
+        """
+        if not isinstance(dim, int) or dim < 1:
+            raise GainsError(f"dim must be a positive integer, got {dim!r}")
+        names = [f.name for f in fields(cls)]
+        unknown = sorted(set(values) - set(names))
+        missing = [n for n in names if n not in values]
+        if unknown or missing:
+            raise GainsError(
+                f"AdaptiveGains.create: unknown {unknown or 'none'}, missing {missing or 'none'}; "
+                f"the fields are {names}"
+            )
+        c_hat0 = values.pop("c_hat0")
+        c_hat0 = np.full(dim, float(c_hat0)) if np.ndim(c_hat0) == 0 else c_hat0
+        matrices = {k: as_matrix(v, dim, k, error=GainsError) for k, v in values.items()}
+        return cls(c_hat0=c_hat0, **matrices)
+
+    @classmethod
+    def paper(cls) -> AdaptiveGains:
+        """The gains of the paper's Section 5, exactly as printed."""
+        return cls.create(
+            2,
+            Q_a=1.5,
+            Q_b=1.5,
+            Q_c=1.5,
+            A_m=20.0,
+            B_m=400.0,
+            P_1=1.25,
+            P_2=6.56,
+            A_hat0=45.0,
+            B_hat0=30.0,
+            c_hat0=[1.0, 1.0],
+        )
+
+    @property
+    def dim(self) -> int:
+        """Task dimension m."""
+        return self.c_hat0.shape[0]
+
+    def lyapunov(self) -> LyapunovDesign:
+        """The full ``P`` and ``Q`` of eq. (11) behind ``P_1, P_2``."""
+        return recover_Q(self.A_m, self.B_m, self.P_1, self.P_2)
+
+    def as_dict(self) -> dict[str, list]:
+        """JSON-friendly nested lists."""
+        return {f.name: getattr(self, f.name).tolist() for f in fields(self)}

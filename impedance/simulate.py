@@ -1,0 +1,478 @@
+"""Closed-loop simulation: the plant, the environment and the controller.
+
+The simulated state is ``y = [q, q_dot, x_c]``: the plant's joint positions
+[rad] and velocities [rad/s] and the controller's own state ``x_c``
+(:class:`~impedance.controller.AdaptiveState`). The plant is eq. (1) with the
+contact force of eq. (5) and the unmeasured disturbance::
+
+    M(q) q_ddot + C q_dot + G = tau + J^T (f + f_tilde),   f = K_e (r_e(t) - r)
+
+evaluated by Pinocchio's ABA on the plant's own :class:`RobotModel` (the
+controller may hold a different one). The controller sees ``(q, q_dot)``, the
+measured ``f`` and the reference, never ``f_tilde``.
+
+Two modes (``[simulation] mode``):
+
+* ``"continuous"``: the controller is part of the ODE right-hand side, which
+  :func:`scipy.integrate.solve_ivp` integrates over the whole horizon;
+* ``"sampled"``: the controller runs every ``control_period`` seconds with a
+  zero-order hold on ``tau``; its state advances by a forward-Euler step (as
+  a digital implementation would), and the plant is integrated between samples.
+
+The right-hand side never mutates anything the next call reads: adaptive
+solvers evaluate it at trial points that they may reject.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from .controller import AdaptiveImpedanceController, AdaptiveState
+from .environment import (
+    BandLimitedDisturbance,
+    Disturbance,
+    LinearContact,
+    NoDisturbance,
+    RotatingDisturbance,
+)
+from .errors import (
+    InvalidInputError,
+    ScenarioError,
+    SimulationError,
+    SingularConfigurationError,
+    WorkspaceError,
+)
+from .gains import AdaptiveGains
+from .result import SimulationResult
+from .robot import RobotModel, check_invertible
+from .trajectory import CosineTrajectory, Trajectory
+
+__all__ = ["Problem", "SimulationOptions", "check_trajectory", "simulate"]
+
+
+@dataclass(frozen=True)
+class SimulationOptions:
+    """How to integrate. Times in seconds."""
+
+    horizon: float = 10.0
+    """End time [s] (the run starts at 0)."""
+    sample_period: float = 1e-3
+    """Spacing of the result's samples [s]."""
+    mode: str = "continuous"
+    """``"continuous"`` or ``"sampled"`` (zero-order hold at ``control_period``)."""
+    control_period: float = 1e-3
+    """Controller period in sampled mode [s]."""
+    method: str = "RK45"
+    """A :func:`scipy.integrate.solve_ivp` method."""
+    rtol: float = 3e-6
+    """Relative tolerance; with ``atol`` it keeps the paper run's tip position
+    within 1e-7 m of a 100x tighter solution (tested)."""
+    atol: float = 1e-9
+
+    def __post_init__(self) -> None:
+        for name in ("horizon", "sample_period", "control_period", "rtol", "atol"):
+            value = getattr(self, name)
+            if not (isinstance(value, int | float) and np.isfinite(value) and value > 0):
+                raise InvalidInputError(f"simulation.{name} must be > 0, got {value!r}")
+        if self.mode not in ("continuous", "sampled"):
+            raise InvalidInputError(
+                f"simulation.mode must be 'continuous' or 'sampled', got {self.mode!r}"
+            )
+        if self.sample_period > self.horizon:
+            raise InvalidInputError(
+                f"simulation.sample_period {self.sample_period} s exceeds the horizon "
+                f"{self.horizon} s"
+            )
+        if self.mode == "sampled":
+            ratio = self.sample_period / self.control_period
+            if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+                raise InvalidInputError(
+                    f"sampled mode records at control instants: sample_period "
+                    f"({self.sample_period} s) must be a whole multiple of control_period "
+                    f"({self.control_period} s)"
+                )
+
+    def sample_times(self) -> np.ndarray:
+        """The result's time grid [s]: 0, sample_period, ..., horizon."""
+        count = round(self.horizon / self.sample_period)
+        return np.linspace(0.0, count * self.sample_period, count + 1)
+
+
+@dataclass(frozen=True, eq=False)
+class Problem:
+    """Everything one run needs, as objects. Build from a scenario with
+    :meth:`from_scenario`, or directly (e.g. with a user trajectory)."""
+
+    plant: RobotModel
+    """The simulated robot."""
+    controller: AdaptiveImpedanceController
+    """The controller, with its own model of the robot."""
+    desired: Trajectory
+    """r_d(t) [m]."""
+    contact: LinearContact
+    """Eq. (5), with the constraint's rest point r_e(t)."""
+    f_d: np.ndarray
+    """Desired contact force [N] (used for the force error; the law of
+    Section 4 does not take it as an input)."""
+    disturbance: Disturbance = field(default_factory=NoDisturbance)
+    """Unmeasured f_tilde(t) [N]."""
+    options: SimulationOptions = field(default_factory=SimulationOptions)
+    initial_offset: np.ndarray | None = None
+    """r(0) - r_d(0) [m]; the arm starts at rest. Default zero."""
+    elbow: int = 1
+    """Initial inverse-kinematics solution by the sign of the last joint."""
+    scenario: dict[str, Any] = field(default_factory=lambda: {"name": "custom"})
+    """A JSON-serialisable description, stored with the result."""
+
+    def __post_init__(self) -> None:
+        m = self.plant.task_dim
+        for name, obj in (("desired", self.desired), ("contact", self.contact)):
+            if obj.dim != m:
+                raise InvalidInputError(f"{name} has dimension {obj.dim}, the task has {m}")
+        if self.controller.model.task_dim != m or self.controller.model.nq != self.plant.nq:
+            raise InvalidInputError("the controller's robot model does not match the plant's")
+        object.__setattr__(self, "f_d", self.plant.check_r(self.f_d, "f_d [N]"))
+        offset = np.zeros(m) if self.initial_offset is None else self.initial_offset
+        object.__setattr__(self, "initial_offset", self.plant.check_r(offset, "initial offset"))
+        if self.elbow not in (1, -1):
+            raise InvalidInputError(f"elbow must be +1 or -1, got {self.elbow!r}")
+
+    @classmethod
+    def from_scenario(cls, scenario) -> Problem:
+        """Build the objects a :class:`~impedance.scenario.Scenario` describes."""
+        d = scenario.data
+        robot = d["robot"]
+        urdf = scenario.urdf_path()
+
+        def load() -> RobotModel:
+            return RobotModel.from_urdf(urdf, robot["frame"], robot["task_axes"], robot["gravity"])
+
+        plant = load()
+        gains = AdaptiveGains.create(plant.task_dim, **d["gains"])
+        controller = AdaptiveImpedanceController(load(), gains)
+        return cls(
+            plant=plant,
+            controller=controller,
+            desired=_trajectory(d["desired"]),
+            contact=LinearContact(
+                d["environment"]["stiffness"], _trajectory(d["environment"]["rest"])
+            ),
+            f_d=np.array(d["force"]["desired"]),
+            disturbance=_disturbance(d["disturbance"], plant.task_dim),
+            options=SimulationOptions(**d["simulation"]),
+            initial_offset=np.array(d["initial"]["offset"]),
+            elbow=d["initial"]["elbow"],
+            scenario=d,
+        )
+
+    def initial_state(self) -> np.ndarray:
+        """``y(0) = [q0, 0, x_c(0)]`` with ``r(0) = r_d(0) + offset``, the arm at rest."""
+        ref = self.desired.evaluate(0.0)
+        q0 = self.plant.inverse_kinematics(ref.p + self.initial_offset, self.elbow)
+        self.plant.check_invertible(q0)
+        dq0 = np.zeros(self.plant.nq)
+        r0 = self.plant.forward_kinematics(q0)
+        xc0 = self.controller.initial_state(ref.p - r0, ref.v)
+        return np.concatenate([q0, dq0, xc0])
+
+
+def _trajectory(spec: dict[str, Any]) -> Trajectory:
+    return CosineTrajectory(
+        offset=spec["offset"], amplitude=spec["amplitude"], omega=spec["omega"], phase=spec["phase"]
+    )
+
+
+def _disturbance(spec: dict[str, Any], dim: int) -> Disturbance:
+    kind = spec["kind"]
+    if kind == "none":
+        return NoDisturbance(dim)
+    if kind == "rotating":
+        if dim != 2:
+            raise ScenarioError(f"disturbance.kind 'rotating' needs a planar task, got m={dim}")
+        return RotatingDisturbance(spec["amplitude"], spec["omega"])
+    return BandLimitedDisturbance(
+        bound=spec["bound"],
+        cutoff=spec["cutoff"],
+        seed=spec["seed"],
+        dim=dim,
+        components=spec["components"],
+    )
+
+
+def check_trajectory(
+    model: RobotModel, trajectory: Trajectory, times: np.ndarray, elbow: int = 1
+) -> np.ndarray:
+    """Joint path along ``trajectory`` by inverse kinematics with continuation.
+
+    Raises :class:`WorkspaceError` at the first time the point cannot be
+    reached with the given elbow, and :class:`SingularConfigurationError` at
+    the first time ``J`` is too ill-conditioned to invert; both name the time.
+    """
+    points = trajectory.evaluate(np.asarray(times)).p
+    path = np.empty((len(times), model.nq))
+    q = None
+    for k, (t, p) in enumerate(zip(times, points, strict=True)):
+        try:
+            q = model.inverse_kinematics(p, elbow, q_guess=q) if q is not None else None
+        except WorkspaceError:
+            q = None
+        if q is None:
+            try:
+                q = model.inverse_kinematics(p, elbow)
+            except WorkspaceError as exc:
+                raise WorkspaceError(
+                    f"the trajectory leaves the workspace at t = {t:.4g} s: {exc}"
+                ) from None
+        try:
+            check_invertible(model.jacobian(q), q, max_condition=model.max_condition)
+        except SingularConfigurationError as exc:
+            raise SingularConfigurationError(
+                f"the trajectory crosses a singularity at t = {t:.4g} s, r = {p.tolist()} [m]: "
+                f"{exc}"
+            ) from None
+        path[k] = q
+    return path
+
+
+class _ClosedLoop:
+    """The plant + environment + controller right-hand sides of one problem."""
+
+    def __init__(self, problem: Problem) -> None:
+        self.p = problem
+        self.n = problem.plant.nq
+
+    def split(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        n = self.n
+        return y[..., :n], y[..., n : 2 * n], y[..., 2 * n :]
+
+    def plant_acceleration(
+        self, t: float, q: np.ndarray, dq: np.ndarray, tau: np.ndarray, J, f
+    ) -> np.ndarray:
+        """Eq. (1) with ``f + f_tilde`` on the tip (ABA)."""
+        return self.p.plant.aba(q, dq, tau + J.T @ (f + self.p.disturbance.force(t)))
+
+    def contact(self, t: float, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Plant tip Jacobian and contact force f = K_e (r_e(t) - r) (eq. 5)."""
+        r, J = self.p.plant.position_and_jacobian(q)
+        return J, self.p.contact.force(t, r)
+
+    def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
+        """Continuous mode: d/dt [q, q_dot, x_c]."""
+        q, dq, xc = self.split(y)
+        J, f = self.contact(t, q)
+        try:
+            out = self.p.controller.compute(t, q, dq, f, self.p.desired.evaluate(t), xc)
+        except SingularConfigurationError:
+            return np.full_like(y, np.nan)  # the solver then stops with a failure
+        ddq = self.plant_acceleration(t, q, dq, out.tau, J, f)
+        return np.concatenate((dq, ddq, out.state_dot))
+
+    def plant_rhs(self, tau: np.ndarray) -> Callable[[float, np.ndarray], np.ndarray]:
+        """Sampled mode: d/dt [q, q_dot] under a held torque."""
+
+        def rhs(t: float, y: np.ndarray) -> np.ndarray:
+            q, dq = y[: self.n], y[self.n :]
+            J, f = self.contact(t, q)
+            return np.concatenate((dq, self.plant_acceleration(t, q, dq, tau, J, f)))
+
+        return rhs
+
+    def singularity_event(self, t: float, y: np.ndarray) -> float:
+        """Crosses zero when cond(J) exceeds the plant's ``max_condition``."""
+        sigma = np.linalg.svd(self.p.plant.position_and_jacobian(y[: self.n])[1], compute_uv=False)
+        return float(sigma[-1] / sigma[0] - 1.0 / self.p.plant.max_condition)
+
+
+def simulate(problem, *, check_path: bool = True) -> SimulationResult:
+    """Run one closed-loop simulation.
+
+    ``problem`` is a :class:`Problem`, a :class:`~impedance.scenario.Scenario`,
+    a bundled scenario name, a TOML path or a scenario dict. With
+    ``check_path`` the desired trajectory is first checked for reachability
+    and singularities (:func:`check_trajectory`, every 10 ms).
+
+    Raises :class:`SimulationError` when the solver fails, the state becomes
+    non-finite or the arm reaches a singularity mid-run; its ``result`` is
+    the run up to the last good sample, marked incomplete.
+    """
+    from .scenario import Scenario, load_scenario
+
+    if isinstance(problem, str | Path | dict):
+        problem = load_scenario(problem)
+    if isinstance(problem, Scenario):
+        problem = problem.build()
+    if not isinstance(problem, Problem):
+        raise InvalidInputError(f"simulate: expected a Problem or scenario, got {problem!r}")
+    opts = problem.options
+    if check_path:
+        check_times = np.arange(0.0, opts.horizon + 1e-12, max(0.01, opts.sample_period))
+        check_trajectory(problem.plant, problem.desired, check_times, problem.elbow)
+    loop = _ClosedLoop(problem)
+    y0 = problem.initial_state()
+    start = time.perf_counter()
+    if opts.mode == "continuous":
+        t, Y, stats, failure = _run_continuous(loop, y0)
+    else:
+        t, Y, stats, failure = _run_sampled(loop, y0)
+    if failure is None and not np.all(np.isfinite(Y)):
+        failure = "the state became non-finite"
+    if failure is not None:
+        good = np.all(np.isfinite(Y), axis=1)
+        last = int(np.argmin(good)) if not good.all() else len(t)
+        t, Y = t[:last], Y[:last]
+    stats["wall_time_s"] = time.perf_counter() - start  # outputs included below
+    result = _assemble(loop, t, Y, stats, failure)
+    result.stats["wall_time_s"] = time.perf_counter() - start
+    if failure is not None:
+        t_fail = float(t[-1]) if len(t) else 0.0
+        raise SimulationError(
+            f"simulation of {problem.scenario.get('name', 'custom')!r} stopped after "
+            f"t = {t_fail:.6g} s: {failure}",
+            t_fail=t_fail,
+            result=result,
+        )
+    return result
+
+
+def _run_continuous(loop: _ClosedLoop, y0: np.ndarray):
+    opts = loop.p.options
+    grid = opts.sample_times()
+
+    def event(t: float, y: np.ndarray) -> float:
+        return loop.singularity_event(t, y)
+
+    event.terminal = True  # type: ignore[attr-defined]
+    event.direction = -1  # type: ignore[attr-defined]
+    sol = solve_ivp(
+        loop.rhs,
+        (0.0, grid[-1]),
+        y0,
+        method=opts.method,
+        t_eval=grid,
+        rtol=opts.rtol,
+        atol=opts.atol,
+        events=event,
+    )
+    stats = {
+        "mode": "continuous",
+        "method": opts.method,
+        "rtol": opts.rtol,
+        "atol": opts.atol,
+        "nfev": int(sol.nfev),
+        "njev": int(sol.njev),
+        "nlu": int(sol.nlu),
+        "status": int(sol.status),
+        "solver_message": str(sol.message),
+    }
+    failure = None
+    if sol.status == 1:
+        t_event = float(sol.t_events[0][0])
+        failure = (
+            f"the arm reached a singularity at t = {t_event:.6g} s (cond(J) > "
+            f"{loop.p.plant.max_condition:.3g})"
+        )
+    elif sol.status != 0:
+        failure = f"the solver failed: {sol.message}"
+    return sol.t, sol.y.T, stats, failure
+
+
+def _run_sampled(loop: _ClosedLoop, y0: np.ndarray):
+    p = loop.p
+    opts = p.options
+    T = opts.control_period
+    steps = round(opts.horizon / T)
+    stride = round(opts.sample_period / T)
+    n = loop.n
+    x = y0.copy()
+    records = [x.copy()]
+    nfev = 0
+    failure = None
+    for k in range(steps):
+        t_k = k * T
+        q, dq, xc = loop.split(x)
+        _, f = loop.contact(t_k, q)
+        try:
+            out = p.controller.compute(t_k, q, dq, f, p.desired.evaluate(t_k), xc)
+        except SingularConfigurationError as exc:
+            failure = str(exc)
+            break
+        sol = solve_ivp(
+            loop.plant_rhs(out.tau),
+            (t_k, t_k + T),
+            x[: 2 * n],
+            method=opts.method,
+            rtol=opts.rtol,
+            atol=opts.atol,
+        )
+        nfev += sol.nfev
+        if sol.status != 0 or not np.all(np.isfinite(sol.y[:, -1])):
+            failure = f"the solver failed at t = {t_k:.6g} s: {sol.message}"
+            break
+        x = np.concatenate((sol.y[:, -1], xc + T * out.state_dot))
+        if (k + 1) % stride == 0:
+            records.append(x.copy())
+    t = np.arange(len(records)) * opts.sample_period
+    stats = {
+        "mode": "sampled",
+        "method": opts.method,
+        "rtol": opts.rtol,
+        "atol": opts.atol,
+        "control_period": T,
+        "nfev": int(nfev),
+        "status": 0 if failure is None else -1,
+        "solver_message": failure or "ok",
+    }
+    return t, np.array(records), stats, failure
+
+
+def _assemble(
+    loop: _ClosedLoop, t: np.ndarray, Y: np.ndarray, stats: dict, failure: str | None
+) -> SimulationResult:
+    """Every output of the result from the sampled states, the controller's
+    quantities recomputed by the controller itself."""
+    p = loop.p
+    q, dq, xc = loop.split(Y)
+    N, m = len(t), p.plant.task_dim
+    r = np.empty((N, m))
+    dr = np.empty((N, m))
+    for k in range(N):
+        r[k], J = p.plant.position_and_jacobian(q[k])
+        dr[k] = J @ dq[k]
+    f = p.contact.force(t, r)
+    ref = p.desired.evaluate(t)
+    tau, law = p.controller.compute_batch(q, dq, f, ref, xc)
+    states = AdaptiveState.view(xc, m)
+    return SimulationResult(
+        t=t,
+        q=q,
+        dq=dq,
+        tau=tau,
+        r=r,
+        dr=dr,
+        r_d=ref.p,
+        dr_d=ref.v,
+        r_e=p.contact.rest.evaluate(t).p,
+        f=f,
+        f_d=np.broadcast_to(p.f_d, (N, m)).copy(),
+        f_dist=p.disturbance.force(t),
+        e=ref.p - r,
+        de=ref.v - dr,
+        e_m=states.e_m.copy(),
+        de_m=states.de_m.copy(),
+        varpi=law.varpi,
+        A_hat=law.A_hat,
+        B_hat=law.B_hat,
+        c_hat=law.c_hat,
+        u0=law.u0,
+        scenario=p.scenario,
+        stats=stats,
+        complete=failure is None,
+        message=failure or "",
+    )
