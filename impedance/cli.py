@@ -1,0 +1,188 @@
+"""The ``impedance`` command line.
+
+::
+
+    impedance list
+    impedance run SCENARIO [--out DIR] [--set key=value ...] [--force] [--html]
+    impedance paper [--out DIR] [--force]
+    impedance view RESULT_DIR (--html FILE | --live [--port N])
+
+Exit status: 0 on success, 2 on bad input or a failed run (the message says
+what and where; a failed run's partial result is still written, marked
+incomplete).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from .errors import ImpedanceError, OutputError, ScenarioError, SimulationError
+
+__all__ = ["main"]
+
+PAPER_RUNS = (("paper", (2, 3, 4)), ("paper_disturbed", (5, 6, 7)))
+"""The paper's two simulations and the figure numbers they reproduce."""
+
+
+def _parse_overrides(items: Sequence[str]) -> dict[str, object]:
+    from .scenario import parse_value
+
+    overrides: dict[str, object] = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise ScenarioError(f"--set expects key=value (e.g. gains.Q_a=2.0), got {item!r}")
+        overrides[key.strip()] = parse_value(value.strip())
+    return overrides
+
+
+def _check_out(out: Path, force: bool) -> None:
+    """Refuse, before any work, to overwrite a result without ``--force``."""
+    if not force and any((out / name).exists() for name in ("result.npz", "meta.json")):
+        raise OutputError(f"{out} already holds a result; pass --force to overwrite it")
+
+
+def _run_one(scenario, out: Path, *, force: bool, html: bool):
+    """Simulate, then write the result, its CSV and (optionally) the player."""
+    from .simulate import simulate
+
+    try:
+        result = simulate(scenario)
+    except SimulationError as exc:
+        if exc.result is not None:
+            exc.result.save(out, overwrite=force)
+            print(f"partial result (incomplete) written to {out}", file=sys.stderr)
+        raise
+    result.save(out, overwrite=force)
+    result.to_csv(out / "result.csv")
+    if html:
+        from .viewer import write_html
+
+        write_html(result, out / "playback.html")
+    return result
+
+
+def _cmd_list(args: argparse.Namespace) -> int:
+    from .scenario import list_scenarios, load_scenario
+
+    for name, path in list_scenarios().items():
+        print(f"{name:24s} {load_scenario(path).data['description']}")
+    return 0
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from .result import metrics_table
+    from .scenario import load_scenario
+
+    scenario = load_scenario(args.scenario)
+    if args.set:
+        scenario = scenario.with_overrides(_parse_overrides(args.set))
+    out = Path(args.out) if args.out else Path("out") / scenario.name
+    _check_out(out, args.force)
+    result = _run_one(scenario, out, force=args.force, html=args.html)
+    from . import plotting
+
+    for stem in ("position", "force", "torque", "gains"):
+        figure = getattr(plotting, f"{stem}_figure")(result)
+        plotting.save_figure(figure, out / stem)
+    print(metrics_table({scenario.name: result.metrics()}))
+    print(f"\nwritten to {out}")
+    return 0
+
+
+def _cmd_paper(args: argparse.Namespace) -> int:
+    from .result import atomic_write, metrics_table
+    from .scenario import load_scenario
+
+    out = Path(args.out)
+    for name, _ in PAPER_RUNS:
+        _check_out(out / name, args.force)
+    from .plotting import paper_figures
+
+    rows = {}
+    for name, numbers in PAPER_RUNS:
+        result = _run_one(load_scenario(name), out / name, force=args.force, html=True)
+        paper_figures(result, out, numbers, gains_name=f"gains_{name}")
+        rows[name] = result.metrics()
+        print(
+            f"{name}: {result.stats['wall_time_s']:.2f} s wall, {result.stats['nfev']} evaluations"
+        )
+    table = metrics_table(rows)
+    atomic_write(out / "metrics.md", lambda fh: fh.write(table.encode() + b"\n"))
+    print()
+    print(table)
+    print(f"\nFigures 2-7 and the players written to {out}")
+    return 0
+
+
+def _cmd_view(args: argparse.Namespace) -> int:
+    from . import viewer
+
+    if args.live:
+        viewer.play_live(args.result, port=args.port, fps=args.fps)
+    else:
+        path = viewer.write_html(args.result, args.html, fps=args.fps)
+        print(f"player written to {path}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="impedance",
+        description="Adaptive impedance control of constrained robots (Huang, Ge & Lee).",
+    )
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("list", help="list the bundled scenarios")
+    p.set_defaults(func=_cmd_list)
+
+    p = sub.add_parser("run", help="simulate one scenario and write its result and figures")
+    p.add_argument("scenario", help="bundled scenario name or TOML path")
+    p.add_argument("--out", help="output folder (default out/<scenario name>)")
+    p.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a scenario key, e.g. --set gains.Q_a=2.0 (repeatable)",
+    )
+    p.add_argument("--force", action="store_true", help="overwrite an existing result")
+    p.add_argument("--html", action="store_true", help="also write playback.html (meshcat)")
+    p.set_defaults(func=_cmd_run)
+
+    p = sub.add_parser("paper", help="reproduce the paper's Figures 2-7 and print the metrics")
+    p.add_argument("--out", default="out/paper", help="output folder (default out/paper)")
+    p.add_argument("--force", action="store_true", help="overwrite existing results")
+    p.set_defaults(func=_cmd_paper)
+
+    p = sub.add_parser("view", help="play a result in meshcat")
+    p.add_argument("result", help="a result folder (holding result.npz and meta.json)")
+    mode = p.add_mutually_exclusive_group(required=True)
+    mode.add_argument("--html", metavar="FILE", help="write a self-contained HTML player")
+    mode.add_argument("--live", action="store_true", help="serve on 127.0.0.1 and play")
+    p.add_argument("--port", type=int, default=None, help="live server port (default: free)")
+    p.add_argument("--fps", type=float, default=30.0, help="frames per second (default 30)")
+    p.set_defaults(func=_cmd_view)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except ImpedanceError as exc:
+        print(f"impedance {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"impedance {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
