@@ -1,16 +1,11 @@
-"""The adaptive impedance controller of Section 4.
+"""The adaptive impedance controller of Section 4 (Huang, Ge & Lee).
 
-Control law (Section 4, with the SPEC-NOTES reading of eq. 3)::
+The task-space law (the torque map is shared, see :mod:`impedance.control_law`)::
 
-    tau = J^T (M_r u_0 + C_r r_dot + G_r - f)                                (*)
     u_0 = r_ddot_d + A_hat (r_dot_d - r_dot) + B_hat (r_d - r) - c_hat
 
-Algebraically (*) equals ``M J^{-1} (u_0 - J_dot q_dot) + C q_dot + G - J^T f``,
-i.e. inverse dynamics (RNEA) at ``q_ddot* = J^{-1}(u_0 - J_dot q_dot)`` minus
-``J^T f``; this form is what :meth:`AdaptiveImpedanceController.compute` evaluates
-(no matrix inverse of ``M``, one linear solve with ``J``). With an exact model
-and a measured ``f`` the closed loop is ``r_ddot = u_0`` and the error obeys
-eq. (7).
+Substituted into the control law it gives the closed loop (7),
+``e_ddot + A_hat e_dot + B_hat e = c_hat``.
 
 Reference model (8): ``e_m_ddot + A_m e_m_dot + B_m e_m = 0``.
 
@@ -23,9 +18,7 @@ Adaptation laws, PI type, with ``xi = e - e_m`` and
 
 The controller's evolving state is therefore ``(e_m, e_m_dot, int varpi,
 int varpi e_dot^T, int varpi e^T)`` (SPEC-NOTES): a flat vector of length
-``3m + 2m^2`` that the simulator integrates with the plant. The controller holds
-no mutable state: :meth:`compute` is a pure function of its inputs (its robot
-model's Pinocchio ``Data`` is scratch space, never read before written).
+``3m + 2m^2`` that the simulator integrates with the plant.
 
 :func:`adaptive_law` is the task-space part (eqs. 8, 21-23 and ``u_0``) as a
 plain function of arrays; it broadcasts over leading axes, so a whole run's
@@ -38,18 +31,13 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .errors import InvalidInputError, SingularConfigurationError
+from .control_law import LawOutput, TaskSpaceController
+from .errors import InvalidInputError
 from .gains import AdaptiveGains
 from .robot import RobotModel
 from .trajectory import TrajectoryPoint
 
-__all__ = [
-    "AdaptiveImpedanceController",
-    "AdaptiveLawOutput",
-    "AdaptiveState",
-    "ControlOutput",
-    "adaptive_law",
-]
+__all__ = ["AdaptiveImpedanceController", "AdaptiveState", "adaptive_law"]
 
 
 class AdaptiveState(NamedTuple):
@@ -99,45 +87,13 @@ class AdaptiveState(NamedTuple):
         )
 
 
-class AdaptiveLawOutput(NamedTuple):
-    """What :func:`adaptive_law` computes (shapes (..., m) or (..., m, m))."""
-
-    u0: np.ndarray
-    """Commanded task acceleration u_0 [m/s^2]."""
-    e: np.ndarray
-    """Position error r_d - r [m]."""
-    de: np.ndarray
-    """Velocity error r_dot_d - r_dot [m/s]."""
-    varpi: np.ndarray
-    """Adaptation signal varpi = P_1^T xi + P_2^T xi_dot."""
-    A_hat: np.ndarray
-    """Eq. (22) [1/s]."""
-    B_hat: np.ndarray
-    """Eq. (23) [1/s^2]."""
-    c_hat: np.ndarray
-    """Eq. (21) [m/s^2]."""
-    state_dot: np.ndarray
-    """Time derivative of the flat controller state."""
-
-
-class ControlOutput(NamedTuple):
-    """One evaluation of the controller."""
-
-    tau: np.ndarray
-    """Joint torque [N m], (n,)."""
-    state_dot: np.ndarray
-    """Time derivative of the controller state, (3m + 2m^2,)."""
-    law: AdaptiveLawOutput
-    """Task-space quantities: u_0, e, e_dot, varpi, A_hat, B_hat, c_hat."""
-
-
 def adaptive_law(
     gains: AdaptiveGains,
     reference: TrajectoryPoint,
     r: np.ndarray,
     r_dot: np.ndarray,
     state: np.ndarray,
-) -> AdaptiveLawOutput:
+) -> LawOutput:
     """The task-space part of the controller: ``u_0``, eqs. (8) and (21)-(23).
 
     ``reference`` holds ``r_d, r_dot_d, r_ddot_d``; ``r`` [m], ``r_dot`` [m/s]
@@ -158,10 +114,10 @@ def adaptive_law(
     u0 = reference.a + (A_hat @ de[..., None] + B_hat @ e[..., None])[..., 0] - c_hat
     dde_m = -(s.de_m @ g.A_m.T + s.e_m @ g.B_m.T)  # (8)
     state_dot = AdaptiveState(s.de_m, dde_m, varpi, outer_de, outer_e).flat()
-    return AdaptiveLawOutput(u0, e, de, varpi, A_hat, B_hat, c_hat, state_dot)
+    return LawOutput(u0, e, de, varpi, A_hat, B_hat, c_hat, s.e_m, s.de_m, state_dot)
 
 
-class AdaptiveImpedanceController:
+class AdaptiveImpedanceController(TaskSpaceController):
     """Adaptive impedance control of a constrained robot (Huang, Ge & Lee, Section 4).
 
     Parameters
@@ -173,26 +129,17 @@ class AdaptiveImpedanceController:
         :class:`~impedance.gains.AdaptiveGains` of the model's task dimension.
     """
 
+    name = "adaptive"
+
     def __init__(self, model: RobotModel, gains: AdaptiveGains) -> None:
-        if not isinstance(model, RobotModel):
-            raise InvalidInputError(f"model must be a RobotModel, got {type(model).__name__}")
+        super().__init__(model)
         if not isinstance(gains, AdaptiveGains):
             raise InvalidInputError(f"gains must be AdaptiveGains, got {type(gains).__name__}")
-        if model.task_dim != model.nq:
-            raise InvalidInputError(
-                f"the control law inverts J: it needs as many task axes as joints, "
-                f"got m={model.task_dim}, n={model.nq}"
-            )
         if gains.dim != model.task_dim:
             raise InvalidInputError(
                 f"gains are for task dimension {gains.dim}, the model's is {model.task_dim}"
             )
-        self._model = model
         self._gains = gains
-
-    @property
-    def model(self) -> RobotModel:
-        return self._model
 
     @property
     def gains(self) -> AdaptiveGains:
@@ -215,59 +162,6 @@ class AdaptiveImpedanceController:
         """Named views into a flat controller state (or a run of them)."""
         return AdaptiveState.view(np.asarray(state), self._gains.dim)
 
-    def compute(
-        self,
-        t: float,
-        q: np.ndarray,
-        dq: np.ndarray,
-        f: np.ndarray,
-        reference: TrajectoryPoint,
-        state: np.ndarray,
-    ) -> ControlOutput:
-        """Joint torque, state derivative and diagnostics at one instant.
-
-        ``q`` [rad], ``dq`` [rad/s] are the measured joint state, ``f`` [N] the
-        measured contact force on the tip, ``reference`` the desired
-        ``(r_d, r_dot_d, r_ddot_d)`` at ``t`` [s], ``state`` the controller state.
-        The law is time-invariant: ``t`` enters only through ``reference``.
-        """
-        r, r_dot, J, drift = self._model.kinematics(q, dq)
-        law = adaptive_law(self._gains, reference, r, r_dot, state)
-        return ControlOutput(self._torque(q, dq, J, drift, law.u0, f), law.state_dot, law)
-
-    def compute_batch(
-        self,
-        q: np.ndarray,
-        dq: np.ndarray,
-        f: np.ndarray,
-        reference: TrajectoryPoint,
-        states: np.ndarray,
-    ) -> tuple[np.ndarray, AdaptiveLawOutput]:
-        """:meth:`compute` over a run: arrays with a leading sample axis N.
-
-        Returns the torques (N, n) and the task-space law output, evaluated by
-        the same :func:`adaptive_law` in one vectorised call.
-        """
-        N, m = len(q), self._gains.dim
-        r, r_dot = np.empty((N, m)), np.empty((N, m))
-        J, drift = np.empty((N, m, self._model.nq)), np.empty((N, m))
-        for k in range(N):
-            r[k], r_dot[k], J[k], drift[k] = self._model.kinematics(q[k], dq[k])
-        law = adaptive_law(self._gains, reference, r, r_dot, states)
-        return self._torque(q, dq, J, drift, law.u0, f), law
-
-    def _torque(self, q, dq, J, drift, u0, f) -> np.ndarray:
-        """The control law ``tau = RNEA(q, q_dot, J^{-1}(u_0 - J_dot q_dot)) - J^T f``,
-        for one sample or a leading sample axis."""
-        try:
-            ddq_star = np.linalg.solve(J, (u0 - drift)[..., None])[..., 0]
-        except np.linalg.LinAlgError:
-            raise SingularConfigurationError(
-                f"task Jacobian singular at q = {np.asarray(q).tolist()} [rad]"
-            ) from None
-        rnea = self._model.rnea
-        if q.ndim == 1:
-            inertial = rnea(q, dq, ddq_star)
-        else:
-            inertial = np.array([rnea(*args) for args in zip(q, dq, ddq_star, strict=True)])
-        return inertial - (np.swapaxes(J, -1, -2) @ f[..., None])[..., 0]
+    def law(self, reference, r, r_dot, f, state) -> LawOutput:
+        """:func:`adaptive_law`; the measured force enters only the torque map."""
+        return adaptive_law(self._gains, reference, r, r_dot, state)

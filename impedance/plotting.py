@@ -291,6 +291,7 @@ def paper_figures(
     gains_name: str | None = None,
     *,
     formats: Sequence[str] = ("png", "svg"),
+    dpi: float = 150,
 ) -> list[Path]:
     """Write the paper's three figures of one run, plus the gains figure, to ``out_dir``.
 
@@ -298,7 +299,7 @@ def paper_figures(
     the undisturbed run, ``(5, 6, 7)`` for the disturbed one. Writes
     ``fig{a}_position``, ``fig{b}_force``, ``fig{c}_torque`` and the
     :func:`gains_figure` as ``gains_name`` (default ``fig{a}-{c}_gains``), each
-    in every format. Returns the paths written.
+    in every format (``dpi`` for raster ones). Returns the paths written.
     """
     try:
         a, b, c = (int(k) for k in numbers)
@@ -325,5 +326,5 @@ def paper_figures(
     paths: list[Path] = []
     for stem, make, what in jobs:
         fig = make(result, title=f"{what}: {name}{suffix}")
-        paths.extend(save_figure(fig, out / stem, formats))
+        paths.extend(save_figure(fig, out / stem, formats, dpi=dpi))
     return paths

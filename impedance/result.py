@@ -50,6 +50,7 @@ __all__ = [
     "FieldSpec",
     "Metrics",
     "SimulationResult",
+    "atomic_write",
     "metrics_table",
 ]
 

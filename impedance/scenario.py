@@ -25,7 +25,10 @@ from typing import Any
 from .errors import ImpedanceError, ScenarioError
 from .resources import scenario_dir, urdf_dir
 
-__all__ = ["SCHEMA", "Scenario", "list_scenarios", "load_scenario", "parse_value"]
+__all__ = ["CONTROLLERS", "SCHEMA", "Scenario", "list_scenarios", "load_scenario", "parse_value"]
+
+CONTROLLERS = ("adaptive", "classical", "force-tracking")
+"""The controller kinds a scenario can name."""
 
 
 @dataclass(frozen=True)
@@ -146,6 +149,23 @@ SCHEMA: dict[str, Any] = {
         "seed": Key(_integer(0), 0, "band_limited: RNG seed"),
         "components": Key(_integer(1), 8, "band_limited: sinusoids"),
     },
+    "controller": {
+        "kind": Key(_choice(*CONTROLLERS), "adaptive", "adaptive | classical | force-tracking"),
+        "impedance": {
+            "M_m": Key(_gain, 1.0, "classical and force-tracking: M_m of eq. (4) [kg]"),
+            "D_m": Key(_gain, 20.0, "D_m of eq. (4) [N s/m]"),
+            "K_m": Key(_gain, 400.0, "K_m of eq. (4) [N/m]"),
+        },
+        "force_tracking": {
+            "K_I": Key(_number(0.0, strict_lo=True), 5.0, "force-error integral gain [1/s]"),
+            "normal": Key(_vector(), REQUIRED, "constraint normal n (unit vector)"),
+        },
+    },
+    "mismatch": {
+        "mass_scale": Key(_number(0.0, strict_lo=True), 1.0, "controller's link masses / plant's"),
+        "inertia_scale": Key(_number(0.0, strict_lo=True), 1.0, "controller's inertias / plant's"),
+        "payload": Key(_number(0.0), 0.0, "unmodelled tip payload on the plant [kg]"),
+    },
     "gains": {
         name: Key(_gain, REQUIRED, doc)
         for name, doc in [
@@ -177,6 +197,7 @@ SCHEMA: dict[str, Any] = {
 }
 
 _TASK_VECTORS = (
+    ("controller", "force_tracking", "normal"),
     ("desired", "offset"),
     ("desired", "amplitude"),
     ("environment", "rest", "offset"),

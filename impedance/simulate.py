@@ -2,7 +2,7 @@
 
 The simulated state is ``y = [q, q_dot, x_c]``: the plant's joint positions
 [rad] and velocities [rad/s] and the controller's own state ``x_c``
-(:class:`~impedance.controller.AdaptiveState`). The plant is eq. (1) with the
+(for the adaptive law, :class:`~impedance.controller.AdaptiveState`). The plant is eq. (1) with the
 contact force of eq. (5) and the unmeasured disturbance::
 
     M(q) q_ddot + C q_dot + G = tau + J^T (f + f_tilde),   f = K_e (r_e(t) - r)
@@ -34,7 +34,9 @@ from typing import Any
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from .controller import AdaptiveImpedanceController, AdaptiveState
+from .baselines import ClassicalImpedanceController, ForceTrackingImpedanceController
+from .control_law import TaskSpaceController
+from .controller import AdaptiveImpedanceController
 from .environment import (
     BandLimitedDisturbance,
     Disturbance,
@@ -50,6 +52,7 @@ from .errors import (
     WorkspaceError,
 )
 from .gains import AdaptiveGains
+from .mismatch import perturbed_model
 from .result import SimulationResult
 from .robot import RobotModel, check_invertible
 from .trajectory import CosineTrajectory, Trajectory
@@ -112,7 +115,7 @@ class Problem:
 
     plant: RobotModel
     """The simulated robot."""
-    controller: AdaptiveImpedanceController
+    controller: TaskSpaceController
     """The controller, with its own model of the robot."""
     desired: Trajectory
     """r_d(t) [m]."""
@@ -154,12 +157,15 @@ class Problem:
         def load() -> RobotModel:
             return RobotModel.from_urdf(urdf, robot["frame"], robot["task_axes"], robot["gravity"])
 
-        plant = load()
-        gains = AdaptiveGains.create(plant.task_dim, **d["gains"])
-        controller = AdaptiveImpedanceController(load(), gains)
+        nominal = load()
+        mismatch = d["mismatch"]
+        plant = perturbed_model(nominal, payload=mismatch["payload"])
+        belief = perturbed_model(
+            nominal, mass_scale=mismatch["mass_scale"], inertia_scale=mismatch["inertia_scale"]
+        )
         return cls(
             plant=plant,
-            controller=controller,
+            controller=_controller(d, belief),
             desired=_trajectory(d["desired"]),
             contact=LinearContact(
                 d["environment"]["stiffness"], _trajectory(d["environment"]["rest"])
@@ -181,6 +187,23 @@ class Problem:
         r0 = self.plant.forward_kinematics(q0)
         xc0 = self.controller.initial_state(ref.p - r0, ref.v)
         return np.concatenate([q0, dq0, xc0])
+
+
+def _controller(d: dict[str, Any], model: RobotModel) -> TaskSpaceController:
+    spec = d["controller"]
+    kind = spec["kind"]
+    if kind == "adaptive":
+        return AdaptiveImpedanceController(
+            model, AdaptiveGains.create(model.task_dim, **d["gains"])
+        )
+    impedance = spec["impedance"]
+    f_d = d["force"]["desired"]
+    if kind == "classical":
+        return ClassicalImpedanceController(model, **impedance, f_d=f_d)
+    tracking = spec["force_tracking"]
+    return ForceTrackingImpedanceController(
+        model, **impedance, f_d=f_d, K_I=tracking["K_I"], normal=tracking["normal"]
+    )
 
 
 def _trajectory(spec: dict[str, Any]) -> Trajectory:
@@ -448,7 +471,6 @@ def _assemble(
     f = p.contact.force(t, r)
     ref = p.desired.evaluate(t)
     tau, law = p.controller.compute_batch(q, dq, f, ref, xc)
-    states = AdaptiveState.view(xc, m)
     return SimulationResult(
         t=t,
         q=q,
@@ -464,8 +486,8 @@ def _assemble(
         f_dist=p.disturbance.force(t),
         e=ref.p - r,
         de=ref.v - dr,
-        e_m=states.e_m.copy(),
-        de_m=states.de_m.copy(),
+        e_m=law.e_m,
+        de_m=law.de_m,
         varpi=law.varpi,
         A_hat=law.A_hat,
         B_hat=law.B_hat,
