@@ -45,17 +45,17 @@ def as_matrix(
         arr = np.array(value, dtype=float)
     except (TypeError, ValueError) as exc:
         raise error(f"{name}: expected a scalar or a {size}x{size} matrix ({exc})") from None
-    if arr.ndim == 0:
+    if arr.ndim == 0 and np.isfinite(arr):
         arr = float(arr) * np.eye(size)
     elif arr.shape == (size,):
         arr = np.diag(arr)
+    if not np.all(np.isfinite(arr)):
+        raise error(f"{name}: must be finite, got {arr.tolist()}")
     if arr.shape != (size, size):
         raise error(
             f"{name}: expected a scalar, a length-{size} diagonal or a {size}x{size} "
             f"matrix, got shape {arr.shape}"
         )
-    if not np.all(np.isfinite(arr)):
-        raise error(f"{name}: must be finite, got {arr.tolist()}")
     return arr
 
 

@@ -170,15 +170,14 @@ class TaskSpaceController(ABC):
     def _torque(self, q, dq, J, drift, u0, f) -> np.ndarray:
         """(*) as ``RNEA(q, q_dot, J^{-1}(u_0 - J_dot q_dot)) - J^T f``, for one
         sample or a leading sample axis."""
+        rnea = self._model.rnea
         try:
+            if q.ndim == 1:
+                return rnea(q, dq, np.linalg.solve(J, u0 - drift)) - J.T @ f
             ddq_star = np.linalg.solve(J, (u0 - drift)[..., None])[..., 0]
         except np.linalg.LinAlgError:
             raise SingularConfigurationError(
                 f"task Jacobian singular at q = {np.asarray(q).tolist()} [rad]"
             ) from None
-        rnea = self._model.rnea
-        if q.ndim == 1:
-            inertial = rnea(q, dq, ddq_star)
-        else:
-            inertial = np.array([rnea(*args) for args in zip(q, dq, ddq_star, strict=True)])
+        inertial = np.array([rnea(*args) for args in zip(q, dq, ddq_star, strict=True)])
         return inertial - (np.swapaxes(J, -1, -2) @ f[..., None])[..., 0]

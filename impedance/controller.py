@@ -112,8 +112,12 @@ def adaptive_law(
     A_hat = g.A_hat0 + g.Q_a @ (s.int_varpi_de + outer_de)  # (22)
     B_hat = g.B_hat0 + g.Q_b @ (s.int_varpi_e + outer_e)  # (23)
     u0 = reference.a + (A_hat @ de[..., None] + B_hat @ e[..., None])[..., 0] - c_hat
-    dde_m = -(s.de_m @ g.A_m.T + s.e_m @ g.B_m.T)  # (8)
-    state_dot = AdaptiveState(s.de_m, dde_m, varpi, outer_de, outer_e).flat()
+    reference_model_dot = state[..., : 2 * m] @ g.M_x.T  # (8): d/dt [e_m, e_m_dot]
+    lead = e.shape[:-1]
+    state_dot = np.concatenate(
+        (reference_model_dot, varpi, outer_de.reshape(*lead, -1), outer_e.reshape(*lead, -1)),
+        axis=-1,
+    )
     return LawOutput(u0, e, de, varpi, A_hat, B_hat, c_hat, s.e_m, s.de_m, state_dot)
 
 

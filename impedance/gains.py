@@ -2,14 +2,14 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 import numpy as np
 
 from ._validate import as_matrix, as_vector, check_positive_definite, readonly
 from .errors import GainsError
-from .lyapunov import LyapunovDesign, recover_Q
+from .lyapunov import LyapunovDesign, error_state_matrix, recover_Q
 
 __all__ = ["AdaptiveGains"]
 
@@ -50,11 +50,17 @@ class AdaptiveGains:
     """Initial estimate B_hat(0) [1/s^2]."""
     c_hat0: np.ndarray
     """Initial estimate c_hat(0) [m/s^2], (m,)."""
+    M_x: np.ndarray = field(init=False, repr=False)
+    """Derived: ``[[0, I], [-B_m, -A_m]]``, the state matrix of eqs. (8) and (10)."""
 
     def __post_init__(self) -> None:
-        dim = np.shape(self.c_hat0)[0] if np.ndim(self.c_hat0) == 1 else None
-        if dim is None:
+        if np.ndim(self.c_hat0) != 1:
             raise GainsError(f"c_hat0 must be a vector, got {self.c_hat0!r}")
+        # The task dimension: from the first full matrix, else from c_hat0.
+        sizes = [
+            np.shape(getattr(self, n))[0] for n in _MATRIX_FIELDS if np.ndim(getattr(self, n)) == 2
+        ]
+        dim = sizes[0] if sizes else np.shape(self.c_hat0)[0]
         for name in _MATRIX_FIELDS:
             value = as_matrix(getattr(self, name), dim, name, error=GainsError)
             object.__setattr__(self, name, readonly(value))
@@ -66,6 +72,7 @@ class AdaptiveGains:
         for name in ("A_m", "B_m"):
             check_positive_definite(getattr(self, name), name, symmetric=False, error=GainsError)
         recover_Q(self.A_m, self.B_m, self.P_1, self.P_2)
+        object.__setattr__(self, "M_x", readonly(error_state_matrix(self.A_m, self.B_m)))
 
     @classmethod
     def create(cls, dim: int, **values: Any) -> AdaptiveGains:
@@ -77,7 +84,7 @@ class AdaptiveGains:
         """
         if not isinstance(dim, int) or dim < 1:
             raise GainsError(f"dim must be a positive integer, got {dim!r}")
-        names = [f.name for f in fields(cls)]
+        names = [f.name for f in fields(cls) if f.init]
         unknown = sorted(set(values) - set(names))
         missing = [n for n in names if n not in values]
         if unknown or missing:
@@ -118,4 +125,4 @@ class AdaptiveGains:
 
     def as_dict(self) -> dict[str, list]:
         """JSON-friendly nested lists."""
-        return {f.name: getattr(self, f.name).tolist() for f in fields(self)}
+        return {f.name: getattr(self, f.name).tolist() for f in fields(self) if f.init}

@@ -100,7 +100,10 @@ def recover_Q(A_m, B_m, P_1, P_2, P_0=None, *, dim: int | None = None) -> Lyapun
     ``Q_12 = P_1 A_m + B_m^T P_2 - P_0``,
     ``Q_22 = P_2 A_m + A_m^T P_2 - P_1 - P_1^T``.
     ``P_0`` does not enter the adaptation laws; by default it is completed as
-    ``P_1 A_m + B_m^T P_2``, which makes ``Q`` block diagonal. Raises
+    the symmetric part of ``X = P_1 A_m + B_m^T P_2``, the symmetric ``P_0``
+    that makes ``Q_12`` smallest (zero, i.e. ``Q`` block diagonal, when ``X``
+    is symmetric, as for the paper's diagonal gains). Pass the ``P_0`` of a
+    design to recover its ``Q`` exactly. Raises
     :class:`GainsError` unless ``P_2`` is symmetric and both ``P`` and the
     recovered ``Q`` are positive definite.
     """
@@ -109,7 +112,11 @@ def recover_Q(A_m, B_m, P_1, P_2, P_0=None, *, dim: int | None = None) -> Lyapun
     P_1 = as_matrix(P_1, m, "P_1", error=GainsError)
     P_2 = as_matrix(P_2, m, "P_2", error=GainsError)
     check_positive_definite(P_2, "P_2", error=GainsError)
-    P_0 = P_1 @ A_m + B_m.T @ P_2 if P_0 is None else as_matrix(P_0, m, "P_0", error=GainsError)
+    if P_0 is None:
+        X = P_1 @ A_m + B_m.T @ P_2
+        P_0 = 0.5 * (X + X.T)
+    else:
+        P_0 = as_matrix(P_0, m, "P_0", error=GainsError)
     P = np.block([[P_0, P_1], [P_1.T, P_2]])
     check_positive_definite(P, "P = [[P_0, P_1], [P_1^T, P_2]]", error=GainsError)
     M_x = error_state_matrix(A_m, B_m)

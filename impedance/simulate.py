@@ -55,6 +55,7 @@ from .gains import AdaptiveGains
 from .mismatch import perturbed_model
 from .result import SimulationResult
 from .robot import RobotModel, check_invertible
+from .sensor import Reading, SensorModel
 from .trajectory import CosineTrajectory, Trajectory
 
 __all__ = ["Problem", "SimulationOptions", "check_trajectory", "simulate"]
@@ -133,6 +134,10 @@ class Problem:
     """Initial inverse-kinematics solution by the sign of the last joint."""
     scenario: dict[str, Any] = field(default_factory=lambda: {"name": "custom"})
     """A JSON-serialisable description, stored with the result."""
+    sensor: SensorModel | None = None
+    """What the controller measures in sampled mode (noise, bias, filter, delay);
+    ``None``: the plant's ``q``, ``q_dot`` and ``f`` exactly. Continuous mode
+    takes only an ideal sensor."""
 
     def __post_init__(self) -> None:
         m = self.plant.task_dim
@@ -146,6 +151,15 @@ class Problem:
         object.__setattr__(self, "initial_offset", self.plant.check_r(offset, "initial offset"))
         if self.elbow not in (1, -1):
             raise InvalidInputError(f"elbow must be +1 or -1, got {self.elbow!r}")
+        if self.sensor is not None:
+            if not isinstance(self.sensor, SensorModel) or self.sensor.dim != m:
+                raise InvalidInputError(f"sensor must be a SensorModel of dimension {m}")
+            imperfect = self.sensor.imperfections()
+            if imperfect and self.options.mode != "sampled":
+                raise InvalidInputError(
+                    f"a non-ideal sensor ({', '.join(imperfect)}) is modelled only in the "
+                    'sampled-data mode: set simulation.mode = "sampled" (or make the sensor ideal)'
+                )
 
     @classmethod
     def from_scenario(cls, scenario) -> Problem:
@@ -176,6 +190,7 @@ class Problem:
             initial_offset=np.array(d["initial"]["offset"]),
             elbow=d["initial"]["elbow"],
             scenario=d,
+            sensor=SensorModel(dim=plant.task_dim, **d["sensor"]),
         )
 
     def initial_state(self) -> np.ndarray:
@@ -319,7 +334,7 @@ def simulate(problem, *, check_path: bool = True) -> SimulationResult:
     ``problem`` is a :class:`Problem`, a :class:`~impedance.scenario.Scenario`,
     a bundled scenario name, a TOML path or a scenario dict. With
     ``check_path`` the desired trajectory is first checked for reachability
-    and singularities (:func:`check_trajectory`, every 10 ms).
+    and singularities (:func:`check_trajectory`, every 20 ms).
 
     Raises :class:`SimulationError` when the solver fails, the state becomes
     non-finite or the arm reaches a singularity mid-run; its ``result`` is
@@ -335,7 +350,7 @@ def simulate(problem, *, check_path: bool = True) -> SimulationResult:
         raise InvalidInputError(f"simulate: expected a Problem or scenario, got {problem!r}")
     opts = problem.options
     if check_path:
-        check_times = np.arange(0.0, opts.horizon + 1e-12, max(0.01, opts.sample_period))
+        check_times = np.arange(0.0, opts.horizon + 1e-12, max(0.02, opts.sample_period))
         check_trajectory(problem.plant, problem.desired, check_times, problem.elbow)
     loop = _ClosedLoop(problem)
     y0 = problem.initial_state()
@@ -407,6 +422,8 @@ def _run_continuous(loop: _ClosedLoop, y0: np.ndarray):
 
 
 def _run_sampled(loop: _ClosedLoop, y0: np.ndarray):
+    """The sampled-data loop. The sensor's state (:class:`~impedance.sensor.SensorState`)
+    is advanced here, once per control instant, alongside the controller's."""
     p = loop.p
     opts = p.options
     T = opts.control_period
@@ -417,12 +434,21 @@ def _run_sampled(loop: _ClosedLoop, y0: np.ndarray):
     records = [x.copy()]
     nfev = 0
     failure = None
+    sensor = p.sensor
+    if sensor is not None:
+        noise = sensor.noise(steps)
+        q0, dq0, _ = loop.split(y0)
+        sensed = sensor.initial_state(q0, dq0, loop.contact(0.0, q0)[1])
     for k in range(steps):
         t_k = k * T
         q, dq, xc = loop.split(x)
         _, f = loop.contact(t_k, q)
+        if sensor is None:
+            reading = Reading(q, dq, f)
+        else:
+            reading, sensed = sensor.step(sensed, T, q, dq, f, noise[k])
         try:
-            out = p.controller.compute(t_k, q, dq, f, p.desired.evaluate(t_k), xc)
+            out = p.controller.compute(t_k, *reading, p.desired.evaluate(t_k), xc)
         except SingularConfigurationError as exc:
             failure = str(exc)
             break

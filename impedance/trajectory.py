@@ -82,7 +82,8 @@ class CosineTrajectory:
         return self.offset.shape[0]
 
     def evaluate(self, t: float | np.ndarray) -> TrajectoryPoint:
-        t = np.asarray(t, dtype=float)[..., None]
+        if not isinstance(t, float):  # arrays of times: one row per time
+            t = np.asarray(t, dtype=float)[..., None]
         angle = self.omega * t + self.phase
         cos, sin = np.cos(angle), np.sin(angle)
         w = self.omega

@@ -1,0 +1,112 @@
+"""Benchmark of the paper scenario (issue: "Speed (a benchmark, not a timed test)").
+
+Prints, measured in one run on this machine:
+
+1. the controller's step latency (``AdaptiveImpedanceController.compute``),
+   median over many calls at states taken from a paper run [us];
+2. the wall time and real-time factor of the 10 s paper scenario at the
+   default accuracy, outputs included (``impedance.simulate.simulate``), median
+   of several runs;
+3. in the same run, the time of the plain closed-form NumPy implementation
+   (``benchmarks/plain_numpy.py``) integrated with ``solve_ivp`` at the
+   loosest tolerance of a ladder that makes it at least as accurate as the
+   package (tip position against a tight reference), and the ratio.
+
+Usage: ``make bench`` or ``.venv/bin/python benchmarks/bench_paper.py [--repeats N]``.
+Timings on a shared machine are noisy: compare medians and ratios of one run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import plain_numpy
+
+from impedance.scenario import load_scenario
+from impedance.simulate import simulate
+
+TOLERANCE_LADDER = ((3e-6, 1e-9), (1e-6, 3e-10), (3e-7, 1e-10), (1e-7, 3e-11), (3e-8, 1e-11))
+
+
+def step_latency_us(calls: int) -> float:
+    """Median latency of one controller evaluation [us] over ``calls`` calls,
+    cycling through states of a 1 s paper run."""
+    scenario = load_scenario("paper").with_overrides({"simulation.horizon": 1.0})
+    problem = scenario.build()
+    result = simulate(problem)
+    controller, contact = problem.controller, problem.contact
+    n = problem.plant.nq
+    states = np.hstack([result.q, result.dq])[::10]
+    xc = controller.initial_state(result.e[0], result.de[0])
+    samples = []
+    clock = time.perf_counter_ns
+    for k in range(calls):
+        i = k % len(states)
+        t = float(result.t[::10][i])
+        q, dq = states[i, :n], states[i, n:]
+        f = contact.force(t, result.r[::10][i])
+        reference = problem.desired.evaluate(t)
+        start = clock()
+        controller.compute(t, q, dq, f, reference, xc)
+        samples.append(clock() - start)
+    return statistics.median(samples) / 1e3
+
+
+def median_wall(fn, repeats: int) -> tuple[float, object]:
+    times, out = [], None
+    for _ in range(repeats):
+        start = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times), out
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=5, help="runs per timing (median)")
+    parser.add_argument("--calls", type=int, default=20000, help="controller calls to time")
+    args = parser.parse_args(argv)
+
+    scenario = load_scenario("paper")
+    horizon = scenario["simulation.horizon"]
+    tight = {"simulation.rtol": 3e-12, "simulation.atol": 1e-14}
+    reference = simulate(scenario.with_overrides(tight))
+
+    latency = step_latency_us(args.calls)
+    wall, result = median_wall(lambda: simulate(scenario), args.repeats)
+    error = float(np.max(np.abs(result.r - reference.r)))
+
+    for rtol, atol in TOLERANCE_LADDER:
+        plain_run = plain_numpy.run(horizon=horizon, rtol=rtol, atol=atol)
+        plain_error = float(np.max(np.abs(plain_run.r - reference.r)))
+        if plain_error <= error * 1.01:  # as accurate, up to rounding
+            break
+    plain_wall, plain_run = median_wall(
+        lambda: plain_numpy.run(horizon=horizon, rtol=rtol, atol=atol), args.repeats
+    )
+
+    print(f"controller step latency (median of {args.calls}): {latency:8.1f} us   (target <= 20)")
+    print(
+        f"paper scenario, {horizon:g} s, default accuracy, outputs included:\n"
+        f"  impedance (Pinocchio):  {wall:7.3f} s  real-time factor {horizon / wall:6.1f}  "
+        f"nfev {result.stats['nfev']}  tip error {error:.1e} m   (target <= 0.15 s)"
+    )
+    print(
+        f"  plain closed-form NumPy: {plain_wall:7.3f} s  real-time factor "
+        f"{horizon / plain_wall:6.1f}  nfev {plain_run.nfev}  tip error {plain_error:.1e} m "
+        f"(rtol {rtol:g}, atol {atol:g})"
+    )
+    print(f"  ratio impedance / plain: {wall / plain_wall:5.2f}   (target <= 0.5)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
