@@ -449,7 +449,7 @@ class RobotModel:
         ``elbow`` (+1 or -1) selects the solution by the sign of the last joint
         angle: for the planar arm, +1 is the elbow solution with ``q2 > 0`` of
         SPEC-NOTES. Solved by damped Newton iterations from a fan of seeds (or
-        from ``q_guess``); angles are wrapped to (-pi, pi]. Raises
+        from ``q_guess``); angles are wrapped to [-pi, pi). Raises
         :class:`WorkspaceError` when no solution of that elbow reaches ``r`` to
         ``tol`` [m].
         """

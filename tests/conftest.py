@@ -1,0 +1,49 @@
+"""Shared, generic robot fixtures.
+
+The robots are session-scoped (loading is cheap, but Hypothesis refuses
+function-scoped fixtures): a :class:`RobotModel` returns fresh arrays from every
+call and is never modified by evaluation, so sharing one is safe. Do not mutate
+them; build your own when a test needs a modified robot.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from impedance import RobotModel
+
+# `from closed_form import ...` in tests, whatever pytest's import mode.
+_TESTS_DIR = str(Path(__file__).resolve().parent)
+if _TESTS_DIR not in sys.path:
+    sys.path.insert(0, _TESTS_DIR)
+
+RNG_SEED = 20240601
+
+
+@pytest.fixture(scope="session")
+def paper_arm() -> RobotModel:
+    """The paper's two-link arm: x-y plane, gravity -y, task point ``tip``."""
+    return RobotModel.paper_arm()
+
+
+@pytest.fixture(scope="session")
+def pendulum() -> RobotModel:
+    """example-robot-data's double pendulum: joints about x, moves in the y-z plane,
+    gravity -z, task point ``link3`` (the tip)."""
+    return RobotModel.from_example_robot_data("double_pendulum_simple", "link3", ("y", "z"))
+
+
+@pytest.fixture(scope="session", params=["paper_arm", "pendulum"])
+def any_robot(request) -> RobotModel:
+    """Each of the two-joint robots above, in turn."""
+    return request.getfixturevalue(request.param)
+
+
+@pytest.fixture
+def rng() -> np.random.Generator:
+    """A freshly seeded generator for each test."""
+    return np.random.default_rng(RNG_SEED)

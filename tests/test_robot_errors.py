@@ -1,0 +1,375 @@
+"""Bad input gets the package's own exceptions, with messages that help; the
+evaluator neither modifies its Pinocchio model nor hands out shared buffers."""
+
+from __future__ import annotations
+
+import copy
+import pickle
+import re
+
+import closed_form as cf
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from impedance import RobotModel, operational_space
+from impedance.errors import (
+    ImpedanceError,
+    InvalidInputError,
+    ModelLoadError,
+    SingularConfigurationError,
+    UnknownFrameError,
+    WorkspaceError,
+)
+from impedance.resources import PAPER_URDF, urdf_dir
+
+PAPER_URDF_TEXT = (urdf_dir() / PAPER_URDF).read_text()
+
+
+# ------------------------------------------------------------------- loading
+def test_missing_urdf(tmp_path):
+    missing = tmp_path / "no_such_robot.urdf"
+    with pytest.raises(ModelLoadError, match="not found") as info:
+        RobotModel.from_urdf(missing, "tip")
+    assert str(missing) in str(info.value)
+    with pytest.raises(ModelLoadError):
+        RobotModel.from_urdf(tmp_path, "tip")  # a folder is not a URDF file
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "<robot name='broken'><link name='a'>",  # unclosed elements
+        "<?xml version='1.0'?><html><body/></html>",  # XML, but no <robot>
+        "",  # empty file
+        "this is not XML at all <<<",
+    ],
+    ids=["unclosed", "no-robot-element", "empty", "not-xml"],
+)
+def test_malformed_urdf(tmp_path, text):
+    path = tmp_path / "bad.urdf"
+    path.write_text(text)
+    with pytest.raises(ModelLoadError) as info:
+        RobotModel.from_urdf(path, "tip")
+    assert str(path) in str(info.value)
+
+
+def test_unknown_example_robot():
+    with pytest.raises(ModelLoadError, match="no_such_robot"):
+        RobotModel.from_example_robot_data("no_such_robot", "tip", ("x", "y"))
+
+
+def test_unknown_frame_lists_the_frames(paper_arm):
+    with pytest.raises(UnknownFrameError) as info:
+        RobotModel.from_urdf(urdf_dir() / PAPER_URDF, "hand")
+    message = str(info.value)
+    assert "'hand'" in message
+    frames = [f.name for f in paper_arm.pin_model.frames]
+    assert "tip" in frames
+    for name in frames:
+        assert name in message
+    # Also a ModelLoadError and a KeyError, whose str() is not re-quoted.
+    assert isinstance(info.value, ModelLoadError)
+    assert isinstance(info.value, KeyError)
+    assert not message.startswith(('"', "'"))
+
+
+@pytest.mark.parametrize(
+    "axes",
+    [("x", "x"), ("w",), (), ("x", "y", "z"), ("x", "Y"), "xx"],
+    ids=["repeated", "unknown", "empty", "too-many", "upper-case", "repeated-string"],
+)
+def test_invalid_task_axes(axes):
+    with pytest.raises(InvalidInputError, match="task_axes"):
+        RobotModel.from_urdf(urdf_dir() / PAPER_URDF, "tip", axes)
+
+
+def test_valid_task_axes_subsets():
+    # One axis (m < n) is allowed; so is a string of distinct axis names.
+    one = RobotModel.from_urdf(urdf_dir() / PAPER_URDF, "tip", ("y",))
+    assert one.task_dim == 1
+    assert one.jacobian([0.1, 0.2]).shape == (1, 2)
+    assert RobotModel.from_urdf(urdf_dir() / PAPER_URDF, "tip", "yx").task_axes == ("y", "x")
+
+
+def test_continuous_joint_is_rejected(tmp_path):
+    text = PAPER_URDF_TEXT.replace(
+        '<joint name="joint2" type="revolute">', '<joint name="joint2" type="continuous">'
+    )
+    assert text != PAPER_URDF_TEXT
+    path = tmp_path / "continuous.urdf"
+    path.write_text(text)
+    with pytest.raises(ModelLoadError) as info:
+        RobotModel.from_urdf(path, "tip")
+    message = str(info.value)
+    for word in ("joint2", "continuous", "revolute"):
+        assert word in message
+    assert "joint1" not in message  # only the offending joint is named
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"gravity": (0.0, -9.81)}, "gravity"),
+        ({"gravity": (0.0, np.nan, 0.0)}, "gravity"),
+        ({"max_condition": 0.5}, "max_condition"),
+        ({"max_condition": "big"}, "max_condition"),
+    ],
+)
+def test_invalid_constructor_options(kwargs, match):
+    with pytest.raises(InvalidInputError, match=match):
+        RobotModel.paper_arm(**kwargs)
+
+
+# ---------------------------------------------------------------- evaluation
+BAD_VECTORS = {
+    "short": [0.1],
+    "long": [0.1, 0.2, 0.3],
+    "nan": [np.nan, 0.2],
+    "inf": [0.1, np.inf],
+    "matrix": [[0.1, 0.2]],
+    "text": "ab",
+    "none": None,
+}
+Q = np.array([0.3, 1.2])
+Z = np.zeros(2)
+
+EVALUATORS = {
+    "terms(q)": lambda r, v: r.terms(v, Z),
+    "terms(dq)": lambda r, v: r.terms(Q, v),
+    "operational_terms(q)": lambda r, v: r.operational_terms(v, Z),
+    "operational_terms(dq)": lambda r, v: r.operational_terms(Q, v),
+    "forward_kinematics": lambda r, v: r.forward_kinematics(v),
+    "jacobian": lambda r, v: r.jacobian(v),
+    "inverse_dynamics(ddq)": lambda r, v: r.inverse_dynamics(Q, Z, v),
+    "forward_dynamics(q)": lambda r, v: r.forward_dynamics(v, Z, Z),
+    "forward_dynamics(tau)": lambda r, v: r.forward_dynamics(Q, Z, v),
+    "forward_dynamics(f)": lambda r, v: r.forward_dynamics(Q, Z, Z, v),
+    "kinetic_energy(dq)": lambda r, v: r.kinetic_energy(Q, v),
+    "potential_energy": lambda r, v: r.potential_energy(v),
+    "condition_number": lambda r, v: r.condition_number(v),
+    "manipulability": lambda r, v: r.manipulability(v),
+    "check_invertible": lambda r, v: r.check_invertible(v),
+    "inverse_kinematics(r)": lambda r, v: r.inverse_kinematics(v),
+    "inverse_kinematics(q_guess)": lambda r, v: r.inverse_kinematics([0.3, 0.3], q_guess=v),
+}
+
+
+OPTIONAL = {"forward_dynamics(f)", "inverse_kinematics(q_guess)"}  # None means "not given"
+BAD_CALLS = [
+    pytest.param(call, bad, id=f"{name}-{kind}")
+    for name, call in EVALUATORS.items()
+    for kind, bad in BAD_VECTORS.items()
+    if not (bad is None and name in OPTIONAL)
+]
+
+
+@pytest.mark.parametrize(("call", "bad"), BAD_CALLS)
+def test_bad_vectors_raise_invalid_input(paper_arm, call, bad):
+    with pytest.raises(InvalidInputError) as info:
+        call(paper_arm, bad)
+    assert "planar_2link" in str(info.value)  # the message names the robot ...
+    assert re.search(r"\[(rad|m|N m|N|rad/s|rad/s\^2)\]", str(info.value))  # ... and the unit
+
+
+def test_invalid_elbow(paper_arm):
+    with pytest.raises(InvalidInputError, match="elbow"):
+        paper_arm.inverse_kinematics([0.3, 0.3], elbow=0)
+
+
+def test_operational_space_needs_square_jacobian():
+    one_axis = RobotModel.from_urdf(urdf_dir() / PAPER_URDF, "tip", ("x",))
+    with pytest.raises(InvalidInputError, match="square"):
+        one_axis.operational_terms(Q, Z)
+    with pytest.raises(InvalidInputError):
+        one_axis.inverse_kinematics([0.3])
+
+
+# -------------------------------------------------------------- singularity
+def test_stretched_arm_is_singular(paper_arm):
+    q = [0.3, 0.0]  # q2 = 0: the arm is stretched out, J has rank 1
+    with pytest.raises(SingularConfigurationError) as info:
+        paper_arm.operational_terms(q, [0.5, -0.5])
+    message = str(info.value)
+    assert "[0.3, 0.0]" in message
+    match = re.search(r"condition number (\S+) >", message)
+    assert match, message
+    assert float(match.group(1)) > paper_arm.max_condition
+    with pytest.raises(SingularConfigurationError):
+        paper_arm.check_invertible(q)
+    with pytest.raises(SingularConfigurationError):
+        operational_space(paper_arm.terms(q, Z))
+    assert paper_arm.manipulability(q) == pytest.approx(0.0, abs=1e-15)
+
+
+def test_nearly_singular_message_has_the_condition_number(paper_arm):
+    q = np.array([0.123456, 1e-8])
+    # Independent: cond of the closed-form J, ~ 1/q2 (well above max_condition = 1e6).
+    # sigma_min ~ 1e-9 is computed to ~1e-8 relative, so 3 digits are exact.
+    expected = np.linalg.cond(cf.J(q))
+    assert expected > 1e8
+    with pytest.raises(SingularConfigurationError) as info:
+        paper_arm.operational_terms(q, Z)
+    message = str(info.value)
+    assert f"{expected:.3g}" in message
+    assert "0.123456" in message
+    # A looser threshold accepts the same state.
+    loose = RobotModel.paper_arm(max_condition=1e10)
+    assert loose.operational_terms(q, Z).condition == pytest.approx(expected, rel=1e-6)
+
+
+def test_regular_state_is_accepted(paper_arm):
+    q = np.array([0.3, 1.2])
+    assert paper_arm.check_invertible(q) == pytest.approx(np.linalg.cond(cf.J(q)), rel=1e-12)
+
+
+# ----------------------------------------------------------------------- IK
+@pytest.mark.parametrize("r", [[0.7, 0.0], [0.0, -0.61], [0.5, 0.5], [3.0, 4.0]])
+def test_unreachable_point(paper_arm, r):
+    for elbow in (+1, -1):
+        with pytest.raises(WorkspaceError) as info:
+            paper_arm.inverse_kinematics(r, elbow=elbow)
+        assert "workspace" in str(info.value)
+
+
+def test_inverse_kinematics_both_elbows(paper_arm, rng):
+    for _ in range(10):
+        radius = rng.uniform(0.05, 0.58)  # reach: |l1 - l2| = 0 to l1 + l2 = 0.6 m
+        phi = rng.uniform(-np.pi, np.pi)
+        r = radius * np.array([np.cos(phi), np.sin(phi)])
+        up = paper_arm.inverse_kinematics(r, elbow=+1)
+        down = paper_arm.inverse_kinematics(r, elbow=-1)
+        assert up[1] > 0.0 > down[1]
+        # Two different configurations of one point: q2 mirrored.
+        assert up[1] == pytest.approx(-down[1], abs=1e-8)
+        for q in (up, down):
+            assert np.all(np.abs(q) <= np.pi)
+            # Checked with the closed-form forward kinematics, not the solver's own.
+            np.testing.assert_allclose(cf.fk(q), r, rtol=0, atol=1e-10)
+
+
+def test_inverse_kinematics_from_a_guess(paper_arm):
+    q_true = np.array([0.4, -1.1])
+    q = paper_arm.inverse_kinematics(cf.fk(q_true), elbow=-1, q_guess=[0.3, -1.0])
+    np.testing.assert_allclose(q, q_true, rtol=0, atol=1e-9)
+
+
+# ------------------------------------------------------- no hidden state
+def _exercise(robot: RobotModel, rng) -> None:
+    """Call every evaluator a few times."""
+    for _ in range(3):
+        q = np.array([rng.uniform(-np.pi, np.pi), rng.uniform(0.3, 2.8)])
+        dq = rng.uniform(-2, 2, 2)
+        robot.terms(q, dq)
+        robot.operational_terms(q, dq)
+        robot.forward_kinematics(q)
+        robot.jacobian(q)
+        robot.kinematics(q, dq)
+        robot.inverse_dynamics(q, dq, dq)
+        robot.forward_dynamics(q, dq, dq, [1.0, -1.0])
+        robot.kinetic_energy(q, dq)
+        robot.potential_energy(q)
+        robot.condition_number(q)
+        robot.manipulability(q)
+        robot.check_invertible(q)
+        robot.inverse_kinematics(robot.forward_kinematics(q))
+
+
+def test_evaluation_does_not_modify_the_model(rng):
+    robot = RobotModel.paper_arm()
+    before = pickle.dumps(robot.pin_model)
+    text_before = robot.pin_model.saveToString()
+    gravity = robot.gravity
+    _exercise(robot, rng)
+    assert pickle.dumps(robot.pin_model) == before
+    assert robot.pin_model.saveToString() == text_before
+    assert robot.pin_model == pickle.loads(before)
+    np.testing.assert_array_equal(robot.gravity, gravity)
+
+
+def test_constructor_copies_the_model():
+    raw = pin.buildModelFromUrdf(str(urdf_dir() / PAPER_URDF))
+    before = raw.saveToString()
+    robot = RobotModel(raw, "tip", gravity=(0.0, -9.81, 0.0))
+    assert raw.saveToString() == before  # gravity was set on the copy only
+    np.testing.assert_array_equal(raw.gravity.linear, [0.0, 0.0, -9.81])
+    assert robot.pin_model is not raw
+    # The gravity property is a copy too.
+    g = robot.gravity
+    g[:] = 0.0
+    np.testing.assert_array_equal(robot.gravity, [0.0, -9.81, 0.0])
+
+
+def test_pickle_round_trip(paper_arm, rng):
+    clone = pickle.loads(pickle.dumps(paper_arm))
+    assert clone is not paper_arm
+    assert clone.gravity.tolist() == paper_arm.gravity.tolist()
+    assert (clone.frame, clone.task_axes, clone.max_condition, clone.name) == (
+        paper_arm.frame,
+        paper_arm.task_axes,
+        paper_arm.max_condition,
+        paper_arm.name,
+    )
+    q, dq = rng.uniform(-1, 1, 2), rng.uniform(-1, 1, 2)
+    a, b = paper_arm.terms(q, dq), clone.terms(q, dq)
+    for field in ("M", "C", "G", "J", "J_dot", "r"):
+        np.testing.assert_array_equal(getattr(a, field), getattr(b, field))
+
+
+def _arrays(obj) -> dict[str, np.ndarray]:
+    if isinstance(obj, tuple):
+        return {str(i): v for i, v in enumerate(obj)}
+    if isinstance(obj, np.ndarray):
+        return {"": obj}
+    return {k: getattr(obj, k) for k in obj.__slots__ if isinstance(getattr(obj, k), np.ndarray)}
+
+
+RETURNING_ARRAYS = {
+    "terms": lambda r, q, dq: r.terms(q, dq),
+    "operational_terms": lambda r, q, dq: r.operational_terms(q, dq),
+    "forward_kinematics": lambda r, q, dq: r.forward_kinematics(q),
+    "jacobian": lambda r, q, dq: r.jacobian(q),
+    "kinematics": lambda r, q, dq: r.kinematics(q, dq),
+    "inverse_dynamics": lambda r, q, dq: r.inverse_dynamics(q, dq, dq),
+    "forward_dynamics": lambda r, q, dq: r.forward_dynamics(q, dq, dq, dq),
+}
+
+
+@pytest.mark.parametrize("call", RETURNING_ARRAYS.values(), ids=RETURNING_ARRAYS.keys())
+def test_returned_arrays_are_copies(any_robot, call):
+    qa, dqa = np.array([0.4, 1.0]), np.array([0.5, -0.7])
+    qb, dqb = np.array([-1.3, 2.2]), np.array([-1.5, 0.9])
+    first = _arrays(call(any_robot, qa, dqa))
+    snapshot = copy.deepcopy(first)
+    second = _arrays(call(any_robot, qb, dqb))  # overwrites Pinocchio's buffers
+    assert any(not np.array_equal(first[k], second[k]) for k in first)
+    for key, value in first.items():
+        np.testing.assert_array_equal(value, snapshot[key], err_msg=key)
+    # Writing into a result does not leak into the next one.
+    for value in first.values():
+        if value.flags.writeable:
+            value[...] = 12345.0
+    again = _arrays(call(any_robot, qb, dqb))
+    for key, value in again.items():
+        np.testing.assert_array_equal(value, second[key], err_msg=key)
+
+
+def test_inputs_are_copied(paper_arm):
+    q, dq = np.array([0.4, 1.0]), np.array([0.5, -0.7])
+    terms = paper_arm.terms(q, dq)
+    q[:] = 0.0
+    dq[:] = 0.0
+    np.testing.assert_array_equal(terms.q, [0.4, 1.0])
+    np.testing.assert_array_equal(terms.dq, [0.5, -0.7])
+
+
+def test_errors_share_the_base_class():
+    for error in (
+        InvalidInputError,
+        ModelLoadError,
+        SingularConfigurationError,
+        UnknownFrameError,
+        WorkspaceError,
+    ):
+        assert issubclass(error, ImpedanceError)
+    assert issubclass(InvalidInputError, ValueError)
