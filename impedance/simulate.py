@@ -342,6 +342,7 @@ def simulate(problem, *, check_path: bool = True) -> SimulationResult:
     """
     from .scenario import Scenario, load_scenario
 
+    start = time.perf_counter()
     if isinstance(problem, str | Path | dict):
         problem = load_scenario(problem)
     if isinstance(problem, Scenario):
@@ -354,7 +355,6 @@ def simulate(problem, *, check_path: bool = True) -> SimulationResult:
         check_trajectory(problem.plant, problem.desired, check_times, problem.elbow)
     loop = _ClosedLoop(problem)
     y0 = problem.initial_state()
-    start = time.perf_counter()
     if opts.mode == "continuous":
         t, Y, stats, failure = _run_continuous(loop, y0)
     else:
@@ -365,9 +365,7 @@ def simulate(problem, *, check_path: bool = True) -> SimulationResult:
         good = np.all(np.isfinite(Y), axis=1)
         last = int(np.argmin(good)) if not good.all() else len(t)
         t, Y = t[:last], Y[:last]
-    stats["wall_time_s"] = time.perf_counter() - start  # outputs included below
-    result = _assemble(loop, t, Y, stats, failure)
-    result.stats["wall_time_s"] = time.perf_counter() - start
+    result = _assemble(loop, t, Y, stats, failure, start)
     if failure is not None:
         t_fail = float(t[-1]) if len(t) else 0.0
         raise SimulationError(
@@ -482,10 +480,16 @@ def _run_sampled(loop: _ClosedLoop, y0: np.ndarray):
 
 
 def _assemble(
-    loop: _ClosedLoop, t: np.ndarray, Y: np.ndarray, stats: dict, failure: str | None
+    loop: _ClosedLoop,
+    t: np.ndarray,
+    Y: np.ndarray,
+    stats: dict,
+    failure: str | None,
+    start: float,
 ) -> SimulationResult:
     """Every output of the result from the sampled states, the controller's
-    quantities recomputed by the controller itself."""
+    quantities recomputed by the controller itself. ``stats["wall_time_s"]``
+    is the time since ``start`` (checks, integration and outputs)."""
     p = loop.p
     q, dq, xc = loop.split(Y)
     N, m = len(t), p.plant.task_dim
@@ -497,6 +501,7 @@ def _assemble(
     f = p.contact.force(t, r)
     ref = p.desired.evaluate(t)
     tau, law = p.controller.compute_batch(q, dq, f, ref, xc)
+    stats["wall_time_s"] = time.perf_counter() - start
     return SimulationResult(
         t=t,
         q=q,
