@@ -1,0 +1,178 @@
+"""Meshcat playback of runs: an HTML player, a live viewer, notebook display.
+
+A run (a :class:`~impedance.result.SimulationResult` or the folder it was saved
+to) is drawn from its robot's URDF visual geometry plus the constraint wall
+through ``r_e(t)``, the desired path and a marker at ``r_d(t)``, the contact
+force ``f(t)`` as an arrow (its scale, in m per N, is written in the scene) and
+the trace of the actual tip path; the view faces the task plane with gravity
+down the screen (see :mod:`impedance.viewer._scene`). The run becomes a meshcat
+animation at ``fps`` frames per second that lasts the run's horizon.
+
+* :func:`write_html` writes one self-contained HTML file (no server, no network);
+* :func:`show` returns the same player for a Jupyter cell;
+* :func:`play_live` serves the run from a meshcat server on 127.0.0.1 until
+  ``duration`` passes or Ctrl-C; :func:`live_server` is that server as a context
+  manager;
+* :func:`build_scene` draws into any meshcat window and returns the
+  :class:`Scene` (visualizer, node paths, animation).
+
+Example::
+
+    from impedance.viewer import write_html
+    write_html("out/paper", "out/paper/playback.html")
+"""
+
+from __future__ import annotations
+
+import html as _html
+import math
+import numbers
+import os
+import sys
+import time
+import webbrowser
+from pathlib import Path
+from typing import Any
+
+from ..errors import InvalidInputError, OutputError
+from ..result import SimulationResult, atomic_write
+from ._live import LiveWindow, live_server
+from ._recorder import RecordingWindow, check_self_contained, player_html
+from ._scene import (
+    DEFAULT_FPS,
+    NODE_NAMES,
+    Scene,
+    ViewFrame,
+    build_scene,
+    check_fps,
+    load_result,
+    view_frame,
+    wall_direction,
+)
+
+__all__ = [
+    "DEFAULT_FPS",
+    "NODE_NAMES",
+    "LiveWindow",
+    "RecordingWindow",
+    "Scene",
+    "ViewFrame",
+    "build_scene",
+    "check_self_contained",
+    "live_server",
+    "play_live",
+    "player_html",
+    "show",
+    "view_frame",
+    "wall_direction",
+    "write_html",
+]
+
+ResultLike = SimulationResult | str | os.PathLike[str]
+
+
+def _player(result_or_dir: ResultLike, fps: float, force_scale: float | None) -> str:
+    scene = build_scene(result_or_dir, fps=fps, force_scale=force_scale)
+    return scene.visualizer.static_html()
+
+
+def write_html(
+    result_or_dir: ResultLike,
+    path: str | os.PathLike[str],
+    fps: float = DEFAULT_FPS,
+    *,
+    force_scale: float | None = None,
+) -> Path:
+    """Write the run's player to ``path`` (one HTML file) and return the path.
+
+    The file holds meshcat's viewer and the whole scene and animation; it needs
+    no server and loads nothing from the network (checked: a page that would
+    hold an absolute URL raises :class:`OutputError`). It is written atomically.
+    Open it in a browser; "Open Controls > Animations" plays and scrubs.
+    """
+    if not isinstance(path, str | os.PathLike):
+        raise InvalidInputError(f"path: expected a file path, got {path!r}")
+    target = Path(path)
+    if target.is_dir():
+        raise OutputError(
+            f"{target} is a folder; give a file name such as {target / 'playback.html'}"
+        )
+    page = _player(result_or_dir, fps, force_scale)
+    data = page.encode("utf-8")
+    return atomic_write(target, lambda fh: fh.write(data))
+
+
+def show(
+    result_or_dir: ResultLike,
+    fps: float = DEFAULT_FPS,
+    height: int = 400,
+    *,
+    force_scale: float | None = None,
+) -> Any:
+    """The run's player for a notebook cell: an ``IPython.display.HTML`` with the
+    self-contained page in an iframe (``srcdoc``), ``height`` pixels high. No server."""
+    from IPython.display import HTML
+
+    if isinstance(height, bool) or not isinstance(height, numbers.Integral) or height <= 0:
+        raise InvalidInputError(f"height: expected a positive number of pixels, got {height!r}")
+    page = _player(result_or_dir, fps, force_scale)
+    return HTML(
+        f'<div style="height: {int(height)}px; width: 100%; overflow: hidden; resize: both">'
+        f'<iframe srcdoc="{_html.escape(page, quote=True)}" '
+        'style="width: 100%; height: 100%; border: none"></iframe></div>'
+    )
+
+
+def _check_duration(duration: Any) -> float | None:
+    if duration is None:
+        return None
+    if isinstance(duration, bool) or not isinstance(duration, numbers.Real):
+        raise InvalidInputError(f"duration: expected seconds (a number) or None, got {duration!r}")
+    value = float(duration)
+    if not (math.isfinite(value) and value >= 0.0):
+        raise InvalidInputError(f"duration: must be finite and >= 0 s, got {value}")
+    return value
+
+
+def _pause(seconds: float) -> None:
+    """Sleep (a seam for tests to interrupt the serving loop)."""
+    time.sleep(seconds)
+
+
+def play_live(
+    result_or_dir: ResultLike,
+    port: int | None = None,
+    fps: float = DEFAULT_FPS,
+    *,
+    open_browser: bool = False,
+    duration: float | None = None,
+    force_scale: float | None = None,
+) -> None:
+    """Serve the run from a meshcat server on 127.0.0.1 and print its URL.
+
+    Every browser that opens the URL gets the scene and plays the animation from
+    the start. Serves for ``duration`` seconds, or until Ctrl-C when ``None``;
+    then stops the server (no process is left behind). ``port`` is the web port
+    (``None``: a free one); ``open_browser`` opens the system's browser.
+    """
+    result = load_result(result_or_dir)
+    fps = check_fps(fps)
+    duration = _check_duration(duration)
+    try:
+        with live_server(port) as (vis, url):
+            build_scene(result, vis, fps=fps, force_scale=force_scale)
+            print(f"meshcat viewer: {url}", flush=True)
+            if duration is None:
+                print("serving until Ctrl-C", flush=True)
+            if open_browser:
+                webbrowser.open(url, new=2)
+            deadline = math.inf if duration is None else time.monotonic() + duration
+            process = vis.window.process
+            while time.monotonic() < deadline:
+                if process.poll() is not None:
+                    raise OutputError(
+                        f"the meshcat server stopped (exit status {process.returncode})"
+                    )
+                _pause(min(0.2, max(deadline - time.monotonic(), 0.0)))
+    except KeyboardInterrupt:
+        print("\nstopped", file=sys.stderr)

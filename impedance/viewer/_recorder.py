@@ -1,0 +1,268 @@
+"""An in-process meshcat "window" that records the scene, and the static HTML player.
+
+:class:`RecordingWindow` stands in for meshcat's ``ViewerWindow`` (which talks
+to a ZeroMQ server): ``meshcat.Visualizer(window=RecordingWindow())`` sends its
+commands here, where they are kept in the same scene tree the meshcat server
+keeps (``meshcat.servers.tree``), with the same rules. No process, socket or
+port is involved. ``Visualizer.static_html()`` asks the window for the scene
+(``get_scene``), which :func:`player_html` turns into one self-contained page.
+"""
+
+from __future__ import annotations
+
+import base64
+import functools
+import html
+import re
+from pathlib import Path
+from typing import Any
+
+import umsgpack
+
+from ..errors import ImpedanceError, OutputError
+from ._meshcat import SceneTree, find_node, meshcat, walk
+
+__all__ = [
+    "RecordingWindow",
+    "check_self_contained",
+    "player_html",
+    "strip_urls",
+    "viewer_javascript",
+]
+
+_MESHCAT_COMMANDS = ("set_transform", "set_object", "delete", "set_property", "set_animation")
+
+_URL = re.compile(r"(?i)\b(?:https?|ftp)://[^\s\"'`<>)]*")
+"""An absolute web URL."""
+_URL_BYTES = re.compile(rb"(?i)\b(?:https?|ftp)://")
+_CDN = re.compile(r"(?i)\bcdn[a-z0-9-]*\.|jsdelivr\.|unpkg\.|googleapis\.|cloudflare\.")
+"""A content-delivery host name. Every pattern holds a dot, which base64 (the
+encoded commands) never does, so random data cannot match."""
+_XHTML_NS = '"http://www.w3.org/1999/xhtml"'
+
+
+def _split_path(path: str) -> list[str]:
+    return [part for part in path.split("/") if part]
+
+
+class RecordingWindow:
+    """Keeps what a meshcat server would keep, in this process.
+
+    ``tree`` is a ``meshcat.servers.tree.SceneTree`` updated exactly as
+    ``ZMQWebSocketBridge.handle_zmq`` updates its own; each node holds the
+    msgpack-encoded commands (``object``, ``properties``, ``transform``,
+    ``animation``). ``n_commands`` counts the commands received.
+
+    ``title`` and ``caption`` (plain text) label the HTML player; the scene
+    builder sets them.
+    """
+
+    web_url: str | None = None
+
+    def __init__(self) -> None:
+        self.tree = SceneTree()
+        self.n_commands = 0
+        self.title = "meshcat"
+        self.caption = ""
+
+    def __repr__(self) -> str:
+        return f"<RecordingWindow: {self.n_commands} commands, no server>"
+
+    # ------------------------------------------------------- the window API
+    def send(self, command: Any) -> None:
+        """Record one meshcat command (an object with ``lower()``)."""
+        self.record(command.lower())
+
+    def record(self, data: dict[str, Any]) -> None:
+        """Record one lowered command (a dict with ``type`` and ``path``)."""
+        kind = data["type"]
+        if kind not in _MESHCAT_COMMANDS:
+            raise ImpedanceError(f"the recorder cannot keep a {kind!r} command")
+        path = _split_path(data.get("path", ""))
+        packed = umsgpack.packb(data)
+        self.n_commands += 1
+        if kind == "delete":
+            if path:
+                parent = find_node(self.tree, path[:-1])
+                parent.pop(path[-1], None)
+            else:
+                self.tree = SceneTree()
+            return
+        node = find_node(self.tree, path)
+        if kind == "set_transform":
+            node.transform = packed
+        elif kind == "set_object":
+            node.object = packed
+            node.properties = []
+        elif kind == "set_property":
+            node.properties.append(packed)
+        else:  # set_animation
+            node.animation = packed
+
+    def get_scene(self) -> str:
+        """The static HTML player of the recorded scene (``Visualizer.static_html``)."""
+        return player_html(self.scene_commands(), title=self.title, caption=self.caption)
+
+    def open(self) -> RecordingWindow:
+        """Nothing to open: there is no server."""
+        raise ImpedanceError("a recording window has no server to open; write the HTML instead")
+
+    def wait(self) -> str:
+        """No browser ever connects; return at once."""
+        return "ok"
+
+    def get_image(self) -> Any:
+        """Screenshots need a browser."""
+        raise ImpedanceError("a recording window cannot capture images (no browser)")
+
+    def close(self) -> None:
+        """Nothing to close."""
+
+    # ------------------------------------------------------------- reading
+    def scene_commands(self) -> list[bytes]:
+        """Every recorded command, msgpack-encoded, in replay order: objects,
+        properties and transforms node by node (parents first), animations last
+        (so every node an animation drives exists when it loads)."""
+        commands: list[bytes] = []
+        animations: list[bytes] = []
+        for node in walk(self.tree):
+            if node.object is not None:
+                commands.append(node.object)
+            commands.extend(node.properties)
+            if node.transform is not None:
+                commands.append(node.transform)
+            if node.animation is not None:
+                animations.append(node.animation)
+        return commands + animations
+
+    def decoded(self, path: str) -> dict[str, Any]:
+        """The recorded commands of the node at ``path`` (e.g. ``"/meshcat/wall"``),
+        decoded: ``{"object": ..., "transform": ..., "properties": [...], "animation": ...}``."""
+        node = find_node(self.tree, _split_path(path))
+        unpack = umsgpack.unpackb
+        return {
+            "object": None if node.object is None else unpack(node.object),
+            "transform": None if node.transform is None else unpack(node.transform),
+            "properties": [unpack(p) for p in node.properties],
+            "animation": None if node.animation is None else unpack(node.animation),
+        }
+
+    def paths(self) -> list[str]:
+        """Every node path of the tree that holds an object, e.g. ``"/meshcat/wall"``."""
+        out: list[str] = []
+
+        def visit(node: Any, prefix: str) -> None:
+            if node.object is not None:
+                out.append(prefix or "/")
+            for name, child in node.items():
+                visit(child, f"{prefix}/{name}")
+
+        visit(self.tree, "")
+        return out
+
+
+@functools.cache
+def viewer_javascript() -> str:
+    """meshcat's bundled viewer (``main.min.js``), made safe to inline.
+
+    Its one absolute URL, the XHTML namespace passed to ``createElementNS``, is
+    replaced by the document's own namespace (the same string at run time). Its
+    websocket address, ``ws://${location.host}``, is relative to the page and
+    never used by the static player (it does not connect).
+    """
+    path = Path(meshcat.__file__).parent / "viewer" / "dist" / "main.min.js"
+    try:
+        source = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise OutputError(f"cannot read meshcat's viewer {path}: {exc}") from exc
+    source = source.replace(
+        f"createElementNS({_XHTML_NS},", "createElementNS(document.documentElement.namespaceURI,"
+    )
+    if "</script" in source.lower():
+        raise OutputError(f"{path} contains '</script' and cannot be inlined")
+    return source
+
+
+_TEMPLATE = """<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<meta name="viewport" content="width=device-width, initial-scale=1">
+<title>{title}</title>
+<style>
+body {{ margin: 0; }}
+#meshcat-pane {{ width: 100vw; height: 100vh; overflow: hidden; }}
+#caption {{ position: absolute; right: 8px; bottom: 8px; max-width: 60vw; padding: 4px 8px;
+  font: 12px/1.35 sans-serif; color: #222; background: rgba(255, 255, 255, 0.8);
+  border-radius: 4px; white-space: pre-line; pointer-events: none; }}
+</style>
+</head>
+<body>
+<div id="meshcat-pane"></div>
+<div id="caption">{caption}</div>
+<script>
+{viewer}
+</script>
+<script>
+var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
+(function () {{
+  var commands = [
+{commands}
+  ];
+  for (var i = 0; i < commands.length; i++) {{
+    var text = atob(commands[i]);
+    var bytes = new Uint8Array(text.length);
+    for (var j = 0; j < text.length; j++) bytes[j] = text.charCodeAt(j);
+    viewer.handle_command_bytearray(bytes);
+  }}
+  window.meshcatPlayerReady = true;
+}})();
+</script>
+</body>
+</html>
+"""
+
+
+def player_html(commands: list[bytes], *, title: str = "meshcat", caption: str = "") -> str:
+    """One self-contained HTML page: meshcat's viewer inlined, then ``commands``
+    (msgpack-encoded meshcat commands) replayed in order, synchronously, at load.
+    When done the page sets ``window.meshcatPlayerReady = true``; ``viewer`` is the
+    ``MeshCat.Viewer`` (``viewer.animator.seek(t)`` shows time ``t``).
+
+    Raises :class:`OutputError` if the page would still hold an absolute URL.
+    """
+    for command in commands:
+        match = _URL_BYTES.search(command)
+        if match:
+            raise OutputError(
+                "the HTML player would not be self-contained: a scene command holds the "
+                f"absolute URL {command[match.start() : match.start() + 80]!r}"
+            )
+    lines = ",\n".join(f'    "{base64.b64encode(c).decode("ascii")}"' for c in commands)
+    page = _TEMPLATE.format(
+        title=html.escape(strip_urls(title)),
+        caption=html.escape(strip_urls(caption)),
+        viewer=viewer_javascript(),
+        commands=lines,
+    )
+    check_self_contained(page)
+    return page
+
+
+def strip_urls(text: str) -> str:
+    """``text`` with every absolute URL replaced by ``<link removed>`` (for labels
+    taken from user data, which must not make the page refer to the network)."""
+    return _URL.sub("<link removed>", text)
+
+
+def check_self_contained(page: str) -> None:
+    """Raise :class:`OutputError` if ``page`` holds an absolute URL or names a CDN."""
+    for pattern, what in ((_URL, "an absolute URL"), (_CDN, "a CDN")):
+        match = pattern.search(page)
+        if match:
+            start = max(match.start() - 40, 0)
+            context = page[start : match.end() + 40].replace("\n", " ")
+            raise OutputError(
+                f"the HTML player would not be self-contained: it holds {what} "
+                f"({match.group(0)!r} in ...{context}...)"
+            )

@@ -1,0 +1,261 @@
+"""The meshcat playback in a real browser: headless Chromium driven by Playwright.
+
+Uses the system's Chromium (``/usr/bin/chromium``, or ``$CHROMIUM``), never a
+downloaded one. Where it (or Playwright) is missing these tests skip, except
+when the environment variable ``CI`` is set: then they fail.
+
+The screenshots are read by colour: the URDF gives link1 blue (0.12, 0.47,
+0.71) and link2 orange (1.0, 0.50, 0.05); nothing else in the scene has those
+hues (the background and the wall are grey).
+"""
+
+from __future__ import annotations
+
+import colorsys
+import io
+import os
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import impedance.viewer as viewer
+from impedance import RobotModel
+from impedance.result import SimulationResult
+from impedance.scenario import load_scenario
+from impedance.simulate import simulate
+
+pytestmark = pytest.mark.browser
+
+HORIZON = 1.0
+VIEWPORT = {"width": 800, "height": 600}
+CHROMIUM_ARGS = [
+    "--no-sandbox",
+    "--enable-unsafe-swiftshader",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+]
+MIN_PIXELS = 400
+"""Fewest pixels of a link's colour that count as "the link is drawn"."""
+
+
+def _chromium() -> str:
+    """The Chromium executable, or skip (fail under CI) with the reason."""
+    path = os.environ.get("CHROMIUM") or shutil.which("chromium") or "/usr/bin/chromium"
+    reason = None
+    try:
+        import playwright.sync_api  # noqa: F401
+    except ImportError:
+        reason = "the playwright package is not installed (pip install playwright)"
+    if reason is None and not Path(path).is_file():
+        reason = f"Chromium not found at {path} (apt-get install chromium, or set $CHROMIUM)"
+    if reason is not None:
+        if os.environ.get("CI"):
+            pytest.fail(f"browser tests cannot run: {reason} (CI is set, so this is an error)")
+        pytest.skip(reason)
+    return path
+
+
+@pytest.fixture(scope="module")
+def browser():
+    executable = _chromium()
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        instance = p.chromium.launch(executable_path=executable, args=CHROMIUM_ARGS)
+        try:
+            yield instance
+        finally:
+            instance.close()
+
+
+@pytest.fixture
+def page(browser):
+    context = browser.new_context(viewport=VIEWPORT)
+    page = context.new_page()
+    page.errors = []  # type: ignore[attr-defined]
+    page.on("pageerror", lambda exc: page.errors.append(str(exc)))
+    try:
+        yield page
+    finally:
+        context.close()
+
+
+@pytest.fixture(scope="module")
+def run() -> SimulationResult:
+    return simulate(load_scenario("paper").with_overrides({"simulation.horizon": HORIZON}))
+
+
+# -------------------------------------------------------------- pixels
+def _pixels(png: bytes) -> np.ndarray:
+    from PIL import Image
+
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=float) / 255.0
+
+
+def _mask(image: np.ndarray, rgb: tuple[float, float, float], hue_tol: float = 0.04) -> np.ndarray:
+    """Pixels of ``rgb``'s hue (within ``hue_tol`` of a turn), saturated and not dark:
+    the colour under any shading."""
+    hue = colorsys.rgb_to_hsv(*rgb)[0]
+    mx, mn = image.max(axis=2), image.min(axis=2)
+    sat = np.where(mx > 0, (mx - mn) / np.maximum(mx, 1e-9), 0.0)
+    r, g, b = image[..., 0], image[..., 1], image[..., 2]
+    delta = np.maximum(mx - mn, 1e-9)
+    h = (
+        np.where(
+            mx == r,
+            ((g - b) / delta) % 6,
+            np.where(mx == g, (b - r) / delta + 2, (r - g) / delta + 4),
+        )
+        / 6.0
+    )
+    dist = np.abs((h - hue + 0.5) % 1.0 - 0.5)
+    return (dist < hue_tol) & (sat > 0.5) & (mx > 0.25)
+
+
+LINK1 = (0.12, 0.47, 0.71)
+LINK2 = (1.0, 0.50, 0.05)
+
+
+def _centroid(mask: np.ndarray) -> np.ndarray:
+    rows, cols = np.nonzero(mask)
+    return np.array([cols.mean(), rows.mean()])  # (x right, y down) in pixels
+
+
+def _settle(page) -> None:
+    """Let the viewer render what was last set (two animation frames)."""
+    page.evaluate("new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)))")
+
+
+def _show_time(page, t: float) -> np.ndarray:
+    page.evaluate("t => { viewer.animator.pause(); viewer.animator.seek(t); }", t)
+    _settle(page)
+    return _pixels(page.screenshot())
+
+
+# --------------------------------------------------------------- tests
+def test_player_draws_the_arm_moving_as_kinematics_says(page, run, tmp_path):
+    path = viewer.write_html(run, tmp_path / "playback.html")
+    requests: list[str] = []
+    page.on("request", lambda request: requests.append(request.url))
+    page.goto(path.as_uri())
+    page.wait_for_function("window.meshcatPlayerReady === true", timeout=20_000)
+    assert page.errors == []
+    # Nothing but the file itself (and data: URLs) is ever requested.
+    assert [u for u in requests if not u.startswith(("file://", "data:"))] == []
+    assert page.evaluate("viewer.animator.duration") == pytest.approx(HORIZON, abs=1e-9)
+
+    robot = RobotModel.paper_arm()
+    times = (0.0, HORIZON)
+    shots = [_show_time(page, t) for t in times]
+    assert page.evaluate("viewer.animator.time_scrubber.__max") == pytest.approx(HORIZON)
+    centroids = {}
+    for t, image in zip(times, shots, strict=True):
+        for name, rgb in (("link1", LINK1), ("link2", LINK2)):
+            mask = _mask(image, rgb)
+            assert mask.sum() > MIN_PIXELS, f"{name} is not drawn at t = {t} s ({mask.sum()} px)"
+            centroids[name, t] = _centroid(mask)
+
+    def midpoints(t: float) -> dict[str, np.ndarray]:
+        q = np.array([np.interp(t, run.t, run.q[:, j]) for j in range(2)])
+        elbow = 0.3 * np.array([np.cos(q[0]), np.sin(q[0])])
+        tip = robot.forward_kinematics(q)
+        return {"link1": elbow / 2, "link2": (elbow + tip) / 2}
+
+    start, end = midpoints(times[0]), midpoints(times[1])
+    for name in ("link1", "link2"):
+        world = end[name] - start[name]  # metres, (x, y)
+        moved = centroids[name, times[1]] - centroids[name, times[0]]
+        screen = np.array([moved[0], -moved[1]])  # pixels, (right, up)
+        if np.linalg.norm(world) < 0.02:
+            continue  # too small a move to judge the direction
+        assert np.linalg.norm(screen) > 10, f"{name} did not move on screen"
+        cosine = screen @ world / np.linalg.norm(screen) / np.linalg.norm(world)
+        assert cosine > 0.9, f"{name} moved {screen} px on screen, kinematics says {world} m"
+    # link2 moves (mostly) up and to the right over the first second.
+    assert end["link2"][0] > start["link2"][0]
+    assert end["link2"][1] > start["link2"][1]
+
+
+def _listening(pid: int) -> list[tuple[str, int]]:
+    """The (address, port) pairs process ``pid`` listens on (TCP)."""
+    try:
+        import psutil
+    except ImportError:
+        psutil = None
+    if psutil is not None:
+        connections = psutil.Process(pid).net_connections(kind="inet")
+        return [tuple(c.laddr)[:2] for c in connections if c.status == psutil.CONN_LISTEN]
+    # Fallback: /proc/net/tcp{,6} rows in state 0A (LISTEN) whose inode is one of pid's sockets.
+    inodes = set()
+    for fd in Path(f"/proc/{pid}/fd").iterdir():
+        target = os.readlink(fd)
+        if target.startswith("socket:["):
+            inodes.add(target[8:-1])
+    out = []
+    for table, width in (("/proc/net/tcp", 8), ("/proc/net/tcp6", 32)):
+        for line in Path(table).read_text().splitlines()[1:]:
+            fields = line.split()
+            if fields[3] == "0A" and fields[9] in inodes:
+                address, port = fields[1].split(":")
+                if width == 8:
+                    ip = ".".join(str(int(address[i : i + 2], 16)) for i in (6, 4, 2, 0))
+                else:
+                    ip = address  # any IPv6 listener is a failure below
+                out.append((ip, int(port, 16)))
+    return out
+
+
+def _gone(pid: int) -> bool:
+    try:
+        import psutil
+    except ImportError:
+        return not Path(f"/proc/{pid}").exists()
+    try:
+        return psutil.Process(pid).status() == psutil.STATUS_ZOMBIE
+    except psutil.NoSuchProcess:
+        return True
+
+
+def test_live_server_on_loopback_only(page, run):
+    with viewer.live_server() as (vis, url):
+        process = vis.window.process
+        web_port = int(url.rsplit(":", 1)[1].split("/")[0])
+        listening = _listening(process.pid)
+        assert (("127.0.0.1", web_port)) in listening
+        assert len(listening) >= 2  # the web server and the ZeroMQ socket
+        assert all(ip == "127.0.0.1" for ip, _ in listening), listening
+
+        viewer.build_scene(run, vis)
+        page.goto(url)
+        page.wait_for_function(
+            "typeof viewer !== 'undefined' && viewer.connection"
+            " && viewer.connection.readyState === WebSocket.OPEN"
+            " && viewer.num_messages_received > 10",
+            timeout=20_000,
+        )
+        # The whole scene arrives, animation included; the arm is drawn.
+        page.wait_for_function("viewer.animator.duration > 0.99", timeout=20_000)
+        assert page.evaluate("viewer.animator.duration") == pytest.approx(HORIZON, abs=1e-9)
+        image = _show_time(page, 0.5)
+        assert _mask(image, LINK2).sum() > MIN_PIXELS
+        assert page.errors == []
+    assert process.returncode is not None
+    assert _gone(process.pid), "the meshcat server process is still there"
+
+
+def test_notebook_cell_plays_inline(page, run):
+    cell = viewer.show(run, fps=10, height=500)
+    page.set_content(f"<!DOCTYPE html><html><body style='margin:0'>{cell.data}</body></html>")
+    page.wait_for_function("document.querySelector('iframe') !== null")
+    frame = page.frames[1]  # the srcdoc iframe
+    frame.wait_for_function("window.meshcatPlayerReady === true", timeout=20_000)
+    assert frame.evaluate("viewer.animator.duration") == pytest.approx(HORIZON, abs=1e-9)
+    frame.evaluate("viewer.animator.pause(); viewer.animator.seek(0.5)")
+    _settle(frame)
+    image = _pixels(page.screenshot())
+    assert _mask(image[:500], LINK2).sum() > MIN_PIXELS
+    assert page.errors == []
