@@ -15,7 +15,7 @@ all: test
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[test,notebooks,dev]'
+	$(BIN)/python -m pip install --quiet -e '.[test,notebooks,dev,dask,parquet]'
 	touch $(STAMP)
 
 install: $(STAMP)

@@ -6,6 +6,10 @@
     impedance run SCENARIO [--out DIR] [--set key=value ...] [--force] [--html]
     impedance paper [--out DIR] [--force]
     impedance view RESULT_DIR (--html FILE | --live [--port N])
+    impedance compare SCENARIO [--controllers adaptive,classical,force-tracking] [--out DIR]
+                      [--set key=value ...] [--force]
+    impedance sweep SCENARIO [--grid key=v1,v2,... ...] [--seeds N] [--set key=value ...]
+                    [--workers K] [--executor process|dask] [--scheduler ADDRESS] [--out DIR]
 
 Exit status: 0 on success, 2 on bad input or a failed run (the message says
 what and where; a failed run's partial result is still written, marked
@@ -40,9 +44,14 @@ def _parse_overrides(items: Sequence[str]) -> dict[str, object]:
 
 
 def _check_out(out: Path, force: bool) -> None:
-    """Refuse, before any work, to overwrite a result without ``--force``."""
+    """Before any work: refuse to overwrite a result without ``--force``, and
+    make sure the folder can be created."""
     if not force and any((out / name).exists() for name in ("result.npz", "meta.json")):
         raise OutputError(f"{out} already holds a result; pass --force to overwrite it")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputError(f"cannot create the output folder {out}: {exc.strerror or exc}") from None
 
 
 def _run_one(scenario, out: Path, *, force: bool, html: bool):
@@ -118,11 +127,77 @@ def _cmd_paper(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_compare(args: argparse.Namespace) -> int:
+    from .compare import check_controllers, compare
+    from .scenario import load_scenario
+
+    controllers = check_controllers(args.controllers.split(","))
+    scenario = load_scenario(args.scenario)
+    if args.set:
+        scenario = scenario.with_overrides(_parse_overrides(args.set))
+    out = Path(args.out) if args.out else Path("out") / "compare" / scenario.name
+    for name in controllers:
+        _check_out(out / name, args.force)
+    comparison = compare(scenario, controllers, out, overwrite=args.force)
+    print(comparison.table)
+    print(f"\nresults, metrics.md, metrics.csv and overlay figures written to {out}")
+    if comparison.failed:
+        stopped = "; ".join(f"{name}: {why}" for name, why in comparison.failed.items())
+        raise SimulationError(f"some runs stopped early (kept, marked incomplete): {stopped}")
+    return 0
+
+
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from .scenario import load_scenario
+    from .sweep import check_executor, parse_grid, plan_sweep, progress_line, run_sweep
+
+    check_executor(args.workers, args.executor, args.scheduler)
+    scenario = load_scenario(args.scenario)
+    if args.set:
+        scenario = scenario.with_overrides(_parse_overrides(args.set))
+    plan = plan_sweep(scenario, parse_grid(args.grid), args.seeds)
+    out = Path(args.out) if args.out else Path("out") / "sweep" / scenario.name
+    pending = len(plan.pending(out))
+    if args.executor == "dask":
+        where = (
+            f"the Dask scheduler at {args.scheduler}" if args.scheduler else "a local Dask cluster"
+        )
+    else:
+        where = "this process" if args.workers == 1 else f"{args.workers} worker processes"
+    print(
+        f"sweep: {plan.describe()} into {out}; {len(plan.tasks) - pending} already done "
+        f"(skipped), {pending} to run in {where}",
+        file=sys.stderr,
+    )
+    result = run_sweep(
+        plan,
+        out,
+        workers=args.workers,
+        executor=args.executor,
+        scheduler=args.scheduler,
+        progress=progress_line(sys.stderr),
+    )
+    print(
+        f"sweep: {result.ran} ran, {result.skipped} skipped, {result.failed} incomplete; "
+        f"{result.wall_time_s:.1f} s ({result.throughput:.1f} runs/min)",
+        file=sys.stderr,
+    )
+    for path in result.paths:
+        print(path)
+    return 0
+
+
 def _cmd_view(args: argparse.Namespace) -> int:
     from . import viewer
 
     if args.live:
-        viewer.play_live(args.result, port=args.port, fps=args.fps)
+        viewer.play_live(
+            args.result,
+            port=args.port,
+            fps=args.fps,
+            open_browser=args.open,
+            duration=args.duration,
+        )
     else:
         path = viewer.write_html(args.result, args.html, fps=args.fps)
         print(f"player written to {path}")
@@ -165,7 +240,69 @@ def build_parser() -> argparse.ArgumentParser:
     mode.add_argument("--live", action="store_true", help="serve on 127.0.0.1 and play")
     p.add_argument("--port", type=int, default=None, help="live server port (default: free)")
     p.add_argument("--fps", type=float, default=30.0, help="frames per second (default 30)")
+    p.add_argument("--open", action="store_true", help="live: open the viewer in the web browser")
+    p.add_argument(
+        "--duration", type=float, default=None, help="live: seconds to serve (default: Ctrl-C)"
+    )
     p.set_defaults(func=_cmd_view)
+
+    p = sub.add_parser("compare", help="run several controllers on one scenario and compare them")
+    p.add_argument("scenario", help="bundled scenario name or TOML path")
+    p.add_argument(
+        "--controllers",
+        default="adaptive,classical,force-tracking",
+        help="comma-separated controller kinds (default: adaptive,classical,force-tracking)",
+    )
+    p.add_argument("--out", help="output folder (default out/compare/<scenario name>)")
+    p.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a scenario key for every run, e.g. --set simulation.horizon=5 (repeatable)",
+    )
+    p.add_argument("--force", action="store_true", help="overwrite existing results")
+    p.set_defaults(func=_cmd_compare)
+
+    p = sub.add_parser("sweep", help="run a grid / Monte Carlo sweep in parallel (resumable)")
+    p.add_argument("scenario", help="bundled scenario name or TOML path")
+    p.add_argument(
+        "--grid",
+        action="append",
+        default=[],
+        metavar="KEY=V1,V2,...",
+        help="a scenario key and its values, e.g. --grid mismatch.mass_scale=0.5,1,2 (repeatable)",
+    )
+    p.add_argument(
+        "--seeds",
+        type=int,
+        default=None,
+        metavar="N",
+        help="repeat every grid point with seeds 0..N-1 (sensor.seed, and disturbance.seed "
+        "for a band_limited disturbance)",
+    )
+    p.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a scenario key for every run (repeatable)",
+    )
+    p.add_argument(
+        "--workers", type=int, default=1, metavar="K", help="worker processes (default 1)"
+    )
+    p.add_argument(
+        "--executor",
+        choices=("process", "dask"),
+        default="process",
+        help="process: worker processes here (default); dask: a Dask cluster (local without "
+        "--scheduler)",
+    )
+    p.add_argument("--scheduler", metavar="ADDRESS", help="Dask scheduler (with --executor dask)")
+    p.add_argument(
+        "--out", help="output folder (default out/sweep/<scenario name>); rerun to resume"
+    )
+    p.set_defaults(func=_cmd_sweep)
     return parser
 
 

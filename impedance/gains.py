@@ -14,6 +14,7 @@ from .lyapunov import LyapunovDesign, error_state_matrix, recover_Q
 __all__ = ["AdaptiveGains"]
 
 _MATRIX_FIELDS = ("Q_a", "Q_b", "Q_c", "A_m", "B_m", "P_1", "P_2", "A_hat0", "B_hat0")
+"""Fields that are m x m matrices (P_0, optional, is checked by recover_Q)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -50,6 +51,12 @@ class AdaptiveGains:
     """Initial estimate B_hat(0) [1/s^2]."""
     c_hat0: np.ndarray
     """Initial estimate c_hat(0) [m/s^2], (m,)."""
+    P_0: np.ndarray | None = None
+    """Upper block of P, eq. (11). It does not enter the adaptation laws, only
+    the check that P and Q are positive definite; ``None`` completes it (see
+    :func:`~impedance.lyapunov.recover_Q`). Give the ``P_0`` of a
+    :func:`~impedance.lyapunov.design_from_Q` design to accept any such design.
+    Always a matrix after construction."""
     M_x: np.ndarray = field(init=False, repr=False)
     """Derived: ``[[0, I], [-B_m, -A_m]]``, the state matrix of eqs. (8) and (10)."""
 
@@ -71,22 +78,24 @@ class AdaptiveGains:
             check_positive_definite(getattr(self, name), name, error=GainsError)
         for name in ("A_m", "B_m"):
             check_positive_definite(getattr(self, name), name, symmetric=False, error=GainsError)
-        recover_Q(self.A_m, self.B_m, self.P_1, self.P_2)
+        design = recover_Q(self.A_m, self.B_m, self.P_1, self.P_2, self.P_0)
+        object.__setattr__(self, "P_0", readonly(design.P_0.copy()))
         object.__setattr__(self, "M_x", readonly(error_state_matrix(self.A_m, self.B_m)))
 
     @classmethod
     def create(cls, dim: int, **values: Any) -> AdaptiveGains:
         """Gains of task dimension ``dim`` from scalars, diagonals or matrices.
 
-        Every field must be given: ``Q_a, Q_b, Q_c, A_m, B_m, P_1, P_2, A_hat0,
-        B_hat0`` (scalar, length-dim vector or dim x dim) and ``c_hat0``
-        (scalar or length-dim vector).
+        Every field but ``P_0`` (optional, default completed) must be given:
+        ``Q_a, Q_b, Q_c, A_m, B_m, P_1, P_2, A_hat0, B_hat0`` (scalar,
+        length-dim vector or dim x dim) and ``c_hat0`` (scalar or length-dim
+        vector).
         """
         if not isinstance(dim, int) or dim < 1:
             raise GainsError(f"dim must be a positive integer, got {dim!r}")
         names = [f.name for f in fields(cls) if f.init]
         unknown = sorted(set(values) - set(names))
-        missing = [n for n in names if n not in values]
+        missing = [n for n in names if n not in values and n != "P_0"]
         if unknown or missing:
             raise GainsError(
                 f"AdaptiveGains.create: unknown {unknown or 'none'}, missing {missing or 'none'}; "
@@ -94,25 +103,18 @@ class AdaptiveGains:
             )
         c_hat0 = values.pop("c_hat0")
         c_hat0 = np.full(dim, float(c_hat0)) if np.ndim(c_hat0) == 0 else c_hat0
-        matrices = {k: as_matrix(v, dim, k, error=GainsError) for k, v in values.items()}
+        matrices = {
+            k: as_matrix(v, dim, k, error=GainsError) for k, v in values.items() if v is not None
+        }
         return cls(c_hat0=c_hat0, **matrices)
 
     @classmethod
     def paper(cls) -> AdaptiveGains:
-        """The gains of the paper's Section 5, exactly as printed."""
-        return cls.create(
-            2,
-            Q_a=1.5,
-            Q_b=1.5,
-            Q_c=1.5,
-            A_m=20.0,
-            B_m=400.0,
-            P_1=1.25,
-            P_2=6.56,
-            A_hat0=45.0,
-            B_hat0=30.0,
-            c_hat0=[1.0, 1.0],
-        )
+        """The gains of the paper's Section 5, exactly as printed: the
+        ``[gains]`` of ``sims/paper.toml``, their one source."""
+        from .scenario import load_scenario
+
+        return cls.create(2, **load_scenario("paper")["gains"])
 
     @property
     def dim(self) -> int:
@@ -121,7 +123,7 @@ class AdaptiveGains:
 
     def lyapunov(self) -> LyapunovDesign:
         """The full ``P`` and ``Q`` of eq. (11) behind ``P_1, P_2``."""
-        return recover_Q(self.A_m, self.B_m, self.P_1, self.P_2)
+        return recover_Q(self.A_m, self.B_m, self.P_1, self.P_2, self.P_0)
 
     def as_dict(self) -> dict[str, list]:
         """JSON-friendly nested lists."""

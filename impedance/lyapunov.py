@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
+import scipy.optimize
 
 from ._validate import as_matrix, check_positive_definite, readonly
 from .errors import GainsError
@@ -99,29 +100,28 @@ def recover_Q(A_m, B_m, P_1, P_2, P_0=None, *, dim: int | None = None) -> Lyapun
     ``Q_11 = P_1 B_m + B_m^T P_1^T``,
     ``Q_12 = P_1 A_m + B_m^T P_2 - P_0``,
     ``Q_22 = P_2 A_m + A_m^T P_2 - P_1 - P_1^T``.
-    ``P_0`` does not enter the adaptation laws; by default it is completed as
-    the symmetric part of ``X = P_1 A_m + B_m^T P_2``, the symmetric ``P_0``
-    that makes ``Q_12`` smallest (zero, i.e. ``Q`` block diagonal, when ``X``
-    is symmetric, as for the paper's diagonal gains). Pass the ``P_0`` of a
-    design to recover its ``Q`` exactly. Raises
-    :class:`GainsError` unless ``P_2`` is symmetric and both ``P`` and the
-    recovered ``Q`` are positive definite.
+    ``P_0`` does not enter the adaptation laws, so Theorem 1 holds when *some*
+    symmetric ``P_0`` makes both ``P`` and ``Q`` positive definite. By default
+    ``P_0`` is completed as the symmetric part of ``X = P_1 A_m + B_m^T P_2``,
+    the symmetric ``P_0`` that makes ``Q_12`` smallest (zero, i.e. ``Q`` block
+    diagonal, when ``X`` is symmetric, as for the paper's diagonal gains); if
+    that fails, the smallest eigenvalue of ``P`` and ``Q`` (a concave function
+    of ``P_0``) is maximised over ``P_0`` from there. Pass the ``P_0`` of a
+    design to recover its ``Q`` exactly. Raises :class:`GainsError` unless
+    ``P_2`` is symmetric and both ``P`` and ``Q`` are positive definite.
     """
     A_m, B_m = _pair(A_m, B_m, dim, P_1, P_2)
     m = A_m.shape[0]
     P_1 = as_matrix(P_1, m, "P_1", error=GainsError)
     P_2 = as_matrix(P_2, m, "P_2", error=GainsError)
     check_positive_definite(P_2, "P_2", error=GainsError)
+    M_x = error_state_matrix(A_m, B_m)
     if P_0 is None:
-        X = P_1 @ A_m + B_m.T @ P_2
-        P_0 = 0.5 * (X + X.T)
+        P_0 = _complete_P_0(P_1, P_2, M_x)
     else:
         P_0 = as_matrix(P_0, m, "P_0", error=GainsError)
-    P = np.block([[P_0, P_1], [P_1.T, P_2]])
+    P, Q = _P_and_Q(P_0, P_1, P_2, M_x)
     check_positive_definite(P, "P = [[P_0, P_1], [P_1^T, P_2]]", error=GainsError)
-    M_x = error_state_matrix(A_m, B_m)
-    Q = -(P @ M_x + M_x.T @ P)
-    Q = 0.5 * (Q + Q.T)
     try:
         check_positive_definite(Q, "Q", error=GainsError)
     except GainsError as exc:
@@ -131,6 +131,51 @@ def recover_Q(A_m, B_m, P_1, P_2, P_0=None, *, dim: int | None = None) -> Lyapun
             "a positive definite Q with impedance.lyapunov.design_from_Q instead."
         ) from None
     return LyapunovDesign(P=readonly(P), Q=readonly(Q), M_x=readonly(M_x))
+
+
+def _P_and_Q(P_0, P_1, P_2, M_x) -> tuple[np.ndarray, np.ndarray]:
+    P = np.block([[P_0, P_1], [P_1.T, P_2]])
+    Q = -(P @ M_x + M_x.T @ P)
+    return P, 0.5 * (Q + Q.T)
+
+
+def _complete_P_0(P_1: np.ndarray, P_2: np.ndarray, M_x: np.ndarray) -> np.ndarray:
+    """A symmetric ``P_0`` making ``P`` and ``Q`` positive definite, if one is found."""
+    m = P_1.shape[0]
+    B_m, A_m = -M_x[m:, :m], -M_x[m:, m:]
+    X = P_1 @ A_m + B_m.T @ P_2
+    start = 0.5 * (X + X.T)
+    P, Q = _P_and_Q(start, P_1, P_2, M_x)
+    scale_P, scale_Q = np.linalg.norm(P, 2), np.linalg.norm(Q, 2)
+
+    def margin(P_0: np.ndarray) -> float:
+        P, Q = _P_and_Q(P_0, P_1, P_2, M_x)
+        return min(np.linalg.eigvalsh(P)[0] / scale_P, np.linalg.eigvalsh(Q)[0] / scale_Q)
+
+    if margin(start) > 0.0:
+        return start
+    rows, cols = np.triu_indices(m)
+
+    def to_matrix(v: np.ndarray) -> np.ndarray:
+        S = np.zeros((m, m))
+        S[rows, cols] = v
+        return S + np.triu(S, 1).T
+
+    step = 0.1 * max(np.abs(start).max(), scale_P)
+    v0 = start[rows, cols]
+    simplex = np.vstack([v0, v0 + step * np.eye(len(v0))])
+    best = scipy.optimize.minimize(
+        lambda v: -margin(to_matrix(v)),
+        v0,
+        method="Nelder-Mead",
+        options={
+            "initial_simplex": simplex,
+            "xatol": 1e-10 * step,
+            "fatol": 1e-12,
+            "maxiter": 4000,
+        },
+    )
+    return to_matrix(best.x) if -best.fun > 0.0 else start
 
 
 def _pair(A_m, B_m, dim: int | None, *others) -> tuple[np.ndarray, np.ndarray]:

@@ -2,7 +2,8 @@
 
 A scenario file (see ``sims/paper.toml``) has the sections ``[robot]``,
 ``[desired]``, ``[environment]`` (with ``[environment.rest]``), ``[force]``,
-``[disturbance]``, ``[gains]``, ``[initial]`` and ``[simulation]``. Loading
+``[disturbance]``, ``[controller]``, ``[mismatch]``, ``[sensor]``, ``[gains]``,
+``[initial]`` and ``[simulation]``. Loading
 checks types, shapes and values, fills documented defaults for keys a file
 leaves out, and rejects unknown keys, naming the nearest valid one.
 
@@ -22,8 +23,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from .errors import ImpedanceError, ScenarioError
+from .errors import ImpedanceError, InvalidInputError, ScenarioError
 from .resources import scenario_dir, urdf_dir
+from .sensor import SensorModel
 
 __all__ = ["CONTROLLERS", "SCHEMA", "Scenario", "list_scenarios", "load_scenario", "parse_value"]
 
@@ -166,6 +168,13 @@ SCHEMA: dict[str, Any] = {
         "inertia_scale": Key(_number(0.0, strict_lo=True), 1.0, "controller's inertias / plant's"),
         "payload": Key(_number(0.0), 0.0, "unmodelled tip payload on the plant [kg]"),
     },
+    "sensor": {
+        "noise_std": Key(_number(0.0), 0.0, "white force noise per axis and sample [N]"),
+        "bias": Key(_vector(), [0.0, 0.0], "constant force-sensor offset [N]"),
+        "filter_cutoff": Key(_number(0.0), 0.0, "first-order low-pass cutoff [Hz]; 0 = off"),
+        "delay_samples": Key(_integer(0), 0, "delay of q, q_dot, f in control periods"),
+        "seed": Key(_integer(0), 0, "noise RNG seed"),
+    },
     "gains": {
         name: Key(_gain, REQUIRED, doc)
         for name, doc in [
@@ -180,7 +189,8 @@ SCHEMA: dict[str, Any] = {
             ("B_hat0", "B_hat(0) [1/s^2]"),
             ("c_hat0", "c_hat(0) [m/s^2]"),
         ]
-    },
+    }
+    | {"P_0": Key(_gain, None, "eq. (11), optional: completed from P_1, P_2 when absent")},
     "initial": {
         "offset": Key(_vector(), [0.0, 0.0], "r(0) - r_d(0) [m]; the arm starts at rest"),
         "elbow": Key(_choice(1, -1), 1, "IK solution by the sign of the last joint"),
@@ -204,6 +214,7 @@ _TASK_VECTORS = (
     ("environment", "rest", "amplitude"),
     ("force", "desired"),
     ("initial", "offset"),
+    ("sensor", "bias"),
 )
 
 
@@ -221,7 +232,7 @@ def _validate(data: Mapping[str, Any], schema: dict[str, Any], where: str) -> di
         path = _join(where, key)
         if isinstance(spec, dict):
             out[key] = _validate(data.get(key, {}), spec, path)
-        elif key in data:
+        elif key in data and not (data[key] is None and spec.default is None):
             out[key] = spec.check(data[key], path)
         elif spec.default is REQUIRED:
             raise ScenarioError(f"missing key {path!r} ({spec.doc})")
@@ -255,6 +266,9 @@ class Scenario:
                     f"{'.'.join(path)}: expected {m} numbers (one per task axis "
                     f"{checked['robot']['task_axes']}), got {len(value)}"
                 )
+        SensorModel(m, **checked["sensor"]).require_sampled(
+            checked["simulation"]["mode"], error=ScenarioError
+        )
         scenario = cls(checked, source)
         scenario.build()  # every object validates its own parameters now, not mid-run
         return scenario
@@ -299,8 +313,10 @@ class Scenario:
         except ScenarioError:
             raise
         except ImpedanceError as exc:
+            # Bad values keep their class (e.g. GainsError), with the scenario named.
             where = f" ({self.source})" if self.source else ""
-            raise ScenarioError(f"scenario {self.name!r}{where}: {exc}") from exc
+            kind = type(exc) if isinstance(exc, InvalidInputError) else ScenarioError
+            raise kind(f"scenario {self.name!r}{where}: {exc}") from exc
 
     def urdf_path(self) -> Path:
         """The robot's URDF: a bundled name, or a path (relative to the scenario file)."""

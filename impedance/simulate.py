@@ -18,6 +18,8 @@ Two modes (``[simulation] mode``):
 * ``"sampled"``: the controller runs every ``control_period`` seconds with a
   zero-order hold on ``tau``; its state advances by a forward-Euler step (as
   a digital implementation would), and the plant is integrated between samples.
+  Only this mode models an imperfect sensor (:mod:`impedance.sensor`: noise,
+  bias, low-pass filter, measurement delay), advanced once per control instant.
 
 The right-hand side never mutates anything the next call reads: adaptive
 solvers evaluate it at trial points that they may reject.
@@ -45,6 +47,7 @@ from .environment import (
     RotatingDisturbance,
 )
 from .errors import (
+    ImpedanceError,
     InvalidInputError,
     ScenarioError,
     SimulationError,
@@ -154,12 +157,7 @@ class Problem:
         if self.sensor is not None:
             if not isinstance(self.sensor, SensorModel) or self.sensor.dim != m:
                 raise InvalidInputError(f"sensor must be a SensorModel of dimension {m}")
-            imperfect = self.sensor.imperfections()
-            if imperfect and self.options.mode != "sampled":
-                raise InvalidInputError(
-                    f"a non-ideal sensor ({', '.join(imperfect)}) is modelled only in the "
-                    'sampled-data mode: set simulation.mode = "sampled" (or make the sensor ideal)'
-                )
+            self.sensor.require_sampled(self.options.mode)
 
     @classmethod
     def from_scenario(cls, scenario) -> Problem:
@@ -280,11 +278,18 @@ def check_trajectory(
 
 
 class _ClosedLoop:
-    """The plant + environment + controller right-hand sides of one problem."""
+    """The plant + environment + controller right-hand sides of one problem.
+
+    ``errors`` collects, for the failure message only, the package errors met
+    at trial points (a trajectory returning NaN, an exactly singular J): the
+    right-hand side then returns NaN, and the solver stops with a failure if
+    it cannot step around them. Nothing the dynamics reads is ever mutated.
+    """
 
     def __init__(self, problem: Problem) -> None:
         self.p = problem
         self.n = problem.plant.nq
+        self.errors: list[str] = []
 
     def split(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         n = self.n
@@ -307,8 +312,10 @@ class _ClosedLoop:
         J, f = self.contact(t, q)
         try:
             out = self.p.controller.compute(t, q, dq, f, self.p.desired.evaluate(t), xc)
-        except SingularConfigurationError:
-            return np.full_like(y, np.nan)  # the solver then stops with a failure
+        except ImpedanceError as exc:
+            if not self.errors:
+                self.errors.append(f"at t = {t:.6g} s: {exc}")
+            return np.full_like(y, np.nan)
         ddq = self.plant_acceleration(t, q, dq, out.tau, J, f)
         return np.concatenate((dq, ddq, out.state_dot))
 
@@ -357,15 +364,18 @@ def simulate(problem, *, check_path: bool = True) -> SimulationResult:
     y0 = problem.initial_state()
     if opts.mode == "continuous":
         t, Y, stats, failure = _run_continuous(loop, y0)
+        measured = None
     else:
-        t, Y, stats, failure = _run_sampled(loop, y0)
+        t, Y, measured, stats, failure = _run_sampled(loop, y0)
     if failure is None and not np.all(np.isfinite(Y)):
         failure = "the state became non-finite"
     if failure is not None:
         good = np.all(np.isfinite(Y), axis=1)
         last = int(np.argmin(good)) if not good.all() else len(t)
         t, Y = t[:last], Y[:last]
-    result = _assemble(loop, t, Y, stats, failure, start)
+        if measured is not None:
+            measured = Reading(*(a[:last] for a in measured))
+    result = _assemble(loop, t, Y, stats, failure, start, measured)
     if failure is not None:
         t_fail = float(t[-1]) if len(t) else 0.0
         raise SimulationError(
@@ -415,13 +425,17 @@ def _run_continuous(loop: _ClosedLoop, y0: np.ndarray):
             f"{loop.p.plant.max_condition:.3g})"
         )
     elif sol.status != 0:
-        failure = f"the solver failed: {sol.message}"
+        cause = f" ({loop.errors[0]})" if loop.errors else ""
+        failure = f"the solver failed: {sol.message}{cause}"
     return sol.t, sol.y.T, stats, failure
 
 
 def _run_sampled(loop: _ClosedLoop, y0: np.ndarray):
-    """The sampled-data loop. The sensor's state (:class:`~impedance.sensor.SensorState`)
-    is advanced here, once per control instant, alongside the controller's."""
+    """The sampled-data loop. At each control instant ``t_k = k T`` the sensor
+    (its state, :class:`~impedance.sensor.SensorState`, advanced here) reads the
+    plant, the controller computes ``tau``, held over ``[t_k, t_k + T]`` while
+    the plant is integrated, and its state takes a forward-Euler step. Returns
+    the states and the controller's readings at the record instants."""
     p = loop.p
     opts = p.options
     T = opts.control_period
@@ -429,15 +443,16 @@ def _run_sampled(loop: _ClosedLoop, y0: np.ndarray):
     stride = round(opts.sample_period / T)
     n = loop.n
     x = y0.copy()
-    records = [x.copy()]
+    records: list[np.ndarray] = []
+    readings: list[Reading] = []
     nfev = 0
     failure = None
     sensor = p.sensor
     if sensor is not None:
-        noise = sensor.noise(steps)
+        noise = sensor.noise(steps + 1)
         q0, dq0, _ = loop.split(y0)
         sensed = sensor.initial_state(q0, dq0, loop.contact(0.0, q0)[1])
-    for k in range(steps):
+    for k in range(steps + 1):
         t_k = k * T
         q, dq, xc = loop.split(x)
         _, f = loop.contact(t_k, q)
@@ -447,8 +462,16 @@ def _run_sampled(loop: _ClosedLoop, y0: np.ndarray):
             reading, sensed = sensor.step(sensed, T, q, dq, f, noise[k])
         try:
             out = p.controller.compute(t_k, *reading, p.desired.evaluate(t_k), xc)
-        except SingularConfigurationError as exc:
-            failure = str(exc)
+        except ImpedanceError as exc:
+            failure = f"at t = {t_k:.6g} s: {exc}"
+            break
+        if not (np.all(np.isfinite(out.tau)) and np.all(np.isfinite(out.state_dot))):
+            failure = f"the controller's output became non-finite at t = {t_k:.6g} s"
+            break  # integrating a NaN torque would not return
+        if k % stride == 0:
+            records.append(x.copy())
+            readings.append(reading)
+        if k == steps:
             break
         sol = solve_ivp(
             loop.plant_rhs(out.tau),
@@ -463,8 +486,6 @@ def _run_sampled(loop: _ClosedLoop, y0: np.ndarray):
             failure = f"the solver failed at t = {t_k:.6g} s: {sol.message}"
             break
         x = np.concatenate((sol.y[:, -1], xc + T * out.state_dot))
-        if (k + 1) % stride == 0:
-            records.append(x.copy())
     t = np.arange(len(records)) * opts.sample_period
     stats = {
         "mode": "sampled",
@@ -476,7 +497,15 @@ def _run_sampled(loop: _ClosedLoop, y0: np.ndarray):
         "status": 0 if failure is None else -1,
         "solver_message": failure or "ok",
     }
-    return t, np.array(records), stats, failure
+    Y = np.array(records).reshape(-1, len(y0))
+    m = p.plant.task_dim
+    measured = Reading(
+        *(
+            np.array([getattr(reading, name) for reading in readings]).reshape(-1, size)
+            for name, size in (("q", n), ("dq", n), ("f", m))
+        )
+    )
+    return t, Y, measured, stats, failure
 
 
 def _assemble(
@@ -486,10 +515,13 @@ def _assemble(
     stats: dict,
     failure: str | None,
     start: float,
+    measured: Reading | None = None,
 ) -> SimulationResult:
     """Every output of the result from the sampled states, the controller's
-    quantities recomputed by the controller itself. ``stats["wall_time_s"]``
-    is the time since ``start`` (checks, integration and outputs)."""
+    quantities recomputed by the controller itself from what it measured
+    (``measured``, the sensor's readings in sampled mode; the true state and
+    force otherwise). ``stats["wall_time_s"]`` is the time since ``start``
+    (checks, integration and outputs)."""
     p = loop.p
     q, dq, xc = loop.split(Y)
     N, m = len(t), p.plant.task_dim
@@ -500,7 +532,9 @@ def _assemble(
         dr[k] = J @ dq[k]
     f = p.contact.force(t, r)
     ref = p.desired.evaluate(t)
-    tau, law = p.controller.compute_batch(q, dq, f, ref, xc)
+    if measured is None:
+        measured = Reading(q, dq, f)
+    tau, law = p.controller.compute_batch(*measured, ref, xc)
     stats["wall_time_s"] = time.perf_counter() - start
     return SimulationResult(
         t=t,

@@ -18,7 +18,12 @@ from nbclient.exceptions import CellExecutionError
 
 NOTEBOOKS_DIR = Path(__file__).resolve().parents[1] / "notebooks"
 NOTEBOOKS = sorted(NOTEBOOKS_DIR.glob("*.ipynb"))
-EXPECTED = ("01_dynamics.ipynb", "02_paper_reproduction.ipynb", "03_gains_and_environment.ipynb")
+EXPECTED = (
+    "01_dynamics.ipynb",
+    "02_paper_reproduction.ipynb",
+    "03_gains_and_environment.ipynb",
+    "04_robustness.ipynb",
+)
 KERNEL_NAME = "python3"
 CELL_TIMEOUT = 120  # [s] per cell
 
