@@ -204,6 +204,11 @@ def _cmd_view(args: argparse.Namespace) -> int:
     return 0
 
 
+def _add_set(parser: argparse.ArgumentParser, text: str) -> None:
+    """The repeatable ``--set KEY=VALUE`` scenario override."""
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help=text)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="impedance",
@@ -217,13 +222,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("run", help="simulate one scenario and write its result and figures")
     p.add_argument("scenario", help="bundled scenario name or TOML path")
     p.add_argument("--out", help="output folder (default out/<scenario name>)")
-    p.add_argument(
-        "--set",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override a scenario key, e.g. --set gains.Q_a=2.0 (repeatable)",
-    )
+    _add_set(p, "override a scenario key, e.g. --set gains.Q_a=2.0 (repeatable)")
     p.add_argument("--force", action="store_true", help="overwrite an existing result")
     p.add_argument("--html", action="store_true", help="also write playback.html (meshcat)")
     p.set_defaults(func=_cmd_run)
@@ -254,12 +253,8 @@ def build_parser() -> argparse.ArgumentParser:
         help="comma-separated controller kinds (default: adaptive,classical,force-tracking)",
     )
     p.add_argument("--out", help="output folder (default out/compare/<scenario name>)")
-    p.add_argument(
-        "--set",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override a scenario key for every run, e.g. --set simulation.horizon=5 (repeatable)",
+    _add_set(
+        p, "override a scenario key for every run, e.g. --set simulation.horizon=5 (repeatable)"
     )
     p.add_argument("--force", action="store_true", help="overwrite existing results")
     p.set_defaults(func=_cmd_compare)
@@ -281,13 +276,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="repeat every grid point with seeds 0..N-1 (sensor.seed, and disturbance.seed "
         "for a band_limited disturbance)",
     )
-    p.add_argument(
-        "--set",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override a scenario key for every run (repeatable)",
-    )
+    _add_set(p, "override a scenario key for every run (repeatable)")
     p.add_argument(
         "--workers", type=int, default=1, metavar="K", help="worker processes (default 1)"
     )
