@@ -32,6 +32,7 @@ from abc import ABC, abstractmethod
 from typing import NamedTuple
 
 import numpy as np
+from scipy.linalg.lapack import dgesv as _dgesv
 
 from .errors import InvalidInputError, SingularConfigurationError
 from .robot import RobotModel
@@ -171,13 +172,21 @@ class TaskSpaceController(ABC):
         """(*) as ``RNEA(q, q_dot, J^{-1}(u_0 - J_dot q_dot)) - J^T f``, for one
         sample or a leading sample axis."""
         rnea = self._model.rnea
+        if q.ndim == 1:  # LAPACK directly: numpy.linalg.solve's wrapper costs 5x the solve
+            ddq_star, info = _dgesv(J, u0 - drift)[2:]
+            if info != 0:
+                raise _singular(q)
+            return rnea(q, dq, ddq_star) - J.T @ f
         try:
-            if q.ndim == 1:
-                return rnea(q, dq, np.linalg.solve(J, u0 - drift)) - J.T @ f
             ddq_star = np.linalg.solve(J, (u0 - drift)[..., None])[..., 0]
         except np.linalg.LinAlgError:
-            raise SingularConfigurationError(
-                f"task Jacobian singular at q = {np.asarray(q).tolist()} [rad]"
-            ) from None
+            raise _singular(q) from None
         inertial = np.array([rnea(*args) for args in zip(q, dq, ddq_star, strict=True)])
         return inertial - (np.swapaxes(J, -1, -2) @ f[..., None])[..., 0]
+
+
+def _singular(q: np.ndarray) -> SingularConfigurationError:
+    return SingularConfigurationError(
+        f"task Jacobian singular at q = {np.asarray(q).tolist()} [rad]: the control law "
+        "cannot invert it; keep the trajectory away from the workspace boundary"
+    )

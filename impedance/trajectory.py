@@ -18,7 +18,7 @@ Section 5 of the paper (with the SPEC-NOTES reading):
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
@@ -68,6 +68,8 @@ class CosineTrajectory:
     amplitude: np.ndarray
     omega: np.ndarray | float = 0.0
     phase: np.ndarray | float = 0.0
+    _rates: tuple[np.ndarray, np.ndarray] = field(init=False, repr=False)
+    """``-amplitude omega`` and ``-amplitude omega^2``, the derivatives' factors."""
 
     def __post_init__(self) -> None:
         offset = np.atleast_1d(np.asarray(self.offset, dtype=float))
@@ -76,6 +78,8 @@ class CosineTrajectory:
             value = getattr(self, name)
             value = np.full(m, float(value)) if np.ndim(value) == 0 else value
             object.__setattr__(self, name, readonly(as_vector(value, m, f"trajectory {name}")))
+        velocity = readonly(-self.amplitude * self.omega)
+        object.__setattr__(self, "_rates", (velocity, readonly(velocity * self.omega)))
 
     @property
     def dim(self) -> int:
@@ -85,12 +89,10 @@ class CosineTrajectory:
         if not isinstance(t, float):  # arrays of times: one row per time
             t = np.asarray(t, dtype=float)[..., None]
         angle = self.omega * t + self.phase
-        cos, sin = np.cos(angle), np.sin(angle)
-        w = self.omega
+        cos = np.cos(angle)
+        velocity, acceleration = self._rates
         return TrajectoryPoint(
-            p=self.offset + self.amplitude * cos,
-            v=-self.amplitude * w * sin,
-            a=-self.amplitude * w * w * cos,
+            p=self.offset + self.amplitude * cos, v=velocity * np.sin(angle), a=acceleration * cos
         )
 
     def as_dict(self) -> dict:
