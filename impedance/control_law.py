@@ -38,7 +38,20 @@ from .errors import InvalidInputError, SingularConfigurationError
 from .robot import RobotModel
 from .trajectory import TrajectoryPoint
 
-__all__ = ["ControlOutput", "LawOutput", "TaskSpaceController"]
+__all__ = ["ControlOutput", "Kinematics", "LawOutput", "TaskSpaceController"]
+
+
+class Kinematics(NamedTuple):
+    """What the torque map needs of the robot's kinematics, over a run (N, ...)."""
+
+    r: np.ndarray
+    """Tip position [m], (N, m)."""
+    r_dot: np.ndarray
+    """Tip velocity [m/s], (N, m)."""
+    J: np.ndarray
+    """Task Jacobian [m/rad], (N, m, n)."""
+    drift: np.ndarray
+    """``J_dot q_dot`` [m/s^2], (N, m)."""
 
 
 class LawOutput(NamedTuple):
@@ -147,6 +160,15 @@ class TaskSpaceController(ABC):
         law = self.law(reference, r, r_dot, f, state)
         return ControlOutput(self._torque(q, dq, J, drift, law.u0, f), law.state_dot, law)
 
+    def kinematics_batch(self, q: np.ndarray, dq: np.ndarray) -> Kinematics:
+        """The controller model's kinematics at every sample of a run (N, n)."""
+        N, m = len(q), self.dim
+        r, r_dot = np.empty((N, m)), np.empty((N, m))
+        J, drift = np.empty((N, m, self._model.nq)), np.empty((N, m))
+        for k in range(N):
+            r[k], r_dot[k], J[k], drift[k] = self._model.kinematics(q[k], dq[k])
+        return Kinematics(r, r_dot, J, drift)
+
     def compute_batch(
         self,
         q: np.ndarray,
@@ -154,19 +176,17 @@ class TaskSpaceController(ABC):
         f: np.ndarray,
         reference: TrajectoryPoint,
         states: np.ndarray,
+        kinematics: Kinematics | None = None,
     ) -> tuple[np.ndarray, LawOutput]:
         """:meth:`compute` over a run: arrays with a leading sample axis N.
 
-        Returns the torques (N, n) and the law's output, evaluated by the same
-        :meth:`law` in one vectorised call.
+        ``kinematics`` is :meth:`kinematics_batch` of the same ``q, dq``, when
+        the caller has it already. Returns the torques (N, n) and the law's
+        output, evaluated by the same :meth:`law` in one vectorised call.
         """
-        N, m = len(q), self.dim
-        r, r_dot = np.empty((N, m)), np.empty((N, m))
-        J, drift = np.empty((N, m, self._model.nq)), np.empty((N, m))
-        for k in range(N):
-            r[k], r_dot[k], J[k], drift[k] = self._model.kinematics(q[k], dq[k])
-        law = self.law(reference, r, r_dot, f, states)
-        return self._torque(q, dq, J, drift, law.u0, f), law
+        kin = self.kinematics_batch(q, dq) if kinematics is None else kinematics
+        law = self.law(reference, kin.r, kin.r_dot, f, states)
+        return self._torque(q, dq, kin.J, kin.drift, law.u0, f), law
 
     def _torque(self, q, dq, J, drift, u0, f) -> np.ndarray:
         """(*) as ``RNEA(q, q_dot, J^{-1}(u_0 - J_dot q_dot)) - J^T f``, for one

@@ -314,6 +314,16 @@ class RobotModel:
             f"task_axes={self._axes}, gravity={self.gravity.tolist()})"
         )
 
+    def same_robot(self, other: RobotModel) -> bool:
+        """True when ``other`` has the same Pinocchio model (kinematics, inertias,
+        gravity), end-effector frame and task axes, so it computes the same values."""
+        return (
+            isinstance(other, RobotModel)
+            and self._frame_name == other._frame_name
+            and self._axes == other._axes
+            and self._model == other._model
+        )
+
     def create_data(self) -> pin.Data:
         """A new ``pinocchio.Data`` for this model (for callers running Pinocchio directly)."""
         return self._model.createData()

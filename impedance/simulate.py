@@ -27,6 +27,7 @@ solvers evaluate it at trial points that they may reject.
 
 from __future__ import annotations
 
+import contextlib
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -243,38 +244,62 @@ def _disturbance(spec: dict[str, Any], dim: int) -> Disturbance:
 
 
 def check_trajectory(
-    model: RobotModel, trajectory: Trajectory, times: np.ndarray, elbow: int = 1
+    model: RobotModel,
+    trajectory: Trajectory,
+    times: np.ndarray,
+    elbow: int = 1,
+    *,
+    resolution: float = 1e-3,
 ) -> np.ndarray:
-    """Joint path along ``trajectory`` by inverse kinematics with continuation.
+    """Joint path along ``trajectory`` at ``times`` by inverse kinematics with
+    continuation.
 
     Raises :class:`WorkspaceError` at the first time the point cannot be
     reached with the given elbow, and :class:`SingularConfigurationError` at
-    the first time ``J`` is too ill-conditioned to invert; both name the time.
+    the first time ``J`` is too ill-conditioned to invert. Between the last
+    good sample and the first bad one the time is found by bisection to
+    ``resolution`` [s]; the message names it.
     """
-    points = trajectory.evaluate(np.asarray(times)).p
+    times = np.asarray(times, dtype=float)
     path = np.empty((len(times), model.nq))
     q = None
-    for k, (t, p) in enumerate(zip(times, points, strict=True)):
-        try:
-            q = model.inverse_kinematics(p, elbow, q_guess=q) if q is not None else None
-        except WorkspaceError:
-            q = None
-        if q is None:
-            try:
-                q = model.inverse_kinematics(p, elbow)
-            except WorkspaceError as exc:
-                raise WorkspaceError(
-                    f"the trajectory leaves the workspace at t = {t:.4g} s: {exc}"
-                ) from None
-        try:
-            check_invertible(model.jacobian(q), q, max_condition=model.max_condition)
-        except SingularConfigurationError as exc:
-            raise SingularConfigurationError(
-                f"the trajectory crosses a singularity at t = {t:.4g} s, r = {p.tolist()} [m]: "
-                f"{exc}"
-            ) from None
-        path[k] = q
+    for k, t in enumerate(times):
+        q_next, problem = _path_point(model, trajectory, float(t), elbow, q)
+        if problem is not None:
+            if k > 0:  # bisect (t_good, t_bad] with continuation from the good side
+                good, bad = float(times[k - 1]), float(t)
+                while bad - good > resolution:
+                    middle = 0.5 * (good + bad)
+                    q_mid, problem_mid = _path_point(model, trajectory, middle, elbow, q)
+                    if problem_mid is None:
+                        good, q = middle, q_mid
+                    else:
+                        bad, problem = middle, problem_mid
+                t = bad
+            kind, what, detail = problem
+            p = trajectory.evaluate(float(t)).p
+            raise kind(f"the trajectory {what} at t = {t:.6g} s, r = {p.tolist()} [m]: {detail}")
+        q = path[k] = q_next
     return path
+
+
+def _path_point(model: RobotModel, trajectory: Trajectory, t: float, elbow: int, q_guess):
+    """``(q, None)`` at time ``t``, or ``(None, (error class, what, detail))``."""
+    p = trajectory.evaluate(t).p
+    q = None
+    if q_guess is not None:
+        with contextlib.suppress(WorkspaceError):
+            q = model.inverse_kinematics(p, elbow, q_guess=q_guess)
+    if q is None:
+        try:
+            q = model.inverse_kinematics(p, elbow)
+        except WorkspaceError as exc:
+            return None, (WorkspaceError, "leaves the workspace", exc)
+    try:
+        check_invertible(model.jacobian(q), q, max_condition=model.max_condition)
+    except SingularConfigurationError as exc:
+        return None, (SingularConfigurationError, "crosses a singularity", exc)
+    return q, None
 
 
 class _ClosedLoop:
@@ -341,7 +366,8 @@ def simulate(problem, *, check_path: bool = True) -> SimulationResult:
     ``problem`` is a :class:`Problem`, a :class:`~impedance.scenario.Scenario`,
     a bundled scenario name, a TOML path or a scenario dict. With
     ``check_path`` the desired trajectory is first checked for reachability
-    and singularities (:func:`check_trajectory`, every 20 ms).
+    and singularities (:func:`check_trajectory`, every 50 ms, the first bad
+    time refined to 1 ms).
 
     Raises :class:`SimulationError` when the solver fails, the state becomes
     non-finite or the arm reaches a singularity mid-run; its ``result`` is
@@ -358,7 +384,7 @@ def simulate(problem, *, check_path: bool = True) -> SimulationResult:
         raise InvalidInputError(f"simulate: expected a Problem or scenario, got {problem!r}")
     opts = problem.options
     if check_path:
-        check_times = np.arange(0.0, opts.horizon + 1e-12, max(0.02, opts.sample_period))
+        check_times = np.arange(0.0, opts.horizon + 1e-12, max(0.05, opts.sample_period))
         check_trajectory(problem.plant, problem.desired, check_times, problem.elbow)
     loop = _ClosedLoop(problem)
     y0 = problem.initial_state()
@@ -525,16 +551,20 @@ def _assemble(
     p = loop.p
     q, dq, xc = loop.split(Y)
     N, m = len(t), p.plant.task_dim
-    r = np.empty((N, m))
-    dr = np.empty((N, m))
-    for k in range(N):
-        r[k], J = p.plant.position_and_jacobian(q[k])
-        dr[k] = J @ dq[k]
+    kinematics = None
+    if measured is None and p.plant.same_robot(p.controller.model):
+        kinematics = p.controller.kinematics_batch(q, dq)  # the plant's too: computed once
+        r, dr = kinematics.r, kinematics.r_dot
+    else:
+        r, dr = np.empty((N, m)), np.empty((N, m))
+        for k in range(N):
+            r[k], J = p.plant.position_and_jacobian(q[k])
+            dr[k] = J @ dq[k]
     f = p.contact.force(t, r)
     ref = p.desired.evaluate(t)
     if measured is None:
         measured = Reading(q, dq, f)
-    tau, law = p.controller.compute_batch(*measured, ref, xc)
+    tau, law = p.controller.compute_batch(*measured, ref, xc, kinematics)
     stats["wall_time_s"] = time.perf_counter() - start
     return SimulationResult(
         t=t,

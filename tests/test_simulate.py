@@ -393,8 +393,9 @@ def test_non_pd_gains_are_rejected(paper_scenario, key, value, names):
 # ------------------------------------------------- workspace and singularities
 
 
-CHECK_SPACING = 0.02
-"""The path check samples the desired trajectory every 20 ms (simulate's docstring)."""
+CHECK_RESOLUTION = 1e-3
+"""The path check samples the desired trajectory every 50 ms and refines the first
+bad time by bisection to 1 ms (simulate's docstring)."""
 
 
 def _no_solver(*args, **kwargs):
@@ -409,7 +410,7 @@ def _forbid_solver(monkeypatch) -> None:
 def test_leaving_the_workspace_is_found_before_simulating(paper_scenario, monkeypatch):
     """desired.offset = (0, 0.6): |r_d|^2 = 0.02 c^2 - 0.12 c + 0.36 with c = cos 2t,
     above REACH^2 = 0.36 exactly when c < 0: first at t* = pi/4. The path check
-    samples every CHECK_SPACING, so it reports the first grid time past t*."""
+    reports the first time past t*, to CHECK_RESOLUTION."""
     _forbid_solver(monkeypatch)
     scenario = paper_scenario.with_overrides({"desired.offset": [0.0, 0.6]})
     t_star = np.pi / 4
@@ -422,7 +423,7 @@ def test_leaving_the_workspace_is_found_before_simulating(paper_scenario, monkey
     with pytest.raises(WorkspaceError, match="leaves the workspace") as info:
         simulate(scenario)
     t_msg = float(re.search(r"at t = ([0-9.e+-]+) s", str(info.value)).group(1))
-    assert t_star <= t_msg <= t_star + CHECK_SPACING + 1e-9
+    assert t_star <= t_msg <= t_star + CHECK_RESOLUTION + 1e-9
 
 
 def test_start_outside_the_workspace(paper_scenario, monkeypatch):
@@ -471,7 +472,7 @@ def test_crossing_a_singularity_is_found_before_simulating(paper_scenario, monke
     with pytest.raises(SingularConfigurationError, match="crosses a singularity") as info:
         simulate(problem)
     t_msg = float(re.search(r"at t = ([0-9.e+-]+) s", str(info.value)).group(1))
-    assert t_star <= t_msg <= t_star + CHECK_SPACING + 1e-9
+    assert t_star <= t_msg <= t_star + CHECK_RESOLUTION + 1e-9
 
 
 # ------------------------------------------------------------ failures mid-run
