@@ -60,13 +60,17 @@ def step_latency_us(calls: int) -> float:
     return statistics.median(samples) / 1e3
 
 
-def median_wall(fn, repeats: int) -> tuple[float, object]:
-    times, out = [], None
+def median_walls(functions, repeats: int) -> list[tuple[float, object]]:
+    """Median wall time [s] and last output of each function, the calls
+    interleaved so that drifting machine load affects all of them alike."""
+    times: list[list[float]] = [[] for _ in functions]
+    outputs: list[object] = [None] * len(functions)
     for _ in range(repeats):
-        start = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times), out
+        for i, fn in enumerate(functions):
+            start = time.perf_counter()
+            outputs[i] = fn()
+            times[i].append(time.perf_counter() - start)
+    return [(statistics.median(ts), out) for ts, out in zip(times, outputs, strict=True)]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -81,16 +85,18 @@ def main(argv: list[str] | None = None) -> int:
     reference = simulate(scenario.with_overrides(tight))
 
     latency = step_latency_us(args.calls)
-    wall, result = median_wall(lambda: simulate(scenario), args.repeats)
-    error = float(np.max(np.abs(result.r - reference.r)))
-
+    error = float(np.max(np.abs(simulate(scenario).r - reference.r)))
     for rtol, atol in TOLERANCE_LADDER:
         plain_run = plain_numpy.run(horizon=horizon, rtol=rtol, atol=atol)
         plain_error = float(np.max(np.abs(plain_run.r - reference.r)))
         if plain_error <= error * 1.01:  # as accurate, up to rounding
             break
-    plain_wall, plain_run = median_wall(
-        lambda: plain_numpy.run(horizon=horizon, rtol=rtol, atol=atol), args.repeats
+    (wall, result), (plain_wall, plain_run) = median_walls(
+        [
+            lambda: simulate(scenario),
+            lambda: plain_numpy.run(horizon=horizon, rtol=rtol, atol=atol),
+        ],
+        args.repeats,
     )
 
     print(f"controller step latency (median of {args.calls}): {latency:8.1f} us   (target <= 20)")
