@@ -506,6 +506,7 @@ def _run_sampled(loop: _ClosedLoop, y0: np.ndarray):
             method=opts.method,
             rtol=opts.rtol,
             atol=opts.atol,
+            first_step=(t_k + T) - t_k,  # the hold: no initial-step search (still error-controlled)
         )
         nfev += sol.nfev
         if sol.status != 0 or not np.all(np.isfinite(sol.y[:, -1])):
