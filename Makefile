@@ -31,8 +31,9 @@ format: $(STAMP)
 	$(BIN)/ruff format .
 	$(BIN)/ruff check --fix .
 
+# out/paper is a build folder: regenerate it.
 paper: $(STAMP)
-	$(BIN)/impedance paper --out out/paper
+	$(BIN)/impedance paper --out out/paper --force
 
 lab: $(STAMP)
 	$(BIN)/jupyter lab --ip=127.0.0.1 --notebook-dir=notebooks
