@@ -324,10 +324,6 @@ class RobotModel:
             and self._model == other._model
         )
 
-    def create_data(self) -> pin.Data:
-        """A new ``pinocchio.Data`` for this model (for callers running Pinocchio directly)."""
-        return self._model.createData()
-
     # ---------------------------------------------------------------- validation
     def check_q(self, q, name: str = "q [rad]") -> np.ndarray:
         """``q`` as a new finite vector of length n, or :class:`InvalidInputError`."""

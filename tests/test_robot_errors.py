@@ -373,3 +373,18 @@ def test_errors_share_the_base_class():
     ):
         assert issubclass(error, ImpedanceError)
     assert issubclass(InvalidInputError, ValueError)
+
+
+def test_same_robot_tells_equal_models_from_different_ones(paper_arm):
+    """same_robot lets the simulator compute shared kinematics once: it must be
+    true only when every value the two models compute is the same."""
+    from impedance.mismatch import perturbed_model
+
+    assert paper_arm.same_robot(RobotModel.paper_arm())
+    assert paper_arm.same_robot(perturbed_model(paper_arm))  # the identity perturbation
+    assert not paper_arm.same_robot(perturbed_model(paper_arm, mass_scale=1.1))
+    assert not paper_arm.same_robot(perturbed_model(paper_arm, payload=0.01))
+    assert not paper_arm.same_robot(RobotModel.paper_arm(gravity=(0.0, -9.0, 0.0)))
+    assert not paper_arm.same_robot(
+        RobotModel.from_urdf(urdf_dir() / PAPER_URDF, "link2", ("x", "y"), (0.0, -9.81, 0.0))
+    )
