@@ -8,9 +8,11 @@ Prints, measured in one run on this machine:
    default accuracy, outputs included (``impedance.simulate.simulate``), median
    of several runs;
 3. in the same run, the time of the plain closed-form NumPy implementation
-   (``benchmarks/plain_numpy.py``) integrated with ``solve_ivp`` at the
-   loosest tolerance of a ladder that makes it at least as accurate as the
-   package (tip position against a tight reference), and the ratio.
+   (``benchmarks/plain_numpy.py``) integrated with ``solve_ivp``, with RK45
+   and with LSODA, each at the loosest tolerance of a ladder that makes it at
+   least as accurate as the package (tip position against a tight DOP853
+   reference), on the package's output grid; the ratio is taken to the faster
+   of the two.
 
 Usage: ``make bench`` or ``.venv/bin/python benchmarks/bench_paper.py [--repeats N]``.
 Timings on a shared machine are noisy: compare medians and ratios of one run.
@@ -33,7 +35,16 @@ import plain_numpy
 from impedance.scenario import load_scenario
 from impedance.simulate import simulate
 
-TOLERANCE_LADDER = ((3e-6, 1e-9), (1e-6, 3e-10), (3e-7, 1e-10), (1e-7, 3e-11), (3e-8, 1e-11))
+TOLERANCE_LADDER = (
+    (3e-6, 1e-9),
+    (1e-6, 3e-10),
+    (3e-7, 1e-10),
+    (1e-7, 3e-11),
+    (3e-8, 1e-11),
+    (1e-8, 3e-12),
+    (3e-9, 1e-12),
+)
+PLAIN_METHODS = ("RK45", "LSODA")
 
 
 def step_latency_us(calls: int) -> float:
@@ -80,37 +91,48 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
 
     scenario = load_scenario("paper")
-    horizon = scenario["simulation.horizon"]
-    tight = {"simulation.rtol": 3e-12, "simulation.atol": 1e-14}
+    horizon, dt = scenario["simulation.horizon"], scenario["simulation.sample_period"]
+    tight = {"simulation.method": "DOP853", "simulation.rtol": 3e-12, "simulation.atol": 1e-14}
     reference = simulate(scenario.with_overrides(tight))
 
     latency = step_latency_us(args.calls)
     error = float(np.max(np.abs(simulate(scenario).r - reference.r)))
-    for rtol, atol in TOLERANCE_LADDER:
-        plain_run = plain_numpy.run(horizon=horizon, rtol=rtol, atol=atol)
-        plain_error = float(np.max(np.abs(plain_run.r - reference.r)))
-        if plain_error <= error * 1.01:  # as accurate, up to rounding
-            break
-    (wall, result), (plain_wall, plain_run) = median_walls(
-        [
-            lambda: simulate(scenario),
-            lambda: plain_numpy.run(horizon=horizon, rtol=rtol, atol=atol),
-        ],
+    plain = {}  # method -> (rtol, atol, tip error)
+    for method in PLAIN_METHODS:
+        for rtol, atol in TOLERANCE_LADDER:
+            run = plain_numpy.run(horizon=horizon, dt=dt, rtol=rtol, atol=atol, method=method)
+            plain_error = float(np.max(np.abs(run.r - reference.r)))
+            if plain_error <= error * 1.01:  # as accurate, up to rounding
+                break
+        plain[method] = (rtol, atol, plain_error)
+
+    def plain_run(method: str):
+        rtol, atol, _ = plain[method]
+        return lambda: plain_numpy.run(horizon=horizon, dt=dt, rtol=rtol, atol=atol, method=method)
+
+    timed = median_walls(
+        [lambda: simulate(scenario), *(plain_run(method) for method in PLAIN_METHODS)],
         args.repeats,
     )
+    (wall, result), plain_timed = timed[0], dict(zip(PLAIN_METHODS, timed[1:], strict=True))
 
     print(f"controller step latency (median of {args.calls}): {latency:8.1f} us   (target <= 20)")
     print(
-        f"paper scenario, {horizon:g} s, default accuracy, outputs included:\n"
-        f"  impedance (Pinocchio):  {wall:7.3f} s  real-time factor {horizon / wall:6.1f}  "
-        f"nfev {result.stats['nfev']}  tip error {error:.1e} m   (target <= 0.15 s)"
+        f"paper scenario, {horizon:g} s, default accuracy, outputs included "
+        f"({len(result.t)} samples, every {dt * 1e3:g} ms):\n"
+        f"  impedance (Pinocchio):   {wall:7.3f} s  real-time factor {horizon / wall:6.1f}  "
+        f"{result.stats['method']} nfev {result.stats['nfev']}  tip error {error:.1e} m   "
+        "(target <= 0.15 s)"
     )
-    print(
-        f"  plain closed-form NumPy: {plain_wall:7.3f} s  real-time factor "
-        f"{horizon / plain_wall:6.1f}  nfev {plain_run.nfev}  tip error {plain_error:.1e} m "
-        f"(rtol {rtol:g}, atol {atol:g})"
-    )
-    print(f"  ratio impedance / plain: {wall / plain_wall:5.2f}   (target <= 0.5)")
+    for method, (plain_wall, run) in plain_timed.items():
+        rtol, atol, plain_error = plain[method]
+        print(
+            f"  plain closed-form NumPy: {plain_wall:7.3f} s  real-time factor "
+            f"{horizon / plain_wall:6.1f}  {method} nfev {run.nfev}  tip error "
+            f"{plain_error:.1e} m (rtol {rtol:g}, atol {atol:g})"
+        )
+    fastest = min(plain_wall for plain_wall, _ in plain_timed.values())
+    print(f"  ratio impedance / fastest plain: {wall / fastest:5.2f}   (target <= 0.5)")
     return 0
 
 

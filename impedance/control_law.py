@@ -148,6 +148,7 @@ class TaskSpaceController(ABC):
         f: np.ndarray,
         reference: TrajectoryPoint,
         state: np.ndarray,
+        kinematics: tuple[np.ndarray, ...] | None = None,
     ) -> ControlOutput:
         """Joint torque, state derivative and diagnostics at one instant.
 
@@ -155,8 +156,10 @@ class TaskSpaceController(ABC):
         measured contact force on the tip, ``reference`` the desired
         ``(r_d, r_dot_d, r_ddot_d)`` at ``t`` [s], ``state`` the controller state.
         The laws are time-invariant: ``t`` enters only through ``reference``.
+        ``kinematics`` is the controller model's ``kinematics(q, dq)``, when
+        the caller has it already (the simulator shares it with an identical plant).
         """
-        r, r_dot, J, drift = self._model.kinematics(q, dq)
+        r, r_dot, J, drift = self._model.kinematics(q, dq) if kinematics is None else kinematics
         law = self.law(reference, r, r_dot, f, state)
         return ControlOutput(self._torque(q, dq, J, drift, law.u0, f), law.state_dot, law)
 

@@ -22,13 +22,17 @@ int varpi e_dot^T, int varpi e^T)`` (SPEC-NOTES): a flat vector of length
 
 :func:`adaptive_law` is the task-space part (eqs. 8, 21-23 and ``u_0``) as a
 plain function of arrays; it broadcasts over leading axes, so a whole run's
-diagnostics are recomputed from its states in one vectorised call.
+diagnostics are recomputed from its states in one call. Its arithmetic is one
+numba-compiled kernel written index by index (on 2 x 2 arrays NumPy's
+per-call overhead would be most of a step's cost); ``NUMBA_DISABLE_JIT=1``
+runs the same code as plain Python for debugging.
 """
 
 from __future__ import annotations
 
 from typing import NamedTuple
 
+import numba
 import numpy as np
 
 from .control_law import LawOutput, TaskSpaceController
@@ -98,27 +102,113 @@ def adaptive_law(
 
     ``reference`` holds ``r_d, r_dot_d, r_ddot_d``; ``r`` [m], ``r_dot`` [m/s]
     are the measured tip position and velocity; ``state`` is the flat
-    controller state. All broadcast over leading axes.
+    controller state. All broadcast over leading axes. Evaluated by the
+    compiled kernel :func:`_law_kernel` (one sample) or :func:`_law_rows` (a run).
     """
-    g = gains
-    m = g.dim
-    s = AdaptiveState.view(state, m)
-    e = reference.p - r
-    de = reference.v - r_dot
-    varpi = (e - s.e_m) @ g.P_1 + (de - s.de_m) @ g.P_2  # P_1^T xi + P_2^T xi_dot
-    outer_de = varpi[..., :, None] * de[..., None, :]  # varpi e_dot^T
-    outer_e = varpi[..., :, None] * e[..., None, :]  # varpi e^T
-    c_hat = g.c_hat0 - (s.int_varpi + varpi) @ g.Q_c.T  # (21)
-    A_hat = g.A_hat0 + g.Q_a @ (s.int_varpi_de + outer_de)  # (22)
-    B_hat = g.B_hat0 + g.Q_b @ (s.int_varpi_e + outer_e)  # (23)
-    u0 = reference.a + (A_hat @ de[..., None] + B_hat @ e[..., None])[..., 0] - c_hat
-    reference_model_dot = state[..., : 2 * m] @ g.M_x.T  # (8): d/dt [e_m, e_m_dot]
-    lead = e.shape[:-1]
-    state_dot = np.concatenate(
-        (reference_model_dot, varpi, outer_de.reshape(*lead, -1), outer_e.reshape(*lead, -1)),
-        axis=-1,
+    m = gains.dim
+    mats, c_hat0 = gains.law_parameters
+    p, v, a, r, r_dot, x = [
+        np.asarray(arg, dtype=float)
+        for arg in (reference.p, reference.v, reference.a, r, r_dot, state)
+    ]
+    if p.ndim == v.ndim == a.ndim == r.ndim == r_dot.ndim == x.ndim == 1:  # one sample
+        out = np.empty(_output_size(m))
+        _law_kernel(mats, c_hat0, p, v, a, r, r_dot, x, out)
+        return _unpack(out, x, m)
+    # A run: broadcast the leading axes, flatten them to rows, evaluate row by row.
+    lead = np.broadcast_shapes(*(arg.shape[:-1] for arg in (p, v, a, r, r_dot, x)))
+    rows = [
+        np.broadcast_to(arg, (*lead, arg.shape[-1])).reshape(-1, arg.shape[-1])
+        for arg in (p, v, a, r, r_dot, x)
+    ]
+    rows = [np.ascontiguousarray(row) for row in rows]
+    out = np.empty((len(rows[0]), _output_size(m)))
+    _law_rows(mats, c_hat0, *rows, out)
+    return _unpack(out.reshape(*lead, -1), rows[-1].reshape(*lead, -1), m)
+
+
+def _output_size(m: int) -> int:
+    """Length of the kernel's output: u_0, e, e_dot, varpi, A_hat, B_hat, c_hat, state_dot."""
+    return 5 * m + 2 * m * m + AdaptiveState.size(m)
+
+
+def _unpack(out: np.ndarray, state: np.ndarray, m: int) -> LawOutput:
+    """Named views into the kernel's output (..., 5m + 2m^2 + 3m + 2m^2) and the state."""
+    mm, square = m * m, (*out.shape[:-1], m, m)
+    return LawOutput(  # positional, in LawOutput's order (keywords cost a microsecond)
+        out[..., 0:m],  # u0
+        out[..., m : 2 * m],  # e
+        out[..., 2 * m : 3 * m],  # de
+        out[..., 3 * m : 4 * m],  # varpi
+        out[..., 4 * m : 4 * m + mm].reshape(square),  # A_hat
+        out[..., 4 * m + mm : 4 * m + 2 * mm].reshape(square),  # B_hat
+        out[..., 4 * m + 2 * mm : 5 * m + 2 * mm],  # c_hat
+        state[..., 0:m],  # e_m
+        state[..., m : 2 * m],  # de_m
+        out[..., 5 * m + 2 * mm :],  # state_dot
     )
-    return LawOutput(u0, e, de, varpi, A_hat, B_hat, c_hat, s.e_m, s.de_m, state_dot)
+
+
+@numba.njit(cache=True, nogil=True)
+def _law_kernel(mats, c_hat0, p_d, v_d, a_d, r, r_dot, x, out):
+    """One sample of the adaptive law, written out by index (compiled by numba:
+    on 2 x 2 arrays NumPy's per-call overhead is most of the cost).
+
+    ``mats`` is :attr:`AdaptiveGains.law_parameters`' stack ``(P_1, P_2, Q_a,
+    Q_b, Q_c, A_m, B_m, A_hat0, B_hat0)``; ``x`` the flat state (e_m, e_m_dot,
+    int varpi, int varpi e_dot^T, int varpi e^T); ``out`` receives u_0, e,
+    e_dot, varpi, A_hat, B_hat, c_hat (row-major) and the state derivative.
+    """
+    m = p_d.shape[0]
+    P_1, P_2, Q_a, Q_b, Q_c = mats[0], mats[1], mats[2], mats[3], mats[4]
+    A_m, B_m, A_0, B_0 = mats[5], mats[6], mats[7], mats[8]
+    e, de, varpi = out[m : 2 * m], out[2 * m : 3 * m], out[3 * m : 4 * m]
+    o_A, o_B, o_c, o_x = 4 * m, 4 * m + m * m, 4 * m + 2 * m * m, 5 * m + 2 * m * m
+    i_w, i_wde, i_we = 2 * m, 3 * m, 3 * m + m * m  # offsets of the integrals in x
+    for i in range(m):
+        e[i] = p_d[i] - r[i]
+        de[i] = v_d[i] - r_dot[i]
+    # varpi = P_1^T xi + P_2^T xi_dot, xi = e - e_m
+    for i in range(m):
+        w = 0.0
+        for j in range(m):
+            w += P_1[j, i] * (e[j] - x[j]) + P_2[j, i] * (de[j] - x[m + j])
+        varpi[i] = w
+    # The state derivative: (8) for (e_m, e_m_dot), then the integrands of (21)-(23).
+    for i in range(m):
+        out[o_x + i] = x[m + i]
+        acc = 0.0
+        for j in range(m):
+            acc -= A_m[i, j] * x[m + j] + B_m[i, j] * x[j]
+        out[o_x + m + i] = acc
+        out[o_x + i_w + i] = varpi[i]
+        for k in range(m):
+            out[o_x + i_wde + i * m + k] = varpi[i] * de[k]  # varpi e_dot^T
+            out[o_x + i_we + i * m + k] = varpi[i] * e[k]  # varpi e^T
+    for i in range(m):
+        # (21): c_hat = c_hat(0) - Q_c (int varpi + varpi)
+        c = c_hat0[i]
+        for j in range(m):
+            c -= Q_c[i, j] * (x[i_w + j] + varpi[j])
+        out[o_c + i] = c
+        u0 = a_d[i] - c
+        for k in range(m):
+            # (22), (23): A_hat = A_hat(0) + Q_a (int varpi e_dot^T + varpi e_dot^T), B_hat alike
+            a_ik, b_ik = A_0[i, k], B_0[i, k]
+            for j in range(m):
+                a_ik += Q_a[i, j] * (x[i_wde + j * m + k] + varpi[j] * de[k])
+                b_ik += Q_b[i, j] * (x[i_we + j * m + k] + varpi[j] * e[k])
+            out[o_A + i * m + k] = a_ik
+            out[o_B + i * m + k] = b_ik
+            u0 += a_ik * de[k] + b_ik * e[k]
+        out[i] = u0  # u_0 = r_ddot_d + A_hat e_dot + B_hat e - c_hat
+
+
+@numba.njit(cache=True, nogil=True)
+def _law_rows(mats, c_hat0, p_d, v_d, a_d, r, r_dot, x, out):
+    """:func:`_law_kernel` on every row of (N, .) arrays."""
+    for n in range(out.shape[0]):
+        _law_kernel(mats, c_hat0, p_d[n], v_d[n], a_d[n], r[n], r_dot[n], x[n], out[n])
 
 
 class AdaptiveImpedanceController(TaskSpaceController):

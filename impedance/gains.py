@@ -9,12 +9,14 @@ import numpy as np
 
 from ._validate import as_matrix, as_vector, check_positive_definite, readonly
 from .errors import GainsError
-from .lyapunov import LyapunovDesign, error_state_matrix, recover_Q
+from .lyapunov import LyapunovDesign, recover_Q
 
 __all__ = ["AdaptiveGains"]
 
 _MATRIX_FIELDS = ("Q_a", "Q_b", "Q_c", "A_m", "B_m", "P_1", "P_2", "A_hat0", "B_hat0")
 """Fields that are m x m matrices (P_0, optional, is checked by recover_Q)."""
+_LAW_STACK = ("P_1", "P_2", "Q_a", "Q_b", "Q_c", "A_m", "B_m", "A_hat0", "B_hat0")
+"""The matrices the compiled adaptive law reads, in its order."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -57,8 +59,9 @@ class AdaptiveGains:
     :func:`~impedance.lyapunov.recover_Q`). Give the ``P_0`` of a
     :func:`~impedance.lyapunov.design_from_Q` design to accept any such design.
     Always a matrix after construction."""
-    M_x: np.ndarray = field(init=False, repr=False)
-    """Derived: ``[[0, I], [-B_m, -A_m]]``, the state matrix of eqs. (8) and (10)."""
+    law_parameters: tuple[np.ndarray, np.ndarray] = field(init=False, repr=False)
+    """Derived, for the compiled law: the stack ``(P_1, P_2, Q_a, Q_b, Q_c, A_m,
+    B_m, A_hat0, B_hat0)``, (9, m, m), and ``c_hat0``."""
 
     def __post_init__(self) -> None:
         if np.ndim(self.c_hat0) != 1:
@@ -80,7 +83,8 @@ class AdaptiveGains:
             check_positive_definite(getattr(self, name), name, symmetric=False, error=GainsError)
         design = recover_Q(self.A_m, self.B_m, self.P_1, self.P_2, self.P_0)
         object.__setattr__(self, "P_0", readonly(design.P_0.copy()))
-        object.__setattr__(self, "M_x", readonly(error_state_matrix(self.A_m, self.B_m)))
+        stack = np.stack([getattr(self, name) for name in _LAW_STACK])
+        object.__setattr__(self, "law_parameters", (readonly(stack), self.c_hat0))
 
     @classmethod
     def create(cls, dim: int, **values: Any) -> AdaptiveGains:

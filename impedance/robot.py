@@ -25,12 +25,15 @@ give each thread or process its own (it pickles by rebuilding).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
+from scipy.linalg.lapack import dgesdd as _dgesdd
+from scipy.linalg.lapack import dgesv as _dgesv
 
 from ._validate import as_vector
 from .errors import (
@@ -129,9 +132,17 @@ def operational_space(
     )
 
 
+def singular_values(J: np.ndarray) -> np.ndarray:
+    """Singular values of ``J``, descending; NaN when the decomposition fails.
+    LAPACK's ``dgesdd`` directly: on small matrices ``numpy.linalg.svd``'s
+    wrapper costs more than the decomposition (this runs once per solver step)."""
+    _, sigma, _, info = _dgesdd(J, compute_uv=0)
+    return sigma if info == 0 else np.full(min(J.shape), np.nan)
+
+
 def check_invertible(J: np.ndarray, q: np.ndarray, *, max_condition: float = 1e6) -> float:
     """The condition number of square ``J`` at ``q``; raise when it exceeds ``max_condition``."""
-    sigma = np.linalg.svd(J, compute_uv=False)
+    sigma = singular_values(J)
     condition = float(sigma[0] / sigma[-1]) if sigma[-1] > 0.0 else float("inf")
     if not condition <= max_condition:
         raise SingularConfigurationError(
@@ -202,6 +213,8 @@ class RobotModel:
         self._frame_name = frame
         self._frame_id = model.getFrameId(frame)
         self._rows = np.array([_AXIS_INDEX[a] for a in self._axes])
+        self._zero_v = np.zeros(model.nv)
+        self._zero_v.flags.writeable = False
         self._max_condition = float(max_condition)
         self._name = name or model.name
 
@@ -371,9 +384,8 @@ class RobotModel:
         acceleration. No validation: the caller passes float arrays of length n.
         """
         model, data, fid, rows = self._model, self._data, self._frame_id, self._rows
-        pin.forwardKinematics(model, data, q, dq, np.zeros(model.nv))
-        pin.updateFramePlacement(model, data, fid)
-        r = data.oMf[fid].translation[rows]
+        pin.forwardKinematics(model, data, q, dq, self._zero_v)
+        r = pin.updateFramePlacement(model, data, fid).translation[rows]
         drift = pin.getFrameClassicalAcceleration(model, data, fid, _LWA).linear[rows]
         J = pin.computeFrameJacobian(model, data, q, fid, _LWA)[rows]
         return r, J @ dq, J, drift
@@ -392,8 +404,7 @@ class RobotModel:
         """``(r, J)`` at ``q`` in one pass. No validation (hot path)."""
         model, data, fid = self._model, self._data, self._frame_id
         J = pin.computeFrameJacobian(model, data, q, fid, _LWA)[self._rows]
-        pin.updateFramePlacement(model, data, fid)
-        return data.oMf[fid].translation[self._rows], J
+        return pin.updateFramePlacement(model, data, fid).translation[self._rows], J
 
     def _fk(self, q: np.ndarray) -> np.ndarray:
         pin.framesForwardKinematics(self._model, self._data, q)
@@ -426,7 +437,7 @@ class RobotModel:
     # -------------------------------------------------------------- singularity
     def condition_number(self, q) -> float:
         """2-norm condition number of ``J(q)`` (inf at a singularity)."""
-        sigma = np.linalg.svd(self.jacobian(q), compute_uv=False)
+        sigma = singular_values(self.jacobian(q))
         return float(sigma[0] / sigma[-1]) if sigma[-1] > 0.0 else float("inf")
 
     def manipulability(self, q) -> float:
@@ -494,12 +505,17 @@ class RobotModel:
         for _ in range(max_iter):
             r, J = self.position_and_jacobian(q)
             err = target - r
-            if float(np.linalg.norm(err)) <= tol:
+            if math.sqrt(err @ err) <= tol:
                 break
-            step = np.linalg.solve(J.T @ J + regulariser, J.T @ err)
-            q += np.clip(step, -0.5, 0.5)
+            # Damped Gauss-Newton, each joint's step clipped to 0.5 rad (LAPACK
+            # directly: this runs at every point of a trajectory check).
+            step, info = _dgesv(J.T @ J + regulariser, J.T @ err)[2:]
+            if info != 0:
+                break
+            q += np.maximum(np.minimum(step, 0.5), -0.5)
         q = np.mod(q + np.pi, 2.0 * np.pi) - np.pi
-        return q, float(np.linalg.norm(target - self._fk(q)))
+        err = target - self._fk(q)
+        return q, math.sqrt(err @ err)
 
 
 def _check_task_axes(task_axes: Sequence[str], n: int) -> tuple[str, ...]:

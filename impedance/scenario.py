@@ -26,6 +26,7 @@ from typing import Any
 from .errors import ImpedanceError, InvalidInputError, ScenarioError
 from .resources import scenario_dir, urdf_dir
 from .sensor import SensorModel
+from .simulate import METHODS, Problem
 
 __all__ = ["CONTROLLERS", "SCHEMA", "Scenario", "list_scenarios", "load_scenario", "parse_value"]
 
@@ -197,12 +198,12 @@ SCHEMA: dict[str, Any] = {
     },
     "simulation": {
         "horizon": Key(_number(0.0, strict_lo=True), 10.0, "[s]"),
-        "sample_period": Key(_number(0.0, strict_lo=True), 1e-3, "result sampling [s]"),
+        "sample_period": Key(_number(0.0, strict_lo=True), 5e-3, "result sampling [s]"),
         "mode": Key(_choice("continuous", "sampled"), "continuous", "controller timing"),
         "control_period": Key(_number(0.0, strict_lo=True), 1e-3, "sampled mode [s]"),
-        "method": Key(_choice("RK45", "DOP853", "Radau", "LSODA", "BDF"), "RK45", "solve_ivp"),
-        "rtol": Key(_number(0.0, strict_lo=True), 3e-6, "relative tolerance"),
-        "atol": Key(_number(0.0, strict_lo=True), 1e-9, "absolute tolerance"),
+        "method": Key(_choice(*METHODS), "auto", "solve_ivp method, or auto"),
+        "rtol": Key(_number(0.0, strict_lo=True), 3e-8, "relative tolerance"),
+        "atol": Key(_number(0.0, strict_lo=True), 1e-10, "absolute tolerance"),
     },
 }
 
@@ -306,8 +307,6 @@ class Scenario:
 
     def build(self):
         """The objects this scenario describes (see :class:`impedance.simulate.Problem`)."""
-        from .simulate import Problem
-
         try:
             return Problem.from_scenario(self)
         except ScenarioError:

@@ -58,11 +58,15 @@ from .errors import (
 from .gains import AdaptiveGains
 from .mismatch import perturbed_model
 from .result import SimulationResult
-from .robot import RobotModel, check_invertible
+from .robot import RobotModel, check_invertible, singular_values
 from .sensor import Reading, SensorModel
 from .trajectory import CosineTrajectory, Trajectory
 
 __all__ = ["Problem", "SimulationOptions", "check_trajectory", "simulate"]
+
+
+METHODS = ("auto", "RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
+"""``simulation.method`` values: ``"auto"`` or a :func:`scipy.integrate.solve_ivp` method."""
 
 
 @dataclass(frozen=True)
@@ -71,18 +75,24 @@ class SimulationOptions:
 
     horizon: float = 10.0
     """End time [s] (the run starts at 0)."""
-    sample_period: float = 1e-3
-    """Spacing of the result's samples [s]."""
+    sample_period: float = 5e-3
+    """Spacing of the result's samples [s]. 200 Hz resolves the paper's signals
+    (the fastest, the 5 rad/s disturbance, gets 250 samples a period); each
+    sample costs one kinematics and one RNEA pass to reconstruct."""
     mode: str = "continuous"
     """``"continuous"`` or ``"sampled"`` (zero-order hold at ``control_period``)."""
     control_period: float = 1e-3
     """Controller period in sampled mode [s]."""
-    method: str = "RK45"
-    """A :func:`scipy.integrate.solve_ivp` method."""
-    rtol: float = 3e-6
-    """Relative tolerance; with ``atol`` it keeps the paper run's tip position
+    method: str = "auto"
+    """A :func:`scipy.integrate.solve_ivp` method, or ``"auto"``: ``"LSODA"`` in
+    continuous mode (it switches to a stiff method when large adaptation gains
+    make the loop stiff, and took a third fewer evaluations than RK45 on the
+    paper run), ``"RK45"`` in sampled mode (restarted at every hold interval,
+    where a one-step method needs a single step). See :meth:`solver`."""
+    rtol: float = 3e-8
+    """Relative tolerance; with ``atol`` it keeps the paper runs' tip positions
     within 1e-7 m of a 100x tighter solution (tested)."""
-    atol: float = 1e-9
+    atol: float = 1e-10
 
     def __post_init__(self) -> None:
         for name in ("horizon", "sample_period", "control_period", "rtol", "atol"):
@@ -92,6 +102,10 @@ class SimulationOptions:
         if self.mode not in ("continuous", "sampled"):
             raise InvalidInputError(
                 f"simulation.mode must be 'continuous' or 'sampled', got {self.mode!r}"
+            )
+        if self.method not in METHODS:
+            raise InvalidInputError(
+                f"simulation.method must be one of {list(METHODS)}, got {self.method!r}"
             )
         if self.sample_period > self.horizon:
             raise InvalidInputError(
@@ -106,6 +120,12 @@ class SimulationOptions:
                     f"({self.sample_period} s) must be a whole multiple of control_period "
                     f"({self.control_period} s)"
                 )
+
+    def solver(self) -> str:
+        """The :func:`~scipy.integrate.solve_ivp` method used (``"auto"`` resolved)."""
+        if self.method != "auto":
+            return self.method
+        return "LSODA" if self.mode == "continuous" else "RK45"
 
     def sample_times(self) -> np.ndarray:
         """The result's time grid [s]: 0, sample_period, ..., horizon."""
@@ -264,7 +284,10 @@ def check_trajectory(
     path = np.empty((len(times), model.nq))
     q = None
     for k, t in enumerate(times):
-        q_next, problem = _path_point(model, trajectory, float(t), elbow, q)
+        guess = q
+        if k > 1:  # linear extrapolation (angles wrapped): Newton then needs fewer steps
+            guess = q + (np.mod(q - path[k - 2] + np.pi, 2.0 * np.pi) - np.pi)
+        q_next, problem = _path_point(model, trajectory, float(t), elbow, guess)
         if problem is not None:
             if k > 0:  # bisect (t_good, t_bad] with continuation from the good side
                 good, bad = float(times[k - 1]), float(t)
@@ -315,6 +338,14 @@ class _ClosedLoop:
         self.p = problem
         self.n = problem.plant.nq
         self.errors: list[str] = []
+        self.shared_kinematics = problem.plant.same_robot(problem.controller.model)
+        """Plant and controller models are identical: one kinematics pass serves both."""
+        self.undisturbed = isinstance(problem.disturbance, NoDisturbance)
+        # The right-hand side's callees, bound once (it runs thousands of times a run).
+        self._kinematics = problem.controller.model.kinematics
+        self._contact_force = problem.contact.force
+        self._reference = problem.desired.evaluate
+        self._compute = problem.controller.compute
 
     def split(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         n = self.n
@@ -324,7 +355,8 @@ class _ClosedLoop:
         self, t: float, q: np.ndarray, dq: np.ndarray, tau: np.ndarray, J, f
     ) -> np.ndarray:
         """Eq. (1) with ``f + f_tilde`` on the tip (ABA)."""
-        return self.p.plant.aba(q, dq, tau + J.T @ (f + self.p.disturbance.force(t)))
+        f_tip = f if self.undisturbed else f + self.p.disturbance.force(t)
+        return self.p.plant.aba(q, dq, tau + J.T @ f_tip)
 
     def contact(self, t: float, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Plant tip Jacobian and contact force f = K_e (r_e(t) - r) (eq. 5)."""
@@ -333,10 +365,16 @@ class _ClosedLoop:
 
     def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
         """Continuous mode: d/dt [q, q_dot, x_c]."""
-        q, dq, xc = self.split(y)
-        J, f = self.contact(t, q)
+        n = self.n
+        q, dq, xc = y[:n], y[n : 2 * n], y[2 * n :]
+        if self.shared_kinematics:
+            kinematics = self._kinematics(q, dq)
+            J, f = kinematics[2], self._contact_force(t, kinematics[0])
+        else:
+            kinematics = None
+            J, f = self.contact(t, q)
         try:
-            out = self.p.controller.compute(t, q, dq, f, self.p.desired.evaluate(t), xc)
+            out = self._compute(t, q, dq, f, self._reference(t), xc, kinematics)
         except ImpedanceError as exc:
             if not self.errors:
                 self.errors.append(f"at t = {t:.6g} s: {exc}")
@@ -356,7 +394,7 @@ class _ClosedLoop:
 
     def singularity_event(self, t: float, y: np.ndarray) -> float:
         """Crosses zero when cond(J) exceeds the plant's ``max_condition``."""
-        sigma = np.linalg.svd(self.p.plant.position_and_jacobian(y[: self.n])[1], compute_uv=False)
+        sigma = singular_values(self.p.plant.position_and_jacobian(y[: self.n])[1])
         return float(sigma[-1] / sigma[0] - 1.0 / self.p.plant.max_condition)
 
 
@@ -426,7 +464,7 @@ def _run_continuous(loop: _ClosedLoop, y0: np.ndarray):
         loop.rhs,
         (0.0, grid[-1]),
         y0,
-        method=opts.method,
+        method=opts.solver(),
         t_eval=grid,
         rtol=opts.rtol,
         atol=opts.atol,
@@ -434,7 +472,7 @@ def _run_continuous(loop: _ClosedLoop, y0: np.ndarray):
     )
     stats = {
         "mode": "continuous",
-        "method": opts.method,
+        "method": opts.solver(),
         "rtol": opts.rtol,
         "atol": opts.atol,
         "nfev": int(sol.nfev),
@@ -503,7 +541,7 @@ def _run_sampled(loop: _ClosedLoop, y0: np.ndarray):
             loop.plant_rhs(out.tau),
             (t_k, t_k + T),
             x[: 2 * n],
-            method=opts.method,
+            method=opts.solver(),
             rtol=opts.rtol,
             atol=opts.atol,
             first_step=(t_k + T) - t_k,  # the hold: no initial-step search (still error-controlled)
@@ -516,7 +554,7 @@ def _run_sampled(loop: _ClosedLoop, y0: np.ndarray):
     t = np.arange(len(records)) * opts.sample_period
     stats = {
         "mode": "sampled",
-        "method": opts.method,
+        "method": opts.solver(),
         "rtol": opts.rtol,
         "atol": opts.atol,
         "control_period": T,

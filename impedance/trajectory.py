@@ -17,6 +17,7 @@ Section 5 of the paper (with the SPEC-NOTES reading):
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import NamedTuple, Protocol, runtime_checkable
@@ -70,6 +71,9 @@ class CosineTrajectory:
     phase: np.ndarray | float = 0.0
     _rates: tuple[np.ndarray, np.ndarray] = field(init=False, repr=False)
     """``-amplitude omega`` and ``-amplitude omega^2``, the derivatives' factors."""
+    _common_angle: tuple[bool, float, float] = field(init=False, repr=False)
+    """``(True, omega, phase)`` when every axis shares them (the angle is then one
+    float and a point costs four array operations), else ``(False, 0, 0)``."""
 
     def __post_init__(self) -> None:
         offset = np.atleast_1d(np.asarray(self.offset, dtype=float))
@@ -80,19 +84,27 @@ class CosineTrajectory:
             object.__setattr__(self, name, readonly(as_vector(value, m, f"trajectory {name}")))
         velocity = readonly(-self.amplitude * self.omega)
         object.__setattr__(self, "_rates", (velocity, readonly(velocity * self.omega)))
+        common = bool(np.all(self.omega == self.omega[0]) and np.all(self.phase == self.phase[0]))
+        angle = (float(self.omega[0]), float(self.phase[0])) if common else (0.0, 0.0)
+        object.__setattr__(self, "_common_angle", (common, *angle))
 
     @property
     def dim(self) -> int:
         return self.offset.shape[0]
 
     def evaluate(self, t: float | np.ndarray) -> TrajectoryPoint:
-        if not isinstance(t, float):  # arrays of times: one row per time
-            t = np.asarray(t, dtype=float)[..., None]
-        angle = self.omega * t + self.phase
-        cos = np.cos(angle)
+        common, omega, phase = self._common_angle
+        if isinstance(t, float) and common:  # the simulator's hot path
+            angle = omega * t + phase
+            cos, sin = math.cos(angle), math.sin(angle)
+        else:  # per-axis angles; arrays of times give one row per time
+            if not isinstance(t, float):
+                t = np.asarray(t, dtype=float)[..., None]
+            angle = self.omega * t + self.phase
+            cos, sin = np.cos(angle), np.sin(angle)
         velocity, acceleration = self._rates
         return TrajectoryPoint(
-            p=self.offset + self.amplitude * cos, v=velocity * np.sin(angle), a=acceleration * cos
+            self.offset + self.amplitude * cos, velocity * sin, acceleration * cos
         )
 
     def as_dict(self) -> dict:

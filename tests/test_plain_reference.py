@@ -21,15 +21,25 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 
 import plain_numpy
 
+from impedance.scenario import load_scenario
 from impedance.simulate import simulate
+
+SOLVER = {"simulation.method": "RK45", "simulation.rtol": 3e-6, "simulation.atol": 1e-9}
+"""A one-step method: its step sequence is a smooth function of the state, so
+round-off does not change it (LSODA's stiffness switching and finite-difference
+Jacobians can, which would blur the comparison to the solver's tolerance)."""
 
 
 @pytest.fixture(scope="module")
 def runs():
-    package = simulate("paper")
+    package = simulate(load_scenario("paper").with_overrides(SOLVER))
     opts = package.stats
     plain = plain_numpy.run(
-        horizon=10.0, rtol=opts["rtol"], atol=opts["atol"], method=opts["method"]
+        horizon=10.0,
+        dt=package.scenario["simulation"]["sample_period"],
+        rtol=opts["rtol"],
+        atol=opts["atol"],
+        method=opts["method"],
     )
     return package, plain
 

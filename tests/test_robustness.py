@@ -70,7 +70,7 @@ def test_zero_mismatch_noise_and_delay_reproduce_the_paper_run_exactly(mode, hor
     assert built.sensor.ideal
     machinery = simulate(built)
     plain = simulate(_by_hand(scenario.data))
-    assert machinery.n_samples == round(horizon / 1e-3) + 1
+    assert machinery.n_samples == round(horizon / scenario["simulation.sample_period"]) + 1
     _assert_identical(machinery, plain)
 
 

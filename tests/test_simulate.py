@@ -499,9 +499,15 @@ def short_problem(paper_scenario) -> Problem:
     return paper_scenario.with_overrides({"simulation.horizon": 1.0}).build()
 
 
-def _assert_partial(exc: SimulationError, t_bad: float, period: float) -> SimulationResult:
+SOLVER_STEP = 0.05
+"""[s] A bound on one continuous-mode solver step on these runs (LSODA's average
+about 12 ms on the paper run): a partial result ends at the last accepted step."""
+
+
+def _assert_partial(exc: SimulationError, t_bad: float, lag: float) -> SimulationResult:
+    """The partial result stops at most ``lag`` [s] before the first bad time."""
     assert exc.t_fail is not None
-    assert t_bad - 3 * period <= exc.t_fail <= t_bad
+    assert t_bad - lag <= exc.t_fail <= t_bad
     res = exc.result
     assert isinstance(res, SimulationResult)
     assert res.complete is False
@@ -518,7 +524,7 @@ def test_nan_mid_run_is_a_simulation_error(short_problem):
     with pytest.raises(SimulationError) as info:
         simulate(problem, check_path=False)
     # the right-hand side is NaN for t > 0.5: the last good sample is at or before 0.5
-    res = _assert_partial(info.value, 0.5, problem.options.sample_period)
+    res = _assert_partial(info.value, 0.5, SOLVER_STEP)
     assert f"{info.value.t_fail:.6g}" in str(info.value)
     # up to the failure the run is the undisturbed one
     ok = simulate(short_problem, check_path=False)
@@ -611,7 +617,7 @@ def test_callable_trajectory_nan_mid_run_is_a_simulation_error(short_problem):
     problem = dataclasses.replace(short_problem, desired=desired)
     with pytest.raises(SimulationError) as info:
         simulate(problem, check_path=False)
-    _assert_partial(info.value, 0.5, problem.options.sample_period)
+    _assert_partial(info.value, 0.5, SOLVER_STEP)
 
 
 @pytest.fixture(scope="module")
@@ -626,8 +632,9 @@ def test_singularity_mid_run_is_a_simulation_error(unstable_scenario):
         simulate(unstable_scenario)
     exc = info.value
     t_event = float(re.search(r"singularity at t = ([0-9.e+-]+) s", str(exc)).group(1))
-    res = _assert_partial(exc, t_event, 1e-3)
-    assert t_event - exc.t_fail < 1e-3 + 1e-9  # the last good sample is the one before
+    period = unstable_scenario["simulation.sample_period"]
+    res = _assert_partial(exc, t_event, 3 * period)
+    assert t_event - exc.t_fail < period + 1e-9  # the last good sample is the one before
     arm = RobotModel.paper_arm()
     cond = [arm.condition_number(q) for q in res.q[-5:]]
     assert np.all(np.diff(cond) > 0)  # heading into the singularity

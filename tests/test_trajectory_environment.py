@@ -40,12 +40,15 @@ def fd_tol(scale: float, d3: float, h: float = H) -> float:
     return 10.0 * (h * h / 6.0 * d3 + 4.0 * EPS * scale / h)
 
 
-def random_cosine(rng: np.random.Generator, m: int) -> CosineTrajectory:
+def random_cosine(rng: np.random.Generator, m: int, common: bool = False) -> CosineTrajectory:
+    """Per-axis frequencies and phases, or (``common``) one of each for all axes,
+    which CosineTrajectory evaluates at a scalar time by a separate code path."""
+    size = None if common else m
     return CosineTrajectory(
         offset=rng.uniform(-1.0, 1.0, m),
         amplitude=rng.uniform(-0.5, 0.5, m),
-        omega=rng.uniform(0.5, 5.0, m),
-        phase=rng.uniform(-np.pi, np.pi, m),
+        omega=rng.uniform(0.5, 5.0, size),
+        phase=rng.uniform(-np.pi, np.pi, size),
     )
 
 
@@ -72,9 +75,10 @@ def test_cosine_derivatives_match_central_differences(rng, m):
         assert np.max(np.abs(mid.v)) > 1e3 * np.max(tol_v)
 
 
-def test_cosine_closed_form(rng):
+@pytest.mark.parametrize("common", [False, True])
+def test_cosine_closed_form(rng, common):
     """The formulas themselves, against the definition written out per axis."""
-    traj = random_cosine(rng, 2)
+    traj = random_cosine(rng, 2, common)
     for t in rng.uniform(0.0, 10.0, 20):
         point = traj.evaluate(t)
         for i in range(2):
@@ -84,16 +88,20 @@ def test_cosine_closed_form(rng):
             assert point.a[i] == pytest.approx(-a * w * w * np.cos(w * t + ph), abs=1e-13)
 
 
-def test_cosine_vectorised_equals_scalar(rng):
-    traj = random_cosine(rng, 2)
+@pytest.mark.parametrize("common", [False, True])
+def test_cosine_vectorised_equals_scalar(rng, common):
+    """Equal up to the rounding of cos and sin (libm's scalar against NumPy's
+    vectorised ones differ by an ulp or so)."""
+    traj = random_cosine(rng, 2, common)
     t = rng.uniform(0.0, 10.0, 40)
     batch = traj.evaluate(t)
     assert batch.p.shape == batch.v.shape == batch.a.shape == (40, 2)
+    scale = np.abs(traj.offset) + np.abs(traj.amplitude) * (1.0 + traj.omega + traj.omega**2)
     for k, tk in enumerate(t):
         single = traj.evaluate(float(tk))
         assert single.p.shape == (2,)
         for field in range(3):
-            np.testing.assert_array_equal(batch[field][k], single[field])
+            assert np.all(np.abs(batch[field][k] - single[field]) <= 4 * EPS * scale)
     grid = traj.evaluate(t.reshape(8, 5))
     np.testing.assert_array_equal(grid.p.reshape(40, 2), batch.p)
 
