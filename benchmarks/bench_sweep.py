@@ -5,6 +5,10 @@ under a seeded band-limited disturbance, ``--runs`` seeds (default 64), run
 from scratch into a temporary folder once per worker count. Every run costs
 about the same, so the speed-up measures the executor, not load balance.
 Wall time includes starting the workers and writing the tables and figures.
+Before any timing, one run in this process loads what every later run reuses
+(NumPy, SciPy, Pinocchio, the compiled adaptive law, matplotlib), so that
+neither worker count pays those one-time costs for the other: forked workers
+inherit them.
 
     .venv/bin/python benchmarks/bench_sweep.py [--runs 64] [--workers 1,2] [--horizon 10]
 
@@ -45,6 +49,8 @@ def main(argv: list[str] | None = None) -> int:
         seeds=args.runs,
     )
     print(f"{plan.describe()}, paper.toml, horizon {args.horizon:g} s; {os.cpu_count()} CPUs")
+    with tempfile.TemporaryDirectory(prefix="bench-sweep-warmup-") as out:
+        run_sweep(plan_sweep("paper", {"simulation.horizon": [0.1]}), out)
     print(f"load average before: {os.getloadavg()[0]:.2f}")
     numbers = {}
     for workers in (int(w) for w in args.workers.split(",")):

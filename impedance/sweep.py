@@ -30,10 +30,13 @@ were in flight. The worker processes only compute; the parent writes.
     summary_<key>.png       every summary column against each grid key
     sweep.json              the plan: base scenario, grid, seeds, run ids
 
-Executors: ``"process"`` runs ``workers`` processes started with the
-``"spawn"`` method (Pinocchio objects are not fork-safe; each worker rebuilds
-its run from the scenario dict), or runs in this process when ``workers`` is
-1; ``"dask"`` submits to a ``dask.distributed`` scheduler at ``scheduler``
+Executors: ``"process"`` runs ``workers`` worker processes (each rebuilds its
+runs from their scenario dicts), or runs in this process when ``workers`` is
+1. Workers are forked from this process when it runs a single thread (they
+start at once, with the package and its compiled kernels already loaded), and
+otherwise from a fork server that imported the package once (forking a
+multi-threaded process, e.g. a Jupyter kernel, is unsafe); where neither
+exists, spawned; ``"dask"`` submits to a ``dask.distributed`` scheduler at ``scheduler``
 (``pip install 'impedance[dask]'``), or to a local cluster of ``workers``
 processes on 127.0.0.1 when no address is given.
 """
@@ -47,6 +50,7 @@ import math
 import multiprocessing
 import os
 import sys
+import threading
 import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -339,9 +343,22 @@ def _in_process(tasks: Sequence[RunTask]) -> Iterator[RunRecord]:
         yield execute(task)
 
 
+def _worker_context() -> multiprocessing.context.BaseContext:
+    """How worker processes start (see the module docstring): a spawned worker
+    spends about a second importing NumPy, SciPy, Pinocchio and numba, which
+    would be a tenth of a 64-run sweep."""
+    methods = multiprocessing.get_all_start_methods()
+    if "fork" in methods and threading.active_count() == 1:
+        return multiprocessing.get_context("fork")
+    if "forkserver" in methods:
+        context = multiprocessing.get_context("forkserver")
+        context.set_forkserver_preload(["impedance"])
+        return context
+    return multiprocessing.get_context("spawn")
+
+
 def _processes(tasks: Sequence[RunTask], workers: int) -> Iterator[RunRecord]:
-    context = multiprocessing.get_context("spawn")
-    pool = ProcessPoolExecutor(max_workers=workers, mp_context=context)
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=_worker_context())
     finished = False
     try:
         futures = [pool.submit(execute, task) for task in tasks]
@@ -574,13 +591,16 @@ def _is_number(value: Any) -> bool:
 
 
 def summary_figures(rows: Sequence[Mapping[str, Any]], keys: Sequence[str]) -> dict[str, Figure]:
-    """For each grid key, a figure of every :data:`~impedance.compare.SUMMARY_COLUMNS`
-    number against the key's values: one line per combination of the other
-    keys, the mean over seeds with a min-max band. Without grid keys, the
-    numbers against the seed. Incomplete runs are drawn hollow."""
+    """For each grid key that takes more than one value, a figure of every
+    :data:`~impedance.compare.SUMMARY_COLUMNS` number against the key's values:
+    one line per combination of the other keys, the mean over seeds with a
+    min-max band. Without such keys, the numbers against the seed (or, with no
+    seeds either, against the first key). Incomplete runs are drawn hollow."""
     from matplotlib.figure import Figure
 
-    keys = list(keys) or ["seed"]
+    varying = [k for k in keys if len({_canonical(row[k]) for row in rows}) > 1]
+    seeded = bool(rows) and "seed" in rows[0]
+    keys = varying or (["seed"] if seeded or not keys else list(keys)[:1])
     figures = {}
     for key in keys:
         others = [k for k in keys if k != key]

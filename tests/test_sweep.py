@@ -19,7 +19,7 @@ from impedance.cli import main
 from impedance.compare import summarise
 from impedance.scenario import load_scenario
 from impedance.simulate import simulate
-from impedance.sweep import parse_grid, plan_sweep, run_sweep, sweep
+from impedance.sweep import parse_grid, plan_sweep, run_sweep, summary_figures, sweep
 
 SHORT = {"simulation.horizon": 0.5}
 GRID = {"disturbance.kind": ["band_limited", "rotating"]}
@@ -284,3 +284,16 @@ def test_a_killed_sweep_resumes_without_recomputing(tmp_path):
     ]
     plan = json.loads((tmp_path / "sweep.json").read_text())
     assert plan["runs"] == [row["run_id"] for row in table]
+
+
+def test_summary_figures_only_for_keys_that_vary(serial):
+    """A key with one value would give a figure with one abscissa: it is left out,
+    and with no varying key the numbers are drawn against the seed."""
+    _, result = serial
+    rows = [{**row, "constant.key": 1.0} for row in result.rows]
+    figures = summary_figures(rows, ["disturbance.kind", "constant.key"])
+    assert list(figures) == ["disturbance_kind"]
+    one_kind = [row for row in rows if row["disturbance.kind"] == "band_limited"]
+    assert list(summary_figures(one_kind, ["disturbance.kind", "constant.key"])) == ["seed"]
+    unseeded = [{k: v for k, v in row.items() if k != "seed"} for row in one_kind[:1]]
+    assert list(summary_figures(unseeded, ["disturbance.kind"])) == ["disturbance_kind"]
