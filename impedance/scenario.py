@@ -202,7 +202,7 @@ SCHEMA: dict[str, Any] = {
         "mode": Key(_choice("continuous", "sampled"), "continuous", "controller timing"),
         "control_period": Key(_number(0.0, strict_lo=True), 1e-3, "sampled mode [s]"),
         "method": Key(_choice(*METHODS), "auto", "solve_ivp method, or auto"),
-        "rtol": Key(_number(0.0, strict_lo=True), 3e-8, "relative tolerance"),
+        "rtol": Key(_number(0.0, strict_lo=True), 5e-8, "relative tolerance"),
         "atol": Key(_number(0.0, strict_lo=True), 1e-10, "absolute tolerance"),
     },
 }

@@ -38,7 +38,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from .baselines import ClassicalImpedanceController, ForceTrackingImpedanceController
-from .control_law import TaskSpaceController
+from .control_law import Kinematics, TaskSpaceController
 from .controller import AdaptiveImpedanceController
 from .environment import (
     BandLimitedDisturbance,
@@ -60,13 +60,17 @@ from .mismatch import perturbed_model
 from .result import SimulationResult
 from .robot import RobotModel, check_invertible, singular_values
 from .sensor import Reading, SensorModel
-from .trajectory import CosineTrajectory, Trajectory
+from .trajectory import CosineTrajectory, Trajectory, TrajectoryPoint
 
-__all__ = ["Problem", "SimulationOptions", "check_trajectory", "simulate"]
+__all__ = ["ClosedLoop", "Problem", "SimulationOptions", "check_trajectory", "simulate"]
 
 
 METHODS = ("auto", "RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
 """``simulation.method`` values: ``"auto"`` or a :func:`scipy.integrate.solve_ivp` method."""
+IMPLICIT_METHODS = ("Radau", "BDF", "LSODA")
+"""Methods that use the right-hand side's Jacobian (:meth:`ClosedLoop.jacobian`)."""
+_FD_STEP = float(np.sqrt(np.finfo(float).eps))
+"""Relative forward-difference step of the Jacobian (about 1.5e-8)."""
 
 
 @dataclass(frozen=True)
@@ -89,7 +93,7 @@ class SimulationOptions:
     make the loop stiff, and took a third fewer evaluations than RK45 on the
     paper run), ``"RK45"`` in sampled mode (restarted at every hold interval,
     where a one-step method needs a single step). See :meth:`solver`."""
-    rtol: float = 3e-8
+    rtol: float = 5e-8
     """Relative tolerance; with ``atol`` it keeps the paper runs' tip positions
     within 1e-7 m of a 100x tighter solution (tested)."""
     atol: float = 1e-10
@@ -325,8 +329,10 @@ def _path_point(model: RobotModel, trajectory: Trajectory, t: float, elbow: int,
     return q, None
 
 
-class _ClosedLoop:
-    """The plant + environment + controller right-hand sides of one problem.
+class ClosedLoop:
+    """The plant + environment + controller right-hand sides of one problem:
+    :meth:`rhs` and :meth:`jacobian` of ``y = [q, q_dot, x_c]`` in continuous
+    mode (usable with any integrator), :meth:`plant_rhs` under a held torque.
 
     ``errors`` collects, for the failure message only, the package errors met
     at trial points (a trajectory returning NaN, an exactly singular J): the
@@ -382,6 +388,58 @@ class _ClosedLoop:
         ddq = self.plant_acceleration(t, q, dq, out.tau, J, f)
         return np.concatenate((dq, ddq, out.state_dot))
 
+    def jacobian(self, t: float, y: np.ndarray) -> np.ndarray:
+        """``d rhs / d y`` by forward differences, for the implicit solvers
+        (LSODA's stiff mode, BDF, Radau), which would otherwise difference the
+        right-hand side column by column themselves.
+
+        Each plant column (``q``, ``q_dot``) costs one right-hand side. The
+        controller-state columns share everything that does not depend on
+        ``x_c`` (kinematics, contact force, reference) and evaluate the
+        controller for all of them in one batched call; the laws here are
+        affine in ``x_c``, so those columns are exact up to rounding.
+        """
+        n, p = self.n, self.p
+        f0 = self.rhs(t, y)
+        size = len(y)
+        jac = np.empty((size, size))
+        for j in range(2 * n):
+            h = _FD_STEP * max(1.0, abs(y[j]))
+            shifted = y.copy()
+            shifted[j] += h
+            jac[:, j] = (self.rhs(t, shifted) - f0) / h
+        q, dq, xc = self.split(y)
+        k = len(xc)
+        if k == 0:
+            return jac
+        steps = _FD_STEP * np.maximum(1.0, np.abs(xc))
+        if self.shared_kinematics:
+            kinematics = self._kinematics(q, dq)
+            J, f = kinematics[2], self._contact_force(t, kinematics[0])
+        else:
+            kinematics = p.controller.model.kinematics(q, dq)
+            J, f = self.contact(t, q)
+
+        def rows(a: np.ndarray) -> np.ndarray:
+            return np.broadcast_to(a, (k, *np.shape(a)))
+
+        try:  # errors at trial points: as in rhs (recorded there), NaN for the solver
+            tau, law = p.controller.compute_batch(
+                rows(q),
+                rows(dq),
+                rows(f),
+                TrajectoryPoint(*(rows(a) for a in self._reference(t))),
+                xc + np.diag(steps),
+                Kinematics(*(rows(a) for a in kinematics)),
+            )
+        except ImpedanceError:
+            return np.full((size, size), np.nan)
+        ddq = np.array([self.plant_acceleration(t, q, dq, tau_i, J, f) for tau_i in tau])
+        jac[:n, 2 * n :] = 0.0  # d q / dt = q_dot
+        jac[n : 2 * n, 2 * n :] = (ddq - f0[n : 2 * n]).T / steps
+        jac[2 * n :, 2 * n :] = (law.state_dot - f0[2 * n :]).T / steps
+        return jac
+
     def plant_rhs(self, tau: np.ndarray) -> Callable[[float, np.ndarray], np.ndarray]:
         """Sampled mode: d/dt [q, q_dot] under a held torque."""
 
@@ -424,7 +482,7 @@ def simulate(problem, *, check_path: bool = True) -> SimulationResult:
     if check_path:
         check_times = np.arange(0.0, opts.horizon + 1e-12, max(0.05, opts.sample_period))
         check_trajectory(problem.plant, problem.desired, check_times, problem.elbow)
-    loop = _ClosedLoop(problem)
+    loop = ClosedLoop(problem)
     y0 = problem.initial_state()
     if opts.mode == "continuous":
         t, Y, stats, failure = _run_continuous(loop, y0)
@@ -451,7 +509,7 @@ def simulate(problem, *, check_path: bool = True) -> SimulationResult:
     return result
 
 
-def _run_continuous(loop: _ClosedLoop, y0: np.ndarray):
+def _run_continuous(loop: ClosedLoop, y0: np.ndarray):
     opts = loop.p.options
     grid = opts.sample_times()
 
@@ -460,15 +518,18 @@ def _run_continuous(loop: _ClosedLoop, y0: np.ndarray):
 
     event.terminal = True  # type: ignore[attr-defined]
     event.direction = -1  # type: ignore[attr-defined]
+    method = opts.solver()
+    implicit = {"jac": loop.jacobian} if method in IMPLICIT_METHODS else {}
     sol = solve_ivp(
         loop.rhs,
         (0.0, grid[-1]),
         y0,
-        method=opts.solver(),
+        method=method,
         t_eval=grid,
         rtol=opts.rtol,
         atol=opts.atol,
         events=event,
+        **implicit,
     )
     stats = {
         "mode": "continuous",
@@ -491,10 +552,13 @@ def _run_continuous(loop: _ClosedLoop, y0: np.ndarray):
     elif sol.status != 0:
         cause = f" ({loop.errors[0]})" if loop.errors else ""
         failure = f"the solver failed: {sol.message}{cause}"
-    return sol.t, sol.y.T, stats, failure
+    Y = sol.y.T
+    if len(Y):  # the known initial state, not its interpolant (LSODA's differs by rounding)
+        Y[0] = y0
+    return sol.t, Y, stats, failure
 
 
-def _run_sampled(loop: _ClosedLoop, y0: np.ndarray):
+def _run_sampled(loop: ClosedLoop, y0: np.ndarray):
     """The sampled-data loop. At each control instant ``t_k = k T`` the sensor
     (its state, :class:`~impedance.sensor.SensorState`, advanced here) reads the
     plant, the controller computes ``tau``, held over ``[t_k, t_k + T]`` while
@@ -574,7 +638,7 @@ def _run_sampled(loop: _ClosedLoop, y0: np.ndarray):
 
 
 def _assemble(
-    loop: _ClosedLoop,
+    loop: ClosedLoop,
     t: np.ndarray,
     Y: np.ndarray,
     stats: dict,

@@ -38,7 +38,7 @@ from impedance.errors import (
 from impedance.gains import AdaptiveGains
 from impedance.result import SimulationResult
 from impedance.scenario import list_scenarios, load_scenario
-from impedance.simulate import Problem, simulate
+from impedance.simulate import ClosedLoop, Problem, simulate
 from impedance.trajectory import (
     CallableTrajectory,
     CosineTrajectory,
@@ -780,3 +780,40 @@ def test_cli_bad_set(tmp_path, capsys, args, message):
 def test_cli_unknown_scenario(tmp_path, capsys):
     assert main(["run", "papr", "--out", str(tmp_path / "x")]) == 2
     assert "did you mean 'paper'" in capsys.readouterr().err
+
+
+# ------------------------------------------------------------ the solver's Jacobian
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [
+        {},
+        {"mismatch.mass_scale": 1.2, "mismatch.payload": 0.05, "disturbance.kind": "rotating"},
+        {"controller.kind": "classical"},
+        {"controller.kind": "force-tracking"},
+    ],
+    ids=["paper", "mismatch-disturbed", "classical", "force-tracking"],
+)
+def test_jacobian_matches_central_differences(rng, overrides):
+    """ClosedLoop.jacobian (forward differences, the controller-state columns in
+    one batched controller call) against central differences of ClosedLoop.rhs,
+    column by column, at seeded states near a run. Forward differences with a
+    1.5e-8 relative step err by ~1e-8 relative (step x curvature, rounding / step);
+    the tolerance, 1e-6 of the largest entry, is far below any wrong column (a
+    missing term or a misplaced block is of the order of the entries)."""
+    problem = load_scenario("paper").with_overrides({"simulation.horizon": 1.0, **overrides})
+    problem = problem.build()
+    loop = ClosedLoop(problem)
+    run = simulate(problem)
+    h = 1e-6
+    for k in rng.choice(len(run.t), 3, replace=False):
+        xc = problem.controller.initial_state(run.e[k], run.de[k])
+        y = np.concatenate([run.q[k], run.dq[k], xc + rng.uniform(-0.01, 0.01, xc.shape)])
+        t = float(run.t[k])
+        expected = np.column_stack(
+            [(loop.rhs(t, y + h * u) - loop.rhs(t, y - h * u)) / (2 * h) for u in np.eye(len(y))]
+        )
+        scale = np.abs(expected).max()
+        np.testing.assert_allclose(loop.jacobian(t, y), expected, rtol=0, atol=1e-6 * scale)
+        assert np.abs(expected[len(run.q[k]) :, :]).max() > 1.0  # the dynamics rows are not trivial
