@@ -90,7 +90,7 @@ class SimulationOptions:
     method: str = "auto"
     """A :func:`scipy.integrate.solve_ivp` method, or ``"auto"``: ``"LSODA"`` in
     continuous mode (it switches to a stiff method when large adaptation gains
-    make the loop stiff, and took a third fewer evaluations than RK45 on the
+    make the loop stiff, and took a third of RK45's evaluations on the
     paper run), ``"RK45"`` in sampled mode (restarted at every hold interval,
     where a one-step method needs a single step). See :meth:`solver`."""
     rtol: float = 5e-8
