@@ -111,19 +111,27 @@ def adaptive_law(
         np.asarray(arg, dtype=float)
         for arg in (reference.p, reference.v, reference.a, r, r_dot, state)
     ]
-    if p.ndim == v.ndim == a.ndim == r.ndim == r_dot.ndim == x.ndim == 1:  # one sample
-        out = np.empty(_output_size(m))
-        _law_kernel(mats, c_hat0, p, v, a, r, r_dot, x, out)
-        return _unpack(out, x, m)
-    # A run: broadcast the leading axes, flatten them to rows, evaluate row by row.
-    lead = np.broadcast_shapes(*(arg.shape[:-1] for arg in (p, v, a, r, r_dot, x)))
-    rows = [
-        np.broadcast_to(arg, (*lead, arg.shape[-1])).reshape(-1, arg.shape[-1])
-        for arg in (p, v, a, r, r_dot, x)
-    ]
-    rows = [np.ascontiguousarray(row) for row in rows]
-    out = np.empty((len(rows[0]), _output_size(m)))
-    _law_rows(mats, c_hat0, *rows, out)
+    try:
+        if p.ndim == v.ndim == a.ndim == r.ndim == r_dot.ndim == x.ndim == 1:  # one sample
+            out = np.empty(_output_size(m))
+            _law_kernel(mats, c_hat0, p, v, a, r, r_dot, x, out)
+            return _unpack(out, x, m)
+        # A run: broadcast the leading axes, flatten them to rows, evaluate row by row.
+        lead = np.broadcast_shapes(*(arg.shape[:-1] for arg in (p, v, a, r, r_dot, x)))
+        rows = [
+            np.ascontiguousarray(
+                np.broadcast_to(arg, (*lead, arg.shape[-1])).reshape(-1, arg.shape[-1])
+            )
+            for arg in (p, v, a, r, r_dot, x)
+        ]
+        out = np.empty((len(rows[0]), _output_size(m)))
+        _law_rows(mats, c_hat0, *rows, out)
+    except ValueError as exc:  # the kernel's length check, or broadcasting
+        raise InvalidInputError(
+            f"adaptive_law: {exc}; expected r_d, r_dot_d, r_ddot_d, r, r_dot of length "
+            f"{m} and a state of length {AdaptiveState.size(m)} (leading axes broadcast), got "
+            f"shapes {[arg.shape for arg in (p, v, a, r, r_dot, x)]}"
+        ) from None
     return _unpack(out.reshape(*lead, -1), rows[-1].reshape(*lead, -1), m)
 
 
@@ -159,7 +167,13 @@ def _law_kernel(mats, c_hat0, p_d, v_d, a_d, r, r_dot, x, out):
     int varpi, int varpi e_dot^T, int varpi e^T); ``out`` receives u_0, e,
     e_dot, varpi, A_hat, B_hat, c_hat (row-major) and the state derivative.
     """
-    m = p_d.shape[0]
+    m = c_hat0.shape[0]
+    if not (
+        p_d.shape[0] == v_d.shape[0] == a_d.shape[0] == r.shape[0] == r_dot.shape[0] == m
+        and x.shape[0] == 3 * m + 2 * m * m
+        and out.shape[0] == 8 * m + 4 * m * m
+    ):  # compiled code does not check bounds: refuse rather than read past an array
+        raise ValueError("wrong input lengths")
     P_1, P_2, Q_a, Q_b, Q_c = mats[0], mats[1], mats[2], mats[3], mats[4]
     A_m, B_m, A_0, B_0 = mats[5], mats[6], mats[7], mats[8]
     e, de, varpi = out[m : 2 * m], out[2 * m : 3 * m], out[3 * m : 4 * m]

@@ -490,3 +490,23 @@ def test_wrong_types_are_rejected(paper_arm, paper_gains):
         AdaptiveImpedanceController(paper_arm.pin_model, paper_gains)
     with pytest.raises(InvalidInputError, match="AdaptiveGains"):
         AdaptiveImpedanceController(paper_arm, paper_gains.as_dict())
+
+
+@pytest.mark.parametrize(
+    ("r", "state", "p_d"),
+    [
+        (np.zeros(3), np.zeros(14), np.zeros(2)),  # r too long
+        (np.zeros(2), np.zeros(13), np.zeros(2)),  # state too short
+        (np.zeros(2), np.zeros(14), np.zeros(1)),  # reference too short
+        (np.zeros((4, 3)), np.zeros(14), np.zeros(2)),  # a run with the wrong task length
+        (np.zeros((4, 2)), np.zeros((3, 14)), np.zeros(2)),  # leading axes that do not broadcast
+    ],
+)
+def test_adaptive_law_rejects_wrong_lengths(paper_gains, r, state, p_d):
+    """The compiled kernel does not check bounds, so the law checks every length
+    and refuses with a package error instead of reading past an array."""
+    ref = TrajectoryPoint(p_d, np.zeros_like(p_d), np.zeros_like(p_d))
+    with pytest.raises(
+        InvalidInputError, match=r"adaptive_law: .*length 2 and a state of length 14"
+    ):
+        adaptive_law(paper_gains, ref, r, np.zeros_like(r), state)
