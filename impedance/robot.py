@@ -213,6 +213,11 @@ class RobotModel:
         self._frame_name = frame
         self._frame_id = model.getFrameId(frame)
         self._rows = np.array([_AXIS_INDEX[a] for a in self._axes])
+        first = int(self._rows[0])
+        consecutive = np.array_equal(self._rows, np.arange(first, first + len(self._rows)))
+        self._jacobian_rows = slice(first, first + len(self._rows)) if consecutive else self._rows
+        """``_rows`` as a slice where possible: the task rows of a fresh frame Jacobian
+        as a view (an index array would copy, at 1 us a call on the hot path)."""
         self._zero_v = np.zeros(model.nv)
         self._zero_v.flags.writeable = False
         self._max_condition = float(max_condition)
@@ -375,7 +380,7 @@ class RobotModel:
         """Task Jacobian ``J(q)`` [m/rad], (m, n)."""
         q = self.check_q(q)
         J6 = pin.computeFrameJacobian(self._model, self._data, q, self._frame_id, _LWA)
-        return J6[self._rows]
+        return J6[self._jacobian_rows]
 
     def kinematics(self, q, dq) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """``(r, r_dot, J, J_dot @ dq)``: what a task-space controller needs, in one pass.
@@ -387,7 +392,7 @@ class RobotModel:
         pin.forwardKinematics(model, data, q, dq, self._zero_v)
         r = pin.updateFramePlacement(model, data, fid).translation[rows]
         drift = pin.getFrameClassicalAcceleration(model, data, fid, _LWA).linear[rows]
-        J = pin.computeFrameJacobian(model, data, q, fid, _LWA)[rows]
+        J = pin.computeFrameJacobian(model, data, q, fid, _LWA)[self._jacobian_rows]
         return r, J @ dq, J, drift
 
     def rnea(self, q: np.ndarray, dq: np.ndarray, ddq: np.ndarray) -> np.ndarray:
@@ -403,7 +408,7 @@ class RobotModel:
     def position_and_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``(r, J)`` at ``q`` in one pass. No validation (hot path)."""
         model, data, fid = self._model, self._data, self._frame_id
-        J = pin.computeFrameJacobian(model, data, q, fid, _LWA)[self._rows]
+        J = pin.computeFrameJacobian(model, data, q, fid, _LWA)[self._jacobian_rows]
         return pin.updateFramePlacement(model, data, fid).translation[self._rows], J
 
     def _fk(self, q: np.ndarray) -> np.ndarray:

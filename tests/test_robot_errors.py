@@ -388,3 +388,18 @@ def test_same_robot_tells_equal_models_from_different_ones(paper_arm):
     assert not paper_arm.same_robot(
         RobotModel.from_urdf(urdf_dir() / PAPER_URDF, "link2", ("x", "y"), (0.0, -9.81, 0.0))
     )
+
+
+def test_task_axes_in_any_order_select_those_rows(pendulum, rng):
+    """Task axes that are not consecutive or not ascending take the frame
+    Jacobian's rows by index, consecutive ones by a slice: both give the rows asked for."""
+    swapped = RobotModel.from_example_robot_data("double_pendulum_simple", "link3", ("z", "y"))
+    full = RobotModel.from_example_robot_data("double_pendulum_simple", "link3", ("x", "y"))
+    for _ in range(5):
+        q, dq = rng.uniform(-2.0, 2.0, 2), rng.uniform(-1.0, 1.0, 2)
+        for mine, theirs in zip(swapped.kinematics(q, dq), pendulum.kinematics(q, dq), strict=True):
+            np.testing.assert_array_equal(mine, theirs[::-1])
+        np.testing.assert_array_equal(swapped.jacobian(q), pendulum.jacobian(q)[::-1])
+        _, J = swapped.position_and_jacobian(q)
+        np.testing.assert_array_equal(J, pendulum.jacobian(q)[::-1])
+        np.testing.assert_array_equal(full.jacobian(q)[1], pendulum.jacobian(q)[0])  # y row
