@@ -38,7 +38,7 @@ from impedance.errors import (
 from impedance.gains import AdaptiveGains
 from impedance.result import SimulationResult
 from impedance.scenario import list_scenarios, load_scenario
-from impedance.simulate import ClosedLoop, Problem, simulate
+from impedance.simulate import ClosedLoop, Problem, SimulationOptions, simulate
 from impedance.trajectory import (
     CallableTrajectory,
     CosineTrajectory,
@@ -360,6 +360,7 @@ def test_unknown_bundled_scenario_names_nearest():
         ("simulation.horizon", "long", r"simulation\.horizon: expected a number"),
         ("simulation.horizon", -1.0, r"simulation\.horizon: must be finite"),
         ("simulation.mode", "sampeld", "did you mean 'sampled'"),
+        ("simulation.method", "LSODAA", "did you mean 'LSODA'"),
         ("environment.stiffness", [[150.0, 300.0], [300.0, 150.0]], "K_e"),
     ],
 )
@@ -817,3 +818,12 @@ def test_jacobian_matches_central_differences(rng, overrides):
         scale = np.abs(expected).max()
         np.testing.assert_allclose(loop.jacobian(t, y), expected, rtol=0, atol=1e-6 * scale)
         assert np.abs(expected[len(run.q[k]) :, :]).max() > 1.0  # the dynamics rows are not trivial
+
+
+def test_simulation_options_method():
+    """``auto`` resolves by mode; a named method is used as given; others are refused."""
+    assert SimulationOptions().solver() == "LSODA"
+    assert SimulationOptions(mode="sampled").solver() == "RK45"
+    assert SimulationOptions(method="DOP853", mode="sampled").solver() == "DOP853"
+    with pytest.raises(InvalidInputError, match=r"simulation\.method must be one of"):
+        SimulationOptions(method="Euler")
