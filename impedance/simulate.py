@@ -369,16 +369,19 @@ class ClosedLoop:
         r, J = self.p.plant.position_and_jacobian(q)
         return J, self.p.contact.force(t, r)
 
+    def _tip(self, t: float, q: np.ndarray, dq: np.ndarray):
+        """``(controller kinematics or None, plant J, contact f)`` at ``(t, q, dq)``:
+        the controller's kinematics when they are the plant's (else it computes its own)."""
+        if self.shared_kinematics:
+            kinematics = self._kinematics(q, dq)
+            return kinematics, kinematics[2], self._contact_force(t, kinematics[0])
+        return None, *self.contact(t, q)
+
     def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
         """Continuous mode: d/dt [q, q_dot, x_c]."""
         n = self.n
         q, dq, xc = y[:n], y[n : 2 * n], y[2 * n :]
-        if self.shared_kinematics:
-            kinematics = self._kinematics(q, dq)
-            J, f = kinematics[2], self._contact_force(t, kinematics[0])
-        else:
-            kinematics = None
-            J, f = self.contact(t, q)
+        kinematics, J, f = self._tip(t, q, dq)
         try:
             out = self._compute(t, q, dq, f, self._reference(t), xc, kinematics)
         except ImpedanceError as exc:
@@ -413,12 +416,9 @@ class ClosedLoop:
         if k == 0:
             return jac
         steps = _FD_STEP * np.maximum(1.0, np.abs(xc))
-        if self.shared_kinematics:
-            kinematics = self._kinematics(q, dq)
-            J, f = kinematics[2], self._contact_force(t, kinematics[0])
-        else:
+        kinematics, J, f = self._tip(t, q, dq)
+        if kinematics is None:
             kinematics = p.controller.model.kinematics(q, dq)
-            J, f = self.contact(t, q)
 
         def rows(a: np.ndarray) -> np.ndarray:
             return np.broadcast_to(a, (k, *np.shape(a)))
