@@ -36,7 +36,7 @@ from .mismatch import perturbed_model
 from .result import Metrics, SimulationResult, metrics_table
 from .robot import JointSpaceTerms, OperationalSpaceTerms, RobotModel, operational_space
 from .scenario import Scenario, list_scenarios, load_scenario
-from .simulate import Problem, SimulationOptions, check_trajectory, simulate
+from .simulate import ClosedLoop, Problem, SimulationOptions, check_trajectory, simulate
 from .trajectory import (
     CallableTrajectory,
     CosineTrajectory,
@@ -55,6 +55,7 @@ __all__ = [
     "BandLimitedDisturbance",
     "CallableTrajectory",
     "ClassicalImpedanceController",
+    "ClosedLoop",
     "ControlOutput",
     "CosineTrajectory",
     "ForceTrackingImpedanceController",
