@@ -346,7 +346,6 @@ class ClosedLoop:
         self.errors: list[str] = []
         self.shared_kinematics = problem.plant.same_robot(problem.controller.model)
         """Plant and controller models are identical: one kinematics pass serves both."""
-        self.undisturbed = isinstance(problem.disturbance, NoDisturbance)
         # The right-hand side's callees, bound once (it runs thousands of times a run).
         self._kinematics = problem.controller.model.kinematics
         self._contact_force = problem.contact.force
@@ -361,8 +360,7 @@ class ClosedLoop:
         self, t: float, q: np.ndarray, dq: np.ndarray, tau: np.ndarray, J, f
     ) -> np.ndarray:
         """Eq. (1) with ``f + f_tilde`` on the tip (ABA)."""
-        f_tip = f if self.undisturbed else f + self.p.disturbance.force(t)
-        return self.p.plant.aba(q, dq, tau + J.T @ f_tip)
+        return self.p.plant.aba(q, dq, tau + J.T @ (f + self.p.disturbance.force(t)))
 
     def contact(self, t: float, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Plant tip Jacobian and contact force f = K_e (r_e(t) - r) (eq. 5)."""
@@ -533,7 +531,7 @@ def _run_continuous(loop: ClosedLoop, y0: np.ndarray):
     )
     stats = {
         "mode": "continuous",
-        "method": opts.solver(),
+        "method": method,
         "rtol": opts.rtol,
         "atol": opts.atol,
         "nfev": int(sol.nfev),

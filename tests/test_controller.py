@@ -30,6 +30,7 @@ from impedance.controller import (
 from impedance.errors import InvalidInputError
 from impedance.gains import AdaptiveGains
 from impedance.lyapunov import design_from_Q
+from impedance.scenario import load_scenario
 from impedance.trajectory import TrajectoryPoint
 
 MAX_COND = 10.0
@@ -300,19 +301,8 @@ def test_adaptive_law_entry_by_entry(rng, m):
 
 
 def paper_like_1d() -> AdaptiveGains:
-    return AdaptiveGains.create(
-        1,
-        Q_a=1.5,
-        Q_b=1.5,
-        Q_c=1.5,
-        A_m=20.0,
-        B_m=400.0,
-        P_1=1.25,
-        P_2=6.56,
-        A_hat0=45.0,
-        B_hat0=30.0,
-        c_hat0=1.0,
-    )
+    """The paper's (scalar) gains, on one task axis."""
+    return AdaptiveGains.create(1, **{**load_scenario("paper")["gains"], "c_hat0": 1.0})
 
 
 @pytest.mark.parametrize("lead", [(7,), (3, 4)])

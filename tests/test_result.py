@@ -367,15 +367,20 @@ def test_failed_meta_write_leaves_nothing(tmp_path, monkeypatch):
     assert listing(out) == []
 
 
-def test_failure_placing_meta_json_takes_the_new_npz_back(tmp_path, monkeypatch):
+def _fail_replacing(monkeypatch, name: str) -> None:
+    """Make ``os.replace`` onto a file called ``name`` fail with EIO (others go through)."""
     real_replace = os.replace
 
     def replace(src, dst):
-        if Path(dst).name == "meta.json":
+        if Path(dst).name == name:
             raise OSError(errno.EIO, os.strerror(errno.EIO), str(dst))
         real_replace(src, dst)
 
     monkeypatch.setattr(os, "replace", replace)
+
+
+def test_failure_placing_meta_json_takes_the_new_npz_back(tmp_path, monkeypatch):
+    _fail_replacing(monkeypatch, "meta.json")
     out = tmp_path / "run"
     with pytest.raises(OutputError, match=r"meta\.json"):
         make_result(n_samples=20).save(out)
@@ -384,14 +389,7 @@ def test_failure_placing_meta_json_takes_the_new_npz_back(tmp_path, monkeypatch)
 
 def test_failed_overwrite_at_the_last_step_leaves_no_stale_meta(tmp_path, monkeypatch):
     out = make_result(n_samples=20, seed=1).save(tmp_path / "run")
-    real_replace = os.replace
-
-    def replace(src, dst):
-        if Path(dst).name == "meta.json":
-            raise OSError(errno.EIO, os.strerror(errno.EIO), str(dst))
-        real_replace(src, dst)
-
-    monkeypatch.setattr(os, "replace", replace)
+    _fail_replacing(monkeypatch, "meta.json")
     with pytest.raises(OutputError):
         make_result(n_samples=30, seed=2).save(out, overwrite=True)
     # the old meta.json must not vouch for a result.npz that is gone or new
