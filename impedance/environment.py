@@ -73,6 +73,8 @@ class NoDisturbance:
     bound: float = 0.0
 
     def force(self, t: float | np.ndarray) -> np.ndarray:
+        if isinstance(t, float):  # the simulator's hot path (np.shape costs more than the zeros)
+            return np.zeros(self.dim)
         return np.zeros((*np.shape(t), self.dim))
 
 

@@ -354,3 +354,5 @@ def test_no_disturbance_is_zero():
     assert dist.bound == 0.0
     np.testing.assert_array_equal(dist.force(1.0), np.zeros(3))
     np.testing.assert_array_equal(dist.force(np.linspace(0, 1, 7)), np.zeros((7, 3)))
+    for t in (1.0, 1, np.float64(1.0), np.array(1.0)):  # a float takes a shortcut; same shape
+        assert dist.force(t).shape == (3,), type(t)
