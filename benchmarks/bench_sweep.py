@@ -1,4 +1,4 @@
-"""Sweep throughput: runs per minute with 1 and 2 worker processes.
+"""Sweep throughput: runs per minute with 1 and 2 workers, and what limits the speed-up.
 
 A Monte Carlo sweep of the paper scenario (sims/paper.toml, full 10 s horizon)
 under a seeded band-limited disturbance, ``--runs`` seeds (default 64), run
@@ -9,6 +9,20 @@ Before any timing, one run in this process loads what every later run reuses
 (NumPy, SciPy, Pinocchio, the compiled adaptive law, matplotlib), so that
 neither worker count pays those one-time costs for the other: forked workers
 inherit them.
+
+The speed-up is split into its two causes:
+
+- **per-run cost**: the mean wall time of one run on its worker with 2 workers
+  over the same with 1 (each run's record holds it). More than 1 when the two
+  processes slow each other down.
+- **the host's co-run penalty**, measured without any executor: ``--corun``
+  runs (default 16) of the sweep's first tasks in this process alone, then the
+  same in two independent processes at once; the ratio of their median run
+  times. Measured before and after the sweeps.
+
+``speed-up x per-run cost`` is the speed-up the executor would give if a run
+cost the same with both cores busy: what the executor itself loses (start,
+serial tail, load balance) is its distance from 2.
 
     .venv/bin/python benchmarks/bench_sweep.py [--runs 64] [--workers 1,2] [--horizon 10]
 
@@ -24,10 +38,14 @@ import argparse
 import json
 import os
 import resource
+import statistics
 import sys
 import tempfile
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
 
-from impedance.sweep import plan_sweep, run_sweep
+from impedance.sweep import RunTask, execute, plan_sweep, run_sweep
 
 
 def _cpu_seconds() -> float:
@@ -36,11 +54,38 @@ def _cpu_seconds() -> float:
     return sum(u.ru_utime + u.ru_stime for u in usage)
 
 
+def _run_times(tasks: list[RunTask]) -> list[float]:
+    """Wall time [s] of each task run in this process."""
+    times = []
+    for task in tasks:
+        start = time.perf_counter()
+        execute(task)
+        times.append(time.perf_counter() - start)
+    return times
+
+
+def corun_penalty(tasks: list[RunTask]) -> tuple[float, float]:
+    """Median run time [s] alone, and its ratio with two independent processes
+    running the same tasks at once (no executor between them)."""
+    alone = statistics.median(_run_times(tasks))
+    with ProcessPoolExecutor(2) as pool:
+        pair = [pool.submit(_run_times, tasks) for _ in range(2)]
+        together = statistics.median(t for future in pair for t in future.result())
+    return alone, together / alone
+
+
+def _mean_run_time(out: str) -> float:
+    """Mean wall time [s] of one run on its worker, from the sweep's run records."""
+    records = [json.loads(p.read_text()) for p in Path(out, "runs").glob("*.json")]
+    return statistics.fmean(r["wall_time_s"] for r in records)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=64, help="runs (seeds) per sweep")
     parser.add_argument("--workers", default="1,2", help="comma-separated worker counts")
     parser.add_argument("--horizon", type=float, default=10.0, help="simulated time per run [s]")
+    parser.add_argument("--corun", type=int, default=16, help="runs per co-run probe (0: none)")
     parser.add_argument("--json", metavar="FILE", help="also write the numbers as JSON")
     args = parser.parse_args(argv)
     plan = plan_sweep(
@@ -51,36 +96,56 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{plan.describe()}, paper.toml, horizon {args.horizon:g} s; {os.cpu_count()} CPUs")
     with tempfile.TemporaryDirectory(prefix="bench-sweep-warmup-") as out:
         run_sweep(plan_sweep("paper", {"simulation.horizon": [0.1]}), out)
+    probe = list(plan.tasks[: args.corun])
+    penalties = []
+
+    def corun(when: str) -> None:
+        if probe:
+            alone, penalty = corun_penalty(probe)
+            penalties.append(penalty)
+            print(
+                f"co-run probe {when}: {alone:.3f} s a run alone, x{penalty:.2f} with two "
+                f"independent processes at once (ceiling {2 / penalty:.2f})"
+            )
+
     print(f"load average before: {os.getloadavg()[0]:.2f}")
-    numbers = {}
+    corun("before")
+    numbers: dict[str, object] = {"runs": len(plan.tasks), "horizon_s": args.horizon}
     for workers in (int(w) for w in args.workers.split(",")):
         cpu = _cpu_seconds()
         with tempfile.TemporaryDirectory(prefix="bench-sweep-") as out:
             result = run_sweep(plan, out, workers=workers)
+            run_time = _mean_run_time(out)
         cpu = _cpu_seconds() - cpu
         if result.ran != len(plan.tasks) or result.failed:
             print(f"unexpected: {result.ran} ran, {result.failed} incomplete", file=sys.stderr)
             return 1
-        busy = cpu / result.wall_time_s
-        numbers[workers] = {
+        numbers[str(workers)] = {
             "wall_time_s": result.wall_time_s,
             "runs_per_min": result.throughput,
             "cpu_s": cpu,
+            "mean_run_time_s": run_time,
         }
         print(
             f"{workers} worker(s): {result.wall_time_s:7.1f} s, {result.throughput:6.1f} runs/min, "
-            f"{cpu:6.1f} CPU s ({busy:.2f} cores busy)"
+            f"{run_time:.3f} s a run, {cpu:6.1f} CPU s ({cpu / result.wall_time_s:.2f} cores busy)"
         )
+    corun("after")
     print(f"load average after: {os.getloadavg()[0]:.2f}")
-    if 1 in numbers:
-        for workers, row in numbers.items():
-            if workers != 1:
-                speedup = row["runs_per_min"] / numbers[1]["runs_per_min"]
-                row["speedup"] = speedup
-                print(f"speed-up with {workers} workers: {speedup:.2f}")
+    if penalties:
+        numbers["corun_penalty"] = penalties
+    one = numbers.get("1")
+    for key, row in numbers.items():
+        if isinstance(one, dict) and isinstance(row, dict) and key != "1":
+            row["speedup"] = speedup = row["runs_per_min"] / one["runs_per_min"]
+            row["run_cost_ratio"] = cost = row["mean_run_time_s"] / one["mean_run_time_s"]
+            print(
+                f"speed-up with {key} workers: {speedup:.2f}; a run cost x{cost:.2f} of its "
+                f"time alone; at equal cost the speed-up would be {speedup * cost:.2f}"
+            )
     if args.json:
         with open(args.json, "w", encoding="utf-8") as fh:
-            json.dump({"runs": len(plan.tasks), "horizon_s": args.horizon, **numbers}, fh, indent=1)
+            json.dump(numbers, fh, indent=1)
     return 0
 
 

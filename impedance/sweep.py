@@ -371,8 +371,11 @@ def _processes(tasks: Sequence[RunTask], workers: int) -> Iterator[RunRecord]:
             'to resume. In a script, call the sweep under `if __name__ == "__main__":` '
             "(spawned workers import the main module)"
         ) from None
-    finally:  # on an error or interrupt, drop the queued runs and do not wait for the others
-        pool.shutdown(wait=finished, cancel_futures=not finished)
+    finally:
+        # Every result is in when finished: the workers exit while the caller
+        # writes the tables. On an error or interrupt, drop the queued runs and
+        # do not wait for the others.
+        pool.shutdown(wait=False, cancel_futures=not finished)
 
 
 def _dask(tasks: Sequence[RunTask], workers: int, scheduler: str | None) -> Iterator[RunRecord]:
@@ -612,7 +615,9 @@ def summary_figures(rows: Sequence[Mapping[str, Any]], keys: Sequence[str]) -> d
         for row in rows:
             name = ", ".join(f"{k}={_canonical(row[k])}" for k in others)
             groups.setdefault(name, []).append(row)
-        fig = Figure(figsize=(9.0, 7.5), layout="constrained")
+        # Fixed margins: constrained layout would be half the sweep's serial tail.
+        fig = Figure(figsize=(9.0, 7.5))
+        fig.subplots_adjust(left=0.09, right=0.98, bottom=0.07, top=0.93, wspace=0.3, hspace=0.42)
         axes = fig.subplots(3, 2, squeeze=False).ravel()
         for ax, column in zip(axes, SUMMARY_COLUMNS, strict=True):
             drawn = [
