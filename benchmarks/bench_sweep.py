@@ -2,7 +2,9 @@
 
 A Monte Carlo sweep of the paper scenario (sims/paper.toml, full 10 s horizon)
 under a seeded band-limited disturbance, ``--runs`` seeds (default 64), run
-from scratch into a temporary folder once per worker count. Every run costs
+from scratch into a temporary folder, ``--repeat`` rounds (default 3) of each
+worker count in turn; the numbers are the medians over rounds, so that a
+drift of the machine's speed hits both worker counts alike. Every run costs
 about the same, so the speed-up measures the executor, not load balance.
 Wall time includes starting the workers and writing the tables and figures.
 Before any timing, one run in this process loads what every later run reuses
@@ -24,7 +26,8 @@ The speed-up is split into its two causes:
 cost the same with both cores busy: what the executor itself loses (start,
 serial tail, load balance) is its distance from 2.
 
-    .venv/bin/python benchmarks/bench_sweep.py [--runs 64] [--workers 1,2] [--horizon 10]
+    make bench-sweep
+    .venv/bin/python benchmarks/bench_sweep.py [--runs 64] [--workers 1,2] [--repeat 3]
 
 Target (issue 6): a speed-up of at least 1.8 with 2 workers on 2 cores. The
 machine must be otherwise idle for the number to mean anything: the script
@@ -86,6 +89,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--workers", default="1,2", help="comma-separated worker counts")
     parser.add_argument("--horizon", type=float, default=10.0, help="simulated time per run [s]")
     parser.add_argument("--corun", type=int, default=16, help="runs per co-run probe (0: none)")
+    parser.add_argument("--repeat", type=int, default=3, help="rounds of all worker counts")
     parser.add_argument("--json", metavar="FILE", help="also write the numbers as JSON")
     args = parser.parse_args(argv)
     plan = plan_sweep(
@@ -110,37 +114,59 @@ def main(argv: list[str] | None = None) -> int:
 
     print(f"load average before: {os.getloadavg()[0]:.2f}")
     corun("before")
-    numbers: dict[str, object] = {"runs": len(plan.tasks), "horizon_s": args.horizon}
-    for workers in (int(w) for w in args.workers.split(",")):
-        cpu = _cpu_seconds()
-        with tempfile.TemporaryDirectory(prefix="bench-sweep-") as out:
-            result = run_sweep(plan, out, workers=workers)
-            run_time = _mean_run_time(out)
-        cpu = _cpu_seconds() - cpu
-        if result.ran != len(plan.tasks) or result.failed:
-            print(f"unexpected: {result.ran} ran, {result.failed} incomplete", file=sys.stderr)
-            return 1
-        numbers[str(workers)] = {
-            "wall_time_s": result.wall_time_s,
-            "runs_per_min": result.throughput,
-            "cpu_s": cpu,
-            "mean_run_time_s": run_time,
-        }
-        print(
-            f"{workers} worker(s): {result.wall_time_s:7.1f} s, {result.throughput:6.1f} runs/min, "
-            f"{run_time:.3f} s a run, {cpu:6.1f} CPU s ({cpu / result.wall_time_s:.2f} cores busy)"
-        )
+    worker_counts = [int(w) for w in args.workers.split(",")]
+    rounds: dict[int, list[dict[str, float]]] = {w: [] for w in worker_counts}
+    for round_ in range(args.repeat):
+        for workers in worker_counts:
+            cpu = _cpu_seconds()
+            with tempfile.TemporaryDirectory(prefix="bench-sweep-") as out:
+                result = run_sweep(plan, out, workers=workers)
+                run_time = _mean_run_time(out)
+            cpu = _cpu_seconds() - cpu
+            if result.ran != len(plan.tasks) or result.failed:
+                print(f"unexpected: {result.ran} ran, {result.failed} incomplete", file=sys.stderr)
+                return 1
+            rounds[workers].append(
+                {
+                    "wall_time_s": result.wall_time_s,
+                    "runs_per_min": result.throughput,
+                    "cpu_s": cpu,
+                    "mean_run_time_s": run_time,
+                }
+            )
+            print(
+                f"round {round_ + 1}, {workers} worker(s): {result.wall_time_s:5.1f} s, "
+                f"{result.throughput:6.1f} runs/min, {run_time:.3f} s a run, "
+                f"{cpu / result.wall_time_s:.2f} cores busy"
+            )
     corun("after")
     print(f"load average after: {os.getloadavg()[0]:.2f}")
+    numbers: dict[str, object] = {"runs": len(plan.tasks), "horizon_s": args.horizon}
     if penalties:
         numbers["corun_penalty"] = penalties
-    one = numbers.get("1")
-    for key, row in numbers.items():
-        if isinstance(one, dict) and isinstance(row, dict) and key != "1":
-            row["speedup"] = speedup = row["runs_per_min"] / one["runs_per_min"]
-            row["run_cost_ratio"] = cost = row["mean_run_time_s"] / one["mean_run_time_s"]
+    median = {
+        w: {key: statistics.median(r[key] for r in rows) for key in rows[0]}
+        for w, rows in rounds.items()
+    }
+    for workers, row in median.items():
+        numbers[str(workers)] = {**row, "rounds": rounds[workers]}
+        print(f"{workers} worker(s), median of {args.repeat}: {row['runs_per_min']:.1f} runs/min")
+    if 1 in median:
+        for workers, row in median.items():
+            if workers == 1:
+                continue
+            speedups = [
+                r["runs_per_min"] / one["runs_per_min"]
+                for r, one in zip(rounds[workers], rounds[1], strict=True)
+            ]
+            speedup = row["runs_per_min"] / median[1]["runs_per_min"]
+            cost = row["mean_run_time_s"] / median[1]["mean_run_time_s"]
+            numbers[str(workers)].update(
+                speedup=speedup, round_speedups=speedups, run_cost_ratio=cost
+            )
             print(
-                f"speed-up with {key} workers: {speedup:.2f}; a run cost x{cost:.2f} of its "
+                f"speed-up with {workers} workers: {speedup:.2f} (rounds: "
+                f"{', '.join(f'{x:.2f}' for x in speedups)}); a run cost x{cost:.2f} of its "
                 f"time alone; at equal cost the speed-up would be {speedup * cost:.2f}"
             )
     if args.json:
