@@ -23,7 +23,19 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from .errors import ImpedanceError, OutputError, ScenarioError, SimulationError
+from .errors import ImpedanceError, ScenarioError, SimulationError
+from .result import atomic_write_text, check_save_target, metrics_table
+from .scenario import CONTROLLERS, list_scenarios, load_scenario, parse_value
+from .simulate import simulate
+from .sweep import (
+    EXECUTORS,
+    check_executor,
+    describe_executor,
+    parse_grid,
+    plan_sweep,
+    progress_line,
+    run_sweep,
+)
 
 __all__ = ["main"]
 
@@ -32,8 +44,6 @@ PAPER_RUNS = (("paper", (2, 3, 4)), ("paper_disturbed", (5, 6, 7)))
 
 
 def _parse_overrides(items: Sequence[str]) -> dict[str, object]:
-    from .scenario import parse_value
-
     overrides: dict[str, object] = {}
     for item in items:
         key, sep, value = item.partition("=")
@@ -43,21 +53,8 @@ def _parse_overrides(items: Sequence[str]) -> dict[str, object]:
     return overrides
 
 
-def _check_out(out: Path, force: bool) -> None:
-    """Before any work: refuse to overwrite a result without ``--force``, and
-    make sure the folder can be created."""
-    if not force and any((out / name).exists() for name in ("result.npz", "meta.json")):
-        raise OutputError(f"{out} already holds a result; pass --force to overwrite it")
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise OutputError(f"cannot create the output folder {out}: {exc.strerror or exc}") from None
-
-
 def _run_one(scenario, out: Path, *, force: bool, html: bool):
     """Simulate, then write the result, its CSV and (optionally) the player."""
-    from .simulate import simulate
-
     try:
         result = simulate(scenario)
     except SimulationError as exc:
@@ -75,40 +72,31 @@ def _run_one(scenario, out: Path, *, force: bool, html: bool):
 
 
 def _cmd_list(args: argparse.Namespace) -> int:
-    from .scenario import list_scenarios, load_scenario
-
     for name, path in list_scenarios().items():
         print(f"{name:24s} {load_scenario(path).data['description']}")
     return 0
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from .result import metrics_table
-    from .scenario import load_scenario
-
     scenario = load_scenario(args.scenario)
     if args.set:
         scenario = scenario.with_overrides(_parse_overrides(args.set))
     out = Path(args.out) if args.out else Path("out") / scenario.name
-    _check_out(out, args.force)
+    check_save_target(out, overwrite=args.force)
     result = _run_one(scenario, out, force=args.force, html=args.html)
     from . import plotting
 
     for stem in ("position", "force", "torque", "gains"):
-        figure = getattr(plotting, f"{stem}_figure")(result)
-        plotting.save_figure(figure, out / stem)
+        plotting.save_figure(plotting.FIGURE_KINDS[stem](result), out / stem)
     print(metrics_table({scenario.name: result.metrics()}))
     print(f"\nwritten to {out}")
     return 0
 
 
 def _cmd_paper(args: argparse.Namespace) -> int:
-    from .result import atomic_write, metrics_table
-    from .scenario import load_scenario
-
     out = Path(args.out)
     for name, _ in PAPER_RUNS:
-        _check_out(out / name, args.force)
+        check_save_target(out / name, overwrite=args.force)
     from .plotting import paper_figures
 
     rows = {}
@@ -120,7 +108,7 @@ def _cmd_paper(args: argparse.Namespace) -> int:
             f"{name}: {result.stats['wall_time_s']:.2f} s wall, {result.stats['nfev']} evaluations"
         )
     table = metrics_table(rows)
-    atomic_write(out / "metrics.md", lambda fh: fh.write(table.encode() + b"\n"))
+    atomic_write_text(out / "metrics.md", table + "\n")
     print()
     print(table)
     print(f"\nFigures 2-7 and the players written to {out}")
@@ -128,17 +116,13 @@ def _cmd_paper(args: argparse.Namespace) -> int:
 
 
 def _cmd_compare(args: argparse.Namespace) -> int:
-    from .compare import check_controllers, compare
-    from .scenario import load_scenario
+    from .compare import compare
 
-    controllers = check_controllers(args.controllers.split(","))
     scenario = load_scenario(args.scenario)
     if args.set:
         scenario = scenario.with_overrides(_parse_overrides(args.set))
     out = Path(args.out) if args.out else Path("out") / "compare" / scenario.name
-    for name in controllers:
-        _check_out(out / name, args.force)
-    comparison = compare(scenario, controllers, out, overwrite=args.force)
+    comparison = compare(scenario, args.controllers.split(","), out, overwrite=args.force)
     print(comparison.table)
     print(f"\nresults, metrics.md, metrics.csv and overlay figures written to {out}")
     if comparison.failed:
@@ -148,9 +132,6 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    from .scenario import load_scenario
-    from .sweep import check_executor, parse_grid, plan_sweep, progress_line, run_sweep
-
     check_executor(args.workers, args.executor, args.scheduler)
     scenario = load_scenario(args.scenario)
     if args.set:
@@ -158,12 +139,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     plan = plan_sweep(scenario, parse_grid(args.grid), args.seeds)
     out = Path(args.out) if args.out else Path("out") / "sweep" / scenario.name
     pending = len(plan.pending(out))
-    if args.executor == "dask":
-        where = (
-            f"the Dask scheduler at {args.scheduler}" if args.scheduler else "a local Dask cluster"
-        )
-    else:
-        where = "this process" if args.workers == 1 else f"{args.workers} worker processes"
+    where = describe_executor(pending, args.workers, args.executor, args.scheduler)
     print(
         f"sweep: {plan.describe()} into {out}; {len(plan.tasks) - pending} already done "
         f"(skipped), {pending} to run in {where}",
@@ -249,8 +225,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("scenario", help="bundled scenario name or TOML path")
     p.add_argument(
         "--controllers",
-        default="adaptive,classical,force-tracking",
-        help="comma-separated controller kinds (default: adaptive,classical,force-tracking)",
+        default=",".join(CONTROLLERS),
+        help=f"comma-separated controller kinds (default: {','.join(CONTROLLERS)})",
     )
     p.add_argument("--out", help="output folder (default out/compare/<scenario name>)")
     _add_set(
@@ -282,7 +258,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--executor",
-        choices=("process", "dask"),
+        choices=EXECUTORS,
         default="process",
         help="process: worker processes here (default); dask: a Dask cluster (local without "
         "--scheduler)",

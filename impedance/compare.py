@@ -31,7 +31,14 @@ from typing import IO, TYPE_CHECKING, Any
 import numpy as np
 
 from .errors import InvalidInputError, ScenarioError, SimulationError
-from .result import SETTLING_TOLERANCE, SimulationResult, atomic_write
+from .result import (
+    RESULT_FILE,
+    SETTLING_TOLERANCE,
+    SimulationResult,
+    atomic_write,
+    atomic_write_text,
+    check_save_target,
+)
 from .scenario import CONTROLLERS, Scenario, load_scenario
 
 if TYPE_CHECKING:  # pragma: no cover - matplotlib is imported only to draw (workers never do)
@@ -169,10 +176,11 @@ def _cell(value: float | None, column: Column) -> str:
     return f"{column.scale * value:.4g}"
 
 
-def markdown_table(summaries: Mapping[str, RunSummary], first: str = "controller") -> str:
-    """A Markdown table of :class:`RunSummary`, one row per named run (no
+def markdown_table(summaries: Mapping[str, RunSummary]) -> str:
+    """A Markdown table of :class:`RunSummary`, one row per controller (no
     trailing newline); incomplete runs are marked."""
-    return markdown_rows([{first: name, **s.row()} for name, s in summaries.items()], [first])
+    rows = [{"controller": name, **s.row()} for name, s in summaries.items()]
+    return markdown_rows(rows, ["controller"])
 
 
 def markdown_rows(rows: Sequence[Mapping[str, Any]], labels: Sequence[str]) -> str:
@@ -379,13 +387,17 @@ def compare(
     A run that stops early (:class:`SimulationError` with a partial result)
     is kept, marked incomplete, and the others still run. With ``out`` the
     files of the module docstring are written; ``overwrite`` replaces earlier
-    results there (else :class:`~impedance.errors.OutputError`).
+    results there (else :class:`~impedance.errors.OutputError`, raised before
+    any run).
     """
     from .simulate import simulate
 
     names = check_controllers(controllers)
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
+    if out is not None:  # before any run: a refusal to overwrite should not cost a simulation
+        for name in names:
+            check_save_target(Path(out) / name, overwrite=overwrite)
     results: dict[str, SimulationResult] = {}
     paths: list[Path] = []
     for name in names:
@@ -397,7 +409,7 @@ def compare(
             result = exc.result
         results[name] = result
         if out is not None:
-            paths.append(result.save(Path(out) / name, overwrite=overwrite) / "result.npz")
+            paths.append(result.save(Path(out) / name, overwrite=overwrite) / RESULT_FILE)
     normal = constraint_normal(scenario.data)
     summaries = {name: summarise(result, normal) for name, result in results.items()}
     table = markdown_table(summaries)
@@ -406,7 +418,7 @@ def compare(
         from .plotting import save_figure
 
         out = Path(out)
-        paths.append(atomic_write(out / "metrics.md", lambda fh: fh.write(table.encode() + b"\n")))
+        paths.append(atomic_write_text(out / "metrics.md", table + "\n"))
         rows = [{"controller": name, **s.row()} for name, s in summaries.items()]
         paths.append(write_csv(out / "metrics.csv", rows))
         for kind, figure in figures.items():

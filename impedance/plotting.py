@@ -79,8 +79,8 @@ def _title(result: SimulationResult, what: str, title: str | None) -> str:
     return text
 
 
-def _column(fig: Figure, rows: int, *, sharex: bool = True) -> list[Axes]:
-    axes = fig.subplots(rows, 1, sharex=sharex, squeeze=False)[:, 0]
+def _column(fig: Figure, rows: int) -> list[Axes]:
+    axes = fig.subplots(rows, 1, sharex=True, squeeze=False)[:, 0]
     return list(axes)
 
 

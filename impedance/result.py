@@ -51,6 +51,8 @@ __all__ = [
     "Metrics",
     "SimulationResult",
     "atomic_write",
+    "atomic_write_text",
+    "check_save_target",
     "metrics_table",
 ]
 
@@ -160,6 +162,29 @@ def atomic_write(target: str | os.PathLike[str], write: Callable[[IO[bytes]], No
     return target
 
 
+def atomic_write_text(target: str | os.PathLike[str], text: str) -> Path:
+    """:func:`atomic_write` of ``text`` as UTF-8."""
+    return atomic_write(target, lambda fh: fh.write(text.encode()))
+
+
+def check_save_target(directory: str | os.PathLike[str], *, overwrite: bool = False) -> Path:
+    """Create the folder ``directory`` (with its parents) for a
+    :meth:`SimulationResult.save`, and return it. Raises :class:`OutputError`
+    when it already holds a result (``result.npz`` or ``meta.json``) and
+    ``overwrite`` is false, or cannot be created. ``save`` checks this itself;
+    call it before a long run to fail before the work."""
+    directory = Path(directory)
+    _make_dir(directory)
+    if not overwrite:
+        for path in (directory / RESULT_FILE, directory / META_FILE):
+            if path.exists():
+                raise OutputError(
+                    f"{directory} already holds a result: {path} already exists; pass "
+                    "overwrite=True (--force on the command line) to replace it"
+                )
+    return directory
+
+
 def _make_dir(directory: Path) -> None:
     try:
         directory.mkdir(parents=True, exist_ok=True)
@@ -197,6 +222,7 @@ def _json_copy(value: Any, name: str) -> dict[str, Any]:
 
 
 def _as_float_array(value: Any, name: str) -> np.ndarray:
+    """``value`` as a new float64 array (never a view of the caller's data)."""
     spec = FIELDS[name]
     try:
         arr = np.array(value)
@@ -305,7 +331,7 @@ class SimulationResult:
                 f"r (tip position): expected shape (N, m) = ({N}, m) with N = len(t), got {r.shape}"
             )
         n, m = q.shape[1], r.shape[1]
-        for name, arr in sorted(arrays.items(), key=lambda item: item[0] != "t"):
+        for name, arr in arrays.items():
             spec = FIELDS[name]
             expected, symbolic = _expected_shape(spec.kind, N, n, m)
             if arr.shape != expected:
@@ -334,8 +360,9 @@ class SimulationResult:
         stats = _json_copy(self.stats, "stats")
         _task_axes_from(scenario, m)  # validates robot.task_axes when given
         for name, arr in arrays.items():
-            # A copy the caller cannot reach, so read-only really means unchanging.
-            object.__setattr__(self, name, readonly(np.array(arr, dtype=float, copy=True)))
+            # _as_float_array made a copy the caller cannot reach, so read-only
+            # really means unchanging.
+            object.__setattr__(self, name, readonly(arr))
         object.__setattr__(self, "scenario", scenario)
         object.__setattr__(self, "stats", stats)
         object.__setattr__(self, "complete", bool(self.complete))
@@ -441,16 +468,8 @@ class SimulationResult:
         ``meta.json`` exists and ``overwrite`` is false, or when the folder cannot
         be created or written (with the path and the OS reason).
         """
-        directory = Path(directory)
+        directory = check_save_target(directory, overwrite=overwrite)
         npz_path, meta_path = directory / RESULT_FILE, directory / META_FILE
-        _make_dir(directory)
-        if not overwrite:
-            for path in (npz_path, meta_path):
-                if path.exists():
-                    raise OutputError(
-                        f"{path} already exists; pass overwrite=True (--force on the command "
-                        "line) to replace it"
-                    )
         meta = self._meta()
         arrays = self.arrays()
 

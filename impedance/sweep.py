@@ -58,13 +58,13 @@ from concurrent.futures.process import BrokenProcessPool
 from contextlib import ExitStack
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import IO, TYPE_CHECKING, Any, NamedTuple, TextIO
+from typing import TYPE_CHECKING, Any, NamedTuple, TextIO
 
 import numpy as np
 
 from .compare import SUMMARY_COLUMNS, RunSummary, markdown_rows, summarise, write_csv
 from .errors import ImpedanceError, InvalidInputError, OutputError, ScenarioError, SimulationError
-from .result import atomic_write
+from .result import atomic_write, atomic_write_text
 from .scenario import Scenario, load_scenario, parse_value
 
 if TYPE_CHECKING:  # pragma: no cover - matplotlib is imported only to draw (workers never do)
@@ -79,6 +79,7 @@ __all__ = [
     "SweepProgress",
     "SweepResult",
     "check_executor",
+    "describe_executor",
     "execute",
     "parse_grid",
     "plan_sweep",
@@ -319,10 +320,7 @@ def _finished_ids(out: Path) -> set[str]:
 
 
 def _write_json(path: Path, value: Any) -> Path:
-    def write(fh: IO[bytes]) -> None:
-        fh.write(json.dumps(value, indent=1, allow_nan=False).encode() + b"\n")
-
-    return atomic_write(path, write)
+    return atomic_write_text(path, json.dumps(value, indent=1, allow_nan=False) + "\n")
 
 
 def _read_record(path: Path) -> RunRecord:
@@ -466,6 +464,20 @@ def check_executor(workers: int, executor: str, scheduler: str | None) -> None:
         raise InvalidInputError("a scheduler address needs the dask executor (--executor dask)")
 
 
+def _runs_here(pending: int, workers: int) -> bool:
+    """Whether the process executor runs ``pending`` runs in this process."""
+    return workers == 1 or pending <= 1
+
+
+def describe_executor(pending: int, workers: int, executor: str, scheduler: str | None) -> str:
+    """Where :func:`run_sweep` runs ``pending`` runs, in words (for messages)."""
+    if executor == "dask":
+        return f"the Dask scheduler at {scheduler}" if scheduler else "a local Dask cluster"
+    if _runs_here(pending, workers):
+        return "this process"
+    return f"{min(workers, pending)} worker processes"
+
+
 def run_sweep(
     plan: SweepPlan,
     out: str | os.PathLike[str],
@@ -494,7 +506,7 @@ def run_sweep(
     skipped = len(plan.tasks) - len(todo)
     if executor == "dask":
         records = _dask(todo, workers, scheduler) if todo else iter(())
-    elif workers == 1 or len(todo) <= 1:
+    elif _runs_here(len(todo), workers):
         records = _in_process(todo)
     else:
         records = _processes(todo, min(workers, len(todo)))
@@ -517,7 +529,7 @@ def run_sweep(
     table = markdown_rows(rows, labels)
     paths = [
         write_csv(out / "table.csv", rows),
-        atomic_write(out / "table.md", lambda fh: fh.write(table.encode() + b"\n")),
+        atomic_write_text(out / "table.md", table + "\n"),
     ]
     parquet = _write_parquet(out / "table.parquet", rows)
     if parquet is not None:

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from result_factory import E0, K_E, make_result
 
-from impedance import ScenarioError, SimulationError
+from impedance import OutputError, ScenarioError, SimulationError
 from impedance.cli import main
 from impedance.compare import (
     SUMMARY_COLUMNS,
@@ -94,6 +94,17 @@ def test_compare_refuses_to_overwrite_without_force(compared, capsys):
     assert "--force" in err
     assert err.count("\n") == 1
     assert (out / "classical" / "result.npz").stat().st_mtime_ns == before
+
+
+def test_compare_checks_every_output_folder_before_the_first_run(tmp_path):
+    """From Python too: a result in the last controller's folder stops the
+    comparison before the first controller runs (and writes)."""
+    target = tmp_path / "again"
+    (target / "force-tracking").mkdir(parents=True)
+    (target / "force-tracking" / "meta.json").write_text("{}")
+    with pytest.raises(OutputError, match=r"force-tracking.*already holds a result"):
+        compare("paper", CONTROLLERS, target)
+    assert not (target / "adaptive" / "result.npz").exists()
 
 
 def test_the_force_tracking_row_reaches_the_normal_force_target(tmp_path):

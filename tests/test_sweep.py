@@ -19,7 +19,14 @@ from impedance.cli import main
 from impedance.compare import summarise
 from impedance.scenario import load_scenario
 from impedance.simulate import simulate
-from impedance.sweep import parse_grid, plan_sweep, run_sweep, summary_figures, sweep
+from impedance.sweep import (
+    describe_executor,
+    parse_grid,
+    plan_sweep,
+    run_sweep,
+    summary_figures,
+    sweep,
+)
 
 SHORT = {"simulation.horizon": 0.5}
 GRID = {"disturbance.kind": ["band_limited", "rotating"]}
@@ -35,6 +42,21 @@ def serial(base, tmp_path_factory):
     """2 grid points x 2 seeds in this process."""
     out = tmp_path_factory.mktemp("serial")
     return out, sweep(base, GRID, out, seeds=2)
+
+
+@pytest.mark.parametrize(
+    ("pending", "workers", "executor", "scheduler", "where"),
+    [
+        (8, 1, "process", None, "this process"),
+        (1, 2, "process", None, "this process"),  # one run is not worth a worker
+        (8, 2, "process", None, "2 worker processes"),
+        (3, 8, "process", None, "3 worker processes"),  # no more workers than runs
+        (8, 2, "dask", None, "a local Dask cluster"),
+        (8, 2, "dask", "tcp://127.0.0.1:8786", "the Dask scheduler at tcp://127.0.0.1:8786"),
+    ],
+)
+def test_describe_executor_says_where_run_sweep_runs(pending, workers, executor, scheduler, where):
+    assert describe_executor(pending, workers, executor, scheduler) == where
 
 
 # --------------------------------------------------------------------------- grid and plan
