@@ -1,7 +1,9 @@
-"""Input checks shared by the package: shapes, finiteness, positive definiteness."""
+"""Input checks shared by the package: numbers, shapes, finiteness, positive definiteness."""
 
 from __future__ import annotations
 
+import math
+import numbers
 from typing import Any
 
 import numpy as np
@@ -9,6 +11,32 @@ import numpy as np
 from .errors import InvalidInputError
 
 FloatArray = np.ndarray
+
+
+def as_number(
+    value: Any,
+    name: str,
+    *,
+    low: float | None = None,
+    high: float | None = None,
+    strict_low: bool = False,
+    unit: str = "",
+    error: type[InvalidInputError] = InvalidInputError,
+) -> float:
+    """``value`` as a finite float, or ``error`` naming ``name``: a real number
+    (not a bool), ``>= low`` (``> low`` with ``strict_low``) and ``<= high``
+    where given. ``unit`` (e.g. ``"[m/N]"``) goes into the messages."""
+    suffix = f" {unit}" if unit else ""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise error(f"{name}: expected a number{suffix}, got {value!r}")
+    number = float(value)
+    above = low is None or (number > low if strict_low else number >= low)
+    if not (math.isfinite(number) and above and (high is None or number <= high)):
+        bounds = [f"{'>' if strict_low else '>='} {low:g}"] if low is not None else []
+        bounds += [f"<= {high:g}"] if high is not None else []
+        limits = "".join(" and " + b for b in bounds)
+        raise error(f"{name}: must be finite{limits}{suffix}, got {number}")
+    return number
 
 
 def as_vector(

@@ -75,7 +75,7 @@ class ClassicalImpedanceController(TaskSpaceController):
         return 0
 
     def initial_state(self, e0, de0) -> np.ndarray:
-        return np.zeros(0)
+        return np.zeros(self.state_size)
 
     def _offset(self, force_error: np.ndarray, state: np.ndarray) -> np.ndarray:
         """``M_m c``: the force the impedance must balance [N]."""
@@ -134,9 +134,6 @@ class ForceTrackingImpedanceController(ClassicalImpedanceController):
     @property
     def state_size(self) -> int:
         return self.dim
-
-    def initial_state(self, e0, de0) -> np.ndarray:
-        return np.zeros(self.dim)
 
     def _offset(self, force_error: np.ndarray, state: np.ndarray) -> np.ndarray:
         return force_error + self.K_I * (state @ self._N.T)

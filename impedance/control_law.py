@@ -165,12 +165,7 @@ class TaskSpaceController(ABC):
 
     def kinematics_batch(self, q: np.ndarray, dq: np.ndarray) -> Kinematics:
         """The controller model's kinematics at every sample of a run (N, n)."""
-        N, m = len(q), self.dim
-        r, r_dot = np.empty((N, m)), np.empty((N, m))
-        J, drift = np.empty((N, m, self._model.nq)), np.empty((N, m))
-        for k in range(N):
-            r[k], r_dot[k], J[k], drift[k] = self._model.kinematics(q[k], dq[k])
-        return Kinematics(r, r_dot, J, drift)
+        return Kinematics(*self._model.kinematics_batch(q, dq))
 
     def compute_batch(
         self,

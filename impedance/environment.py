@@ -57,7 +57,11 @@ class LinearContact:
 
 @runtime_checkable
 class Disturbance(Protocol):
-    """A force ``f_tilde(t)`` [N] on the tip, unmeasured; ``bound`` >= its norm."""
+    """A force ``f_tilde(t)`` [N] on the tip, unmeasured, of ``dim`` components;
+    ``bound`` >= its norm."""
+
+    @property
+    def dim(self) -> int: ...
 
     @property
     def bound(self) -> float: ...
@@ -92,6 +96,10 @@ class RotatingDisturbance:
             raise InvalidInputError(f"amplitude must be >= 0 [N], got {self.amplitude!r}")
         if not np.isfinite(self.omega):
             raise InvalidInputError(f"omega must be finite [rad/s], got {self.omega!r}")
+
+    @property
+    def dim(self) -> int:
+        return 2
 
     @property
     def bound(self) -> float:

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from .errors import InvalidInputError
+from ._validate import as_number
 from .robot import RobotModel
 
 __all__ = ["perturbed_model"]
@@ -29,15 +29,9 @@ def perturbed_model(
     (centres of mass unchanged), and a point mass ``payload`` [kg] added at the
     end-effector frame's origin. The identity perturbation returns an equal
     model (tested)."""
-    for name, value, low in (
-        ("mass_scale", mass_scale, 0.0),
-        ("inertia_scale", inertia_scale, 0.0),
-        ("payload", payload, -np.inf),
-    ):
-        if not (isinstance(value, int | float) and np.isfinite(value) and value > low):
-            raise InvalidInputError(f"{name} must be a finite number > {low}, got {value!r}")
-    if payload < 0.0:
-        raise InvalidInputError(f"payload must be >= 0 [kg], got {payload!r}")
+    mass_scale = as_number(mass_scale, "mass_scale", low=0.0, strict_low=True)
+    inertia_scale = as_number(inertia_scale, "inertia_scale", low=0.0, strict_low=True)
+    payload = as_number(payload, "payload", low=0.0, unit="[kg]")
     pm = pin.Model(model.pin_model)
     for i in range(1, pm.njoints):
         inertia = pm.inertias[i]

@@ -395,6 +395,18 @@ class RobotModel:
         J = pin.computeFrameJacobian(model, data, q, fid, _LWA)[self._jacobian_rows]
         return r, J @ dq, J, drift
 
+    def kinematics_batch(
+        self, q: np.ndarray, dq: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`kinematics` at every sample of ``q, dq`` (N, n): arrays
+        ``r`` (N, m), ``r_dot`` (N, m), ``J`` (N, m, n) and ``J_dot @ dq`` (N, m)."""
+        N, m = len(q), self.task_dim
+        r, r_dot = np.empty((N, m)), np.empty((N, m))
+        J, drift = np.empty((N, m, self.nq)), np.empty((N, m))
+        for k in range(N):
+            r[k], r_dot[k], J[k], drift[k] = self.kinematics(q[k], dq[k])
+        return r, r_dot, J, drift
+
     def rnea(self, q: np.ndarray, dq: np.ndarray, ddq: np.ndarray) -> np.ndarray:
         """``M ddq + C dq + G`` [N m] (RNEA). No validation: the hot-path twin of
         :meth:`inverse_dynamics` for float arrays of length n."""

@@ -31,7 +31,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._validate import as_vector, readonly
+from ._validate import as_number, as_vector, readonly
 from .errors import InvalidInputError
 
 __all__ = ["Reading", "SensorModel", "SensorState", "SensorStep"]
@@ -86,12 +86,9 @@ class SensorModel:
     def __post_init__(self) -> None:
         if isinstance(self.dim, bool) or not isinstance(self.dim, int) or self.dim < 1:
             raise InvalidInputError(f"sensor: dim must be an integer >= 1, got {self.dim!r}")
-        for name in ("noise_std", "filter_cutoff"):
-            value = getattr(self, name)
-            if not (isinstance(value, int | float) and np.isfinite(value) and value >= 0.0):
-                raise InvalidInputError(
-                    f"sensor.{name} must be a finite number >= 0, got {value!r}"
-                )
+        for name, unit in (("noise_std", "[N]"), ("filter_cutoff", "[Hz]")):
+            value = as_number(getattr(self, name), f"sensor.{name}", low=0.0, unit=unit)
+            object.__setattr__(self, name, value)
         for name in ("delay_samples", "seed"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int) or value < 0:

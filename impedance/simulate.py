@@ -58,7 +58,7 @@ from .errors import (
 from .gains import AdaptiveGains
 from .mismatch import perturbed_model
 from .result import SimulationResult
-from .robot import RobotModel, check_invertible, singular_values
+from .robot import RobotModel, singular_values
 from .sensor import Reading, SensorModel
 from .trajectory import CosineTrajectory, Trajectory, TrajectoryPoint
 
@@ -153,8 +153,8 @@ class Problem:
     f_d: np.ndarray
     """Desired contact force [N] (used for the force error; the law of
     Section 4 does not take it as an input)."""
-    disturbance: Disturbance = field(default_factory=NoDisturbance)
-    """Unmeasured f_tilde(t) [N]."""
+    disturbance: Disturbance | None = None
+    """Unmeasured f_tilde(t) [N]; ``None``: :class:`NoDisturbance` of the task's dimension."""
     options: SimulationOptions = field(default_factory=SimulationOptions)
     initial_offset: np.ndarray | None = None
     """r(0) - r_d(0) [m]; the arm starts at rest. Default zero."""
@@ -169,7 +169,13 @@ class Problem:
 
     def __post_init__(self) -> None:
         m = self.plant.task_dim
-        for name, obj in (("desired", self.desired), ("contact", self.contact)):
+        if self.disturbance is None:
+            object.__setattr__(self, "disturbance", NoDisturbance(m))
+        for name, obj in (
+            ("desired", self.desired),
+            ("contact", self.contact),
+            ("disturbance", self.disturbance),
+        ):
             if obj.dim != m:
                 raise InvalidInputError(f"{name} has dimension {obj.dim}, the task has {m}")
         if self.controller.model.task_dim != m or self.controller.model.nq != self.plant.nq:
@@ -323,7 +329,7 @@ def _path_point(model: RobotModel, trajectory: Trajectory, t: float, elbow: int,
         except WorkspaceError as exc:
             return None, (WorkspaceError, "leaves the workspace", exc)
     try:
-        check_invertible(model.jacobian(q), q, max_condition=model.max_condition)
+        model.check_invertible(q)
     except SingularConfigurationError as exc:
         return None, (SingularConfigurationError, "crosses a singularity", exc)
     return q, None
@@ -564,6 +570,7 @@ def _run_sampled(loop: ClosedLoop, y0: np.ndarray):
     the states and the controller's readings at the record instants."""
     p = loop.p
     opts = p.options
+    method = opts.solver()
     T = opts.control_period
     steps = round(opts.horizon / T)
     stride = round(opts.sample_period / T)
@@ -603,7 +610,7 @@ def _run_sampled(loop: ClosedLoop, y0: np.ndarray):
             loop.plant_rhs(out.tau),
             (t_k, t_k + T),
             x[: 2 * n],
-            method=opts.solver(),
+            method=method,
             rtol=opts.rtol,
             atol=opts.atol,
             first_step=(t_k + T) - t_k,  # the hold: no initial-step search (still error-controlled)
@@ -616,7 +623,7 @@ def _run_sampled(loop: ClosedLoop, y0: np.ndarray):
     t = np.arange(len(records)) * opts.sample_period
     stats = {
         "mode": "sampled",
-        "method": opts.solver(),
+        "method": method,
         "rtol": opts.rtol,
         "atol": opts.atol,
         "control_period": T,
@@ -652,15 +659,11 @@ def _assemble(
     p = loop.p
     q, dq, xc = loop.split(Y)
     N, m = len(t), p.plant.task_dim
-    kinematics = None
-    if measured is None and p.plant.same_robot(p.controller.model):
-        kinematics = p.controller.kinematics_batch(q, dq)  # the plant's too: computed once
-        r, dr = kinematics.r, kinematics.r_dot
-    else:
-        r, dr = np.empty((N, m)), np.empty((N, m))
-        for k in range(N):
-            r[k], J = p.plant.position_and_jacobian(q[k])
-            dr[k] = J @ dq[k]
+    plant_kinematics = Kinematics(*p.plant.kinematics_batch(q, dq))
+    r, dr = plant_kinematics.r, plant_kinematics.r_dot
+    # The controller's too when it measures the true state of the same robot: computed once.
+    shared = measured is None and p.plant.same_robot(p.controller.model)
+    kinematics = plant_kinematics if shared else None
     f = p.contact.force(t, r)
     ref = p.desired.evaluate(t)
     if measured is None:

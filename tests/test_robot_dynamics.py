@@ -130,6 +130,15 @@ def test_kinematics_agrees_with_terms(any_robot, rng):
         np.testing.assert_allclose(drift, terms.J_dot @ dq, rtol=0, atol=1e-13)
 
 
+def test_kinematics_batch_is_kinematics_at_every_sample(any_robot, rng):
+    states = [random_state(rng, any_robot) for _ in range(N_STATES)]
+    q, dq = (np.array(column) for column in zip(*states, strict=True))
+    batch = any_robot.kinematics_batch(q, dq)
+    for k in range(N_STATES):
+        for got, want in zip(batch, any_robot.kinematics(q[k], dq[k]), strict=True):
+            np.testing.assert_array_equal(got[k], want)
+
+
 # ----------------------------------------------------------------------- dynamics
 def test_inertia_matrix_symmetric_positive_definite(any_robot, rng):
     for _ in range(N_STATES):

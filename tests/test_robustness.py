@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 import pytest
@@ -11,6 +12,7 @@ from impedance import InvalidInputError, RobotModel, ScenarioError
 from impedance.controller import AdaptiveImpedanceController
 from impedance.environment import LinearContact, NoDisturbance
 from impedance.gains import AdaptiveGains
+from impedance.mismatch import perturbed_model
 from impedance.result import FIELDS
 from impedance.scenario import load_scenario
 from impedance.sensor import Reading, SensorModel
@@ -274,3 +276,18 @@ def test_an_instant_filter_and_a_delay_change_the_run_as_stated():
     np.testing.assert_allclose(instant.e, clean.e, rtol=0, atol=1e-12)
     delayed = simulate(base.with_overrides({"sensor.delay_samples": 1}))
     assert np.max(np.abs(delayed.e - clean.e)) > 1e-7
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"mass_scale": 0.0}, r"mass_scale: must be finite and > 0, got 0\.0"),
+        ({"inertia_scale": math.nan}, "inertia_scale: must be finite"),
+        ({"payload": -0.1}, r"payload: must be finite and >= 0 \[kg\]"),
+        ({"mass_scale": True}, "mass_scale: expected a number"),
+        ({"payload": "1"}, "payload: expected a number"),
+    ],
+)
+def test_bad_perturbations_are_rejected(kwargs, match):
+    with pytest.raises(InvalidInputError, match=match):
+        perturbed_model(RobotModel.paper_arm(), **kwargs)

@@ -27,6 +27,7 @@ from scipy.optimize import brentq
 from impedance import RobotModel
 from impedance.cli import main
 from impedance.controller import AdaptiveImpedanceController
+from impedance.environment import BandLimitedDisturbance, NoDisturbance
 from impedance.errors import (
     GainsError,
     InvalidInputError,
@@ -474,6 +475,18 @@ def test_crossing_a_singularity_is_found_before_simulating(paper_scenario, monke
         simulate(problem)
     t_msg = float(re.search(r"at t = ([0-9.e+-]+) s", str(info.value)).group(1))
     assert t_star <= t_msg <= t_star + CHECK_RESOLUTION + 1e-9
+
+
+def test_problem_checks_the_disturbance_dimension_and_defaults_to_none_of_the_tasks(
+    paper_scenario,
+):
+    base = paper_scenario.build()
+    parts = {k: getattr(base, k) for k in ("plant", "controller", "desired", "contact", "f_d")}
+    default = Problem(**parts)
+    assert isinstance(default.disturbance, NoDisturbance)
+    assert default.disturbance.force(0.5).shape == (default.plant.task_dim,)
+    with pytest.raises(InvalidInputError, match="disturbance has dimension 3, the task has 2"):
+        Problem(**parts, disturbance=BandLimitedDisturbance(dim=3))
 
 
 # ------------------------------------------------------------ failures mid-run

@@ -34,8 +34,9 @@ import webbrowser
 from pathlib import Path
 from typing import Any
 
+from .._validate import as_number
 from ..errors import InvalidInputError, OutputError
-from ..result import SimulationResult, atomic_write
+from ..result import SimulationResult, atomic_write_text
 from ._live import LiveWindow, live_server
 from ._recorder import RecordingWindow, check_self_contained, player_html
 from ._scene import (
@@ -97,9 +98,7 @@ def write_html(
         raise OutputError(
             f"{target} is a folder; give a file name such as {target / 'playback.html'}"
         )
-    page = _player(result_or_dir, fps, force_scale)
-    data = page.encode("utf-8")
-    return atomic_write(target, lambda fh: fh.write(data))
+    return atomic_write_text(target, _player(result_or_dir, fps, force_scale))
 
 
 def show(
@@ -126,12 +125,7 @@ def show(
 def _check_duration(duration: Any) -> float | None:
     if duration is None:
         return None
-    if isinstance(duration, bool) or not isinstance(duration, numbers.Real):
-        raise InvalidInputError(f"duration: expected seconds (a number) or None, got {duration!r}")
-    value = float(duration)
-    if not (math.isfinite(value) and value >= 0.0):
-        raise InvalidInputError(f"duration: must be finite and >= 0 s, got {value}")
-    return value
+    return as_number(duration, "duration", low=0.0, unit="[s]")
 
 
 def _pause(seconds: float) -> None:

@@ -121,7 +121,9 @@ def _check_port(port: Any) -> int:
     if port is None:
         return 0
     if isinstance(port, bool) or not isinstance(port, int) or not 0 <= port <= 65535:
-        raise InvalidInputError(f"port: expected an integer in 1..65535 (or None), got {port!r}")
+        raise InvalidInputError(
+            f"port: expected an integer in 0..65535 (0 or None: a free port), got {port!r}"
+        )
     return port
 
 

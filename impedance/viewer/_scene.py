@@ -51,7 +51,6 @@ from __future__ import annotations
 
 import io
 import math
-import numbers
 import os
 import warnings
 from dataclasses import dataclass, field
@@ -61,6 +60,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
+from .._validate import as_matrix, as_number
 from ..errors import ImpedanceError, InvalidInputError, ModelLoadError
 from ..result import SimulationResult
 from ..robot import RobotModel
@@ -148,23 +148,13 @@ def load_result(result_or_dir: Any) -> SimulationResult:
 
 def check_fps(fps: Any) -> float:
     """``fps`` as a float in (0, :data:`MAX_FPS`], else :class:`InvalidInputError`."""
-    if isinstance(fps, bool) or not isinstance(fps, numbers.Real):
-        raise InvalidInputError(f"fps: expected a number of frames per second, got {fps!r}")
-    fps = float(fps)
-    if not (math.isfinite(fps) and 0.0 < fps <= MAX_FPS):
-        raise InvalidInputError(f"fps: must be > 0 and <= {MAX_FPS:g} frames per second, got {fps}")
-    return fps
+    return as_number(fps, "fps", low=0.0, strict_low=True, high=MAX_FPS, unit="frames per second")
 
 
 def _check_force_scale(force_scale: Any) -> float | None:
     if force_scale is None:
         return None
-    if isinstance(force_scale, bool) or not isinstance(force_scale, numbers.Real):
-        raise InvalidInputError(f"force_scale: expected a number [m/N], got {force_scale!r}")
-    value = float(force_scale)
-    if not (math.isfinite(value) and value > 0.0):
-        raise InvalidInputError(f"force_scale: must be finite and > 0 [m/N], got {value}")
-    return value
+    return as_number(force_scale, "force_scale", low=0.0, strict_low=True, unit="[m/N]")
 
 
 def _robot_of(result: SimulationResult) -> tuple[RobotModel, Path]:
@@ -277,15 +267,6 @@ def view_frame(task_axes: tuple[str, ...], gravity: np.ndarray) -> tuple[np.ndar
     return right, up, normal
 
 
-def _gain_matrix(value: Any, m: int) -> np.ndarray:
-    arr = np.array(value, dtype=float)
-    if arr.ndim == 0:
-        return float(arr) * np.eye(m)
-    if arr.ndim == 1:
-        return np.diag(arr)
-    return arr
-
-
 def wall_direction(scenario: dict[str, Any], embed_vector: Any, view: tuple) -> np.ndarray:
     """The world unit vector along the constraint surface (the wall's long side).
 
@@ -313,7 +294,7 @@ def wall_direction(scenario: dict[str, Any], embed_vector: Any, view: tuple) -> 
     except (TypeError, ValueError):
         pass
     try:
-        K = _gain_matrix(env.get("stiffness"), len(axes))
+        K = as_matrix(env.get("stiffness"), len(axes), "environment.stiffness")
         K = 0.5 * (K + K.T)
         w, V = np.linalg.eigh(K)
         if w[-1] - w[0] > 1e-9 * max(abs(w[-1]), 1.0):
