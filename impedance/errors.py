@@ -32,7 +32,7 @@ class InvalidInputError(ImpedanceError, ValueError):
 
 class ModelLoadError(ImpedanceError):
     """A robot description could not be loaded or is not supported (missing or
-    malformed URDF, joints with nq != nv, a task dimension the model cannot have)."""
+    malformed URDF, no joints, joints with nq != nv)."""
 
 
 class UnknownFrameError(ModelLoadError, KeyError):

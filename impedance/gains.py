@@ -13,10 +13,9 @@ from .lyapunov import LyapunovDesign, recover_Q
 
 __all__ = ["AdaptiveGains"]
 
-_MATRIX_FIELDS = ("Q_a", "Q_b", "Q_c", "A_m", "B_m", "P_1", "P_2", "A_hat0", "B_hat0")
-"""Fields that are m x m matrices (P_0, optional, is checked by recover_Q)."""
 _LAW_STACK = ("P_1", "P_2", "Q_a", "Q_b", "Q_c", "A_m", "B_m", "A_hat0", "B_hat0")
-"""The matrices the compiled adaptive law reads, in its order."""
+"""The m x m matrix fields, in the order the compiled adaptive law reads them
+(P_0, optional, is checked by recover_Q)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -68,10 +67,10 @@ class AdaptiveGains:
             raise GainsError(f"c_hat0 must be a vector, got {self.c_hat0!r}")
         # The task dimension: from the first full matrix, else from c_hat0.
         sizes = [
-            np.shape(getattr(self, n))[0] for n in _MATRIX_FIELDS if np.ndim(getattr(self, n)) == 2
+            np.shape(getattr(self, n))[0] for n in _LAW_STACK if np.ndim(getattr(self, n)) == 2
         ]
         dim = sizes[0] if sizes else np.shape(self.c_hat0)[0]
-        for name in _MATRIX_FIELDS:
+        for name in _LAW_STACK:
             value = as_matrix(getattr(self, name), dim, name, error=GainsError)
             object.__setattr__(self, name, readonly(value))
         object.__setattr__(

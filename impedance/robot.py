@@ -110,8 +110,9 @@ def operational_space(
 ) -> OperationalSpaceTerms:
     """Eq. (3): operational-space ``M_r, C_r, G_r`` from joint-space ``terms``.
 
-    Raises :class:`SingularConfigurationError` when ``J`` is not square or its
-    condition number exceeds ``max_condition``.
+    Raises :class:`InvalidInputError` when ``J`` is not square and
+    :class:`SingularConfigurationError` when its condition number exceeds
+    ``max_condition``.
     """
     J = terms.J
     if J.shape[0] != J.shape[1]:
@@ -140,10 +141,15 @@ def singular_values(J: np.ndarray) -> np.ndarray:
     return sigma if info == 0 else np.full(min(J.shape), np.nan)
 
 
+def _condition(sigma: np.ndarray) -> float:
+    """The 2-norm condition number from descending singular values (inf when singular)."""
+    return float(sigma[0] / sigma[-1]) if sigma[-1] > 0.0 else float("inf")
+
+
 def check_invertible(J: np.ndarray, q: np.ndarray, *, max_condition: float = 1e6) -> float:
     """The condition number of square ``J`` at ``q``; raise when it exceeds ``max_condition``."""
     sigma = singular_values(J)
-    condition = float(sigma[0] / sigma[-1]) if sigma[-1] > 0.0 else float("inf")
+    condition = _condition(sigma)
     if not condition <= max_condition:
         raise SingularConfigurationError(
             f"task Jacobian is singular or nearly so at q = {np.round(q, 6).tolist()} [rad]: "
@@ -215,9 +221,12 @@ class RobotModel:
         self._rows = np.array([_AXIS_INDEX[a] for a in self._axes])
         first = int(self._rows[0])
         consecutive = np.array_equal(self._rows, np.arange(first, first + len(self._rows)))
-        self._jacobian_rows = slice(first, first + len(self._rows)) if consecutive else self._rows
-        """``_rows`` as a slice where possible: the task rows of a fresh frame Jacobian
-        as a view (an index array would copy, at 1 us a call on the hot path)."""
+        task_rows = slice(first, first + len(self._rows)) if consecutive else self._rows
+        self._jacobian_rows = (task_rows, None) if model.nv == 1 else task_rows
+        """The task rows of a fresh 6 x n frame Jacobian: a slice where possible,
+        for a view (an index array would copy, at 1 us a call on the hot path).
+        With one joint, Pinocchio's bindings return that Jacobian as a vector (6,),
+        so the index also restores its column."""
         self._zero_v = np.zeros(model.nv)
         self._zero_v.flags.writeable = False
         self._max_condition = float(max_condition)
@@ -359,11 +368,10 @@ class RobotModel:
         model, data, fid, rows = self._model, self._data, self._frame_id, self._rows
         pin.computeJointJacobiansTimeVariation(model, data, q, dq)
         pin.updateFramePlacement(model, data, fid)
-        J = pin.getFrameJacobian(model, data, fid, _LWA)[rows]
-        J_dot = pin.getFrameJacobianTimeVariation(model, data, fid, _LWA)[rows]
+        J = pin.getFrameJacobian(model, data, fid, _LWA)[self._jacobian_rows]
+        J_dot = pin.getFrameJacobianTimeVariation(model, data, fid, _LWA)[self._jacobian_rows]
         r = data.oMf[fid].translation[rows]
-        M = pin.crba(model, data, q)
-        M = np.triu(M) + np.triu(M, 1).T  # crba may fill only the upper triangle
+        M = pin.crba(model, data, q)  # the Python binding returns it symmetric
         C = pin.computeCoriolisMatrix(model, data, q, dq).copy()
         G = pin.computeGeneralizedGravity(model, data, q).copy()
         return JointSpaceTerms(q=q, dq=dq, M=M, C=C, G=G, J=J, J_dot=J_dot, r=r, r_dot=J @ dq)
@@ -454,8 +462,7 @@ class RobotModel:
     # -------------------------------------------------------------- singularity
     def condition_number(self, q) -> float:
         """2-norm condition number of ``J(q)`` (inf at a singularity)."""
-        sigma = singular_values(self.jacobian(q))
-        return float(sigma[0] / sigma[-1]) if sigma[-1] > 0.0 else float("inf")
+        return _condition(singular_values(self.jacobian(q)))
 
     def manipulability(self, q) -> float:
         """Yoshikawa's manipulability ``sqrt(det(J J^T))`` [m^m/rad^m]; 0 at a singularity."""

@@ -24,7 +24,8 @@ from pathlib import Path
 from typing import Any
 
 from .errors import ImpedanceError, InvalidInputError, ScenarioError
-from .resources import scenario_dir, urdf_dir
+from .resources import PAPER_URDF, scenario_dir, urdf_dir
+from .robot import PAPER_GRAVITY
 from .sensor import SensorModel
 from .simulate import METHODS, Problem
 
@@ -128,14 +129,17 @@ _TRAJECTORY = {
     "phase": Key(_number(), 0.0, "[rad]"),
 }
 
+_ZERO: list[float] = []
+"""The default of a task vector that is zero: filled with one zero per task axis."""
+
 SCHEMA: dict[str, Any] = {
     "name": Key(_string, REQUIRED, "scenario name"),
     "description": Key(_string, "", "free text"),
     "robot": {
-        "urdf": Key(_string, "planar_2link.urdf", "bundled URDF name, or a path"),
+        "urdf": Key(_string, PAPER_URDF, "bundled URDF name, or a path"),
         "frame": Key(_string, "tip", "end-effector frame"),
         "task_axes": Key(_axes, ["x", "y"], "world axes forming r"),
-        "gravity": Key(_vector(3), [0.0, -9.81, 0.0], "[m/s^2], world frame"),
+        "gravity": Key(_vector(3), list(PAPER_GRAVITY), "[m/s^2], world frame"),
     },
     "desired": dict(_TRAJECTORY),
     "environment": {
@@ -171,7 +175,7 @@ SCHEMA: dict[str, Any] = {
     },
     "sensor": {
         "noise_std": Key(_number(0.0), 0.0, "white force noise per axis and sample [N]"),
-        "bias": Key(_vector(), [0.0, 0.0], "constant force-sensor offset [N]"),
+        "bias": Key(_vector(), _ZERO, "constant force-sensor offset [N] (default zero)"),
         "filter_cutoff": Key(_number(0.0), 0.0, "first-order low-pass cutoff [Hz]; 0 = off"),
         "delay_samples": Key(_integer(0), 0, "delay of q, q_dot, f in control periods"),
         "seed": Key(_integer(0), 0, "noise RNG seed"),
@@ -193,7 +197,9 @@ SCHEMA: dict[str, Any] = {
     }
     | {"P_0": Key(_gain, None, "eq. (11), optional: completed from P_1, P_2 when absent")},
     "initial": {
-        "offset": Key(_vector(), [0.0, 0.0], "r(0) - r_d(0) [m]; the arm starts at rest"),
+        "offset": Key(
+            _vector(), _ZERO, "r(0) - r_d(0) [m] (default zero); the arm starts at rest"
+        ),
         "elbow": Key(_choice(1, -1), 1, "IK solution by the sign of the last joint"),
     },
     "simulation": {
@@ -259,9 +265,12 @@ class Scenario:
         checked = _validate(data, SCHEMA, "")
         m = len(checked["robot"]["task_axes"])
         for path in _TASK_VECTORS:
-            value = checked
-            for part in path:
-                value = value[part]
+            table = checked
+            for part in path[:-1]:
+                table = table[part]
+            value = table[path[-1]]
+            if value == _ZERO:
+                value = table[path[-1]] = [0.0] * m
             if len(value) != m:
                 raise ScenarioError(
                     f"{'.'.join(path)}: expected {m} numbers (one per task axis "

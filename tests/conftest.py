@@ -37,6 +37,40 @@ def pendulum() -> RobotModel:
     return RobotModel.from_example_robot_data("double_pendulum_simple", "link3", ("y", "z"))
 
 
+ONE_LINK_URDF = """<?xml version="1.0"?>
+<robot name="one_link">
+  <link name="base"/>
+  <link name="link1">
+    <inertial>
+      <origin xyz="0.15 0 0"/>
+      <mass value="1.0"/>
+      <inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/>
+    </inertial>
+  </link>
+  <joint name="joint1" type="revolute">
+    <parent link="base"/>
+    <child link="link1"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-100" upper="100" effort="100" velocity="100"/>
+  </joint>
+  <link name="tip"/>
+  <joint name="tip_joint" type="fixed">
+    <parent link="link1"/>
+    <child link="tip"/>
+    <origin xyz="0.3 0 0"/>
+  </joint>
+</robot>
+"""
+"""A one-joint arm in the x-y plane (link 0.3 m, 1 kg): the smallest m = n = 1 case."""
+
+
+@pytest.fixture(scope="session")
+def one_link_urdf(tmp_path_factory) -> Path:
+    path = tmp_path_factory.mktemp("one_link") / "one_link.urdf"
+    path.write_text(ONE_LINK_URDF)
+    return path
+
+
 @pytest.fixture(scope="session", params=["paper_arm", "pendulum"])
 def any_robot(request) -> RobotModel:
     """Each of the two-joint robots above, in turn."""

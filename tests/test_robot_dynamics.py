@@ -130,6 +130,24 @@ def test_kinematics_agrees_with_terms(any_robot, rng):
         np.testing.assert_allclose(drift, terms.J_dot @ dq, rtol=0, atol=1e-13)
 
 
+def test_one_joint_robot_has_matrix_jacobians(one_link_urdf, rng):
+    """Pinocchio's bindings return a 6 x 1 Jacobian as a vector; the model keeps
+    J (1, 1), and J, J_dot, r_dot agree with the closed form of a 0.3 m link."""
+    robot = RobotModel.from_urdf(one_link_urdf, "tip", ("y",))
+    q, dq = rng.uniform(-np.pi, np.pi, 1), rng.uniform(-DQ_MAX, DQ_MAX, 1)
+    J_closed = np.array([[0.3 * np.cos(q[0])]])  # y = 0.3 sin q
+    J_dot_closed = np.array([[-0.3 * np.sin(q[0]) * dq[0]]])
+    terms = robot.terms(q, dq)
+    r, r_dot, J, drift = robot.kinematics(q, dq)
+    for value in (terms.J, J, robot.jacobian(q), robot.position_and_jacobian(q)[1]):
+        np.testing.assert_allclose(value, J_closed, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(terms.J_dot, J_dot_closed, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(drift, J_dot_closed @ dq, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(r, 0.3 * np.sin(q), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(r_dot, J_closed @ dq, rtol=0, atol=1e-15)
+    assert r_dot.shape == terms.r_dot.shape == (1,)
+
+
 def test_kinematics_batch_is_kinematics_at_every_sample(any_robot, rng):
     states = [random_state(rng, any_robot) for _ in range(N_STATES)]
     q, dq = (np.array(column) for column in zip(*states, strict=True))

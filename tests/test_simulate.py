@@ -10,6 +10,7 @@ paper_disturbed runs (~1 s each), the paper run at 100x tighter tolerances
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import re
 import shutil
@@ -38,7 +39,7 @@ from impedance.errors import (
 )
 from impedance.gains import AdaptiveGains
 from impedance.result import SimulationResult
-from impedance.scenario import list_scenarios, load_scenario
+from impedance.scenario import Scenario, list_scenarios, load_scenario
 from impedance.simulate import ClosedLoop, Problem, SimulationOptions, simulate
 from impedance.trajectory import (
     CallableTrajectory,
@@ -487,6 +488,27 @@ def test_problem_checks_the_disturbance_dimension_and_defaults_to_none_of_the_ta
     assert default.disturbance.force(0.5).shape == (default.plant.task_dim,)
     with pytest.raises(InvalidInputError, match="disturbance has dimension 3, the task has 2"):
         Problem(**parts, disturbance=BandLimitedDisturbance(dim=3))
+
+
+def test_a_one_axis_scenario_gets_zero_default_vectors_and_runs(paper_scenario, one_link_urdf):
+    """Task vectors whose default is zero (initial.offset, sensor.bias) take the
+    task's dimension; a one-joint arm (m = n = 1) runs the paper's gains."""
+    data = copy.deepcopy(paper_scenario.data)
+    data["robot"].update(urdf=str(one_link_urdf), task_axes=["y"])
+    data["desired"].update(offset=[0.1], amplitude=[0.05])
+    data["environment"]["rest"].update(offset=[0.08], amplitude=[0.05])
+    data["force"]["desired"] = [1.0]
+    data["gains"]["c_hat0"] = 0.0
+    data["controller"]["force_tracking"]["normal"] = [1.0]
+    del data["initial"]["offset"], data["sensor"]["bias"]
+    data["simulation"]["horizon"] = 1.0
+    scenario = Scenario.from_dict(data)
+    assert scenario["initial.offset"] == [0.0]
+    assert scenario["sensor.bias"] == [0.0]
+    result = simulate(scenario)
+    assert result.complete
+    assert result.r.shape == (len(result.t), 1)
+    assert np.max(np.abs(result.e)) < 1e-3  # starts on the path, stays near it
 
 
 # ------------------------------------------------------------ failures mid-run
