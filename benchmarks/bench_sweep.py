@@ -46,7 +46,6 @@ import sys
 import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor
-from pathlib import Path
 
 from impedance.sweep import RunTask, execute, plan_sweep, run_sweep
 
@@ -75,12 +74,6 @@ def corun_penalty(tasks: list[RunTask]) -> tuple[float, float]:
         pair = [pool.submit(_run_times, tasks) for _ in range(2)]
         together = statistics.median(t for future in pair for t in future.result())
     return alone, together / alone
-
-
-def _mean_run_time(out: str) -> float:
-    """Mean wall time [s] of one run on its worker, from the sweep's run records."""
-    records = [json.loads(p.read_text()) for p in Path(out, "runs").glob("*.json")]
-    return statistics.fmean(r["wall_time_s"] for r in records)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -121,7 +114,7 @@ def main(argv: list[str] | None = None) -> int:
             cpu = _cpu_seconds()
             with tempfile.TemporaryDirectory(prefix="bench-sweep-") as out:
                 result = run_sweep(plan, out, workers=workers)
-                run_time = _mean_run_time(out)
+            run_time = statistics.fmean(result.run_times_s)
             cpu = _cpu_seconds() - cpu
             if result.ran != len(plan.tasks) or result.failed:
                 print(f"unexpected: {result.ran} ran, {result.failed} incomplete", file=sys.stderr)

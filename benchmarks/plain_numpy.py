@@ -11,7 +11,6 @@ end-to-end check of the package (``tests/test_plain_reference.py``).
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -142,17 +141,13 @@ class PlainRun:
     A_hat: np.ndarray
     c_hat: np.ndarray
     nfev: int
-    wall_time_s: float
 
 
 def run(horizon=10.0, dt=1e-3, rtol=3e-6, atol=1e-9, method="RK45") -> PlainRun:
     """Integrate, then compute the outputs vectorised over the samples."""
-    start = time.perf_counter()
     grid = np.linspace(0.0, horizon, round(horizon / dt) + 1)
     sol = solve_ivp(rhs, (0.0, horizon), initial_state(), method, grid, rtol=rtol, atol=atol)
     Y = sol.y.T
     q, dq, xc = Y[:, 0:2], Y[:, 2:4], Y[:, 4:]
     tau, _, _, _, f, r, p, A_hat, c_hat, _ = torque(grid, q, dq, xc)
-    return PlainRun(
-        grid, q, tau, r, f, p - r, A_hat, c_hat, int(sol.nfev), time.perf_counter() - start
-    )
+    return PlainRun(grid, q, tau, r, f, p - r, A_hat, c_hat, int(sol.nfev))

@@ -197,9 +197,7 @@ SCHEMA: dict[str, Any] = {
     }
     | {"P_0": Key(_gain, None, "eq. (11), optional: completed from P_1, P_2 when absent")},
     "initial": {
-        "offset": Key(
-            _vector(), _ZERO, "r(0) - r_d(0) [m] (default zero); the arm starts at rest"
-        ),
+        "offset": Key(_vector(), _ZERO, "r(0) - r_d(0) [m] (default zero); the arm starts at rest"),
         "elbow": Key(_choice(1, -1), 1, "IK solution by the sign of the last joint"),
     },
     "simulation": {

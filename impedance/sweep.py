@@ -437,6 +437,8 @@ class SweepResult:
     out: Path
     rows: list[dict[str, Any]]
     """One row per run, in plan order (see :class:`RunRecord`)."""
+    run_times_s: tuple[float, ...]
+    """Each run's wall time on its worker [s], in plan order."""
     ran: int
     skipped: int
     failed: int
@@ -524,7 +526,8 @@ def run_sweep(
             )
     from .plotting import save_figure
 
-    rows = [_read_record(_record_path(out, task.run_id)).row for task in plan.tasks]
+    records = [_read_record(_record_path(out, task.run_id)) for task in plan.tasks]
+    rows = [record.row for record in records]
     labels = [*plan.grid, *(["seed"] if plan.seeds is not None else [])]
     table = markdown_rows(rows, labels)
     paths = [
@@ -539,6 +542,7 @@ def run_sweep(
     return SweepResult(
         out=out,
         rows=rows,
+        run_times_s=tuple(record.wall_time_s for record in records),
         ran=ran,
         skipped=skipped,
         failed=sum(not row["complete"] for row in rows),

@@ -187,6 +187,9 @@ def test_a_finished_sweep_reruns_nothing(serial, base):
     again = sweep(base, GRID, out, seeds=2)
     assert (again.ran, again.skipped) == (0, 4)
     assert again.rows == first.rows
+    # the runs' own times, from their records, not this call's
+    assert again.run_times_s == first.run_times_s
+    assert all(0.0 < s < first.wall_time_s for s in first.run_times_s)
     assert [(p.stat().st_mtime_ns, p.read_bytes()) for p in files] == stamps
 
 

@@ -15,7 +15,9 @@ import time
 from pathlib import Path
 
 import numpy as np
+import psutil
 import pytest
+from processes import alive
 
 import impedance.viewer as viewer
 from impedance import RobotModel
@@ -26,11 +28,6 @@ from impedance.simulate import simulate
 
 HORIZON = 1.0
 FPS = 30.0
-
-try:  # psutil makes the process and socket checks exact
-    import psutil
-except ImportError:  # pragma: no cover
-    psutil = None
 
 
 @pytest.fixture(scope="module")
@@ -102,8 +99,6 @@ def test_nodes_hold_the_expected_shapes(scene):
 
 
 def test_no_process_and_no_port_without_live_viewing(run):
-    if psutil is None:
-        pytest.skip("psutil is needed to list this process's sockets and children")
     me = psutil.Process()
 
     def state():
@@ -182,7 +177,7 @@ def test_marker_wall_and_arrow_follow_the_run(run, scene):
     _, arrow_q = animation[scene.nodes["force_arrow"]]["tracks"][".quaternion"]
     shaft = animation[scene.nodes["force_arrow"] + "/shaft"]["tracks"][".scale"][1]
     head = animation[scene.nodes["force_arrow"] + "/head"]["tracks"][".scale"][1]
-    head_length = scene.extras["head_length"]
+    head_length = scene.head_length
     for k in (0, 9, scene.n_frames - 1):
         t = scene.frame_times[k]
         r_d = [np.interp(t, run.t, run.r_d[:, i]) for i in range(2)]
@@ -287,9 +282,14 @@ def test_html_player_is_self_contained(run, tmp_path):
 def test_html_from_a_result_folder(run, tmp_path):
     folder = run.save(tmp_path / "run")
     first = viewer.write_html(folder, tmp_path / "a.html", fps=10)
-    second = viewer.write_html(folder / "result.npz", tmp_path / "a.html", fps=10)  # overwrites
-    assert first == second
-    assert first.stat().st_size > 500_000
+    page = first.read_text()
+    assert len(page) > 500_000
+    # the folder and the file in it are the same run: the same page, which overwrites
+    # (pages differ only in meshcat's random object ids, which have a fixed length)
+    second = viewer.write_html(folder / "result.npz", first, fps=10)
+    assert len(second.read_text()) == len(page)
+    from_file = viewer.build_scene(folder / "result.npz", fps=10)
+    np.testing.assert_array_equal(from_file.q_frames, viewer.build_scene(run, fps=10).q_frames)
 
 
 def test_urls_never_reach_the_page():
@@ -359,27 +359,14 @@ def test_other_bad_input(run, tmp_path):
 
 
 # ------------------------------------------------------------- live server
-def _alive(pid: int) -> bool:
-    if psutil is not None:
-        try:
-            return psutil.Process(pid).status() != psutil.STATUS_ZOMBIE
-        except psutil.NoSuchProcess:
-            return False
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    return True
-
-
 def test_live_server_stops_on_ctrl_c():
     with pytest.raises(KeyboardInterrupt), viewer.live_server() as (vis, url):  # noqa: PT012
         pid = vis.window.process.pid
         assert url.startswith("http://127.0.0.1:")
         assert url.endswith("/static/")
-        assert _alive(pid)
+        assert alive(pid)
         raise KeyboardInterrupt
-    assert not _alive(pid)
+    assert not alive(pid)
 
 
 def test_play_live_prints_the_url_and_leaves_nothing(run, capsys, monkeypatch):
@@ -399,7 +386,7 @@ def test_play_live_prints_the_url_and_leaves_nothing(run, capsys, monkeypatch):
     assert re.search(r"meshcat viewer: http://127\.0\.0\.1:\d+/static/", out)
     assert len(started) == 1
     assert started[0].returncode is not None
-    assert not _alive(started[0].pid)
+    assert not alive(started[0].pid)
 
     # Ctrl-C while serving: play_live returns, the server is gone.
     def interrupt(_seconds):
@@ -408,7 +395,7 @@ def test_play_live_prints_the_url_and_leaves_nothing(run, capsys, monkeypatch):
     monkeypatch.setattr(viewer, "_pause", interrupt)
     viewer.play_live(run)  # duration None: until Ctrl-C
     assert len(started) == 2
-    assert not _alive(started[1].pid)
+    assert not alive(started[1].pid)
     assert "stopped" in capsys.readouterr().err
 
 

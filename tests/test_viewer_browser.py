@@ -18,7 +18,9 @@ import shutil
 from pathlib import Path
 
 import numpy as np
+import psutil
 import pytest
+from processes import alive
 
 import impedance.viewer as viewer
 from impedance import RobotModel
@@ -182,42 +184,8 @@ def test_player_draws_the_arm_moving_as_kinematics_says(page, run, tmp_path):
 
 def _listening(pid: int) -> list[tuple[str, int]]:
     """The (address, port) pairs process ``pid`` listens on (TCP)."""
-    try:
-        import psutil
-    except ImportError:
-        psutil = None
-    if psutil is not None:
-        connections = psutil.Process(pid).net_connections(kind="inet")
-        return [tuple(c.laddr)[:2] for c in connections if c.status == psutil.CONN_LISTEN]
-    # Fallback: /proc/net/tcp{,6} rows in state 0A (LISTEN) whose inode is one of pid's sockets.
-    inodes = set()
-    for fd in Path(f"/proc/{pid}/fd").iterdir():
-        target = os.readlink(fd)
-        if target.startswith("socket:["):
-            inodes.add(target[8:-1])
-    out = []
-    for table, width in (("/proc/net/tcp", 8), ("/proc/net/tcp6", 32)):
-        for line in Path(table).read_text().splitlines()[1:]:
-            fields = line.split()
-            if fields[3] == "0A" and fields[9] in inodes:
-                address, port = fields[1].split(":")
-                if width == 8:
-                    ip = ".".join(str(int(address[i : i + 2], 16)) for i in (6, 4, 2, 0))
-                else:
-                    ip = address  # any IPv6 listener is a failure below
-                out.append((ip, int(port, 16)))
-    return out
-
-
-def _gone(pid: int) -> bool:
-    try:
-        import psutil
-    except ImportError:
-        return not Path(f"/proc/{pid}").exists()
-    try:
-        return psutil.Process(pid).status() == psutil.STATUS_ZOMBIE
-    except psutil.NoSuchProcess:
-        return True
+    connections = psutil.Process(pid).net_connections(kind="inet")
+    return [tuple(c.laddr)[:2] for c in connections if c.status == psutil.CONN_LISTEN]
 
 
 def test_live_server_on_loopback_only(page, run):
@@ -244,7 +212,7 @@ def test_live_server_on_loopback_only(page, run):
         assert _mask(image, LINK2).sum() > MIN_PIXELS
         assert page.errors == []
     assert process.returncode is not None
-    assert _gone(process.pid), "the meshcat server process is still there"
+    assert not alive(process.pid), "the meshcat server process is still there"
 
 
 def test_notebook_cell_plays_inline(page, run):

@@ -30,7 +30,6 @@ import numbers
 import os
 import sys
 import time
-import webbrowser
 from pathlib import Path
 from typing import Any
 
@@ -73,8 +72,7 @@ ResultLike = SimulationResult | str | os.PathLike[str]
 
 
 def _player(result_or_dir: ResultLike, fps: float, force_scale: float | None) -> str:
-    scene = build_scene(result_or_dir, fps=fps, force_scale=force_scale)
-    return scene.visualizer.static_html()
+    return build_scene(result_or_dir, fps=fps, force_scale=force_scale).html()
 
 
 def write_html(
@@ -159,7 +157,7 @@ def play_live(
             if duration is None:
                 print("serving until Ctrl-C", flush=True)
             if open_browser:
-                webbrowser.open(url, new=2)
+                vis.window.open()
             deadline = math.inf if duration is None else time.monotonic() + duration
             process = vis.window.process
             while time.monotonic() < deadline:

@@ -53,7 +53,7 @@ import io
 import math
 import os
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -230,11 +230,6 @@ class ViewFrame:
         T[:3, 3] = -R @ self.center
         return T
 
-    def to_screen(self, point: np.ndarray) -> np.ndarray:
-        """World point -> (right, up) coordinates [m] relative to the centre."""
-        d = np.asarray(point, dtype=float) - self.center
-        return np.array([d @ self.right, d @ self.up])
-
 
 def view_frame(task_axes: tuple[str, ...], gravity: np.ndarray) -> tuple[np.ndarray, ...]:
     """``(right, up, normal)`` world unit vectors of the face-on view.
@@ -316,8 +311,8 @@ def _nice_scale(raw: float) -> float:
     return 10.0**exponent  # pragma: no cover - mantissa 1 always fits
 
 
-def _format_scale(scale: float) -> str:
-    return f"{scale:.6g}"
+def _legend_text(force_scale: float) -> str:
+    return f"force arrow: {force_scale:.6g} m per N"
 
 
 def _interp(t_new: np.ndarray, t: np.ndarray, y: np.ndarray) -> np.ndarray:
@@ -420,7 +415,8 @@ class Scene:
     nodes: dict[str, str]
     arm_nodes: dict[str, str]
     urdf: Path
-    extras: dict[str, Any] = field(default_factory=dict)
+    head_length: float
+    """Length of the force arrow's head [m]."""
 
     @property
     def window(self) -> Any:
@@ -440,7 +436,7 @@ class Scene:
     @property
     def legend(self) -> str:
         """The text of the legend label."""
-        return f"force arrow: {_format_scale(self.force_scale)} m per N"
+        return _legend_text(self.force_scale)
 
     def html(self) -> str:
         """The self-contained HTML player (needs the default recording window)."""
@@ -612,7 +608,7 @@ def build_scene(
         mg.Cylinder(head_length, radiusTop=0.0, radiusBottom=head_radius), arrow_material
     )
 
-    legend = f"force arrow: {_format_scale(force_scale)} m per N"
+    legend = _legend_text(force_scale)
     png, aspect = _label_png(legend)
     label_w = label_height * aspect
     vis["legend"].set_object(
@@ -696,5 +692,5 @@ def build_scene(
         nodes=nodes,
         arm_nodes=arm_nodes,
         urdf=urdf,
-        extras={"wall_direction": d, "head_length": head_length, "lift": lift},
+        head_length=head_length,
     )
