@@ -287,7 +287,7 @@ def overlay_figures(
     if not results:
         raise InvalidInputError("overlay_figures: no results")
     first = next(iter(results.values()))
-    name = first.scenario.get("name", "simulation")
+    name = first.name
     axes = first.task_axes
     n = constraint_normal(first.scenario) if normal is None else np.asarray(normal, float)
     figures = {

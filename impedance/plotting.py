@@ -72,8 +72,7 @@ def _task_symbol(result: SimulationResult, base: str, i: int, extra: str = "") -
 def _title(result: SimulationResult, what: str, title: str | None) -> str:
     if title is not None:
         return title
-    name = result.scenario.get("name") or "simulation"
-    text = f"{name}: {what}"
+    text = f"{result.name}: {what}"
     if not result.complete:
         text += " (incomplete run)"
     return text
@@ -314,7 +313,6 @@ def paper_figures(
             f"paper_figures: gains_name must be a plain file name without folder, got "
             f"{gains_name!r}"
         )
-    name = result.scenario.get("name") or "simulation"
     suffix = "" if result.complete else " (incomplete run)"
     out = Path(out_dir)
     jobs = (
@@ -325,6 +323,6 @@ def paper_figures(
     )
     paths: list[Path] = []
     for stem, make, what in jobs:
-        fig = make(result, title=f"{what}: {name}{suffix}")
+        fig = make(result, title=f"{what}: {result.name}{suffix}")
         paths.extend(save_figure(fig, out / stem, formats, dpi=dpi))
     return paths

@@ -377,7 +377,7 @@ class SimulationResult:
                 readonly(arr)
 
     def __repr__(self) -> str:
-        name = self.scenario.get("name", "?")
+        name = self.name
         status = "complete" if self.complete else f"incomplete: {self.message!r}"
         return (
             f"SimulationResult(scenario={name!r}, N={self.n_samples}, n={self.n_joints}, "
@@ -405,6 +405,11 @@ class SimulationResult:
     def horizon(self) -> float:
         """Time covered [s]: ``t[-1] - t[0]`` (shorter than planned when incomplete)."""
         return float(self.t[-1] - self.t[0])
+
+    @property
+    def name(self) -> str:
+        """The scenario's name, or ``"simulation"`` when it has none."""
+        return self.scenario.get("name") or "simulation"
 
     @property
     def task_axes(self) -> tuple[str, ...]:

@@ -55,6 +55,14 @@ def test_shape_properties():
     assert "N=50" in repr(res)
 
 
+def test_name_is_the_scenarios_or_simulation():
+    assert make_result(scenario={"name": "plain"}).name == "plain"
+    for scenario in ({}, {"name": ""}):
+        unnamed = make_result(scenario=scenario)
+        assert unnamed.name == "simulation"
+        assert "scenario='simulation'" in repr(unnamed)
+
+
 def test_task_axes_default_to_numbers_without_scenario_names():
     res = make_result(scenario={"name": "plain"})
     assert res.task_axes == ("1", "2")

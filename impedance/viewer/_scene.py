@@ -668,7 +668,7 @@ def build_scene(
 
     window = vis.window
     if isinstance(window, RecordingWindow):
-        name = result.scenario.get("name", "run")
+        name = result.name
         window.title = f"impedance: {name}"
         window.caption = (
             f"{name}: {t[-1] - t[0]:g} s at {fps:g} fps"
