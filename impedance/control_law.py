@@ -84,10 +84,14 @@ class ControlOutput(NamedTuple):
 
     tau: np.ndarray
     """Joint torque [N m], (n,)."""
-    state_dot: np.ndarray
-    """Time derivative of the controller state, (state_size,)."""
     law: LawOutput
-    """Task-space quantities: u_0, e, e_dot, varpi, A_hat, B_hat, c_hat."""
+    """Task-space quantities: u_0, e, e_dot, varpi, A_hat, B_hat, c_hat, and
+    the state derivative."""
+
+    @property
+    def state_dot(self) -> np.ndarray:
+        """Time derivative of the controller state, (state_size,)."""
+        return self.law.state_dot
 
 
 class TaskSpaceController(ABC):
@@ -161,7 +165,7 @@ class TaskSpaceController(ABC):
         """
         r, r_dot, J, drift = self._model.kinematics(q, dq) if kinematics is None else kinematics
         law = self.law(reference, r, r_dot, f, state)
-        return ControlOutput(self._torque(q, dq, J, drift, law.u0, f), law.state_dot, law)
+        return ControlOutput(self._torque(q, dq, J, drift, law.u0, f), law)
 
     def kinematics_batch(self, q: np.ndarray, dq: np.ndarray) -> Kinematics:
         """The controller model's kinematics at every sample of a run (N, n)."""
