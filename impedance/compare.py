@@ -38,6 +38,7 @@ from .result import (
     atomic_write,
     atomic_write_text,
     check_save_target,
+    render_markdown,
 )
 from .scenario import CONTROLLERS, Scenario, load_scenario
 
@@ -189,19 +190,16 @@ def markdown_rows(rows: Sequence[Mapping[str, Any]], labels: Sequence[str]) -> s
     their table units (an empty number is ``never`` for the settling time,
     else ``n/a``); incomplete runs are marked."""
     headers = [*labels, "window [s]", *(c.header for c in SUMMARY_COLUMNS)]
-    lines = [
-        "| " + " | ".join(headers) + " |",
-        "|" + "---|" * len(labels) + "---:|" * (1 + len(SUMMARY_COLUMNS)),
-    ]
+    table = []
     for row in rows:
-        cells = [str(row[key]).replace("|", "\\|") for key in labels]
+        cells = [str(row[key]) for key in labels]
         if not row["complete"]:
             cells[-1] += " (incomplete)"
         start, end = row["window_start"], row["window_end"]
         cells.append("n/a" if start is None else f"{start:.4g}–{end:.4g}")
         cells.extend(_cell(row[column.key], column) for column in SUMMARY_COLUMNS)
-        lines.append("| " + " | ".join(cells) + " |")
-    return "\n".join(lines)
+        table.append(cells)
+    return render_markdown(headers, table, len(labels))
 
 
 def write_csv(path: str | os.PathLike[str], rows: Sequence[Mapping[str, Any]]) -> Path:

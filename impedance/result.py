@@ -54,6 +54,7 @@ __all__ = [
     "atomic_write_text",
     "check_save_target",
     "metrics_table",
+    "render_markdown",
 ]
 
 FORMAT_VERSION = "1"
@@ -773,6 +774,19 @@ def _fmt(value: float) -> str:
     return "never" if math.isnan(value) else f"{value:.4g}"
 
 
+def render_markdown(headers: Sequence[str], rows: Sequence[Sequence[str]], labels: int = 1) -> str:
+    """A Markdown table (no trailing newline) of cell texts: the first ``labels``
+    columns left-aligned with ``|`` escaped, the others (numbers) right-aligned."""
+    lines = [
+        "| " + " | ".join(headers) + " |",
+        "|" + "---|" * labels + "---:|" * (len(headers) - labels),
+    ]
+    for cells in rows:
+        escaped = [str(c).replace("|", "\\|") for c in cells[:labels]]
+        lines.append("| " + " | ".join([*escaped, *cells[labels:]]) + " |")
+    return "\n".join(lines)
+
+
 def metrics_table(rows: Mapping[str, Metrics]) -> str:
     """A Markdown table of :class:`Metrics`, one row per named run.
 
@@ -782,19 +796,12 @@ def metrics_table(rows: Mapping[str, Metrics]) -> str:
     newline.
     """
     headers = ["run", "window [s]", *(h for h, _ in _TABLE_COLUMNS)]
-    lines = [
-        "| " + " | ".join(headers) + " |",
-        "|" + "|".join("---" if i == 0 else "---:" for i in range(len(headers))) + "|",
-    ]
+    cells = []
     for name, m in rows.items():
         if not isinstance(m, Metrics):
             raise InvalidInputError(
                 f"metrics_table: row {name!r} is a {type(m).__name__}, expected Metrics"
             )
-        cells = [
-            str(name).replace("|", "\\|"),
-            f"{m.window[0]:.4g}–{m.window[1]:.4g}",
-            *(cell(m) for _, cell in _TABLE_COLUMNS),
-        ]
-        lines.append("| " + " | ".join(cells) + " |")
-    return "\n".join(lines)
+        window = f"{m.window[0]:.4g}–{m.window[1]:.4g}"
+        cells.append([name, window, *(cell(m) for _, cell in _TABLE_COLUMNS)])
+    return render_markdown(headers, cells)
