@@ -6,17 +6,37 @@ The main entry points::
     result = impedance.simulate(impedance.load_scenario("paper"))
     result.metrics(); result.plot("position"); result.save("out/paper")
 
-See the README for the map from the paper's equations to the code.
+The package is layered, bottom up (docs/architecture.md): ``model`` (robot,
+trajectories) and ``plotting``; ``environment`` (contact, disturbances,
+sensor) and ``control`` (the torque map, the adaptive law, the baselines);
+``results``; ``sim``; ``scenario``; ``studies`` (compare, sweeps) and
+``viewer``; ``cli``. This module re-exports the public names of the lower
+layers; the studies and the viewer are imported on their own
+(``impedance.studies``, ``impedance.viewer``).
 """
 
-from .baselines import ClassicalImpedanceController, ForceTrackingImpedanceController
-from .control_law import ControlOutput, LawOutput, TaskSpaceController
-from .controller import AdaptiveImpedanceController, AdaptiveState, adaptive_law
+from ._version import __version__
+from .control import (
+    AdaptiveGains,
+    AdaptiveImpedanceController,
+    AdaptiveLawOutput,
+    AdaptiveState,
+    ClassicalImpedanceController,
+    ControlOutput,
+    ForceTrackingImpedanceController,
+    LawOutput,
+    LyapunovDesign,
+    TaskSpaceController,
+    adaptive_law,
+    design_from_Q,
+    recover_Q,
+)
 from .environment import (
     BandLimitedDisturbance,
     LinearContact,
     NoDisturbance,
     RotatingDisturbance,
+    SensorModel,
 )
 from .errors import (
     GainsError,
@@ -30,27 +50,28 @@ from .errors import (
     UnknownFrameError,
     WorkspaceError,
 )
-from .gains import AdaptiveGains
-from .lyapunov import LyapunovDesign, design_from_Q, recover_Q
-from .mismatch import perturbed_model
-from .result import Metrics, SimulationResult, metrics_table
-from .robot import JointSpaceTerms, OperationalSpaceTerms, RobotModel, operational_space
-from .scenario import Scenario, list_scenarios, load_scenario
-from .simulate import ClosedLoop, Problem, SimulationOptions, check_trajectory, simulate
-from .trajectory import (
+from .model import (
     CallableTrajectory,
     CosineTrajectory,
+    JointSpaceTerms,
+    OperationalSpaceTerms,
+    RobotModel,
+    RobotSpec,
     TrajectoryPoint,
+    operational_space,
     paper_constraint,
     paper_desired,
     paper_desired_as_printed,
+    perturbed_model,
 )
-
-__version__ = "0.1.0"
+from .results import Diagnostics, Metrics, SimulationResult, metrics_table
+from .scenario import Scenario, build_problem, list_scenarios, load_scenario, simulate
+from .sim import ClosedLoop, Problem, SimulationOptions, check_trajectory
 
 __all__ = [
     "AdaptiveGains",
     "AdaptiveImpedanceController",
+    "AdaptiveLawOutput",
     "AdaptiveState",
     "BandLimitedDisturbance",
     "CallableTrajectory",
@@ -58,6 +79,7 @@ __all__ = [
     "ClosedLoop",
     "ControlOutput",
     "CosineTrajectory",
+    "Diagnostics",
     "ForceTrackingImpedanceController",
     "GainsError",
     "ImpedanceError",
@@ -73,9 +95,11 @@ __all__ = [
     "OutputError",
     "Problem",
     "RobotModel",
+    "RobotSpec",
     "RotatingDisturbance",
     "Scenario",
     "ScenarioError",
+    "SensorModel",
     "SimulationError",
     "SimulationOptions",
     "SimulationResult",
@@ -84,7 +108,9 @@ __all__ = [
     "TrajectoryPoint",
     "UnknownFrameError",
     "WorkspaceError",
+    "__version__",
     "adaptive_law",
+    "build_problem",
     "check_trajectory",
     "design_from_Q",
     "list_scenarios",

@@ -1,16 +1,45 @@
-"""Input checks shared by the package: numbers, shapes, finiteness, positive definiteness."""
+"""Input checks shared by the package: numbers, integers, choices, shapes,
+finiteness, positive definiteness.
+
+Every check takes the ``name`` to put in its message and the ``error`` class
+to raise (an :class:`~impedance.errors.InvalidInputError` subclass: scenario
+loading passes :class:`~impedance.errors.ScenarioError`, gains pass
+:class:`~impedance.errors.GainsError`), so one rule gives one message wherever
+it is checked.
+"""
 
 from __future__ import annotations
 
+import difflib
 import math
 import numbers
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
 from .errors import InvalidInputError
 
+__all__ = [
+    "as_choice",
+    "as_integer",
+    "as_matrix",
+    "as_number",
+    "as_string",
+    "as_vector",
+    "check_positive_definite",
+    "readonly",
+]
+
 FloatArray = np.ndarray
+Error = type[InvalidInputError]
+
+
+def _bounds_text(low: float | None, high: float | None, strict_low: bool) -> str:
+    """``" and >= 0 and <= 1"``-style text for the bounds that are given."""
+    bounds = [f"{'>' if strict_low else '>='} {low:g}"] if low is not None else []
+    bounds += [f"<= {high:g}"] if high is not None else []
+    return "".join(" and " + b for b in bounds)
 
 
 def as_number(
@@ -21,22 +50,52 @@ def as_number(
     high: float | None = None,
     strict_low: bool = False,
     unit: str = "",
-    error: type[InvalidInputError] = InvalidInputError,
+    error: Error = InvalidInputError,
 ) -> float:
     """``value`` as a finite float, or ``error`` naming ``name``: a real number
     (not a bool), ``>= low`` (``> low`` with ``strict_low``) and ``<= high``
     where given. ``unit`` (e.g. ``"[m/N]"``) goes into the messages."""
     suffix = f" {unit}" if unit else ""
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise error(f"{name}: expected a number{suffix}, got {value!r}")
+        raise error(f"{name}: expected a number{suffix}, got {_quote(value)}")
     number = float(value)
     above = low is None or (number > low if strict_low else number >= low)
     if not (math.isfinite(number) and above and (high is None or number <= high)):
-        bounds = [f"{'>' if strict_low else '>='} {low:g}"] if low is not None else []
-        bounds += [f"<= {high:g}"] if high is not None else []
-        limits = "".join(" and " + b for b in bounds)
+        limits = _bounds_text(low, high, strict_low)
         raise error(f"{name}: must be finite{limits}{suffix}, got {number}")
     return number
+
+
+def as_integer(
+    value: Any, name: str, *, low: int | None = None, error: Error = InvalidInputError
+) -> int:
+    """``value`` as an ``int`` (a bool is not one) ``>= low`` where given, or ``error``."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise error(f"{name}: expected an integer, got {_quote(value)}")
+    if low is not None and value < low:
+        raise error(f"{name}: expected an integer >= {low}, got {value}")
+    return int(value)
+
+
+def as_choice(
+    value: Any, name: str, options: Sequence[Any], *, error: Error = InvalidInputError
+) -> Any:
+    """``value`` if it is one of ``options``, else ``error`` naming the nearest option."""
+    # A bool is not the integer it equals: True must not pass as the choice 1.
+    if not isinstance(value, bool) and any(
+        value == o and not isinstance(o, bool) for o in options
+    ):
+        return value
+    near = difflib.get_close_matches(str(value), [str(o) for o in options], n=1)
+    hint = f"; did you mean {near[0]!r}?" if near else ""
+    raise error(f"{name}: must be one of {list(options)}, got {_quote(value)}{hint}")
+
+
+def as_string(value: Any, name: str, *, error: Error = InvalidInputError) -> str:
+    """``value`` if it is a ``str``, else ``error``."""
+    if not isinstance(value, str):
+        raise error(f"{name}: expected a string, got {_quote(value)}")
+    return value
 
 
 def as_vector(
@@ -44,13 +103,13 @@ def as_vector(
     size: int,
     name: str,
     *,
-    error: type[InvalidInputError] = InvalidInputError,
+    error: Error = InvalidInputError,
 ) -> FloatArray:
     """``value`` as a new finite float vector of length ``size``, or ``error``."""
     try:
         arr = np.array(value, dtype=float)
     except (TypeError, ValueError) as exc:
-        raise error(f"{name}: expected {size} numbers, got {value!r} ({exc})") from None
+        raise error(f"{name}: expected {size} numbers, got {_quote(value)} ({exc})") from None
     if arr.ndim == 0 and size == 1:
         arr = arr.reshape(1)
     if arr.shape != (size,):
@@ -65,14 +124,18 @@ def as_matrix(
     size: int,
     name: str,
     *,
-    error: type[InvalidInputError] = InvalidInputError,
+    error: Error = InvalidInputError,
 ) -> FloatArray:
     """``value`` as a finite ``size x size`` float matrix. A scalar ``s`` becomes
     ``s * I`` and a vector of length ``size`` becomes a diagonal matrix."""
+    if isinstance(value, bool) or value is None:
+        raise error(f"{name}: expected a scalar or a {size}x{size} matrix, got {value!r}")
     try:
         arr = np.array(value, dtype=float)
     except (TypeError, ValueError) as exc:
-        raise error(f"{name}: expected a scalar or a {size}x{size} matrix ({exc})") from None
+        raise error(
+            f"{name}: expected a scalar or a {size}x{size} matrix, got {_quote(value)} ({exc})"
+        ) from None
     if arr.ndim == 0 and np.isfinite(arr):
         arr = float(arr) * np.eye(size)
     elif arr.shape == (size,):
@@ -92,7 +155,7 @@ def check_positive_definite(
     name: str,
     *,
     symmetric: bool = True,
-    error: type[InvalidInputError] = InvalidInputError,
+    error: Error = InvalidInputError,
 ) -> None:
     """Raise ``error`` unless ``matrix`` is positive definite.
 
@@ -116,3 +179,13 @@ def readonly(arr: FloatArray) -> FloatArray:
     """Mark ``arr`` read-only and return it."""
     arr.flags.writeable = False
     return arr
+
+
+MAX_QUOTE = 80
+"""At most this many characters of a bad value are quoted in a message."""
+
+
+def _quote(value: Any) -> str:
+    """``repr(value)``, cut to :data:`MAX_QUOTE` characters."""
+    text = repr(value)
+    return text if len(text) <= MAX_QUOTE else text[: MAX_QUOTE - 3] + "..."

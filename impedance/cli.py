@@ -24,10 +24,17 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from .errors import ImpedanceError, ScenarioError, SimulationError
-from .result import atomic_write_text, check_save_target, metrics_table
-from .scenario import CONTROLLERS, list_scenarios, load_scenario, parse_value
-from .simulate import simulate
-from .sweep import (
+from .io import atomic_write_text
+from .plotting.figures import FIGURE_KINDS, applicable_kinds
+from .plotting.paper import paper_figures
+from .plotting.save import save_figure
+from .results.storage import check_save_target
+from .results.tables import metrics_table
+from .scenario.controllers import controller_kinds
+from .scenario.run import simulate
+from .scenario.scenario import list_scenarios, load_scenario, parse_value
+from .studies.comparison import compare
+from .studies.sweeps import (
     EXECUTORS,
     check_executor,
     describe_executor,
@@ -36,6 +43,7 @@ from .sweep import (
     progress_line,
     run_sweep,
 )
+from .viewer import play_live, write_html
 
 __all__ = ["main"]
 
@@ -65,8 +73,6 @@ def _run_one(scenario, out: Path, *, force: bool, html: bool):
     result.save(out, overwrite=force)
     result.to_csv(out / "result.csv")
     if html:
-        from .viewer import write_html
-
         write_html(result, out / "playback.html")
     return result
 
@@ -84,10 +90,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
     out = Path(args.out) if args.out else Path("out") / scenario.name
     check_save_target(out, overwrite=args.force)
     result = _run_one(scenario, out, force=args.force, html=args.html)
-    from . import plotting
-
-    for stem in ("position", "force", "torque", "gains"):
-        plotting.save_figure(plotting.FIGURE_KINDS[stem](result), out / stem)
+    for kind in applicable_kinds(result):
+        if kind != "error":
+            save_figure(FIGURE_KINDS[kind](result), out / kind)
     print(metrics_table({scenario.name: result.metrics()}))
     print(f"\nwritten to {out}")
     return 0
@@ -97,8 +102,6 @@ def _cmd_paper(args: argparse.Namespace) -> int:
     out = Path(args.out)
     for name, _ in PAPER_RUNS:
         check_save_target(out / name, overwrite=args.force)
-    from .plotting import paper_figures
-
     rows = {}
     for name, numbers in PAPER_RUNS:
         result = _run_one(load_scenario(name), out / name, force=args.force, html=True)
@@ -116,8 +119,6 @@ def _cmd_paper(args: argparse.Namespace) -> int:
 
 
 def _cmd_compare(args: argparse.Namespace) -> int:
-    from .compare import compare
-
     scenario = load_scenario(args.scenario)
     if args.set:
         scenario = scenario.with_overrides(_parse_overrides(args.set))
@@ -164,10 +165,8 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def _cmd_view(args: argparse.Namespace) -> int:
-    from . import viewer
-
     if args.live:
-        viewer.play_live(
+        play_live(
             args.result,
             port=args.port,
             fps=args.fps,
@@ -175,7 +174,7 @@ def _cmd_view(args: argparse.Namespace) -> int:
             duration=args.duration,
         )
     else:
-        path = viewer.write_html(args.result, args.html, fps=args.fps)
+        path = write_html(args.result, args.html, fps=args.fps)
         print(f"player written to {path}")
     return 0
 
@@ -225,8 +224,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("scenario", help="bundled scenario name or TOML path")
     p.add_argument(
         "--controllers",
-        default=",".join(CONTROLLERS),
-        help=f"comma-separated controller kinds (default: {','.join(CONTROLLERS)})",
+        default=",".join(controller_kinds()),
+        help=f"comma-separated controller kinds (default: {','.join(controller_kinds())})",
     )
     p.add_argument("--out", help="output folder (default out/compare/<scenario name>)")
     _add_set(

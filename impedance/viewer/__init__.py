@@ -5,7 +5,9 @@ to) is drawn from its robot's URDF visual geometry plus the constraint wall
 through ``r_e(t)``, the desired path and a marker at ``r_d(t)``, the contact
 force ``f(t)`` as an arrow (its scale, in m per N, is written in the scene) and
 the trace of the actual tip path; the view faces the task plane with gravity
-down the screen (see :mod:`impedance.viewer._scene`). The run becomes a meshcat
+down the screen (see :mod:`impedance.viewer._scene`). The robot is the one the
+result records (:attr:`SimulationResult.robot
+<impedance.results.result.SimulationResult.robot>`). The run becomes a meshcat
 animation at ``fps`` frames per second that lasts the run's horizon.
 
 * :func:`write_html` writes one self-contained HTML file (no server, no network);
@@ -35,20 +37,14 @@ from typing import Any
 
 from .._validate import as_number
 from ..errors import InvalidInputError, OutputError
-from ..result import SimulationResult, atomic_write_text
+from ..io import atomic_write_text
+from ..results.result import SimulationResult
+from ._framing import ViewFrame, view_frame, wall_direction
+from ._input import DEFAULT_FPS, check_fps, load_result
 from ._live import LiveWindow, live_server
+from ._nodes import NODE_NAMES
 from ._recorder import RecordingWindow, check_self_contained, player_html
-from ._scene import (
-    DEFAULT_FPS,
-    NODE_NAMES,
-    Scene,
-    ViewFrame,
-    build_scene,
-    check_fps,
-    load_result,
-    view_frame,
-    wall_direction,
-)
+from ._scene import Scene, build_scene
 
 __all__ = [
     "DEFAULT_FPS",

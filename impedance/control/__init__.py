@@ -1,0 +1,40 @@
+"""Controllers: the shared interface and torque map of Section 4, the paper's
+adaptive scheme (:mod:`~impedance.control.adaptive`) and the fixed-impedance
+baselines (:mod:`~impedance.control.baselines`).
+
+Independent of the environment layer: a controller measures the contact force
+and knows none of the contact's parameters.
+"""
+
+from .adaptive import (
+    AdaptiveGains,
+    AdaptiveImpedanceController,
+    AdaptiveLawOutput,
+    AdaptiveState,
+    LyapunovDesign,
+    adaptive_law,
+    design_from_Q,
+    recover_Q,
+)
+from .baselines import ClassicalImpedanceController, ForceTrackingImpedanceController
+from .controller import TaskSpaceController
+from .output import ControlOutput, Kinematics, LawOutput
+from .torque_map import joint_torque
+
+__all__ = [
+    "AdaptiveGains",
+    "AdaptiveImpedanceController",
+    "AdaptiveLawOutput",
+    "AdaptiveState",
+    "ClassicalImpedanceController",
+    "ControlOutput",
+    "ForceTrackingImpedanceController",
+    "Kinematics",
+    "LawOutput",
+    "LyapunovDesign",
+    "TaskSpaceController",
+    "adaptive_law",
+    "design_from_Q",
+    "joint_torque",
+    "recover_Q",
+]

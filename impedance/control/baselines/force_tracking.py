@@ -1,0 +1,93 @@
+"""Force-tracking impedance control (after Seraji & Colbaugh 1997 and Jung,
+Hsia & Bonitz 2004): a baseline that drives the normal force to its target.
+
+Along the constraint normal ``n`` the stiffness term is replaced by an
+integral of the force error, along the tangent the position impedance of
+eq. (4) stays. With ``N = n nᵀ``, ``T = I - N`` and ``z = ∫ (f_d - f) dt``::
+
+    M_m ë + D_m ė + K_m T e = (f_d - f) + K_I N z
+
+i.e. ``A = M_m^{-1} D_m``, ``B = M_m^{-1} K_m T``,
+``c = M_m^{-1} ((f_d - f) + K_I N z)``. Along ``n`` (for a scalar impedance
+``m, d`` and a contact stiffness ``k_e``) the force loop has the characteristic
+polynomial ``m s^3 + d s^2 + k_e s + K_I k_e``: stable for ``0 < K_I < d / m``,
+and then the normal force error goes to zero.
+"""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar, NamedTuple
+
+import numpy as np
+
+from ..._validate import as_number, as_vector, readonly
+from ...errors import GainsError
+from ...model.robot import RobotModel
+from ...signals import SignalSpec
+from .classical import ClassicalImpedanceController
+
+__all__ = ["ForceTrackingImpedanceController", "ForceTrackingLawOutput"]
+
+
+class ForceTrackingLawOutput(NamedTuple):
+    """What the force-tracking law computes (shapes (..., m))."""
+
+    u0: np.ndarray
+    """Commanded task acceleration u_0 [m/s^2]."""
+    e: np.ndarray
+    """Position error r_d - r [m]."""
+    de: np.ndarray
+    """Velocity error dr_d - dr [m/s]."""
+    c: np.ndarray
+    """Offset of u_0, ``M_m^{-1} ((f_d - f) + K_I N z)`` [m/s^2]."""
+    z: np.ndarray
+    """The force-error integral ``z = ∫ (f_d - f) dt`` [N s] (the state)."""
+    dstate: np.ndarray
+    """``dz = f_d - f`` [N]."""
+
+
+class ForceTrackingImpedanceController(ClassicalImpedanceController):
+    """Force-tracking impedance: classical impedance along the tangent, an
+    integral of the force error along the unit ``normal`` with gain ``K_I``
+    [1/s] (stable for ``0 < K_I < D_m / M_m`` along the normal). State:
+    ``z = ∫ (f_d - f) dt`` [N s], starting at zero."""
+
+    name = "force-tracking"
+
+    DIAGNOSTICS: ClassVar[dict[str, SignalSpec]] = {
+        **ClassicalImpedanceController.DIAGNOSTICS,
+        "c": SignalSpec("m/s^2", "impedance offset M_m⁻¹ (f_d − f + K_I N z)", "task"),
+        "z": SignalSpec("N s", "force-error integral ∫(f_d − f)", "task"),
+    }
+
+    def __init__(
+        self, model: RobotModel, M_m=1.0, D_m=20.0, K_m=400.0, *, f_d, K_I=5.0, normal
+    ) -> None:
+        n = as_vector(normal, model.task_dim, "normal", error=GainsError)
+        length = float(np.linalg.norm(n))
+        if not length > 0.0:
+            raise GainsError("normal must be a nonzero vector")
+        K_I = as_number(K_I, "K_I", low=0.0, strict_low=True, unit="[1/s]", error=GainsError)
+        n = n / length
+        self.normal = readonly(n)
+        self.K_I = K_I
+        self._N = readonly(np.outer(n, n))
+        super().__init__(model, M_m, D_m, K_m, f_d=f_d)
+
+    def _stiffness(self) -> np.ndarray:
+        return self.K_m @ (np.eye(self.dim) - self._N)
+
+    @property
+    def state_size(self) -> int:
+        return self.dim
+
+    def _offset(self, force_error: np.ndarray, state: np.ndarray) -> np.ndarray:
+        return force_error + self.K_I * (state @ self._N.T)
+
+    def law(self, reference, r, dr, f, state) -> ForceTrackingLawOutput:
+        u0, e, de, c, force_error = self._terms(reference, r, dr, f, state)
+        z = np.broadcast_to(state, e.shape)
+        return ForceTrackingLawOutput(u0, e, de, c, z, force_error)
+
+    def parameters(self) -> dict[str, Any]:
+        return {**super().parameters(), "K_I": self.K_I, "normal": self.normal.tolist()}

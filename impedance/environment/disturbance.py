@@ -1,0 +1,120 @@
+"""Unmeasured disturbance forces ``f_tilde(t)`` on the tip (Section 5, Figs. 5-7).
+
+``M_r r̈ + C_r ṙ + G_r = J^{-T} tau + f + f_tilde``: the disturbance acts on
+the plant and the controller never measures it. Forces [N], world axes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from .._validate import as_integer, as_number, readonly
+
+__all__ = [
+    "BandLimitedDisturbance",
+    "Disturbance",
+    "NoDisturbance",
+    "RotatingDisturbance",
+]
+
+
+@runtime_checkable
+class Disturbance(Protocol):
+    """A force ``f_tilde(t)`` [N] on the tip, unmeasured, of ``dim`` components;
+    ``bound`` >= its norm."""
+
+    @property
+    def dim(self) -> int: ...
+
+    @property
+    def bound(self) -> float: ...
+
+    def force(self, t: float | np.ndarray) -> np.ndarray: ...
+
+
+@dataclass(frozen=True)
+class NoDisturbance:
+    """``f_tilde = 0`` (Figs. 2-4)."""
+
+    dim: int = 2
+    bound: float = 0.0
+
+    def __post_init__(self) -> None:
+        as_integer(self.dim, "disturbance dim", low=1)
+
+    def force(self, t: float | np.ndarray) -> np.ndarray:
+        if isinstance(t, float):  # the simulator's hot path (np.shape costs more than the zeros)
+            return np.zeros(self.dim)
+        return np.zeros((*np.shape(t), self.dim))
+
+
+@dataclass(frozen=True)
+class RotatingDisturbance:
+    """``f_tilde(t) = amplitude [cos(omega t), sin(omega t)]`` [N]: constant norm
+    ``amplitude``, rotating at ``omega`` [rad/s]. The default for Figs. 5-7
+    (docs/paper-reading.md) is ``amplitude = 0.25`` N, ``omega = 5`` rad/s
+    (planar tasks only)."""
+
+    amplitude: float = 0.25
+    omega: float = 5.0
+
+    def __post_init__(self) -> None:
+        as_number(self.amplitude, "disturbance.amplitude", low=0.0, unit="[N]")
+        as_number(self.omega, "disturbance.omega", unit="[rad/s]")
+
+    @property
+    def dim(self) -> int:
+        return 2
+
+    @property
+    def bound(self) -> float:
+        return float(self.amplitude)
+
+    def force(self, t: float | np.ndarray) -> np.ndarray:
+        angle = self.omega * np.asarray(t, dtype=float)
+        return self.amplitude * np.stack([np.cos(angle), np.sin(angle)], axis=-1)
+
+
+@dataclass(frozen=True, eq=False)
+class BandLimitedDisturbance:
+    """A seeded random force, band-limited and bounded: ``||f_tilde(t)|| <= bound``.
+
+    ``f_tilde(t) = sum_k a_k u_k cos(2 pi nu_k t + phi_k)`` with ``components``
+    terms, frequencies ``nu_k`` uniform in (0, ``cutoff``] [Hz], random unit
+    directions ``u_k``, phases ``phi_k`` and weights ``a_k >= 0`` normalised to
+    ``sum_k a_k = bound``: the triangle inequality gives the bound at every
+    ``t``, and the spectrum has no content above ``cutoff``. The same ``seed``
+    gives the same force.
+    """
+
+    bound: float = 0.25
+    cutoff: float = 2.0
+    seed: int = 0
+    dim: int = 2
+    components: int = 8
+    _params: tuple[np.ndarray, ...] = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        as_number(self.bound, "disturbance.bound", low=0.0, unit="[N]")
+        as_number(self.cutoff, "disturbance.cutoff", low=0.0, strict_low=True, unit="[Hz]")
+        as_integer(self.components, "disturbance.components", low=1)
+        as_integer(self.seed, "disturbance.seed", low=0)
+        as_integer(self.dim, "disturbance dim", low=1)
+        rng = np.random.default_rng(self.seed)
+        k = self.components
+        nu = self.cutoff * (1.0 - rng.random(k))  # in (0, cutoff]
+        phase = rng.uniform(0.0, 2.0 * np.pi, k)
+        directions = rng.normal(size=(k, self.dim))
+        directions /= np.linalg.norm(directions, axis=1, keepdims=True)
+        weights = rng.random(k) + 0.1
+        weights *= self.bound / weights.sum()
+        params = (2.0 * np.pi * nu, phase, readonly(weights[:, None] * directions))
+        object.__setattr__(self, "_params", params)
+
+    def force(self, t: float | np.ndarray) -> np.ndarray:
+        omega, phase, vectors = self._params
+        angle = np.asarray(t, dtype=float)[..., None] * omega + phase
+        return np.cos(angle) @ vectors

@@ -1,0 +1,59 @@
+"""The paper's Figures 2-7 of one run, written to files: :func:`paper_figures`."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from pathlib import Path
+
+from ..errors import InvalidInputError
+from .figures import force_figure, gains_figure, position_figure, torque_figure
+from .protocol import RunLike
+from .save import save_figure
+
+__all__ = ["paper_figures"]
+
+
+def paper_figures(
+    result: RunLike,
+    out_dir: str | os.PathLike[str],
+    numbers: Sequence[int] = (2, 3, 4),
+    gains_name: str | None = None,
+    *,
+    formats: Sequence[str] = ("png", "svg"),
+    dpi: float = 150,
+) -> list[Path]:
+    """Write the paper's three figures of one run, plus the gains figure, to ``out_dir``.
+
+    ``numbers = (a, b, c)`` are the paper's figure numbers: ``(2, 3, 4)`` for
+    the undisturbed run, ``(5, 6, 7)`` for the disturbed one. Writes
+    ``fig{a}_position``, ``fig{b}_force``, ``fig{c}_torque`` and the
+    :func:`gains_figure` as ``gains_name`` (default ``fig{a}-{c}_gains``), each
+    in every format (``dpi`` for raster ones). Returns the paths written.
+    """
+    try:
+        a, b, c = (int(k) for k in numbers)
+    except (TypeError, ValueError):
+        raise InvalidInputError(
+            f"paper_figures: numbers must be three figure numbers, e.g. (2, 3, 4), got {numbers!r}"
+        ) from None
+    if gains_name is None:
+        gains_name = f"fig{a}-{c}_gains"
+    if not gains_name or Path(gains_name).name != gains_name:
+        raise InvalidInputError(
+            f"paper_figures: gains_name must be a plain file name without folder, got "
+            f"{gains_name!r}"
+        )
+    suffix = "" if result.complete else " (incomplete run)"
+    out = Path(out_dir)
+    jobs = (
+        (f"fig{a}_position", position_figure, f"Position tracking (cf. paper Fig. {a})"),
+        (f"fig{b}_force", force_figure, f"Contact force (cf. paper Fig. {b})"),
+        (f"fig{c}_torque", torque_figure, f"Joint torques (cf. paper Fig. {c})"),
+        (gains_name, gains_figure, "Adapted impedance parameters, eqs. (21)-(23)"),
+    )
+    paths: list[Path] = []
+    for stem, make, what in jobs:
+        fig = make(result, title=f"{what}: {result.name}{suffix}")
+        paths.extend(save_figure(fig, out / stem, formats, dpi=dpi))
+    return paths

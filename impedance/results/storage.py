@@ -1,0 +1,275 @@
+"""A result on disk: the folder layout, its format versions, and reading older ones.
+
+A saved result is a folder with ``result.npz`` (the arrays, no pickles) and
+``meta.json`` (everything else, JSON). ``meta.json`` is written last, so a
+folder that has it holds a complete save.
+
+Format 2 (written by this version)::
+
+    result.npz   the plant's fields (FIELDS), "controller_state" (N, k),
+                 and each diagnostic as "diagnostics.<name>"
+    meta.json    format_version "2", package_version, complete, message,
+                 n_samples, n_joints, task_dim, fields {name: spec},
+                 controller {kind, state_size, parameters, diagnostics {name: spec}},
+                 robot (RobotSpec.as_dict, or null), environment, scenario, stats
+
+Format 1 (package 0.1.0 before the layered layout) stored the adaptive law's
+``u0, e_m, de_m, varpi, A_hat, B_hat, c_hat`` for every controller (zeros or
+constants for the baselines) and no controller state; :func:`migrate` turns
+it into format 2 on reading: the adaptive runs keep all seven, the baselines
+keep ``u0`` and their offset ``c`` (format 1's ``c_hat``), the controller
+state is empty, the robot is taken from the scenario's ``[robot]`` table.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import zipfile
+import zlib
+from collections.abc import Mapping
+from pathlib import Path
+from typing import IO, Any
+
+import numpy as np
+
+from .._validate import as_matrix
+from ..errors import InvalidInputError, OutputError
+from ..io import make_dir, os_reason, write_temp
+from .fields import FIELDS
+
+__all__ = [
+    "DIAGNOSTIC_PREFIX",
+    "FORMAT_VERSION",
+    "META_FILE",
+    "READABLE_VERSIONS",
+    "RESULT_FILE",
+    "check_save_target",
+    "migrate",
+    "read_folder",
+    "write_folder",
+]
+
+FORMAT_VERSION = "2"
+"""Version of the on-disk layout written by :func:`write_folder`."""
+READABLE_VERSIONS = ("1", "2")
+"""Versions :func:`read_folder` reads (older ones through :func:`migrate`)."""
+
+RESULT_FILE = "result.npz"
+META_FILE = "meta.json"
+DIAGNOSTIC_PREFIX = "diagnostics."
+"""Prefix of the diagnostics' names in ``result.npz``."""
+STATE_ARRAY = "controller_state"
+
+_V1_ADAPTIVE = ("u0", "e_m", "de_m", "varpi", "A_hat", "B_hat", "c_hat")
+"""What format 1 stored beyond the plant's fields, for every controller."""
+
+
+def check_save_target(directory: str | os.PathLike[str], *, overwrite: bool = False) -> Path:
+    """Create the folder ``directory`` (with its parents) for a save, and return it.
+
+    Raises :class:`OutputError` when it already holds a result (``result.npz``
+    or ``meta.json``) and ``overwrite`` is false, or cannot be created. Saving
+    checks this itself; call it before a long run to fail before the work.
+    """
+    directory = Path(directory)
+    make_dir(directory)
+    if not directory.is_dir():
+        raise OutputError(f"cannot create folder {directory}: a file of that name exists")
+    if not overwrite:
+        for path in (directory / RESULT_FILE, directory / META_FILE):
+            if path.exists():
+                raise OutputError(
+                    f"{directory} already holds a result: {path} already exists; pass "
+                    "overwrite=True (--force on the command line) to replace it"
+                )
+    return directory
+
+
+def write_folder(
+    directory: str | os.PathLike[str],
+    arrays: Mapping[str, np.ndarray],
+    meta: Mapping[str, Any],
+    *,
+    overwrite: bool = False,
+) -> Path:
+    """Write ``arrays`` to ``result.npz`` and then ``meta`` to ``meta.json``.
+
+    Each goes to a temporary file in the folder first and is moved into place
+    with ``os.replace``; the old ``meta.json`` is removed before the new
+    ``result.npz`` goes in, so an old ``meta.json`` never vouches for a new
+    ``result.npz``. On failure no temporary file is left and no new file is
+    left half-written. Raises :class:`OutputError` (path and OS reason), or
+    when the folder holds a result and ``overwrite`` is false.
+    """
+    directory = check_save_target(directory, overwrite=overwrite)
+    npz_path, meta_path = directory / RESULT_FILE, directory / META_FILE
+
+    def write_npz(fh: IO[bytes]) -> None:
+        np.savez_compressed(fh, **arrays)
+
+    def write_meta(fh: IO[bytes]) -> None:
+        text = io.TextIOWrapper(fh, encoding="utf-8", newline="\n")
+        try:
+            json.dump(meta, text, indent=2, allow_nan=False)
+            text.write("\n")
+            text.flush()
+        finally:
+            text.detach()
+
+    temps: list[Path] = []
+    placed: list[Path] = []
+    try:
+        temps.append(write_temp(npz_path, write_npz))
+        temps.append(write_temp(meta_path, write_meta))
+        meta_path.unlink(missing_ok=True)
+        os.replace(temps[0], npz_path)
+        placed.append(npz_path)
+        os.replace(temps[1], meta_path)
+    except BaseException as exc:
+        for path in temps:
+            path.unlink(missing_ok=True)
+        if len(placed) == 1:  # new npz without its meta.json: take it back out
+            npz_path.unlink(missing_ok=True)
+        if isinstance(exc, OSError):
+            where = exc.filename or directory
+            raise OutputError(
+                f"cannot write the result to {directory} ({where}): {os_reason(exc)}"
+            ) from exc
+        raise
+    return directory
+
+
+def read_folder(directory: str | os.PathLike[str]) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+    """The arrays and metadata of a saved result, in format 2 (older formats migrated).
+
+    Raises :class:`OutputError` when the folder, ``result.npz`` or ``meta.json``
+    is missing or unreadable (a folder without ``meta.json`` is an unfinished
+    save), :class:`InvalidInputError` when their content is not a result of a
+    readable format.
+    """
+    directory = Path(directory)
+    npz_path, meta_path = directory / RESULT_FILE, directory / META_FILE
+    if not directory.is_dir():
+        raise OutputError(f"cannot load a result from {directory}: no such folder")
+    if not meta_path.is_file():
+        raise OutputError(
+            f"cannot load a result from {directory}: {META_FILE} is missing (not a result "
+            "folder, or its save did not finish)"
+        )
+    if not npz_path.is_file():
+        raise OutputError(f"cannot load a result from {directory}: {RESULT_FILE} is missing")
+    try:
+        meta = json.loads(meta_path.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise OutputError(f"cannot read {meta_path}: {os_reason(exc)}") from exc
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise InvalidInputError(f"{meta_path} is not valid JSON: {_short(exc)}") from None
+    if not isinstance(meta, dict):
+        raise InvalidInputError(f"{meta_path}: expected a JSON object, got {type(meta).__name__}")
+    version = meta.get("format_version")
+    if version not in READABLE_VERSIONS:
+        raise InvalidInputError(
+            f"{meta_path}: unsupported format_version {version!r}; this version of "
+            f"impedance reads formats {', '.join(READABLE_VERSIONS)}"
+        )
+    try:
+        with np.load(npz_path, allow_pickle=False) as data:
+            arrays = {name: data[name] for name in data.files}
+    except OSError as exc:
+        raise OutputError(f"cannot read {npz_path}: {os_reason(exc)}") from exc
+    except (ValueError, zipfile.BadZipFile, EOFError, zlib.error) as exc:
+        raise InvalidInputError(
+            f"{npz_path} is not a readable result archive ({type(exc).__name__}: "
+            f"{_short(exc)}); it is damaged: run the simulation again"
+        ) from None
+    if version == "1":
+        arrays, meta = migrate(arrays, meta, where=str(meta_path))
+    return arrays, meta
+
+
+def migrate(
+    arrays: Mapping[str, np.ndarray], meta: Mapping[str, Any], *, where: str = "result"
+) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+    """A format-1 result's arrays and metadata in format 2 (see the module docstring)."""
+    missing = [key for key in ("complete", "message", "scenario", "stats") if key not in meta]
+    missing_arrays = [name for name in (*FIELDS, *_V1_ADAPTIVE) if name not in arrays]
+    if missing or missing_arrays:
+        raise InvalidInputError(
+            f"{where}: not a complete format-1 result (missing {missing + missing_arrays})"
+        )
+    scenario = meta["scenario"] if isinstance(meta["scenario"], dict) else {}
+    controller = scenario.get("controller", {})
+    kind = controller.get("kind", "adaptive") if isinstance(controller, dict) else "adaptive"
+    v1_specs = meta.get("fields", {})
+    names = _V1_ADAPTIVE if kind == "adaptive" else ("u0", "c_hat")
+    diagnostics: dict[str, dict[str, str]] = {}
+    out = {name: np.asarray(arrays[name]) for name in FIELDS}
+    for name in names:
+        new = "c" if (kind != "adaptive" and name == "c_hat") else name
+        spec = v1_specs.get(name, {})
+        diagnostics[new] = {
+            "unit": str(spec.get("unit", "")),
+            "label": "impedance offset" if new == "c" else str(spec.get("label", name)),
+            "kind": str(spec.get("kind", "task")),
+        }
+        out[DIAGNOSTIC_PREFIX + new] = np.asarray(arrays[name])
+    n_samples = len(out["t"])
+    out[STATE_ARRAY] = np.zeros((n_samples, 0))
+    m = out["r"].shape[1] if out["r"].ndim == 2 else 0
+    robot = _v1_robot(scenario)
+    stats = dict(meta["stats"]) if isinstance(meta["stats"], dict) else {}
+    stats["migrated_from_format"] = "1"
+    new_meta = {
+        **{key: meta[key] for key in ("complete", "message", "scenario")},
+        "format_version": FORMAT_VERSION,
+        "package_version": meta.get("package_version"),
+        "stats": stats,
+        "controller": {
+            "kind": kind,
+            "state_size": 0,
+            "parameters": {},
+            "diagnostics": diagnostics,
+        },
+        "robot": robot,
+        "environment": _v1_environment(scenario, m),
+    }
+    return out, new_meta
+
+
+def _v1_robot(scenario: Mapping[str, Any]) -> dict[str, Any] | None:
+    """The robot of a format-1 result, from its scenario's ``[robot]`` table."""
+    robot = scenario.get("robot")
+    if not isinstance(robot, dict) or "urdf" not in robot:
+        return None
+    return {
+        "source": "urdf",
+        "name": robot["urdf"],
+        "frame": robot.get("frame", "tip"),
+        "task_axes": list(robot.get("task_axes", ["x", "y"])),
+        "gravity": list(robot.get("gravity", [0.0, -9.81, 0.0])),
+        "locked_joints": [],
+        "joint_names": [],
+    }
+
+
+def _v1_environment(scenario: Mapping[str, Any], m: int) -> dict[str, Any]:
+    """The contact of a format-1 result (always eq. 5's spring), from its scenario."""
+    env = scenario.get("environment")
+    if not isinstance(env, dict) or "stiffness" not in env or m == 0:
+        return {}
+    try:
+        stiffness = as_matrix(env["stiffness"], m, "environment.stiffness").tolist()
+    except InvalidInputError:
+        return {}
+    return {"kind": "linear_spring", "stiffness": stiffness, "rest": env.get("rest", {})}
+
+
+MAX_DETAIL = 200
+"""At most this many characters of an exception's text go into a message."""
+
+
+def _short(exc: BaseException) -> str:
+    text = str(exc)
+    return text if len(text) <= MAX_DETAIL else text[:MAX_DETAIL] + " ..."

@@ -1,0 +1,177 @@
+"""Tables of :class:`~impedance.results.metrics.Metrics`: one column registry,
+one Markdown renderer and one CSV writer for every table of the package.
+
+A table is a list of rows (:meth:`Metrics.row` plus label columns such as
+``run``, ``controller`` or a sweep's grid keys) and a choice of
+:data:`COLUMNS`: :data:`RUN_COLUMNS` for ``impedance run`` and ``make paper``,
+:data:`COMPARE_COLUMNS` for comparisons and sweeps. Numbers are shown in the
+column's unit (millimetres for position errors) with four significant digits;
+per-axis and per-joint values are comma-separated.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import os
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import IO, Any
+
+from ..errors import InvalidInputError
+from ..io import atomic_write
+from .metrics import Metrics
+
+__all__ = [
+    "COLUMNS",
+    "COMPARE_COLUMNS",
+    "RUN_COLUMNS",
+    "Column",
+    "metrics_table",
+    "render_markdown",
+    "rows_table",
+    "write_csv",
+]
+
+
+@dataclass(frozen=True)
+class Column:
+    """How one :class:`Metrics` number is shown."""
+
+    key: str
+    """Field of :meth:`Metrics.row` (SI units)."""
+    header: str
+    """Markdown header, with the unit shown."""
+    scale: float = 1.0
+    """Shown value = ``scale`` * SI value."""
+    empty: str = "n/a"
+    """What an empty number (nan, ``None``) shows, e.g. ``never`` for a settling time."""
+
+    def cell(self, value: Any) -> str:
+        """``value`` (a number, a list of numbers or ``None``) as table text."""
+        if isinstance(value, list):
+            return ", ".join(self.cell(v) for v in value) or self.empty
+        if value is None or (isinstance(value, float) and math.isnan(value)):
+            return self.empty
+        return f"{self.scale * value:.4g}"
+
+
+COLUMNS: dict[str, Column] = {
+    c.key: c
+    for c in (
+        Column("position_error_max", "‖e‖ max [mm]", 1e3),
+        Column("position_error_rms", "‖e‖ rms [mm]", 1e3),
+        Column("position_error_peak", "‖e‖ peak [mm]", 1e3),
+        Column("position_error_final", "‖e‖ final [mm]", 1e3),
+        Column("settling_time", "settling [s]", empty="never"),
+        Column("force_error_max", "f_d − f max per axis [N]"),
+        Column("force_error_bound", "‖f_d − f‖ peak [N]"),
+        Column("normal_force_error", "normal-force error max [N]"),
+        Column("torque_peak", "τ peak per joint [N m]"),
+    )
+}
+"""Every column, by :class:`Metrics` field."""
+
+RUN_COLUMNS = (
+    "position_error_max",
+    "position_error_rms",
+    "position_error_peak",
+    "position_error_final",
+    "settling_time",
+    "force_error_max",
+    "force_error_bound",
+    "torque_peak",
+)
+"""The columns of a run's table (``impedance run``, ``make paper``)."""
+
+COMPARE_COLUMNS = (
+    "position_error_rms",
+    "position_error_max",
+    "force_error_bound",
+    "normal_force_error",
+    "torque_peak",
+    "settling_time",
+)
+"""The columns of a comparison's and a sweep's table."""
+
+
+def render_markdown(headers: Sequence[str], rows: Sequence[Sequence[str]], labels: int = 1) -> str:
+    """A Markdown table (no trailing newline) of cell texts: the first ``labels``
+    columns left-aligned with ``|`` escaped, the others (numbers) right-aligned."""
+    lines = [
+        "| " + " | ".join(headers) + " |",
+        "|" + "---|" * labels + "---:|" * (len(headers) - labels),
+    ]
+    for cells in rows:
+        escaped = [str(c).replace("|", "\\|") for c in cells[:labels]]
+        lines.append("| " + " | ".join([*escaped, *cells[labels:]]) + " |")
+    return "\n".join(lines)
+
+
+def rows_table(
+    rows: Sequence[Mapping[str, Any]],
+    labels: Sequence[str],
+    columns: Sequence[str] = COMPARE_COLUMNS,
+) -> str:
+    """A Markdown table of rows holding :meth:`Metrics.row` entries: the
+    ``labels`` columns as given (an incomplete run marked), the window, then
+    ``columns`` (keys of :data:`COLUMNS`)."""
+    unknown = [key for key in columns if key not in COLUMNS]
+    if unknown:
+        raise InvalidInputError(f"unknown table column(s) {unknown}; known: {list(COLUMNS)}")
+    headers = [*labels, "window [s]", *(COLUMNS[key].header for key in columns)]
+    table = []
+    for row in rows:
+        cells = [str(row[key]) for key in labels]
+        if cells and not row["complete"]:
+            cells[-1] += " (incomplete)"
+        start, end = row["window_start"], row["window_end"]
+        cells.append("n/a" if start is None else f"{start:.4g}–{end:.4g}")
+        cells.extend(COLUMNS[key].cell(row[key]) for key in columns)
+        table.append(cells)
+    return render_markdown(headers, table, len(labels))
+
+
+def metrics_table(
+    rows: Mapping[str, Metrics], columns: Sequence[str] = RUN_COLUMNS, *, label: str = "run"
+) -> str:
+    """A Markdown table of :class:`Metrics`, one row per named run (no trailing newline)."""
+    table = []
+    for name, m in rows.items():
+        if not isinstance(m, Metrics):
+            raise InvalidInputError(
+                f"metrics_table: row {name!r} is a {type(m).__name__}, expected Metrics"
+            )
+        table.append({label: name, **m.row()})
+    return rows_table(table, [label], columns)
+
+
+def write_csv(path: str | os.PathLike[str], rows: Sequence[Mapping[str, Any]]) -> Path:
+    """Write ``rows`` (dicts with the same keys) as CSV, atomically. Floats are
+    written exactly (``repr``), ``None`` as an empty cell, lists as JSON."""
+    if not rows:
+        raise InvalidInputError("write_csv: no rows to write")
+    columns = list(rows[0])
+
+    def encode(value: Any) -> Any:
+        if value is None:
+            return ""
+        if isinstance(value, list | dict):
+            return json.dumps(value)
+        return repr(value) if isinstance(value, float) else value
+
+    def write(fh: IO[bytes]) -> None:
+        text = io.TextIOWrapper(fh, encoding="utf-8", newline="")
+        try:
+            writer = csv.writer(text)
+            writer.writerow(columns)
+            for row in rows:
+                writer.writerow([encode(row[c]) for c in columns])
+            text.flush()
+        finally:
+            text.detach()
+
+    return atomic_write(path, write)

@@ -1,0 +1,105 @@
+"""From validated scenario data to the objects of a run: :func:`build_problem`.
+
+The plant is the nominal robot with the ``[mismatch]`` payload added; the
+controller gets its own model of the robot (the ``[mismatch]`` mass and
+inertia scales) and is built by the registry of
+:mod:`impedance.scenario.controllers`; the trajectories, contact, disturbance,
+sensor and options come from their tables.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..environment.contact import LinearContact
+from ..environment.disturbance import (
+    BandLimitedDisturbance,
+    Disturbance,
+    NoDisturbance,
+    RotatingDisturbance,
+)
+from ..environment.sensor import SensorModel
+from ..errors import ScenarioError
+from ..model.mismatch import perturbed_model
+from ..model.robot import RobotModel
+from ..model.trajectory import CosineTrajectory, Trajectory
+from ..resources import urdf_dir
+from ..sim.options import SimulationOptions
+from ..sim.problem import Problem
+from .controllers import CONTROLLERS
+
+__all__ = ["build_problem", "build_robot", "urdf_path"]
+
+
+def urdf_path(data: Mapping[str, Any], source: Path | None) -> Path:
+    """The robot's URDF: a bundled name, or a path (relative to the scenario file)."""
+    name = data["robot"]["urdf"]
+    bundled = urdf_dir() / name
+    if bundled.is_file():
+        return bundled
+    path = Path(name)
+    if not path.is_absolute() and source is not None:
+        path = source.parent / path
+    return path
+
+
+def build_robot(data: Mapping[str, Any], source: Path | None) -> RobotModel:
+    """The nominal robot of the ``[robot]`` table."""
+    robot = data["robot"]
+    return RobotModel.from_urdf(
+        urdf_path(data, source), robot["frame"], robot["task_axes"], robot["gravity"]
+    )
+
+
+def build_problem(data: Mapping[str, Any], source: Path | None = None) -> Problem:
+    """The :class:`~impedance.sim.problem.Problem` that validated scenario
+    ``data`` describes (``source``: the file it came from, for relative paths)."""
+    nominal = build_robot(data, source)
+    mismatch = data["mismatch"]
+    plant = perturbed_model(nominal, payload=mismatch["payload"])
+    belief = perturbed_model(
+        nominal, mass_scale=mismatch["mass_scale"], inertia_scale=mismatch["inertia_scale"]
+    )
+    m = plant.task_dim
+    return Problem(
+        plant=plant,
+        controller=CONTROLLERS[data["controller"]["kind"]].build(data, belief),
+        desired=trajectory(data["desired"]),
+        contact=LinearContact(data["environment"]["stiffness"], trajectory(data["environment"]["rest"])),
+        f_d=np.array(data["force"]["desired"]),
+        disturbance=disturbance(data["disturbance"], m),
+        options=SimulationOptions(**data["simulation"]),
+        initial_offset=np.array(data["initial"]["offset"]),
+        elbow=data["initial"]["elbow"],
+        scenario=dict(data),
+        sensor=SensorModel(dim=m, **data["sensor"]),
+    )
+
+
+def trajectory(spec: Mapping[str, Any]) -> Trajectory:
+    """A trajectory table (``kind = "cosine"``)."""
+    return CosineTrajectory(
+        offset=spec["offset"], amplitude=spec["amplitude"], omega=spec["omega"], phase=spec["phase"]
+    )
+
+
+def disturbance(spec: Mapping[str, Any], dim: int) -> Disturbance:
+    """The ``[disturbance]`` table for a task of dimension ``dim``."""
+    kind = spec["kind"]
+    if kind == "none":
+        return NoDisturbance(dim)
+    if kind == "rotating":
+        if dim != 2:
+            raise ScenarioError(f"disturbance.kind 'rotating' needs a planar task, got m={dim}")
+        return RotatingDisturbance(spec["amplitude"], spec["omega"])
+    return BandLimitedDisturbance(
+        bound=spec["bound"],
+        cutoff=spec["cutoff"],
+        seed=spec["seed"],
+        dim=dim,
+        components=spec["components"],
+    )

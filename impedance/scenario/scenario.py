@@ -1,0 +1,172 @@
+"""Scenarios: every parameter of a run, loaded from TOML and validated.
+
+:func:`load_scenario` takes a bundled name (``"paper"``), a path, or a dict;
+:meth:`Scenario.with_overrides` applies ``{"gains.Q_a": 2.0}``-style changes
+(the command line's ``--set key=value``). The keys are those of
+:mod:`impedance.scenario.schema`; loading also builds every object of the run
+(:meth:`Scenario.build`) so that a bad value fails now, not mid-run.
+"""
+
+from __future__ import annotations
+
+import copy
+import difflib
+import tomllib
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..environment.sensor import SensorModel
+from ..errors import ImpedanceError, InvalidInputError, ScenarioError
+from ..resources import scenario_dir
+from ..sim.problem import Problem
+from .builder import build_problem, urdf_path
+from .schema import SCHEMA, TASK_VECTORS, ZERO, validate
+
+__all__ = ["Scenario", "list_scenarios", "load_scenario", "parse_value"]
+
+
+@dataclass(frozen=True, eq=False)
+class Scenario:
+    """A validated scenario. ``data`` is the full, defaults-filled nested dict
+    (JSON-serialisable); ``source`` the file it came from, if any."""
+
+    data: dict[str, Any]
+    source: Path | None = None
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any], source: Path | None = None) -> Scenario:
+        checked = validate(data)
+        m = len(checked["robot"]["task_axes"])
+        for path in TASK_VECTORS:
+            table = checked
+            for part in path[:-1]:
+                table = table[part]
+            if path[-1] not in table:  # a table the chosen controller does not read
+                continue
+            value = table[path[-1]]
+            if value == ZERO:
+                value = table[path[-1]] = [0.0] * m
+            if len(value) != m:
+                raise ScenarioError(
+                    f"{'.'.join(path)}: expected {m} numbers (one per task axis "
+                    f"{checked['robot']['task_axes']}), got {len(value)}"
+                )
+        SensorModel(m, **checked["sensor"]).require_sampled(
+            checked["simulation"]["mode"], error=ScenarioError
+        )
+        scenario = cls(checked, source)
+        scenario.build()  # every object validates its own parameters now, not mid-run
+        return scenario
+
+    @property
+    def name(self) -> str:
+        return self.data["name"]
+
+    def __getitem__(self, dotted: str) -> Any:
+        value: Any = self.data
+        for part in dotted.split("."):
+            value = value[part]
+        return value
+
+    def with_overrides(self, overrides: Mapping[str, Any]) -> Scenario:
+        """A new scenario with dotted keys replaced, e.g. ``{"gains.Q_a": 2.0}``."""
+        data = copy.deepcopy(self.data)
+        for dotted, value in overrides.items():
+            node: Any = data
+            schema: Any = SCHEMA
+            parts = dotted.split(".")
+            for i, part in enumerate(parts):
+                if not isinstance(schema, dict) or part not in schema:
+                    options = list(schema) if isinstance(schema, dict) else []
+                    near = difflib.get_close_matches(part, options, n=1, cutoff=0.5)
+                    hint = f"; did you mean {'.'.join([*parts[:i], near[0]])!r}?" if near else ""
+                    raise ScenarioError(f"unknown key {dotted!r}{hint}")
+                schema = schema[part]
+                if i < len(parts) - 1:
+                    node = node[part]
+            if isinstance(schema, dict):
+                raise ScenarioError(f"{dotted!r} is a table; set one of its keys {list(schema)}")
+            node[parts[-1]] = value
+        return Scenario.from_dict(data, self.source)
+
+    def build(self) -> Problem:
+        """The objects this scenario describes (:func:`~impedance.scenario.builder.build_problem`)."""
+        try:
+            return build_problem(self.data, self.source)
+        except ScenarioError:
+            raise
+        except ImpedanceError as exc:
+            # Bad values keep their class (e.g. GainsError), with the scenario named.
+            where = f" ({self.source})" if self.source else ""
+            kind = type(exc) if isinstance(exc, InvalidInputError) else ScenarioError
+            raise kind(f"scenario {self.name!r}{where}: {exc}") from exc
+
+    def constraint_normal(self) -> np.ndarray | None:
+        """The constraint normal ``controller.force_tracking.normal`` (sign of ``f``
+        in eq. 5), or ``None`` when the scenario names none; the comparison's
+        normal-force error is taken along it."""
+        normal = self.data["controller"]["force_tracking"].get("normal")
+        return None if normal is None else np.asarray(normal, dtype=float)
+
+    def urdf_path(self) -> Path:
+        """The robot's URDF: a bundled name, or a path (relative to the scenario file)."""
+        return urdf_path(self.data, self.source)
+
+
+def list_scenarios() -> dict[str, Path]:
+    """The bundled scenarios: name -> file."""
+    return {p.stem: p for p in sorted(scenario_dir().glob("*.toml"))}
+
+
+def load_scenario(spec: str | Path | Mapping[str, Any]) -> Scenario:
+    """A scenario by bundled name (``"paper"``), TOML path, or dict.
+
+    Raises :class:`ScenarioError` for an unknown name (suggesting the nearest),
+    a missing or unreadable file, a file that is not UTF-8 TOML text, and any
+    invalid key or value (naming it)."""
+    if isinstance(spec, Mapping):
+        return Scenario.from_dict(spec)
+    if not isinstance(spec, str | Path):
+        raise ScenarioError(
+            f"expected a scenario name, a TOML file path or a dict, got {type(spec).__name__}"
+        )
+    path = Path(spec)
+    if not path.suffix and not path.exists():
+        bundled = list_scenarios()
+        if str(spec) not in bundled:
+            near = difflib.get_close_matches(str(spec), list(bundled), n=1)
+            hint = f"; did you mean {near[0]!r}?" if near else ""
+            raise ScenarioError(
+                f"no bundled scenario {str(spec)!r}{hint} (available: {', '.join(bundled)})"
+            )
+        path = bundled[str(spec)]
+    if not path.is_file():
+        raise ScenarioError(f"scenario file not found: {path}")
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise ScenarioError(f"cannot read the scenario file {path}: {exc.strerror or exc}") from None
+    except UnicodeDecodeError:
+        raise ScenarioError(
+            f"{path} is not a text file (not UTF-8): a scenario is a TOML file such as "
+            "sims/paper.toml"
+        ) from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError(f"{path}: not valid TOML: {exc}") from None
+    try:
+        return Scenario.from_dict(data, source=path.resolve())
+    except ScenarioError as exc:
+        raise ScenarioError(f"{path}: {exc}") from None
+
+
+def parse_value(text: str) -> Any:
+    """A command-line value as TOML would read it: ``2``, ``1.5``, ``[1, 2]``,
+    ``"band_limited"``; a bare word is a string."""
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text

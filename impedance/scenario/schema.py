@@ -1,0 +1,248 @@
+"""The scenario schema: every key, its check, default and meaning.
+
+A scenario (see ``sims/paper.toml``) has the tables ``[robot]``,
+``[desired]``, ``[environment]`` (with ``[environment.rest]``), ``[force]``,
+``[disturbance]``, ``[controller]``, ``[mismatch]``, ``[sensor]``, ``[gains]``,
+``[initial]`` and ``[simulation]``. :func:`validate` checks types, shapes and
+values, fills documented defaults for keys a file leaves out, and rejects
+unknown keys, naming the nearest valid one. A table that only some
+controllers read (``[gains]`` for the adaptive law, ``[controller.impedance]``
+for the baselines) needs its required keys only when the chosen controller
+reads it (:mod:`impedance.scenario.controllers`).
+
+Every check is one of the package's shared validators
+(:mod:`impedance._validate`), raising :class:`~impedance.errors.ScenarioError`.
+"""
+
+from __future__ import annotations
+
+import copy
+import difflib
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from .._validate import as_choice, as_integer, as_number, as_string
+from ..errors import ScenarioError
+from ..model.paper import PAPER_GRAVITY
+from ..resources import PAPER_URDF
+from ..sim.options import METHODS, MODES
+from .controllers import CONTROLLERS, controller_kinds
+
+__all__ = ["REQUIRED", "SCHEMA", "TASK_VECTORS", "ZERO", "Key", "validate"]
+
+
+@dataclass(frozen=True)
+class Key:
+    """One scenario key: its checker, default (``REQUIRED`` if none) and meaning."""
+
+    check: Callable[[Any, str], Any]
+    default: Any
+    doc: str
+
+
+REQUIRED = object()
+"""The default of a key that must be given."""
+
+
+# ----------------------------------------------------------------- checkers
+def _number(lo: float | None = None, hi: float | None = None, *, strict_lo: bool = False):
+    def check(value: Any, where: str) -> float:
+        return as_number(value, where, low=lo, high=hi, strict_low=strict_lo, error=ScenarioError)
+
+    return check
+
+
+def _integer(lo: int) -> Callable[[Any, str], int]:
+    def check(value: Any, where: str) -> int:
+        return as_integer(value, where, low=lo, error=ScenarioError)
+
+    return check
+
+
+def _choice(*options: Any) -> Callable[[Any, str], Any]:
+    def check(value: Any, where: str) -> Any:
+        return as_choice(value, where, options, error=ScenarioError)
+
+    return check
+
+
+def _string(value: Any, where: str) -> str:
+    return as_string(value, where, error=ScenarioError)
+
+
+def _vector(size: int | None = None) -> Callable[[Any, str], list[float]]:
+    """A list of numbers; ``size=None`` means the task dimension (checked later)."""
+
+    def check(value: Any, where: str) -> list[float]:
+        if not isinstance(value, list) or not value:
+            raise ScenarioError(f"{where}: expected a list of numbers, got {value!r}")
+        out = [_number()(v, f"{where}[{i}]") for i, v in enumerate(value)]
+        if size is not None and len(out) != size:
+            raise ScenarioError(f"{where}: expected {size} numbers, got {len(out)}")
+        return out
+
+    return check
+
+
+def _gain(value: Any, where: str) -> float | list:
+    """A scalar (s I), a diagonal (list) or a matrix (list of rows)."""
+    if isinstance(value, list) and value and isinstance(value[0], list):
+        return [_vector()(row, f"{where}[{i}]") for i, row in enumerate(value)]
+    if isinstance(value, list):
+        return _vector()(value, where)
+    return _number()(value, where)
+
+
+def _axes(value: Any, where: str) -> list[str]:
+    if not isinstance(value, list) or not all(isinstance(a, str) for a in value):
+        raise ScenarioError(
+            f"{where}: expected a list of axis names like ['x', 'y'], got {value!r}"
+        )
+    return value
+
+
+_TRAJECTORY = {
+    "kind": Key(_choice("cosine"), "cosine", "p(t) = offset + amplitude cos(omega t + phase)"),
+    "offset": Key(_vector(), REQUIRED, "[m]"),
+    "amplitude": Key(_vector(), REQUIRED, "[m]"),
+    "omega": Key(_number(), 0.0, "[rad/s]"),
+    "phase": Key(_number(), 0.0, "[rad]"),
+}
+
+ZERO: list[float] = []
+"""The default of a task vector that is zero: filled with one zero per task axis."""
+
+SCHEMA: dict[str, Any] = {
+    "name": Key(_string, REQUIRED, "scenario name"),
+    "description": Key(_string, "", "free text"),
+    "robot": {
+        "urdf": Key(_string, PAPER_URDF, "bundled URDF name, or a path"),
+        "frame": Key(_string, "tip", "end-effector frame"),
+        "task_axes": Key(_axes, ["x", "y"], "world axes forming r"),
+        "gravity": Key(_vector(3), list(PAPER_GRAVITY), "[m/s^2], world frame"),
+    },
+    "desired": dict(_TRAJECTORY),
+    "environment": {
+        "stiffness": Key(_gain, REQUIRED, "K_e [N/m]: scalar, diagonal or matrix"),
+        "rest": dict(_TRAJECTORY),
+    },
+    "force": {"desired": Key(_vector(), REQUIRED, "f_d [N]")},
+    "disturbance": {
+        "kind": Key(_choice("none", "rotating", "band_limited"), "none", "f_tilde model"),
+        "amplitude": Key(_number(0.0), 0.25, "rotating: |f_tilde| [N]"),
+        "omega": Key(_number(), 5.0, "rotating: [rad/s]"),
+        "bound": Key(_number(0.0), 0.25, "band_limited: bound on |f_tilde| [N]"),
+        "cutoff": Key(_number(0.0, strict_lo=True), 2.0, "band_limited: [Hz]"),
+        "seed": Key(_integer(0), 0, "band_limited: RNG seed"),
+        "components": Key(_integer(1), 8, "band_limited: sinusoids"),
+    },
+    "controller": {
+        "kind": Key(_choice(*controller_kinds()), "adaptive", " | ".join(controller_kinds())),
+        "impedance": {
+            "M_m": Key(_gain, 1.0, "classical and force-tracking: M_m of eq. (4) [kg]"),
+            "D_m": Key(_gain, 20.0, "D_m of eq. (4) [N s/m]"),
+            "K_m": Key(_gain, 400.0, "K_m of eq. (4) [N/m]"),
+        },
+        "force_tracking": {
+            "K_I": Key(_number(0.0, strict_lo=True), 5.0, "force-error integral gain [1/s]"),
+            "normal": Key(_vector(), REQUIRED, "constraint normal n (unit vector)"),
+        },
+    },
+    "mismatch": {
+        "mass_scale": Key(_number(0.0, strict_lo=True), 1.0, "controller's link masses / plant's"),
+        "inertia_scale": Key(_number(0.0, strict_lo=True), 1.0, "controller's inertias / plant's"),
+        "payload": Key(_number(0.0), 0.0, "unmodelled tip payload on the plant [kg]"),
+    },
+    "sensor": {
+        "noise_std": Key(_number(0.0), 0.0, "white force noise per axis and sample [N]"),
+        "bias": Key(_vector(), ZERO, "constant force-sensor offset [N] (default zero)"),
+        "filter_cutoff": Key(_number(0.0), 0.0, "first-order low-pass cutoff [Hz]; 0 = off"),
+        "delay_samples": Key(_integer(0), 0, "delay of q, q_dot, f in control periods"),
+        "seed": Key(_integer(0), 0, "noise RNG seed"),
+    },
+    "gains": {
+        name: Key(_gain, REQUIRED, doc)
+        for name, doc in [
+            ("Q_a", "eq. (22)"),
+            ("Q_b", "eq. (23)"),
+            ("Q_c", "eq. (21)"),
+            ("A_m", "eq. (8) [1/s]"),
+            ("B_m", "eq. (8) [1/s^2]"),
+            ("P_1", "eq. (11)"),
+            ("P_2", "eq. (11)"),
+            ("A_hat0", "A_hat(0) [1/s]"),
+            ("B_hat0", "B_hat(0) [1/s^2]"),
+            ("c_hat0", "c_hat(0) [m/s^2]"),
+        ]
+    }
+    | {"P_0": Key(_gain, None, "eq. (11), optional: completed from P_1, P_2 when absent")},
+    "initial": {
+        "offset": Key(_vector(), ZERO, "r(0) - r_d(0) [m] (default zero); the arm starts at rest"),
+        "elbow": Key(_choice(1, -1), 1, "IK solution by the sign of the last joint"),
+    },
+    "simulation": {
+        "horizon": Key(_number(0.0, strict_lo=True), 10.0, "[s]"),
+        "sample_period": Key(_number(0.0, strict_lo=True), 5e-3, "result sampling [s]"),
+        "mode": Key(_choice(*MODES), "continuous", "controller timing"),
+        "control_period": Key(_number(0.0, strict_lo=True), 1e-3, "sampled mode [s]"),
+        "method": Key(_choice(*METHODS), "auto", "solve_ivp method, or auto"),
+        "rtol": Key(_number(0.0, strict_lo=True), 5e-8, "relative tolerance"),
+        "atol": Key(_number(0.0, strict_lo=True), 1e-10, "absolute tolerance"),
+    },
+}
+
+TASK_VECTORS = (
+    ("controller", "force_tracking", "normal"),
+    ("desired", "offset"),
+    ("desired", "amplitude"),
+    ("environment", "rest", "offset"),
+    ("environment", "rest", "amplitude"),
+    ("force", "desired"),
+    ("initial", "offset"),
+    ("sensor", "bias"),
+)
+
+
+def validate(data: Mapping[str, Any]) -> dict[str, Any]:
+    """``data`` checked against :data:`SCHEMA`, defaults filled (a new dict).
+    The tables that the chosen controller does not read keep their given keys
+    but need none (see the module docstring)."""
+    kind = data.get("controller", {}).get("kind", "adaptive") if isinstance(data, Mapping) else None
+    entry = CONTROLLERS.get(kind) if isinstance(kind, str) else None
+    used = set(entry.tables) if entry is not None else set()
+    optional = {
+        table for other in CONTROLLERS.values() for table in other.tables if table not in used
+    }
+    return _validate(data, SCHEMA, "", optional)
+
+
+def _validate(
+    data: Mapping[str, Any], schema: dict[str, Any], where: str, optional: set[str]
+) -> dict[str, Any]:
+    if not isinstance(data, Mapping):
+        raise ScenarioError(f"{where or 'scenario'}: expected a table, got {data!r}")
+    unknown = [k for k in data if k not in schema]
+    if unknown:
+        key = unknown[0]
+        near = difflib.get_close_matches(key, list(schema), n=1, cutoff=0.5)
+        hint = f"; did you mean {near[0]!r}?" if near else f"; valid keys: {sorted(schema)}"
+        raise ScenarioError(f"unknown key {_join(where, key)!r}{hint}")
+    out: dict[str, Any] = {}
+    lenient = where in optional
+    for key, spec in schema.items():
+        path = _join(where, key)
+        if isinstance(spec, dict):
+            out[key] = _validate(data.get(key, {}), spec, path, optional)
+        elif key in data and not (data[key] is None and spec.default is None):
+            out[key] = spec.check(data[key], path)
+        elif spec.default is REQUIRED:
+            if not lenient:
+                raise ScenarioError(f"missing key {path!r} ({spec.doc})")
+        else:
+            out[key] = copy.deepcopy(spec.default)
+    return out
+
+
+def _join(where: str, key: str) -> str:
+    return f"{where}.{key}" if where else key

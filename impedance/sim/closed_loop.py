@@ -1,0 +1,158 @@
+"""The closed loop's right-hand sides: plant, environment and controller.
+
+The simulated state is ``y = [q, dq, x_c]``: the plant's joint positions
+[rad] and velocities [rad/s] and the controller's own state ``x_c``
+(for the adaptive law, :class:`~impedance.control.adaptive.state.AdaptiveState`).
+The plant is eq. (1) with the contact force and the unmeasured disturbance::
+
+    M(q) ddq + C dq + G = tau + J^T (f + f_tilde),   f = contact(t, r)
+
+evaluated by Pinocchio's ABA on the plant's own :class:`RobotModel` (the
+controller may hold a different one). The controller sees ``(q, dq)``, the
+measured ``f`` and the reference, never ``f_tilde``.
+
+The right-hand side never mutates anything the next call reads: adaptive
+solvers evaluate it at trial points that they may reject.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from ..control.output import Kinematics
+from ..errors import ImpedanceError
+from ..model.terms import singular_values
+from ..model.trajectory import TrajectoryPoint
+from .problem import Problem
+
+__all__ = ["FD_STEP", "ClosedLoop"]
+
+FD_STEP = float(np.sqrt(np.finfo(float).eps))
+"""Relative forward-difference step of the Jacobian (about 1.5e-8)."""
+
+
+class ClosedLoop:
+    """The plant + environment + controller right-hand sides of one problem:
+    :meth:`rhs` and :meth:`jacobian` of ``y = [q, q_dot, x_c]`` in continuous
+    mode (usable with any integrator), :meth:`plant_rhs` under a held torque.
+
+    ``errors`` collects, for the failure message only, the package errors met
+    at trial points (a trajectory returning NaN, an exactly singular J): the
+    right-hand side then returns NaN, and the solver stops with a failure if
+    it cannot step around them. Nothing the dynamics reads is ever mutated.
+    """
+
+    def __init__(self, problem: Problem) -> None:
+        self.p = problem
+        self.n = problem.plant.nq
+        self.errors: list[str] = []
+        self.shared_kinematics = problem.plant.same_robot(problem.controller.model)
+        """Plant and controller models are identical: one kinematics pass serves both."""
+        # The right-hand side's callees, bound once (it runs thousands of times a run).
+        self._kinematics = problem.controller.model.kinematics
+        self._contact_force = problem.contact.force
+        self._reference = problem.desired.evaluate
+        self._compute = problem.controller.compute
+
+    def split(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        n = self.n
+        return y[..., :n], y[..., n : 2 * n], y[..., 2 * n :]
+
+    def plant_acceleration(
+        self, t: float, q: np.ndarray, dq: np.ndarray, tau: np.ndarray, J, f
+    ) -> np.ndarray:
+        """Eq. (1) with ``f + f_tilde`` on the tip (ABA)."""
+        return self.p.plant.aba(q, dq, tau + J.T @ (f + self.p.disturbance.force(t)))
+
+    def contact(self, t: float, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Plant tip Jacobian and contact force f = K_e (r_e(t) - r) (eq. 5)."""
+        r, J = self.p.plant.position_and_jacobian(q)
+        return J, self.p.contact.force(t, r)
+
+    def _tip(self, t: float, q: np.ndarray, dq: np.ndarray):
+        """``(controller kinematics or None, plant J, contact f)`` at ``(t, q, dq)``:
+        the controller's kinematics when they are the plant's (else it computes its own)."""
+        if self.shared_kinematics:
+            kinematics = self._kinematics(q, dq)
+            return kinematics, kinematics[2], self._contact_force(t, kinematics[0])
+        return None, *self.contact(t, q)
+
+    def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
+        """Continuous mode: d/dt [q, q_dot, x_c]."""
+        n = self.n
+        q, dq, xc = y[:n], y[n : 2 * n], y[2 * n :]
+        kinematics, J, f = self._tip(t, q, dq)
+        try:
+            out = self._compute(t, q, dq, f, self._reference(t), xc, kinematics)
+        except ImpedanceError as exc:
+            if not self.errors:
+                self.errors.append(f"at t = {t:.6g} s: {exc}")
+            return np.full_like(y, np.nan)
+        ddq = self.plant_acceleration(t, q, dq, out.tau, J, f)
+        return np.concatenate((dq, ddq, out.dstate))
+
+    def jacobian(self, t: float, y: np.ndarray) -> np.ndarray:
+        """``d rhs / d y`` by forward differences, for the implicit solvers
+        (LSODA's stiff mode, BDF, Radau), which would otherwise difference the
+        right-hand side column by column themselves.
+
+        Each plant column (``q``, ``q_dot``) costs one right-hand side. The
+        controller-state columns share everything that does not depend on
+        ``x_c`` (kinematics, contact force, reference) and evaluate the
+        controller for all of them in one batched call; the laws here are
+        affine in ``x_c``, so those columns are exact up to rounding.
+        """
+        n, p = self.n, self.p
+        f0 = self.rhs(t, y)
+        size = len(y)
+        jac = np.empty((size, size))
+        for j in range(2 * n):
+            h = FD_STEP * max(1.0, abs(y[j]))
+            shifted = y.copy()
+            shifted[j] += h
+            jac[:, j] = (self.rhs(t, shifted) - f0) / h
+        q, dq, xc = self.split(y)
+        k = len(xc)
+        if k == 0:
+            return jac
+        steps = FD_STEP * np.maximum(1.0, np.abs(xc))
+        kinematics, J, f = self._tip(t, q, dq)
+        if kinematics is None:
+            kinematics = p.controller.model.kinematics(q, dq)
+
+        def rows(a: np.ndarray) -> np.ndarray:
+            return np.broadcast_to(a, (k, *np.shape(a)))
+
+        try:  # errors at trial points: as in rhs (recorded there), NaN for the solver
+            tau, law = p.controller.compute_batch(
+                rows(q),
+                rows(dq),
+                rows(f),
+                TrajectoryPoint(*(rows(a) for a in self._reference(t))),
+                xc + np.diag(steps),
+                Kinematics(*(rows(a) for a in kinematics)),
+            )
+        except ImpedanceError:
+            return np.full((size, size), np.nan)
+        ddq = np.array([self.plant_acceleration(t, q, dq, tau_i, J, f) for tau_i in tau])
+        jac[:n, 2 * n :] = 0.0  # d q / dt = q_dot
+        jac[n : 2 * n, 2 * n :] = (ddq - f0[n : 2 * n]).T / steps
+        jac[2 * n :, 2 * n :] = (law.dstate - f0[2 * n :]).T / steps
+        return jac
+
+    def plant_rhs(self, tau: np.ndarray) -> Callable[[float, np.ndarray], np.ndarray]:
+        """Sampled mode: d/dt [q, q_dot] under a held torque."""
+
+        def rhs(t: float, y: np.ndarray) -> np.ndarray:
+            q, dq = y[: self.n], y[self.n :]
+            J, f = self.contact(t, q)
+            return np.concatenate((dq, self.plant_acceleration(t, q, dq, tau, J, f)))
+
+        return rhs
+
+    def singularity_event(self, t: float, y: np.ndarray) -> float:
+        """Crosses zero when cond(J) exceeds the plant's ``max_condition``."""
+        sigma = singular_values(self.p.plant.position_and_jacobian(y[: self.n])[1])
+        return float(sigma[-1] / sigma[0] - 1.0 / self.p.plant.max_condition)

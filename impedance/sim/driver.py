@@ -1,0 +1,73 @@
+"""One closed-loop simulation of a :class:`~impedance.sim.problem.Problem`: :func:`run`."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from ..environment.sensor import Reading
+from ..errors import InvalidInputError, SimulationError
+from ..results.result import SimulationResult
+from .closed_loop import ClosedLoop
+from .continuous import run_continuous
+from .integration import Integration
+from .outputs import assemble
+from .path_check import check_trajectory
+from .problem import Problem
+from .sampled import run_sampled
+
+__all__ = ["PATH_CHECK_PERIOD", "run"]
+
+PATH_CHECK_PERIOD = 0.05
+"""Spacing [s] of the path check's points (the first bad time is refined to 1 ms)."""
+
+
+def run(problem: Problem, *, check_path: bool = True) -> SimulationResult:
+    """Simulate ``problem`` (continuous or sampled mode, by its options).
+
+    With ``check_path`` the desired trajectory is first checked for
+    reachability and singularities (:func:`check_trajectory`). Raises
+    :class:`SimulationError` when the solver fails, the state becomes
+    non-finite or the arm reaches a singularity mid-run; its ``result`` is the
+    run up to the last good sample, marked incomplete. (To simulate a scenario
+    by name or file, use :func:`impedance.simulate`.)
+    """
+    if not isinstance(problem, Problem):
+        raise InvalidInputError(
+            f"impedance.sim.run: expected a Problem, got {type(problem).__name__}; "
+            "impedance.simulate also takes a scenario, its name or its file"
+        )
+    start = time.perf_counter()
+    opts = problem.options
+    if check_path:
+        check_times = np.arange(0.0, opts.horizon + 1e-12, max(PATH_CHECK_PERIOD, opts.sample_period))
+        check_trajectory(problem.plant, problem.desired, check_times, problem.elbow)
+    loop = ClosedLoop(problem)
+    y0 = problem.initial_state()
+    out = run_continuous(loop, y0) if opts.mode == "continuous" else run_sampled(loop, y0)
+    out = _truncated(out)
+    result = assemble(loop, out, start)
+    if out.failure is not None:
+        t_fail = float(out.t[-1]) if len(out.t) else 0.0
+        raise SimulationError(
+            f"simulation of {problem.name!r} stopped after t = {t_fail:.6g} s: {out.failure}",
+            t_fail=t_fail,
+            result=result,
+        )
+    return result
+
+
+def _truncated(run: Integration) -> Integration:
+    """``run`` up to its last finite state, with a failure when any state is not finite."""
+    failure = run.failure
+    if failure is None and not np.all(np.isfinite(run.Y)):
+        failure = "the state became non-finite"
+    if failure is None:
+        return run
+    good = np.all(np.isfinite(run.Y), axis=1)
+    last = int(np.argmin(good)) if not good.all() else len(run.t)
+    measured = run.measured
+    if measured is not None:
+        measured = Reading(*(a[:last] for a in measured))
+    return Integration(run.t[:last], run.Y[:last], measured, run.stats, failure)

@@ -1,0 +1,68 @@
+"""A run's outputs, reconstructed from its sampled states: every field of the
+result, with the controller's quantities recomputed by the controller itself
+from what it measured."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from ..control.output import Kinematics
+from ..environment.sensor import Reading
+from ..results.result import SimulationResult
+from .closed_loop import ClosedLoop
+from .integration import Integration
+
+__all__ = ["assemble"]
+
+
+def assemble(loop: ClosedLoop, run: Integration, start: float) -> SimulationResult:
+    """The result of ``run``: the plant's signals from its states, the
+    controller's torques and diagnostics recomputed from what it measured
+    (``run.measured``, the sensor's readings in sampled mode; the true state
+    and force otherwise). ``stats["wall_time_s"]`` is the time since ``start``
+    (checks, integration and outputs)."""
+    p = loop.p
+    t, Y = run.t, run.Y
+    q, dq, xc = loop.split(Y)
+    N, m = len(t), p.plant.task_dim
+    plant_kinematics = Kinematics(*p.plant.kinematics_batch(q, dq))
+    r, dr = plant_kinematics.r, plant_kinematics.dr
+    # The controller's too when it measures the true state of the same robot: computed once.
+    shared = run.measured is None and p.plant.same_robot(p.controller.model)
+    kinematics = plant_kinematics if shared else None
+    f = p.contact.force(t, r)
+    ref = p.desired.evaluate(t)
+    measured = Reading(q, dq, f) if run.measured is None else run.measured
+    tau, law = p.controller.compute_batch(*measured, ref, xc, kinematics)
+    specs = p.controller.DIAGNOSTICS
+    diagnostics = {
+        name: (values, specs[name]) for name, values in p.controller.diagnostics(law).items()
+    }
+    stats = {**run.stats, "wall_time_s": time.perf_counter() - start}
+    return SimulationResult(
+        t=t,
+        q=q,
+        dq=dq,
+        tau=tau,
+        r=r,
+        dr=dr,
+        r_d=ref.p,
+        dr_d=ref.v,
+        r_e=p.contact.rest.evaluate(t).p,
+        f=f,
+        f_d=np.broadcast_to(p.f_d, (N, m)).copy(),
+        f_dist=p.disturbance.force(t),
+        e=ref.p - r,
+        de=ref.v - dr,
+        diagnostics=diagnostics,
+        controller=p.controller.name,
+        controller_state=xc,
+        robot=p.plant.spec,
+        environment=p.contact.as_dict(),
+        scenario=p.scenario,
+        stats=stats,
+        complete=run.failure is None,
+        message=run.failure or "",
+    )

@@ -1,0 +1,80 @@
+"""Is the desired trajectory feasible? Inverse kinematics along it, with continuation.
+
+:func:`check_trajectory` runs before a simulation (every 50 ms, the first bad
+time refined by bisection) so that an unreachable or singular trajectory fails
+with a message naming the time and the point, not mid-run.
+"""
+
+from __future__ import annotations
+
+import contextlib
+
+import numpy as np
+
+from ..errors import SingularConfigurationError, WorkspaceError
+from ..model.robot import RobotModel
+from ..model.trajectory import Trajectory
+
+__all__ = ["check_trajectory"]
+
+
+def check_trajectory(
+    model: RobotModel,
+    trajectory: Trajectory,
+    times: np.ndarray,
+    elbow: int = 1,
+    *,
+    resolution: float = 1e-3,
+) -> np.ndarray:
+    """Joint path along ``trajectory`` at ``times`` by inverse kinematics with
+    continuation.
+
+    Raises :class:`WorkspaceError` at the first time the point cannot be
+    reached with the given elbow, and :class:`SingularConfigurationError` at
+    the first time ``J`` is too ill-conditioned to invert. Between the last
+    good sample and the first bad one the time is found by bisection to
+    ``resolution`` [s]; the message names it.
+    """
+    times = np.asarray(times, dtype=float)
+    path = np.empty((len(times), model.nq))
+    q = None
+    for k, t in enumerate(times):
+        guess = q
+        if k > 1:  # linear extrapolation (angles wrapped): Newton then needs fewer steps
+            guess = q + (np.mod(q - path[k - 2] + np.pi, 2.0 * np.pi) - np.pi)
+        q_next, problem = _path_point(model, trajectory, float(t), elbow, guess)
+        if problem is not None:
+            if k > 0:  # bisect (t_good, t_bad] with continuation from the good side
+                good, bad = float(times[k - 1]), float(t)
+                while bad - good > resolution:
+                    middle = 0.5 * (good + bad)
+                    q_mid, problem_mid = _path_point(model, trajectory, middle, elbow, q)
+                    if problem_mid is None:
+                        good, q = middle, q_mid
+                    else:
+                        bad, problem = middle, problem_mid
+                t = bad
+            kind, what, detail = problem
+            p = trajectory.evaluate(float(t)).p
+            raise kind(f"the trajectory {what} at t = {t:.6g} s, r = {p.tolist()} [m]: {detail}")
+        q = path[k] = q_next
+    return path
+
+
+def _path_point(model: RobotModel, trajectory: Trajectory, t: float, elbow: int, q_guess):
+    """``(q, None)`` at time ``t``, or ``(None, (error class, what, detail))``."""
+    p = trajectory.evaluate(t).p
+    q = None
+    if q_guess is not None:
+        with contextlib.suppress(WorkspaceError):
+            q = model.inverse_kinematics(p, elbow, q_guess=q_guess)
+    if q is None:
+        try:
+            q = model.inverse_kinematics(p, elbow)
+        except WorkspaceError as exc:
+            return None, (WorkspaceError, "leaves the workspace", exc)
+    try:
+        model.check_invertible(q)
+    except SingularConfigurationError as exc:
+        return None, (SingularConfigurationError, "crosses a singularity", exc)
+    return q, None

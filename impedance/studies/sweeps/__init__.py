@@ -1,0 +1,56 @@
+"""Parameter sweeps: many runs of one scenario, in parallel, resumable (``impedance sweep``).
+
+A sweep is a base scenario, a grid ``{dotted key: values}`` (keys as in
+:meth:`~impedance.scenario.scenario.Scenario.with_overrides`) and optionally a number of
+seeds ``N``. Its runs are every combination of the grid's values (the first
+key varying slowest), each repeated with the seeds ``0 ... N-1`` when ``N`` is
+given. :func:`plan_sweep` checks every run's scenario before any work.
+
+**What the seed controls.** ``sensor.seed`` (the force-sensor noise,
+:mod:`impedance.environment.sensor`) always, and ``disturbance.seed`` when the run's
+``disturbance.kind`` is ``"band_limited"``. Nothing else in a run is random:
+a run is a deterministic function of its scenario, so the same run gives the
+same numbers on any worker (tested for 1 and 2 processes and Dask).
+
+**Runs and resuming.** A run's id is the first 12 hex digits of the SHA-256
+of the canonical JSON of its full scenario (validated, defaults filled, grid
+values and seed applied), so equal runs share an id however their values were
+spelled, and editing the base scenario changes every id. When a run finishes,
+its record (id, grid values, seed, :meth:`~impedance.results.metrics.Metrics.row`,
+wall time) is written atomically to ``DIR/runs/<id>.json``; a rerun skips every
+id that already has a file, so an interrupted sweep loses only the runs that
+were in flight. The worker processes only compute; the parent writes.
+
+The modules, in the order a sweep goes through them: :mod:`.grid` (the
+command line's ``--grid``), :mod:`.plan` (runs and ids), :mod:`.runs` (one
+run and its record), :mod:`.executors` (processes, Dask), :mod:`.progress`,
+:mod:`.summary` (figures) and :mod:`.runner` (the folder and its tables).
+"""
+
+from .executors import EXECUTORS, check_executor, describe_executor
+from .grid import parse_grid
+from .plan import SEEDED_KEYS, SweepPlan, plan_sweep, run_id
+from .progress import SweepProgress, progress_line
+from .runs import RunRecord, RunTask, execute
+from .runner import SweepResult, run_sweep, sweep
+from .summary import summary_figures
+
+__all__ = [
+    "EXECUTORS",
+    "SEEDED_KEYS",
+    "RunRecord",
+    "RunTask",
+    "SweepPlan",
+    "SweepProgress",
+    "SweepResult",
+    "check_executor",
+    "describe_executor",
+    "execute",
+    "parse_grid",
+    "plan_sweep",
+    "progress_line",
+    "run_id",
+    "run_sweep",
+    "summary_figures",
+    "sweep",
+]

@@ -1,0 +1,102 @@
+"""A sweep's summary figures: every table number against each grid key."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+
+from ...results.tables import COLUMNS, COMPARE_COLUMNS
+from .plan import canonical
+
+__all__ = ["summary_figures"]
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def summary_figures(rows: Sequence[Mapping[str, Any]], keys: Sequence[str]) -> dict[str, Figure]:
+    """For each grid key that takes more than one value, a figure of every
+    number of :data:`~impedance.results.tables.COMPARE_COLUMNS` against the key's values
+    (the largest entry of a per-joint or per-axis number):
+    one line per combination of the other keys, the mean over seeds with a
+    min-max band. Without such keys, the numbers against the seed (or, with no
+    seeds either, against the first key). Incomplete runs are drawn hollow."""
+    varying = [k for k in keys if len({canonical(row[k]) for row in rows}) > 1]
+    seeded = bool(rows) and "seed" in rows[0]
+    keys = varying or (["seed"] if seeded or not keys else list(keys)[:1])
+    figures = {}
+    for key in keys:
+        others = [k for k in keys if k != key]
+        xs = list(dict.fromkeys(canonical(row[key]) for row in rows))
+        labels = [json.loads(x) for x in xs]
+        numeric = all(_is_number(v) for v in labels)
+        position = {x: (labels[i] if numeric else i) for i, x in enumerate(xs)}
+        groups: dict[str, list[Mapping[str, Any]]] = {}
+        for row in rows:
+            name = ", ".join(f"{k}={canonical(row[k])}" for k in others)
+            groups.setdefault(name, []).append(row)
+        # Fixed margins: constrained layout would be half the sweep's serial tail.
+        fig = Figure(figsize=(9.0, 7.5))
+        fig.subplots_adjust(left=0.09, right=0.98, bottom=0.07, top=0.93, wspace=0.3, hspace=0.42)
+        axes = fig.subplots(3, 2, squeeze=False).ravel()
+        for ax, column in zip(axes, (COLUMNS[key] for key in COMPARE_COLUMNS), strict=True):
+            drawn = [
+                _summary_line(ax, members, key, column.key, column.scale, position, f"C{i}", name)
+                for i, (name, members) in enumerate(groups.items())
+            ]
+            if not any(drawn):
+                ax.text(0.5, 0.5, "no values (never)", ha="center", transform=ax.transAxes)
+            ax.set_ylabel(column.header, fontsize="small")
+            ax.set_xlabel(key)
+            ax.grid(True, alpha=0.35)
+            if not numeric:
+                ax.set_xticks(range(len(labels)), [str(v) for v in labels])
+        if len(groups) > 1:
+            axes[0].legend(fontsize="x-small")
+        fig.suptitle(f"sweep over {key}: {len(rows)} runs")
+        figures[key.replace(".", "_")] = fig
+    return figures
+
+
+def _summary_line(
+    ax: Axes,
+    rows: Sequence[Mapping[str, Any]],
+    key: str,
+    column: str,
+    scale: float,
+    position: Mapping[str, float],
+    color: str,
+    label: str,
+) -> bool:
+    """One group's ``scale * row[column]`` against ``position[row[key]]``: mean
+    over repeats (seeds), min-max band, incomplete runs circled. False when
+    the group has no value to draw."""
+    by_x: dict[float, list[float]] = {}
+    hollow = []
+    for row in rows:
+        x = position[canonical(row[key])]
+        value = row[column]
+        if isinstance(value, list):
+            value = max((v for v in value if v is not None), default=None)
+        if value is not None:
+            by_x.setdefault(x, []).append(scale * value)
+            if not row["complete"]:
+                hollow.append((x, scale * value))
+    if not by_x:
+        return False
+    x = np.array(sorted(by_x))
+    samples = [np.array(by_x[v]) for v in x]
+    ax.plot(x, [s.mean() for s in samples], "o-", color=color, markersize=4, label=label or None)
+    if any(len(s) > 1 for s in samples):
+        lo, hi = [s.min() for s in samples], [s.max() for s in samples]
+        ax.fill_between(x, lo, hi, color=color, alpha=0.2, linewidth=0)
+    if hollow:
+        hx, hy = zip(*hollow, strict=True)
+        ax.plot(hx, hy, "o", markerfacecolor="white", color=color, markersize=6)
+    return True

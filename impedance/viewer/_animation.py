@@ -1,0 +1,85 @@
+"""The scene's moving parts: one meshcat animation frame per ``1/fps`` of the
+run, with the arm's geometry, the tip, the desired point, the wall and the
+force arrow at the run's signals interpolated there."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from ._meshcat import Animation, meshcat
+from ._primitives import EPS, frame_with_y, pose, translation
+
+__all__ = ["Frames", "animate"]
+
+_TINY = 1e-6
+"""meshcat cannot scale to zero: the smallest scale drawn."""
+
+
+@dataclass(frozen=True)
+class Frames:
+    """What each animation frame shows, world coordinates [m] and forces [N]."""
+
+    q: np.ndarray
+    """Joint positions at each frame, (K, n)."""
+    desired: np.ndarray
+    """The desired point ``r_d`` in the world, lifted towards the viewer, (K, 3)."""
+    rest: np.ndarray
+    """The wall's rest point ``r_e`` in the world, (K, 3)."""
+    force: np.ndarray
+    """The contact force in world axes, (K, 3)."""
+
+
+def animate(
+    vis: meshcat.Visualizer,
+    model: pin.Model,
+    geometry: pin.GeometryModel,
+    arm_nodes: dict[str, str],
+    viz_names: dict[str, str],
+    frame_id: int,
+    frames: Frames,
+    *,
+    fps: float,
+    lift: np.ndarray,
+    force_scale: float,
+    head_length: float,
+    wall_rotation: np.ndarray,
+    normal: np.ndarray,
+    up: np.ndarray,
+) -> Animation:
+    """Record the animation into ``vis`` (played once, from the start) and return it."""
+    data, gdata = model.createData(), geometry.createData()
+    ids = {name: geometry.getGeometryId(name) for name in arm_nodes}
+    animation = Animation(default_framerate=fps)
+    direction = up.copy()
+    for k, q in enumerate(frames.q):
+        pin.forwardKinematics(model, data, q)
+        pin.updateFramePlacements(model, data)
+        pin.updateGeometryPlacements(model, data, geometry, gdata)
+        tip = data.oMf[frame_id].translation.copy()
+        magnitude = float(np.linalg.norm(frames.force[k]))
+        if magnitude > EPS:
+            direction = frames.force[k] / magnitude
+        length = magnitude * force_scale
+        head = min(1.0, length / head_length)
+        shaft = max(length - head_length, 0.0)
+        with animation.at_frame(vis, k) as frame:
+            for name, gid in ids.items():
+                frame[viz_names[name]].set_transform(gdata.oMg[gid].homogeneous)
+            frame["tip"].set_transform(translation(tip))
+            frame["marker"].set_transform(translation(frames.desired[k]))
+            frame["wall"].set_transform(pose(wall_rotation, frames.rest[k]))
+            frame["force_arrow"].set_transform(pose(frame_with_y(direction, normal), tip + lift))
+            frame["force_arrow/shaft"].set_property(
+                "scale", "vector3", [1.0, max(shaft, _TINY), 1.0]
+            )
+            frame["force_arrow/shaft"].set_property("position", "vector3", [0.0, shaft / 2, 0.0])
+            h = max(head, _TINY)
+            frame["force_arrow/head"].set_property("scale", "vector3", [h, h, h])
+            frame["force_arrow/head"].set_property(
+                "position", "vector3", [0.0, shaft + head * head_length / 2, 0.0]
+            )
+    vis.set_animation(animation, play=True, repetitions=1)
+    return animation

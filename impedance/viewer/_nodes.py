@@ -1,0 +1,169 @@
+"""The scene's still parts: background, camera, grid, the arm from its visual
+geometry, the paths, the markers, the wall, the force arrow and the legend.
+
+Nodes (paths relative to the visualizer's root ``/meshcat``):
+
+``arm/visuals/<geometry>``
+    the robot's visual geometry, through Pinocchio's ``MeshcatVisualizer``;
+``tip``
+    a small sphere on the end-effector frame (the task point ``r``);
+``trace``
+    the tip's actual path over the whole run (a line strip);
+``path``
+    the desired path ``r_d`` over the whole run (a line strip);
+``marker``
+    a sphere at ``r_d(t)``;
+``wall``
+    the constraint: a thin box through the rest point ``r_e(t)``;
+``force_arrow``
+    the contact force ``f(t)`` on the tip: a ``shaft`` (cylinder) and a
+    ``head`` (cone), scaled so the arrow is ``force_scale * |f|`` long;
+``legend``
+    a text label ``"force arrow: <scale> m per N"`` below the scene.
+
+``trace``, ``path``, ``marker`` and ``force_arrow`` are drawn a little
+(:data:`OVERLAY_LIFT` of the scene's size) towards the viewer, so that the
+arm does not hide them; ``tip`` and the arm are exact.
+"""
+
+from __future__ import annotations
+
+import warnings
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from ._framing import CAMERA_FOV_DEG, Framing, legend_text
+from ._meshcat import MeshcatVisualizer, meshcat, mg
+from ._primitives import Plane, hex_color, label_png, line, pose, unit
+
+__all__ = [
+    "NODE_NAMES",
+    "OVERLAY_LIFT",
+    "draw_arm",
+    "draw_arrow",
+    "draw_legend",
+    "draw_paths",
+    "draw_wall",
+    "set_up_view",
+]
+
+NODE_NAMES = ("arm", "tip", "trace", "path", "marker", "wall", "force_arrow", "legend")
+"""The scene's nodes, relative to the visualizer's root ``/meshcat``."""
+
+OVERLAY_LIFT = 0.05
+"""The paths, the marker and the force arrow are drawn this fraction of the scene's
+size towards the viewer, in front of the arm (the ``tip`` node is exact)."""
+
+# Colours (RGB 0..1). Avoid the URDF's link colours (blue, orange) so each
+# element can be told apart on screen.
+GREEN = (0.17, 0.63, 0.17)
+RED = (0.84, 0.15, 0.16)
+PURPLE = (0.58, 0.40, 0.74)
+WALL_GREY = (0.45, 0.45, 0.50)
+_BACKGROUND_TOP = [0.98, 0.98, 0.98]
+_BACKGROUND_BOTTOM = [0.82, 0.82, 0.84]
+_FRONT_SIDE = 0  # three.js FrontSide
+
+
+def set_up_view(vis: meshcat.Visualizer, framing: Framing) -> None:
+    """Background, root placement, grid behind the plane, camera on the view normal."""
+    view, reach = framing.view, framing.reach
+    vis["/Background"].set_property("top_color", _BACKGROUND_TOP)
+    vis["/Background"].set_property("bottom_color", _BACKGROUND_BOTTOM)
+    root_T = view.root_transform()
+    vis.set_transform(root_T)
+    grid_T = pose(view.rotation, -0.05 * reach * view.normal)
+    vis["/Grid"].set_transform(root_T @ grid_T)
+    vis["/Axes"].set_property("visible", False)  # its z axis would point at the camera
+    vis["/Cameras/default"].set_transform(np.eye(4))
+    camera = vis["/Cameras/default/rotated/<object>"]
+    camera.set_property("fov", CAMERA_FOV_DEG)
+    camera.set_property("position", [0.0, 0.0, view.distance])
+
+
+def draw_arm(
+    vis: meshcat.Visualizer, model: pin.Model, geometry: pin.GeometryModel, q0: np.ndarray
+) -> tuple[Any, dict[str, str]]:
+    """The robot's visual geometry at ``q0`` under ``arm``; the Pinocchio
+    visualizer and each geometry's node path."""
+    viz = MeshcatVisualizer(model, None, geometry)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # get_image checks, unsupported shapes
+        viz.initViewer(viewer=vis)
+        viz.loadViewerModel(rootNodeName="arm")
+    viz.display(q0)
+    nodes = {
+        g.name: vis[viz.getViewerNodeName(g, pin.GeometryType.VISUAL)].path.lower()
+        for g in geometry.geometryObjects
+    }
+    return viz, nodes
+
+
+def draw_paths(
+    vis: meshcat.Visualizer, trace: np.ndarray, path: np.ndarray, reach: float, lift: np.ndarray
+) -> None:
+    """The tip's trace (red, over the desired path), the desired path (green),
+    the tip sphere and the desired-point marker."""
+    vis["trace"].set_object(line(trace + 1.1 * lift, RED))
+    vis["path"].set_object(line(path + lift, GREEN))
+    vis["tip"].set_object(mg.Sphere(0.008 * reach), mg.MeshLambertMaterial(color=hex_color(RED)))
+    vis["marker"].set_object(
+        mg.Sphere(0.015 * reach), mg.MeshLambertMaterial(color=hex_color(GREEN))
+    )
+
+
+def draw_wall(vis: meshcat.Visualizer, direction: np.ndarray, framing: Framing) -> np.ndarray:
+    """A thin translucent box along ``direction``, past the view's edges;
+    returns its rotation (x along the wall, y across it in the plane)."""
+    view = framing.view
+    across = unit(np.cross(view.normal, direction))
+    if across is None:
+        across = unit(view.up - (view.up @ direction) * direction)
+        if across is None:
+            across = unit(view.right - (view.right @ direction) * direction)
+    assert across is not None
+    rotation = np.column_stack([direction, across, np.cross(direction, across)])
+    length = 8.0 * max(view.half_width, view.half_height)
+    vis["wall"].set_object(
+        mg.Box([length, 0.012 * framing.reach, 0.08 * framing.reach]),
+        mg.MeshLambertMaterial(color=hex_color(WALL_GREY), opacity=0.55, transparent=True),
+    )
+    return rotation
+
+
+def draw_arrow(vis: meshcat.Visualizer, reach: float) -> float:
+    """The force arrow's unit shaft and head (scaled per frame); the head's length [m]."""
+    head_length, head_radius, shaft_radius = 0.05 * reach, 0.018 * reach, 0.006 * reach
+    material = mg.MeshLambertMaterial(color=hex_color(PURPLE))
+    vis["force_arrow/shaft"].set_object(mg.Cylinder(1.0, shaft_radius), material)
+    vis["force_arrow/head"].set_object(
+        mg.Cylinder(head_length, radiusTop=0.0, radiusBottom=head_radius), material
+    )
+    return head_length
+
+
+def draw_legend(vis: meshcat.Visualizer, framing: Framing) -> str:
+    """The arrow's scale as a text label in the view's lower-left corner; its text."""
+    view = framing.view
+    text = legend_text(framing.force_scale)
+    png, aspect = label_png(text)
+    height = framing.label_height
+    width = height * aspect
+    vis["legend"].set_object(
+        mg.Mesh(
+            Plane(width, height),
+            mg.MeshBasicMaterial(
+                map=mg.ImageTexture(mg.PngImage(png)), transparent=True, side=_FRONT_SIDE
+            ),
+        )
+    )
+    left, bottom = framing.label_corner
+    center = (
+        (left + width / 2) * view.right
+        + (bottom + height / 2) * view.up
+        + framing.depth * view.normal
+    )
+    vis["legend"].set_transform(pose(view.rotation, center))
+    return text
