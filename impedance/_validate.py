@@ -82,9 +82,7 @@ def as_choice(
 ) -> Any:
     """``value`` if it is one of ``options``, else ``error`` naming the nearest option."""
     # A bool is not the integer it equals: True must not pass as the choice 1.
-    if not isinstance(value, bool) and any(
-        value == o and not isinstance(o, bool) for o in options
-    ):
+    if not isinstance(value, bool) and any(value == o and not isinstance(o, bool) for o in options):
         return value
     near = difflib.get_close_matches(str(value), [str(o) for o in options], n=1)
     hint = f"; did you mean {near[0]!r}?" if near else ""

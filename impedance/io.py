@@ -100,7 +100,12 @@ def atomic_write(target: str | os.PathLike[str], write: Callable[[IO[bytes]], No
 
 def atomic_write_text(target: str | os.PathLike[str], text: str) -> Path:
     """:func:`atomic_write` of ``text`` as UTF-8."""
-    return atomic_write(target, lambda fh: fh.write(text.encode()))
+    data = text.encode()
+
+    def write(fh: IO[bytes]) -> None:
+        fh.write(data)
+
+    return atomic_write(target, write)
 
 
 def json_default(value: Any) -> Any:

@@ -21,12 +21,16 @@ __all__ = ["Contact", "LinearContact"]
 @runtime_checkable
 class Contact(Protocol):
     """A contact model: the force [N] on the tip at time(s) ``t`` and tip
-    position(s) ``r`` [m], of ``dim`` components; ``as_dict`` describes it."""
+    position(s) ``r`` [m], of ``dim`` components; the constraint's rest
+    position ``r_e(t)`` [m] (what results record and the viewer draws);
+    ``as_dict`` describes it (JSON-friendly)."""
 
     @property
     def dim(self) -> int: ...
 
     def force(self, t: float | np.ndarray, r: np.ndarray) -> np.ndarray: ...
+
+    def rest_position(self, t: float | np.ndarray) -> np.ndarray: ...
 
     def as_dict(self) -> dict[str, Any]: ...
 
@@ -56,8 +60,11 @@ class LinearContact:
 
     def force(self, t: float | np.ndarray, r: np.ndarray) -> np.ndarray:
         """Contact force on the tip [N] at time(s) ``t`` and tip position(s) ``r`` [m]."""
-        r_e = self.rest.evaluate(t).p
-        return (r_e - r) @ self.stiffness.T
+        return (self.rest.evaluate(t).p - r) @ self.stiffness.T
+
+    def rest_position(self, t: float | np.ndarray) -> np.ndarray:
+        """The spring's rest point ``r_e(t)`` [m]."""
+        return self.rest.evaluate(t).p
 
     def as_dict(self) -> dict[str, Any]:
         """``{"kind": "linear_spring", "stiffness": K_e, "rest": r_e(t)}`` (JSON-friendly)."""

@@ -74,7 +74,7 @@ class SensorModel:
     """Task dimension m (length of ``f``)."""
     noise_std: float = 0.0
     """Standard deviation of the white force noise per axis and control sample [N]."""
-    bias: np.ndarray | None = None
+    bias: np.ndarray = None  # type: ignore[assignment]  # filled in below
     """Constant force offset [N], (m,); ``None`` means zero (stored as zeros)."""
     filter_cutoff: float = 0.0
     """Cutoff of the first-order low-pass filter [Hz]; 0 means no filter."""

@@ -11,6 +11,8 @@ trajectories, with the readings of docs/paper-reading.md.
 
 from __future__ import annotations
 
+import numpy as np
+
 from .trajectory import CosineTrajectory
 
 __all__ = [
@@ -31,16 +33,22 @@ PAPER_FRAME = "tip"
 def paper_desired() -> CosineTrajectory:
     """Adopted desired trajectory: ``x_d = -0.1 cos 2t``,
     ``y_d = 0.35 - 0.1 cos 2t`` [m], on ``x_d - y_d + 0.35 = 0``."""
-    return CosineTrajectory(offset=[0.0, 0.35], amplitude=[-0.1, -0.1], omega=2.0)
+    return CosineTrajectory(
+        offset=np.array([0.0, 0.35]), amplitude=np.array([-0.1, -0.1]), omega=2.0
+    )
 
 
 def paper_desired_as_printed() -> CosineTrajectory:
     """Desired trajectory as printed in Section 5: ``x_d = +0.1 cos 2t``,
     ``y_d = 0.35 - 0.1 cos 2t`` [m] (not on its stated line; a named variant)."""
-    return CosineTrajectory(offset=[0.0, 0.35], amplitude=[0.1, -0.1], omega=2.0)
+    return CosineTrajectory(
+        offset=np.array([0.0, 0.35]), amplitude=np.array([0.1, -0.1]), omega=2.0
+    )
 
 
 def paper_constraint() -> CosineTrajectory:
     """Rest point of the constraint, eq. (25): ``x_e = 0.05 - 0.1 cos 2t``,
     ``y_e = 0.3 - 0.1 cos 2t`` [m], on ``x_e - y_e + 0.25 = 0``."""
-    return CosineTrajectory(offset=[0.05, 0.3], amplitude=[-0.1, -0.1], omega=2.0)
+    return CosineTrajectory(
+        offset=np.array([0.05, 0.3]), amplitude=np.array([-0.1, -0.1]), omega=2.0
+    )

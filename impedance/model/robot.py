@@ -89,7 +89,7 @@ class RobotModel:
         pin_model: pin.Model,
         frame: str,
         task_axes: Sequence[str] = ("x", "y"),
-        gravity: Sequence[float] | None = None,
+        gravity: Sequence[float] | np.ndarray | None = None,
         *,
         max_condition: float = 1e6,
         name: str | None = None,
@@ -123,9 +123,7 @@ class RobotModel:
         if gravity is not None:
             g = as_vector(gravity, 3, "gravity [m/s^2]")
             model.gravity = pin.Motion(g, np.zeros(3))
-        self._max_condition = as_number(
-            max_condition, "max_condition", low=1.0, strict_low=True
-        )
+        self._max_condition = as_number(max_condition, "max_condition", low=1.0, strict_low=True)
         self._model = model
         self._data = model.createData()
         self._frame_name = frame
@@ -303,7 +301,7 @@ class RobotModel:
             name=name,
             frame=self._frame_name,
             task_axes=self._axes,
-            gravity=tuple(self.gravity.tolist()),  # type: ignore[arg-type]
+            gravity=tuple(self.gravity.tolist()),
             locked_joints=locked,
             joint_names=self.joint_names,
         )
@@ -520,9 +518,7 @@ def _lock(model: pin.Model, locked: tuple[str, ...], q_ref: np.ndarray, where: s
     names = list(model.names)[1:]
     unknown = [j for j in locked if j not in names]
     if unknown:
-        raise ModelLoadError(
-            f"locked_joints: {unknown} not among the joints of {where}: {names}"
-        )
+        raise ModelLoadError(f"locked_joints: {unknown} not among the joints of {where}: {names}")
     ids = [model.getJointId(j) for j in locked]
     return pin.buildReducedModel(model, ids, q_ref)
 

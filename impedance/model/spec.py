@@ -53,7 +53,9 @@ class RobotSpec:
         for field_name in ("task_axes", "locked_joints", "joint_names"):
             value = getattr(self, field_name)
             if isinstance(value, str) or not all(isinstance(v, str) for v in value):
-                raise InvalidInputError(f"robot {field_name}: expected a list of names, got {value!r}")
+                raise InvalidInputError(
+                    f"robot {field_name}: expected a list of names, got {value!r}"
+                )
             object.__setattr__(self, field_name, tuple(value))
         gravity = as_vector(self.gravity, 3, "robot gravity [m/s^2]")
         object.__setattr__(self, "gravity", tuple(float(g) for g in gravity))

@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import NamedTuple, Protocol, runtime_checkable
+from typing import Any, NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -59,8 +59,10 @@ class CosineTrajectory:
 
     offset: np.ndarray
     amplitude: np.ndarray
-    omega: np.ndarray | float = 0.0
-    phase: np.ndarray | float = 0.0
+    omega: Any = 0.0
+    """[rad/s], a scalar or one per axis (stored as a vector)."""
+    phase: Any = 0.0
+    """[rad], a scalar or one per axis (stored as a vector)."""
     _rates: tuple[np.ndarray, np.ndarray] = field(init=False, repr=False)
     """``-amplitude omega`` and ``-amplitude omega^2``, the derivatives' factors."""
     _common_angle: tuple[bool, float, float] = field(init=False, repr=False)

@@ -21,24 +21,50 @@ __all__ = ["RunLike", "check_run"]
 class RunLike(Protocol):
     """The arrays (time along axis 0, SI units) and labels the figures use."""
 
-    t: np.ndarray
-    """Time [s], (N,)."""
-    tau: np.ndarray
-    """Joint torques [N m], (N, n)."""
-    r: np.ndarray
-    """Tip position [m], (N, m)."""
-    r_d: np.ndarray
-    """Desired tip position [m], (N, m)."""
-    r_e: np.ndarray
-    """Constraint rest position [m], (N, m)."""
-    f: np.ndarray
-    """Contact force on the tip [N], (N, m)."""
-    f_d: np.ndarray
-    """Desired contact force [N], (N, m)."""
-    e: np.ndarray
-    """Position error [m], (N, m)."""
-    complete: bool
-    """False when the run stopped early."""
+    @property
+    def t(self) -> np.ndarray:
+        """Time [s], (N,)."""
+        ...
+
+    @property
+    def tau(self) -> np.ndarray:
+        """Joint torques [N m], (N, n)."""
+        ...
+
+    @property
+    def r(self) -> np.ndarray:
+        """Tip position [m], (N, m)."""
+        ...
+
+    @property
+    def r_d(self) -> np.ndarray:
+        """Desired tip position [m], (N, m)."""
+        ...
+
+    @property
+    def r_e(self) -> np.ndarray:
+        """Constraint rest position [m], (N, m)."""
+        ...
+
+    @property
+    def f(self) -> np.ndarray:
+        """Contact force on the tip [N], (N, m)."""
+        ...
+
+    @property
+    def f_d(self) -> np.ndarray:
+        """Desired contact force [N], (N, m)."""
+        ...
+
+    @property
+    def e(self) -> np.ndarray:
+        """Position error [m], (N, m)."""
+        ...
+
+    @property
+    def complete(self) -> bool:
+        """False when the run stopped early."""
+        ...
 
     @property
     def diagnostics(self) -> Mapping[str, np.ndarray]:
@@ -67,6 +93,5 @@ def check_run(run: Any, where: str) -> None:
     """Raise :class:`~impedance.errors.InvalidInputError` unless ``run`` is :class:`RunLike`."""
     if not isinstance(run, RunLike):
         raise InvalidInputError(
-            f"{where}: expected a SimulationResult (or a run-like object), got "
-            f"{type(run).__name__}"
+            f"{where}: expected a SimulationResult (or a run-like object), got {type(run).__name__}"
         )

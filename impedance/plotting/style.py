@@ -9,6 +9,7 @@ figure registry, no window, any backend.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
@@ -31,9 +32,9 @@ WIDTH = 7.0
 """Figure width [in]."""
 ROW_HEIGHT = 2.4
 """Height per axes [in]."""
-DESIRED = {"linestyle": "--", "linewidth": 1.4}
+DESIRED: dict[str, Any] = {"linestyle": "--", "linewidth": 1.4}
 """Line style of a desired or reference signal."""
-ACTUAL = {"linestyle": "-", "linewidth": 1.4}
+ACTUAL: dict[str, Any] = {"linestyle": "-", "linewidth": 1.4}
 """Line style of a measured signal."""
 
 

@@ -107,7 +107,7 @@ def write_folder(
     npz_path, meta_path = directory / RESULT_FILE, directory / META_FILE
 
     def write_npz(fh: IO[bytes]) -> None:
-        np.savez_compressed(fh, **arrays)
+        np.savez_compressed(fh, **arrays)  # type: ignore[arg-type]  # numpy stubs: **kwargs
 
     def write_meta(fh: IO[bytes]) -> None:
         text = io.TextIOWrapper(fh, encoding="utf-8", newline="\n")

@@ -69,7 +69,9 @@ def build_problem(data: Mapping[str, Any], source: Path | None = None) -> Proble
         plant=plant,
         controller=CONTROLLERS[data["controller"]["kind"]].build(data, belief),
         desired=trajectory(data["desired"]),
-        contact=LinearContact(data["environment"]["stiffness"], trajectory(data["environment"]["rest"])),
+        contact=LinearContact(
+            data["environment"]["stiffness"], trajectory(data["environment"]["rest"])
+        ),
         f_d=np.array(data["force"]["desired"]),
         disturbance=disturbance(data["disturbance"], m),
         options=SimulationOptions(**data["simulation"]),

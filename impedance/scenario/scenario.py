@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import copy
 import difflib
+import os
 import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -94,7 +95,7 @@ class Scenario:
         return Scenario.from_dict(data, self.source)
 
     def build(self) -> Problem:
-        """The objects this scenario describes (:func:`~impedance.scenario.builder.build_problem`)."""
+        """The objects this scenario describes (:func:`.builder.build_problem`)."""
         try:
             return build_problem(self.data, self.source)
         except ScenarioError:
@@ -122,7 +123,7 @@ def list_scenarios() -> dict[str, Path]:
     return {p.stem: p for p in sorted(scenario_dir().glob("*.toml"))}
 
 
-def load_scenario(spec: str | Path | Mapping[str, Any]) -> Scenario:
+def load_scenario(spec: str | os.PathLike[str] | Mapping[str, Any]) -> Scenario:
     """A scenario by bundled name (``"paper"``), TOML path, or dict.
 
     Raises :class:`ScenarioError` for an unknown name (suggesting the nearest),
@@ -130,7 +131,7 @@ def load_scenario(spec: str | Path | Mapping[str, Any]) -> Scenario:
     invalid key or value (naming it)."""
     if isinstance(spec, Mapping):
         return Scenario.from_dict(spec)
-    if not isinstance(spec, str | Path):
+    if not isinstance(spec, str | os.PathLike):
         raise ScenarioError(
             f"expected a scenario name, a TOML file path or a dict, got {type(spec).__name__}"
         )
@@ -149,7 +150,9 @@ def load_scenario(spec: str | Path | Mapping[str, Any]) -> Scenario:
     try:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
     except OSError as exc:
-        raise ScenarioError(f"cannot read the scenario file {path}: {exc.strerror or exc}") from None
+        raise ScenarioError(
+            f"cannot read the scenario file {path}: {exc.strerror or exc}"
+        ) from None
     except UnicodeDecodeError:
         raise ScenarioError(
             f"{path} is not a text file (not UTF-8): a scenario is a TOML file such as "

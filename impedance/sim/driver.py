@@ -41,7 +41,9 @@ def run(problem: Problem, *, check_path: bool = True) -> SimulationResult:
     start = time.perf_counter()
     opts = problem.options
     if check_path:
-        check_times = np.arange(0.0, opts.horizon + 1e-12, max(PATH_CHECK_PERIOD, opts.sample_period))
+        check_times = np.arange(
+            0.0, opts.horizon + 1e-12, max(PATH_CHECK_PERIOD, opts.sample_period)
+        )
         check_trajectory(problem.plant, problem.desired, check_times, problem.elbow)
     loop = ClosedLoop(problem)
     y0 = problem.initial_state()

@@ -50,7 +50,7 @@ def assemble(loop: ClosedLoop, run: Integration, start: float) -> SimulationResu
         dr=dr,
         r_d=ref.p,
         dr_d=ref.v,
-        r_e=p.contact.rest.evaluate(t).p,
+        r_e=p.contact.rest_position(t),
         f=f,
         f_d=np.broadcast_to(p.f_d, (N, m)).copy(),
         f_dist=p.disturbance.force(t),

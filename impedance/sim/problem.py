@@ -38,8 +38,9 @@ class Problem:
     f_d: np.ndarray
     """Desired contact force [N] (used for the force error; the law of
     Section 4 does not take it as an input)."""
-    disturbance: Disturbance | None = None
-    """Unmeasured f_tilde(t) [N]; ``None``: :class:`NoDisturbance` of the task's dimension."""
+    disturbance: Disturbance = None  # type: ignore[assignment]  # filled in below
+    """Unmeasured f_tilde(t) [N]; ``None`` gives :class:`NoDisturbance` of the
+    task's dimension."""
     options: SimulationOptions = field(default_factory=SimulationOptions)
     initial_offset: np.ndarray | None = None
     """r(0) - r_d(0) [m]; the arm starts at rest. Default zero."""
@@ -69,9 +70,8 @@ class Problem:
         if self.disturbance is None:
             object.__setattr__(self, "disturbance", NoDisturbance(m))
         if not isinstance(self.disturbance, Disturbance):
-            raise InvalidInputError(
-                f"Problem.disturbance: expected a Disturbance, got {type(self.disturbance).__name__}"
-            )
+            kind = type(self.disturbance).__name__
+            raise InvalidInputError(f"Problem.disturbance: expected a Disturbance, got {kind}")
         for name, obj in (
             ("desired", self.desired),
             ("contact", self.contact),

@@ -80,7 +80,9 @@ class ViewFrame:
         return T
 
 
-def view_frame(task_axes: tuple[str, ...], gravity: np.ndarray) -> tuple[np.ndarray, ...]:
+def view_frame(
+    task_axes: tuple[str, ...], gravity: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``(right, up, normal)`` world unit vectors of the face-on view.
 
     With two task axes the view looks at their plane: ``up`` is minus gravity

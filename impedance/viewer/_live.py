@@ -66,7 +66,7 @@ class LiveWindow:
         return f"<LiveWindow {self.web_url} (zmq {self.zmq_url})>"
 
     def _connect(self) -> None:
-        socket = zmq.Context.instance().socket(zmq.REQ)
+        socket: Any = zmq.Context.instance().socket(zmq.REQ)
         socket.setsockopt(zmq.LINGER, 0)
         socket.setsockopt(zmq.RCVTIMEO, self._timeout_ms)
         socket.setsockopt(zmq.SNDTIMEO, self._timeout_ms)

@@ -16,7 +16,6 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -169,7 +168,7 @@ def build_scene(
     trace = np.array([tip_of(q) for q in result.q[line_idx]])
     path = np.array([embed(v) for v in result.r_d[line_idx]])
     rest = np.array([embed(v) for v in result.r_e[line_idx]])
-    joints = []
+    joints: list[np.ndarray] = []
     for q in q_frames:
         pin.forwardKinematics(model, data, q)
         joints.extend(oMi.translation.copy() for oMi in data.oMi)
@@ -194,8 +193,7 @@ def build_scene(
         force=np.array([embed_vector(v) for v in interp(frame_times, t, result.f)]),
     )
     viz_names = {
-        g.name: viz.getViewerNodeName(g, pin.GeometryType.VISUAL)
-        for g in geometry.geometryObjects
+        g.name: viz.getViewerNodeName(g, pin.GeometryType.VISUAL) for g in geometry.geometryObjects
     }
     animation = animate(
         vis,

@@ -18,6 +18,7 @@ import contextlib
 import os
 import signal
 import sys
+from typing import Any
 
 HOST = "127.0.0.1"
 PARENT_POLL_S = 0.5
@@ -39,7 +40,7 @@ def _make_bridge(web_port: int):
 
         def __init__(self, port: int) -> None:
             self.host = HOST
-            self.websocket_pool = set()
+            self.websocket_pool: set[Any] = set()
             self.app = self.make_app()
             self.ioloop = tornado.ioloop.IOLoop.current()
             socket = self.context.socket(zmq.REP)

@@ -74,7 +74,8 @@ def adaptive_law(
     m = gains.dim
     mats, c_hat0 = gains.law_parameters
     p, v, a, r, dr, x = [
-        np.asarray(arg, dtype=float) for arg in (reference.p, reference.v, reference.a, r, dr, state)
+        np.asarray(arg, dtype=float)
+        for arg in (reference.p, reference.v, reference.a, r, dr, state)
     ]
     size = output_layout(m)[-1]
     try:
@@ -91,7 +92,7 @@ def adaptive_law(
             for arg in (p, v, a, r, dr, x)
         ]
         out = np.empty((len(rows[0]), size))
-        law_rows(mats, c_hat0, *rows, out)
+        law_rows(mats, c_hat0, *rows, out)  # type: ignore[call-arg]  # numba stub vs *args
     except ValueError as exc:  # the kernel's length check, or broadcasting
         raise InvalidInputError(
             f"adaptive_law: {exc}; expected r_d, dr_d, ddr_d, r, dr of length "

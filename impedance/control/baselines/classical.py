@@ -26,6 +26,7 @@ from ...model.robot import RobotModel
 from ...model.trajectory import TrajectoryPoint
 from ...signals import SignalSpec
 from ..controller import TaskSpaceController
+from ..output import LawOutput
 
 __all__ = ["ClassicalImpedanceController", "ImpedanceLawOutput"]
 
@@ -104,7 +105,7 @@ class ClassicalImpedanceController(TaskSpaceController):
         u0 = reference.a + de @ self._A.T + e @ self._B.T - c
         return u0, e, de, c, force_error
 
-    def law(self, reference, r, dr, f, state) -> ImpedanceLawOutput:
+    def law(self, reference, r, dr, f, state) -> LawOutput:
         u0, e, de, c, force_error = self._terms(reference, r, dr, f, state)
         return ImpedanceLawOutput(u0, e, de, c, force_error[..., :0])
 

@@ -24,6 +24,7 @@ from ..._validate import as_number, as_vector, readonly
 from ...errors import GainsError
 from ...model.robot import RobotModel
 from ...signals import SignalSpec
+from ..output import LawOutput
 from .classical import ClassicalImpedanceController
 
 __all__ = ["ForceTrackingImpedanceController", "ForceTrackingLawOutput"]
@@ -84,7 +85,7 @@ class ForceTrackingImpedanceController(ClassicalImpedanceController):
     def _offset(self, force_error: np.ndarray, state: np.ndarray) -> np.ndarray:
         return force_error + self.K_I * (state @ self._N.T)
 
-    def law(self, reference, r, dr, f, state) -> ForceTrackingLawOutput:
+    def law(self, reference, r, dr, f, state) -> LawOutput:
         u0, e, de, c, force_error = self._terms(reference, r, dr, f, state)
         z = np.broadcast_to(state, e.shape)
         return ForceTrackingLawOutput(u0, e, de, c, z, force_error)

@@ -31,8 +31,8 @@ from .executors import EXECUTORS, check_executor, describe_executor
 from .grid import parse_grid
 from .plan import SEEDED_KEYS, SweepPlan, plan_sweep, run_id
 from .progress import SweepProgress, progress_line
-from .runs import RunRecord, RunTask, execute
 from .runner import SweepResult, run_sweep, sweep
+from .runs import RunRecord, RunTask, execute
 from .summary import summary_figures
 
 __all__ = [

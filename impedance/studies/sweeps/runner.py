@@ -149,32 +149,3 @@ def _write_parquet(path: Path, rows: list[dict[str, Any]]) -> Path | None:
         return None
     table = pa.Table.from_pylist(rows)
     return atomic_write(path, lambda fh: pq.write_table(table, fh))
-
-
-def sweep(
-    scenario: Scenario | str | os.PathLike[str] | Mapping[str, Any],
-    grid: Mapping[str, Sequence[Any]],
-    out: str | os.PathLike[str],
-    *,
-    seeds: int | None = None,
-    workers: int = 1,
-    executor: str = "process",
-    scheduler: str | None = None,
-    progress: Callable[[SweepProgress], None] | None = None,
-) -> SweepResult:
-    """:func:`~impedance.studies.sweeps.plan.plan_sweep` then :func:`run_sweep`."""
-    plan = plan_sweep(scenario, grid, seeds)
-    return run_sweep(
-        plan, out, workers=workers, executor=executor, scheduler=scheduler, progress=progress
-    )
-
-
-def _write_parquet(path: Path, rows: list[dict[str, Any]]) -> Path | None:
-    """The rows as Parquet, when pyarrow is installed (else ``None``)."""
-    try:
-        import pyarrow as pa
-        import pyarrow.parquet as pq
-    except ImportError:
-        return None
-    table = pa.Table.from_pylist(rows)
-    return atomic_write(path, lambda fh: pq.write_table(table, fh))

@@ -90,12 +90,12 @@ def _summary_line(
                 hollow.append((x, scale * value))
     if not by_x:
         return False
-    x = np.array(sorted(by_x))
-    samples = [np.array(by_x[v]) for v in x]
-    ax.plot(x, [s.mean() for s in samples], "o-", color=color, markersize=4, label=label or None)
+    xs = np.array(sorted(by_x))
+    samples = [np.array(by_x[v]) for v in xs]
+    ax.plot(xs, [s.mean() for s in samples], "o-", color=color, markersize=4, label=label or None)
     if any(len(s) > 1 for s in samples):
         lo, hi = [s.min() for s in samples], [s.max() for s in samples]
-        ax.fill_between(x, lo, hi, color=color, alpha=0.2, linewidth=0)
+        ax.fill_between(xs, lo, hi, color=color, alpha=0.2, linewidth=0)
     if hollow:
         hx, hy = zip(*hollow, strict=True)
         ax.plot(hx, hy, "o", markerfacecolor="white", color=color, markersize=6)
