@@ -5,7 +5,7 @@ Prints, measured in one run on this machine:
 1. the controller's step latency (``AdaptiveImpedanceController.compute``),
    median over many calls at states taken from a paper run [us];
 2. the wall time and real-time factor of the 10 s paper scenario at the
-   default accuracy, outputs included (``impedance.simulate.simulate``), median
+   default accuracy, outputs included (``impedance.simulate``), median
    of several runs;
 3. in the same run, the time of the plain closed-form NumPy implementation
    (``benchmarks/plain_numpy.py``) integrated with ``solve_ivp``, with RK45
@@ -32,8 +32,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import plain_numpy
 
+from impedance import simulate
 from impedance.scenario import load_scenario
-from impedance.simulate import simulate
 
 TOLERANCE_LADDER = (
     (3e-6, 1e-9),

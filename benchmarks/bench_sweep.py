@@ -47,7 +47,7 @@ import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor
 
-from impedance.sweep import RunTask, execute, plan_sweep, run_sweep
+from impedance.studies.sweeps import RunTask, execute, plan_sweep, run_sweep
 
 
 def _cpu_seconds() -> float:

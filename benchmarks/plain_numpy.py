@@ -5,8 +5,9 @@ textbook two-link dynamics, the adaptive impedance law of Section 4 with the
 adaptation laws (21)-(23) and the reference model (8), the contact (5), all in
 one right-hand side integrated by ``scipy.integrate.solve_ivp``; outputs
 computed vectorised over the samples afterwards. It hard-codes the paper's
-arm and the adopted reading of SPEC-NOTES, and it doubles as an independent
-end-to-end check of the package (``tests/test_plain_reference.py``).
+arm and the adopted reading of the paper (docs/paper-reading.md), and it
+doubles as an independent end-to-end check of the package
+(``tests/test_end_to_end.py``).
 """
 
 from __future__ import annotations
@@ -32,7 +33,7 @@ EYE = np.eye(2)
 
 
 def desired(t):
-    """r_d, r_d_dot, r_d_ddot [m, m/s, m/s^2]: x_d = -0.1 cos 2t, y_d = 0.35 - 0.1 cos 2t."""
+    """r_d, dr_d, ddr_d [m, m/s, m/s^2]: x_d = -0.1 cos 2t, y_d = 0.35 - 0.1 cos 2t."""
     c, s = np.cos(2.0 * t), np.sin(2.0 * t)
     p = np.stack([-0.1 * c, 0.35 - 0.1 * c], axis=-1)
     v = np.stack([0.2 * s, 0.2 * s], axis=-1)
@@ -59,7 +60,7 @@ def _mv(A, x):
 
 
 def arm(q, dq):
-    """M, C dq + G, J, J_dot dq, r, r_dot of the two-link arm (closed form);
+    """M, C dq + G, J, dJ dq, r, dr of the two-link arm (closed form);
     for one state (2,) or a run (N, 2)."""
     q1, q2 = q[..., 0], q[..., 1]
     dq1, dq2 = dq[..., 0], dq[..., 1]
@@ -83,7 +84,7 @@ def arm(q, dq):
 
 
 def law(e, de, xc):
-    """u_0 - r_ddot_d, the diagnostics and the controller-state derivative (eqs. 8,
+    """u_0 - ddr_d, the diagnostics and the controller-state derivative (eqs. 8,
     21-23); xc = [e_m, de_m, int varpi, int varpi de^T (2x2), int varpi e^T (2x2)]."""
     lead = e.shape[:-1]
     e_m, de_m, iv = xc[..., 0:2], xc[..., 2:4], xc[..., 4:6]
@@ -120,7 +121,7 @@ def rhs(t, y):
 
 
 def initial_state():
-    """The arm at rest with r(0) = r_d(0), elbow q2 > 0 (SPEC-NOTES)."""
+    """The arm at rest with r(0) = r_d(0), elbow q2 > 0 (docs/paper-reading.md)."""
     p, v, _ = desired(0.0)
     x, y = p
     c2 = (x * x + y * y - L1**2 - L2**2) / (2 * L1 * L2)

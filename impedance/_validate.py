@@ -103,7 +103,9 @@ def as_vector(
     *,
     error: Error = InvalidInputError,
 ) -> FloatArray:
-    """``value`` as a new finite float vector of length ``size``, or ``error``."""
+    """``value`` as a new finite float vector of length ``size`` (of real numbers:
+    not strings or bools), or ``error``."""
+    _check_real(value, name, error)
     try:
         arr = np.array(value, dtype=float)
     except (TypeError, ValueError) as exc:
@@ -128,6 +130,7 @@ def as_matrix(
     ``s * I`` and a vector of length ``size`` becomes a diagonal matrix."""
     if isinstance(value, bool) or value is None:
         raise error(f"{name}: expected a scalar or a {size}x{size} matrix, got {value!r}")
+    _check_real(value, name, error)
     try:
         arr = np.array(value, dtype=float)
     except (TypeError, ValueError) as exc:
@@ -171,6 +174,17 @@ def check_positive_definite(
             f"{'' if symmetric else '(of the symmetric part) '}is {eig[0]:.6g}. "
             f"Got {matrix.tolist()}"
         )
+
+
+def _check_real(value: Any, name: str, error: Error) -> None:
+    """Raise ``error`` unless ``value`` is made of real numbers (NumPy would turn
+    the strings ``"1.5"`` and the bools ``True`` into floats)."""
+    try:
+        kind = np.asarray(value).dtype.kind
+    except (TypeError, ValueError):  # ragged: let the conversion say what is wrong
+        return
+    if kind not in "iuf":
+        raise error(f"{name}: expected real numbers, got {_quote(value)}")
 
 
 def readonly(arr: FloatArray) -> FloatArray:

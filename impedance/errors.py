@@ -61,7 +61,7 @@ class ScenarioError(InvalidInputError):
 class SimulationError(ImpedanceError):
     """A simulation could not be completed.
 
-    ``result`` holds the partial :class:`~impedance.result.SimulationResult`
+    ``result`` holds the partial :class:`~impedance.results.result.SimulationResult`
     up to the last good sample (marked incomplete), when there is one.
     """
 

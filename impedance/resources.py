@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .errors import InvalidInputError
+from .errors import ImpedanceError, InvalidInputError
 
 __all__ = ["PAPER_URDF", "data_dir", "scenario_dir", "urdf_dir"]
 
@@ -26,7 +26,7 @@ def data_dir(kind: str) -> Path:
         if candidate.is_dir():
             return candidate
     searched = ", ".join(str(r / kind) for r in _SEARCH_ROOTS)
-    raise FileNotFoundError(
+    raise ImpedanceError(
         f"impedance data folder {kind!r} not found (searched {searched}); "
         "reinstall the package or run from a source checkout"
     )

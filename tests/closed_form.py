@@ -4,13 +4,14 @@ Not a test module: an independent reference for the Pinocchio-based
 :class:`impedance.RobotModel`, importable from tests and benchmarks as
 ``from closed_form import ...`` (``tests/`` is put on ``sys.path`` by ``conftest.py``).
 
-Conventions (SPEC-NOTES, Section 5): joints rotate about z, the arm moves in the
+Conventions (docs/paper-reading.md, Section 5): joints rotate about z, the arm moves in the
 world x-y plane, gravity ``g`` along -y, ``q = (q1, q2)`` with ``q1`` measured
 from the x axis and ``q2`` relative to link 1, ``r = (x, y)`` is the tip of link 2.
 
-    M(q) q_ddot + C(q, q_dot) q_dot + G(q) = tau
+    M(q) ddq + C(q, dq) dq + G(q) = tau
 
-with ``C`` in Christoffel form, so that ``M_dot - 2 C`` is skew-symmetric.
+with ``C`` in Christoffel form, so that ``dM - 2 C`` is skew-symmetric. Time
+derivatives are written ``d<name>`` as in the package (``dJ`` is J-dot).
 """
 
 from __future__ import annotations
@@ -25,8 +26,8 @@ __all__ = [
     "C",
     "G",
     "J",
-    "J_dot",
     "M",
+    "dJ",
     "fk",
     "forward_dynamics",
     "inverse_dynamics",
@@ -120,7 +121,7 @@ def J(q, p: ArmParams = PAPER) -> np.ndarray:
     )
 
 
-def J_dot(q, dq, p: ArmParams = PAPER) -> np.ndarray:
+def dJ(q, dq, p: ArmParams = PAPER) -> np.ndarray:
     """Time derivative of ``J`` along ``dq`` [m/(rad s)]."""
     q1, q2 = _q(q)
     dq1, dq2 = _q(dq)

@@ -4,10 +4,16 @@ Every ``*.ipynb`` found there is executed (a notebook added later is covered
 without editing this file) by ``nbclient`` in a fresh ``python3`` kernel, with
 ``notebooks/`` as the working directory; any cell that raises fails the test.
 Execution works on an in-memory copy: the files on disk are never written.
+Every figure a notebook makes must reach the reader as an image: the package
+draws on :class:`matplotlib.figure.Figure` directly (not pyplot), and such a
+figure without the inline backend's formatter (``%matplotlib inline``) shows
+only its text, ``<Figure size 700x560 with 2 Axes>``.
 """
 
 from __future__ import annotations
 
+import ast
+import re
 import sys
 from pathlib import Path
 
@@ -27,6 +33,12 @@ EXPECTED = (
 KERNEL_NAME = "python3"
 CELL_TIMEOUT = 120  # [s] per cell
 
+FIGURE_TEXT = re.compile(r"<Figure size \d+(\.\d+)?x\d+(\.\d+)? with \d+ Axes>")
+"""The text matplotlib shows for a figure it does not render."""
+FIGURE_CALLS = re.compile(r"(.+_figures?|subplots|figure|Image)")
+"""Names of the calls that make a figure: the package's ``*_figure``/``*_figures``,
+pyplot's ``subplots``/``figure``, and IPython's ``Image`` (of a saved figure)."""
+
 
 def _client(nb: nbformat.NotebookNode) -> nbclient.NotebookClient:
     return nbclient.NotebookClient(
@@ -35,6 +47,80 @@ def _client(nb: nbformat.NotebookNode) -> nbclient.NotebookClient:
         kernel_name=KERNEL_NAME,
         resources={"metadata": {"path": str(NOTEBOOKS_DIR)}},
     )
+
+
+def _makes_figure(source: str) -> bool:
+    """Whether the cell's own statements (not the bodies of functions it only
+    defines) call something of :data:`FIGURE_CALLS`, or index a ``figures`` mapping."""
+    code = "\n".join(line for line in source.splitlines() if not line.lstrip().startswith("%"))
+    pending = list(ast.parse(code).body)
+    while pending:
+        node = pending.pop()
+        if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef | ast.Lambda):
+            continue
+        if isinstance(node, ast.Call):
+            func = node.func
+            name = func.attr if isinstance(func, ast.Attribute) else getattr(func, "id", "")
+            if FIGURE_CALLS.fullmatch(name):
+                return True
+        if (
+            isinstance(node, ast.Subscript)
+            and isinstance(node.value, ast.Attribute)
+            and node.value.attr == "figures"
+        ):
+            return True
+        pending.extend(ast.iter_child_nodes(node))
+    return False
+
+
+def _unrendered_figures(nb: nbformat.NotebookNode) -> list[str]:
+    """Code cells of an executed notebook that show a figure as text only, or
+    make a figure (:func:`_makes_figure`) and have no ``image/png`` output."""
+    problems = []
+    for index, cell in enumerate(nb.cells):
+        if cell.cell_type != "code":
+            continue
+        shown = [
+            o.data for o in cell.outputs if o.output_type in ("display_data", "execute_result")
+        ]
+        as_text = [
+            data["text/plain"]
+            for data in shown
+            if "image/png" not in data and FIGURE_TEXT.fullmatch(data.get("text/plain", "").strip())
+        ]
+        if as_text:
+            problems.append(f"cell {index} shows {as_text[0]} as text, not as an image")
+        elif _makes_figure(cell.source) and not any("image/png" in data for data in shown):
+            problems.append(f"cell {index} makes a figure but has no image/png output")
+    return problems
+
+
+def test_figure_checks_can_fail():
+    """The checks of :func:`_unrendered_figures` on hand-made outputs."""
+    nb = nbformat.v4.new_notebook()
+    text_only = nbformat.v4.new_output(
+        "execute_result", {"text/plain": "<Figure size 700x560 with 2 Axes>"}, execution_count=1
+    )
+    image = nbformat.v4.new_output(
+        "display_data", {"text/plain": "<Figure size 700x560 with 2 Axes>", "image/png": "iVBO"}
+    )
+    cells = [
+        ('comparison.figures["force"]', [text_only]),  # the known defect
+        ("position_figure(run)", []),  # made, never shown
+        ("fig, ax = plt.subplots()\nax.plot([0, 1])", []),
+        ('display(comparison.figures["force"])', [image]),  # fine
+        ("def compare(runs):\n    fig, ax = plt.subplots()", []),  # only defines
+        ("%matplotlib inline\nimport numpy as np", []),
+    ]
+    for source, outputs in cells:
+        cell = nbformat.v4.new_code_cell(source)
+        cell.outputs = outputs
+        nb.cells.append(cell)
+    assert _unrendered_figures(nb) == [
+        "cell 0 shows <Figure size 700x560 with 2 Axes> as text, not as an image",
+        "cell 1 makes a figure but has no image/png output",
+        "cell 2 makes a figure but has no image/png output",
+    ]
 
 
 def test_expected_notebooks_are_present():
@@ -66,6 +152,11 @@ def test_notebook_executes(path: Path):
     except CellExecutionError as exc:
         pytest.fail(f"{path.name}: a cell raised\n{exc}", pytrace=False)
     assert path.read_bytes() == before, f"executing {path.name} modified the file on disk"
+    unrendered = _unrendered_figures(nb)
+    assert not unrendered, (
+        f"{path.name}: {'; '.join(unrendered)} (show a Figure with IPython.display.display "
+        "after `%matplotlib inline`, which registers the image formatter)"
+    )
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[path.name for path in NOTEBOOKS])

@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!--
   The two-link planar arm of Huang, Ge & Lee, "An adaptive impedance control
-  scheme for constrained robots", Section 5 (see ../shared/SPEC-NOTES.md).
+  scheme for constrained robots", Section 5 (see docs/paper-reading.md).
 
   Paper parameters (per link i = 1, 2):
     l_i = 0.3 m      link length (joint axis to joint axis / tip)

@@ -40,7 +40,8 @@ class NoDisturbance:
     """``f_tilde = 0`` (Figs. 2-4)."""
 
     dim: int = 2
-    bound: float = 0.0
+    bound: float = field(default=0.0, init=False)
+    """Always 0 N."""
 
     def __post_init__(self) -> None:
         as_integer(self.dim, "disturbance dim", low=1)

@@ -1,13 +1,13 @@
 """What the controller measures in the sampled-data mode: sensor errors and a delay.
 
-The paper's controller measures ``q``, ``q_dot`` and the contact force ``f``
+The paper's controller measures ``q``, ``dq`` and the contact force ``f``
 exactly (eq. 5). :class:`SensorModel` makes the measurement imperfect, at the
 control instants ``t_k = k T`` of ``simulation.mode = "sampled"``::
 
     f_raw[k]  = f(t_k) + bias + noise_std w[k],    w[k] ~ N(0, I), i.i.d., seeded
     f_filt[k] = f_filt[k-1] + alpha (f_raw[k] - f_filt[k-1]),
                 alpha = 1 - exp(-2 pi filter_cutoff T)   (filter_cutoff = 0: f_filt = f_raw)
-    measured[k] = (q(t_{k-d}), q_dot(t_{k-d}), f_filt[k-d]),   d = delay_samples
+    measured[k] = (q(t_{k-d}), dq(t_{k-d}), f_filt[k-d]),   d = delay_samples
 
 The filter is the one-pole digital low-pass whose pole ``exp(-2 pi f_c T)``
 is that of the continuous first-order lag ``1 / (1 + s / (2 pi f_c))``; unit
@@ -15,7 +15,7 @@ gain at DC, step response ``1 - exp(-2 pi f_c (k + 1) T)`` at sample ``k``
 (tested). The delay holds whole control samples of everything the controller
 measures. Before ``t = 0`` the arm is taken to have rested at its initial
 state with the sensor settled, noise-free: ``f_filt[-1] = f(0) + bias``, and
-the delay line is filled with ``(q(0), q_dot(0), f(0) + bias)``.
+the delay line is filled with ``(q(0), dq(0), f(0) + bias)``.
 
 The sensor's evolving state (the filter output and the delay line) is the
 explicit :class:`SensorState`, advanced by :meth:`SensorModel.step`, a pure
@@ -54,7 +54,7 @@ class SensorState(NamedTuple):
     filtered: np.ndarray
     """Low-pass filter output ``f_filt[k-1]`` [N], (m,)."""
     history: np.ndarray
-    """Delay line: the last ``d`` readings ``[q, q_dot, f_filt]``, oldest first, (d, 2n + m)."""
+    """Delay line: the last ``d`` readings ``[q, dq, f_filt]``, oldest first, (d, 2n + m)."""
 
 
 class SensorStep(NamedTuple):
@@ -79,7 +79,7 @@ class SensorModel:
     filter_cutoff: float = 0.0
     """Cutoff of the first-order low-pass filter [Hz]; 0 means no filter."""
     delay_samples: int = 0
-    """Delay of every measurement (q, q_dot, f) in whole control periods."""
+    """Delay of every measurement (q, dq, f) in whole control periods."""
     seed: int = 0
     """Seed of the noise generator (``numpy.random.default_rng``)."""
 

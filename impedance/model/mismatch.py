@@ -2,7 +2,7 @@
 
 The plant's model is never edited: :func:`perturbed_model` copies the
 Pinocchio model, changes the copy's link inertias, and wraps it in a new
-:class:`~impedance.robot.RobotModel`. Use it for the controller's belief
+:class:`~impedance.model.robot.RobotModel`. Use it for the controller's belief
 (scaled masses and inertias) or for the plant (an unmodelled tip payload).
 """
 

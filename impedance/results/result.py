@@ -118,6 +118,9 @@ class SimulationResult:
     """The controller's recorded quantities (:class:`Diagnostics` after construction)."""
     controller: str = ""
     """The controller's kind, e.g. ``"adaptive"`` (``""`` when unknown)."""
+    controller_parameters: dict[str, Any] = dataclasses.field(default_factory=dict)
+    """The controller's constant parameters (``TaskSpaceController.parameters``,
+    JSON-serialisable): its gains or target impedance."""
     controller_state: Any = None
     """The controller's flat state over the run [its own units], (N, k); ``None``
     means no state (k = 0)."""
@@ -195,7 +198,7 @@ class SimulationResult:
             # really means unchanging.
             object.__setattr__(self, name, readonly(arr))
         object.__setattr__(self, "diagnostics", diagnostics)
-        for name in ("environment", "scenario", "stats"):
+        for name in ("controller_parameters", "environment", "scenario", "stats"):
             object.__setattr__(self, name, json_copy(getattr(self, name), name))
         object.__setattr__(self, "complete", bool(self.complete))
 
@@ -306,6 +309,7 @@ class SimulationResult:
             "fields": {name: spec.as_dict() for name, spec in FIELDS.items()},
             "controller": {
                 "kind": self.controller,
+                "parameters": self.controller_parameters,
                 "state_size": int(self.controller_state.shape[1]),
                 "diagnostics": {
                     name: spec.as_dict() for name, spec in self.diagnostics.specs.items()
@@ -359,6 +363,7 @@ class SimulationResult:
             **{name: arrays[name] for name in FIELDS},
             diagnostics=diagnostics,
             controller=controller.get("kind", ""),
+            controller_parameters=controller.get("parameters", {}),
             controller_state=arrays[storage.STATE_ARRAY],
             robot=None if robot is None else RobotSpec.from_dict(robot),
             environment=meta.get("environment", {}),

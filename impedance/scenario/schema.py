@@ -67,6 +67,12 @@ def _choice(*options: Any) -> Callable[[Any, str], Any]:
     return check
 
 
+def _controller_kind(value: Any, where: str) -> str:
+    """A kind of :data:`~impedance.scenario.controllers.CONTROLLERS`, read when
+    checked (so a controller registered after import is accepted)."""
+    return as_choice(value, where, controller_kinds(), error=ScenarioError)
+
+
 def _string(value: Any, where: str) -> str:
     return as_string(value, where, error=ScenarioError)
 
@@ -138,7 +144,7 @@ SCHEMA: dict[str, Any] = {
         "components": Key(_integer(1), 8, "band_limited: sinusoids"),
     },
     "controller": {
-        "kind": Key(_choice(*controller_kinds()), "adaptive", " | ".join(controller_kinds())),
+        "kind": Key(_controller_kind, "adaptive", "a registered kind: adaptive | classical | ..."),
         "impedance": {
             "M_m": Key(_gain, 1.0, "classical and force-tracking: M_m of eq. (4) [kg]"),
             "D_m": Key(_gain, 20.0, "D_m of eq. (4) [N s/m]"),
@@ -158,7 +164,7 @@ SCHEMA: dict[str, Any] = {
         "noise_std": Key(_number(0.0), 0.0, "white force noise per axis and sample [N]"),
         "bias": Key(_vector(), ZERO, "constant force-sensor offset [N] (default zero)"),
         "filter_cutoff": Key(_number(0.0), 0.0, "first-order low-pass cutoff [Hz]; 0 = off"),
-        "delay_samples": Key(_integer(0), 0, "delay of q, q_dot, f in control periods"),
+        "delay_samples": Key(_integer(0), 0, "delay of q, dq, f in control periods"),
         "seed": Key(_integer(0), 0, "noise RNG seed"),
     },
     "gains": {

@@ -35,7 +35,7 @@ FD_STEP = float(np.sqrt(np.finfo(float).eps))
 
 class ClosedLoop:
     """The plant + environment + controller right-hand sides of one problem:
-    :meth:`rhs` and :meth:`jacobian` of ``y = [q, q_dot, x_c]`` in continuous
+    :meth:`rhs` and :meth:`jacobian` of ``y = [q, dq, x_c]`` in continuous
     mode (usable with any integrator), :meth:`plant_rhs` under a held torque.
 
     ``errors`` collects, for the failure message only, the package errors met
@@ -80,7 +80,7 @@ class ClosedLoop:
         return None, *self.contact(t, q)
 
     def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
-        """Continuous mode: d/dt [q, q_dot, x_c]."""
+        """Continuous mode: d/dt [q, dq, x_c]."""
         n = self.n
         q, dq, xc = y[:n], y[n : 2 * n], y[2 * n :]
         kinematics, J, f = self._tip(t, q, dq)
@@ -98,7 +98,7 @@ class ClosedLoop:
         (LSODA's stiff mode, BDF, Radau), which would otherwise difference the
         right-hand side column by column themselves.
 
-        Each plant column (``q``, ``q_dot``) costs one right-hand side. The
+        Each plant column (``q``, ``dq``) costs one right-hand side. The
         controller-state columns share everything that does not depend on
         ``x_c`` (kinematics, contact force, reference) and evaluate the
         controller for all of them in one batched call; the laws here are
@@ -137,13 +137,13 @@ class ClosedLoop:
         except ImpedanceError:
             return np.full((size, size), np.nan)
         ddq = np.array([self.plant_acceleration(t, q, dq, tau_i, J, f) for tau_i in tau])
-        jac[:n, 2 * n :] = 0.0  # d q / dt = q_dot
+        jac[:n, 2 * n :] = 0.0  # dq/dt = dq
         jac[n : 2 * n, 2 * n :] = (ddq - f0[n : 2 * n]).T / steps
         jac[2 * n :, 2 * n :] = (law.dstate - f0[2 * n :]).T / steps
         return jac
 
     def plant_rhs(self, tau: np.ndarray) -> Callable[[float, np.ndarray], np.ndarray]:
-        """Sampled mode: d/dt [q, q_dot] under a held torque."""
+        """Sampled mode: d/dt [q, dq] under a held torque."""
 
         def rhs(t: float, y: np.ndarray) -> np.ndarray:
             q, dq = y[: self.n], y[self.n :]

@@ -22,7 +22,7 @@ __all__ = ["run_sampled"]
 
 def run_sampled(loop: ClosedLoop, y0: np.ndarray) -> Integration:
     """The sampled-data loop. At each control instant ``t_k = k T`` the sensor
-    (its state, :class:`~impedance.sensor.SensorState`, advanced here) reads the
+    (its state, :class:`~impedance.environment.sensor.SensorState`, advanced here) reads the
     plant, the controller computes ``tau``, held over ``[t_k, t_k + T]`` while
     the plant is integrated, and its state takes a forward-Euler step. Returns
     the states and the controller's readings at the record instants."""

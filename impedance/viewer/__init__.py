@@ -1,6 +1,6 @@
 """Meshcat playback of runs: an HTML player, a live viewer, notebook display.
 
-A run (a :class:`~impedance.result.SimulationResult` or the folder it was saved
+A run (a :class:`~impedance.results.result.SimulationResult` or the folder it was saved
 to) is drawn from its robot's URDF visual geometry plus the constraint wall
 through ``r_e(t)``, the desired path and a marker at ``r_d(t)``, the contact
 force ``f(t)`` as an arrow (its scale, in m per N, is written in the scene) and

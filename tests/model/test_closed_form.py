@@ -51,15 +51,15 @@ def test_closed_form_by_hand():
 
 
 def test_closed_form_is_self_consistent(rng):
-    """J and J_dot are the derivatives of fk and J; C is skew-consistent with M."""
+    """J and dJ are the derivatives of fk and J; C is skew-consistent with M."""
     h = 1e-5  # central differences: error ~h^2/6 * 0.6 + 4 eps * 0.6 / h ~ 3e-10 at most
     for q, dq in _states(rng, 10):
         J_fd = np.column_stack([(cf.fk(q + h * e) - cf.fk(q - h * e)) / (2 * h) for e in np.eye(2)])
         np.testing.assert_allclose(cf.J(q), J_fd, rtol=0, atol=1e-9)
-        J_dot_fd = (cf.J(q + h * dq) - cf.J(q - h * dq)) / (2 * h)
-        np.testing.assert_allclose(cf.J_dot(q, dq), J_dot_fd, rtol=0, atol=1e-8)
-        M_dot = (cf.M(q + h * dq) - cf.M(q - h * dq)) / (2 * h)
-        N = M_dot - 2 * cf.C(q, dq)
+        dJ_fd = (cf.J(q + h * dq) - cf.J(q - h * dq)) / (2 * h)
+        np.testing.assert_allclose(cf.dJ(q, dq), dJ_fd, rtol=0, atol=1e-8)
+        dM = (cf.M(q + h * dq) - cf.M(q - h * dq)) / (2 * h)
+        N = dM - 2 * cf.C(q, dq)
         np.testing.assert_allclose(N + N.T, 0.0, rtol=0, atol=1e-9)
 
 
@@ -70,9 +70,9 @@ def test_joint_space_terms_match_closed_form(paper_arm, rng):
         np.testing.assert_allclose(t.C, cf.C(q, dq), rtol=0, atol=ATOL)
         np.testing.assert_allclose(t.G, cf.G(q), rtol=0, atol=ATOL)
         np.testing.assert_allclose(t.J, cf.J(q), rtol=0, atol=ATOL)
-        np.testing.assert_allclose(t.J_dot, cf.J_dot(q, dq), rtol=0, atol=ATOL)
+        np.testing.assert_allclose(t.dJ, cf.dJ(q, dq), rtol=0, atol=ATOL)
         np.testing.assert_allclose(t.r, cf.fk(q), rtol=0, atol=ATOL)
-        np.testing.assert_allclose(t.r_dot, cf.J(q) @ dq, rtol=0, atol=ATOL)
+        np.testing.assert_allclose(t.dr, cf.J(q) @ dq, rtol=0, atol=ATOL)
         np.testing.assert_allclose(paper_arm.forward_kinematics(q), cf.fk(q), rtol=0, atol=ATOL)
         np.testing.assert_allclose(paper_arm.jacobian(q), cf.J(q), rtol=0, atol=ATOL)
 
@@ -106,7 +106,7 @@ def test_operational_terms_match_closed_form(paper_arm, rng):
         op = paper_arm.operational_terms(q, dq)
         J_inv = np.linalg.inv(cf.J(q))
         M_r = J_inv.T @ cf.M(q) @ J_inv
-        C_r = J_inv.T @ (cf.M(q) @ (-J_inv @ cf.J_dot(q, dq) @ J_inv) + cf.C(q, dq) @ J_inv)
+        C_r = J_inv.T @ (cf.M(q) @ (-J_inv @ cf.dJ(q, dq) @ J_inv) + cf.C(q, dq) @ J_inv)
         G_r = J_inv.T @ cf.G(q)
         # J^{-1} amplifies rounding by up to cond(J)^2 ~ 1e2 (q2 in [0.3, 2.8]); scale-aware.
         scale = max(1.0, np.abs(M_r).max())

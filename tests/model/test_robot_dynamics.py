@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from impedance import RobotModel
+from impedance.model.robot import RobotModel
 
 EPS = np.finfo(float).eps
 H = 1e-5
@@ -79,7 +79,7 @@ def christoffel_from_fd(robot: RobotModel, q: np.ndarray, dq: np.ndarray, h: flo
 
 
 def operational_inertia_rate(robot: RobotModel, q, dq, condition: float) -> np.ndarray:
-    """``M_r_dot = d/dt M_r(q + t dq)`` (M_r depends on q only), by a central difference
+    """``dM_r = d/dt M_r(q + t dq)`` (M_r depends on q only), by a central difference
     of step ``H / cond(J)``: M_r ~ 1/sigma_min(J)^2, its derivatives grow with cond(J)."""
     h = H / condition
     return central_diff(lambda x: robot.operational_terms(x, dq).M_r, q, dq, h)
@@ -98,11 +98,11 @@ def test_jacobian_is_derivative_of_forward_kinematics(any_robot, rng):
         )
         np.testing.assert_allclose(terms.J, J_fd, rtol=0, atol=tol)
         np.testing.assert_allclose(any_robot.jacobian(q), J_fd, rtol=0, atol=tol)
-        # r and r_dot: the tip position and its time derivative along dq.
+        # r and dr: the tip position and its time derivative along dq.
         np.testing.assert_allclose(terms.r, any_robot.forward_kinematics(q), rtol=0, atol=1e-15)
         s = np.abs(dq).sum()
-        r_dot_fd = central_diff(any_robot.forward_kinematics, q, dq, H)
-        np.testing.assert_allclose(terms.r_dot, r_dot_fd, rtol=0, atol=fd_tolerance(H, L, L * s**3))
+        dr_fd = central_diff(any_robot.forward_kinematics, q, dq, H)
+        np.testing.assert_allclose(terms.dr, dr_fd, rtol=0, atol=fd_tolerance(H, L, L * s**3))
 
 
 def test_jacobian_time_variation_is_derivative_of_jacobian(any_robot, rng):
@@ -113,39 +113,39 @@ def test_jacobian_time_variation_is_derivative_of_jacobian(any_robot, rng):
         # d/dt J(q + t dq) at t = 0. Along dq each derivative gains a factor |dq|_1:
         # |J| <= L, |d^3 J/dt^3| <= L |dq|_1^3.
         s = np.abs(dq).sum()
-        J_dot_fd = central_diff(any_robot.jacobian, q, dq, H)
-        np.testing.assert_allclose(terms.J_dot, J_dot_fd, rtol=0, atol=fd_tolerance(H, L, L * s**3))
+        dJ_fd = central_diff(any_robot.jacobian, q, dq, H)
+        np.testing.assert_allclose(terms.dJ, dJ_fd, rtol=0, atol=fd_tolerance(H, L, L * s**3))
 
 
 def test_kinematics_agrees_with_terms(any_robot, rng):
-    """kinematics() (the controller's fast path) returns r, J dq, J and J_dot dq."""
+    """kinematics() (the controller's fast path) returns r, J dq, J and dJ dq."""
     for _ in range(N_STATES):
         q, dq = random_state(rng, any_robot)
         terms = any_robot.terms(q, dq)
-        r, r_dot, J, drift = any_robot.kinematics(q, dq)
+        r, dr, J, drift = any_robot.kinematics(q, dq)
         # Same quantities from different Pinocchio algorithms: agreement to rounding.
         np.testing.assert_allclose(r, terms.r, rtol=0, atol=1e-14)
         np.testing.assert_allclose(J, terms.J, rtol=0, atol=1e-14)
-        np.testing.assert_allclose(r_dot, terms.r_dot, rtol=0, atol=1e-13)
-        np.testing.assert_allclose(drift, terms.J_dot @ dq, rtol=0, atol=1e-13)
+        np.testing.assert_allclose(dr, terms.dr, rtol=0, atol=1e-13)
+        np.testing.assert_allclose(drift, terms.dJ @ dq, rtol=0, atol=1e-13)
 
 
 def test_one_joint_robot_has_matrix_jacobians(one_link_urdf, rng):
     """Pinocchio's bindings return a 6 x 1 Jacobian as a vector; the model keeps
-    J (1, 1), and J, J_dot, r_dot agree with the closed form of a 0.3 m link."""
+    J (1, 1), and J, dJ, dr agree with the closed form of a 0.3 m link."""
     robot = RobotModel.from_urdf(one_link_urdf, "tip", ("y",))
     q, dq = rng.uniform(-np.pi, np.pi, 1), rng.uniform(-DQ_MAX, DQ_MAX, 1)
     J_closed = np.array([[0.3 * np.cos(q[0])]])  # y = 0.3 sin q
-    J_dot_closed = np.array([[-0.3 * np.sin(q[0]) * dq[0]]])
+    dJ_closed = np.array([[-0.3 * np.sin(q[0]) * dq[0]]])
     terms = robot.terms(q, dq)
-    r, r_dot, J, drift = robot.kinematics(q, dq)
+    r, dr, J, drift = robot.kinematics(q, dq)
     for value in (terms.J, J, robot.jacobian(q), robot.position_and_jacobian(q)[1]):
         np.testing.assert_allclose(value, J_closed, rtol=0, atol=1e-15)
-    np.testing.assert_allclose(terms.J_dot, J_dot_closed, rtol=0, atol=1e-15)
-    np.testing.assert_allclose(drift, J_dot_closed @ dq, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(terms.dJ, dJ_closed, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(drift, dJ_closed @ dq, rtol=0, atol=1e-15)
     np.testing.assert_allclose(r, 0.3 * np.sin(q), rtol=0, atol=1e-15)
-    np.testing.assert_allclose(r_dot, J_closed @ dq, rtol=0, atol=1e-15)
-    assert r_dot.shape == terms.r_dot.shape == (1,)
+    np.testing.assert_allclose(dr, J_closed @ dq, rtol=0, atol=1e-15)
+    assert dr.shape == terms.dr.shape == (1,)
 
 
 def test_kinematics_batch_is_kinematics_at_every_sample(any_robot, rng):
@@ -180,19 +180,19 @@ def test_coriolis_matrix_is_christoffel_form(any_robot, rng):
         np.testing.assert_allclose(terms.C, C_fd, rtol=0, atol=tol)
 
 
-def test_m_dot_minus_2c_is_skew_symmetric(any_robot, rng):
+def test_dm_minus_2c_is_skew_symmetric(any_robot, rng):
     for _ in range(N_STATES):
         q, dq = random_state(rng, any_robot)
         terms = any_robot.terms(q, dq)
         m = np.abs(terms.M).max()
         s = np.abs(dq).sum()
-        # M_dot = dM/dq . dq = d/dt M(q + t dq): |M| <= m, |d^3/dt^3 M| <= m s^3.
+        # dM = dM/dq . dq = d/dt M(q + t dq): |M| <= m, |d^3/dt^3 M| <= m s^3.
         tol = 2.0 * fd_tolerance(H, m, m * s**3)
-        M_dot = central_diff(lambda x, dq=dq: any_robot.terms(x, dq).M, q, dq, H)
-        N = M_dot - 2.0 * terms.C
+        dM = central_diff(lambda x, dq=dq: any_robot.terms(x, dq).M, q, dq, H)
+        N = dM - 2.0 * terms.C
         np.testing.assert_allclose(N + N.T, 0.0, rtol=0, atol=tol)
-        # Not vacuous: at a generic state M_dot and C are far from zero.
-        assert np.abs(M_dot).max() > 1e4 * tol
+        # Not vacuous: at a generic state dM and C are far from zero.
+        assert np.abs(dM).max() > 1e4 * tol
 
 
 def test_rnea_is_m_ddq_plus_c_dq_plus_g(any_robot, rng):
@@ -258,7 +258,7 @@ def _simulate(robot: RobotModel, q0, dq0, t_end: float, tau, **options):
 
 
 def test_tip_acceleration_along_simulated_motion(any_robot, rng):
-    """r_ddot = J q_ddot + J_dot q_dot, against the second time derivative of fk(q(t))."""
+    """ddr = J ddq + dJ dq, against the second time derivative of fk(q(t))."""
     robot = any_robot
     n = robot.nq
     rtol = atol = 1e-12
@@ -287,13 +287,13 @@ def test_tip_acceleration_along_simulated_motion(any_robot, rng):
             q, dq = y[:n], y[n:]
             terms = robot.terms(q, dq)
             ddq = robot.forward_dynamics(q, dq, tau(t, q))
-            r_ddot = terms.J @ ddq + terms.J_dot @ dq
-            r_ddot_fd = (
+            ddr = terms.J @ ddq + terms.dJ @ dq
+            ddr_fd = (
                 -fk(t + 2 * h) + 16 * fk(t + h) - 30 * fk(t) + 16 * fk(t - h) - fk(t - 2 * h)
             ) / (12 * h * h)
-            np.testing.assert_allclose(r_ddot, r_ddot_fd, rtol=0, atol=tol)
-            drift_seen = max(drift_seen, float(np.abs(terms.J_dot @ dq).max()))
-        # The J_dot q_dot term is large against the tolerance: leaving it out would fail.
+            np.testing.assert_allclose(ddr, ddr_fd, rtol=0, atol=tol)
+            drift_seen = max(drift_seen, float(np.abs(terms.dJ @ dq).max()))
+        # The dJ dq term is large against the tolerance: leaving it out would fail.
         assert drift_seen > 1e3 * tol
 
 
@@ -332,29 +332,27 @@ def test_operational_inertia_symmetric_positive_definite(any_robot, rng):
         # J^{-T} M J^{-1} in floating point: symmetric to rounding, ~cond(J)^2 eps.
         np.testing.assert_allclose(op.M_r, op.M_r.T, rtol=0, atol=1e-13 * scale)
         assert np.linalg.eigvalsh(0.5 * (op.M_r + op.M_r.T))[0] > 0.0
-        # Independent: the task-space kinetic energy 0.5 r_dot^T M_r r_dot equals T.
-        r_dot = any_robot.terms(q, dq).r_dot
-        assert 0.5 * r_dot @ op.M_r @ r_dot == pytest.approx(
-            any_robot.kinetic_energy(q, dq), rel=1e-11
-        )
+        # Independent: the task-space kinetic energy 0.5 dr^T M_r dr equals T.
+        dr = any_robot.terms(q, dq).dr
+        assert 0.5 * dr @ op.M_r @ dr == pytest.approx(any_robot.kinetic_energy(q, dq), rel=1e-11)
 
 
-def test_operational_m_r_dot_minus_2c_r_is_skew_symmetric(any_robot, rng):
+def test_operational_dm_r_minus_2c_r_is_skew_symmetric(any_robot, rng):
     for _ in range(N_STATES):
         q, dq = regular_state(rng, any_robot)
         op = any_robot.operational_terms(q, dq)
-        M_r_dot = operational_inertia_rate(any_robot, q, dq, op.condition)
-        N = M_r_dot - 2.0 * op.C_r
-        # |M_r_dot| <= ~|M_r| (1 + |dq|_1) cond(J). The FD error (step H / cond) is observed
+        dM_r = operational_inertia_rate(any_robot, q, dq, op.condition)
+        N = dM_r - 2.0 * op.C_r
+        # |dM_r| <= ~|M_r| (1 + |dq|_1) cond(J). The FD error (step H / cond) is observed
         # <= 6e-9 of that scale for cond < 100; a wrong C_r errs by O(1) of it.
         scale = np.abs(op.M_r).max() * (1.0 + np.abs(dq).sum()) * op.condition
         tol = 1e-7 * scale
         np.testing.assert_allclose(N + N.T, 0.0, rtol=0, atol=tol)
-        assert np.abs(M_r_dot).max() > 1e3 * tol  # not vacuous
+        assert np.abs(dM_r).max() > 1e3 * tol  # not vacuous
 
 
 def test_operational_space_equation(any_robot, rng):
-    """M_r r_ddot + C_r r_dot + G_r = J^{-T} tau + f (eq. 3) under forward dynamics."""
+    """M_r ddr + C_r dr + G_r = J^{-T} tau + f (eq. 3) under forward dynamics."""
     for _ in range(N_STATES):
         q, dq = regular_state(rng, any_robot)
         op = any_robot.operational_terms(q, dq)
@@ -362,11 +360,11 @@ def test_operational_space_equation(any_robot, rng):
         tau = rng.normal(scale=0.5, size=any_robot.nq)
         f = rng.normal(scale=2.0, size=any_robot.task_dim)
         ddq = any_robot.forward_dynamics(q, dq, tau, f)
-        r_ddot = terms.J @ ddq + terms.J_dot @ dq
-        lhs = op.M_r @ r_ddot + op.C_r @ terms.r_dot + op.G_r
+        ddr = terms.J @ ddq + terms.dJ @ dq
+        lhs = op.M_r @ ddr + op.C_r @ terms.dr + op.G_r
         rhs = np.linalg.solve(terms.J.T, tau) + f
         # Algebraic identity: rounding only, amplified by cond(J) < 100.
-        scale = max(np.abs(op.M_r @ r_ddot).max(), np.abs(rhs).max(), np.abs(op.G_r).max())
+        scale = max(np.abs(op.M_r @ ddr).max(), np.abs(rhs).max(), np.abs(op.G_r).max())
         np.testing.assert_allclose(lhs, rhs, rtol=0, atol=1e-12 * scale)
         assert op.condition == pytest.approx(np.linalg.cond(terms.J), rel=1e-12)
         np.testing.assert_allclose(op.J_inv @ terms.J, np.eye(any_robot.nq), atol=1e-13)

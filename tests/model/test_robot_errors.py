@@ -1,5 +1,9 @@
-"""Bad input gets the package's own exceptions, with messages that help; the
-evaluator neither modifies its Pinocchio model nor hands out shared buffers."""
+"""RobotModel (impedance.model.robot): bad input gets the package's own
+exceptions, with messages that help; the evaluator neither modifies its
+Pinocchio model nor hands out shared buffers.
+
+Singular configurations are in test_terms.py, inverse kinematics in
+test_inverse_kinematics.py, the robot's spec and locked joints in test_spec.py."""
 
 from __future__ import annotations
 
@@ -7,12 +11,10 @@ import copy
 import pickle
 import re
 
-import closed_form as cf
 import numpy as np
 import pinocchio as pin
 import pytest
 
-from impedance import RobotModel, operational_space
 from impedance.errors import (
     ImpedanceError,
     InvalidInputError,
@@ -21,6 +23,8 @@ from impedance.errors import (
     UnknownFrameError,
     WorkspaceError,
 )
+from impedance.model.mismatch import perturbed_model
+from impedance.model.robot import RobotModel
 from impedance.resources import PAPER_URDF, urdf_dir
 
 PAPER_URDF_TEXT = (urdf_dir() / PAPER_URDF).read_text()
@@ -172,88 +176,6 @@ def test_bad_vectors_raise_invalid_input(paper_arm, call, bad):
     assert re.search(r"\[(rad|m|N m|N|rad/s|rad/s\^2)\]", str(info.value))  # ... and the unit
 
 
-def test_invalid_elbow(paper_arm):
-    with pytest.raises(InvalidInputError, match="elbow"):
-        paper_arm.inverse_kinematics([0.3, 0.3], elbow=0)
-
-
-def test_operational_space_needs_square_jacobian():
-    one_axis = RobotModel.from_urdf(urdf_dir() / PAPER_URDF, "tip", ("x",))
-    with pytest.raises(InvalidInputError, match="square"):
-        one_axis.operational_terms(Q, Z)
-    with pytest.raises(InvalidInputError):
-        one_axis.inverse_kinematics([0.3])
-
-
-# -------------------------------------------------------------- singularity
-def test_stretched_arm_is_singular(paper_arm):
-    q = [0.3, 0.0]  # q2 = 0: the arm is stretched out, J has rank 1
-    with pytest.raises(SingularConfigurationError) as info:
-        paper_arm.operational_terms(q, [0.5, -0.5])
-    message = str(info.value)
-    assert "[0.3, 0.0]" in message
-    match = re.search(r"condition number (\S+) >", message)
-    assert match, message
-    assert float(match.group(1)) > paper_arm.max_condition
-    with pytest.raises(SingularConfigurationError):
-        paper_arm.check_invertible(q)
-    with pytest.raises(SingularConfigurationError):
-        operational_space(paper_arm.terms(q, Z))
-    assert paper_arm.manipulability(q) == pytest.approx(0.0, abs=1e-15)
-
-
-def test_nearly_singular_message_has_the_condition_number(paper_arm):
-    q = np.array([0.123456, 1e-8])
-    # Independent: cond of the closed-form J, ~ 1/q2 (well above max_condition = 1e6).
-    # sigma_min ~ 1e-9 is computed to ~1e-8 relative, so 3 digits are exact.
-    expected = np.linalg.cond(cf.J(q))
-    assert expected > 1e8
-    with pytest.raises(SingularConfigurationError) as info:
-        paper_arm.operational_terms(q, Z)
-    message = str(info.value)
-    assert f"{expected:.3g}" in message
-    assert "0.123456" in message
-    # A looser threshold accepts the same state.
-    loose = RobotModel.paper_arm(max_condition=1e10)
-    assert loose.operational_terms(q, Z).condition == pytest.approx(expected, rel=1e-6)
-
-
-def test_regular_state_is_accepted(paper_arm):
-    q = np.array([0.3, 1.2])
-    assert paper_arm.check_invertible(q) == pytest.approx(np.linalg.cond(cf.J(q)), rel=1e-12)
-
-
-# ----------------------------------------------------------------------- IK
-@pytest.mark.parametrize("r", [[0.7, 0.0], [0.0, -0.61], [0.5, 0.5], [3.0, 4.0]])
-def test_unreachable_point(paper_arm, r):
-    for elbow in (+1, -1):
-        with pytest.raises(WorkspaceError) as info:
-            paper_arm.inverse_kinematics(r, elbow=elbow)
-        assert "workspace" in str(info.value)
-
-
-def test_inverse_kinematics_both_elbows(paper_arm, rng):
-    for _ in range(10):
-        radius = rng.uniform(0.05, 0.58)  # reach: |l1 - l2| = 0 to l1 + l2 = 0.6 m
-        phi = rng.uniform(-np.pi, np.pi)
-        r = radius * np.array([np.cos(phi), np.sin(phi)])
-        up = paper_arm.inverse_kinematics(r, elbow=+1)
-        down = paper_arm.inverse_kinematics(r, elbow=-1)
-        assert up[1] > 0.0 > down[1]
-        # Two different configurations of one point: q2 mirrored.
-        assert up[1] == pytest.approx(-down[1], abs=1e-8)
-        for q in (up, down):
-            assert np.all(np.abs(q) <= np.pi)
-            # Checked with the closed-form forward kinematics, not the solver's own.
-            np.testing.assert_allclose(cf.fk(q), r, rtol=0, atol=1e-10)
-
-
-def test_inverse_kinematics_from_a_guess(paper_arm):
-    q_true = np.array([0.4, -1.1])
-    q = paper_arm.inverse_kinematics(cf.fk(q_true), elbow=-1, q_guess=[0.3, -1.0])
-    np.testing.assert_allclose(q, q_true, rtol=0, atol=1e-9)
-
-
 # ------------------------------------------------------- no hidden state
 def _exercise(robot: RobotModel, rng) -> None:
     """Call every evaluator a few times."""
@@ -312,8 +234,10 @@ def test_pickle_round_trip(paper_arm, rng):
     )
     q, dq = rng.uniform(-1, 1, 2), rng.uniform(-1, 1, 2)
     a, b = paper_arm.terms(q, dq), clone.terms(q, dq)
-    for field in ("M", "C", "G", "J", "J_dot", "r"):
+    for field in ("M", "C", "G", "J", "dJ", "r", "dr"):
         np.testing.assert_array_equal(getattr(a, field), getattr(b, field))
+    # The clone remembers how it was loaded, so a result can load it again.
+    assert clone.spec == paper_arm.spec
 
 
 def _arrays(obj) -> dict[str, np.ndarray]:
@@ -378,8 +302,6 @@ def test_errors_share_the_base_class():
 def test_same_robot_tells_equal_models_from_different_ones(paper_arm):
     """same_robot lets the simulator compute shared kinematics once: it must be
     true only when every value the two models compute is the same."""
-    from impedance.mismatch import perturbed_model
-
     assert paper_arm.same_robot(RobotModel.paper_arm())
     assert paper_arm.same_robot(perturbed_model(paper_arm))  # the identity perturbation
     assert not paper_arm.same_robot(perturbed_model(paper_arm, mass_scale=1.1))

@@ -2,7 +2,7 @@
 
 The states are arbitrary (singular configurations, zero velocity and the
 boundaries of the ranges included); the operational-space properties are only
-asked where cond(J) < 100. Tolerances follow test_robot_dynamics.py: a central
+asked where cond(J) < 100. Tolerances follow tests/model/test_robot_dynamics.py: a central
 difference with step h errs by at most ``h^2/6 |f'''| + 4 eps |f| / h``, times 10.
 """
 
@@ -63,8 +63,8 @@ def test_coriolis_is_christoffel_and_skew(any_robot, q, dq):
     )
     # |M|, |d^3 M/dq_k^3| <= m for a two-link arm; 3 such terms times |dq_k|.
     np.testing.assert_allclose(t.C, C_fd, rtol=0, atol=1.5 * s * fd_tolerance(H, m, m))
-    M_dot = sum(dM[k] * dq[k] for k in range(2))
-    N = M_dot - 2.0 * t.C
+    dM_dt = sum(dM[k] * dq[k] for k in range(2))
+    N = dM_dt - 2.0 * t.C
     np.testing.assert_allclose(N + N.T, 0.0, rtol=0, atol=2.0 * s * fd_tolerance(H, m, m))
 
 
@@ -91,8 +91,8 @@ def test_jacobian_and_its_time_variation(any_robot, q, dq):
     J_fd = np.column_stack([central_diff(any_robot.forward_kinematics, q, e) for e in np.eye(2)])
     np.testing.assert_allclose(t.J, J_fd, rtol=0, atol=fd_tolerance(H, L, L))
     s = np.abs(dq).sum()
-    J_dot_fd = central_diff(any_robot.jacobian, q, dq)
-    np.testing.assert_allclose(t.J_dot, J_dot_fd, rtol=0, atol=fd_tolerance(H, L, L * s**3))
+    dJ_fd = central_diff(any_robot.jacobian, q, dq)
+    np.testing.assert_allclose(t.dJ, dJ_fd, rtol=0, atol=fd_tolerance(H, L, L * s**3))
 
 
 @seed(SEED)
@@ -106,19 +106,17 @@ def test_operational_space_properties(any_robot, q, dq, tau, f):
     # Property 1: M_r symmetric positive definite.
     np.testing.assert_allclose(op.M_r, op.M_r.T, rtol=0, atol=1e-13 * scale)
     assert np.linalg.eigvalsh(0.5 * (op.M_r + op.M_r.T))[0] > 0.0
-    # Property 2: M_r_dot - 2 C_r skew-symmetric, M_r_dot = d/dt M_r(q + t dq). M_r ~
-    # 1/sigma_min(J)^2: the step is H / cond(J), and |M_r_dot| <= ~|M_r| (1 + |dq|_1) cond(J).
+    # Property 2: dM_r - 2 C_r skew-symmetric, dM_r = d/dt M_r(q + t dq). M_r ~
+    # 1/sigma_min(J)^2: the step is H / cond(J), and |dM_r| <= ~|M_r| (1 + |dq|_1) cond(J).
     # The FD error is <= ~6e-9 of that scale for cond < 100; a wrong C_r errs by O(1) of it.
-    M_r_dot = central_diff(
-        lambda x: any_robot.operational_terms(x, dq).M_r, q, dq, h=H / op.condition
-    )
-    N = M_r_dot - 2.0 * op.C_r
+    dM_r = central_diff(lambda x: any_robot.operational_terms(x, dq).M_r, q, dq, h=H / op.condition)
+    N = dM_r - 2.0 * op.C_r
     tol = 1e-7 * scale * (1.0 + np.abs(dq).sum()) * op.condition
     np.testing.assert_allclose(N + N.T, 0.0, rtol=0, atol=tol)
     # Eq. (3) under forward dynamics with torque tau and contact force f.
     ddq = any_robot.forward_dynamics(q, dq, tau, f)
-    r_ddot = t.J @ ddq + t.J_dot @ dq
-    lhs = op.M_r @ r_ddot + op.C_r @ t.r_dot + op.G_r
+    ddr = t.J @ ddq + t.dJ @ dq
+    lhs = op.M_r @ ddr + op.C_r @ t.dr + op.G_r
     rhs = np.linalg.solve(t.J.T, tau) + f
-    eq_scale = max(1.0, np.abs(op.M_r @ r_ddot).max(), np.abs(rhs).max())
+    eq_scale = max(1.0, np.abs(op.M_r @ ddr).max(), np.abs(rhs).max())
     np.testing.assert_allclose(lhs, rhs, rtol=0, atol=1e-12 * eq_scale)

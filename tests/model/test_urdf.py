@@ -21,10 +21,10 @@ import pytest
 
 from impedance.resources import PAPER_URDF, urdf_dir
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 URDF = REPO / "urdf" / "planar_2link.urdf"
 
-# The paper's Section 5 (SPEC-NOTES), per link.
+# The paper's Section 5 (docs/paper-reading.md), per link.
 LENGTH = 0.3  # [m]
 MASS = 0.1  # [kg]
 IZZ = 0.3  # [kg m^2], about the centre of mass, axis normal to the plane
@@ -70,8 +70,19 @@ def _inertia(link: ET.Element) -> tuple[float, np.ndarray, np.ndarray]:
 
 
 # ------------------------------------------------------------------ the file
-def test_file_is_the_one_the_package_loads():
+def test_file_is_the_one_the_package_loads(paper_arm):
+    # In a source checkout urdf_dir() is urdf/ itself (the byte comparison is then
+    # trivially true); from an installed wheel it is the package-data copy.
+    assert URDF.is_file()
     assert (urdf_dir() / PAPER_URDF).read_bytes() == URDF.read_bytes()
+    # What the package loads is this file's content: the same Pinocchio model, once
+    # the loader's gravity is set on the model built from the file here.
+    assert paper_arm.spec.name == URDF.name
+    raw = pin.buildModelFromUrdf(str(URDF))
+    raw.gravity = pin.Motion(np.array(GRAVITY), np.zeros(3))
+    assert paper_arm.pin_model == raw
+    changed = pin.buildModelFromUrdf(str(URDF))  # and the comparison can fail:
+    assert paper_arm.pin_model != changed  # the raw model's gravity is Pinocchio's -z
 
 
 def test_kinematic_chain(robot_xml):

@@ -29,7 +29,7 @@ class AdaptiveGains:
     requires: ``Q_a, Q_b, Q_c`` symmetric positive definite (adaptation rates),
     ``A_m, B_m`` positive definite (reference model (8)), and ``P_1, P_2`` the
     blocks of a positive definite ``P`` solving eq. (11) with a positive
-    definite ``Q`` (see :mod:`impedance.lyapunov`). ``A_hat0``, ``B_hat0`` and
+    definite ``Q`` (see :mod:`impedance.control.adaptive.lyapunov`). ``A_hat0``, ``B_hat0`` and
     ``c_hat0`` are the initial estimates and are only checked for shape and
     finiteness. The paper's units: ``A`` [1/s], ``B`` [1/s^2], ``c`` [m/s^2].
     """
@@ -57,8 +57,8 @@ class AdaptiveGains:
     P_0: np.ndarray | None = None
     """Upper block of P, eq. (11). It does not enter the adaptation laws, only
     the check that P and Q are positive definite; ``None`` completes it (see
-    :func:`~impedance.lyapunov.recover_Q`). Give the ``P_0`` of a
-    :func:`~impedance.lyapunov.design_from_Q` design to accept any such design.
+    :func:`~impedance.control.adaptive.lyapunov.recover_Q`). Give the ``P_0`` of a
+    :func:`~impedance.control.adaptive.lyapunov.design_from_Q` design to accept any such design.
     Always a matrix after construction."""
     law_parameters: tuple[np.ndarray, np.ndarray] = field(init=False, repr=False)
     """Derived, for the compiled law: the stack ``(P_1, P_2, Q_a, Q_b, Q_c, A_m,

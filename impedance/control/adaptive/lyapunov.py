@@ -128,7 +128,7 @@ def recover_Q(A_m, B_m, P_1, P_2, P_0=None, *, dim: int | None = None) -> Lyapun
         raise GainsError(
             f"P_1 = {P_1.tolist()}, P_2 = {P_2.tolist()} do not satisfy Theorem 1 with "
             f"A_m = {A_m.tolist()}, B_m = {B_m.tolist()}: the recovered {exc}. Design P from "
-            "a positive definite Q with impedance.lyapunov.design_from_Q instead."
+            "a positive definite Q with impedance.design_from_Q instead."
         ) from None
     return LyapunovDesign(P=readonly(P), Q=readonly(Q), M_x=readonly(M_x))
 

@@ -9,6 +9,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ...errors import InvalidInputError
 from .layout import state_layout
 
 __all__ = ["AdaptiveState"]
@@ -35,9 +36,15 @@ class AdaptiveState(NamedTuple):
 
     @classmethod
     def view(cls, x: np.ndarray, m: int) -> AdaptiveState:
-        """Views (no copies) into a flat state ``x`` of shape (..., 3m + 2m^2)."""
+        """Views (no copies) into a flat state ``x`` of shape (..., 3m + 2m^2);
+        :class:`InvalidInputError` for another length."""
         lead = x.shape[:-1]
         e_m, de_m, iv, ivde, ive, end = state_layout(m)
+        if x.ndim == 0 or x.shape[-1] != end:
+            raise InvalidInputError(
+                f"adaptive state: expected {end} entries (3m + 2m^2 for m = {m}), got shape "
+                f"{x.shape}"
+            )
         return cls(
             e_m=x[..., e_m:de_m],
             de_m=x[..., de_m:iv],

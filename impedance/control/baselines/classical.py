@@ -5,7 +5,7 @@ With ``f_d`` for the printed ``ḟ_d`` (docs/paper-reading.md) and constant
 
     f_d - f = M_m (r̈_d - r̈) + D_m (dr_d - dr) + K_m (r_d - r)
 
-Solved for ``r̈`` this is ``u_0 = r̈_d + A e_dot + B e - c`` with
+Solved for ``r̈`` this is ``u_0 = r̈_d + A ė + B e - c`` with
 ``A = M_m^{-1} D_m``, ``B = M_m^{-1} K_m``, ``c = M_m^{-1} (f_d - f)``. Through
 the shared torque map, with an exact model the closed loop is exactly this
 impedance. With the contact (5) the error obeys ``M_m ë + D_m ė + (K_m + K_e) e
@@ -83,6 +83,9 @@ class ClassicalImpedanceController(TaskSpaceController):
         return 0
 
     def initial_state(self, e0: Any, de0: Any) -> np.ndarray:
+        """Zero (the force integral of force-tracking starts at zero); checks the errors."""
+        self._model.check_r(e0, "e(0) [m]")
+        self._model.check_r(de0, "de(0) [m/s]")
         return np.zeros(self.state_size)
 
     def _offset(self, force_error: np.ndarray, state: np.ndarray) -> np.ndarray:

@@ -24,6 +24,7 @@ from ..._validate import as_number, as_vector, readonly
 from ...errors import GainsError
 from ...model.robot import RobotModel
 from ...signals import SignalSpec
+from ..controller import TaskSpaceController
 from ..output import LawOutput
 from .classical import ClassicalImpedanceController
 
@@ -64,6 +65,7 @@ class ForceTrackingImpedanceController(ClassicalImpedanceController):
     def __init__(
         self, model: RobotModel, M_m=1.0, D_m=20.0, K_m=400.0, *, f_d, K_I=5.0, normal
     ) -> None:
+        TaskSpaceController.__init__(self, model)  # the model's type, before reading it
         n = as_vector(normal, model.task_dim, "normal", error=GainsError)
         length = float(np.linalg.norm(n))
         if not length > 0.0:
