@@ -21,8 +21,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 
 import plain_numpy
 
+import impedance
 from impedance.scenario import load_scenario
-from impedance.simulate import simulate
 
 SOLVER = {"simulation.method": "RK45", "simulation.rtol": 3e-6, "simulation.atol": 1e-9}
 """A one-step method: its step sequence is a smooth function of the state, so
@@ -32,10 +32,11 @@ Jacobians can, which would blur the comparison to the solver's tolerance)."""
 
 @pytest.fixture(scope="module")
 def runs():
-    package = simulate(load_scenario("paper").with_overrides(SOLVER))
+    package = impedance.simulate(load_scenario("paper").with_overrides(SOLVER))
     opts = package.stats
+    assert opts["method"] == "RK45"
     plain = plain_numpy.run(
-        horizon=10.0,
+        horizon=package.scenario["simulation"]["horizon"],
         dt=package.scenario["simulation"]["sample_period"],
         rtol=opts["rtol"],
         atol=opts["atol"],
@@ -46,6 +47,8 @@ def runs():
 
 def test_same_samples(runs):
     package, plain = runs
+    assert package.complete
+    assert package.t[-1] == 10.0
     np.testing.assert_array_equal(package.t, plain.t)
 
 
@@ -63,7 +66,10 @@ def test_same_samples(runs):
 )
 def test_package_matches_plain_implementation(runs, field, tolerance):
     package, plain = runs
-    diff = np.max(np.abs(getattr(package, field) - getattr(plain, field)))
+    # A_hat and c_hat are the adaptive controller's diagnostics
+    ours = package.diagnostics[field] if field in package.diagnostics else getattr(package, field)
+    assert np.shape(ours) == np.shape(getattr(plain, field)), field
+    diff = np.max(np.abs(ours - getattr(plain, field)))
     assert diff < tolerance, f"{field}: max difference {diff:.3g}"
 
 

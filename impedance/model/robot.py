@@ -44,7 +44,7 @@ from ..errors import (
 from ..resources import PAPER_URDF, urdf_dir
 from . import inverse_kinematics as ik
 from .paper import PAPER_FRAME, PAPER_GRAVITY
-from .spec import RobotSpec
+from .spec import RobotSpec, check_task_axes
 from .terms import (
     JointSpaceTerms,
     OperationalSpaceTerms,
@@ -491,13 +491,7 @@ class RobotModel:
 
 
 def _check_task_axes(task_axes: Sequence[str], n: int) -> tuple[str, ...]:
-    if isinstance(task_axes, str):
-        task_axes = tuple(task_axes)
-    axes = tuple(task_axes)
-    if not axes or any(a not in _AXIS_INDEX for a in axes) or len(set(axes)) != len(axes):
-        raise InvalidInputError(
-            f"task_axes must be distinct names among 'x', 'y', 'z', got {task_axes!r}"
-        )
+    axes = check_task_axes(task_axes)
     if len(axes) > n:
         raise InvalidInputError(
             f"task_axes {axes} has {len(axes)} axes but the robot has only {n} joints"

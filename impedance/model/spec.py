@@ -17,9 +17,12 @@ from typing import Any, Literal
 from .._validate import as_choice, as_string, as_vector
 from ..errors import InvalidInputError
 
-__all__ = ["SOURCES", "RobotSpec"]
+__all__ = ["AXES", "SOURCES", "RobotSpec", "check_task_axes"]
 
 Source = Literal["urdf", "example_robot_data", "model"]
+
+AXES = ("x", "y", "z")
+"""The world translation axes a task can be made of."""
 
 SOURCES: tuple[str, ...] = ("urdf", "example_robot_data", "model")
 """Where a robot comes from: a URDF file, example-robot-data by name, or a
@@ -50,7 +53,16 @@ class RobotSpec:
         as_choice(self.source, "robot source", SOURCES)
         as_string(self.name, "robot name")
         as_string(self.frame, "robot frame")
-        for field_name in ("task_axes", "locked_joints", "joint_names"):
+        if isinstance(self.task_axes, str):
+            raise InvalidInputError(
+                f"robot task_axes: expected a list of names, got the string {self.task_axes!r}"
+            )
+        try:
+            axes = check_task_axes(self.task_axes)
+        except InvalidInputError as exc:
+            raise InvalidInputError(f"robot {exc}") from None
+        object.__setattr__(self, "task_axes", axes)
+        for field_name in ("locked_joints", "joint_names"):
             value = getattr(self, field_name)
             if isinstance(value, str) or not all(isinstance(v, str) for v in value):
                 raise InvalidInputError(
@@ -91,3 +103,19 @@ class RobotSpec:
         if unknown:
             raise InvalidInputError(f"robot: unknown key(s) {', '.join(unknown)}")
         return cls(**{key: data[key] for key in data})
+
+
+def check_task_axes(task_axes: Any) -> tuple[str, ...]:
+    """``task_axes`` as a tuple of distinct names among ``x, y, z`` (a string
+    ``"xy"`` is read as its letters), or :class:`InvalidInputError`."""
+    if isinstance(task_axes, str):
+        task_axes = tuple(task_axes)
+    try:
+        axes = tuple(task_axes)
+    except TypeError:
+        axes = ()
+    if not axes or any(a not in AXES for a in axes) or len(set(axes)) != len(axes):
+        raise InvalidInputError(
+            f"task_axes must be distinct names among 'x', 'y', 'z', got {task_axes!r}"
+        )
+    return axes

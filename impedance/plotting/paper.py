@@ -7,7 +7,13 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from ..errors import InvalidInputError
-from .figures import force_figure, gains_figure, position_figure, torque_figure
+from .figures import (
+    applicable_kinds,
+    force_figure,
+    gains_figure,
+    position_figure,
+    torque_figure,
+)
 from .protocol import RunLike
 from .save import save_figure
 
@@ -27,7 +33,8 @@ def paper_figures(
 
     ``numbers = (a, b, c)`` are the paper's figure numbers: ``(2, 3, 4)`` for
     the undisturbed run, ``(5, 6, 7)`` for the disturbed one. Writes
-    ``fig{a}_position``, ``fig{b}_force``, ``fig{c}_torque`` and the
+    ``fig{a}_position``, ``fig{b}_force``, ``fig{c}_torque`` and, for a run of
+    a controller that adapts (it records ``A_hat, B_hat, c_hat``), the
     :func:`gains_figure` as ``gains_name`` (default ``fig{a}-{c}_gains``), each
     in every format (``dpi`` for raster ones). Returns the paths written.
     """
@@ -46,12 +53,13 @@ def paper_figures(
         )
     suffix = "" if result.complete else " (incomplete run)"
     out = Path(out_dir)
-    jobs = (
+    jobs = [
         (f"fig{a}_position", position_figure, f"Position tracking (cf. paper Fig. {a})"),
         (f"fig{b}_force", force_figure, f"Contact force (cf. paper Fig. {b})"),
         (f"fig{c}_torque", torque_figure, f"Joint torques (cf. paper Fig. {c})"),
-        (gains_name, gains_figure, "Adapted impedance parameters, eqs. (21)-(23)"),
-    )
+    ]
+    if "gains" in applicable_kinds(result):  # a controller that adapts nothing has none
+        jobs.append((gains_name, gains_figure, "Adapted impedance parameters, eqs. (21)-(23)"))
     paths: list[Path] = []
     for stem, make, what in jobs:
         fig = make(result, title=f"{what}: {result.name}{suffix}")

@@ -18,7 +18,12 @@ from .._validate import readonly
 from ..errors import InvalidInputError
 from ..signals import KINDS, SignalSpec, expected_shape
 
-__all__ = ["Diagnostics"]
+__all__ = ["RESERVED", "Diagnostics"]
+
+RESERVED: set[str] = set()
+"""Names a diagnostic may not take: the result container's fields and
+attributes (filled in by :mod:`impedance.results.result`, which owns them) and
+the CSV's ``state`` columns."""
 
 
 class Diagnostics(Mapping[str, np.ndarray]):
@@ -46,9 +51,18 @@ class Diagnostics(Mapping[str, np.ndarray]):
         self._arrays: dict[str, np.ndarray] = {}
         self._specs: dict[str, SignalSpec] = {}
         for name, spec in specs.items():
+            if not (isinstance(name, str) and name.isidentifier()) or name in RESERVED:
+                raise InvalidInputError(
+                    f"diagnostics: {name!r} cannot name a diagnostic (a Python identifier, not "
+                    f"one of {', '.join(sorted(RESERVED))})"
+                )
             if not isinstance(spec, SignalSpec) or spec.kind not in KINDS or spec.kind == "time":
                 raise InvalidInputError(f"diagnostics[{name!r}]: bad spec {spec!r}")
             arr = _float_array(arrays[name], f"diagnostics[{name!r}]")
+            if spec.kind == "vector" and arr.ndim != 2:
+                raise InvalidInputError(
+                    f"diagnostics[{name!r}] ({spec.label}): expected shape (N, k), got {arr.shape}"
+                )
             k = arr.shape[1] if arr.ndim == 2 else None
             shape = expected_shape(spec.kind, N, n, m, k)
             if arr.shape != shape:

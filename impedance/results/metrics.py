@@ -159,7 +159,10 @@ def compute_metrics(
         mean_sq = e_win[0] ** 2
     normal_error = math.nan
     if normal is not None:
-        n = np.asarray(normal, dtype=float)
+        try:
+            n = np.asarray(normal, dtype=float)
+        except (TypeError, ValueError):
+            n = np.full(0, math.nan)
         length = float(np.linalg.norm(n)) if n.shape == (e.shape[1],) else math.nan
         if not (math.isfinite(length) and length > 0.0):
             raise InvalidInputError(

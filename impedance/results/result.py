@@ -39,7 +39,7 @@ from ..io import json_copy
 from ..model.spec import RobotSpec
 from ..signals import SignalSpec, expected_shape
 from . import storage
-from .diagnostics import Diagnostics
+from .diagnostics import RESERVED, Diagnostics
 from .export import csv_columns, write_csv_table
 from .fields import CONTROLLER_STATE, FIELDS
 from .metrics import SETTLING_TOLERANCE, Metrics, compute_metrics
@@ -158,6 +158,11 @@ class SimulationResult:
         n, m = q.shape[1], r.shape[1]
         state = np.zeros((N, 0)) if self.controller_state is None else self.controller_state
         arrays["controller_state"] = _as_float_array(state, "controller_state")
+        if arrays["controller_state"].ndim != 2:
+            raise InvalidInputError(
+                f"controller_state ({CONTROLLER_STATE.label}): expected shape (N, k) = ({N}, k), "
+                f"got {arrays['controller_state'].shape}"
+            )
         for name, arr in arrays.items():
             spec = FIELDS.get(name, CONTROLLER_STATE)
             k = arr.shape[1] if arr.ndim == 2 else None
@@ -214,7 +219,7 @@ class SimulationResult:
         diagnostics = self.__dict__.get("diagnostics")
         if isinstance(diagnostics, Diagnostics) and name in diagnostics:
             return diagnostics[name]
-        have = ", ".join(diagnostics) if isinstance(diagnostics, Diagnostics) else "none"
+        have = (", ".join(diagnostics) if isinstance(diagnostics, Diagnostics) else "") or "none"
         raise AttributeError(
             f"SimulationResult has no field or diagnostic {name!r} (this run's controller "
             f"{self.__dict__.get('controller') or '?'!r} records: {have})"
@@ -428,6 +433,12 @@ class SimulationResult:
         from ..plotting import plot
 
         return plot(self, kind, **kwargs)
+
+
+RESERVED.update(
+    {"state", *FIELDS, *(f.name for f in dataclasses.fields(SimulationResult))},
+    (name for name in dir(SimulationResult) if not name.startswith("__")),
+)
 
 
 def _symbolic(kind: str) -> str:

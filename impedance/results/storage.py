@@ -18,7 +18,8 @@ Format 1 (package 0.1.0 before the layered layout) stored the adaptive law's
 constants for the baselines) and no controller state; :func:`migrate` turns
 it into format 2 on reading: the adaptive runs keep all seven, the baselines
 keep ``u0`` and their offset ``c`` (format 1's ``c_hat``), the controller
-state is empty, the robot is taken from the scenario's ``[robot]`` table.
+state is empty, the robot is taken from the scenario's ``[robot]`` table
+(format 1 did not record the joint names, so they stay unknown).
 """
 
 from __future__ import annotations
@@ -64,6 +65,11 @@ STATE_ARRAY = "controller_state"
 
 _V1_ADAPTIVE = ("u0", "e_m", "de_m", "varpi", "A_hat", "B_hat", "c_hat")
 """What format 1 stored beyond the plant's fields, for every controller."""
+_V1_OFFSET_LABELS = {
+    "classical": "impedance offset M_m⁻¹ (f_d − f)",
+    "force-tracking": "impedance offset M_m⁻¹ (f_d − f + K_I N z)",
+}
+"""The labels the baselines give their offset ``c`` (format 1's ``c_hat``)."""
 
 
 def check_save_target(directory: str | os.PathLike[str], *, overwrite: bool = False) -> Path:
@@ -211,7 +217,9 @@ def migrate(
         spec = v1_specs.get(name, {})
         diagnostics[new] = {
             "unit": str(spec.get("unit", "")),
-            "label": "impedance offset" if new == "c" else str(spec.get("label", name)),
+            "label": _V1_OFFSET_LABELS.get(kind, "impedance offset")
+            if new == "c"
+            else str(spec.get("label", name)),
             "kind": str(spec.get("kind", "task")),
         }
         out[DIAGNOSTIC_PREFIX + new] = np.asarray(arrays[name])
@@ -263,7 +271,17 @@ def _v1_environment(scenario: Mapping[str, Any], m: int) -> dict[str, Any]:
         stiffness = as_matrix(env["stiffness"], m, "environment.stiffness").tolist()
     except InvalidInputError:
         return {}
-    return {"kind": "linear_spring", "stiffness": stiffness, "rest": env.get("rest", {})}
+    rest = env.get("rest", {})
+    if isinstance(rest, dict):  # per-axis omega and phase, as CosineTrajectory.as_dict writes
+        rest = {
+            **rest,
+            **{
+                key: [float(rest[key])] * m if isinstance(rest.get(key), int | float) else rest[key]
+                for key in ("omega", "phase")
+                if key in rest
+            },
+        }
+    return {"kind": "linear_spring", "stiffness": stiffness, "rest": rest}
 
 
 MAX_DETAIL = 200

@@ -41,9 +41,10 @@ def run(problem: Problem, *, check_path: bool = True) -> SimulationResult:
     start = time.perf_counter()
     opts = problem.options
     if check_path:
-        check_times = np.arange(
-            0.0, opts.horizon + 1e-12, max(PATH_CHECK_PERIOD, opts.sample_period)
-        )
+        step = max(PATH_CHECK_PERIOD, opts.sample_period)
+        check_times = np.arange(0.0, opts.horizon + 1e-12, step)
+        if check_times[-1] < opts.horizon:  # the run ends between two check times
+            check_times = np.append(check_times, opts.horizon)
         check_trajectory(problem.plant, problem.desired, check_times, problem.elbow)
     loop = ClosedLoop(problem)
     y0 = problem.initial_state()

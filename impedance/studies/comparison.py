@@ -41,9 +41,12 @@ __all__ = ["Comparison", "check_controllers", "compare"]
 
 
 def check_controllers(names: Sequence[str]) -> tuple[str, ...]:
-    """``names`` as a tuple, or :class:`ScenarioError` for an empty list, a
-    repeated name or one that is not a controller kind (listing the known ones)."""
+    """``names`` (a sequence, or one comma-separated string) as a tuple, or
+    :class:`ScenarioError` for an empty list, a repeated name or one that is not
+    a controller kind (listing the known ones)."""
     known = controller_kinds()
+    if isinstance(names, str):
+        names = names.split(",")
     names = tuple(str(n).strip() for n in names)
     if not names or any(not n for n in names):
         raise ScenarioError(f"controllers: expected a list of names from {', '.join(known)}")
@@ -100,14 +103,18 @@ def compare(
     names = check_controllers(controller_kinds() if controllers is None else controllers)
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
-    if out is not None:  # before any run: a refusal to overwrite should not cost a simulation
+    # Every run's scenario and output folder is checked before the first run:
+    # a scenario one controller cannot use, or a refusal to overwrite, should
+    # not cost the other simulations.
+    runs = {name: scenario.with_overrides({"controller.kind": name}) for name in names}
+    if out is not None:
         for name in names:
             check_save_target(Path(out) / name, overwrite=overwrite)
     results: dict[str, SimulationResult] = {}
     paths: list[Path] = []
-    for name in names:
+    for name, run in runs.items():
         try:
-            result = simulate(scenario.with_overrides({"controller.kind": name}))
+            result = simulate(run)
         except SimulationError as exc:
             if exc.result is None:
                 raise

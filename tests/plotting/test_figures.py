@@ -1,8 +1,10 @@
-"""Figures of a SimulationResult: axes, labels with units, plotted data, files."""
+"""Figures of one run (impedance.plotting.figures): axes, labels with units,
+the plotted data, which figures apply to which controller, the dispatcher."""
 
 from __future__ import annotations
 
-import xml.etree.ElementTree as ET
+import dataclasses
+from pathlib import Path
 
 import matplotlib
 
@@ -15,9 +17,11 @@ from matplotlib.figure import Figure
 from result_factory import make_arrays, make_result
 
 from impedance import plotting
-from impedance.errors import InvalidInputError, OutputError
+from impedance.errors import InvalidInputError
+from impedance.results import SimulationResult
+from impedance.results.metrics import SETTLING_TOLERANCE
 
-PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+FORMAT1 = Path(__file__).resolve().parents[1] / "fixtures" / "format1"
 
 
 @pytest.fixture
@@ -26,6 +30,16 @@ def result():
     A = np.array(make_arrays(n_samples=60)["A_hat"])
     A[:, 0, 1] += np.linspace(0.0, 3.0, 60)
     return make_result(n_samples=60, A_hat=A)
+
+
+def shortened(result: SimulationResult, k: int) -> SimulationResult:
+    return dataclasses.replace(
+        result,
+        **{name: arr[:k] for name, arr in result.arrays().items()},
+        diagnostics={n: (a[:k], result.diagnostics.spec(n)) for n, a in result.diagnostics.items()},
+        controller_state=result.controller_state[:k],
+        complete=False,
+    )
 
 
 def lines_by_label(ax):
@@ -81,13 +95,17 @@ def test_position_figure_has_one_axes_per_task_axis():
     assert_line(fig.axes[2].get_lines()[0], res.t, res.r[:, 2])
 
 
-def test_numbered_axes_without_scenario_names():
-    res = make_result(n_samples=30, scenario={"name": "plain"})
+def test_numbered_axes_without_a_robot():
+    res = make_result(n_samples=30, robot=None)
     fig = plotting.position_figure(res)
     assert [ax.get_ylabel() for ax in fig.axes] == ["$r_{1}$ [m]", "$r_{2}$ [m]"]
+    assert set(lines_by_label(fig.axes[0])) == {"$r_{1}$", "$r_{d,1}$"}
     fig = plotting.force_figure(res)
     assert [ax.get_ylabel() for ax in fig.axes] == ["$f_{1}$ [N]", "$f_{2}$ [N]"]
     fig.canvas.draw()  # the mathtext must render
+    gains = plotting.gains_figure(res)
+    assert r"$\hat{A}_{1,2}$" in lines_by_label(gains.axes[0])
+    gains.canvas.draw()
 
 
 def test_force_figure(result):
@@ -135,6 +153,19 @@ def test_gains_figure(result):
     fig.canvas.draw()
 
 
+@pytest.mark.parametrize("controller", ["classical", "force-tracking"])
+def test_gains_figure_refuses_a_run_that_adapts_nothing(controller):
+    res = make_result(n_samples=20, controller=controller)
+    with pytest.raises(InvalidInputError, match=r"records no adapted parameters") as info:
+        plotting.gains_figure(res)
+    assert "A_hat, B_hat, c_hat" in str(info.value)
+    assert "'synthetic'" in str(info.value)
+
+
+def test_band_is_the_settling_tolerance():
+    assert plotting.BAND == SETTLING_TOLERANCE
+
+
 def test_error_figure():
     e = np.array(make_arrays(n_samples=40)["e"])
     e[0] = 0.0  # a zero cannot go on a log axis
@@ -149,8 +180,17 @@ def test_error_figure():
     assert np.isnan(norm.get_ydata()[0])
     np.testing.assert_array_equal(norm_m.get_ydata(), np.linalg.norm(res.e_m, axis=1))
     assert len(ax.get_lines()) == 3  # the 1 mm threshold
-    assert ax.get_lines()[2].get_ydata()[0] == pytest.approx(1e-3)
+    assert ax.get_lines()[2].get_ydata()[0] == plotting.BAND == pytest.approx(1e-3)
     fig.canvas.draw()
+
+
+def test_error_figure_of_a_run_without_a_reference_model():
+    res = make_result(n_samples=40, controller="classical")
+    (ax,) = plotting.error_figure(res, tolerance=2e-3).axes
+    norm, band = ax.get_lines()
+    np.testing.assert_array_equal(norm.get_ydata(), np.linalg.norm(res.e, axis=1))
+    assert band.get_ydata()[0] == 2e-3
+    assert not any("e_m" in label for label in lines_by_label(ax))
 
 
 def test_error_figure_all_zero_stays_linear():
@@ -162,11 +202,7 @@ def test_error_figure_all_zero_stays_linear():
 
 
 def test_incomplete_run_is_marked_in_titles(result):
-    import dataclasses
-
-    partial = dataclasses.replace(
-        result, **{k: v[:10] for k, v in result.arrays().items()}, complete=False
-    )
+    partial = shortened(result, 10)
     assert "incomplete" in plotting.torque_figure(partial).get_suptitle()
     assert "incomplete" not in plotting.torque_figure(result).get_suptitle()
 
@@ -196,114 +232,68 @@ def test_result_plot_dispatches(result):
     assert len(fig.axes) == 2
 
 
+@pytest.mark.parametrize("controller", ["classical", "force-tracking"])
+def test_plot_all_of_a_baseline_has_no_gains(controller):
+    res = make_result(n_samples=30, controller=controller)
+    assert plotting.applicable_kinds(res) == ("position", "force", "torque", "error")
+    assert list(res.plot("all")) == ["position", "force", "torque", "error"]
+    with pytest.raises(InvalidInputError, match="gains_figure"):
+        res.plot("gains")
+
+
+def test_plot_all_of_a_classical_run_from_disk():
+    """The paper's classical run (written by the old code, format 1)."""
+    classical = SimulationResult.load(FORMAT1 / "paper_classical")
+    assert "gains" not in classical.plot("all")
+    adaptive = SimulationResult.load(FORMAT1 / "paper_adaptive")
+    assert list(adaptive.plot("all")) == list(plotting.FIGURE_KINDS)
+
+
 def test_plot_rejects_unknown_kind_and_options_for_all(result):
     with pytest.raises(InvalidInputError, match="unknown kind 'speed'"):
         result.plot("speed")
     with pytest.raises(InvalidInputError, match="takes no options"):
         result.plot("all", title="x")
+    with pytest.raises(InvalidInputError, match="unknown kind"):
+        result.plot(["force"])
 
 
-# --------------------------------------------------------------------------- files
+def test_plot_refuses_what_is_not_a_run():
+    with pytest.raises(InvalidInputError, match="plot: expected a SimulationResult"):
+        plotting.plot(42)
+    with pytest.raises(InvalidInputError, match="gains_figure: expected a SimulationResult"):
+        plotting.gains_figure({"t": [0.0]})
 
 
-def test_save_figure_writes_each_format_atomically(result, tmp_path):
-    fig = plotting.torque_figure(result)
-    paths = plotting.save_figure(fig, tmp_path / "sub" / "torque")
-    assert paths == [tmp_path / "sub" / "torque.png", tmp_path / "sub" / "torque.svg"]
-    assert paths[0].read_bytes().startswith(PNG_SIGNATURE)
-    assert ET.parse(paths[1]).getroot().tag.endswith("svg")
-    assert sorted(p.name for p in (tmp_path / "sub").iterdir()) == ["torque.png", "torque.svg"]
+@dataclasses.dataclass
+class PlainRun:
+    """Shaped like a run, but no SimulationResult: the figures need only RunLike."""
+
+    t: np.ndarray
+    tau: np.ndarray
+    r: np.ndarray
+    r_d: np.ndarray
+    r_e: np.ndarray
+    f: np.ndarray
+    f_d: np.ndarray
+    e: np.ndarray
+    diagnostics: dict
+    complete: bool = True
+    name: str = "plain"
+    task_axes: tuple = ("a", "b")
+    named_axes: bool = False
+    task_dim: int = 2
+    n_joints: int = 2
 
 
-def test_save_figure_svg_is_reproducible(result, tmp_path):
-    fig = plotting.torque_figure(result)
-    (a,) = plotting.save_figure(fig, tmp_path / "a", ("svg",))
-    (b,) = plotting.save_figure(fig, tmp_path / "b", "svg")
-    assert a.read_bytes() == b.read_bytes()
-
-
-def test_save_figure_errors(result, tmp_path):
-    fig = plotting.torque_figure(result)
-    with pytest.raises(InvalidInputError, match="unsupported format"):
-        plotting.save_figure(fig, tmp_path / "x", ("png", "docx"))
-    with pytest.raises(InvalidInputError, match="unsupported format"):
-        plotting.save_figure(fig, tmp_path / "x", ())
-    assert list(tmp_path.iterdir()) == []
-    afile = tmp_path / "afile"
-    afile.write_text("x")
-    with pytest.raises(OutputError, match="afile"):
-        plotting.save_figure(fig, afile / "sub" / "fig")
-
-
-def test_save_figure_failure_leaves_no_temporary_file(result, tmp_path, monkeypatch):
-    fig = plotting.torque_figure(result)
-
-    def fail(*args, **kwargs):
-        raise OSError(28, "No space left on device")
-
-    monkeypatch.setattr(fig, "savefig", fail)
-    with pytest.raises(OutputError, match="No space left"):
-        plotting.save_figure(fig, tmp_path / "fig")
-    assert list(tmp_path.iterdir()) == []
-
-
-@pytest.fixture(scope="module")
-def paper_dir(tmp_path_factory):
-    out = tmp_path_factory.mktemp("paper")
-    paths = plotting.paper_figures(make_result(n_samples=60), out, numbers=(5, 6, 7), dpi=60)
-    return out, paths
-
-
-def test_paper_figures_writes_png_and_svg(paper_dir):
-    out, paths = paper_dir
-    stems = ["fig5_position", "fig6_force", "fig7_torque", "fig5-7_gains"]
-    assert paths == [out / f"{s}.{ext}" for s in stems for ext in ("png", "svg")]
-    assert sorted(p.name for p in out.iterdir()) == sorted(p.name for p in paths)
-    for path in paths:
-        data = path.read_bytes()
-        assert len(data) > 1000, path
-        if path.suffix == ".png":
-            assert data.startswith(PNG_SIGNATURE), path
-        else:
-            root = ET.fromstring(data)
-            assert root.tag.endswith("svg"), path
-
-
-def test_paper_figures_titles_name_the_paper_figure(tmp_path, monkeypatch):
-    saved = []
-    monkeypatch.setattr(
-        plotting, "save_figure", lambda fig, path, formats, dpi: saved.append(fig) or []
+def test_any_run_like_object_is_drawn():
+    arrays = make_arrays(n_samples=15)
+    run = PlainRun(
+        **{k: arrays[k] for k in ("t", "tau", "r", "r_d", "r_e", "f", "f_d", "e")},
+        diagnostics={},
     )
-    plotting.paper_figures(make_result(n_samples=20), tmp_path, numbers=(5, 6, 7))
-    titles = [fig.get_suptitle() for fig in saved]
-    assert len(titles) == 4
-    for title, number in zip(titles, (5, 6, 7), strict=False):
-        assert f"Fig. {number})" in title
-        assert title.endswith(": synthetic")
-    assert "(21)-(23)" in titles[3]
-
-
-def test_paper_figures_default_numbers_and_gains_name(tmp_path):
-    res = make_result(n_samples=20)
-    paths = plotting.paper_figures(res, tmp_path, gains_name="gains", formats=("png",), dpi=40)
-    assert [p.name for p in paths] == [
-        "fig2_position.png",
-        "fig3_force.png",
-        "fig4_torque.png",
-        "gains.png",
-    ]
-
-
-@pytest.mark.parametrize(
-    ("kwargs", "match"),
-    [
-        ({"numbers": (2, 3)}, "three figure numbers"),
-        ({"numbers": "abc"}, "three figure numbers"),
-        ({"gains_name": "sub/gains"}, "gains_name"),
-        ({"gains_name": ""}, "gains_name"),
-    ],
-)
-def test_paper_figures_rejects_bad_arguments(tmp_path, kwargs, match):
-    with pytest.raises(InvalidInputError, match=match):
-        plotting.paper_figures(make_result(n_samples=20), tmp_path, **kwargs)
-    assert list(tmp_path.iterdir()) == []
+    assert isinstance(run, plotting.RunLike)
+    figs = plotting.plot(run)
+    assert list(figs) == ["position", "force", "torque", "error"]
+    assert figs["position"].get_suptitle() == "plain: position tracking"
+    assert [ax.get_ylabel() for ax in figs["force"].axes] == ["$f_{a}$ [N]", "$f_{b}$ [N]"]

@@ -1,8 +1,11 @@
-"""`impedance compare` and the run summaries it tabulates (impedance.compare)."""
+"""Several controllers on one scenario: impedance.studies.comparison (compare,
+check_controllers, Comparison) and the metrics it tabulates. The command line
+(`impedance compare`): tests/test_cli.py."""
 
 from __future__ import annotations
 
 import csv
+import json
 import math
 import sys
 
@@ -10,42 +13,30 @@ import numpy as np
 import pytest
 from result_factory import E0, K_E, make_result
 
+import impedance
 from impedance import OutputError, ScenarioError, SimulationError
-from impedance.cli import main
-from impedance.compare import (
-    SUMMARY_COLUMNS,
-    check_controllers,
-    compare,
-    markdown_table,
-    summarise,
-)
 from impedance.resources import scenario_dir
-from impedance.result import SimulationResult
+from impedance.results.metrics import Metrics
+from impedance.results.result import SimulationResult
+from impedance.results.tables import COLUMNS, COMPARE_COLUMNS, metrics_table
 from impedance.scenario import CONTROLLERS, load_scenario
-from impedance.simulate import simulate
+from impedance.studies.comparison import Comparison, check_controllers, compare
 
 HORIZON = 6.0  # [s]: the "last 5 s" window is then (1, 6) s
 N = np.array([1.0, -1.0]) / np.sqrt(2.0)
 
 
 @pytest.fixture(scope="module")
-def compared(tmp_path_factory):
-    """The README's command, on a 6 s horizon."""
+def compared(tmp_path_factory) -> tuple:
+    """The README's comparison, on a 6 s horizon, written to a folder."""
     out = tmp_path_factory.mktemp("compare")
-    argv = [
-        "compare",
-        str(scenario_dir() / "paper.toml"),
-        "--controllers",
-        "adaptive,classical,force-tracking",
-        "--set",
-        f"simulation.horizon={HORIZON}",
-        "--out",
-        str(out),
-    ]
-    return out, main(argv)
+    scenario = load_scenario(scenario_dir() / "paper.toml").with_overrides(
+        {"simulation.horizon": HORIZON}
+    )
+    return out, compare(scenario, ["adaptive", "classical", "force-tracking"], out)
 
 
-def _independent_summary(result: SimulationResult) -> dict[str, float]:
+def _independent_summary(result: SimulationResult) -> dict[str, object]:
     """The table's numbers recomputed from the arrays, not through Metrics."""
     t = result.t
     late = t >= t[-1] - 5.0
@@ -57,48 +48,70 @@ def _independent_summary(result: SimulationResult) -> dict[str, float]:
         "position_error_max": float(ew.max()),
         "force_error_bound": float(np.linalg.norm(result.f_d - result.f, axis=1).max()),
         "normal_force_error": float(np.abs((result.f_d - result.f)[late] @ N).max()),
-        "torque_peak": float(np.abs(result.tau).max()),
+        "torque_peak": np.abs(result.tau).max(axis=0).tolist(),  # per joint
     }
 
 
-def test_compare_writes_every_run_the_tables_and_the_overlays(compared, capsys):
-    out, status = compared
-    assert status == 0
+def test_compare_writes_every_run_the_tables_and_the_overlays(compared):
+    out, comparison = compared
+    assert isinstance(comparison, Comparison)
+    assert comparison.failed == {}
     with (out / "metrics.csv").open(newline="") as fh:
         rows = list(csv.DictReader(fh))
     assert [row["controller"] for row in rows] == list(CONTROLLERS)
     for row in rows:
         result = SimulationResult.load(out / row["controller"])
         assert result.scenario["controller"]["kind"] == row["controller"]
+        assert result.controller == row["controller"]
         assert result.t[-1] == pytest.approx(HORIZON)
         for key, value in _independent_summary(result).items():
-            assert float(row[key]) == pytest.approx(value, rel=1e-9, abs=1e-12), key
+            stored = json.loads(row[key])  # a number, or a JSON list per joint
+            assert stored == pytest.approx(value, rel=1e-9, abs=1e-12), key
         assert (float(row["window_start"]), float(row["window_end"])) == (HORIZON - 5.0, HORIZON)
         assert row["settling_time"] == ""  # none enters the 1 mm band here
         assert row["complete"] == "True"
     table = (out / "metrics.md").read_text()
+    assert table == comparison.table + "\n"
     assert table.count("\n") == 2 + len(CONTROLLERS)
-    for column in SUMMARY_COLUMNS:
-        assert column.header in table
+    for key in COMPARE_COLUMNS:
+        assert COLUMNS[key].header in table
+    assert table.startswith("| controller | window [s] |")
     for kind in ("position", "error", "force", "torque"):
         for suffix in ("png", "svg"):
             assert (out / f"overlay_{kind}.{suffix}").stat().st_size > 1000
+    assert set(comparison.figures) == {"position", "error", "force", "torque"}
+    written = {p.relative_to(out).as_posix() for p in comparison.paths}
+    assert {"metrics.md", "metrics.csv", "adaptive/result.npz", "overlay_force.png"} <= written
+    assert all(p.exists() for p in comparison.paths)
 
 
-def test_compare_refuses_to_overwrite_without_force(compared, capsys):
+def test_the_metrics_are_each_runs_with_the_constraint_normal(compared):
+    """Comparison.metrics (which replaced the old summaries) are each result's
+    Metrics with the normal-force error along the scenario's constraint normal."""
+    _, comparison = compared
+    assert list(comparison.metrics) == list(comparison.results) == list(CONTROLLERS)
+    normal = load_scenario("paper").constraint_normal()
+    for name, metrics in comparison.metrics.items():
+        assert isinstance(metrics, Metrics)
+        expected = comparison.results[name].metrics(normal=normal)
+        assert metrics.row() == expected.row(), name
+        assert math.isfinite(metrics.normal_force_error)
+    table = metrics_table(comparison.metrics, COMPARE_COLUMNS, label="controller")
+    assert comparison.table == table
+
+
+def test_compare_refuses_to_overwrite_without_force(compared):
     out, _ = compared
     before = (out / "classical" / "result.npz").stat().st_mtime_ns
-    status = main(["compare", "paper", "--controllers", "classical", "--out", str(out)])
-    err = capsys.readouterr().err
-    assert status == 2
-    assert "--force" in err
-    assert err.count("\n") == 1
+    with pytest.raises(OutputError, match="already holds a result") as info:
+        compare("paper", ["classical"], out)
+    assert "overwrite=True" in str(info.value)
     assert (out / "classical" / "result.npz").stat().st_mtime_ns == before
 
 
 def test_compare_checks_every_output_folder_before_the_first_run(tmp_path):
-    """From Python too: a result in the last controller's folder stops the
-    comparison before the first controller runs (and writes)."""
+    """A result in the last controller's folder stops the comparison before the
+    first controller runs (and writes)."""
     target = tmp_path / "again"
     (target / "force-tracking").mkdir(parents=True)
     (target / "force-tracking" / "meta.json").write_text("{}")
@@ -107,44 +120,109 @@ def test_compare_checks_every_output_folder_before_the_first_run(tmp_path):
     assert not (target / "adaptive" / "result.npz").exists()
 
 
-def test_the_force_tracking_row_reaches_the_normal_force_target(tmp_path):
+def _partial_classical() -> dict:
+    """A classical-only scenario: no [gains], no constraint normal; 0.2 s."""
+    data = load_scenario("paper").data
+    data = {**data, "controller": {**data["controller"], "kind": "classical"}}
+    data["controller"] = {k: v for k, v in data["controller"].items() if k != "force_tracking"}
+    data = {k: v for k, v in data.items() if k != "gains"}
+    return {**data, "simulation": {**data["simulation"], "horizon": 0.2}}
+
+
+def test_a_scenario_without_a_normal_has_no_normal_force_error():
+    comparison = compare(_partial_classical(), ["classical"])
+    assert math.isnan(comparison.metrics["classical"].normal_force_error)
+    assert "| classical | " in comparison.table
+    assert "n/a" in comparison.table.splitlines()[2]
+
+
+def test_every_controllers_scenario_is_checked_before_the_first_run(tmp_path):
+    with pytest.raises(ScenarioError, match=r"missing key 'gains\.Q_a'"):
+        compare(_partial_classical(), ["classical", "adaptive"], tmp_path)
+    assert not (tmp_path / "classical" / "result.npz").exists()
+
+
+def test_overwrite_replaces_earlier_results(tmp_path):
+    short = load_scenario("paper").with_overrides({"simulation.horizon": 0.1})
+    compare(short, ["classical"], tmp_path)
+    longer = short.with_overrides({"simulation.horizon": 0.2})
+    with pytest.raises(OutputError):
+        compare(longer, ["classical"], tmp_path)
+    compare(longer, ["classical"], tmp_path, overwrite=True)
+    assert SimulationResult.load(tmp_path / "classical").t[-1] == pytest.approx(0.2)
+
+
+def test_the_force_tracking_row_reaches_the_normal_force_target():
     """On compare_normal_force.toml only the force-tracking law settles on 10 n N."""
     comparison = compare("compare_normal_force", ["classical", "force-tracking"])
-    assert comparison.summaries["force-tracking"].normal_force_error < 0.1
-    assert comparison.summaries["classical"].normal_force_error > 0.1
+    assert comparison.metrics["force-tracking"].normal_force_error < 0.1
+    assert comparison.metrics["classical"].normal_force_error > 0.1
     assert comparison.paths == ()
-    direct = simulate(
+    direct = impedance.simulate(
         load_scenario("compare_normal_force").with_overrides({"controller.kind": "classical"})
     )
     np.testing.assert_array_equal(comparison.results["classical"].tau, direct.tau)
 
 
-def test_summary_numbers_have_their_closed_forms():
+def test_the_default_is_every_registered_controller(monkeypatch):
+    seen = []
+
+    def fake(scenario, **kwargs):
+        seen.append(scenario["controller.kind"])
+        return make_result(controller=scenario["controller.kind"])
+
+    monkeypatch.setattr(sys.modules["impedance.studies.comparison"], "simulate", fake)
+    comparison = compare("paper")
+    assert seen == list(CONTROLLERS)
+    assert list(comparison.results) == list(CONTROLLERS)
+
+
+# ------------------------------------------------- the metrics and the table
+
+
+def test_comparison_metrics_have_their_closed_forms():
     """result_factory: ``||e|| = sqrt(2) E0 exp(-t)`` and ``f_d - f = -K_E e``. With
-    ``n = (1, 0)`` the normal-force error is ``K_E E0 exp(-t)``, largest at the
-    window's start t = 5 s; ``||e||`` leaves the 1 mm band for good at
-    ``t = ln(sqrt(2) E0 / 1 mm)``."""
+    ``n = (1, 0)`` (given unnormalised as (2, 0)) the normal-force error is
+    ``K_E E0 exp(-t)``, largest at the window's start t = 5 s; ``||e||`` leaves the
+    1 mm band for good at ``t = ln(sqrt(2) E0 / 1 mm)``."""
     result = make_result(n_samples=20001)
-    summary = summarise(result, normal=np.array([2.0, 0.0]))
-    assert summary.window == (5.0, 10.0)
-    assert summary.normal_force_error == pytest.approx(K_E * E0 * math.exp(-5.0), rel=1e-12)
-    assert summary.position_error_max == pytest.approx(math.sqrt(2) * E0 * math.exp(-5.0))
-    assert summary.settling_time == pytest.approx(math.log(math.sqrt(2) * E0 / 1e-3), abs=1e-6)
-    assert summary.torque_peak == pytest.approx(2.0)  # tau_j = (j + 1) cos t
+    metrics = result.metrics(normal=np.array([2.0, 0.0]))
+    assert metrics.window == (5.0, 10.0)
+    assert metrics.normal_force_error == pytest.approx(K_E * E0 * math.exp(-5.0), rel=1e-12)
+    assert metrics.position_error_max == pytest.approx(math.sqrt(2) * E0 * math.exp(-5.0))
+    assert metrics.settling_time == pytest.approx(math.log(math.sqrt(2) * E0 / 1e-3), abs=1e-6)
+    np.testing.assert_allclose(metrics.torque_peak, [1.0, 2.0])  # tau_j = (j + 1) cos t
     rms = math.sqrt(2) * E0 * math.sqrt((math.exp(-10) - math.exp(-20)) / (2 * 5.0))
-    assert summary.position_error_rms == pytest.approx(rms, rel=1e-6)
-    row = summary.row()
+    assert metrics.position_error_rms == pytest.approx(rms, rel=1e-6)
+    row = metrics.row()
+    assert set(COMPARE_COLUMNS) <= set(row)
     assert list(row) == [
-        *(c.key for c in SUMMARY_COLUMNS),
-        *("window_start", "window_end", "complete", "message"),
+        "position_error_max",
+        "position_error_rms",
+        "position_error_peak",
+        "position_error_final",
+        "settling_time",
+        "force_error_max",
+        "force_error_bound",
+        "normal_force_error",
+        "torque_peak",
+        "settling_tolerance",
+        "complete",
+        "message",
+        "window_start",
+        "window_end",
     ]
     assert (row["window_start"], row["window_end"]) == (5.0, 10.0)
+    # without a normal the normal-force error is not defined: nan, None in the row
+    plain = result.metrics()
+    assert math.isnan(plain.normal_force_error)
+    assert plain.row()["normal_force_error"] is None
 
 
-def test_markdown_table_scales_to_millimetres_and_marks_incomplete_runs():
-    done = summarise(make_result(), normal=[1.0, 0.0])
-    partial = summarise(make_result(complete=False, message="stopped"), normal=[1.0, 0.0])
-    table = markdown_table({"a": done, "b": partial})
+def test_compare_table_scales_to_millimetres_and_marks_incomplete_runs():
+    done = make_result().metrics(normal=[1.0, 0.0])
+    partial = make_result(complete=False, message="stopped").metrics(normal=[1.0, 0.0])
+    table = metrics_table({"a": done, "b": partial}, COMPARE_COLUMNS, label="controller")
     lines = table.splitlines()
     assert len(lines) == 4
     assert lines[0].startswith("| controller | window [s] | ‖e‖ rms [mm] |")
@@ -152,10 +230,13 @@ def test_markdown_table_scales_to_millimetres_and_marks_incomplete_runs():
     assert lines[3].startswith("| b (incomplete) |")
 
 
-def test_a_run_that_stops_early_is_kept_and_reported(tmp_path, monkeypatch, capsys):
-    module = sys.modules["impedance.simulate"]  # the package may export the function as well
+# ------------------------------------------------- runs that stop early
+
+
+def test_a_run_that_stops_early_is_kept_and_reported(tmp_path, monkeypatch):
+    module = sys.modules["impedance.studies.comparison"]
     real = module.simulate
-    partial = make_result(complete=False, message="the solver failed")
+    partial = make_result(controller="classical", complete=False, message="the solver failed")
 
     def failing(scenario, **kwargs):
         if scenario["controller.kind"] == "classical":
@@ -163,24 +244,24 @@ def test_a_run_that_stops_early_is_kept_and_reported(tmp_path, monkeypatch, caps
         return real(scenario, **kwargs)
 
     monkeypatch.setattr(module, "simulate", failing)
-    status = main(
-        [
-            "compare",
-            "paper",
-            "--controllers",
-            "classical,force-tracking",
-            "--set",
-            "simulation.horizon=0.5",
-            "--out",
-            str(tmp_path),
-        ]
-    )
-    captured = capsys.readouterr()
-    assert status == 2
-    assert "classical: the solver failed" in captured.err
-    assert "| classical (incomplete) |" in captured.out
+    short = load_scenario("paper").with_overrides({"simulation.horizon": 0.5})
+    comparison = compare(short, ["classical", "force-tracking"], tmp_path)
+    assert comparison.failed == {"classical": "the solver failed"}
+    assert comparison.results["classical"] is partial
+    assert "| classical (incomplete) |" in comparison.table
     assert not SimulationResult.load(tmp_path / "classical").complete
     assert SimulationResult.load(tmp_path / "force-tracking").complete
+
+
+def test_a_run_that_cannot_start_stops_the_comparison(monkeypatch):
+    """A SimulationError without a partial result has nothing to keep: it propagates."""
+
+    def broken(scenario, **kwargs):
+        raise SimulationError("no result", t_fail=0.0, result=None)
+
+    monkeypatch.setattr(sys.modules["impedance.studies.comparison"], "simulate", broken)
+    with pytest.raises(SimulationError, match="no result"):
+        compare("paper", ["classical"])
 
 
 @pytest.mark.parametrize(
@@ -192,11 +273,14 @@ def test_a_run_that_stops_early_is_kept_and_reported(tmp_path, monkeypatch, caps
         ("", "expected a list"),
     ],
 )
-def test_bad_controller_names(names, match, capsys):
+def test_bad_controller_names(names, match):
     with pytest.raises(ScenarioError, match=match):
         check_controllers(names.split(","))
-    status = main(["compare", "paper", "--controllers", names])
-    err = capsys.readouterr().err
-    assert status == 2
-    assert err.count("\n") == 1
-    assert err.startswith("impedance compare: error: ")
+    with pytest.raises(ScenarioError, match=match):
+        compare("paper", names.split(","))
+
+
+def test_check_controllers_strips_and_keeps_the_order():
+    assert check_controllers([" classical", "adaptive "]) == ("classical", "adaptive")
+    with pytest.raises(ScenarioError, match="expected a list"):
+        check_controllers([])

@@ -24,13 +24,11 @@ from processes import alive
 
 import impedance.viewer as viewer
 from impedance import RobotModel
-from impedance.result import SimulationResult
-from impedance.scenario import load_scenario
-from impedance.simulate import simulate
+from impedance.results import SimulationResult
 
 pytestmark = pytest.mark.browser
 
-HORIZON = 1.0
+FORMAT1 = Path(__file__).resolve().parents[1] / "fixtures" / "format1"
 VIEWPORT = {"width": 800, "height": 600}
 CHROMIUM_ARGS = [
     "--no-sandbox",
@@ -86,11 +84,6 @@ def page(browser):
         context.close()
 
 
-@pytest.fixture(scope="module")
-def run() -> SimulationResult:
-    return simulate(load_scenario("paper").with_overrides({"simulation.horizon": HORIZON}))
-
-
 # -------------------------------------------------------------- pixels
 def _pixels(png: bytes) -> np.ndarray:
     from PIL import Image
@@ -140,6 +133,9 @@ def _show_time(page, t: float) -> np.ndarray:
 
 # --------------------------------------------------------------- tests
 def test_player_draws_the_arm_moving_as_kinematics_says(page, run, tmp_path):
+    """The paper run (the session's ``run``: 1 s of the paper scenario)."""
+    horizon = run.horizon
+    assert horizon == pytest.approx(1.0)
     path = viewer.write_html(run, tmp_path / "playback.html")
     requests: list[str] = []
     page.on("request", lambda request: requests.append(request.url))
@@ -148,12 +144,12 @@ def test_player_draws_the_arm_moving_as_kinematics_says(page, run, tmp_path):
     assert page.errors == []
     # Nothing but the file itself (and data: URLs) is ever requested.
     assert [u for u in requests if not u.startswith(("file://", "data:"))] == []
-    assert page.evaluate("viewer.animator.duration") == pytest.approx(HORIZON, abs=1e-9)
+    assert page.evaluate("viewer.animator.duration") == pytest.approx(horizon, abs=1e-9)
 
     robot = RobotModel.paper_arm()
-    times = (0.0, HORIZON)
+    times = (0.0, horizon)
     shots = [_show_time(page, t) for t in times]
-    assert page.evaluate("viewer.animator.time_scrubber.__max") == pytest.approx(HORIZON)
+    assert page.evaluate("viewer.animator.time_scrubber.__max") == pytest.approx(horizon)
     centroids = {}
     for t, image in zip(times, shots, strict=True):
         for name, rgb in (("link1", LINK1), ("link2", LINK2)):
@@ -168,6 +164,7 @@ def test_player_draws_the_arm_moving_as_kinematics_says(page, run, tmp_path):
         return {"link1": elbow / 2, "link2": (elbow + tip) / 2}
 
     start, end = midpoints(times[0]), midpoints(times[1])
+    compared = []
     for name in ("link1", "link2"):
         world = end[name] - start[name]  # metres, (x, y)
         moved = centroids[name, times[1]] - centroids[name, times[0]]
@@ -177,6 +174,10 @@ def test_player_draws_the_arm_moving_as_kinematics_says(page, run, tmp_path):
         assert np.linalg.norm(screen) > 10, f"{name} did not move on screen"
         cosine = screen @ world / np.linalg.norm(screen) / np.linalg.norm(world)
         assert cosine > 0.9, f"{name} moved {screen} px on screen, kinematics says {world} m"
+        compared.append(name)
+    # link2 moves about 0.1 m over the first second: its direction was judged
+    # (without this, the loop above could skip every link and check nothing)
+    assert "link2" in compared
     # link2 moves (mostly) up and to the right over the first second.
     assert end["link2"][0] > start["link2"][0]
     assert end["link2"][1] > start["link2"][1]
@@ -207,7 +208,7 @@ def test_live_server_on_loopback_only(page, run):
         )
         # The whole scene arrives, animation included; the arm is drawn.
         page.wait_for_function("viewer.animator.duration > 0.99", timeout=20_000)
-        assert page.evaluate("viewer.animator.duration") == pytest.approx(HORIZON, abs=1e-9)
+        assert page.evaluate("viewer.animator.duration") == pytest.approx(run.horizon, abs=1e-9)
         image = _show_time(page, 0.5)
         assert _mask(image, LINK2).sum() > MIN_PIXELS
         assert page.errors == []
@@ -221,9 +222,24 @@ def test_notebook_cell_plays_inline(page, run):
     page.wait_for_function("document.querySelector('iframe') !== null")
     frame = page.frames[1]  # the srcdoc iframe
     frame.wait_for_function("window.meshcatPlayerReady === true", timeout=20_000)
-    assert frame.evaluate("viewer.animator.duration") == pytest.approx(HORIZON, abs=1e-9)
+    assert frame.evaluate("viewer.animator.duration") == pytest.approx(run.horizon, abs=1e-9)
     frame.evaluate("viewer.animator.pause(); viewer.animator.seek(0.5)")
     _settle(frame)
     image = _pixels(page.screenshot())
     assert _mask(image[:500], LINK2).sum() > MIN_PIXELS
+    assert page.errors == []
+
+
+def test_format_1_result_plays(page, tmp_path):
+    """A result written by the old code (format 1) replays on its robot."""
+    old = SimulationResult.load(FORMAT1 / "paper_adaptive")
+    path = viewer.write_html(FORMAT1 / "paper_adaptive", tmp_path / "old.html", fps=20)
+    page.goto(path.as_uri())
+    page.wait_for_function("window.meshcatPlayerReady === true", timeout=20_000)
+    assert page.evaluate("viewer.animator.duration") == pytest.approx(old.horizon, abs=1e-9)
+    for t in (0.0, old.horizon):
+        image = _show_time(page, t)
+        for name, rgb in (("link1", LINK1), ("link2", LINK2)):
+            drawn = _mask(image, rgb).sum()
+            assert drawn > MIN_PIXELS, f"{name} is not drawn at t = {t} s ({drawn} px)"
     assert page.errors == []

@@ -1,44 +1,25 @@
-"""The meshcat playback (impedance.viewer) without a browser.
+"""The meshcat scene of a run (impedance.viewer.build_scene) without a browser.
 
-The scene tests run on the in-process recorder: no server process, no port.
-They read back what meshcat would be sent (the recorder keeps it, msgpack
-encoded, in meshcat's own scene tree) and compare it with the run. The last
-tests start the loopback live server (a child process) and check that it goes.
+The scene is built on the in-process recorder: no server process, no port.
+The tests read back what meshcat would be sent (the recorder keeps it, msgpack
+encoded, in meshcat's own scene tree) and compare it with the run.
 """
 
 from __future__ import annotations
 
 import math
-import os
-import re
-import time
 from pathlib import Path
 
 import numpy as np
 import psutil
 import pytest
-from processes import alive
+from result_factory import make_result
 
 import impedance.viewer as viewer
 from impedance import RobotModel
-from impedance.errors import InvalidInputError, OutputError
-from impedance.result import SimulationResult
-from impedance.scenario import load_scenario
-from impedance.simulate import simulate
+from impedance.results import SimulationResult
 
-HORIZON = 1.0
-FPS = 30.0
-
-
-@pytest.fixture(scope="module")
-def run() -> SimulationResult:
-    """The paper's scenario over 1 s (about 0.2 s to compute)."""
-    return simulate(load_scenario("paper").with_overrides({"simulation.horizon": HORIZON}))
-
-
-@pytest.fixture(scope="module")
-def scene(run) -> viewer.Scene:
-    return viewer.build_scene(run, fps=FPS)
+FORMAT1 = Path(__file__).resolve().parents[1] / "fixtures" / "format1"
 
 
 def _animation(scene: viewer.Scene) -> dict[str, dict]:
@@ -75,6 +56,7 @@ def _rotation_from_js_quaternion(xyzw: np.ndarray) -> np.ndarray:
 # ------------------------------------------------------------------- scene
 def test_scene_has_every_node(scene):
     paths = set(scene.window.paths())
+    assert set(scene.nodes) == set(viewer.NODE_NAMES)
     for name in ("wall", "path", "marker", "trace", "tip", "legend"):
         assert scene.nodes[name] in paths, name
     assert {f"{scene.nodes['force_arrow']}/shaft", f"{scene.nodes['force_arrow']}/head"} <= paths
@@ -82,6 +64,13 @@ def test_scene_has_every_node(scene):
     assert set(scene.arm_nodes) == {"base_0", "link1_0", "link1_1", "link2_0", "link2_1", "tip_0"}
     assert set(scene.arm_nodes.values()) <= paths
     assert all(p.startswith(scene.nodes["arm"] + "/visuals/") for p in scene.arm_nodes.values())
+
+
+def test_scene_draws_the_robot_the_result_records(run, scene):
+    assert run.robot is not None
+    assert scene.robot.spec.name == run.robot.name == "planar_2link.urdf"
+    assert scene.robot.task_axes == run.task_axes == ("x", "y")
+    assert scene.result is run
 
 
 def test_nodes_hold_the_expected_shapes(scene):
@@ -117,13 +106,12 @@ def test_no_process_and_no_port_without_live_viewing(run):
 def test_tip_follows_forward_kinematics(run, scene):
     robot = RobotModel.paper_arm()
     animation = _animation(scene)
-    horizon = run.t[-1] - run.t[0]
     for node in (scene.nodes["tip"], scene.arm_nodes["tip_0"]):
         frames, positions = animation[node]["tracks"][".position"]
-        assert len(frames) == round(horizon * FPS) + 1
+        assert len(frames) == round(run.horizon * scene.fps) + 1
         for k in (0, 1, 7, 16, len(frames) - 1):
             assert frames[k] == k  # key k is frame k: time k / fps
-            t = min(run.t[0] + k / FPS, run.t[-1])
+            t = min(run.t[0] + k / scene.fps, run.t[-1])
             expected = robot.forward_kinematics(_q_at(run, t))
             np.testing.assert_allclose(positions[k][:2], expected, rtol=0, atol=1e-9)
             assert abs(positions[k][2]) < 1e-12  # the arm's plane, z = 0
@@ -136,7 +124,7 @@ def test_link_orientation_follows_the_joints(run, scene):
     """link2's cylinder (axis pitched onto the link's x) lies along q1 + q2."""
     frames, quaternions = _animation(scene)[scene.arm_nodes["link2_0"]]["tracks"][".quaternion"]
     for k in (0, 12, len(frames) - 1):
-        q = _q_at(run, min(k / FPS, run.t[-1]))
+        q = _q_at(run, min(k / scene.fps, run.t[-1]))
         R = _rotation_from_js_quaternion(quaternions[k])
         along = R @ np.array([0.0, 0.0, 1.0])  # the URDF cylinder's axis is its local z
         angle = q[0] + q[1]
@@ -146,26 +134,30 @@ def test_link_orientation_follows_the_joints(run, scene):
 
 
 def test_animation_lasts_the_horizon(run, scene):
-    horizon = run.t[-1] - run.t[0]
+    horizon = run.horizon
     animation = _animation(scene)
     assert len(animation) >= len(scene.arm_nodes) + 5
     for path, clip in animation.items():
-        assert clip["fps"] == FPS, path
+        assert clip["fps"] == scene.fps, path
         for frames, _ in clip["tracks"].values():
             # three.js: a clip lasts its last key time / fps.
-            assert frames[-1] / clip["fps"] == pytest.approx(horizon, abs=0.5 / FPS), path
-    assert scene.n_frames / scene.fps == pytest.approx(horizon, abs=1.01 / FPS)
-    assert scene.duration == pytest.approx(horizon, abs=0.5 / FPS)
+            assert frames[-1] / clip["fps"] == pytest.approx(horizon, abs=0.5 / scene.fps), path
+    assert scene.n_frames / scene.fps == pytest.approx(horizon, abs=1.01 / scene.fps)
+    assert scene.duration == pytest.approx(horizon, abs=0.5 / scene.fps)
 
 
 @pytest.mark.parametrize("fps", [10.0, 24.0, 60.0])
 def test_frame_rate_sets_the_frames(run, fps):
     scene = viewer.build_scene(run, fps=fps)
-    horizon = run.t[-1] - run.t[0]
-    assert scene.n_frames == round(horizon * fps) + 1
+    assert scene.fps == fps
+    assert scene.n_frames == round(run.horizon * fps) + 1
     frames, _ = _animation(scene)[scene.nodes["marker"]]["tracks"][".position"]
     np.testing.assert_array_equal(frames, np.arange(scene.n_frames))
     np.testing.assert_allclose(scene.frame_times, np.arange(scene.n_frames) / fps, atol=1e-12)
+    for j in range(run.n_joints):
+        np.testing.assert_allclose(
+            scene.q_frames[:, j], np.interp(scene.frame_times, run.t, run.q[:, j]), atol=1e-12
+        )
 
 
 def test_marker_wall_and_arrow_follow_the_run(run, scene):
@@ -206,207 +198,46 @@ def test_force_scale_is_stated_in_the_scene(run, scene):
     assert legend["images"][0]["url"].startswith("data:image/png;base64,")
     assert "force arrow: 0.01 m per N" in scene.html()
     custom = viewer.build_scene(run, force_scale=0.02)
+    assert custom.force_scale == 0.02
     assert custom.legend == "force arrow: 0.02 m per N"
 
 
-def test_view_faces_the_task_plane_with_gravity_down(scene):
-    view = scene.view
-    np.testing.assert_allclose(view.right, [1, 0, 0], atol=1e-12)
-    np.testing.assert_allclose(view.up, [0, 1, 0], atol=1e-12)
-    np.testing.assert_allclose(view.normal, [0, 0, 1], atol=1e-12)
-    # /meshcat is placed so world x -> viewer x (screen right), world y -> viewer z
-    # (meshcat's camera up), world z -> viewer -y (towards the camera on the -y axis).
-    T = np.array(scene.window.decoded("/meshcat")["transform"]["matrix"]).reshape(4, 4).T
-    np.testing.assert_allclose(T[:3, :3], [[1, 0, 0], [0, 0, -1], [0, 1, 0]], atol=1e-12)
-    camera = scene.window.decoded("/Cameras/default/rotated/<object>")["properties"]
-    values = {p["property"]: p["value"] for p in camera}
-    assert values["position"][:2] == [0.0, 0.0]
-    assert values["position"][2] == view.distance > 0
+def test_caption_names_the_run(run, scene):
+    window = scene.window
+    assert window.title == "impedance: paper"
+    assert window.caption.startswith(f"paper: {run.horizon:g} s at 30 fps\n")
+    assert "force arrow: 0.01 m per N" in window.caption
 
 
-def test_view_of_other_planes():
-    right, up, normal = viewer.view_frame(("y", "z"), np.array([0.0, 0.0, -9.81]))
-    np.testing.assert_allclose([right, up, normal], [[0, 1, 0], [0, 0, 1], [1, 0, 0]], atol=1e-12)
-    # No gravity in the plane: the second task axis is up.
-    right, up, _ = viewer.view_frame(("x", "y"), np.array([0.0, 0.0, -9.81]))
-    np.testing.assert_allclose([right, up], [[1, 0, 0], [0, 1, 0]], atol=1e-12)
-    right, up, normal = viewer.view_frame(("x", "y", "z"), np.array([0.0, 0.0, -9.81]))
-    np.testing.assert_allclose([right, up, normal], [[1, 0, 0], [0, 0, 1], [0, -1, 0]], atol=1e-12)
+# ------------------------------------------------------ other results drawn
+@pytest.mark.parametrize("folder", ["paper_adaptive", "paper_classical"])
+def test_a_format_1_result_is_drawn(folder):
+    """Results written by the old code carry no RobotSpec; the migration makes
+    one from their scenario's robot table, so they still replay."""
+    old = SimulationResult.load(FORMAT1 / folder)
+    scene = viewer.build_scene(FORMAT1 / folder, fps=20)
+    assert scene.robot.spec.name == "planar_2link.urdf"
+    assert scene.n_frames == round(old.horizon * 20) + 1
+    np.testing.assert_allclose(scene.q_frames[0], old.q[0], atol=1e-12)
+    frames, positions = _animation(scene)[scene.nodes["tip"]]["tracks"][".position"]
+    robot = RobotModel.paper_arm()
+    k = len(frames) - 1
+    np.testing.assert_allclose(positions[k][:2], robot.forward_kinematics(old.q[-1]), atol=1e-9)
+    # The wall comes from the migrated environment: along the paper's line x - y + 0.25 = 0.
+    _, wall_q = _animation(scene)[scene.nodes["wall"]]["tracks"][".quaternion"]
+    along = _rotation_from_js_quaternion(wall_q[0])[:, 0]
+    np.testing.assert_allclose(np.abs(along), [math.sqrt(0.5), math.sqrt(0.5), 0.0], atol=1e-9)
+    assert "<!DOCTYPE html>" in scene.html()
 
 
-def test_wall_direction_rules():
-    view = (np.array([1.0, 0, 0]), np.array([0, 1.0, 0]), np.array([0, 0, 1.0]))
-
-    def embed(v):
-        return np.r_[np.asarray(v, dtype=float), 0.0]
-
-    def scenario(amplitude, stiffness):
-        return {
-            "robot": {"task_axes": ["x", "y"]},
-            "environment": {"stiffness": stiffness, "rest": {"amplitude": amplitude}},
-        }
-
-    d = viewer.wall_direction(scenario([-0.1, -0.1], 150.0), embed, view)
-    np.testing.assert_allclose(np.abs(d), [math.sqrt(0.5), math.sqrt(0.5), 0], atol=1e-12)
-    # A still constraint: across the stiffest direction (here y), i.e. along x.
-    d = viewer.wall_direction(scenario([0.0, 0.0], [10.0, 1000.0]), embed, view)
-    np.testing.assert_allclose(np.abs(d), [1, 0, 0], atol=1e-12)
-    d = viewer.wall_direction(scenario([0.0, 0.0], [1000.0, 10.0]), embed, view)
-    np.testing.assert_allclose(np.abs(d), [0, 1, 0], atol=1e-12)
-    # Isotropic and still: screen right.
-    d = viewer.wall_direction(scenario([0.0, 0.0], 150.0), embed, view)
-    np.testing.assert_allclose(d, [1, 0, 0], atol=1e-12)
-
-
-# -------------------------------------------------------------------- HTML
-_ANY_URL = re.compile(r"(?i)\b(?:https?|ftp)://")
-_CDN_NAMES = re.compile(r"(?i)\bcdn[a-z0-9-]*\.|jsdelivr\.|unpkg\.|googleapis\.|cloudflare\.")
-
-
-def test_html_player_is_self_contained(run, tmp_path):
-    path = viewer.write_html(run, tmp_path / "player" / "playback.html")
-    assert path == tmp_path / "player" / "playback.html"
-    page = path.read_text(encoding="utf-8")
-    assert page.startswith("<!DOCTYPE html>")
-    assert page.rstrip().endswith("</html>")
-    assert "MeshCat.Viewer" in page
-    assert "meshcatPlayerReady" in page
-    assert _ANY_URL.search(page) is None, _ANY_URL.search(page)
-    assert _CDN_NAMES.search(page) is None
-    # Nothing is loaded from elsewhere: no external scripts, styles or frames.
-    assert re.search(r"(?i)<(script|link|iframe|img)\b[^>]*\b(src|href)\s*=", page) is None
-    assert "fetch(" not in page.split("var viewer = new MeshCat.Viewer", 1)[1]
-    assert os.listdir(path.parent) == ["playback.html"]  # written atomically, no temp left
-
-
-def test_html_from_a_result_folder(run, tmp_path):
-    folder = run.save(tmp_path / "run")
-    first = viewer.write_html(folder, tmp_path / "a.html", fps=10)
-    page = first.read_text()
-    assert len(page) > 500_000
-    # the folder and the file in it are the same run: the same page, which overwrites
-    # (pages differ only in meshcat's random object ids, which have a fixed length)
-    second = viewer.write_html(folder / "result.npz", first, fps=10)
-    assert len(second.read_text()) == len(page)
-    from_file = viewer.build_scene(folder / "result.npz", fps=10)
-    np.testing.assert_array_equal(from_file.q_frames, viewer.build_scene(run, fps=10).q_frames)
-
-
-def test_urls_never_reach_the_page():
-    page = viewer.player_html([], title="see https://example.org", caption="http://x.y/z")
-    assert _ANY_URL.search(page) is None
-    assert "&lt;link removed&gt;" in page
-    with pytest.raises(OutputError, match="absolute URL"):
-        viewer.check_self_contained('<script src="https://cdn.example.com/three.js"></script>')
-    with pytest.raises(OutputError, match="CDN"):
-        viewer.check_self_contained('<script src="//cdn.jsdelivr.net/x.js"></script>')
-    with pytest.raises(OutputError, match="scene command"):
-        viewer.player_html([b"\x81\xa3url\xb0http://evil.org/"])
-
-
-def test_show_embeds_the_player(run):
-    cell = viewer.show(run, fps=10, height=300)
-    markup = cell.data
-    assert markup.startswith('<div style="height: 300px;')
-    assert 'srcdoc="&lt;!DOCTYPE html&gt;' in markup
-    inner = markup.split('srcdoc="', 1)[1].split('" style=', 1)[0]
-    assert '"' not in inner
-    assert "<" not in inner
-    assert _ANY_URL.search(markup) is None
-
-
-# ---------------------------------------------------------------- bad input
-def test_folder_without_a_result(tmp_path):
-    with pytest.raises(OutputError, match=r"meta\.json is missing"):
-        viewer.build_scene(tmp_path)
-    (tmp_path / "meta.json").write_text("{}")
-    with pytest.raises(OutputError, match=r"result\.npz is missing"):
-        viewer.write_html(tmp_path, tmp_path / "x.html")
-    with pytest.raises(OutputError, match="no such folder"):
-        viewer.show(tmp_path / "nowhere")
-    assert not (tmp_path / "x.html").exists()
-
-
-@pytest.mark.parametrize("fps", [0, -30.0, math.nan, math.inf, "30", True, None, 1e6])
-def test_bad_fps(run, tmp_path, fps):
-    for call in (
-        lambda: viewer.build_scene(run, fps=fps),
-        lambda: viewer.write_html(run, tmp_path / "x.html", fps=fps),
-        lambda: viewer.show(run, fps=fps),
-        lambda: viewer.play_live(run, fps=fps, duration=0),  # fails before any server starts
-    ):
-        with pytest.raises(InvalidInputError, match="fps"):
-            call()
-    assert not (tmp_path / "x.html").exists()
-
-
-def test_other_bad_input(run, tmp_path):
-    with pytest.raises(InvalidInputError, match="SimulationResult or the folder"):
-        viewer.build_scene(42)
-    with pytest.raises(OutputError, match="is a folder"):
-        viewer.write_html(run, tmp_path)
-    with pytest.raises(InvalidInputError, match="height"):
-        viewer.show(run, height=0)
-    with pytest.raises(InvalidInputError, match="force_scale"):
-        viewer.build_scene(run, force_scale=-1.0)
-    with pytest.raises(InvalidInputError, match="duration"):
-        viewer.play_live(run, duration=-1)
-    with pytest.raises(InvalidInputError, match="port"):
-        viewer.play_live(run, port="8000", duration=0)
-    anonymous = SimulationResult(**run.arrays(), scenario={"name": "custom"})
-    with pytest.raises(InvalidInputError, match=r"robot\.urdf"):
-        viewer.build_scene(anonymous)
-
-
-# ------------------------------------------------------------- live server
-def test_live_server_stops_on_ctrl_c():
-    with pytest.raises(KeyboardInterrupt), viewer.live_server() as (vis, url):  # noqa: PT012
-        pid = vis.window.process.pid
-        assert url.startswith("http://127.0.0.1:")
-        assert url.endswith("/static/")
-        assert alive(pid)
-        raise KeyboardInterrupt
-    assert not alive(pid)
-
-
-def test_play_live_prints_the_url_and_leaves_nothing(run, capsys, monkeypatch):
-    started = []
-    real_popen = viewer._live.subprocess.Popen
-
-    def recording_popen(*args, **kwargs):
-        proc = real_popen(*args, **kwargs)
-        started.append(proc)
-        return proc
-
-    monkeypatch.setattr(viewer._live.subprocess, "Popen", recording_popen)
-    t0 = time.monotonic()
-    viewer.play_live(run, duration=0.3)
-    assert time.monotonic() - t0 < 20
-    out = capsys.readouterr().out
-    assert re.search(r"meshcat viewer: http://127\.0\.0\.1:\d+/static/", out)
-    assert len(started) == 1
-    assert started[0].returncode is not None
-    assert not alive(started[0].pid)
-
-    # Ctrl-C while serving: play_live returns, the server is gone.
-    def interrupt(_seconds):
-        raise KeyboardInterrupt
-
-    monkeypatch.setattr(viewer, "_pause", interrupt)
-    viewer.play_live(run)  # duration None: until Ctrl-C
-    assert len(started) == 2
-    assert not alive(started[1].pid)
-    assert "stopped" in capsys.readouterr().err
-
-
-def test_busy_port_is_reported():
-    with viewer.live_server() as (_, url):
-        port = int(url.rsplit(":", 1)[1].split("/")[0])
-        with pytest.raises(OutputError, match=f"127.0.0.1:{port}"), viewer.live_server(port):
-            pass  # pragma: no cover - the server cannot start
-
-
-def test_result_path_types(run, tmp_path):
-    folder = run.save(tmp_path / "r")
-    assert viewer.build_scene(str(folder), fps=5).n_frames == 6
-    assert viewer.build_scene(Path(folder), fps=5).result.n_samples == run.n_samples
+def test_a_synthetic_result_on_a_real_robot_is_drawn():
+    """A result the simulator did not make, with a RobotSpec that loads."""
+    res = make_result(n_samples=30)
+    scene = viewer.build_scene(res, fps=5)
+    assert scene.n_frames == round(res.horizon * 5) + 1
+    assert scene.robot.nq == 2
+    # the synthetic environment has no rest amplitude; its stiffness is isotropic:
+    # the wall is drawn along screen right
+    _, wall_q = _animation(scene)[scene.nodes["wall"]]["tracks"][".quaternion"]
+    along = _rotation_from_js_quaternion(wall_q[0])[:, 0]
+    np.testing.assert_allclose(along, scene.view.right, atol=1e-9)

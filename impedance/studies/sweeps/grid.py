@@ -12,6 +12,17 @@ from ...scenario.scenario import parse_value
 __all__ = ["parse_grid"]
 
 
+def _finite(value: Any) -> bool:
+    """False when ``value`` is, or holds (in nested lists and tables), nan or inf."""
+    if isinstance(value, float):
+        return math.isfinite(value)
+    if isinstance(value, list):
+        return all(_finite(v) for v in value)
+    if isinstance(value, dict):
+        return all(_finite(v) for v in value.values())
+    return True
+
+
 def _split_values(text: str) -> list[str]:
     """Split ``text`` at the commas outside brackets and quotes: ``1,[2, 3],"a,b"``
     gives ``["1", "[2, 3]", '"a,b"']``."""
@@ -56,8 +67,10 @@ def parse_grid(items: Sequence[str]) -> dict[str, list[Any]]:
         if not all(values):
             raise ScenarioError(f"--grid {item!r}: empty value (two commas in a row?)")
         parsed = [parse_value(v) for v in values]
-        bad = [v for v in parsed if isinstance(v, float) and not math.isfinite(v)]
+        bad = [v for v in parsed if not _finite(v)]
         if bad:
-            raise ScenarioError(f"--grid {key}: values must be finite numbers, got {bad[0]}")
+            raise ScenarioError(
+                f"--grid {key}: values must be finite numbers, got {bad[0]!r} (nan or inf)"
+            )
         grid[key] = parsed
     return grid

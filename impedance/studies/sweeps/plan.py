@@ -23,6 +23,7 @@ SEEDED_KEYS = ("sensor.seed", "disturbance.seed")
 
 
 def canonical(value: Any) -> str:
+    """``value`` as canonical JSON (sorted keys, no spaces, finite numbers only)."""
     return json.dumps(value, sort_keys=True, separators=(",", ":"), allow_nan=False)
 
 
@@ -56,7 +57,9 @@ class SweepPlan:
 
 
 def _describe_point(point: Mapping[str, Any]) -> str:
-    return ", ".join(f"{k}={canonical(v)}" for k, v in point.items()) or "(base scenario)"
+    """The grid point in words, for messages: its values may not be valid yet."""
+    text = (f"{k}={json.dumps(v, sort_keys=True, default=repr)}" for k, v in point.items())
+    return ", ".join(text) or "(base scenario)"
 
 
 def plan_sweep(

@@ -1,0 +1,124 @@
+"""Several runs overlaid (impedance.plotting.overlay): what each panel draws."""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import numpy as np
+import pytest
+from result_factory import make_result
+
+from impedance import plotting
+from impedance.errors import InvalidInputError
+
+
+@pytest.fixture(scope="module")
+def runs():
+    return {
+        "adaptive": make_result(n_samples=40, seed=1),
+        "classical": make_result(n_samples=50, seed=2, controller="classical"),
+    }
+
+
+def run_lines(ax, runs):
+    """The lines of the runs (labelled by name), in order."""
+    return [line for line in ax.get_lines() if line.get_label() in runs]
+
+
+def test_kinds_and_titles(runs):
+    figs = plotting.overlay_figures(runs)
+    assert tuple(figs) == plotting.OVERLAY_KINDS == ("position", "error", "force", "torque")
+    assert figs["position"].get_suptitle() == "synthetic: position"
+    assert figs["torque"].get_suptitle() == "synthetic: joint torques"
+    for fig in figs.values():
+        assert fig.axes[-1].get_xlabel() == "t [s]"
+
+
+def test_position_panels(runs):
+    fig = plotting.overlay_figures(runs)["position"]
+    assert [ax.get_ylabel() for ax in fig.axes] == ["x [m]", "y [m]"]
+    first = runs["adaptive"]
+    for i, ax in enumerate(fig.axes):
+        lines = run_lines(ax, runs)
+        assert [line.get_label() for line in lines] == ["adaptive", "classical"]
+        for line, run in zip(lines, runs.values(), strict=True):
+            np.testing.assert_array_equal(line.get_xdata(), run.t)
+            np.testing.assert_array_equal(line.get_ydata(), run.r[:, i])
+        (desired,) = [line for line in ax.get_lines() if line.get_label() == "desired"]
+        np.testing.assert_array_equal(desired.get_ydata(), first.r_d[:, i])
+        assert desired.get_linestyle() == "--"
+
+
+def test_error_panel_is_log_with_the_band(runs):
+    (ax,) = plotting.overlay_figures(runs)["error"].axes
+    assert ax.get_yscale() == "log"
+    for line, run in zip(run_lines(ax, runs), runs.values(), strict=True):
+        np.testing.assert_array_equal(line.get_ydata(), np.linalg.norm(run.e, axis=1))
+    (band,) = [line for line in ax.get_lines() if "band" in line.get_label()]
+    assert band.get_ydata()[0] == plotting.BAND
+    assert band.get_label() == "1 mm band"
+
+
+def test_force_along_the_normal_and_the_tangent(runs):
+    normal = np.array([3.0, -4.0])  # normalised by the figure
+    n = normal / 5.0
+    tangent = np.array([-n[1], n[0]])
+    fig = plotting.overlay_figures(runs, normal)["force"]
+    assert [ax.get_ylabel() for ax in fig.axes] == [r"$n^T f$ [N]", r"$t^T f$ [N]"]
+    first = runs["adaptive"]
+    for ax, direction in zip(fig.axes, (n, tangent), strict=True):
+        for line, run in zip(run_lines(ax, runs), runs.values(), strict=True):
+            np.testing.assert_allclose(line.get_ydata(), run.f @ direction, rtol=1e-15)
+        (desired,) = [line for line in ax.get_lines() if line.get_label() == "desired"]
+        np.testing.assert_allclose(desired.get_ydata(), first.f_d @ direction, rtol=1e-15)
+
+
+def test_force_per_axis_without_a_normal(runs):
+    fig = plotting.overlay_figures(runs)["force"]
+    assert [ax.get_ylabel() for ax in fig.axes] == ["$f_{x}$ [N]", "$f_{y}$ [N]"]
+    for i, ax in enumerate(fig.axes):
+        for line, run in zip(run_lines(ax, runs), runs.values(), strict=True):
+            np.testing.assert_array_equal(line.get_ydata(), run.f[:, i])
+    three = {"a": make_result(n_samples=20, n=3, m=3)}
+    # a normal of a 3-D task is not split into normal and tangent
+    fig = plotting.overlay_figures(three, np.array([1.0, 0.0, 0.0]))["force"]
+    assert len(fig.axes) == 3
+
+
+def test_torque_panels(runs):
+    fig = plotting.overlay_figures(runs)["torque"]
+    assert len(fig.axes) == 2
+    for j, ax in enumerate(fig.axes):
+        assert ax.get_ylabel() == rf"$\tau_{j + 1}$ [N m]"
+        assert [line.get_label() for line in ax.get_lines()] == ["adaptive", "classical"]
+        for line, run in zip(ax.get_lines(), runs.values(), strict=True):
+            np.testing.assert_array_equal(line.get_ydata(), run.tau[:, j])
+
+
+def test_incomplete_runs_are_labelled():
+    runs = {"done": make_result(n_samples=20), "cut": make_result(n_samples=20, complete=False)}
+    ax = plotting.overlay_figures(runs)["torque"].axes[0]
+    assert [line.get_label() for line in ax.get_lines()] == ["done", "cut (incomplete)"]
+
+
+def test_overlay_of_nothing_or_not_runs():
+    with pytest.raises(InvalidInputError, match="overlay_figures: no runs"):
+        plotting.overlay_figures({})
+    with pytest.raises(InvalidInputError, match="overlay: no runs"):
+        plotting.overlay({}, "t", [])
+    with pytest.raises(InvalidInputError, match="overlay: run 'x'"):
+        plotting.overlay({"x": 42}, "t", [("y", lambda run: run.t, None)])
+    with pytest.raises(InvalidInputError, match="overlay_figures: expected a SimulationResult"):
+        plotting.overlay_figures({"x": "not a run"})
+
+
+def test_overlay_panels_and_log():
+    runs = {"a": make_result(n_samples=20)}
+    fig = plotting.overlay(runs, "T", [("one", lambda r: r.t + 1.0, None)], log=True)
+    (ax,) = fig.axes
+    assert fig.get_suptitle() == "T"
+    assert ax.get_yscale() == "log"
+    assert ax.get_ylabel() == "one"
+    np.testing.assert_array_equal(ax.get_lines()[0].get_ydata(), runs["a"].t + 1.0)

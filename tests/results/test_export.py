@@ -1,0 +1,154 @@
+"""A run as CSV (SimulationResult.to_csv, impedance.results.export): the
+columns, their order and names, exact values, atomic writing."""
+
+from __future__ import annotations
+
+import errno
+import os
+
+import numpy as np
+import pytest
+from result_factory import make_arrays, make_result
+
+from impedance.errors import OutputError
+from impedance.results.export import csv_columns
+from impedance.results.fields import CONTROLLER_STATE
+from impedance.signals import SignalSpec
+
+
+def listing(directory):
+    return sorted(p.name for p in directory.iterdir())
+
+
+def read_csv(path):
+    lines = path.read_text().splitlines()
+    header = lines[0].split(",")
+    table = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    return header, lines, table
+
+
+def test_csv_header_rows_and_values(tmp_path):
+    A = np.array(make_arrays(n_samples=25)["A_hat"])
+    A[:, 0, 1] = np.linspace(-1.0, 1.0, 25)  # makes A not symmetric: order matters
+    res = make_result(n_samples=25, n=3, A_hat=A)
+    path = res.to_csv(tmp_path / "out" / "run.csv")
+    assert path == tmp_path / "out" / "run.csv"
+    header, lines, table = read_csv(path)
+    assert header[:8] == ["t", "q_1", "q_2", "q_3", "dq_1", "dq_2", "dq_3", "tau_1"]
+    assert "r_x" in header
+    assert "r_y" in header
+    assert "f_dist_y" in header
+    # the plant's fields, then the diagnostics (u0 first), then the controller state
+    assert header[header.index("de_y") + 1 : header.index("de_y") + 3] == ["u0_x", "u0_y"]
+    k = res.controller_state.shape[1]
+    assert k == 14
+    assert header[-k:] == [f"state_{j}" for j in range(1, k + 1)]
+    assert [h for h in header if h.startswith("A_hat")] == [
+        "A_hat_x_x",
+        "A_hat_x_y",
+        "A_hat_y_x",
+        "A_hat_y_y",
+    ]
+    # t; 3 joint fields of 3; 10 task fields and 5 task diagnostics of 2; 2 matrices; the state
+    assert len(header) == 1 + 3 * 3 + 15 * 2 + 2 * 4 + k
+    assert len(header) == len(set(header))
+    assert header == res.csv_columns()
+    assert len(lines) == 1 + 25
+    assert table.shape == (25, len(header))
+    col = {name: table[:, i] for i, name in enumerate(header)}
+    np.testing.assert_array_equal(col["t"], res.t)
+    np.testing.assert_array_equal(col["q_3"], res.q[:, 2])
+    np.testing.assert_array_equal(col["r_y"], res.r[:, 1])
+    np.testing.assert_array_equal(col["A_hat_x_y"], res.A_hat[:, 0, 1])
+    np.testing.assert_array_equal(col["A_hat_y_x"], res.A_hat[:, 1, 0])
+    np.testing.assert_array_equal(col["B_hat_y_y"], res.B_hat[:, 1, 1])
+    np.testing.assert_array_equal(col["u0_y"], res.u0[:, 1])
+    np.testing.assert_array_equal(col["state_3"], res.controller_state[:, 2])
+    assert listing(path.parent) == ["run.csv"]
+
+
+def test_csv_values_read_back_exactly(tmp_path):
+    """17 significant digits: every float64 reads back to the same bits."""
+    t = np.linspace(0.0, 10.0, 30)
+    q = np.column_stack([np.pi * t / 3.0 + 1e-17, np.nextafter(t, 1.0)])
+    res = make_result(n_samples=30, t=t, q=q)
+    header, _, table = read_csv(res.to_csv(tmp_path / "run.csv"))
+    np.testing.assert_array_equal(table[:, header.index("q_1")], q[:, 0])
+    np.testing.assert_array_equal(table[:, header.index("q_2")], q[:, 1])
+    np.testing.assert_array_equal(table[:, header.index("de_x")], res.de[:, 0])
+
+
+@pytest.mark.parametrize(
+    ("controller", "diagnostics", "state"),
+    [("classical", ["u0_x", "u0_y", "c_x", "c_y"], 0), ("force-tracking", ["z_x", "z_y"], 2)],
+)
+def test_csv_of_the_baselines(tmp_path, controller, diagnostics, state):
+    res = make_result(n_samples=10, controller=controller)
+    header, _, table = read_csv(res.to_csv(tmp_path / "run.csv"))
+    assert set(diagnostics) <= set(header)
+    assert not [h for h in header if h.startswith(("A_hat", "varpi", "e_m"))]
+    states = [h for h in header if h.startswith("state_")]
+    assert states == [f"state_{j + 1}" for j in range(state)]
+    np.testing.assert_array_equal(table[:, header.index("c_y")], res.c[:, 1])
+    if controller == "force-tracking":
+        np.testing.assert_array_equal(table[:, header.index("z_x")], res.z[:, 0])
+        np.testing.assert_array_equal(table[:, header.index("state_2")], res.controller_state[:, 1])
+
+
+def test_csv_numbers_task_axes_without_a_robot(tmp_path):
+    res = make_result(n_samples=5, robot=None)
+    header = res.to_csv(tmp_path / "run.csv").read_text().splitlines()[0].split(",")
+    assert "r_1" in header
+    assert "A_hat_1_2" in header
+    assert "r_x" not in header
+
+
+def test_csv_replaces_an_existing_file(tmp_path):
+    path = tmp_path / "run.csv"
+    path.write_text("old")
+    make_result(n_samples=5).to_csv(path)
+    assert path.read_text().startswith("t,q_1,")
+    assert listing(tmp_path) == ["run.csv"]
+
+
+def test_csv_under_a_regular_file_is_an_output_error(tmp_path):
+    afile = tmp_path / "afile"
+    afile.write_text("x")
+    with pytest.raises(OutputError, match="afile"):
+        make_result(n_samples=5).to_csv(afile / "sub" / "run.csv")
+
+
+def test_csv_write_failure_leaves_no_temporary_file(tmp_path, monkeypatch):
+    def fail(*args, **kwargs):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    monkeypatch.setattr(np, "savetxt", fail)
+    with pytest.raises(OutputError, match="No space left"):
+        make_result(n_samples=5).to_csv(tmp_path / "run.csv")
+    assert listing(tmp_path) == []
+
+
+def test_csv_columns_of_every_kind():
+    signals = [
+        ("t", SignalSpec("s", "time", "time"), 0),
+        ("energy", SignalSpec("J", "energy", "scalar"), 0),
+        ("q", SignalSpec("rad", "q", "joint"), 0),
+        ("r", SignalSpec("m", "r", "task"), 0),
+        ("K", SignalSpec("N/m", "K", "task_matrix"), 0),
+        ("state", CONTROLLER_STATE, 3),
+    ]
+    assert csv_columns(signals, ("y", "z"), 2) == [
+        "t",
+        "energy",
+        "q_1",
+        "q_2",
+        "r_y",
+        "r_z",
+        "K_y_y",
+        "K_y_z",
+        "K_z_y",
+        "K_z_z",
+        "state_1",
+        "state_2",
+        "state_3",
+    ]
