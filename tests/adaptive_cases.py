@@ -119,6 +119,13 @@ def random_reference(rng: np.random.Generator, r: np.ndarray) -> TrajectoryPoint
     )
 
 
+def normal_reference(
+    rng: np.random.Generator, lead: tuple[int, ...] = (), m: int = 2
+) -> TrajectoryPoint:
+    """A reference with standard-normal position, velocity and acceleration."""
+    return TrajectoryPoint(*(rng.normal(size=(*lead, m)) for _ in range(3)))
+
+
 def task_acceleration(plant: RobotModel, q, dq, ddq) -> np.ndarray:
     """``ddr = J ddq + dJ dq`` from the plant's own terms."""
     terms = plant.terms(q, dq)

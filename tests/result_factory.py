@@ -31,6 +31,7 @@ bundled ``planar_2link.urdf``) with the first ``m`` of the axes ``x, y, z``
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Any
 
 import numpy as np
@@ -197,3 +198,16 @@ def make_result(
     if "diagnostics" in kwargs:
         diagnostics = kwargs.pop("diagnostics")
     return SimulationResult(**kwargs, diagnostics=diagnostics)
+
+
+def truncated(result: SimulationResult, k: int) -> SimulationResult:
+    """The first ``k`` samples of ``result`` (every array, diagnostics and state),
+    marked incomplete: what a run that stopped early looks like."""
+    return dataclasses.replace(
+        result,
+        **{name: arr[:k] for name, arr in result.arrays().items()},
+        diagnostics={n: (a[:k], result.diagnostics.spec(n)) for n, a in result.diagnostics.items()},
+        controller_state=result.controller_state[:k],
+        complete=False,
+        message="stopped at t_fail",
+    )

@@ -11,13 +11,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from adaptive_cases import normal_reference, random_spd
 
 from impedance.control.baselines.classical import (
     ClassicalImpedanceController,
     ImpedanceLawOutput,
 )
 from impedance.errors import GainsError
-from impedance.model.trajectory import TrajectoryPoint
 from impedance.scenario import load_scenario, simulate
 
 K_E = 150.0  # [N/m], the paper's K_e = 150 I
@@ -61,23 +61,12 @@ def test_classical_steady_state_error_matches_eqs_4_and_5(classical_paper):
 # --------------------------------------------------------------------------- the law
 
 
-def _reference(rng, lead=()):
-    return TrajectoryPoint(
-        rng.normal(size=(*lead, 2)), rng.normal(size=(*lead, 2)), rng.normal(size=(*lead, 2))
-    )
-
-
-def _spd(rng) -> np.ndarray:
-    a = rng.normal(size=(2, 2))
-    return a @ a.T + 2.0 * np.eye(2)
-
-
 def test_classical_law_is_eq_4_solved_for_the_acceleration(paper_arm, rng):
     """``u_0 = ddr_d + M_m^-1 (D_m de + K_m e - (f_d - f))``, with full matrices."""
-    M_m, D_m, K_m = _spd(rng), _spd(rng), _spd(rng)
+    M_m, D_m, K_m = random_spd(rng, 2, 2.0), random_spd(rng, 2, 2.0), random_spd(rng, 2, 2.0)
     f_d = rng.normal(size=2)
     law = ClassicalImpedanceController(paper_arm, M_m, D_m, K_m, f_d=f_d)
-    ref = _reference(rng)
+    ref = normal_reference(rng)
     r, dr, f = rng.normal(size=2), rng.normal(size=2), rng.normal(size=2)
     out = law.law(ref, r, dr, f, law.initial_state(np.zeros(2), np.zeros(2)))
     e, de = ref.p - r, ref.v - dr
@@ -110,10 +99,10 @@ def test_classical_law_output(paper_arm, rng):
     """ImpedanceLawOutput(u0, e, de, c, dstate): c is M_m^-1 (f_d - f), and
     u0 = ddr_d + A de + B e - c with A = M_m^-1 D_m, B = M_m^-1 K_m."""
     assert ImpedanceLawOutput._fields == ("u0", "e", "de", "c", "dstate")
-    M_m, D_m, K_m = _spd(rng), _spd(rng), _spd(rng)
+    M_m, D_m, K_m = random_spd(rng, 2, 2.0), random_spd(rng, 2, 2.0), random_spd(rng, 2, 2.0)
     f_d = rng.normal(size=2)
     law = ClassicalImpedanceController(paper_arm, M_m, D_m, K_m, f_d=f_d)
-    ref = _reference(rng)
+    ref = normal_reference(rng)
     r, dr, f = rng.normal(size=2), rng.normal(size=2), rng.normal(size=2)
     out = law.law(ref, r, dr, f, np.zeros(0))
     assert isinstance(out, ImpedanceLawOutput)

@@ -12,13 +12,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from adaptive_cases import normal_reference, random_spd
 
 from impedance.control.baselines.force_tracking import (
     ForceTrackingImpedanceController,
     ForceTrackingLawOutput,
 )
 from impedance.errors import GainsError
-from impedance.model.trajectory import TrajectoryPoint
 from impedance.scenario import load_scenario, simulate
 
 K_E = 150.0  # [N/m], the paper's K_e = 150 I
@@ -95,26 +95,15 @@ def test_force_tracking_steady_state_split_along_normal_and_tangent(request, fix
 # --------------------------------------------------------------------------- the law
 
 
-def _reference(rng, lead=()):
-    return TrajectoryPoint(
-        rng.normal(size=(*lead, 2)), rng.normal(size=(*lead, 2)), rng.normal(size=(*lead, 2))
-    )
-
-
-def _spd(rng) -> np.ndarray:
-    a = rng.normal(size=(2, 2))
-    return a @ a.T + 2.0 * np.eye(2)
-
-
 def test_force_tracking_law_replaces_normal_stiffness_by_force_integral(paper_arm, rng):
     """``M_m dde + D_m de + K_m T e = (f_d - f) + K_I N z`` and ``dz = f_d - f``."""
-    M_m, D_m, K_m = _spd(rng), _spd(rng), _spd(rng)
+    M_m, D_m, K_m = random_spd(rng, 2, 2.0), random_spd(rng, 2, 2.0), random_spd(rng, 2, 2.0)
     f_d, normal = rng.normal(size=2), rng.normal(size=2)
     n = normal / np.linalg.norm(normal)
     law = ForceTrackingImpedanceController(
         paper_arm, M_m, D_m, K_m, f_d=f_d, K_I=3.0, normal=normal
     )
-    ref = _reference(rng)
+    ref = normal_reference(rng)
     r, dr, f, z = (rng.normal(size=2) for _ in range(4))
     out = law.law(ref, r, dr, f, z)
     e, de = ref.p - r, ref.v - dr
@@ -155,7 +144,7 @@ def test_force_tracking_law_output(paper_arm, rng):
     assert ForceTrackingLawOutput._fields == ("u0", "e", "de", "c", "z", "dstate")
     law = ForceTrackingImpedanceController(paper_arm, f_d=[1.0, 2.0], K_I=3.0, normal=[0.0, 2.0])
     np.testing.assert_array_equal(law.normal, [0.0, 1.0])  # normalised
-    ref = _reference(rng)
+    ref = normal_reference(rng)
     r, dr, f, z = (rng.normal(size=2) for _ in range(4))
     out = law.law(ref, r, dr, f, z)
     assert isinstance(out, ForceTrackingLawOutput)

@@ -14,7 +14,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 from matplotlib.figure import Figure
-from result_factory import make_arrays, make_result
+from result_factory import make_arrays, make_result, truncated
 
 from impedance import plotting
 from impedance.errors import InvalidInputError
@@ -30,16 +30,6 @@ def result():
     A = np.array(make_arrays(n_samples=60)["A_hat"])
     A[:, 0, 1] += np.linspace(0.0, 3.0, 60)
     return make_result(n_samples=60, A_hat=A)
-
-
-def shortened(result: SimulationResult, k: int) -> SimulationResult:
-    return dataclasses.replace(
-        result,
-        **{name: arr[:k] for name, arr in result.arrays().items()},
-        diagnostics={n: (a[:k], result.diagnostics.spec(n)) for n, a in result.diagnostics.items()},
-        controller_state=result.controller_state[:k],
-        complete=False,
-    )
 
 
 def lines_by_label(ax):
@@ -202,7 +192,7 @@ def test_error_figure_all_zero_stays_linear():
 
 
 def test_incomplete_run_is_marked_in_titles(result):
-    partial = shortened(result, 10)
+    partial = truncated(result, 10)
     assert "incomplete" in plotting.torque_figure(partial).get_suptitle()
     assert "incomplete" not in plotting.torque_figure(result).get_suptitle()
 

@@ -18,28 +18,15 @@ import math
 
 import numpy as np
 import pytest
-from result_factory import E0, F_D, K_E, T_END, e_norm, make_result
+from result_factory import E0, F_D, K_E, T_END, e_norm, make_result, truncated
 
 from impedance.errors import InvalidInputError
 from impedance.results import (
     DEFAULT_WINDOW,
     SETTLING_TOLERANCE,
     Metrics,
-    SimulationResult,
     compute_metrics,
 )
-
-
-def shortened(result: SimulationResult, k: int) -> SimulationResult:
-    """The first ``k`` samples of ``result``, marked incomplete."""
-    return dataclasses.replace(
-        result,
-        **{name: arr[:k] for name, arr in result.arrays().items()},
-        diagnostics={n: (a[:k], result.diagnostics.spec(n)) for n, a in result.diagnostics.items()},
-        controller_state=result.controller_state[:k],
-        complete=False,
-        message="stopped at t_fail",
-    )
 
 
 def test_defaults():
@@ -95,21 +82,21 @@ def test_metrics_custom_window_and_tolerance():
 
 
 def test_metrics_window_defaults_to_whole_run_when_short():
-    res = shortened(make_result(n_samples=101), 31)  # t in [0, 3] s
+    res = truncated(make_result(n_samples=101), 31)  # t in [0, 3] s
     m = res.metrics()
     assert m.window == (0.0, 3.0)
     assert m.position_error_max == pytest.approx(E0 * math.sqrt(2), rel=1e-12)
 
 
 def test_metrics_of_an_incomplete_run_say_so():
-    m = shortened(make_result(n_samples=101), 31).metrics()
+    m = truncated(make_result(n_samples=101), 31).metrics()
     assert m.complete is False
     assert m.message == "stopped at t_fail"
     assert m.row()["complete"] is False
 
 
 def test_metrics_of_a_single_sample():
-    m = shortened(make_result(n_samples=20), 1).metrics()
+    m = truncated(make_result(n_samples=20), 1).metrics()
     assert m.position_error_rms == pytest.approx(E0 * math.sqrt(2), rel=1e-12)
     assert m.window == (0.0, 0.0)
 

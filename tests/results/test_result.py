@@ -12,7 +12,7 @@ import pickle
 
 import numpy as np
 import pytest
-from result_factory import make_arrays, make_result, robot_spec
+from result_factory import make_arrays, make_result, robot_spec, truncated
 
 from impedance.errors import InvalidInputError
 from impedance.model.spec import RobotSpec
@@ -20,19 +20,6 @@ from impedance.results import FIELDS, SimulationResult
 from impedance.results.fields import CONTROLLER_STATE
 
 ARRAY_NAMES = list(FIELDS)
-
-
-def shortened(result: SimulationResult, k: int) -> SimulationResult:
-    """The first ``k`` samples of ``result``, marked incomplete."""
-    arrays = {name: arr[:k] for name, arr in result.arrays().items()}
-    return dataclasses.replace(
-        result,
-        **arrays,
-        diagnostics={n: (a[:k], result.diagnostics.spec(n)) for n, a in result.diagnostics.items()},
-        controller_state=result.controller_state[:k],
-        complete=False,
-        message="stopped at t_fail",
-    )
 
 
 # --------------------------------------------------------------------------- construction
@@ -77,7 +64,7 @@ def test_shape_properties():
 
 
 def test_repr_marks_an_incomplete_run():
-    partial = shortened(make_result(n_samples=20), 5)
+    partial = truncated(make_result(n_samples=20), 5)
     assert "incomplete: 'stopped at t_fail'" in repr(partial)
     assert "complete)" in repr(make_result(n_samples=20))
 
@@ -204,7 +191,7 @@ def test_time_must_increase_strictly(k):
 
 
 def test_single_sample_result_is_allowed():
-    res = shortened(make_result(n_samples=20), 1)
+    res = truncated(make_result(n_samples=20), 1)
     assert res.n_samples == 1
     assert res.horizon == 0.0
 

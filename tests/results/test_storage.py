@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from result_factory import DIAGNOSTIC_SPECS, make_result
+from result_factory import DIAGNOSTIC_SPECS, make_result, truncated
 
 import impedance
 from impedance.errors import InvalidInputError, OutputError
@@ -50,19 +50,6 @@ def assert_same(a: SimulationResult, b: SimulationResult) -> None:
     assert a.message == b.message
 
 
-def shortened(result: SimulationResult, k: int) -> SimulationResult:
-    import dataclasses
-
-    return dataclasses.replace(
-        result,
-        **{name: arr[:k] for name, arr in result.arrays().items()},
-        diagnostics={n: (a[:k], result.diagnostics.spec(n)) for n, a in result.diagnostics.items()},
-        controller_state=result.controller_state[:k],
-        complete=False,
-        message="stopped at t_fail",
-    )
-
-
 # --------------------------------------------------------------------------- round trips
 
 
@@ -94,7 +81,7 @@ def test_round_trip_without_a_robot_or_diagnostics(tmp_path):
 
 
 def test_incomplete_result_round_trip(tmp_path):
-    res = shortened(make_result(n_samples=40), 13)
+    res = truncated(make_result(n_samples=40), 13)
     back = SimulationResult.load(res.save(tmp_path / "partial"))
     assert back.complete is False
     assert back.message == "stopped at t_fail"
