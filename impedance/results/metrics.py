@@ -63,18 +63,31 @@ class Metrics:
     """False when the run stopped early (the numbers are of the part that ran)."""
     message: str = ""
     """Why the run stopped early, or ``""``."""
+    contact: Any = None
+    """The contact metrics of a run on a unilateral surface
+    (:class:`~impedance.results.contact_metrics.ContactMetrics`), else ``None``."""
 
     def as_dict(self) -> dict[str, Any]:
-        """JSON-friendly copy: floats and lists of floats; nan becomes ``None``."""
-        return {f.name: _clean(getattr(self, f.name)) for f in dataclasses.fields(self)}
+        """JSON-friendly copy: floats and lists of floats; nan becomes ``None``
+        (``contact``: its own ``as_dict``, or ``None``)."""
+        out = {
+            f.name: _clean(getattr(self, f.name))
+            for f in dataclasses.fields(self)
+            if f.name != "contact"
+        }
+        out["contact"] = None if self.contact is None else self.contact.as_dict()
+        return out
 
     def row(self) -> dict[str, Any]:
         """The flat row of the tables and sweep records: every number in SI units
         (nan as ``None``, per-axis values as lists), ``window_start``,
-        ``window_end`` [s], ``complete`` and ``message``."""
+        ``window_end`` [s], ``complete`` and ``message``, and the contact
+        metrics' entries when there are some."""
         values = self.as_dict()
         start, end = values.pop("window")
-        return {**values, "window_start": start, "window_end": end}
+        values.pop("contact")
+        contact = {} if self.contact is None else self.contact.row()
+        return {**values, **contact, "window_start": start, "window_end": end}
 
     @classmethod
     def failed(cls, message: str) -> Metrics:

@@ -10,6 +10,9 @@ along axis 0), for a robot with ``n`` joints and ``m`` task axes, in SI units:
 * :attr:`~SimulationResult.diagnostics`: what the controller records, named,
   with units and labels (:class:`~impedance.results.diagnostics.Diagnostics`),
   and :attr:`~SimulationResult.controller_state`, its raw flat state;
+* with a unilateral contact, :attr:`~SimulationResult.contact_state` (every
+  sample's contact state) and :attr:`~SimulationResult.contact_intervals`
+  (the start and end times of each contact, located by the simulator's events);
 * :attr:`~SimulationResult.robot`: the :class:`~impedance.model.spec.RobotSpec`
   it ran on, so that it replays on that robot; ``environment``: the contact
   model's description; ``scenario``: the scenario it came from; ``stats``: the
@@ -39,6 +42,7 @@ from ..io import json_copy
 from ..model.spec import RobotSpec
 from ..signals import SignalSpec, expected_shape
 from . import storage
+from .contact_metrics import compute_contact_metrics
 from .diagnostics import RESERVED, Diagnostics
 from .export import csv_columns, write_csv_table
 from .fields import CONTROLLER_STATE, FIELDS
@@ -137,6 +141,13 @@ class SimulationResult:
     """False when the run stopped before its horizon."""
     message: str = ""
     """Why the run stopped early, or ``""``."""
+    contact_state: Any = None
+    """In contact at each sample (the surface pushes), (N,) bool; ``None`` for a
+    contact without events (the paper's bilateral spring, always engaged)."""
+    contact_intervals: Any = None
+    """Start and end time [s] of each contact, (K, 2), in order, from the
+    simulator's events (exact, not sampled); a contact still on at the run's
+    end ends at ``t[-1]``. ``None`` with ``contact_state``."""
 
     def __post_init__(self) -> None:
         arrays = {name: _as_float_array(getattr(self, name), name) for name in FIELDS}
@@ -198,6 +209,9 @@ class SimulationResult:
                     f"{len(self.robot.joint_names)} joints do not fit the run's m={m}, n={n}"
                 )
         diagnostics = _diagnostics(self.diagnostics, N, n, m)
+        state, spans = _contact_record(self.contact_state, self.contact_intervals, t)
+        object.__setattr__(self, "contact_state", state)
+        object.__setattr__(self, "contact_intervals", spans)
         for name, arr in arrays.items():
             # _as_float_array made a copy the caller cannot reach, so read-only
             # really means unchanging.
@@ -303,6 +317,9 @@ class SimulationResult:
         arrays[storage.STATE_ARRAY] = self.controller_state
         for name, arr in self.diagnostics.items():
             arrays[storage.DIAGNOSTIC_PREFIX + name] = arr
+        if self.contact_state is not None:
+            arrays[storage.CONTACT_STATE] = self.contact_state
+            arrays[storage.CONTACT_INTERVALS] = self.contact_intervals
         meta = {
             "format_version": storage.FORMAT_VERSION,
             "package_version": __version__,
@@ -376,6 +393,8 @@ class SimulationResult:
             stats=meta["stats"],
             complete=meta["complete"],
             message=meta["message"],
+            contact_state=arrays.get(storage.CONTACT_STATE),
+            contact_intervals=arrays.get(storage.CONTACT_INTERVALS),
         )
 
     def csv_columns(self) -> list[str]:
@@ -410,8 +429,13 @@ class SimulationResult:
         default the last 5 s of the run, or the whole run if it is shorter.
         ``settling_tolerance`` [m] is the ‖e‖ threshold of the settling time;
         ``normal`` the constraint normal of the normal-force error.
+
+        A run on a unilateral surface (it recorded contact intervals, and its
+        ``environment`` names the surface's ``normal``) also gets the contact
+        metrics, over their own windows (``Metrics.contact``,
+        :mod:`impedance.results.contact_metrics`).
         """
-        return compute_metrics(
+        base = compute_metrics(
             self.t,
             self.e,
             self.f,
@@ -423,6 +447,20 @@ class SimulationResult:
             complete=self.complete,
             message=self.message,
         )
+        surface_normal = self.environment.get("normal")
+        if self.contact_state is None or surface_normal is None:
+            return base
+        contact = compute_contact_metrics(
+            self.t,
+            self.r,
+            self.r_e,
+            self.f,
+            self.f_d,
+            surface_normal,
+            self.contact_state,
+            self.contact_intervals,
+        )
+        return dataclasses.replace(base, contact=contact)
 
     def plot(self, kind: str = "all", **kwargs: Any) -> Figure | dict[str, Figure]:
         """Figures of the run (:func:`impedance.plotting.plot`): ``kind`` is one of
@@ -455,6 +493,46 @@ def _check_finite(name: str, label: str, arr: np.ndarray, t: np.ndarray) -> None
     raise InvalidInputError(
         f"{name} ({label}): must be finite; first non-finite value {arr[bad]} at index {bad}{when}"
     )
+
+
+def _contact_record(state: Any, spans: Any, t: np.ndarray) -> tuple[Any, Any]:
+    """The contact state (N,) bool and intervals (K, 2) [s], checked (read-only
+    copies), or ``(None, None)``."""
+    if state is None and spans is None:
+        return None, None
+    if state is None or spans is None:
+        raise InvalidInputError(
+            "contact_state and contact_intervals: give both (a unilateral contact) or neither"
+        )
+    state_arr = np.array(state)
+    if state_arr.dtype != bool or state_arr.shape != t.shape:
+        raise InvalidInputError(
+            f"contact_state (in contact at each sample): expected {t.shape} booleans, got "
+            f"{state_arr.dtype} of shape {state_arr.shape}"
+        )
+    try:
+        spans_arr = np.array(spans, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InvalidInputError(f"contact_intervals: not an array of times [s] ({exc})") from None
+    if spans_arr.size == 0:
+        spans_arr = spans_arr.reshape(0, 2)
+    if spans_arr.ndim != 2 or spans_arr.shape[1] != 2:
+        raise InvalidInputError(
+            f"contact_intervals (start, end of each contact [s]): expected shape (K, 2), got "
+            f"{spans_arr.shape}"
+        )
+    flat = spans_arr.ravel()
+    if not (np.all(np.isfinite(flat)) and np.all(np.diff(flat) >= 0.0)):
+        raise InvalidInputError(
+            "contact_intervals: must be finite, each start <= its end <= the next start, got "
+            f"{spans_arr.tolist()[:5]}"
+        )
+    if len(flat) and (flat[0] < t[0] - 1e-9 or flat[-1] > t[-1] + 1e-9):
+        raise InvalidInputError(
+            f"contact_intervals: must lie within the run [{t[0]:.6g}, {t[-1]:.6g}] s, got "
+            f"[{flat[0]:.6g}, {flat[-1]:.6g}] s"
+        )
+    return readonly(state_arr), readonly(spans_arr)
 
 
 def _diagnostics(value: Any, N: int, n: int, m: int) -> Diagnostics:

@@ -7,7 +7,9 @@ folder that has it holds a complete save.
 Format 2 (written by this version)::
 
     result.npz   the plant's fields (FIELDS), "controller_state" (N, k),
-                 and each diagnostic as "diagnostics.<name>"
+                 each diagnostic as "diagnostics.<name>", and for a unilateral
+                 contact (optional) "contact_state" (N,) bool and
+                 "contact_intervals" (K, 2) [s]
     meta.json    format_version "2", package_version, complete, message,
                  n_samples, n_joints, task_dim, fields {name: spec},
                  controller {kind, state_size, parameters, diagnostics {name: spec}},
@@ -62,6 +64,10 @@ META_FILE = "meta.json"
 DIAGNOSTIC_PREFIX = "diagnostics."
 """Prefix of the diagnostics' names in ``result.npz``."""
 STATE_ARRAY = "controller_state"
+CONTACT_STATE = "contact_state"
+"""Optional: every sample's contact state (a unilateral contact), (N,) bool."""
+CONTACT_INTERVALS = "contact_intervals"
+"""Optional, with ``contact_state``: the contact intervals [s], (K, 2)."""
 
 _V1_ADAPTIVE = ("u0", "e_m", "de_m", "varpi", "A_hat", "B_hat", "c_hat")
 """What format 1 stored beyond the plant's fields, for every controller."""

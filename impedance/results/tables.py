@@ -23,6 +23,7 @@ from typing import IO, Any
 
 from ..errors import InvalidInputError
 from ..io import atomic_write
+from .contact_metrics import CONTACT_COLUMN_SPECS, with_contact_columns
 from .metrics import Metrics
 
 __all__ = [
@@ -74,6 +75,7 @@ COLUMNS: dict[str, Column] = {
     )
 }
 """Every column, by :class:`Metrics` field."""
+COLUMNS.update({spec[0]: Column(*spec) for spec in CONTACT_COLUMN_SPECS})  # contact_metrics
 
 RUN_COLUMNS = (
     "position_error_max",
@@ -146,7 +148,7 @@ def metrics_table(
                 f"metrics_table: row {name!r} is a {type(m).__name__}, expected Metrics"
             )
         table.append({label: name, **m.row()})
-    return rows_table(table, [label], columns)
+    return rows_table(table, [label], with_contact_columns(tuple(columns), table))
 
 
 def write_csv(path: str | os.PathLike[str], rows: Sequence[Mapping[str, Any]]) -> Path:

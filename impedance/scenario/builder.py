@@ -15,24 +15,28 @@ from typing import Any
 
 import numpy as np
 
-from ..environment.contact import LinearContact
+from ..environment.contact import Contact, LinearContact
 from ..environment.disturbance import (
     BandLimitedDisturbance,
     Disturbance,
     NoDisturbance,
     RotatingDisturbance,
 )
+from ..environment.friction import RegularisedCoulomb
+from ..environment.normal_law import HuntCrossley, KelvinVoigt, NormalLaw
+from ..environment.plane import UnilateralPlane
 from ..environment.sensor import SensorModel
 from ..errors import ScenarioError
 from ..model.mismatch import perturbed_model
 from ..model.robot import RobotModel
 from ..model.trajectory import CosineTrajectory, Trajectory
+from ..model.waypoints import WaypointTrajectory
 from ..resources import urdf_dir
 from ..sim.options import SimulationOptions
 from ..sim.problem import Problem
 from .controllers import CONTROLLERS
 
-__all__ = ["build_problem", "build_robot", "urdf_path"]
+__all__ = ["build_problem", "build_robot", "contact", "trajectory", "urdf_path"]
 
 
 def urdf_path(data: Mapping[str, Any], source: Path | None) -> Path:
@@ -68,10 +72,8 @@ def build_problem(data: Mapping[str, Any], source: Path | None = None) -> Proble
     return Problem(
         plant=plant,
         controller=CONTROLLERS[data["controller"]["kind"]].build(data, belief),
-        desired=trajectory(data["desired"]),
-        contact=LinearContact(
-            data["environment"]["stiffness"], trajectory(data["environment"]["rest"])
-        ),
+        desired=trajectory(data["desired"], "desired"),
+        contact=contact(data["environment"]),
         f_d=np.array(data["force"]["desired"]),
         disturbance=disturbance(data["disturbance"], m),
         options=SimulationOptions(**data["simulation"]),
@@ -82,11 +84,41 @@ def build_problem(data: Mapping[str, Any], source: Path | None = None) -> Proble
     )
 
 
-def trajectory(spec: Mapping[str, Any]) -> Trajectory:
-    """A trajectory table (``kind = "cosine"``)."""
+def trajectory(spec: Mapping[str, Any], where: str = "trajectory") -> Trajectory:
+    """A trajectory table (``kind = "cosine"`` or ``"waypoints"``) at ``where``."""
+    if spec["kind"] == "waypoints":
+        missing = [key for key in ("times", "points") if spec.get(key) is None]
+        if missing:
+            raise ScenarioError(f"missing key {where}.{missing[0]!r} (kind 'waypoints')")
+        return WaypointTrajectory(spec["times"], spec["points"])
     return CosineTrajectory(
         offset=spec["offset"], amplitude=spec["amplitude"], omega=spec["omega"], phase=spec["phase"]
     )
+
+
+def contact(spec: Mapping[str, Any]) -> Contact:
+    """The ``[environment]`` table: eq. (5)'s spring, or a unilateral plane."""
+    rest = trajectory(spec["rest"], "environment.rest")
+    if spec["kind"] == "linear_spring":
+        return LinearContact(spec["stiffness"], rest)
+    if spec["normal"] is None:
+        raise ScenarioError("missing key 'environment.normal' (kind 'plane': its outward normal)")
+    stiffness = spec["stiffness"]
+    if not isinstance(stiffness, float | int):
+        raise ScenarioError(
+            f"environment.stiffness: a plane's stiffness along its normal is one number, got "
+            f"{stiffness!r}"
+        )
+    law: NormalLaw
+    if spec["law"] == "kelvin_voigt":
+        law = KelvinVoigt(stiffness, spec["damping"])
+    else:
+        law = HuntCrossley(stiffness, spec["exponent"], spec["damping"])
+    normal = spec["normal"]
+    if isinstance(normal, Mapping):
+        normal = trajectory(normal, "environment.normal")
+    friction = RegularisedCoulomb(spec["friction"]["mu"], spec["friction"]["speed"])
+    return UnilateralPlane(rest, normal, law, friction if friction.mu > 0.0 else None)
 
 
 def disturbance(spec: Mapping[str, Any], dim: int) -> Disturbance:

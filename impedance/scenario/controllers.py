@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..control.adaptive.controller import AdaptiveImpedanceController
+from ..control.adaptive.free_space import OutOfContact
 from ..control.adaptive.gains import AdaptiveGains
 from ..control.baselines.classical import ClassicalImpedanceController
 from ..control.baselines.force_tracking import ForceTrackingImpedanceController
@@ -59,7 +60,14 @@ def controller_kinds() -> tuple[str, ...]:
 
 
 def _adaptive(data: Mapping[str, Any], model: RobotModel) -> TaskSpaceController:
-    return AdaptiveImpedanceController(model, AdaptiveGains.create(model.task_dim, **data["gains"]))
+    gains = AdaptiveGains.create(model.task_dim, **data["gains"])
+    option = data["controller"].get("adaptation", {})
+    out_of_contact = OutOfContact(
+        option.get("out_of_contact", "adapt"),
+        option.get("force_threshold", 0.5),
+        option.get("leakage", 1.0),
+    )
+    return AdaptiveImpedanceController(model, gains, out_of_contact)
 
 
 def _classical(data: Mapping[str, Any], model: RobotModel) -> TaskSpaceController:

@@ -1,7 +1,8 @@
 """The scenario schema: every key, its check, default and meaning.
 
 A scenario (see ``sims/paper.toml``) has the tables ``[robot]``,
-``[desired]``, ``[environment]`` (with ``[environment.rest]``), ``[force]``,
+``[desired]``, ``[environment]`` (with ``[environment.rest]`` and, for a
+plane, ``[environment.friction]``), ``[force]``,
 ``[disturbance]``, ``[controller]``, ``[mismatch]``, ``[sensor]``, ``[gains]``,
 ``[initial]`` and ``[simulation]``. :func:`validate` checks types, shapes and
 values, fills documented defaults for keys a file leaves out, and rejects
@@ -108,13 +109,43 @@ def _axes(value: Any, where: str) -> list[str]:
     return value
 
 
+def _points(value: Any, where: str) -> list[list[float]]:
+    """A list of points, each a list of numbers (their length is the task's, checked later)."""
+    if not isinstance(value, list) or not value:
+        raise ScenarioError(f"{where}: expected a list of points (lists of numbers), got {value!r}")
+    return [_vector()(point, f"{where}[{i}]") for i, point in enumerate(value)]
+
+
+TRAJECTORY_KINDS = ("cosine", "waypoints")
+"""``kind`` of a trajectory table: ``cosine`` needs ``offset`` and ``amplitude``,
+``waypoints`` needs ``times`` and ``points`` (checked by the builder)."""
+
 _TRAJECTORY = {
-    "kind": Key(_choice("cosine"), "cosine", "p(t) = offset + amplitude cos(omega t + phase)"),
-    "offset": Key(_vector(), REQUIRED, "[m]"),
-    "amplitude": Key(_vector(), REQUIRED, "[m]"),
-    "omega": Key(_number(), 0.0, "[rad/s]"),
-    "phase": Key(_number(), 0.0, "[rad]"),
+    "kind": Key(
+        _choice(*TRAJECTORY_KINDS),
+        "cosine",
+        "cosine: p(t) = offset + amplitude cos(omega t + phase); waypoints: rest-to-rest "
+        "septic (C3) moves through points at times",
+    ),
+    "offset": Key(_vector(), REQUIRED, "cosine: [m]"),
+    "amplitude": Key(_vector(), REQUIRED, "cosine: [m]"),
+    "omega": Key(_number(), 0.0, "cosine: [rad/s]"),
+    "phase": Key(_number(), 0.0, "cosine: [rad]"),
+    "times": Key(_vector(), None, "waypoints: strictly increasing times [s]"),
+    "points": Key(_points, None, "waypoints: one point [m] per time"),
 }
+
+TRAJECTORY_TABLES = ("desired", "environment.rest")
+"""The trajectory tables; one of kind ``waypoints`` needs no ``offset``/``amplitude``."""
+
+
+def _normal(value: Any, where: str) -> Any:
+    """A plane's outward normal: a list of numbers, or a trajectory table (which
+    the plane accepts only if it does not change)."""
+    if isinstance(value, Mapping):
+        return _validate(value, _TRAJECTORY, where, set())
+    return _vector()(value, where)
+
 
 ZERO: list[float] = []
 """The default of a task vector that is zero: filled with one zero per task axis."""
@@ -130,8 +161,29 @@ SCHEMA: dict[str, Any] = {
     },
     "desired": dict(_TRAJECTORY),
     "environment": {
-        "stiffness": Key(_gain, REQUIRED, "K_e [N/m]: scalar, diagonal or matrix"),
+        "kind": Key(
+            _choice("linear_spring", "plane"),
+            "linear_spring",
+            "linear_spring: eq. (5), bilateral; plane: a unilateral surface",
+        ),
+        "stiffness": Key(
+            _gain, REQUIRED, "K_e [N/m]: scalar, diagonal or matrix (plane: a scalar > 0)"
+        ),
         "rest": dict(_TRAJECTORY),
+        "normal": Key(_normal, None, "plane: outward unit normal n (out of the material)"),
+        "law": Key(
+            _choice("kelvin_voigt", "hunt_crossley"),
+            "kelvin_voigt",
+            "plane: normal law, max(0, K_e d + D_e dd) or max(0, K_e d^nu (1 + 3/2 D_e dd))",
+        ),
+        "damping": Key(
+            _number(), 0.0, "plane: D_e [N s/m] (kelvin_voigt) or d [s/m] (hunt_crossley), >= 0"
+        ),
+        "exponent": Key(_number(), 1.5, "plane, hunt_crossley: nu > 0"),
+        "friction": {
+            "mu": Key(_number(), 0.0, "plane: Coulomb friction coefficient mu >= 0"),
+            "speed": Key(_number(), 1e-3, "plane: regularising slip speed v_eps > 0 [m/s]"),
+        },
     },
     "force": {"desired": Key(_vector(), REQUIRED, "f_d [N]")},
     "disturbance": {
@@ -153,6 +205,18 @@ SCHEMA: dict[str, Any] = {
         "force_tracking": {
             "K_I": Key(_number(0.0, strict_lo=True), 5.0, "force-error integral gain [1/s]"),
             "normal": Key(_vector(), REQUIRED, "constraint normal n (unit vector)"),
+        },
+        "adaptation": {
+            "out_of_contact": Key(
+                _choice("adapt", "freeze", "leak"),
+                "adapt",
+                "adaptive: with |f| below force_threshold, adapt (the paper's law), freeze "
+                "the integrals of (21)-(23), or leak them back to zero",
+            ),
+            "force_threshold": Key(
+                _number(), 0.5, "adaptive: |f| [N] below which it is out of contact"
+            ),
+            "leakage": Key(_number(), 1.0, "adaptive, leak: decay rate of the integrals [1/s]"),
         },
     },
     "mismatch": {
@@ -220,6 +284,12 @@ def validate(data: Mapping[str, Any]) -> dict[str, Any]:
     optional = {
         table for other in CONTROLLERS.values() for table in other.tables if table not in used
     }
+    for dotted in TRAJECTORY_TABLES:  # a waypoints table needs no cosine keys
+        table: Any = data if isinstance(data, Mapping) else {}
+        for part in dotted.split("."):
+            table = table.get(part, {}) if isinstance(table, Mapping) else {}
+        if isinstance(table, Mapping) and table.get("kind") == "waypoints":
+            optional.add(dotted)
     return _validate(data, SCHEMA, "", optional)
 
 

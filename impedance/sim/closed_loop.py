@@ -5,14 +5,18 @@ The simulated state is ``y = [q, dq, x_c]``: the plant's joint positions
 (for the adaptive law, :class:`~impedance.control.adaptive.state.AdaptiveState`).
 The plant is eq. (1) with the contact force and the unmeasured disturbance::
 
-    M(q) ddq + C dq + G = tau + J^T (f + f_tilde),   f = contact(t, r)
+    M(q) ddq + C dq + G = tau + J^T (f + f_tilde),   f = contact(t, r, dr)
 
 evaluated by Pinocchio's ABA on the plant's own :class:`RobotModel` (the
 controller may hold a different one). The controller sees ``(q, dq)``, the
 measured ``f`` and the reference, never ``f_tilde``.
 
 The right-hand side never mutates anything the next call reads: adaptive
-solvers evaluate it at trial points that they may reject.
+solvers evaluate it at trial points that they may reject. For a contact that
+switches (a unilateral surface), every right-hand side takes the contact state
+``touching`` of the segment being integrated (:mod:`impedance.sim.events`):
+the force is then one smooth branch of the contact law; ``None`` is the
+physical force, the only one a bilateral contact has.
 """
 
 from __future__ import annotations
@@ -48,6 +52,8 @@ class ClosedLoop:
         self.p = problem
         self.n = problem.plant.nq
         self.errors: list[str] = []
+        self.force_failure: str | None = None
+        """The first non-finite contact force met, when and why (for the failure message)."""
         self.shared_kinematics = problem.plant.same_robot(problem.controller.model)
         """Plant and controller models are identical: one kinematics pass serves both."""
         # The right-hand side's callees, bound once (it runs thousands of times a run).
@@ -55,6 +61,8 @@ class ClosedLoop:
         self._contact_force = problem.contact.force
         self._reference = problem.desired.evaluate
         self._compute = problem.controller.compute
+        self.unilateral = bool(problem.contact.unilateral)
+        """The contact switches: the drivers locate its events (:mod:`.events`)."""
 
     def split(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         n = self.n
@@ -66,24 +74,62 @@ class ClosedLoop:
         """Eq. (1) with ``f + f_tilde`` on the tip (ABA)."""
         return self.p.plant.aba(q, dq, tau + J.T @ (f + self.p.disturbance.force(t)))
 
-    def contact(self, t: float, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Plant tip Jacobian and contact force f = K_e (r_e(t) - r) (eq. 5)."""
+    def contact(
+        self, t: float, q: np.ndarray, dq: np.ndarray, touching: bool | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Plant tip Jacobian and contact force ``f(t, r, dr)``, e.g. eq. (5)."""
         r, J = self.p.plant.position_and_jacobian(q)
-        return J, self.p.contact.force(t, r)
+        return J, self._contact_force(t, r, J @ dq, touching)
 
-    def _tip(self, t: float, q: np.ndarray, dq: np.ndarray):
+    def gap(self, t: float, y: np.ndarray) -> float:
+        """The contact's signed gap [m] at the state ``y`` (negative: the surface pushes)."""
+        n = self.n
+        q, dq = y[:n], y[n : 2 * n]
+        r, J = self.p.plant.position_and_jacobian(q)
+        return float(self.p.contact.gap(t, r, J @ dq))
+
+    def _tip(self, t: float, q: np.ndarray, dq: np.ndarray, touching: bool | None = None):
         """``(controller kinematics or None, plant J, contact f)`` at ``(t, q, dq)``:
         the controller's kinematics when they are the plant's (else it computes its own)."""
         if self.shared_kinematics:
             kinematics = self._kinematics(q, dq)
-            return kinematics, kinematics[2], self._contact_force(t, kinematics[0])
-        return None, *self.contact(t, q)
+            f = self._contact_force(t, kinematics[0], kinematics[1], touching)
+            return kinematics, kinematics[2], f
+        return None, *self.contact(t, q, dq, touching)
 
-    def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
-        """Continuous mode: d/dt [q, dq, x_c]."""
+    def _bad_force(self, t: float, f: np.ndarray) -> bool:
+        """True (and the reason recorded once) when the contact force is not finite."""
+        if np.isfinite(f).all():
+            return False
+        if self.force_failure is None:
+            self.force_failure = f"at t = {t:.6g} s {self.force_problem(t, f)}"
+        return True
+
+    def failure_reason(self, solver_message: str) -> str:
+        """Why a run whose solver failed with ``solver_message`` stopped: a
+        non-finite contact force if one was met, else the solver's message with
+        the first error met at a trial point."""
+        if self.force_failure is not None:
+            return self.force_failure
+        cause = f" ({self.errors[0]})" if self.errors else ""
+        return f"the solver failed: {solver_message}{cause}"
+
+    def force_problem(self, t: float, f: np.ndarray) -> str:
+        """Why the contact force ``f`` at ``t`` is not finite, for the failure message."""
+        rest = np.asarray(self.p.contact.rest_position(t))
+        if not np.isfinite(rest).all():
+            why = f"the surface's point r_e(t) = {rest.tolist()} m is not finite"
+        else:
+            why = "the contact law overflowed (check its stiffness, damping and exponent)"
+        return f"the contact force became non-finite, f = {np.asarray(f).tolist()} N: {why}"
+
+    def rhs(self, t: float, y: np.ndarray, touching: bool | None = None) -> np.ndarray:
+        """Continuous mode: d/dt [q, dq, x_c] (``touching``: the contact branch)."""
         n = self.n
         q, dq, xc = y[:n], y[n : 2 * n], y[2 * n :]
-        kinematics, J, f = self._tip(t, q, dq)
+        kinematics, J, f = self._tip(t, q, dq, touching)
+        if self._bad_force(t, f):
+            return np.full_like(y, np.nan)
         try:
             out = self._compute(t, q, dq, f, self._reference(t), xc, kinematics)
         except ImpedanceError as exc:
@@ -93,7 +139,7 @@ class ClosedLoop:
         ddq = self.plant_acceleration(t, q, dq, out.tau, J, f)
         return np.concatenate((dq, ddq, out.dstate))
 
-    def jacobian(self, t: float, y: np.ndarray) -> np.ndarray:
+    def jacobian(self, t: float, y: np.ndarray, touching: bool | None = None) -> np.ndarray:
         """``d rhs / d y`` by forward differences, for the implicit solvers
         (LSODA's stiff mode, BDF, Radau), which would otherwise difference the
         right-hand side column by column themselves.
@@ -105,20 +151,20 @@ class ClosedLoop:
         affine in ``x_c``, so those columns are exact up to rounding.
         """
         n, p = self.n, self.p
-        f0 = self.rhs(t, y)
+        f0 = self.rhs(t, y, touching)
         size = len(y)
         jac = np.empty((size, size))
         for j in range(2 * n):
             h = FD_STEP * max(1.0, abs(y[j]))
             shifted = y.copy()
             shifted[j] += h
-            jac[:, j] = (self.rhs(t, shifted) - f0) / h
+            jac[:, j] = (self.rhs(t, shifted, touching) - f0) / h
         q, dq, xc = self.split(y)
         k = len(xc)
         if k == 0:
             return jac
         steps = FD_STEP * np.maximum(1.0, np.abs(xc))
-        kinematics, J, f = self._tip(t, q, dq)
+        kinematics, J, f = self._tip(t, q, dq, touching)
         if kinematics is None:
             kinematics = p.controller.model.kinematics(q, dq)
 
@@ -142,12 +188,16 @@ class ClosedLoop:
         jac[2 * n :, 2 * n :] = (law.dstate - f0[2 * n :]).T / steps
         return jac
 
-    def plant_rhs(self, tau: np.ndarray) -> Callable[[float, np.ndarray], np.ndarray]:
-        """Sampled mode: d/dt [q, dq] under a held torque."""
+    def plant_rhs(
+        self, tau: np.ndarray, touching: bool | None = None
+    ) -> Callable[[float, np.ndarray], np.ndarray]:
+        """Sampled mode: d/dt [q, dq] under a held torque (``touching``: the contact branch)."""
 
         def rhs(t: float, y: np.ndarray) -> np.ndarray:
             q, dq = y[: self.n], y[self.n :]
-            J, f = self.contact(t, q)
+            J, f = self.contact(t, q, dq, touching)
+            if self._bad_force(t, f):
+                return np.full_like(y, np.nan)
             return np.concatenate((dq, self.plant_acceleration(t, q, dq, tau, J, f)))
 
         return rhs

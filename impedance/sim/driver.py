@@ -73,4 +73,7 @@ def _truncated(run: Integration) -> Integration:
     measured = run.measured
     if measured is not None:
         measured = Reading(*(a[:last] for a in measured))
-    return Integration(run.t[:last], run.Y[:last], measured, run.stats, failure)
+    contact = run.contact
+    if contact is not None:
+        contact = contact.until(last, float(run.t[last - 1]) if last else 0.0)
+    return Integration(run.t[:last], run.Y[:last], measured, run.stats, failure, contact)

@@ -8,7 +8,24 @@ import numpy as np
 
 from ..environment.sensor import Reading
 
-__all__ = ["Integration"]
+__all__ = ["ContactTrace", "Integration"]
+
+
+class ContactTrace(NamedTuple):
+    """The contact state of a run with a unilateral contact, from its events."""
+
+    touching: np.ndarray
+    """The contact state at each record time, (N,) bool."""
+    switches: np.ndarray
+    """Every contact event, in order: its time [s] and the state after it (1.0:
+    in contact, 0.0: apart), (K, 2)."""
+    initial: bool
+    """The contact state at t = 0."""
+
+    def until(self, count: int, t_last: float) -> ContactTrace:
+        """The trace of the first ``count`` records, with the events up to ``t_last`` [s]."""
+        keep = self.switches[:, 0] <= t_last if len(self.switches) else slice(0)
+        return ContactTrace(self.touching[:count], self.switches[keep], self.initial)
 
 
 class Integration(NamedTuple):
@@ -25,3 +42,5 @@ class Integration(NamedTuple):
     """Solver statistics (JSON-serialisable)."""
     failure: str | None
     """Why the run stopped early, or ``None``."""
+    contact: ContactTrace | None = None
+    """The contact events and states (a unilateral contact), else ``None``."""

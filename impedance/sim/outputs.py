@@ -12,7 +12,7 @@ from ..control.output import Kinematics
 from ..environment.sensor import Reading
 from ..results.result import SimulationResult
 from .closed_loop import ClosedLoop
-from .integration import Integration
+from .integration import ContactTrace, Integration
 
 __all__ = ["assemble"]
 
@@ -32,7 +32,7 @@ def assemble(loop: ClosedLoop, run: Integration, start: float) -> SimulationResu
     # The controller's too when it measures the true state of the same robot: computed once.
     shared = run.measured is None and p.plant.same_robot(p.controller.model)
     kinematics = plant_kinematics if shared else None
-    f = p.contact.force(t, r)
+    f = p.contact.force(t, r, dr)
     ref = p.desired.evaluate(t)
     measured = Reading(q, dq, f) if run.measured is None else run.measured
     tau, law = p.controller.compute_batch(*measured, ref, xc, kinematics)
@@ -66,4 +66,25 @@ def assemble(loop: ClosedLoop, run: Integration, start: float) -> SimulationResu
         stats=stats,
         complete=run.failure is None,
         message=run.failure or "",
+        contact_state=None if run.contact is None else run.contact.touching,
+        contact_intervals=None if run.contact is None else intervals(run.contact, t),
     )
+
+
+def intervals(trace: ContactTrace, t: np.ndarray) -> np.ndarray:
+    """The contact intervals ``[start, end]`` [s] of a run, (K, 2), from its events:
+    one per stretch of contact; a run that starts in contact starts its first one
+    at ``t[0]``, one that ends in contact ends its last one at ``t[-1]`` (its
+    last sample). A contact that begins and ends at the same instant (a graze)
+    is an interval of length zero."""
+    out: list[list[float]] = []
+    start = float(t[0]) if trace.initial and len(t) else None
+    for when, state in trace.switches:
+        if state and start is None:
+            start = float(when)
+        elif not state and start is not None:
+            out.append([start, float(when)])
+            start = None
+    if start is not None and len(t):
+        out.append([start, float(t[-1])])
+    return np.array(out, dtype=float).reshape(-1, 2)

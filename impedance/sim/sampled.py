@@ -4,7 +4,9 @@ digital implementation would), and the plant is integrated between samples.
 
 Only this mode models an imperfect sensor (:mod:`impedance.environment.sensor`:
 noise, bias, low-pass filter, measurement delay), advanced once per control
-instant.
+instant. With a unilateral contact each hold interval is integrated piecewise
+between contact events (:func:`impedance.sim.events.integrate`), so a contact
+shorter than one control period is located like any other.
 """
 
 from __future__ import annotations
@@ -15,7 +17,8 @@ from scipy.integrate import solve_ivp
 from ..environment.sensor import Reading
 from ..errors import ImpedanceError
 from .closed_loop import ClosedLoop
-from .integration import Integration
+from .events import integrate
+from .integration import ContactTrace, Integration
 
 __all__ = ["run_sampled"]
 
@@ -42,11 +45,13 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray) -> Integration:
     if sensor is not None:
         noise = sensor.noise(steps + 1)
         q0, dq0, _ = loop.split(y0)
-        sensed = sensor.initial_state(q0, dq0, loop.contact(0.0, q0)[1])
+        sensed = sensor.initial_state(q0, dq0, loop.contact(0.0, q0, dq0)[1])
+    touching = bool(loop.unilateral and loop.gap(0.0, y0) < 0.0)
+    touching0, states, switches = touching, [], []
     for k in range(steps + 1):
         t_k = k * T
         q, dq, xc = loop.split(x)
-        _, f = loop.contact(t_k, q)
+        _, f = loop.contact(t_k, q, dq)
         if sensor is None:
             reading = Reading(q, dq, f)
         else:
@@ -62,8 +67,30 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray) -> Integration:
         if k % stride == 0:
             records.append(x.copy())
             readings.append(reading)
+            states.append(touching)
         if k == steps:
             break
+        if loop.unilateral:
+            hold = integrate(
+                lambda state, tau=out.tau: loop.plant_rhs(tau, state),
+                loop.gap,
+                t_k,
+                x[: 2 * n],
+                t_k + T,
+                touching,
+                method=method,
+                rtol=opts.rtol,
+                atol=opts.atol,
+                first_step=T,
+            )
+            nfev += hold.nfev
+            switches.extend(hold.switches)
+            touching = hold.state
+            if hold.failure is not None or not np.all(np.isfinite(hold.y_end)):
+                failure = _hold_failure(loop, t_k, hold.failure or "non-finite state")
+                break
+            x = np.concatenate((hold.y_end, xc + T * out.dstate))
+            continue
         sol = solve_ivp(
             loop.plant_rhs(out.tau),
             (t_k, t_k + T),
@@ -75,7 +102,7 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray) -> Integration:
         )
         nfev += sol.nfev
         if sol.status != 0 or not np.all(np.isfinite(sol.y[:, -1])):
-            failure = f"the solver failed at t = {t_k:.6g} s: {sol.message}"
+            failure = _hold_failure(loop, t_k, str(sol.message))
             break
         x = np.concatenate((sol.y[:, -1], xc + T * out.dstate))
     t = np.arange(len(records)) * opts.sample_period
@@ -89,6 +116,11 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray) -> Integration:
         "status": 0 if failure is None else -1,
         "solver_message": failure or "ok",
     }
+    trace = None
+    if loop.unilateral:
+        stats["contact_events"] = len(switches)
+        events = np.array([(ts, float(state)) for ts, state in switches]).reshape(-1, 2)
+        trace = ContactTrace(np.array(states, dtype=bool), events, touching0)
     Y = np.array(records).reshape(-1, len(y0))
     m = p.plant.task_dim
     measured = Reading(
@@ -97,4 +129,11 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray) -> Integration:
             for name, size in (("q", n), ("dq", n), ("f", m))
         )
     )
-    return Integration(t, Y, measured, stats, failure)
+    return Integration(t, Y, measured, stats, failure, trace)
+
+
+def _hold_failure(loop: ClosedLoop, t_k: float, message: str) -> str:
+    """Why the plant's integration over the hold from ``t_k`` [s] failed."""
+    if loop.force_failure is not None:
+        return loop.force_failure
+    return f"the solver failed at t = {t_k:.6g} s: {message}"

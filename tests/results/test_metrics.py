@@ -171,7 +171,9 @@ def test_metrics_as_dict_is_json_friendly():
     assert d["window"] == [5.0, 10.0]
     assert d["normal_force_error"] is None  # nan without a normal
     assert set(d) == {f.name for f in dataclasses.fields(Metrics)}
-    numbers = {k: v for k, v in d.items() if k not in ("complete", "message", "normal_force_error")}
+    assert d["contact"] is None  # no unilateral contact
+    skip = ("complete", "message", "normal_force_error", "contact")
+    numbers = {k: v for k, v in d.items() if k not in skip}
     assert all(isinstance(v, float | list) for v in numbers.values())
     assert d["complete"] is True
     assert d["message"] == ""
@@ -184,7 +186,7 @@ def test_row_is_flat_with_the_window_split():
     assert "window" not in row
     assert (row["window_start"], row["window_end"]) == (5.0, 10.0)
     assert {k: v for k, v in row.items() if k not in ("window_start", "window_end")} == {
-        k: v for k, v in d.items() if k != "window"
+        k: v for k, v in d.items() if k not in ("window", "contact")
     }
     assert isinstance(row["normal_force_error"], float)
     assert json.loads(json.dumps(row, allow_nan=False)) == row

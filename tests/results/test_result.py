@@ -39,6 +39,8 @@ def test_fields_cover_every_array_field_of_the_dataclass():
         "stats",
         "complete",
         "message",
+        "contact_state",
+        "contact_intervals",
     ]
     assert FIELDS["tau"].unit == "N m"
     assert FIELDS["t"].kind == "time"

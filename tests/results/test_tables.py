@@ -25,6 +25,7 @@ from impedance.results import (
     rows_table,
     write_csv,
 )
+from impedance.results.contact_metrics import CONTACT_COLUMNS
 
 
 def cells_of(table: str) -> list[list[str]]:
@@ -127,7 +128,7 @@ def test_column_cells():
     assert set(RUN_COLUMNS) <= set(COLUMNS)
     assert set(COMPARE_COLUMNS) <= set(COLUMNS)
     fields = {f.name for f in dataclasses.fields(Metrics)}
-    assert set(COLUMNS) <= fields
+    assert set(COLUMNS) <= fields | set(CONTACT_COLUMNS)  # the contact metrics' own columns
 
 
 def test_render_markdown():

@@ -59,7 +59,7 @@ def test_rhs_is_the_plant_and_the_controller(paper_scenario):
     dy = loop.rhs(0.1, y)
     np.testing.assert_array_equal(dy[:n], y[n : 2 * n])
     q, dq, xc = loop.split(y)
-    J, f = loop.contact(0.1, q)
+    J, f = loop.contact(0.1, q, dq)
     out = problem.controller.compute(0.1, q, dq, f, problem.desired.evaluate(0.1), xc)
     np.testing.assert_allclose(dy[2 * n :], out.dstate, rtol=1e-13, atol=1e-13)
     np.testing.assert_allclose(

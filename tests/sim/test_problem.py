@@ -127,12 +127,17 @@ class _WrappedContact:
     """A user contact model that satisfies the Contact protocol only (no ``rest``
     attribute): eq. (5) through a LinearContact it hides."""
 
+    unilateral = False
+
     def __init__(self, inner) -> None:
         self._inner = inner
         self.dim = inner.dim
 
-    def force(self, t, r):
-        return self._inner.force(t, r)
+    def force(self, t, r, dr, touching=None):
+        return self._inner.force(t, r, dr, touching)
+
+    def gap(self, t, r, dr):
+        return self._inner.gap(t, r, dr)
 
     def rest_position(self, t):
         return self._inner.rest_position(t)

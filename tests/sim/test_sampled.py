@@ -64,7 +64,9 @@ def test_an_ideal_sensor_reads_the_plant_exactly(paper_scenario):
     q, dq, _ = loop.split(out.Y)
     np.testing.assert_array_equal(out.measured.q, q)
     np.testing.assert_array_equal(out.measured.dq, dq)
-    forces = np.array([loop.contact(t, qk)[1] for t, qk in zip(out.t, q, strict=True)])
+    forces = np.array(
+        [loop.contact(t, qk, dqk)[1] for t, qk, dqk in zip(out.t, q, dq, strict=True)]
+    )
     np.testing.assert_array_equal(out.measured.f, forces)
 
 
@@ -83,7 +85,7 @@ def test_the_controller_state_takes_forward_euler_steps(paper_scenario):
     q, dq, xc = loop.split(out.Y)
     T = problem.options.control_period
     for k in range(len(out.t) - 1):
-        f = loop.contact(out.t[k], q[k])[1]
+        f = loop.contact(out.t[k], q[k], dq[k])[1]
         step = problem.controller.compute(
             out.t[k], q[k], dq[k], f, problem.desired.evaluate(out.t[k]), xc[k]
         )

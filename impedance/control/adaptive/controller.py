@@ -17,6 +17,7 @@ from ...errors import InvalidInputError
 from ...model.robot import RobotModel
 from ...signals import SignalSpec
 from ..controller import TaskSpaceController
+from .free_space import OutOfContact
 from .gains import AdaptiveGains
 from .law import AdaptiveLawOutput, adaptive_law
 from .state import AdaptiveState
@@ -35,6 +36,10 @@ class AdaptiveImpedanceController(TaskSpaceController):
     gains:
         :class:`~impedance.control.adaptive.gains.AdaptiveGains` of the model's
         task dimension.
+    out_of_contact:
+        What the adaptation does while the measured force says "no contact"
+        (:class:`~impedance.control.adaptive.free_space.OutOfContact`); ``None``:
+        the paper's law, which adapts everywhere.
     """
 
     name = "adaptive"
@@ -50,8 +55,15 @@ class AdaptiveImpedanceController(TaskSpaceController):
         "c_hat": SignalSpec("m/s^2", "adapted offset ĉ", "task"),
     }
 
-    def __init__(self, model: RobotModel, gains: AdaptiveGains) -> None:
+    def __init__(
+        self, model: RobotModel, gains: AdaptiveGains, out_of_contact: OutOfContact | None = None
+    ) -> None:
         super().__init__(model)
+        if out_of_contact is not None and not isinstance(out_of_contact, OutOfContact):
+            raise InvalidInputError(
+                f"out_of_contact must be OutOfContact or None, got {type(out_of_contact).__name__}"
+            )
+        self._out_of_contact = out_of_contact if out_of_contact and out_of_contact.active else None
         if not isinstance(gains, AdaptiveGains):
             raise InvalidInputError(f"gains must be AdaptiveGains, got {type(gains).__name__}")
         if gains.dim != model.task_dim:
@@ -82,8 +94,11 @@ class AdaptiveImpedanceController(TaskSpaceController):
         return AdaptiveState.view(np.asarray(state), self._gains.dim)
 
     def law(self, reference, r, dr, f, state) -> AdaptiveLawOutput:
-        """:func:`adaptive_law`; the measured force enters only the torque map."""
-        return adaptive_law(self._gains, reference, r, dr, state)
+        """:func:`adaptive_law`; the measured force enters only the torque map (and,
+        with the out-of-contact option, the choice to adapt)."""
+        return adaptive_law(self._gains, reference, r, dr, state, f, self._out_of_contact)
 
     def parameters(self) -> dict[str, Any]:
-        return self._gains.as_dict()
+        if self._out_of_contact is None:
+            return self._gains.as_dict()
+        return {**self._gains.as_dict(), "adaptation": self._out_of_contact.as_dict()}

@@ -11,6 +11,9 @@ adaptation laws, ``ξ = e - e_m``, ``ϖ = P₁ᵀ ξ + P₂ᵀ ξ̇``::
     Â = Â(0) + Q_a (∫ϖ ėᵀ + ϖ ėᵀ)                                            (22)
     B̂ = B̂(0) + Q_b (∫ϖ eᵀ + ϖ eᵀ)                                            (23)
 
+Optionally (:mod:`~impedance.control.adaptive.free_space`, not the paper's)
+the integrals freeze or leak while the measured force says "out of contact".
+
 Substituted into the control law it gives the closed loop (7),
 ``ë + Â ė + B̂ e = ĉ``. :func:`adaptive_law` broadcasts over leading axes, so a
 whole run's diagnostics are recomputed from its states in one call; its
@@ -25,6 +28,7 @@ import numpy as np
 
 from ...errors import InvalidInputError
 from ...model.trajectory import TrajectoryPoint
+from .free_space import OutOfContact
 from .gains import AdaptiveGains
 from .kernel import law_kernel, law_rows
 from .layout import output_layout, state_layout
@@ -63,13 +67,17 @@ def adaptive_law(
     r: np.ndarray,
     dr: np.ndarray,
     state: np.ndarray,
+    f: np.ndarray | None = None,
+    out_of_contact: OutOfContact | None = None,
 ) -> AdaptiveLawOutput:
     """The task-space part of the controller: ``u_0``, eqs. (8) and (21)-(23).
 
     ``reference`` holds ``r_d, dr_d, ddr_d``; ``r`` [m], ``dr`` [m/s] are the
     measured tip position and velocity; ``state`` is the flat controller
-    state. All broadcast over leading axes. Raises :class:`InvalidInputError`
-    on inputs of the wrong length.
+    state. All broadcast over leading axes. ``out_of_contact`` (with the
+    measured force ``f`` [N]) freezes or leaks the integrals while
+    ``‖f‖`` is below its threshold; ``None`` or ``"adapt"``: the paper's law.
+    Raises :class:`InvalidInputError` on inputs of the wrong length.
     """
     m = gains.dim
     mats, c_hat0 = gains.law_parameters
@@ -82,6 +90,8 @@ def adaptive_law(
         if p.ndim == v.ndim == a.ndim == r.ndim == dr.ndim == x.ndim == 1:  # one sample
             out = np.empty(size)
             law_kernel(mats, c_hat0, p, v, a, r, dr, x, out)
+            if out_of_contact is not None and out_of_contact.active:
+                _out_of_contact(out, x, f, out_of_contact, m)
             return _unpack(out, x, m)
         # A run: broadcast the leading axes, flatten them to rows, evaluate row by row.
         lead = np.broadcast_shapes(*(arg.shape[:-1] for arg in (p, v, a, r, dr, x)))
@@ -99,7 +109,31 @@ def adaptive_law(
             f"{m} and a state of length {state_layout(m)[-1]} (leading axes broadcast), got "
             f"shapes {[arg.shape for arg in (p, v, a, r, dr, x)]}"
         ) from None
-    return _unpack(out.reshape(*lead, -1), rows[-1].reshape(*lead, -1), m)
+    out = out.reshape(*lead, -1)
+    x = rows[-1].reshape(*lead, -1)
+    if out_of_contact is not None and out_of_contact.active:
+        _out_of_contact(out, x, f, out_of_contact, m)
+    return _unpack(out, x, m)
+
+
+def _out_of_contact(
+    out: np.ndarray, x: np.ndarray, f: np.ndarray | None, option: OutOfContact, m: int
+) -> None:
+    """Freeze or leak, in place in the kernel's output ``out``, the derivatives of
+    the integrals ``∫ϖ, ∫ϖ ėᵀ, ∫ϖ eᵀ`` where ``‖f‖ < option.force_threshold``."""
+    if f is None:
+        raise InvalidInputError("adaptive_law: out_of_contact needs the measured force f")
+    free = np.linalg.norm(np.asarray(f, dtype=float), axis=-1) < option.force_threshold
+    if not np.any(free):
+        return
+    start, end = state_layout(m)[2], state_layout(m)[-1]
+    offset = output_layout(m)[7]
+    rate = out[..., offset + start : offset + end]
+    free = np.broadcast_to(free, rate.shape[:-1])
+    if option.mode == "freeze":
+        rate[free] = 0.0
+    else:
+        rate[free] = -option.leakage * np.broadcast_to(x[..., start:end], rate.shape)[free]
 
 
 def _unpack(out: np.ndarray, state: np.ndarray, m: int) -> AdaptiveLawOutput:

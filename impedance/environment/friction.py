@@ -1,0 +1,51 @@
+"""Regularised Coulomb friction on a surface the tip slides along.
+
+::
+
+    f_t = -μ f_n v_t / sqrt(‖v_t‖² + v_ε²)
+
+``v_t`` [m/s] is the tip's velocity along the surface (relative to the
+surface, which may move), ``f_n`` [N] the normal force, ``μ`` the friction
+coefficient and ``v_ε`` [m/s] the regularising speed. It opposes the slip,
+its magnitude stays below ``μ f_n`` (and tends to it once ``‖v_t‖ ≫ v_ε``),
+and it is smooth through zero slip, where it behaves like a viscous damper
+``-(μ f_n / v_ε) v_t``: no stick–slip switching, so no events, at the price of
+a slow creep under a tangential load below ``μ f_n`` (docs/paper-reading.md).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .._validate import as_number
+
+__all__ = ["RegularisedCoulomb"]
+
+
+@dataclass(frozen=True)
+class RegularisedCoulomb:
+    """Coulomb friction with coefficient ``mu`` >= 0, regularised below the
+    slip speed ``speed`` ``v_ε`` [m/s] > 0 (see the module docstring)."""
+
+    mu: float = 0.0
+    speed: float = 1e-3
+
+    def __post_init__(self) -> None:
+        mu = as_number(self.mu, "environment.friction.mu", low=0.0)
+        speed = as_number(
+            self.speed, "environment.friction.speed", low=0.0, strict_low=True, unit="[m/s]"
+        )
+        object.__setattr__(self, "mu", mu)
+        object.__setattr__(self, "speed", speed)
+
+    def force(self, f_n: Any, v_t: np.ndarray) -> np.ndarray:
+        """The friction force [N] (shape of ``v_t``, (..., m)) for the normal force
+        ``f_n`` [N] (...,) and the tangential slip velocity ``v_t`` [m/s] (..., m)."""
+        speed = np.sqrt(np.sum(v_t * v_t, axis=-1) + self.speed * self.speed)
+        return (-self.mu * np.asarray(f_n) / speed)[..., None] * v_t
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"kind": "regularised_coulomb", "mu": self.mu, "speed": self.speed}

@@ -1,0 +1,246 @@
+"""Contact metrics of a run on a unilateral surface: impact, bounces, force
+tracking along the normal, friction and penetration.
+
+They are part of the one summary (:class:`~impedance.results.metrics.Metrics`
+holds them as ``contact`` and merges them into its row, so every table and
+sweep record has them) for a run that recorded contact intervals, with ``n``
+the surface's outward unit normal (``environment.normal``):
+
+* ``f_n = nᵀ f`` [N], the normal force; ``f_t = f - f_n n`` [N], the
+  tangential (friction) force; ``δ = max(0, -nᵀ (r - r_e))`` [m], the
+  penetration (``r_e`` the surface's point);
+* normal force error ``nᵀ (f_d - f)`` [N].
+
+Windows (``t₁`` the first touch, the start of the first contact interval):
+
+=============================  =====================================================
+number                         over
+=============================  =====================================================
+``contact_count``              the contact intervals (events located by the simulator)
+``contact_losses``             interval ends before the run's end (after ``t₁``)
+``impact_force_peak``          max ``f_n``, ``[t₁, t₁ + impact_window]``
+``steady_contact_force``       median ``f_n``, ``[t₁ + impact_window, t₁ + impact_window
+                               + steady_window]`` (the steady window)
+``impact_overshoot``           peak minus steady [N]; ``_ratio``: over the steady force
+``force_settling_time``        from ``t₁`` to the last sample before the end of the steady
+                               window with ``|f_n - steady| > settling_band · steady``
+``normal_force_error_rms``,    every sample in contact (``contact_state``)
+``normal_force_error_contact_max``
+``tangential_force_max``,      every sample in contact
+``tangential_force_rms``
+``penetration_max``            the whole run
+=============================  =====================================================
+
+Defaults: ``impact_window`` 0.5 s (:data:`IMPACT_WINDOW`), ``steady_window``
+0.5 s (:data:`STEADY_WINDOW`), ``settling_band`` 5 % (:data:`SETTLING_BAND`).
+A number without samples to take it over is nan (``None`` in rows); a run
+that never touches has ``first_contact`` nan and zero counts.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .._validate import as_number, as_vector
+from ..errors import InvalidInputError
+
+__all__ = [
+    "CONTACT_COLUMNS",
+    "CONTACT_COLUMN_SPECS",
+    "IMPACT_WINDOW",
+    "SETTLING_BAND",
+    "STEADY_WINDOW",
+    "ContactMetrics",
+    "compute_contact_metrics",
+    "with_contact_columns",
+]
+
+IMPACT_WINDOW = 0.5
+"""Length [s] of the impact window after the first touch."""
+STEADY_WINDOW = 0.5
+"""Length [s] of the steady window, after the impact window."""
+SETTLING_BAND = 0.05
+"""Relative band around the steady force of ``force_settling_time`` (5 %)."""
+
+
+@dataclass(frozen=True, eq=False)
+class ContactMetrics:
+    """Contact numbers of one run (see the module docstring for the windows)."""
+
+    first_contact: float
+    """Time of the first touch ``t₁`` [s]; nan if the tip never touched."""
+    contact_count: int
+    """Number of contact intervals."""
+    contact_losses: int
+    """Contacts that ended before the run did (a bounce, or leaving the surface)."""
+    impact_force_peak: float
+    """max ``f_n`` in the impact window [N]."""
+    steady_contact_force: float
+    """Median ``f_n`` in the steady window [N]."""
+    impact_overshoot: float
+    """``impact_force_peak - steady_contact_force`` [N]."""
+    impact_overshoot_ratio: float
+    """``impact_overshoot / steady_contact_force`` (nan for a zero steady force)."""
+    force_settling_time: float
+    """Time after ``t₁`` [s] from which ``f_n`` stays within the band around the
+    steady force until the end of the steady window; nan if it never does."""
+    normal_force_error_rms: float
+    """RMS of ``nᵀ (f_d - f)`` over the samples in contact [N]."""
+    normal_force_error_contact_max: float
+    """max ``|nᵀ (f_d - f)|`` over the samples in contact [N]."""
+    tangential_force_max: float
+    """max ``‖f_t‖`` over the samples in contact [N]."""
+    tangential_force_rms: float
+    """RMS of ``‖f_t‖`` over the samples in contact [N]."""
+    penetration_max: float
+    """max penetration ``δ`` over the run [m]."""
+    impact_window: float = IMPACT_WINDOW
+    """[s]."""
+    steady_window: float = STEADY_WINDOW
+    """[s]."""
+    settling_band: float = SETTLING_BAND
+    """Relative band of ``force_settling_time``."""
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-friendly: floats and ints, nan as ``None``."""
+        return {f.name: _clean(getattr(self, f.name)) for f in dataclasses.fields(self)}
+
+    def row(self) -> dict[str, Any]:
+        """The entries a table or sweep row gets (the window lengths prefixed ``contact_``)."""
+        values = self.as_dict()
+        for name in ("impact_window", "steady_window", "settling_band"):
+            values[f"contact_{name}"] = values.pop(name)
+        return values
+
+
+def _clean(value: Any) -> Any:
+    if isinstance(value, int | bool):
+        return value
+    value = float(value)
+    return value if math.isfinite(value) else None
+
+
+def compute_contact_metrics(
+    t: np.ndarray,
+    r: np.ndarray,
+    r_e: np.ndarray,
+    f: np.ndarray,
+    f_d: np.ndarray,
+    normal: Any,
+    contact_state: np.ndarray,
+    contact_intervals: np.ndarray,
+    *,
+    impact_window: float = IMPACT_WINDOW,
+    steady_window: float = STEADY_WINDOW,
+    settling_band: float = SETTLING_BAND,
+) -> ContactMetrics:
+    """:class:`ContactMetrics` of a run: time ``t`` [s] (N,), tip position ``r``
+    and the surface's point ``r_e`` [m] (N, m), contact force ``f`` and its
+    target ``f_d`` [N] (N, m), the surface's outward ``normal`` (m,), the
+    contact state (N,) and intervals (K, 2) [s] the simulator recorded."""
+    m = r.shape[1]
+    n = as_vector(normal, m, "contact metrics: normal")
+    length = float(np.linalg.norm(n))
+    if not length > 0.0:
+        raise InvalidInputError(f"contact metrics: normal must be nonzero, got {n.tolist()}")
+    n = n / length
+    impact = as_number(impact_window, "impact_window", low=0.0, strict_low=True, unit="[s]")
+    steady = as_number(steady_window, "steady_window", low=0.0, strict_low=True, unit="[s]")
+    band = as_number(settling_band, "settling_band", low=0.0, strict_low=True)
+    f_n = f @ n
+    tangential = np.linalg.norm(f - f_n[:, None] * n, axis=1)
+    error = (f_d - f) @ n
+    depth = np.maximum((r_e - r) @ n, 0.0)
+    inside = np.asarray(contact_state, dtype=bool)
+    spans = np.asarray(contact_intervals, dtype=float).reshape(-1, 2)
+    nan = math.nan
+    count = len(spans)
+    first = float(spans[0, 0]) if count else nan
+    losses = int(np.sum(spans[:, 1] < t[-1])) if count else 0
+    peak = steady_force = settle = nan
+    if count:
+        in_impact = (t >= first) & (t <= first + impact)
+        steady_end = first + impact + steady
+        in_steady = (t > first + impact) & (t <= steady_end)
+        peak = _max(f_n[in_impact])
+        steady_force = float(np.median(f_n[in_steady])) if np.any(in_steady) else nan
+        settle = _settling(t, f_n, first, steady_end, steady_force, band)
+    overshoot = peak - steady_force
+    ratio = overshoot / steady_force if steady_force > 0.0 else nan
+    return ContactMetrics(
+        first_contact=first,
+        contact_count=count,
+        contact_losses=losses,
+        impact_force_peak=peak,
+        steady_contact_force=steady_force,
+        impact_overshoot=overshoot,
+        impact_overshoot_ratio=ratio,
+        force_settling_time=settle,
+        normal_force_error_rms=_rms(error[inside]),
+        normal_force_error_contact_max=_max(np.abs(error[inside])),
+        tangential_force_max=_max(tangential[inside]),
+        tangential_force_rms=_rms(tangential[inside]),
+        penetration_max=float(np.max(depth)),
+        impact_window=impact,
+        steady_window=steady,
+        settling_band=band,
+    )
+
+
+def _max(values: np.ndarray) -> float:
+    return float(np.max(values)) if values.size else math.nan
+
+
+def _rms(values: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(values**2))) if values.size else math.nan
+
+
+def _settling(
+    t: np.ndarray, f_n: np.ndarray, start: float, end: float, target: float, band: float
+) -> float:
+    """Time after ``start`` [s] from which ``|f_n - target| <= band target`` holds
+    up to ``end``; nan if the last sample before ``end`` is outside the band."""
+    if not (target > 0.0):
+        return math.nan
+    window = (t >= start) & (t <= end)
+    outside = np.flatnonzero(window & (np.abs(f_n - target) > band * target))
+    if outside.size == 0:
+        return 0.0
+    k = int(outside[-1])
+    if k + 1 >= len(t) or t[k + 1] > end:
+        return math.nan
+    return float(t[k + 1] - start)
+
+
+CONTACT_COLUMN_SPECS: tuple[tuple[str, str, float, str], ...] = (
+    ("first_contact", "first touch [s]", 1.0, "never"),
+    ("contact_losses", "contact losses", 1.0, "n/a"),
+    ("impact_force_peak", "impact f_n peak [N]", 1.0, "n/a"),
+    ("steady_contact_force", "steady f_n [N]", 1.0, "n/a"),
+    ("impact_overshoot", "impact overshoot [N]", 1.0, "n/a"),
+    ("force_settling_time", "f_n settling (5 %) [s]", 1.0, "never"),
+    ("normal_force_error_rms", "f_n error rms in contact [N]", 1.0, "n/a"),
+    ("normal_force_error_contact_max", "f_n error max in contact [N]", 1.0, "n/a"),
+    ("tangential_force_max", "‖f_t‖ max [N]", 1.0, "n/a"),
+    ("penetration_max", "penetration max [mm]", 1e3, "n/a"),
+)
+"""The contact columns of the tables: key, header, scale, text of an empty cell."""
+
+CONTACT_COLUMNS = tuple(spec[0] for spec in CONTACT_COLUMN_SPECS)
+"""Keys of the contact columns, in table order."""
+
+
+def with_contact_columns(columns: tuple[str, ...], rows: list[dict[str, Any]]) -> tuple[str, ...]:
+    """``columns`` followed by the contact columns when a row has contact
+    metrics (rows without them get empty cells: their keys set to ``None``)."""
+    if not any("contact_losses" in row for row in rows):
+        return columns
+    for row in rows:
+        for key in CONTACT_COLUMNS:
+            row.setdefault(key, None)
+    return (*columns, *(key for key in CONTACT_COLUMNS if key not in columns))
