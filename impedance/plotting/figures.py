@@ -24,6 +24,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ..errors import InvalidInputError
+from .contact import contact_figure, has_contact, shade_contacts
 from .protocol import RunLike, check_run
 from .style import ACTUAL, DESIRED, column_axes, figure_title, finish, new_figure, task_symbol
 
@@ -71,6 +72,7 @@ def position_figure(
                 color="0.4",
             )
         ax.set_ylabel(f"{task_symbol(result, 'r', i)} [m]")
+    shade_contacts(result, axes)
     return finish(fig, axes, figure_title(result, "position tracking", title))
 
 
@@ -85,6 +87,7 @@ def force_figure(result: RunLike, title: str | None = None) -> Figure:
         ax.plot(result.t, result.f[:, i], label=task_symbol(result, "f", i), **ACTUAL)
         ax.plot(result.t, result.f_d[:, i], label=task_symbol(result, "f", i, "d"), **DESIRED)
         ax.set_ylabel(f"{task_symbol(result, 'f', i)} [N]")
+    shade_contacts(result, axes)
     return finish(fig, axes, figure_title(result, "contact force", title))
 
 
@@ -172,15 +175,20 @@ FIGURE_KINDS: dict[str, Callable[..., Figure]] = {
     "torque": torque_figure,
     "gains": gains_figure,
     "error": error_figure,
+    "contact": contact_figure,  # runs on a unilateral surface (plotting/contact.py)
 }
 """The figure functions by the ``kind`` name used in :func:`plot`."""
 
 
 def applicable_kinds(result: RunLike) -> tuple[str, ...]:
     """The figure kinds that apply to ``result``: all but ``"gains"`` for a
-    controller that adapts nothing."""
+    controller that adapts nothing, and ``"contact"`` only on a unilateral surface."""
     adapts = all(name in result.diagnostics for name in ADAPTED)
-    return tuple(kind for kind in FIGURE_KINDS if adapts or kind != "gains")
+    return tuple(
+        kind
+        for kind in FIGURE_KINDS
+        if (adapts or kind != "gains") and (kind != "contact" or has_contact(result))
+    )
 
 
 def plot(result: RunLike, kind: str = "all", **kwargs: Any) -> Figure | dict[str, Figure]:

@@ -1,6 +1,8 @@
 """The scene's moving parts: one meshcat animation frame per ``1/fps`` of the
 run, with the arm's geometry, the tip, the desired point, the wall and the
-force arrow at the run's signals interpolated there."""
+force arrow at the run's signals interpolated there. On a unilateral surface
+the wall turns :data:`CONTACT_COLOR` in the frames that overlap a contact
+interval (so a bounce shorter than a frame still shows)."""
 
 from __future__ import annotations
 
@@ -10,9 +12,14 @@ import numpy as np
 import pinocchio as pin
 
 from ._meshcat import Animation, meshcat
+from ._nodes import WALL_GREY
 from ._primitives import EPS, frame_with_y, pose, translation
 
-__all__ = ["Frames", "animate"]
+__all__ = ["CONTACT_COLOR", "Frames", "animate", "frames_in_contact"]
+
+CONTACT_COLOR = (0.90, 0.42, 0.08)
+"""The wall's colour (RGB 0..1) while the tip touches it."""
+
 
 _TINY = 1e-6
 """meshcat cannot scale to zero: the smallest scale drawn."""
@@ -30,6 +37,18 @@ class Frames:
     """The wall's rest point ``r_e`` in the world, (K, 3)."""
     force: np.ndarray
     """The contact force in world axes, (K, 3)."""
+    contact: np.ndarray | None = None
+    """In contact during each frame (:func:`frames_in_contact`), (K,) bool; ``None``:
+    a contact without events (the wall keeps its colour)."""
+
+
+def frames_in_contact(times: np.ndarray, intervals: np.ndarray, fps: float) -> np.ndarray:
+    """For each frame time [s], whether a contact interval ``[start, end]`` [s]
+    overlaps the frame's slot ``[t - 1/(2 fps), t + 1/(2 fps)]``, (K,) bool."""
+    half = 0.5 / fps
+    spans = np.asarray(intervals, dtype=float).reshape(-1, 2)
+    times = np.asarray(times, dtype=float)[:, None]
+    return np.any((spans[:, 0] <= times + half) & (spans[:, 1] >= times - half), axis=1)
 
 
 def animate(
@@ -81,5 +100,8 @@ def animate(
             frame["force_arrow/head"].set_property(
                 "position", "vector3", [0.0, shaft + head * head_length / 2, 0.0]
             )
+            if frames.contact is not None:
+                color = CONTACT_COLOR if frames.contact[k] else WALL_GREY
+                frame["wall/<object>"].set_property("material.color", "color", list(color))
     vis.set_animation(animation, play=True, repetitions=1)
     return animation

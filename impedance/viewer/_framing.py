@@ -122,6 +122,8 @@ def wall_direction(
     """The world unit vector along the constraint surface (the wall's long side),
     from the result's ``environment`` (the contact model's description).
 
+    0. A plane's outward ``normal`` (a unilateral surface): the wall lies
+       across it, in the view's plane.
     1. The rest trajectory's amplitude ``rest.amplitude`` when nonzero: the
        rest point moves along the surface (paper: (-0.1, -0.1), the line
        x - y + 0.25 = 0).
@@ -137,6 +139,12 @@ def wall_direction(
         axis = np.eye(3)[AXES[task_axes[0]]]
         return right if abs(right @ axis) < abs(up @ axis) else up
     rest = environment.get("rest", {}) if isinstance(environment, Mapping) else {}
+    normal = environment.get("normal") if isinstance(environment, Mapping) else None
+    if normal is not None:  # a plane: along the surface, in the view
+        n = unit(embed_vector(np.asarray(normal, dtype=float)))
+        across = None if n is None else unit(np.cross(view[2], n))
+        if across is not None:
+            return across
     try:
         amplitude = np.asarray(rest.get("amplitude"), dtype=float)
         d = unit(embed_vector(amplitude))

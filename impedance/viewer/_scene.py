@@ -25,7 +25,7 @@ from ..errors import InvalidInputError
 from ..model.geometry import visual_geometry
 from ..model.robot import RobotModel
 from ..results.result import SimulationResult
-from ._animation import Frames, animate
+from ._animation import Frames, animate, frames_in_contact
 from ._framing import AXES, ViewFrame, frame_scene, legend_text, view_frame, wall_direction
 from ._input import DEFAULT_FPS, check_force_scale, check_fps, load_result, robot_of
 from ._meshcat import Animation, meshcat
@@ -191,6 +191,9 @@ def build_scene(
         desired=np.array([embed(v) for v in interp(frame_times, t, result.r_d)]) + lift,
         rest=np.array([embed(v) for v in interp(frame_times, t, result.r_e)]),
         force=np.array([embed_vector(v) for v in interp(frame_times, t, result.f)]),
+        contact=None
+        if result.contact_intervals is None
+        else frames_in_contact(frame_times, result.contact_intervals, fps),
     )
     viz_names = {
         g.name: viz.getViewerNodeName(g, pin.GeometryType.VISUAL) for g in geometry.geometryObjects
