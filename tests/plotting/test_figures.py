@@ -236,7 +236,8 @@ def test_plot_all_of_a_classical_run_from_disk():
     classical = SimulationResult.load(FORMAT1 / "paper_classical")
     assert "gains" not in classical.plot("all")
     adaptive = SimulationResult.load(FORMAT1 / "paper_adaptive")
-    assert list(adaptive.plot("all")) == list(plotting.FIGURE_KINDS)
+    # every kind but the contact figure (the paper's spring has no contact phases)
+    assert list(adaptive.plot("all")) == [k for k in plotting.FIGURE_KINDS if k != "contact"]
 
 
 def test_plot_rejects_unknown_kind_and_options_for_all(result):
