@@ -7,7 +7,10 @@ Prints, measured in one run on this machine:
 2. the wall time and real-time factor of the 10 s paper scenario at the
    default accuracy, outputs included (``impedance.simulate``), median
    of several runs;
-3. in the same run, the time of the plain closed-form NumPy implementation
+3. in the same run, the wall time of ``sims/approach_press_slide.toml`` (10 s
+   on a unilateral table with friction, contact events located), and its ratio
+   to the paper run's (target <= 2);
+4. in the same run, the time of the plain closed-form NumPy implementation
    (``benchmarks/plain_numpy.py``) integrated with ``solve_ivp``, with RK45
    and with LSODA, each at the loosest tolerance of a ladder that makes it at
    least as accurate as the package (tip position against a tight DOP853
@@ -110,11 +113,17 @@ def main(argv: list[str] | None = None) -> int:
         rtol, atol, _ = plain[method]
         return lambda: plain_numpy.run(horizon=horizon, dt=dt, rtol=rtol, atol=atol, method=method)
 
+    contact = load_scenario("approach_press_slide")
     timed = median_walls(
-        [lambda: simulate(scenario), *(plain_run(method) for method in PLAIN_METHODS)],
+        [
+            lambda: simulate(scenario),
+            lambda: simulate(contact),
+            *(plain_run(method) for method in PLAIN_METHODS),
+        ],
         args.repeats,
     )
-    (wall, result), plain_timed = timed[0], dict(zip(PLAIN_METHODS, timed[1:], strict=True))
+    (wall, result), (contact_wall, contact_result) = timed[0], timed[1]
+    plain_timed = dict(zip(PLAIN_METHODS, timed[2:], strict=True))
 
     print(f"controller step latency (median of {args.calls}): {latency:8.1f} us   (target <= 20)")
     print(
@@ -133,6 +142,13 @@ def main(argv: list[str] | None = None) -> int:
         )
     fastest = min(plain_wall for plain_wall, _ in plain_timed.values())
     print(f"  ratio impedance / fastest plain: {wall / fastest:5.2f}   (target <= 0.5)")
+    print(
+        f"approach_press_slide, {contact['simulation.horizon']:g} s (unilateral table, friction, "
+        f"{contact_result.stats['contact_events']} contact events):\n"
+        f"  impedance (Pinocchio):   {contact_wall:7.3f} s  {contact_result.stats['method']} nfev "
+        f"{contact_result.stats['nfev']}\n"
+        f"  ratio to the paper run:  {contact_wall / wall:5.2f}   (target <= 2)"
+    )
     return 0
 
 
