@@ -132,7 +132,10 @@ class HuntCrossley:
         if isinstance(delta, float):
             if delta <= 0.0 or factor <= 0.0:
                 return 0.0
-            return self.stiffness * delta**self.exponent * factor
+            try:
+                return self.stiffness * delta**self.exponent * factor
+            except OverflowError:
+                return math.inf
         inside = delta > 0.0
         depth = np.where(inside, delta, 0.0)
         push = self.stiffness * depth**self.exponent * factor
@@ -142,7 +145,10 @@ class HuntCrossley:
         """``K_e sign(δ) |δ|^ν (1 + ³⁄₂ d δ̇)`` [N] for every ``δ`` (odd in ``δ``:
         continuous through ``δ = 0``, C¹ for ``ν > 1``)."""
         if isinstance(delta, float):
-            power = math.copysign(abs(delta) ** self.exponent, delta)
+            try:
+                power = math.copysign(abs(delta) ** self.exponent, delta)
+            except OverflowError:
+                power = math.copysign(math.inf, delta)
         else:
             power = np.sign(delta) * np.abs(delta) ** self.exponent
         return self.stiffness * power * (1.0 + 1.5 * self.damping * ddelta)

@@ -133,6 +133,10 @@ class UnilateralPlane:
         state (the unclamped law, or zero), as the simulator integrates it between events."""
         if r.ndim == 1:
             return self._force_one(t, r, dr, touching)
+        with np.errstate(all="ignore"):  # a non-finite force is the caller's to report
+            return self._force_many(t, r, dr, touching)
+
+    def _force_many(self, t: Any, r: np.ndarray, dr: np.ndarray, touching: Any) -> np.ndarray:
         delta, ddelta, velocity = self._relative(t, r, dr)
         if touching is None:
             f_n = self.law.force(delta, ddelta)
@@ -158,6 +162,8 @@ class UnilateralPlane:
             f_n = self.law.force(depth, rate)
         else:
             f_n = self.law.branch(depth, rate) if touching else 0.0
+        if not (math.isfinite(f_n) and math.isfinite(rate)):  # the simulator stops on it
+            return np.full(self.dim, math.nan)
         friction = self.friction
         if friction is None or friction.mu == 0.0 or f_n == 0.0:
             return f_n * n

@@ -86,7 +86,11 @@ class ClosedLoop:
         n = self.n
         q, dq = y[:n], y[n : 2 * n]
         r, J = self.p.plant.position_and_jacobian(q)
-        return float(self.p.contact.gap(t, r, J @ dq))
+        try:
+            return float(self.p.contact.gap(t, r, J @ dq))
+        except ImpedanceError as exc:
+            self._contact_failed(t, exc, y)
+            return float("nan")
 
     def _tip(self, t: float, q: np.ndarray, dq: np.ndarray, touching: bool | None = None):
         """``(controller kinematics or None, plant J, contact f)`` at ``(t, q, dq)``:
@@ -104,6 +108,12 @@ class ClosedLoop:
         if self.force_failure is None:
             self.force_failure = f"at t = {t:.6g} s {self.force_problem(t, f)}"
         return True
+
+    def _contact_failed(self, t: float, exc: ImpedanceError, y: np.ndarray) -> np.ndarray:
+        """Record why the contact model failed at ``t`` (once); NaN for the solver."""
+        if self.force_failure is None:
+            self.force_failure = f"at t = {t:.6g} s the contact model failed: {exc}"
+        return np.full_like(y, np.nan)
 
     def failure_reason(self, solver_message: str) -> str:
         """Why a run whose solver failed with ``solver_message`` stopped: a
@@ -127,7 +137,10 @@ class ClosedLoop:
         """Continuous mode: d/dt [q, dq, x_c] (``touching``: the contact branch)."""
         n = self.n
         q, dq, xc = y[:n], y[n : 2 * n], y[2 * n :]
-        kinematics, J, f = self._tip(t, q, dq, touching)
+        try:
+            kinematics, J, f = self._tip(t, q, dq, touching)
+        except ImpedanceError as exc:  # the contact model refused (e.g. its trajectory)
+            return self._contact_failed(t, exc, y)
         if self._bad_force(t, f):
             return np.full_like(y, np.nan)
         try:
@@ -195,7 +208,10 @@ class ClosedLoop:
 
         def rhs(t: float, y: np.ndarray) -> np.ndarray:
             q, dq = y[: self.n], y[self.n :]
-            J, f = self.contact(t, q, dq, touching)
+            try:
+                J, f = self.contact(t, q, dq, touching)
+            except ImpedanceError as exc:
+                return self._contact_failed(t, exc, y)
             if self._bad_force(t, f):
                 return np.full_like(y, np.nan)
             return np.concatenate((dq, self.plant_acceleration(t, q, dq, tau, J, f)))

@@ -49,7 +49,7 @@ def run(problem: Problem, *, check_path: bool = True) -> SimulationResult:
     loop = ClosedLoop(problem)
     y0 = problem.initial_state()
     out = run_continuous(loop, y0) if opts.mode == "continuous" else run_sampled(loop, y0)
-    out = _truncated(out)
+    out = _truncated(out, loop.force_failure)
     result = assemble(loop, out, start)
     if out.failure is not None:
         t_fail = float(out.t[-1]) if len(out.t) else 0.0
@@ -61,11 +61,12 @@ def run(problem: Problem, *, check_path: bool = True) -> SimulationResult:
     return result
 
 
-def _truncated(run: Integration) -> Integration:
-    """``run`` up to its last finite state, with a failure when any state is not finite."""
+def _truncated(run: Integration, cause: str | None = None) -> Integration:
+    """``run`` up to its last finite state, with a failure when any state is not
+    finite (``cause``, if known: a non-finite contact force)."""
     failure = run.failure
     if failure is None and not np.all(np.isfinite(run.Y)):
-        failure = "the state became non-finite"
+        failure = cause or "the state became non-finite"
     if failure is None:
         return run
     good = np.all(np.isfinite(run.Y), axis=1)

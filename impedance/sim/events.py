@@ -130,6 +130,11 @@ def integrate(
                 break
             t_old, t_new = solver.t_old, solver.t
             g_new = gap(t_new, solver.y)
+            if not (np.all(np.isfinite(solver.y)) and np.isfinite(g_new)):
+                out.failure = (
+                    f"the state or the contact's gap became non-finite at t = {t_new:.6g} s"
+                )
+                break
             dense = _Dense(solver)
             cut = t_new
             t_switch = _switch(gap, dense, t_old, t_new, g_old, g_new, touching)
