@@ -47,7 +47,8 @@ def test_only_the_integrals_change_and_only_out_of_contact(rng, mode):
     f[::3] = 0.0  # some rows with no force at all
     option = OutOfContact(mode, force_threshold=1.5, leakage=0.7)
     free = np.linalg.norm(f, axis=1) < 1.5
-    assert free.any() and not free.all()
+    assert free.any()
+    assert not free.all()
     paper = adaptive_law(gains, reference, r, dr, state)
     out = adaptive_law(gains, reference, r, dr, state, f, option)
     # everything but the integrals' derivative is the paper's

@@ -55,7 +55,8 @@ def test_force_is_the_normal_law_plus_friction(rng):
     slip = dr - np.outer(dr @ n, n)
     expected = np.outer(f_n, n) + friction.force(f_n, slip)
     np.testing.assert_allclose(f, expected, rtol=1e-13, atol=1e-12)
-    assert np.any(f_n > 0.0) and np.any(f_n == 0.0)  # both sides of the surface sampled
+    assert np.any(f_n > 0.0)  # both sides of the surface sampled
+    assert np.any(f_n == 0.0)
     # never pulls: the normal component is the law's, >= 0; friction is tangential
     np.testing.assert_allclose(f @ n, f_n, rtol=1e-12, atol=1e-10)
     assert np.all(f @ n >= -1e-10)

@@ -42,9 +42,11 @@ def test_the_jerk_is_continuous_at_the_waypoints():
     times smaller), where a quintic's would tend to its end jerk 60 Δp / T³."""
     for k in (1, 3):  # the ends of the approach and of the slide
         t = TIMES[k]
-        quintic_jerk = 60 * np.max(np.abs(np.subtract(POINTS[k], POINTS[k - 1]))) / (
-            TIMES[k] - TIMES[k - 1]
-        ) ** 3
+        quintic_jerk = (
+            60
+            * np.max(np.abs(np.subtract(POINTS[k], POINTS[k - 1])))
+            / (TIMES[k] - TIMES[k - 1]) ** 3
+        )
         for side in (-1.0, 1.0):
             quotient = [
                 np.max(np.abs(PATH.evaluate(t + side * h).a - PATH.evaluate(t).a)) / h

@@ -47,7 +47,8 @@ def test_known_answers():
     t, r, r_e, f, f_d, inside, spans = synthetic()
     m = compute_contact_metrics(t, r, r_e, f, f_d, N, inside, spans)
     assert m.first_contact == 1.0
-    assert m.contact_count == 1 and m.contact_losses == 1  # left at 4 s < 5 s
+    assert m.contact_count == 1  # left at 4 s < 5 s
+    assert m.contact_losses == 1
     assert m.impact_force_peak == pytest.approx(30.0)
     # steady window (1.5, 2.0]: 20 + 10 exp(-20 * (0.5..1.0)) = 20 + 4.5e-4 .. 2e-8
     assert m.steady_contact_force == pytest.approx(20.0, abs=1e-3)
@@ -132,14 +133,16 @@ def test_the_one_summary_holds_them():
     assert metrics.as_dict()["contact"]["contact_losses"] == 1
     # a run without a contact record keeps the row it had
     plain = make_result(n_samples=50).metrics()
-    assert plain.contact is None and not set(CONTACT_COLUMNS) & set(plain.row())
+    assert plain.contact is None
+    assert not set(CONTACT_COLUMNS) & set(plain.row())
 
 
 def test_tables_show_the_contact_columns_when_a_row_has_them():
     with_contact, plain = contact_result().metrics(), make_result(n_samples=50).metrics()
     table = metrics_table({"table": with_contact, "spring": plain}, COMPARE_COLUMNS)
     header, _, contact_row, plain_row = table.splitlines()
-    assert "contact losses" in header and "penetration max [mm]" in header
+    assert "contact losses" in header
+    assert "penetration max [mm]" in header
     assert "| 30 |" in contact_row  # the impact peak [N]
     assert "| 6 |" in contact_row  # the penetration [mm]
     assert plain_row.count("n/a") >= len(CONTACT_COLUMNS) - 1  # empty contact cells
@@ -164,9 +167,11 @@ def test_results_without_contact_store_nothing_new(tmp_path):
     result = make_result(n_samples=40)
     folder = result.save(tmp_path / "plain")
     with np.load(folder / "result.npz") as data:
-        assert CONTACT_STATE not in data.files and CONTACT_INTERVALS not in data.files
+        assert CONTACT_STATE not in data.files
+        assert CONTACT_INTERVALS not in data.files
     loaded = SimulationResult.load(folder)
-    assert loaded.contact_state is None and loaded.contact_intervals is None
+    assert loaded.contact_state is None
+    assert loaded.contact_intervals is None
 
 
 @pytest.mark.parametrize(

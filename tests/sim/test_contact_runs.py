@@ -8,10 +8,14 @@ import re
 
 import numpy as np
 import pytest
+from contact_cases import falling_problem
 
 import impedance
+from impedance.environment import KelvinVoigt, UnilateralPlane
 from impedance.errors import SimulationError
+from impedance.model.trajectory import CallableTrajectory
 from impedance.scenario import load_scenario
+from impedance.sim.driver import run
 
 SHORT = {"simulation.horizon": 3.0}
 """The approach, the touch and the press (the slide starts at 3 s)."""
@@ -31,7 +35,8 @@ def test_the_paper_runs_record_no_contact_phases(paper_run):
     """The bilateral spring of eq. (5) has no events: same driver path as before
     (its numbers are checked against the independent implementation in
     tests/test_end_to_end.py and against format-1 files in tests/results)."""
-    assert paper_run.contact_state is None and paper_run.contact_intervals is None
+    assert paper_run.contact_state is None
+    assert paper_run.contact_intervals is None
     assert "contact_events" not in paper_run.stats
     assert paper_run.metrics().contact is None
 
@@ -46,7 +51,8 @@ def test_approach_press_slide_touches_presses_and_leaves(press_run):
     f_n = r.f @ n
     assert np.all(f_n >= 0.0)  # the table never pulls
     assert np.all(f_n[~r.contact_state] == 0.0)
-    assert f_n[r.contact_state].min() >= 0.0 and f_n.max() > 100.0
+    assert f_n[r.contact_state].min() >= 0.0
+    assert f_n.max() > 100.0
     # friction opposes the slide (the tip moves +x from 3 s to 7 s) and obeys |f_t| <= mu f_n
     sliding = (r.t > 3.5) & (r.t < 6.5)
     assert np.all(r.f[sliding, 0] * r.dr[sliding, 0] < 0.0)
@@ -105,20 +111,18 @@ def test_a_non_finite_contact_force_stops_the_run_saying_when_and_why(press, tmp
     assert 1.0 < t_touch < 1.4
     assert caught.value.t_fail <= t_touch
     partial = caught.value.result
-    assert not partial.complete and partial.message.startswith("at t = ")
+    assert not partial.complete
+    assert partial.message.startswith("at t = ")
     assert partial.t[-1] <= t_touch + 1e-6
     saved = partial.save(tmp_path / "partial")
     again = impedance.SimulationResult.load(saved)
-    assert not again.complete and "non-finite" in again.message
+    assert not again.complete
+    assert "non-finite" in again.message
 
 
 def test_a_failing_surface_trajectory_stops_the_run():
     """The surface's point from a user trajectory that refuses a time (it raises
     a package error): the run stops at that time, naming the contact model."""
-    from contact_cases import falling_problem
-    from impedance.environment import KelvinVoigt, UnilateralPlane
-    from impedance.model.trajectory import CallableTrajectory
-    from impedance.sim.driver import run
 
     point = CallableTrajectory(
         lambda t: np.array([0.0, 0.05 if t < 2.0 else np.nan]),
@@ -139,7 +143,8 @@ def test_the_paper_law_does_not_see_the_contact(press):
     without = impedance.simulate(
         press.with_overrides({**SHORT, "environment.rest.offset": [0.0, -1.0]})
     )
-    assert len(with_table.contact_intervals) == 1 and len(without.contact_intervals) == 0
+    assert len(with_table.contact_intervals) == 1
+    assert len(without.contact_intervals) == 0
     assert with_table.f[:, 1].max() > 100.0
     for name in ("A_hat", "B_hat", "c_hat"):
         np.testing.assert_allclose(

@@ -19,8 +19,8 @@ from impedance.environment import HuntCrossley, KelvinVoigt
 from impedance.sim import events
 from impedance.sim.closed_loop import ClosedLoop
 from impedance.sim.driver import run
-from impedance.sim.outputs import intervals
 from impedance.sim.integration import ContactTrace
+from impedance.sim.outputs import intervals
 
 
 def reference_crossings(problem, horizon: float, scan: float = 1e-4) -> np.ndarray:
@@ -138,7 +138,9 @@ def test_energy_of_a_lossless_bounce_is_kept(method):
     problem = falling_problem(horizon=5.0, rtol=rtol, atol=1e-12, method=method)
     result = run(problem, check_path=False)
     plant = problem.plant
-    kinetic = np.array([plant.kinetic_energy(q, dq) for q, dq in zip(result.q, result.dq)])
+    kinetic = np.array(
+        [plant.kinetic_energy(q, dq) for q, dq in zip(result.q, result.dq, strict=True)]
+    )
     gravity = np.array([plant.potential_energy(q) for q in result.q])
     depth = np.maximum(FLOOR - result.r[:, 1], 0.0)
     spring = 0.5 * problem.contact.law.stiffness * depth**2
@@ -157,7 +159,7 @@ def test_a_damped_floor_takes_energy():
     energy = np.array(
         [
             plant.kinetic_energy(q, dq) + plant.potential_energy(q)
-            for q, dq in zip(result.q, result.dq)
+            for q, dq in zip(result.q, result.dq, strict=True)
         ]
     )
     before, after = result.sample(1.0), result.sample(1.6)
@@ -184,7 +186,8 @@ def test_contact_state_is_the_gap_sign_of_each_sample():
     result = run(problem, check_path=False)
     gaps = problem.contact.gap(result.t, result.r, result.dr)
     inside = result.contact_state
-    assert inside.any() and not inside.all()
+    assert inside.any()
+    assert not inside.all()
     clear = np.abs(gaps) > 1e-9  # away from the events themselves
     np.testing.assert_array_equal(inside[clear], gaps[clear] < 0.0)
 
@@ -219,4 +222,5 @@ def test_chattering_is_an_error_not_a_hang():
         rtol=1e-8,
         atol=1e-10,
     )
-    assert out.failure is not None and "chatters" in out.failure
+    assert out.failure is not None
+    assert "chatters" in out.failure

@@ -23,8 +23,10 @@ import pytest
 from processes import alive
 
 import impedance.viewer as viewer
-from impedance import RobotModel
+from impedance import RobotModel, load_scenario, simulate
 from impedance.results import SimulationResult
+from impedance.viewer._animation import CONTACT_COLOR
+from impedance.viewer._nodes import WALL_GREY
 
 pytestmark = pytest.mark.browser
 
@@ -243,3 +245,21 @@ def test_format_1_result_plays(page, tmp_path):
             drawn = _mask(image, rgb).sum()
             assert drawn > MIN_PIXELS, f"{name} is not drawn at t = {t} s ({drawn} px)"
     assert page.errors == []
+
+
+def test_player_colours_the_wall_in_contact(page, tmp_path):
+    """On a unilateral table the wall's material turns CONTACT_COLOR while the tip
+    touches it (approach_press_slide over 2 s: touch at 1.25 s), in the browser."""
+    press = simulate(
+        load_scenario("approach_press_slide").with_overrides({"simulation.horizon": 2.0})
+    )
+    path = viewer.write_html(press, tmp_path / "playback.html")
+    page.goto(path.as_uri())
+    page.wait_for_function("window.meshcatPlayerReady === true", timeout=20_000)
+    assert page.errors == []
+    colour = """t => { viewer.animator.pause(); viewer.animator.seek(t);
+        const wall = viewer.scene_tree.find(["meshcat", "wall", "<object>"]).object;
+        return [wall.material.color.r, wall.material.color.g, wall.material.color.b]; }"""
+    start = press.contact_intervals[0, 0]
+    assert page.evaluate(colour, start - 0.3) == pytest.approx(WALL_GREY, abs=1e-6)
+    assert page.evaluate(colour, start + 0.3) == pytest.approx(CONTACT_COLOR, abs=1e-6)
