@@ -44,8 +44,10 @@ class NormalLaw(Protocol):
     """A unilateral normal law (see the module docstring). Every method
     broadcasts over leading axes of ``delta`` [m] and ``ddelta`` [m/s]."""
 
-    stiffness: float
-    """``K_e`` [N/m] (Kelvin–Voigt) or [N/m^ν] (Hunt–Crossley)."""
+    @property
+    def stiffness(self) -> float:
+        """``K_e`` [N/m] (Kelvin–Voigt) or [N/m^ν] (Hunt–Crossley)."""
+        ...
 
     def force(self, delta: Any, ddelta: Any) -> Any: ...
 

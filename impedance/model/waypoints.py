@@ -85,9 +85,8 @@ class WaypointTrajectory:
             dds = 420.0 * tau**2 * (1.0 - tau) ** 2 * (1.0 - 2.0 * tau) / (duration * duration)
             step = self.points[k + 1] - self.points[k]
             return TrajectoryPoint(self.points[k] + step * s, step * ds, step * dds)
-        t = np.asarray(t, dtype=float)
-        k = np.searchsorted(self.times, t, side="right") - 1
-        return self._segment(k, t)
+        when = np.asarray(t, dtype=float)
+        return self._segment(np.searchsorted(self.times, when, side="right") - 1, when)
 
     def _segment(self, k: Any, t: Any) -> TrajectoryPoint:
         """The point at ``t`` in segment ``k`` (``-1``: before the first waypoint)."""

@@ -37,11 +37,15 @@ def _intervals(run: Any) -> np.ndarray | None:
     return None if spans is None else np.asarray(spans, dtype=float).reshape(-1, 2)
 
 
+def _environment(run: Any) -> dict[str, Any]:
+    """The run's contact description (``{}`` when it records none)."""
+    environment = getattr(run, "environment", None)
+    return environment if isinstance(environment, dict) else {}
+
+
 def has_contact(run: Any) -> bool:
     """True when ``run`` recorded contact intervals and the surface's normal."""
-    environment = getattr(run, "environment", None)
-    normal = environment.get("normal") if isinstance(environment, dict) else None
-    return _intervals(run) is not None and normal is not None
+    return _intervals(run) is not None and _environment(run).get("normal") is not None
 
 
 def shade_contacts(run: Any, axes: Sequence[Axes]) -> None:
@@ -61,8 +65,8 @@ def _normal(run: RunLike) -> np.ndarray:
             f"contact_figure: {run.name!r} has no unilateral contact (no contact intervals "
             "or surface normal recorded)"
         )
-    n = np.asarray(run.environment["normal"], dtype=float)  # type: ignore[attr-defined]
-    return n / np.linalg.norm(n)
+    n = np.array(_environment(run)["normal"], dtype=float)
+    return n / float(np.linalg.norm(n))
 
 
 def contact_figure(result: RunLike, title: str | None = None) -> Figure:
@@ -76,7 +80,7 @@ def contact_figure(result: RunLike, title: str | None = None) -> Figure:
     fig = new_figure(1)
     ax = fig.subplots()
     ax.plot(1e3 * depth, f_n, label=r"$f_n$ (run)", color="C0", **ACTUAL)
-    law = result.environment.get("law") or {}  # type: ignore[attr-defined]
+    law = _environment(result).get("law") or {}
     stiffness = law.get("stiffness")
     if stiffness is not None and depth.max() > 0.0:
         grid = np.linspace(0.0, depth.max(), 200)

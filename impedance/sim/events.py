@@ -69,7 +69,7 @@ class Hybrid:
     """The contact state at the end."""
     t_end: float = 0.0
     """Time reached [s]."""
-    y_end: np.ndarray | None = None
+    y_end: np.ndarray = field(default_factory=lambda: np.zeros(0))
     """State reached."""
     nfev: int = 0
     njev: int = 0
@@ -105,10 +105,10 @@ def integrate(
     terminal event: the integration ends where it falls through zero (the
     arm reaching a singularity). ``first_step`` as in ``solve_ivp``.
     """
-    out = Hybrid(state=touching, t_end=t0, y_end=np.asarray(y0, dtype=float))
+    out = Hybrid(state=touching, t_end=t0, y_end=np.array(y0, dtype=float))
     grid = np.asarray(t_eval, dtype=float)
     next_sample = int(np.searchsorted(grid, t0, side="right"))
-    t, y = t0, out.y_end
+    t, y = t0, out.y_end.copy()
     at_once, last_switch = 0, -np.inf
     cls = SOLVERS[method]
     step = first_step
@@ -143,8 +143,7 @@ def integrate(
             if stop is not None:
                 s_new = stop(t_new, solver.y)
                 if s_old is not None and s_old > 0.0 >= s_new:
-                    sol = dense()
-                    t_stop = _root(lambda s, sol=sol: stop(s, sol(s)), t_old, t_new)
+                    t_stop = _root(_along(stop, dense()), t_old, t_new)
                     if t_stop <= cut:
                         cut, event = t_stop, "stop"
                 s_old = s_new
@@ -200,6 +199,15 @@ class _Dense:
         return self._sol
 
 
+def _along(fun: Callable[[float, np.ndarray], float], sol: Any) -> Callable[[float], float]:
+    """``fun(t, sol(t))``: an event function along a step's dense output."""
+
+    def value(t: float) -> float:
+        return fun(t, sol(t))
+
+    return value
+
+
 def _root(fun: Callable[[float], float], a: float, b: float) -> float:
     """The zero of ``fun`` in ``[a, b]`` (a sign change), to rounding."""
     return float(brentq(fun, a, b, xtol=1e-14))
@@ -230,6 +238,5 @@ def _switch(gap, dense, t_old, t_new, g_old, g_new, touching) -> float | None:
         if _wrong_side(gb, touching):
             if ga == 0.0 or _wrong_side(ga, touching):  # a segment's start, off by rounding
                 return ta
-            sol = dense()
-            return _root(lambda s, sol=sol: gap(s, sol(s)), ta, tb)
+            return _root(_along(gap, dense()), ta, tb)
     return None

@@ -11,6 +11,8 @@ shorter than one control period is located like any other.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from scipy.integrate import solve_ivp
 
@@ -72,7 +74,7 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray) -> Integration:
             break
         if loop.unilateral:
             hold = integrate(
-                lambda state, tau=out.tau: loop.plant_rhs(tau, state),
+                functools.partial(loop.plant_rhs, out.tau),
                 loop.gap,
                 t_k,
                 x[: 2 * n],
