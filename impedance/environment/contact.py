@@ -18,7 +18,7 @@ from .._validate import as_matrix, check_positive_definite, readonly
 from ..errors import InvalidInputError
 from ..model.trajectory import Trajectory
 
-__all__ = ["Contact", "LinearContact"]
+__all__ = ["Contact", "LinearContact", "describe_trajectory"]
 
 
 @runtime_checkable
@@ -100,9 +100,14 @@ class LinearContact:
 
     def as_dict(self) -> dict[str, Any]:
         """``{"kind": "linear_spring", "stiffness": K_e, "rest": r_e(t)}`` (JSON-friendly)."""
-        describe = getattr(self.rest, "as_dict", None)
         return {
             "kind": "linear_spring",
             "stiffness": self.stiffness.tolist(),
-            "rest": describe() if callable(describe) else {"kind": type(self.rest).__name__},
+            "rest": describe_trajectory(self.rest),
         }
+
+
+def describe_trajectory(trajectory: Trajectory) -> dict[str, Any]:
+    """A trajectory's ``as_dict()``, or ``{"kind": <its class name>}`` when it has none."""
+    describe = getattr(trajectory, "as_dict", None)
+    return describe() if callable(describe) else {"kind": type(trajectory).__name__}

@@ -33,6 +33,7 @@ import numpy as np
 from .._validate import as_vector, readonly
 from ..errors import InvalidInputError
 from ..model.trajectory import CosineTrajectory, Trajectory
+from .contact import describe_trajectory
 from .friction import RegularisedCoulomb
 from .normal_law import NormalLaw
 
@@ -193,11 +194,10 @@ class UnilateralPlane:
 
     def as_dict(self) -> dict[str, Any]:
         """``{"kind": "plane", "normal", "rest", "law", "friction"}`` (JSON-friendly)."""
-        describe = getattr(self.rest, "as_dict", None)
         return {
             "kind": "plane",
             "normal": self.normal.tolist(),
-            "rest": describe() if callable(describe) else {"kind": type(self.rest).__name__},
+            "rest": describe_trajectory(self.rest),
             "law": self.law.as_dict(),
             "friction": None if self.friction is None else self.friction.as_dict(),
         }
