@@ -53,6 +53,9 @@ if TYPE_CHECKING:  # pragma: no cover - matplotlib is imported only to draw
 
 __all__ = ["SimulationResult"]
 
+_CONTACT_COLUMN = SignalSpec("", "in contact (1) or apart (0)", "scalar")
+"""The CSV column of ``contact_state``."""
+
 Signal = tuple[Any, SignalSpec]
 """A diagnostic given to the constructor: its array and its spec."""
 
@@ -405,12 +408,17 @@ class SimulationResult:
             *((name, spec, 0) for name, spec in self.diagnostics.specs.items()),
             ("state", CONTROLLER_STATE, k),
         ]
+        if self.contact_state is not None:
+            signals.append(("contact_state", _CONTACT_COLUMN, 0))
         return csv_columns(signals, self.task_axes, self.n_joints)
 
     def to_csv(self, path: str | os.PathLike[str]) -> Path:
         """Write every signal as CSV to ``path`` (atomically; parents created; an
-        existing file is replaced), one row per sample. Returns the path."""
+        existing file is replaced), one row per sample; with contact phases, a last
+        column ``contact_state`` (1 in contact, 0 apart). Returns the path."""
         arrays = {**self.arrays(), **self.diagnostics, "state": self.controller_state}
+        if self.contact_state is not None:
+            arrays["contact_state"] = self.contact_state.astype(float)
         return write_csv_table(path, self.csv_columns(), arrays)
 
     # ----------------------------------------------------------------- analysis

@@ -53,7 +53,14 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray) -> Integration:
     for k in range(steps + 1):
         t_k = k * T
         q, dq, xc = loop.split(x)
-        _, f = loop.contact(t_k, q, dq)
+        try:
+            _, f = loop.contact(t_k, q, dq)
+        except ImpedanceError as exc:
+            failure = f"at t = {t_k:.6g} s the contact model failed: {exc}"
+            break
+        if not np.all(np.isfinite(f)):
+            failure = f"at t = {t_k:.6g} s {loop.force_problem(t_k, f)}"
+            break
         if sensor is None:
             reading = Reading(q, dq, f)
         else:

@@ -191,3 +191,14 @@ def test_a_bad_contact_record_is_refused(state, spans, match):
     base = contact_result()
     with pytest.raises(InvalidInputError, match=match):
         dataclasses.replace(base, contact_state=state, contact_intervals=spans)
+
+
+def test_the_csv_ends_with_the_contact_state(tmp_path):
+    result = contact_result()
+    path = result.to_csv(tmp_path / "run.csv")
+    header = path.read_text(encoding="utf-8").splitlines()[0].split(",")
+    assert header[-1] == "contact_state"
+    table = np.loadtxt(path, delimiter=",", skiprows=1)
+    np.testing.assert_array_equal(table[:, -1], result.contact_state.astype(float))
+    plain = make_result(n_samples=20).to_csv(tmp_path / "plain.csv")
+    assert "contact_state" not in plain.read_text(encoding="utf-8").splitlines()[0]

@@ -164,3 +164,20 @@ def test_freezing_out_of_contact_holds_the_integrals_until_the_touch(press):
     np.testing.assert_array_equal(integrals[before], 0.0)
     assert np.abs(integrals[-1]).max() > 1e-4
     assert result.controller_parameters["adaptation"]["out_of_contact"] == "freeze"
+
+
+def test_the_sampled_mode_stops_on_a_non_finite_force_too(press):
+    bad = press.with_overrides(
+        {
+            "environment.law": "hunt_crossley",
+            "environment.stiffness": 1e300,
+            "environment.damping": 1e300,
+            "environment.exponent": 1.0,
+            "simulation.mode": "sampled",
+            **SHORT,
+        }
+    )
+    with pytest.raises(SimulationError, match="the contact force became non-finite") as caught:
+        impedance.simulate(bad)
+    assert not caught.value.result.complete
+    assert 1.0 < caught.value.t_fail < 1.4
