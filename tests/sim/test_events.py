@@ -133,7 +133,7 @@ def test_energy_of_a_lossless_bounce_is_kept(method):
     """Controller off, a lossless Kelvin–Voigt floor (2e4 N/m, no damping, no
     friction): T + V_gravity + K δ²/2 is constant through three bounces, to the
     integrator's tolerance (bound: 100 rtol of the largest kinetic energy;
-    measured 1e-9 .. 4e-9 of it at rtol 1e-10)."""
+    measured 1e-10 .. 4e-9 of it at rtol 1e-10)."""
     rtol = 1e-10
     problem = falling_problem(horizon=5.0, rtol=rtol, atol=1e-12, method=method)
     result = run(problem, check_path=False)
