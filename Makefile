@@ -15,7 +15,7 @@ all: test
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[test,notebooks,dev,dask,parquet]'
+	$(BIN)/python -m pip install --quiet -e '.[test,notebooks,dev,dask,parquet,pandas]'
 	touch $(STAMP)
 
 install: $(STAMP)

@@ -3,6 +3,7 @@
 ::
 
     impedance list
+    impedance show SCENARIO [--set key=value ...]
     impedance run SCENARIO [--out DIR] [--set key=value ...] [--force] [--html]
     impedance paper [--out DIR] [--force]
     impedance view RESULT_DIR (--html FILE | --live [--port N])
@@ -10,48 +11,44 @@
                       [--set key=value ...] [--force]
     impedance sweep SCENARIO [--grid key=v1,v2,... ...] [--seeds N] [--set key=value ...]
                     [--workers K] [--executor process|dask] [--scheduler ADDRESS] [--out DIR]
+                    [--force]
+    impedance --version
 
 Exit status: 0 on success, 2 on bad input or a failed run (the message says
 what and where; a failed run's partial result is still written, marked
 incomplete).
+
+Each command imports what it needs when it runs: ``impedance list``, ``show``'s
+parsing and ``--help`` do not load NumPy, Pinocchio or matplotlib (``make
+bench`` times them).
 """
 
 from __future__ import annotations
 
 import argparse
 import sys
+import tomllib
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
-from .errors import ImpedanceError, ScenarioError, SimulationError
-from .io import atomic_write_text
-from .plotting.figures import FIGURE_KINDS, applicable_kinds
-from .plotting.paper import paper_figures
-from .plotting.save import save_figure
-from .results.storage import check_save_target
-from .results.tables import metrics_table
-from .scenario.controllers import controller_kinds
-from .scenario.run import simulate
-from .scenario.scenario import list_scenarios, load_scenario, parse_value
-from .studies.comparison import compare
-from .studies.sweeps import (
-    EXECUTORS,
-    check_executor,
-    describe_executor,
-    parse_grid,
-    plan_sweep,
-    progress_line,
-    run_sweep,
-)
-from .viewer import play_live, write_html
+from ._version import __version__
+from .errors import ImpedanceError, OutputExistsError, ScenarioError, SimulationError
+from .resources import bundled_scenarios
 
-__all__ = ["main"]
+__all__ = ["EXECUTOR_CHOICES", "PAPER_RUNS", "build_parser", "main"]
 
 PAPER_RUNS = (("paper", (2, 3, 4)), ("paper_disturbed", (5, 6, 7)))
 """The paper's two simulations and the figure numbers they reproduce."""
 
+EXECUTOR_CHOICES = ("process", "dask")
+"""``--executor``'s choices: :data:`impedance.studies.sweeps.EXECUTORS`, written
+out so that parsing does not import the sweeps (a test checks they agree)."""
+
 
 def _parse_overrides(items: Sequence[str]) -> dict[str, object]:
+    from .scenario.scenario import parse_value
+
     overrides: dict[str, object] = {}
     for item in items:
         key, sep, value = item.partition("=")
@@ -61,8 +58,27 @@ def _parse_overrides(items: Sequence[str]) -> dict[str, object]:
     return overrides
 
 
-def _run_one(scenario, out: Path, *, force: bool, html: bool):
+def _scenario(args: argparse.Namespace) -> Any:
+    """The command's scenario with its ``--set`` overrides."""
+    from .scenario.scenario import load_scenario
+
+    scenario = load_scenario(args.scenario)
+    if getattr(args, "set", None):
+        scenario = scenario.with_overrides(_parse_overrides(args.set))
+    return scenario
+
+
+def _draw_offscreen() -> None:
+    """Figures go to files: matplotlib's Agg backend, whatever the environment says."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+
+
+def _run_one(scenario: Any, out: Path, *, force: bool, html: bool) -> Any:
     """Simulate, then write the result, its CSV and (optionally) the player."""
+    from .scenario.run import simulate
+
     try:
         result = simulate(scenario)
     except SimulationError as exc:
@@ -73,39 +89,67 @@ def _run_one(scenario, out: Path, *, force: bool, html: bool):
     result.save(out, overwrite=force)
     result.to_csv(out / "result.csv")
     if html:
+        from .viewer import write_html
+
         write_html(result, out / "playback.html")
     return result
 
 
 def _cmd_list(args: argparse.Namespace) -> int:
-    for name, path in list_scenarios().items():
-        print(f"{name:24s} {load_scenario(path).data['description']}")
+    """Each bundled scenario's name, description and file, read as plain TOML
+    (``impedance show NAME`` validates and resolves one)."""
+    scenarios = bundled_scenarios()
+    width = max((len(name) for name in scenarios), default=0)
+    for name, path in scenarios.items():
+        try:
+            description = str(tomllib.loads(path.read_text(encoding="utf-8")).get("description"))
+        except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
+            description = f"(unreadable: {exc})"
+        print(f"{name:{width}s}  {description}\n{'':{width}s}  {path}")
+    return 0
+
+
+def _cmd_show(args: argparse.Namespace) -> int:
+    from .scenario.toml_text import scenario_toml
+
+    sys.stdout.write(scenario_toml(_scenario(args)))
     return 0
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    scenario = load_scenario(args.scenario)
-    if args.set:
-        scenario = scenario.with_overrides(_parse_overrides(args.set))
+    from .plotting.figures import FIGURE_KINDS, applicable_kinds
+    from .plotting.save import save_figure
+    from .results.storage import check_save_target
+    from .results.tables import metrics_table
+
+    _draw_offscreen()
+    scenario = _scenario(args)
     out = Path(args.out) if args.out else Path("out") / scenario.name
     check_save_target(out, overwrite=args.force)
     result = _run_one(scenario, out, force=args.force, html=args.html)
     for kind in applicable_kinds(result):
-        if kind != "error":
-            save_figure(FIGURE_KINDS[kind](result), out / kind)
+        save_figure(FIGURE_KINDS[kind](result), out / kind)
     print(metrics_table({scenario.name: result.metrics()}))
     print(f"\nwritten to {out}")
     return 0
 
 
 def _cmd_paper(args: argparse.Namespace) -> int:
+    from .io import atomic_write_text, remove_stale_temps
+    from .plotting.paper import paper_figures
+    from .results.storage import check_save_target
+    from .results.tables import metrics_table
+    from .scenario.scenario import load_scenario
+
+    _draw_offscreen()
     out = Path(args.out)
     for name, _ in PAPER_RUNS:
         check_save_target(out / name, overwrite=args.force)
+    remove_stale_temps(out)
     rows = {}
     for name, numbers in PAPER_RUNS:
         result = _run_one(load_scenario(name), out / name, force=args.force, html=True)
-        paper_figures(result, out, numbers, gains_name=f"gains_{name}")
+        paper_figures(result, out, numbers, name=name)
         rows[name] = result.metrics()
         print(
             f"{name}: {result.stats['wall_time_s']:.2f} s wall, {result.stats['nfev']} evaluations"
@@ -114,16 +158,18 @@ def _cmd_paper(args: argparse.Namespace) -> int:
     atomic_write_text(out / "metrics.md", table + "\n")
     print()
     print(table)
-    print(f"\nFigures 2-7 and the players written to {out}")
+    print(f"\nFigures 2-7, the path and Lyapunov figures and the players written to {out}")
     return 0
 
 
 def _cmd_compare(args: argparse.Namespace) -> int:
-    scenario = load_scenario(args.scenario)
-    if args.set:
-        scenario = scenario.with_overrides(_parse_overrides(args.set))
+    from .studies.comparison import compare
+
+    _draw_offscreen()
+    scenario = _scenario(args)
     out = Path(args.out) if args.out else Path("out") / "compare" / scenario.name
-    comparison = compare(scenario, args.controllers.split(","), out, overwrite=args.force)
+    controllers = args.controllers.split(",") if args.controllers is not None else None
+    comparison = compare(scenario, controllers, out, overwrite=args.force)
     print(comparison.table)
     print(f"\nresults, metrics.md, metrics.csv and overlay figures written to {out}")
     if comparison.failed:
@@ -133,13 +179,23 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
+    from .studies.sweeps import (
+        check_executor,
+        check_sweep_folder,
+        describe_executor,
+        parse_grid,
+        plan_sweep,
+        progress_line,
+        run_sweep,
+    )
+
+    _draw_offscreen()
     check_executor(args.workers, args.executor, args.scheduler)
-    scenario = load_scenario(args.scenario)
-    if args.set:
-        scenario = scenario.with_overrides(_parse_overrides(args.set))
+    scenario = _scenario(args)
     plan = plan_sweep(scenario, parse_grid(args.grid), args.seeds)
     out = Path(args.out) if args.out else Path("out") / "sweep" / scenario.name
-    pending = len(plan.pending(out))
+    check_sweep_folder(plan, out, overwrite=args.force)
+    pending = len(plan.tasks) if args.force else len(plan.pending(out))
     where = describe_executor(pending, args.workers, args.executor, args.scheduler)
     print(
         f"sweep: {plan.describe()} into {out}; {len(plan.tasks) - pending} already done "
@@ -153,6 +209,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         executor=args.executor,
         scheduler=args.scheduler,
         progress=progress_line(sys.stderr),
+        overwrite=args.force,
     )
     print(
         f"sweep: {result.ran} ran, {result.skipped} skipped, {result.failed} incomplete; "
@@ -165,6 +222,8 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def _cmd_view(args: argparse.Namespace) -> int:
+    from .viewer import play_live, write_html
+
     if args.live:
         play_live(
             args.result,
@@ -189,10 +248,20 @@ def build_parser() -> argparse.ArgumentParser:
         prog="impedance",
         description="Adaptive impedance control of constrained robots (Huang, Ge & Lee).",
     )
+    parser.add_argument("--version", action="version", version=f"impedance {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
 
-    p = sub.add_parser("list", help="list the bundled scenarios")
+    p = sub.add_parser("list", help="list the bundled scenarios: name, description, file")
     p.set_defaults(func=_cmd_list)
+
+    p = sub.add_parser(
+        "show",
+        help="print a scenario with every key resolved (defaults filled, units as comments) "
+        "as TOML, to start a new one from",
+    )
+    p.add_argument("scenario", help="bundled scenario name or TOML path")
+    _add_set(p, "override a scenario key first, e.g. --set gains.Q_a=2.0 (repeatable)")
+    p.set_defaults(func=_cmd_show)
 
     p = sub.add_parser("run", help="simulate one scenario and write its result and figures")
     p.add_argument("scenario", help="bundled scenario name or TOML path")
@@ -224,8 +293,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("scenario", help="bundled scenario name or TOML path")
     p.add_argument(
         "--controllers",
-        default=",".join(controller_kinds()),
-        help=f"comma-separated controller kinds (default: {','.join(controller_kinds())})",
+        default=None,
+        metavar="KIND,KIND,...",
+        help="comma-separated controller kinds, e.g. adaptive,classical,force-tracking "
+        "(default: every registered kind)",
     )
     p.add_argument("--out", help="output folder (default out/compare/<scenario name>)")
     _add_set(
@@ -257,7 +328,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--executor",
-        choices=EXECUTORS,
+        choices=EXECUTOR_CHOICES,
         default="process",
         help="process: worker processes here (default); dask: a Dask cluster (local without "
         "--scheduler)",
@@ -266,17 +337,23 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--out", help="output folder (default out/sweep/<scenario name>); rerun to resume"
     )
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="replace a different sweep in --out (its records, tables and figures are deleted)",
+    )
     p.set_defaults(func=_cmd_sweep)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    import matplotlib
-
-    matplotlib.use("Agg")
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
+    except OutputExistsError as exc:
+        # The Python API's refusal names `overwrite=True`; here the flag is --force.
+        print(f"impedance {args.command}: error: {exc.message('--force')}", file=sys.stderr)
+        return 2
     except ImpedanceError as exc:
         print(f"impedance {args.command}: error: {exc}", file=sys.stderr)
         return 2

@@ -14,6 +14,7 @@ __all__ = [
     "InvalidInputError",
     "ModelLoadError",
     "OutputError",
+    "OutputExistsError",
     "ScenarioError",
     "SimulationError",
     "SingularConfigurationError",
@@ -73,3 +74,22 @@ class SimulationError(ImpedanceError):
 
 class OutputError(ImpedanceError):
     """A result or figure could not be written (folder not writable, would overwrite)."""
+
+
+class OutputExistsError(OutputError):
+    """A save would replace earlier output and was not allowed to.
+
+    The message names the way to allow it: ``overwrite=True`` in Python;
+    :meth:`message` gives the text with another remedy (the command line's
+    ``--force``).
+    """
+
+    def __init__(self, what: str, *, remedy: str = "overwrite=True") -> None:
+        self.what = what
+        """What is there, e.g. ``"out/paper already holds a result (meta.json)"``."""
+        self.remedy = remedy
+        super().__init__(self.message(remedy))
+
+    def message(self, remedy: str) -> str:
+        """The message with ``remedy`` as the way to replace the output."""
+        return f"{self.what}; pass {remedy} to replace it"

@@ -6,6 +6,8 @@
 * :func:`write_temp`: the first half of that, for callers that place several
   files in an order of their own (a result's ``result.npz`` before its
   ``meta.json``);
+* :func:`remove_stale_temps`: the temporary files a killed process left in a
+  folder, removed by the next save into it;
 * :func:`make_dir`, :func:`os_reason`: folders and OS error texts for messages;
 * :func:`json_copy`, :func:`write_json`: JSON-normalised deep copies (numpy
   scalars and arrays, tuples and paths let in) and atomic JSON files.
@@ -18,6 +20,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import secrets
 from collections.abc import Callable, Mapping
 from pathlib import Path
@@ -35,12 +38,58 @@ __all__ = [
     "json_default",
     "make_dir",
     "os_reason",
+    "remove_stale_temps",
     "write_json",
     "write_temp",
 ]
 
 TEMP_SUFFIX = ".tmp"
 """Temporary files are named ``.<target>.<pid>.<8 hex>.tmp`` beside their target."""
+
+_TEMP_NAME = re.compile(
+    r"^\.(?P<target>.+)\.(?P<pid>[0-9]+)\.[0-9a-f]{8}" + re.escape(TEMP_SUFFIX) + "$"
+)
+"""The package's own temporary file names (:func:`write_temp`), and nothing else."""
+
+
+def _alive(pid: int) -> bool:
+    """Whether a process ``pid`` exists (one we may not signal counts as alive)."""
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OverflowError, OSError):
+        return True
+    return True
+
+
+def remove_stale_temps(directory: str | os.PathLike[str]) -> list[Path]:
+    """Remove the temporary files of :func:`write_temp` that a process which no
+    longer runs left in ``directory`` (killed while saving); return them.
+
+    Only names of this package's pattern (``.<target>.<pid>.<8 hex>.tmp``) are
+    touched, and only when no process ``pid`` exists: a save in progress in
+    another process keeps its file. A folder that does not exist, or cannot
+    be listed, has nothing to remove; a file that cannot be removed stays.
+    """
+    removed: list[Path] = []
+    try:
+        entries = list(os.scandir(directory))
+    except OSError:
+        return removed
+    for entry in entries:
+        match = _TEMP_NAME.match(entry.name)
+        if match is None or _alive(int(match["pid"])):
+            continue
+        try:
+            if entry.is_file(follow_symlinks=False):
+                os.unlink(entry.path)
+                removed.append(Path(entry.path))
+        except OSError:
+            continue
+    return removed
 
 
 def os_reason(exc: OSError) -> str:

@@ -11,7 +11,7 @@ from pathlib import Path
 
 from .errors import ImpedanceError, InvalidInputError
 
-__all__ = ["PAPER_URDF", "data_dir", "scenario_dir", "urdf_dir"]
+__all__ = ["PAPER_URDF", "bundled_scenarios", "data_dir", "scenario_dir", "urdf_dir"]
 
 _PACKAGE_DIR = Path(__file__).resolve().parent
 _SEARCH_ROOTS = (_PACKAGE_DIR / "_data", _PACKAGE_DIR.parent)
@@ -40,6 +40,11 @@ def urdf_dir() -> Path:
 def scenario_dir() -> Path:
     """Folder of the bundled scenario TOML files."""
     return data_dir("sims")
+
+
+def bundled_scenarios() -> dict[str, Path]:
+    """The bundled scenario files by name (the file's stem), sorted by name."""
+    return {p.stem: p for p in sorted(scenario_dir().glob("*.toml"))}
 
 
 PAPER_URDF = "planar_2link.urdf"

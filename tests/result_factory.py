@@ -19,7 +19,9 @@ The diagnostics are those of ``controller`` (with the controller's own
 Each kind also gets a few constant ``controller_parameters`` (JSON).
 
 * ``"adaptive"``: ``u0, e_m, de_m, varpi, A_hat, B_hat, c_hat`` with
-  ``e_m = E0 exp(-2t)``; state ``e_m, de_m`` and smooth integrals (``3m + 2m²``);
+  ``e_m = E0 exp(-2t)``, and ``V = xᵀ P x`` with the paper's ``P`` (``P_0 =
+  2649``, ``P_1 = 1.25``, ``P_2 = 6.56`` times ``I``), ``x = (ξ, ξ̇)``; state
+  ``e_m, de_m`` and smooth integrals (``3m + 2m²``);
 * ``"classical"``: ``u0`` and ``c = M_m⁻¹ (f_d - f) = -K_E e`` (``M_m = 1``); no state;
 * ``"force-tracking"``: also ``z = ∫(f_d - f) dt = -K_E E0 (1 - exp(-t))`` per
   axis, which is its state.
@@ -63,7 +65,7 @@ DIAGNOSTIC_SPECS: dict[str, dict[str, SignalSpec]] = {
 }
 """The diagnostics each controller kind records, by name."""
 ADAPTIVE_DIAGNOSTICS = tuple(DIAGNOSTIC_SPECS["adaptive"])
-"""``u0, e_m, de_m, varpi, A_hat, B_hat, c_hat``."""
+"""``u0, e_m, de_m, varpi, A_hat, B_hat, c_hat, V``."""
 
 
 def e_norm(t: np.ndarray | float, m: int = 2) -> np.ndarray | float:
@@ -129,6 +131,7 @@ def make_arrays(
             "A_hat": 45.0 * eye + 0.1 * np.sin(tc)[:, :, None] * np.ones((m, m)),
             "B_hat": 30.0 * eye + 0.2 * np.cos(tc)[:, :, None] * np.ones((m, m)),
             "c_hat": 1.0 - 0.05 * np.sin(3 * tc + phase_r),
+            "V": np.sum(2649.0 * xi**2 + 2.5 * xi * dxi + 6.56 * dxi**2, axis=1),
         }
         integrals = np.sin(tc + np.arange(m + 2 * m * m)) * 1e-3
         state: np.ndarray | None = np.hstack([e_m, de_m, integrals])

@@ -5,6 +5,7 @@ are tested with their modules (tests/sim, tests/studies)."""
 from __future__ import annotations
 
 import csv
+import importlib
 import re
 import shutil
 import socket
@@ -21,7 +22,7 @@ from impedance.cli import build_parser, main
 from impedance.errors import SimulationError
 from impedance.resources import scenario_dir
 from impedance.results.result import SimulationResult
-from impedance.scenario import CONTROLLERS, list_scenarios
+from impedance.scenario import CONTROLLERS, list_scenarios, load_scenario
 
 FIGURES = ("position", "force", "torque", "gains")
 PAPER_TOML = scenario_dir() / "paper.toml"
@@ -63,11 +64,20 @@ def test_a_command_is_required(capsys):
 
 
 def test_cli_list(capsys):
+    """Each bundled scenario: its name and one-line description, then its file."""
     assert main(["list"]) == 0
     lines = capsys.readouterr().out.splitlines()
-    names = [line.split()[0] for line in lines if line.strip()]
-    assert names == sorted(list_scenarios())
+    scenarios = list_scenarios()
+    assert len(lines) == 2 * len(scenarios)
+    names = [line.split()[0] for line in lines[::2]]
+    assert names == sorted(scenarios)
     assert {"paper", "paper_as_printed", "paper_disturbed"} <= set(names)
+    for first, second, (name, path) in zip(lines[::2], lines[1::2], scenarios.items(), strict=True):
+        assert first.startswith(name)
+        assert second.strip() == str(path)
+        description = first[len(name) :].strip()
+        assert description
+        assert description == load_scenario(path).data["description"]
     assert any("Figs. 5-7" in line for line in lines if line.startswith("paper_disturbed"))
 
 
@@ -118,7 +128,7 @@ def test_cli_run_prints_the_metrics_table(tmp_path, capsys):
     assert main(["run", "paper", "--out", str(out), "--set", "simulation.horizon=0.2"]) == 0
     stdout = capsys.readouterr().out
     table = [line for line in stdout.splitlines() if line.startswith("|")]
-    assert table[0].startswith("| run | window [s] | ‖e‖ max [mm] |")
+    assert table[0].startswith("| run | window [s] | ‖e‖ max, window [mm] |")
     assert table[2].startswith("| paper | 0–0.2 |")
     assert f"written to {out}" in stdout
 
@@ -278,9 +288,10 @@ def test_ctrl_c_is_exit_130(monkeypatch, capsys):
 def test_cli_paper_writes_the_figures_players_and_metrics(tmp_path, monkeypatch, capsys):
     """`impedance paper` on both paper scenarios, shortened to 0.2 s (the full
     runs are tests/sim/test_paper_claims.py's)."""
-    real = cli.load_scenario
+    module = importlib.import_module("impedance.scenario.scenario")
+    real = module.load_scenario
     monkeypatch.setattr(
-        cli, "load_scenario", lambda name: real(name).with_overrides({"simulation.horizon": 0.2})
+        module, "load_scenario", lambda name: real(name).with_overrides({"simulation.horizon": 0.2})
     )
     out = tmp_path / "paper"
     assert main(["paper", "--out", str(out)]) == 0
@@ -289,7 +300,8 @@ def test_cli_paper_writes_the_figures_players_and_metrics(tmp_path, monkeypatch,
         assert (out / f"fig{number}_{stem}.png").read_bytes()[:8] == PNG
         assert (out / f"fig{number + 3}_{stem}.svg").stat().st_size > 1000
     for name in ("paper", "paper_disturbed"):
-        assert (out / f"gains_{name}.png").read_bytes()[:8] == PNG
+        for figure in ("gains", "path", "lyapunov"):
+            assert (out / f"{figure}_{name}.png").read_bytes()[:8] == PNG
         res = SimulationResult.load(out / name)
         assert res.scenario["name"] == name
         assert (out / name / "playback.html").stat().st_size > 10_000
@@ -330,7 +342,11 @@ def test_cli_view_html(cli_run, tmp_path, capsys):
 def test_cli_view_live_passes_every_flag(cli_run, monkeypatch):
     _, out = cli_run
     calls = []
-    monkeypatch.setattr(cli, "play_live", lambda *args, **kwargs: calls.append((args, kwargs)))
+    monkeypatch.setattr(
+        importlib.import_module("impedance.viewer"),
+        "play_live",
+        lambda *args, **kwargs: calls.append((args, kwargs)),
+    )
     argv = ["view", str(out), "--live", "--port", "8123", "--fps", "12", "--open"]
     assert main([*argv, "--duration", "0.5"]) == 0
     assert calls == [
@@ -381,16 +397,19 @@ def test_cli_compare_the_readme_command(tmp_path, capsys):
 
 
 def test_cli_compare_defaults(tmp_path, monkeypatch):
-    """Without --controllers every registered kind; without --out out/compare/<name>."""
+    """Without --controllers compare's default (every registered kind); without
+    --out out/compare/<name>."""
     seen = {}
 
     def fake_compare(scenario, controllers, out, *, overwrite):
         seen.update(scenario=scenario, controllers=controllers, out=out, overwrite=overwrite)
         raise SimulationError("stop here")
 
-    monkeypatch.setattr(cli, "compare", fake_compare)
+    monkeypatch.setattr(
+        importlib.import_module("impedance.studies.comparison"), "compare", fake_compare
+    )
     assert main(["compare", "paper"]) == 2
-    assert seen["controllers"] == list(CONTROLLERS)
+    assert seen["controllers"] is None  # compare's default: every registered kind
     assert seen["out"] == Path("out") / "compare" / "paper"
     assert seen["overwrite"] is False
     assert main(["compare", "paper", "--controllers", "classical", "--force"]) == 2

@@ -14,6 +14,8 @@ from .figures import (
     error_figure,
     force_figure,
     gains_figure,
+    lyapunov_figure,
+    path_figure,
     plot,
     position_figure,
     torque_figure,
@@ -22,7 +24,15 @@ from .overlay import OVERLAY_KINDS, overlay, overlay_figures
 from .paper import paper_figures
 from .protocol import RunLike
 from .save import save_figure
-from .style import column_axes, figure_title, finish, new_figure, task_symbol
+from .style import (
+    column_axes,
+    figure_title,
+    finish,
+    floor_log_axis,
+    new_figure,
+    series_style,
+    task_symbol,
+)
 
 __all__ = [
     "BAND",
@@ -34,15 +44,19 @@ __all__ = [
     "error_figure",
     "figure_title",
     "finish",
+    "floor_log_axis",
     "force_figure",
     "gains_figure",
+    "lyapunov_figure",
     "new_figure",
     "overlay",
     "overlay_figures",
     "paper_figures",
+    "path_figure",
     "plot",
     "position_figure",
     "save_figure",
+    "series_style",
     "task_symbol",
     "torque_figure",
 ]

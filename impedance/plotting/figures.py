@@ -3,9 +3,14 @@
 * :func:`position_figure`: ``x, x_d, y, y_d`` against ``t`` (paper Figs. 2 and 5);
 * :func:`force_figure`: ``f`` and ``f_d`` per axis (Figs. 3 and 6);
 * :func:`torque_figure`: ``τ_1, τ_2`` (Figs. 4 and 7);
-* :func:`gains_figure`: the adapted ``Â, B̂`` entries and ``ĉ`` components, eqs. (21)-(23)
-  (not in the paper; runs of the adaptive controller);
-* :func:`error_figure`: ‖e‖ and the reference model's ‖e_m‖ on a log axis.
+* :func:`gains_figure`: how the adapted ``Â, B̂`` entries and ``ĉ`` components
+  move from their initial values, eqs. (21)-(23) (not in the paper; runs of
+  the adaptive controller);
+* :func:`error_figure`: ‖e‖ and the reference model's ‖e_m‖ on a log axis;
+* :func:`lyapunov_figure`: the tracking part of the Lyapunov function,
+  ``V = xᵀ P x`` of eqs. (10)-(11), on a log axis (adaptive runs);
+* :func:`~impedance.plotting.path.path_figure`: the tip's path in the task
+  plane (or space) with the desired path and the constraint.
 
 Each takes a run (:class:`~impedance.plotting.protocol.RunLike`, e.g. a
 :class:`~impedance.results.result.SimulationResult`) and returns a
@@ -24,8 +29,21 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ..errors import InvalidInputError
+from .path import path_figure
 from .protocol import RunLike, check_run
-from .style import ACTUAL, DESIRED, column_axes, figure_title, finish, new_figure, task_symbol
+from .style import (
+    ACTUAL,
+    DESIRED,
+    LOG_DECADES,
+    coincident,
+    column_axes,
+    figure_title,
+    finish,
+    floor_log_axis,
+    new_figure,
+    series_style,
+    task_symbol,
+)
 
 __all__ = [
     "ADAPTED",
@@ -35,6 +53,8 @@ __all__ = [
     "error_figure",
     "force_figure",
     "gains_figure",
+    "lyapunov_figure",
+    "path_figure",
     "plot",
     "position_figure",
     "torque_figure",
@@ -46,6 +66,9 @@ metrics (:data:`impedance.results.metrics.SETTLING_TOLERANCE`, tested equal)."""
 
 ADAPTED = ("A_hat", "B_hat", "c_hat")
 """The diagnostics the gains figure draws (the adaptive controller's)."""
+
+LYAPUNOV = "V"
+"""The diagnostic the Lyapunov figure draws (the adaptive controller's)."""
 
 
 def position_figure(
@@ -102,9 +125,13 @@ def torque_figure(result: RunLike, title: str | None = None) -> Figure:
 
 
 def gains_figure(result: RunLike, title: str | None = None) -> Figure:
-    """The adapted impedance parameters against ``t`` [s], three axes: every
-    entry of ``Â`` [1/s] (eq. (22)), every entry of ``B̂`` [1/s²] (eq. (23)) and
-    every component of ``ĉ`` [m/s²] (eq. (21))."""
+    """How the adapted impedance parameters move, against ``t`` [s], three
+    axes: every entry of ``Â - Â(t₀)`` [1/s] (eq. (22)), of ``B̂ - B̂(t₀)``
+    [1/s²] (eq. (23)) and every component of ``ĉ - ĉ(t₀)`` [m/s²] (eq. (21)),
+    each from its value at the first sample (given in the legend): the changes
+    are small beside the values (the paper's ``Â`` moves by 0.003 from 45).
+    Entries get distinct line styles; one that moves as an earlier entry says
+    so in the legend (``(on ...)``)."""
     check_run(result, "gains_figure")
     missing = [name for name in ADAPTED if name not in result.diagnostics]
     if missing:
@@ -122,18 +149,41 @@ def gains_figure(result: RunLike, title: str | None = None) -> Figure:
     def sub(a: int, b: int) -> str:
         return f"{names[a]}{names[b]}" if named else f"{names[a]},{names[b]}"
 
-    for ax, arr, sym, unit in (
-        (axes[0], A_hat, r"\hat{A}", "[1/s]"),
-        (axes[1], B_hat, r"\hat{B}", "[1/s$^2$]"),
-    ):
-        for a in range(m):
-            for b in range(m):
-                ax.plot(result.t, arr[:, a, b], label=f"${sym}_{{{sub(a, b)}}}$", **ACTUAL)
-        ax.set_ylabel(f"${sym}$ {unit}")
-    for i in range(m):
-        axes[2].plot(result.t, c_hat[:, i], label=rf"$\hat{{c}}_{{{names[i]}}}$", **ACTUAL)
-    axes[2].set_ylabel(r"$\hat{c}$ [m/s$^2$]")
+    panels = [
+        (
+            axes[0],
+            [A_hat[:, a, b] for a in range(m) for b in range(m)],
+            [rf"$\hat{{A}}_{{{sub(a, b)}}}$" for a in range(m) for b in range(m)],
+            r"$\hat{A} - \hat{A}(t_0)$ [1/s]",
+        ),
+        (
+            axes[1],
+            [B_hat[:, a, b] for a in range(m) for b in range(m)],
+            [rf"$\hat{{B}}_{{{sub(a, b)}}}$" for a in range(m) for b in range(m)],
+            r"$\hat{B} - \hat{B}(t_0)$ [1/s$^2$]",
+        ),
+        (
+            axes[2],
+            [c_hat[:, i] for i in range(m)],
+            [rf"$\hat{{c}}_{{{names[i]}}}$" for i in range(m)],
+            r"$\hat{c} - \hat{c}(t_0)$ [m/s$^2$]",
+        ),
+    ]
+    for ax, series, symbols, ylabel in panels:
+        changes = [s - s[0] for s in series]
+        for i, (change, same) in enumerate(zip(changes, coincident(changes), strict=True)):
+            label = f"{symbols[i]} from {series[i][0]:.4g}"
+            if same is not None:
+                label += f" (on {symbols[same]})"
+            ax.plot(result.t, change, label=label, **series_style(i))
+        ax.set_ylabel(ylabel)
     return finish(fig, axes, figure_title(result, "adapted impedance parameters", title))
+
+
+def _norms(arr: np.ndarray) -> np.ndarray:
+    """‖·‖ per sample, zeros left out (a log axis cannot show them)."""
+    norm = np.linalg.norm(arr, axis=1)
+    return np.where(norm > 0.0, norm, np.nan)
 
 
 def error_figure(
@@ -144,26 +194,55 @@ def error_figure(
 ) -> Figure:
     """Position error norm ‖e‖ [m] (solid) and, when the controller has a
     reference model, its ‖e_m‖ [m] (eq. (8), dashed) against ``t`` [s], on a
-    log axis. Zero values are left out (a log axis cannot show them); the axis
-    is linear if nothing is positive. ``tolerance`` [m] draws the settling
-    threshold of the metrics (``None``: no line)."""
+    log axis floored :data:`~impedance.plotting.style.LOG_DECADES` decades
+    below its largest value (the rest is round-off: the reference model's
+    error decays to 1e-60). Zero values are left out (a log axis cannot show
+    them; a curve that is zero throughout says so in the legend); the axis is
+    linear if nothing is positive. ``tolerance`` [m] draws
+    the settling threshold of the metrics (``None``: no line)."""
     fig = new_figure(1)
     (ax,) = column_axes(fig, 1)
-    positive = False
     curves = [(result.e, r"$\|e\|$", ACTUAL)]
     if "e_m" in result.diagnostics:
         curves.append((result.diagnostics["e_m"], r"$\|e_m\|$ (reference model)", DESIRED))
+    drawn = []
     for arr, label, style in curves:
-        norm = np.linalg.norm(arr, axis=1)
-        positive |= bool(np.any(norm > 0.0))
-        ax.plot(result.t, np.where(norm > 0.0, norm, np.nan), label=label, **style)
+        norm = _norms(arr)
+        drawn.append(norm)
+        if np.all(np.isnan(norm)):
+            label += ": zero throughout"  # nothing to draw on a log axis
+        ax.plot(result.t, norm, label=label, **style)
     if tolerance is not None:
         ax.axhline(tolerance, color="0.4", linestyle=":", label=f"{1e3 * tolerance:g} mm")
-        positive = True
-    if positive:
-        ax.set_yscale("log")
+        drawn.append(np.array([tolerance]))
+    floor_log_axis(ax, drawn, "m")
     ax.set_ylabel(r"$\|e\|$ [m]")
     return finish(fig, [ax], figure_title(result, "position error", title))
+
+
+def lyapunov_figure(result: RunLike, title: str | None = None) -> Figure:
+    """The tracking part of the Lyapunov function of Theorem 1, ``V = xᵀ P x``
+    with ``x = (ξ, ξ̇)``, ``ξ = e - e_m`` (eqs. (10)-(11)), against ``t`` [s]
+    on a log axis (floored ``2 LOG_DECADES`` decades down: ``V`` is quadratic
+    in ``ξ``). It is the ``V`` the adaptive controller records; the proof's
+    full function adds the estimation errors of ``Â, B̂, ĉ``, so this part
+    need not decrease. Raises :class:`InvalidInputError` for a run without ``V``."""
+    check_run(result, "lyapunov_figure")
+    if LYAPUNOV not in result.diagnostics:
+        raise InvalidInputError(
+            f"lyapunov_figure: {result.name!r} records no Lyapunov function {LYAPUNOV!r} "
+            "(only the adaptive controller does)"
+        )
+    V = np.asarray(result.diagnostics[LYAPUNOV], dtype=float)
+    fig = new_figure(1)
+    (ax,) = column_axes(fig, 1)
+    shown = np.where(V > 0.0, V, np.nan)
+    ax.plot(result.t, shown, label=r"$V = x^T P x$, $x = (\xi, \dot\xi)$", **ACTUAL)
+    floor_log_axis(ax, [shown], decades=2 * LOG_DECADES)
+    ax.set_ylabel(r"$x^T P x$ (unit of $P$ times m$^2$)")
+    return finish(
+        fig, [ax], figure_title(result, "tracking Lyapunov function, eqs. (10)-(11)", title)
+    )
 
 
 FIGURE_KINDS: dict[str, Callable[..., Figure]] = {
@@ -172,15 +251,22 @@ FIGURE_KINDS: dict[str, Callable[..., Figure]] = {
     "torque": torque_figure,
     "gains": gains_figure,
     "error": error_figure,
+    "path": path_figure,
+    "lyapunov": lyapunov_figure,
 }
 """The figure functions by the ``kind`` name used in :func:`plot`."""
 
 
 def applicable_kinds(result: RunLike) -> tuple[str, ...]:
-    """The figure kinds that apply to ``result``: all but ``"gains"`` for a
-    controller that adapts nothing."""
-    adapts = all(name in result.diagnostics for name in ADAPTED)
-    return tuple(kind for kind in FIGURE_KINDS if adapts or kind != "gains")
+    """The figure kinds that apply to ``result``: ``"gains"`` only for a
+    controller that adapts (it records ``A_hat, B_hat, c_hat``), ``"lyapunov"``
+    only for one that records ``V``, ``"path"`` only for a task of 2 or 3 axes."""
+    applies = {
+        "gains": all(name in result.diagnostics for name in ADAPTED),
+        "lyapunov": LYAPUNOV in result.diagnostics,
+        "path": result.task_dim in (2, 3),
+    }
+    return tuple(kind for kind in FIGURE_KINDS if applies.get(kind, True))
 
 
 def plot(result: RunLike, kind: str = "all", **kwargs: Any) -> Figure | dict[str, Figure]:

@@ -1,5 +1,13 @@
 """Several runs of one scenario overlaid: position, error, force and torque
-figures (``impedance compare`` writes them)."""
+figures (``impedance compare`` writes them).
+
+Runs often lie on each other (two controllers with the same torque at
+``t = 0``, a baseline that tracks like another): each run gets its own line
+style, each later one narrower and broken and drawn above the earlier ones
+(:data:`~impedance.plotting.style.SERIES`), so a line under another stays
+visible around it; a reference (the desired signal) is a wide light band
+beneath them all.
+"""
 
 from __future__ import annotations
 
@@ -11,7 +19,7 @@ from matplotlib.figure import Figure
 from ..errors import InvalidInputError
 from .figures import BAND
 from .protocol import RunLike, check_run
-from .style import column_axes, finish, new_figure
+from .style import REFERENCE, column_axes, finish, floor_log_axis, new_figure, series_style
 
 __all__ = ["OVERLAY_KINDS", "overlay", "overlay_figures"]
 
@@ -27,10 +35,14 @@ def overlay(
     panels: Sequence[tuple[str, Signal, Signal | None]],
     *,
     log: bool = False,
+    levels: Mapping[str, float] | None = None,
 ) -> Figure:
     """One axes per ``(ylabel, signal, reference)``: ``signal(run)`` of every
-    run solid, labelled by its name in ``runs``, and ``reference(first run)``
-    dashed black (when given)."""
+    run in its own style (:func:`~impedance.plotting.style.series_style`),
+    labelled by its name in ``runs``, and ``reference(first run)`` as a light
+    band beneath them (when given). ``levels`` ``{label: value}`` are drawn as
+    dotted horizontal lines in every axes. ``log``: a log axis, floored
+    :data:`~impedance.plotting.style.LOG_DECADES` decades below its top."""
     if not runs:
         raise InvalidInputError("overlay: no runs")
     for name, run in runs.items():
@@ -39,13 +51,18 @@ def overlay(
     axes = column_axes(fig, len(panels))
     first = next(iter(runs.values()))
     for ax, (ylabel, signal, reference) in zip(axes, panels, strict=True):
+        drawn = []
+        if reference is not None:
+            ax.plot(first.t, reference(first), label="desired", **REFERENCE)
         for i, (name, run) in enumerate(runs.items()):
             label = name if run.complete else f"{name} (incomplete)"
-            ax.plot(run.t, signal(run), color=f"C{i}", linewidth=1.3, label=label)
-        if reference is not None:
-            ax.plot(first.t, reference(first), "k--", linewidth=1.1, label="desired")
+            drawn.append(signal(run))
+            ax.plot(run.t, drawn[-1], label=label, **series_style(i))
+        for text, value in (levels or {}).items():
+            ax.axhline(value, color="0.4", linestyle=":", label=text)
+            drawn.append(np.array([value]))
         if log:
-            ax.set_yscale("log")
+            floor_log_axis(ax, drawn)
         ax.set_ylabel(ylabel)
     return finish(fig, axes, title)
 
@@ -84,12 +101,13 @@ def overlay_figures(
             [(f"{a} [m]", _axis("r", i), _axis("r_d", i)) for i, a in enumerate(axes)],
         ),
         "error": overlay(
-            runs, f"{name}: position error", [(r"$\|e\|$ [m]", _error_norm, None)], log=True
+            runs,
+            f"{name}: position error",
+            [(r"$\|e\|$ [m]", _error_norm, None)],
+            log=True,
+            levels={f"{1e3 * BAND:g} mm band": BAND},
         ),
     }
-    band = figures["error"].axes[0]
-    band.axhline(BAND, color="0.4", linestyle=":", label=f"{1e3 * BAND:g} mm band")
-    band.legend(loc="best", fontsize="small")
     if normal is not None and first.task_dim == 2:
         n = np.asarray(normal, dtype=float)
         n = n / np.linalg.norm(n)

@@ -1,20 +1,29 @@
-"""The one summary of a run: tracking, force and torque numbers over documented windows.
+"""The one summary of a run: tracking, force and torque numbers, each over one
+documented span of time.
 
 :func:`compute_metrics` is a plain function of a run's arrays; every table of
 the package (a run's, a comparison's, a sweep's) shows columns of its
 :class:`Metrics` (:mod:`impedance.results.tables`), and sweeps store
 :meth:`Metrics.row`. ‖·‖ is the Euclidean norm over the task axes.
 
-Windows: ``*_max``, ``*_rms`` and the normal-force error are over the
-evaluation window (default: the last :data:`DEFAULT_WINDOW` seconds of the
-run, or all of it when shorter); ``*_peak``, ``*_bound``, ``*_final`` and the
-settling time over the whole run.
+Every number says its span in its name:
+
+* ``*_window``: over the **evaluation window** ``(t0, t1)`` (default: the
+  last :data:`DEFAULT_WINDOW` seconds of the run, or all of it when shorter);
+* ``*_run``: over the **whole run**, from its first sample. At ``t = 0`` the
+  force error is set by the initial state alone (``f_d - K_e (r_e(0) - r(0))``,
+  12.75 N on the paper's scenario, whatever the controller), so the whole-run
+  force maximum is a separate number, eq. (24)'s bound, not a comparison of
+  controllers;
+* ``position_error_final``: at the run's **last sample**;
+* ``settling_time``: read over the **whole run**.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
+import warnings
 from dataclasses import dataclass
 from typing import Any
 
@@ -32,37 +41,68 @@ DEFAULT_WINDOW = 5.0
 """Length [s] of the default evaluation window: the run's last 5 s."""
 
 
+_RENAMED = {
+    "position_error_max": "position_error_max_window",
+    "position_error_rms": "position_error_rms_window",
+    "position_error_peak": "position_error_max_run",
+    "force_error_max": "force_error_max_window",
+    "force_error_bound": "force_error_norm_max_run",
+    "normal_force_error": "normal_force_error_max_window",
+    "torque_peak": "torque_max_run",
+}
+"""Names of earlier versions, which did not say their span, and the new names."""
+
+
 @dataclass(frozen=True, eq=False)
 class Metrics:
-    """Summary numbers of one run (see the module docstring for the windows)."""
+    """Summary numbers of one run; the suffix of a name is its span (see the
+    module docstring): ``_window`` the evaluation window, ``_run`` the whole run."""
 
     window: tuple[float, float]
     """Evaluation window ``(t0, t1)`` [s]."""
-    position_error_max: float
+    position_error_max_window: float
     """max ‖e‖ over the window [m]."""
-    position_error_rms: float
+    position_error_rms_window: float
     """RMS of ‖e‖ over the window [m] (time-weighted, trapezoidal rule)."""
-    position_error_peak: float
-    """max ‖e‖ over the whole run [m]."""
-    position_error_final: float
-    """‖e‖ at the last sample [m]."""
-    settling_time: float
-    """First time [s] after which ‖e‖ stays below ``settling_tolerance``; nan if never."""
-    force_error_max: np.ndarray
+    force_error_max_window: np.ndarray
     """max |f_d - f| per task axis over the window [N], (m,)."""
-    force_error_bound: float
-    """max ‖f_d - f‖ over the whole run [N] (the bound of eq. (24))."""
-    normal_force_error: float
+    force_error_norm_max_window: float
+    """max ‖f_d - f‖ over the window [N]."""
+    normal_force_error_max_window: float
     """max |nᵀ (f_d - f)| over the window [N] along the unit constraint normal
     ``n``; nan when no normal was given."""
-    torque_peak: np.ndarray
-    """max |tau| per joint over the whole run [N m], (n,)."""
+    torque_max_window: np.ndarray
+    """max |τ| per joint over the window [N m], (n,)."""
+    position_error_max_run: float
+    """max ‖e‖ over the whole run [m]."""
+    force_error_norm_max_run: float
+    """max ‖f_d - f‖ over the whole run [N]: the bound of eq. (24), usually set
+    at t = 0 by the initial state."""
+    torque_max_run: np.ndarray
+    """max |τ| per joint over the whole run [N m], (n,)."""
+    position_error_final: float
+    """‖e‖ at the run's last sample [m]."""
+    settling_time: float
+    """First time [s] after which ‖e‖ stays below ``settling_tolerance``, over
+    the whole run; nan if never."""
     settling_tolerance: float = SETTLING_TOLERANCE
     """‖e‖ threshold of ``settling_time`` [m]."""
     complete: bool = True
     """False when the run stopped early (the numbers are of the part that ran)."""
     message: str = ""
     """Why the run stopped early, or ``""``."""
+
+    def __getattr__(self, name: str) -> Any:
+        """The names of earlier versions, with a :class:`DeprecationWarning`."""
+        new = _RENAMED.get(name)
+        if new is None:
+            raise AttributeError(f"Metrics has no attribute {name!r}")
+        warnings.warn(
+            f"Metrics.{name} is deprecated: use Metrics.{new} (the name says its span)",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return getattr(self, new)
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-friendly copy: floats and lists of floats; nan becomes ``None``."""
@@ -82,15 +122,17 @@ class Metrics:
         nan, empty = math.nan, np.full(0, math.nan)
         return cls(
             window=(nan, nan),
-            position_error_max=nan,
-            position_error_rms=nan,
-            position_error_peak=nan,
+            position_error_max_window=nan,
+            position_error_rms_window=nan,
+            force_error_max_window=empty,
+            force_error_norm_max_window=nan,
+            normal_force_error_max_window=nan,
+            torque_max_window=empty,
+            position_error_max_run=nan,
+            force_error_norm_max_run=nan,
+            torque_max_run=empty,
             position_error_final=nan,
             settling_time=nan,
-            force_error_max=empty,
-            force_error_bound=nan,
-            normal_force_error=nan,
-            torque_peak=empty,
             complete=False,
             message=message,
         )
@@ -169,17 +211,21 @@ def compute_metrics(
                 f"metrics: normal must be a nonzero vector of {e.shape[1]} numbers, got {normal!r}"
             )
         normal_error = float(np.max(np.abs(force_err[inside] @ (n / length))))
+    force_norm = np.linalg.norm(force_err, axis=1)
+    torque = np.abs(tau)
     return Metrics(
         window=(t0, t1),
-        position_error_max=float(np.max(e_win)),
-        position_error_rms=float(np.sqrt(mean_sq)),
-        position_error_peak=float(np.max(e_norm)),
+        position_error_max_window=float(np.max(e_win)),
+        position_error_rms_window=float(np.sqrt(mean_sq)),
+        force_error_max_window=readonly(np.max(np.abs(force_err[inside]), axis=0)),
+        force_error_norm_max_window=float(np.max(force_norm[inside])),
+        normal_force_error_max_window=normal_error,
+        torque_max_window=readonly(np.max(torque[inside], axis=0)),
+        position_error_max_run=float(np.max(e_norm)),
+        force_error_norm_max_run=float(np.max(force_norm)),
+        torque_max_run=readonly(np.max(torque, axis=0)),
         position_error_final=float(e_norm[-1]),
         settling_time=settling_time(t, e_norm, tol),
-        force_error_max=readonly(np.max(np.abs(force_err[inside]), axis=0)),
-        force_error_bound=float(np.max(np.linalg.norm(force_err, axis=1))),
-        normal_force_error=normal_error,
-        torque_peak=readonly(np.max(np.abs(tau), axis=0)),
         settling_tolerance=tol,
         complete=bool(complete),
         message=str(message),

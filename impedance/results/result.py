@@ -40,7 +40,7 @@ from ..model.spec import RobotSpec
 from ..signals import SignalSpec, expected_shape
 from . import storage
 from .diagnostics import RESERVED, Diagnostics
-from .export import csv_columns, write_csv_table
+from .export import column_specs, to_dataframe, write_csv_table
 from .fields import CONTROLLER_STATE, FIELDS
 from .metrics import SETTLING_TOLERANCE, Metrics, compute_metrics
 
@@ -378,21 +378,38 @@ class SimulationResult:
             message=meta["message"],
         )
 
-    def csv_columns(self) -> list[str]:
-        """The column headers of :meth:`to_csv` (see :mod:`impedance.results.export`)."""
+    def _columns(self) -> list[tuple[str, SignalSpec]]:
+        """The table's columns with the spec of the signal each comes from."""
         k = self.controller_state.shape[1]
         signals = [
             *((name, spec, 0) for name, spec in FIELDS.items()),
             *((name, spec, 0) for name, spec in self.diagnostics.specs.items()),
             ("state", CONTROLLER_STATE, k),
         ]
-        return csv_columns(signals, self.task_axes, self.n_joints)
+        return column_specs(signals, self.task_axes, self.n_joints)
+
+    def _table_arrays(self) -> dict[str, np.ndarray]:
+        return {**self.arrays(), **self.diagnostics, "state": self.controller_state}
+
+    def csv_columns(self) -> list[str]:
+        """The column headers of :meth:`to_csv` and :meth:`to_pandas` (see
+        :mod:`impedance.results.export`)."""
+        return [name for name, _ in self._columns()]
 
     def to_csv(self, path: str | os.PathLike[str]) -> Path:
         """Write every signal as CSV to ``path`` (atomically; parents created; an
         existing file is replaced), one row per sample. Returns the path."""
-        arrays = {**self.arrays(), **self.diagnostics, "state": self.controller_state}
-        return write_csv_table(path, self.csv_columns(), arrays)
+        return write_csv_table(path, self.csv_columns(), self._table_arrays())
+
+    def to_pandas(self) -> Any:
+        """Every signal as a ``pandas.DataFrame``: the columns and values of
+        :meth:`to_csv`, one row per sample; each column's unit and label in
+        ``df.attrs["units"]`` and ``df.attrs["labels"]`` (e.g.
+        ``df.attrs["units"]["f_x"] == "N"``), the run's ``name``, ``controller``
+        and ``complete`` in ``df.attrs`` too. Needs pandas (``pip install
+        'impedance[pandas]'``; else :class:`InvalidInputError`)."""
+        attrs = {"name": self.name, "controller": self.controller, "complete": self.complete}
+        return to_dataframe(self._columns(), self._table_arrays(), attrs)
 
     # ----------------------------------------------------------------- analysis
 

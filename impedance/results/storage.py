@@ -36,8 +36,8 @@ from typing import IO, Any
 import numpy as np
 
 from .._validate import as_matrix
-from ..errors import InvalidInputError, OutputError
-from ..io import make_dir, os_reason, write_temp
+from ..errors import InvalidInputError, OutputError, OutputExistsError
+from ..io import make_dir, os_reason, remove_stale_temps, write_temp
 from .fields import FIELDS
 
 __all__ = [
@@ -86,10 +86,7 @@ def check_save_target(directory: str | os.PathLike[str], *, overwrite: bool = Fa
     if not overwrite:
         for path in (directory / RESULT_FILE, directory / META_FILE):
             if path.exists():
-                raise OutputError(
-                    f"{directory} already holds a result: {path} already exists; pass "
-                    "overwrite=True (--force on the command line) to replace it"
-                )
+                raise OutputExistsError(f"{directory} already holds a result: {path} exists")
     return directory
 
 
@@ -105,11 +102,14 @@ def write_folder(
     Each goes to a temporary file in the folder first and is moved into place
     with ``os.replace``; the old ``meta.json`` is removed before the new
     ``result.npz`` goes in, so an old ``meta.json`` never vouches for a new
-    ``result.npz``. On failure no temporary file is left and no new file is
-    left half-written. Raises :class:`OutputError` (path and OS reason), or
-    when the folder holds a result and ``overwrite`` is false.
+    ``result.npz``. Temporary files that a killed save left in the folder are
+    removed first (:func:`~impedance.io.remove_stale_temps`). On failure no
+    temporary file is left and no new file is left half-written. Raises
+    :class:`OutputError` (path and OS reason), :class:`OutputExistsError` when
+    the folder holds a result and ``overwrite`` is false.
     """
     directory = check_save_target(directory, overwrite=overwrite)
+    remove_stale_temps(directory)  # left by a save that was killed
     npz_path, meta_path = directory / RESULT_FILE, directory / META_FILE
 
     def write_npz(fh: IO[bytes]) -> None:

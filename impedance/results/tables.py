@@ -4,9 +4,12 @@ one Markdown renderer and one CSV writer for every table of the package.
 A table is a list of rows (:meth:`Metrics.row` plus label columns such as
 ``run``, ``controller`` or a sweep's grid keys) and a choice of
 :data:`COLUMNS`: :data:`RUN_COLUMNS` for ``impedance run`` and ``make paper``,
-:data:`COMPARE_COLUMNS` for comparisons and sweeps. Numbers are shown in the
-column's unit (millimetres for position errors) with four significant digits;
-per-axis and per-joint values are comma-separated.
+:data:`COMPARE_COLUMNS` for comparisons and sweeps. Every table has a
+``window [s]`` column (the evaluation window of the row), and every header
+names its column's span: ``window`` (that evaluation window), ``whole run``
+(from the first sample), ``at the end`` (the last sample). Numbers are shown
+in the column's unit (millimetres for position errors) with four significant
+digits; per-axis and per-joint values are comma-separated.
 """
 
 from __future__ import annotations
@@ -29,6 +32,7 @@ __all__ = [
     "COLUMNS",
     "COMPARE_COLUMNS",
     "RUN_COLUMNS",
+    "SPANS",
     "Column",
     "metrics_table",
     "render_markdown",
@@ -37,18 +41,33 @@ __all__ = [
 ]
 
 
+SPANS = {"window": ", window", "run": ", whole run", "end": " at the end"}
+"""The spans of time a column is taken over, as its header names them after
+the quantity."""
+
+
 @dataclass(frozen=True)
 class Column:
     """How one :class:`Metrics` number is shown."""
 
     key: str
     """Field of :meth:`Metrics.row` (SI units)."""
-    header: str
-    """Markdown header, with the unit shown."""
+    quantity: str
+    """What it is, e.g. ``"‖e‖ max"`` (no ``|``: it would split a Markdown cell;
+    a maximum of a signed quantity is of its absolute value)."""
+    unit: str
+    """The unit shown, e.g. ``"mm"``."""
+    span: str
+    """A key of :data:`SPANS`: the span of time it is taken over."""
     scale: float = 1.0
     """Shown value = ``scale`` * SI value."""
     empty: str = "n/a"
     """What an empty number (nan, ``None``) shows, e.g. ``never`` for a settling time."""
+
+    @property
+    def header(self) -> str:
+        """The Markdown header: quantity, span and unit, e.g. ``"‖e‖ max, window [mm]"``."""
+        return f"{self.quantity}{SPANS[self.span]} [{self.unit}]"
 
     def cell(self, value: Any) -> str:
         """``value`` (a number, a list of numbers or ``None``) as table text."""
@@ -62,40 +81,47 @@ class Column:
 COLUMNS: dict[str, Column] = {
     c.key: c
     for c in (
-        Column("position_error_max", "‖e‖ max [mm]", 1e3),
-        Column("position_error_rms", "‖e‖ rms [mm]", 1e3),
-        Column("position_error_peak", "‖e‖ peak [mm]", 1e3),
-        Column("position_error_final", "‖e‖ final [mm]", 1e3),
-        Column("settling_time", "settling [s]", empty="never"),
-        Column("force_error_max", "f_d − f max per axis [N]"),
-        Column("force_error_bound", "‖f_d − f‖ peak [N]"),
-        Column("normal_force_error", "normal-force error max [N]"),
-        Column("torque_peak", "τ peak per joint [N m]"),
+        Column("position_error_max_window", "‖e‖ max", "mm", "window", 1e3),
+        Column("position_error_rms_window", "‖e‖ rms", "mm", "window", 1e3),
+        Column("force_error_max_window", "f_d − f max per axis", "N", "window"),
+        Column("force_error_norm_max_window", "‖f_d − f‖ max", "N", "window"),
+        Column("normal_force_error_max_window", "normal-force error max", "N", "window"),
+        Column("torque_max_window", "τ max per joint", "N m", "window"),
+        Column("position_error_max_run", "‖e‖ max", "mm", "run", 1e3),
+        Column("force_error_norm_max_run", "‖f_d − f‖ max", "N", "run"),
+        Column("torque_max_run", "τ max per joint", "N m", "run"),
+        Column("position_error_final", "‖e‖", "mm", "end", 1e3),
+        Column("settling_time", "settling time", "s", "run", empty="never"),
     )
 }
 """Every column, by :class:`Metrics` field."""
 
 RUN_COLUMNS = (
-    "position_error_max",
-    "position_error_rms",
-    "position_error_peak",
+    "position_error_max_window",
+    "position_error_rms_window",
+    "force_error_norm_max_window",
+    "torque_max_window",
+    "position_error_max_run",
+    "force_error_norm_max_run",
+    "torque_max_run",
     "position_error_final",
     "settling_time",
-    "force_error_max",
-    "force_error_bound",
-    "torque_peak",
 )
 """The columns of a run's table (``impedance run``, ``make paper``)."""
 
 COMPARE_COLUMNS = (
-    "position_error_rms",
-    "position_error_max",
-    "force_error_bound",
-    "normal_force_error",
-    "torque_peak",
+    "position_error_rms_window",
+    "position_error_max_window",
+    "force_error_norm_max_window",
+    "normal_force_error_max_window",
+    "torque_max_window",
+    "position_error_max_run",
+    "torque_max_run",
     "settling_time",
 )
-"""The columns of a comparison's and a sweep's table."""
+"""The columns of a comparison's and a sweep's table. The whole-run force
+error is left out: it is set at t = 0 by the initial state, the same for every
+controller (it is in the CSV and :class:`Metrics`)."""
 
 
 def render_markdown(headers: Sequence[str], rows: Sequence[Sequence[str]], labels: int = 1) -> str:

@@ -22,7 +22,7 @@ import numpy as np
 
 from ..environment.sensor import SensorModel
 from ..errors import ImpedanceError, InvalidInputError, ScenarioError
-from ..resources import scenario_dir
+from ..resources import bundled_scenarios
 from ..sim.problem import Problem
 from .builder import build_problem, urdf_path
 from .schema import SCHEMA, TASK_VECTORS, ZERO, validate
@@ -120,7 +120,7 @@ class Scenario:
 
 def list_scenarios() -> dict[str, Path]:
     """The bundled scenarios: name -> file."""
-    return {p.stem: p for p in sorted(scenario_dir().glob("*.toml"))}
+    return bundled_scenarios()
 
 
 def load_scenario(spec: str | os.PathLike[str] | Mapping[str, Any]) -> Scenario:

@@ -24,11 +24,19 @@ Nodes (paths relative to the visualizer's root ``/meshcat``):
 ``trace``, ``path``, ``marker`` and ``force_arrow`` are drawn a little
 (:data:`OVERLAY_LIFT` of the scene's size) towards the viewer, so that the
 arm does not hide them; ``tip`` and the arm are exact.
+
+Their colours are chosen against the robot's own (:func:`choose_palette`):
+the tip's trace is red, the desired path green and the force purple unless
+the robot has a link of that hue (example-robot-data's double pendulum has a
+red, a green and a blue link), and the caption names the colours drawn.
 """
 
 from __future__ import annotations
 
+import colorsys
 import warnings
+from collections.abc import Iterable
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -41,6 +49,8 @@ from ._primitives import Plane, hex_color, label_png, line, pose, unit
 __all__ = [
     "NODE_NAMES",
     "OVERLAY_LIFT",
+    "Palette",
+    "choose_palette",
     "draw_arm",
     "draw_arrow",
     "draw_legend",
@@ -56,15 +66,72 @@ OVERLAY_LIFT = 0.05
 """The paths, the marker and the force arrow are drawn this fraction of the scene's
 size towards the viewer, in front of the arm (the ``tip`` node is exact)."""
 
-# Colours (RGB 0..1). Avoid the URDF's link colours (blue, orange) so each
-# element can be told apart on screen.
-GREEN = (0.17, 0.63, 0.17)
-RED = (0.84, 0.15, 0.16)
-PURPLE = (0.58, 0.40, 0.74)
+# Colours (RGB 0..1), by the name the caption gives them. The first choice of
+# each role avoids the paper arm's link colours (blue, orange).
+RGB = tuple[float, float, float]
+GREEN: RGB = (0.17, 0.63, 0.17)
+RED: RGB = (0.84, 0.15, 0.16)
+PURPLE: RGB = (0.58, 0.40, 0.74)
+COLOURS: dict[str, RGB] = {
+    "red": RED,
+    "green": GREEN,
+    "purple": PURPLE,
+    "magenta": (0.85, 0.10, 0.75),
+    "cyan": (0.05, 0.75, 0.80),
+    "gold": (0.90, 0.70, 0.05),
+    "black": (0.08, 0.08, 0.08),
+}
+CHOICES = {
+    "trace": ("red", "magenta", "gold", "black"),
+    "desired": ("green", "cyan", "gold", "black"),
+    "force": ("purple", "magenta", "cyan", "gold", "black"),
+}
+"""The colours each role may take, in order of preference."""
+HUE_APART = 25.0
+"""Two saturated colours at least this far apart in hue [deg] tell apart."""
 WALL_GREY = (0.45, 0.45, 0.50)
 _BACKGROUND_TOP = [0.98, 0.98, 0.98]
 _BACKGROUND_BOTTOM = [0.82, 0.82, 0.84]
 _FRONT_SIDE = 0  # three.js FrontSide
+
+
+def _clash(a: RGB, b: RGB) -> bool:
+    """Whether ``a`` and ``b`` look alike: saturated ones of near hues (within
+    :data:`HUE_APART`), or two greys of near lightness."""
+    ha, sa, va = colorsys.rgb_to_hsv(*a)
+    hb, sb, vb = colorsys.rgb_to_hsv(*b)
+    if sa > 0.35 and va > 0.25 and sb > 0.35 and vb > 0.25:
+        apart = abs(ha - hb) * 360.0
+        return min(apart, 360.0 - apart) < HUE_APART
+    return (sa <= 0.35 or va <= 0.25) and (sb <= 0.35 or vb <= 0.25) and abs(va - vb) < 0.25
+
+
+@dataclass(frozen=True)
+class Palette:
+    """The colour name of each overlay (keys of :data:`COLOURS`)."""
+
+    trace: str = "red"
+    desired: str = "green"
+    force: str = "purple"
+
+    def rgb(self, role: str) -> RGB:
+        return COLOURS[getattr(self, role)]
+
+
+def choose_palette(robot_colours: Iterable[Any]) -> Palette:
+    """For each role (trace, desired path, force arrow) the first colour of
+    :data:`CHOICES` that looks like none of ``robot_colours`` (RGB or RGBA,
+    0..1) nor a colour already chosen; the last choice when all do."""
+    taken: list[RGB] = [(float(c[0]), float(c[1]), float(c[2])) for c in robot_colours]
+    chosen: dict[str, str] = {}
+    for role, options in CHOICES.items():
+        pick = next(
+            (name for name in options if not any(_clash(COLOURS[name], c) for c in taken)),
+            options[-1],
+        )
+        chosen[role] = pick
+        taken.append(COLOURS[pick])
+    return Palette(**chosen)
 
 
 def set_up_view(vis: meshcat.Visualizer, framing: Framing) -> None:
@@ -102,15 +169,23 @@ def draw_arm(
 
 
 def draw_paths(
-    vis: meshcat.Visualizer, trace: np.ndarray, path: np.ndarray, reach: float, lift: np.ndarray
+    vis: meshcat.Visualizer,
+    trace: np.ndarray,
+    path: np.ndarray,
+    reach: float,
+    lift: np.ndarray,
+    palette: Palette = Palette(),
 ) -> None:
-    """The tip's trace (red, over the desired path), the desired path (green),
-    the tip sphere and the desired-point marker."""
-    vis["trace"].set_object(line(trace + 1.1 * lift, RED))
-    vis["path"].set_object(line(path + lift, GREEN))
-    vis["tip"].set_object(mg.Sphere(0.008 * reach), mg.MeshLambertMaterial(color=hex_color(RED)))
+    """The tip's trace (over the desired path), the desired path, the tip
+    sphere and the desired-point marker, in the ``palette``'s colours."""
+    trace_rgb, desired_rgb = palette.rgb("trace"), palette.rgb("desired")
+    vis["trace"].set_object(line(trace + 1.1 * lift, trace_rgb))
+    vis["path"].set_object(line(path + lift, desired_rgb))
+    vis["tip"].set_object(
+        mg.Sphere(0.008 * reach), mg.MeshLambertMaterial(color=hex_color(trace_rgb))
+    )
     vis["marker"].set_object(
-        mg.Sphere(0.015 * reach), mg.MeshLambertMaterial(color=hex_color(GREEN))
+        mg.Sphere(0.015 * reach), mg.MeshLambertMaterial(color=hex_color(desired_rgb))
     )
 
 
@@ -133,10 +208,15 @@ def draw_wall(vis: meshcat.Visualizer, direction: np.ndarray, framing: Framing) 
     return rotation
 
 
-def draw_arrow(vis: meshcat.Visualizer, reach: float) -> float:
-    """The force arrow's unit shaft and head (scaled per frame); the head's length [m]."""
+def draw_arrow(
+    vis: meshcat.Visualizer,
+    reach: float,
+    palette: Palette = Palette(),
+) -> float:
+    """The force arrow's unit shaft and head (scaled per frame), in the
+    ``palette``'s force colour; the head's length [m]."""
     head_length, head_radius, shaft_radius = 0.05 * reach, 0.018 * reach, 0.006 * reach
-    material = mg.MeshLambertMaterial(color=hex_color(PURPLE))
+    material = mg.MeshLambertMaterial(color=hex_color(palette.rgb("force")))
     vis["force_arrow/shaft"].set_object(mg.Cylinder(1.0, shaft_radius), material)
     vis["force_arrow/head"].set_object(
         mg.Cylinder(head_length, radiusTop=0.0, radiusBottom=head_radius), material

@@ -13,6 +13,7 @@ from __future__ import annotations
 import base64
 import functools
 import html
+import math
 import re
 from pathlib import Path
 from typing import Any
@@ -53,7 +54,9 @@ class RecordingWindow:
     msgpack-encoded commands (``object``, ``properties``, ``transform``,
     ``animation``). ``n_commands`` counts the commands received.
 
-    ``title`` and ``caption`` (plain text) label the HTML player; the scene
+    ``title`` and ``caption`` (plain text) label the HTML player, and
+    ``time_origin`` [s] (the run's first time, or ``None``: no readout) puts
+    the time of the animation's current frame in its corner; the scene
     builder sets them.
     """
 
@@ -64,6 +67,7 @@ class RecordingWindow:
         self.n_commands = 0
         self.title = "meshcat"
         self.caption = ""
+        self.time_origin: float | None = None
 
     def __repr__(self) -> str:
         return f"<RecordingWindow: {self.n_commands} commands, no server>"
@@ -101,7 +105,12 @@ class RecordingWindow:
 
     def get_scene(self) -> str:
         """The static HTML player of the recorded scene (``Visualizer.static_html``)."""
-        return player_html(self.scene_commands(), title=self.title, caption=self.caption)
+        return player_html(
+            self.scene_commands(),
+            title=self.title,
+            caption=self.caption,
+            time_origin=self.time_origin,
+        )
 
     def open(self) -> RecordingWindow:
         """Nothing to open: there is no server."""
@@ -195,12 +204,15 @@ body {{ margin: 0; }}
 #caption {{ position: absolute; right: 8px; bottom: 8px; max-width: 60vw; padding: 4px 8px;
   font: 12px/1.35 sans-serif; color: #222; background: rgba(255, 255, 255, 0.8);
   border-radius: 4px; white-space: pre-line; pointer-events: none; }}
+#time-readout {{ position: absolute; left: 8px; bottom: 8px; padding: 4px 8px;
+  font: bold 16px/1.2 monospace; color: #222; background: rgba(255, 255, 255, 0.8);
+  border-radius: 4px; pointer-events: none; }}
 </style>
 </head>
 <body>
 <div id="meshcat-pane"></div>
 <div id="caption">{caption}</div>
-<script>
+{readout}<script>
 {viewer}
 </script>
 <script>
@@ -218,16 +230,44 @@ var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
   window.meshcatPlayerReady = true;
 }})();
 </script>
-</body>
+{readout_script}</body>
 </html>
 """
 
 
-def player_html(commands: list[bytes], *, title: str = "meshcat", caption: str = "") -> str:
+_READOUT = '<div id="time-readout">t = {start} s</div>\n'
+_READOUT_SCRIPT = """<script>
+(function () {{
+  // The time of the frame shown: the animation's clock (the latest of its
+  // actions, as meshcat's own scrubber reads it) after the run's first time.
+  var readout = document.getElementById("time-readout"), shown = null;
+  function update() {{
+    var actions = viewer.animator.actions, time = 0;
+    for (var i = 0; i < actions.length; i++) time = Math.max(time, actions[i].time);
+    var text = "t = " + ({origin} + time).toFixed(2) + " s";
+    if (text !== shown) {{ readout.textContent = text; shown = text; }}
+    window.requestAnimationFrame(update);
+  }}
+  update();
+}})();
+</script>
+"""
+
+
+def player_html(
+    commands: list[bytes],
+    *,
+    title: str = "meshcat",
+    caption: str = "",
+    time_origin: float | None = None,
+) -> str:
     """One self-contained HTML page: meshcat's viewer inlined, then ``commands``
     (msgpack-encoded meshcat commands) replayed in order, synchronously, at load.
     When done the page sets ``window.meshcatPlayerReady = true``; ``viewer`` is the
-    ``MeshCat.Viewer`` (``viewer.animator.seek(t)`` shows time ``t``).
+    ``MeshCat.Viewer`` (``viewer.animator.seek(t)`` shows time ``t``). With a
+    ``time_origin`` [s] the page shows the time of the frame on screen,
+    ``time_origin`` plus the animation's clock, in its lower-left corner
+    (``#time-readout``, two decimals).
 
     Raises :class:`OutputError` if the page would still hold an absolute URL.
     """
@@ -239,11 +279,20 @@ def player_html(commands: list[bytes], *, title: str = "meshcat", caption: str =
                 f"absolute URL {command[match.start() : match.start() + 80]!r}"
             )
     lines = ",\n".join(f'    "{base64.b64encode(c).decode("ascii")}"' for c in commands)
+    readout = readout_script = ""
+    if time_origin is not None:
+        origin = float(time_origin)
+        if not math.isfinite(origin):
+            raise OutputError(f"player_html: time_origin must be finite, got {time_origin!r}")
+        readout = _READOUT.format(start=f"{origin:.2f}")
+        readout_script = _READOUT_SCRIPT.format(origin=repr(origin))
     page = _TEMPLATE.format(
         title=html.escape(strip_urls(title)),
         caption=html.escape(strip_urls(caption)),
         viewer=viewer_javascript(),
         commands=lines,
+        readout=readout,
+        readout_script=readout_script,
     )
     check_self_contained(page)
     return page

@@ -32,6 +32,7 @@ from ._meshcat import Animation, meshcat
 from ._nodes import (
     NODE_NAMES,
     OVERLAY_LIFT,
+    choose_palette,
     draw_arm,
     draw_arrow,
     draw_legend,
@@ -180,10 +181,11 @@ def build_scene(
 
     set_up_view(vis, framing)
     viz, arm_nodes = draw_arm(vis, model, geometry, q_frames[0])
-    draw_paths(vis, trace, path, reach, lift)
+    palette = choose_palette(g.meshColor for g in geometry.geometryObjects)
+    draw_paths(vis, trace, path, reach, lift, palette)
     direction = wall_direction(result.environment, robot.task_axes, embed_vector, axes)
     wall_rotation = draw_wall(vis, direction, framing)
-    head_length = draw_arrow(vis, reach)
+    head_length = draw_arrow(vis, reach, palette)
     legend = draw_legend(vis, framing)
 
     frames = Frames(
@@ -215,11 +217,13 @@ def build_scene(
     if isinstance(vis.window, RecordingWindow):
         name = result.name
         vis.window.title = f"impedance: {name}"
+        vis.window.time_origin = float(t[0])
         vis.window.caption = (
             f"{name}: {t[-1] - t[0]:g} s at {fps:g} fps"
             f"{'' if result.complete else ' (incomplete run)'}\n"
-            "arm: visual geometry; red: tip trace; green: desired path and r_d(t);\n"
-            f"grey: constraint through r_e(t); purple: {legend}\n"
+            f"arm: visual geometry; {palette.trace}: tip trace; "
+            f"{palette.desired}: desired path and r_d(t);\n"
+            f"grey: constraint through r_e(t); {palette.force}: {legend}\n"
             "Open Controls > Animations to play, pause or scrub."
         )
     root = vis.path.lower()

@@ -38,6 +38,7 @@ from adaptive_cases import (
 )
 
 from impedance.control.adaptive.controller import AdaptiveImpedanceController
+from impedance.control.adaptive.gains import AdaptiveGains
 from impedance.control.adaptive.law import adaptive_law
 from impedance.errors import InvalidInputError
 from impedance.model.robot import RobotModel
@@ -230,3 +231,34 @@ def test_wrong_types_are_rejected(paper_arm, paper_gains):
         AdaptiveImpedanceController(paper_arm.pin_model, paper_gains)
     with pytest.raises(InvalidInputError, match="AdaptiveGains"):
         AdaptiveImpedanceController(paper_arm, paper_gains.as_dict())
+
+
+# --------------------------------------------------- the Lyapunov diagnostic V
+
+
+def test_tracking_lyapunov_is_the_paper_quadratic_form(paper_arm):
+    """V = xᵀ P x, x = (ξ, ξ̇), with the paper's P written out by hand:
+    P_0 = 2649 I (docs/paper-reading.md), P_1 = 1.25 I, P_2 = 6.56 I, so
+    V = 2649 |ξ|² + 2.5 ξ·ξ̇ + 6.56 |ξ̇|². Rounding of a few flops: rel 1e-12."""
+    ctrl = AdaptiveImpedanceController(paper_arm, AdaptiveGains.paper())
+    rng = np.random.default_rng(7)
+    xi, dxi = rng.normal(size=(5, 2)), rng.normal(size=(5, 2))
+    expected = 2649.0 * np.sum(xi**2, 1) + 2.5 * np.sum(xi * dxi, 1) + 6.56 * np.sum(dxi**2, 1)
+    np.testing.assert_allclose(ctrl.tracking_lyapunov(xi, dxi), expected, rtol=1e-12)
+    assert ctrl.tracking_lyapunov(xi[0], dxi[0]) == pytest.approx(expected[0], rel=1e-12)
+    assert ctrl.tracking_lyapunov(np.zeros(2), np.zeros(2)) == 0.0
+
+
+def test_the_recorded_V_is_of_the_reference_model_error(rng, paper_arm):
+    """diagnostics(law)["V"] takes ξ = e - e_m, ξ̇ = ė - ė_m from the law's
+    output and the state (not e alone): checked against the form on those."""
+    gains = random_gains(rng)
+    ctrl = controller_for(paper_arm, gains)
+    q, dq, f, ref, state = random_inputs(rng, paper_arm, 2)
+    law = ctrl.compute(0.0, q, dq, f, ref, state).law
+    xi, dxi = law.e - law.e_m, law.de - law.de_m
+    assert np.min(np.abs(law.e_m)) > 1e-6  # e_m enters: a V of e alone would differ
+    x = np.concatenate([xi, dxi])
+    P = gains.lyapunov().P
+    assert ctrl.diagnostics(law)["V"] == pytest.approx(float(x @ P @ x), rel=1e-12)
+    assert ctrl.diagnostics(law)["V"] > 0.0  # P positive definite, x nonzero

@@ -37,7 +37,7 @@ from impedance.signals import SignalSpec, expected_shape
 KINDS = ["adaptive", "classical", "force-tracking"]
 
 EXPECTED_DIAGNOSTICS = {
-    "adaptive": ["u0", "e_m", "de_m", "varpi", "A_hat", "B_hat", "c_hat"],
+    "adaptive": ["u0", "e_m", "de_m", "varpi", "A_hat", "B_hat", "c_hat", "V"],
     "classical": ["u0", "c"],
     "force-tracking": ["u0", "c", "z"],
 }
@@ -73,7 +73,7 @@ def test_name_and_diagnostics_declared(paper_arm, kind):
     assert list(ctrl.DIAGNOSTICS) == EXPECTED_DIAGNOSTICS[kind]
     for name, spec in ctrl.DIAGNOSTICS.items():
         assert isinstance(spec, SignalSpec), name
-        assert spec.kind in ("task", "task_matrix"), name
+        assert spec.kind in ("task", "task_matrix", "scalar"), name
         assert spec.label, name
     assert ctrl.DIAGNOSTICS["u0"].unit == "m/s^2"
 
@@ -88,7 +88,8 @@ def test_diagnostics_of_one_sample(rng, paper_arm, kind):
     for name, value in diagnostics.items():
         shape = expected_shape(ctrl.DIAGNOSTICS[name].kind, 1, n, m)[1:]
         assert np.shape(value) == shape, name
-        np.testing.assert_array_equal(value, getattr(out.law, name), err_msg=name)
+        if name != "V":  # not a law output: tests/control/test_adaptive_controller.py
+            np.testing.assert_array_equal(value, getattr(out.law, name), err_msg=name)
         assert np.all(np.isfinite(value)), name
 
 

@@ -67,10 +67,10 @@ def test_force_tracking_reaches_normal_force_target_classical_cannot(
     tracking = tracking_normal.metrics(normal=normal)
     classical = classical_normal.metrics(normal=normal)
     assert tracking.window == (5.0, 10.0)
-    assert tracking.normal_force_error < 0.01 * target
-    assert classical.normal_force_error > 0.01 * target
+    assert tracking.normal_force_error_max_window < 0.01 * target
+    assert classical.normal_force_error_max_window > 0.01 * target
     expected = (target - K_E * float(DELTA @ N)) * K_M / (K_M + K_E)
-    assert classical.normal_force_error == pytest.approx(abs(expected), rel=1e-5)
+    assert classical.normal_force_error_max_window == pytest.approx(abs(expected), rel=1e-5)
     # the normal force itself, from the samples
     late = tracking_normal.t >= 5.0
     np.testing.assert_allclose(tracking_normal.f[late] @ N, target, rtol=0.0, atol=1e-3 * target)

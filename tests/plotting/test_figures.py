@@ -94,7 +94,7 @@ def test_numbered_axes_without_a_robot():
     assert [ax.get_ylabel() for ax in fig.axes] == ["$f_{1}$ [N]", "$f_{2}$ [N]"]
     fig.canvas.draw()  # the mathtext must render
     gains = plotting.gains_figure(res)
-    assert r"$\hat{A}_{1,2}$" in lines_by_label(gains.axes[0])
+    assert any(label.startswith(r"$\hat{A}_{1,2}$") for label in lines_by_label(gains.axes[0]))
     gains.canvas.draw()
 
 
@@ -123,24 +123,51 @@ def test_torque_figure(n):
     assert fig.axes[-1].get_xlabel() == "t [s]"
 
 
-def test_gains_figure(result):
+def test_gains_figure_draws_the_change_from_the_initial_value(result):
+    """Each entry minus its first sample (the paper's Â moves by 0.003 from 45:
+    drawn as it is, the motion would be a flat line), the start in the legend."""
     fig = plotting.gains_figure(result)
     assert len(fig.axes) == 3
     ax_a, ax_b, ax_c = fig.axes
-    assert ax_a.get_ylabel() == r"$\hat{A}$ [1/s]"
-    assert ax_b.get_ylabel() == r"$\hat{B}$ [1/s$^2$]"
-    assert ax_c.get_ylabel() == r"$\hat{c}$ [m/s$^2$]"
+    assert ax_a.get_ylabel() == r"$\hat{A} - \hat{A}(t_0)$ [1/s]"
+    assert ax_b.get_ylabel() == r"$\hat{B} - \hat{B}(t_0)$ [1/s$^2$]"
+    assert ax_c.get_ylabel() == r"$\hat{c} - \hat{c}(t_0)$ [m/s$^2$]"
     for ax, arr, sym in ((ax_a, result.A_hat, "A"), (ax_b, result.B_hat, "B")):
-        lines = lines_by_label(ax)
+        lines = ax.get_lines()
         assert len(lines) == 4
+        k = 0
         for a, na in enumerate("xy"):
             for b, nb in enumerate("xy"):
-                assert_line(lines[rf"$\hat{{{sym}}}_{{{na}{nb}}}$"], result.t, arr[:, a, b])
+                label = lines[k].get_label()
+                assert label.startswith(rf"$\hat{{{sym}}}_{{{na}{nb}}}$ from {arr[0, a, b]:.4g}")
+                assert_line(lines[k], result.t, arr[:, a, b] - arr[0, a, b])
+                k += 1
     lines = ax_c.get_lines()
     assert len(lines) == 2
     for i, line in enumerate(lines):
-        assert_line(line, result.t, result.c_hat[:, i])
+        assert_line(line, result.t, result.c_hat[:, i] - result.c_hat[0, i])
     fig.canvas.draw()
+
+
+def test_gains_figure_keeps_coinciding_entries_visible(result):
+    """The fixture's Â: Â_xx, Â_yx, Â_yy move alike, Â_xy does not. Every line
+    has its own style (later ones narrower, broken, above), and one that moves
+    as an earlier entry says so in the legend."""
+    ax_a = plotting.gains_figure(result).axes[0]
+    lines = ax_a.get_lines()
+    styles = {(line.get_linestyle(), line.get_linewidth()) for line in lines}
+    assert len(styles) == len(lines) == 4
+    assert [line.get_zorder() for line in lines] == sorted(line.get_zorder() for line in lines)
+    labels = [line.get_label() for line in lines]
+    assert "(on" not in labels[0]
+    assert "(on" not in labels[1]  # Â_xy has the extra ramp
+    assert labels[2].endswith(r"(on $\hat{A}_{xx}$)")
+    assert labels[3].endswith(r"(on $\hat{A}_{xx}$)")
+
+
+def test_coincident_finds_the_first_equal_earlier_series():
+    a = np.linspace(0.0, 1.0, 5)
+    assert plotting.style.coincident([a, a + 1.0, a + 1e-9, a + 1.0]) == [None, None, 0, 1]
 
 
 @pytest.mark.parametrize("controller", ["classical", "force-tracking"])
@@ -208,15 +235,10 @@ def test_figures_stay_out_of_pyplot(result):
 
 def test_result_plot_dispatches(result):
     figs = result.plot()
-    assert set(figs) == {"position", "force", "torque", "gains", "error"}
+    kinds = ("position", "force", "torque", "gains", "error", "path", "lyapunov")
+    assert tuple(figs) == kinds == tuple(plotting.FIGURE_KINDS)
     assert all(isinstance(f, Figure) for f in figs.values())
-    assert [len(figs[k].axes) for k in ("position", "force", "torque", "gains", "error")] == [
-        2,
-        2,
-        2,
-        3,
-        1,
-    ]
+    assert [len(figs[k].axes) for k in kinds] == [2, 2, 2, 3, 1, 1, 1]
     fig = result.plot("force", title="F")
     assert fig.get_suptitle() == "F"
     assert len(fig.axes) == 2
@@ -225,10 +247,12 @@ def test_result_plot_dispatches(result):
 @pytest.mark.parametrize("controller", ["classical", "force-tracking"])
 def test_plot_all_of_a_baseline_has_no_gains(controller):
     res = make_result(n_samples=30, controller=controller)
-    assert plotting.applicable_kinds(res) == ("position", "force", "torque", "error")
-    assert list(res.plot("all")) == ["position", "force", "torque", "error"]
+    assert plotting.applicable_kinds(res) == ("position", "force", "torque", "error", "path")
+    assert list(res.plot("all")) == ["position", "force", "torque", "error", "path"]
     with pytest.raises(InvalidInputError, match="gains_figure"):
         res.plot("gains")
+    with pytest.raises(InvalidInputError, match="lyapunov_figure: 'synthetic' records no"):
+        res.plot("lyapunov")
 
 
 def test_plot_all_of_a_classical_run_from_disk():
@@ -236,7 +260,8 @@ def test_plot_all_of_a_classical_run_from_disk():
     classical = SimulationResult.load(FORMAT1 / "paper_classical")
     assert "gains" not in classical.plot("all")
     adaptive = SimulationResult.load(FORMAT1 / "paper_adaptive")
-    assert list(adaptive.plot("all")) == list(plotting.FIGURE_KINDS)
+    # format 1 recorded no Lyapunov function: every other figure
+    assert list(adaptive.plot("all")) == [k for k in plotting.FIGURE_KINDS if k != "lyapunov"]
 
 
 def test_plot_rejects_unknown_kind_and_options_for_all(result):
@@ -284,6 +309,57 @@ def test_any_run_like_object_is_drawn():
     )
     assert isinstance(run, plotting.RunLike)
     figs = plotting.plot(run)
-    assert list(figs) == ["position", "force", "torque", "error"]
+    assert list(figs) == ["position", "force", "torque", "error", "path"]
     assert figs["position"].get_suptitle() == "plain: position tracking"
     assert [ax.get_ylabel() for ax in figs["force"].axes] == ["$f_{a}$ [N]", "$f_{b}$ [N]"]
+
+
+# --------------------------------------------------------------------------- log floors
+
+
+def test_error_figure_is_floored_where_round_off_begins():
+    """‖e_m‖ decaying to 1e-63 (as a run's reference model does) would stretch
+    the axis over 60 decades: it stops LOG_DECADES below its top (the larger of
+    the data and the 1 mm band), and says so."""
+    arrays = make_arrays(n_samples=60)
+    e_m = np.array(arrays["e_m"])
+    e_m[30:] = 1e-63
+    res = make_result(n_samples=60, e_m=e_m)
+    (ax,) = plotting.error_figure(res).axes
+    top = max(np.max(np.linalg.norm(res.e, axis=1)), np.max(np.linalg.norm(e_m, axis=1)))
+    bottom, upper = ax.get_ylim()
+    decades = plotting.style.LOG_DECADES
+    assert bottom == pytest.approx(top * 10.0**-decades / 1.5, rel=1e-12)
+    assert upper == pytest.approx(top * 1.5, rel=1e-12)
+    assert [t.get_text() for t in ax.texts] == [
+        f"floored at {top * 10.0**-decades:.0e} m ({decades} decades below the top): "
+        "smaller values are round-off"
+    ]
+    # ‖e‖ of 14 mm to 0.6 µm (no reference model): within six decades, no note
+    plain = make_result(n_samples=60, controller="classical")
+    (ax,) = plotting.error_figure(plain).axes
+    assert not ax.texts
+    assert ax.get_ylim()[0] == pytest.approx(np.min(np.linalg.norm(plain.e, axis=1)) / 1.5)
+
+
+def test_error_figure_says_when_the_reference_model_error_is_zero():
+    res = make_result(n_samples=30, e_m=np.zeros((30, 2)))
+    (ax,) = plotting.error_figure(res).axes
+    assert r"$\|e_m\|$ (reference model): zero throughout" in legend_texts(ax)
+
+
+def test_lyapunov_figure():
+    """V of result_factory (the paper's P on x = (ξ, ξ̇)) on a log axis, its
+    floor twice as deep as the error's: V is quadratic in ξ."""
+    res = make_result(n_samples=50)
+    fig = plotting.lyapunov_figure(res)
+    (ax,) = fig.axes
+    assert ax.get_yscale() == "log"
+    (line,) = ax.get_lines()
+    np.testing.assert_array_equal(line.get_ydata(), res.V)
+    assert "(10)-(11)" in fig.get_suptitle()
+    tiny = np.array(res.V)
+    tiny[20:] = 1e-300
+    (ax,) = plotting.lyapunov_figure(make_result(n_samples=50, V=tiny)).axes
+    assert ax.get_ylim()[0] == pytest.approx(np.max(tiny) * 1e-12 / 1.5, rel=1e-12)
+    fig.canvas.draw()

@@ -48,7 +48,9 @@ def test_position_panels(runs):
             np.testing.assert_array_equal(line.get_ydata(), run.r[:, i])
         (desired,) = [line for line in ax.get_lines() if line.get_label() == "desired"]
         np.testing.assert_array_equal(desired.get_ydata(), first.r_d[:, i])
-        assert desired.get_linestyle() == "--"
+        # the desired signal is a wide light band beneath the runs
+        assert desired.get_linewidth() > max(line.get_linewidth() for line in lines)
+        assert desired.get_zorder() < min(line.get_zorder() for line in lines)
 
 
 def test_error_panel_is_log_with_the_band(runs):
@@ -112,6 +114,38 @@ def test_overlay_of_nothing_or_not_runs():
         plotting.overlay({"x": 42}, "t", [("y", lambda run: run.t, None)])
     with pytest.raises(InvalidInputError, match="overlay_figures: expected a SimulationResult"):
         plotting.overlay_figures({"x": "not a run"})
+
+
+def test_runs_that_lie_on_each_other_stay_visible():
+    """Three identical runs: each its own dash pattern and width, each later one
+    narrower and above, so the first shows around the second and the second
+    between the dashes of the third."""
+    same = make_result(n_samples=30)
+    runs = {"a": same, "b": same, "c": same}
+    for fig in plotting.overlay_figures(runs).values():
+        for ax in fig.axes:
+            lines = run_lines(ax, runs)
+            assert len({line.get_linestyle() for line in lines}) == 3
+            widths = [line.get_linewidth() for line in lines]
+            assert widths == sorted(widths, reverse=True)
+            assert len(set(widths)) == 3
+            zorders = [line.get_zorder() for line in lines]
+            assert zorders == sorted(zorders)
+            assert len(set(zorders)) == 3
+
+
+def test_the_error_overlay_is_floored_at_six_decades():
+    """‖e‖ falling to 1e-40 m (round-off of a run that converged) would squash
+    the axis: it stops LOG_DECADES below the largest value and says so."""
+    e = np.array(make_result(n_samples=50).e)
+    e[25:] = 1e-40
+    runs = {"a": make_result(n_samples=50, e=e)}
+    (ax,) = plotting.overlay_figures(runs)["error"].axes
+    top = max(np.max(np.linalg.norm(e, axis=1)), plotting.BAND)
+    bottom, upper = ax.get_ylim()
+    assert bottom == pytest.approx(top * 10.0**-plotting.style.LOG_DECADES / 1.5, rel=1e-12)
+    assert upper == pytest.approx(top * 1.5, rel=1e-12)
+    assert any("floored at" in text.get_text() for text in ax.texts)
 
 
 def test_overlay_panels_and_log():

@@ -27,7 +27,14 @@ def paper_dir(tmp_path_factory):
 
 def test_paper_figures_writes_png_and_svg(paper_dir):
     out, paths = paper_dir
-    stems = ["fig5_position", "fig6_force", "fig7_torque", "fig5-7_gains"]
+    stems = [
+        "fig5_position",
+        "fig6_force",
+        "fig7_torque",
+        "path_fig5-7",
+        "gains_fig5-7",
+        "lyapunov_fig5-7",
+    ]
     assert paths == [out / f"{s}.{ext}" for s in stems for ext in ("png", "svg")]
     assert sorted(p.name for p in out.iterdir()) == sorted(p.name for p in paths)
     for path in paths:
@@ -52,13 +59,15 @@ def test_paper_figures_titles_name_the_paper_figure(tmp_path, monkeypatch):
     saved = _saved_figures(monkeypatch)
     plotting.paper_figures(make_result(n_samples=20), tmp_path, numbers=(5, 6, 7))
     titles = [fig.get_suptitle() for fig in saved]
-    assert len(titles) == 4
+    assert len(titles) == 6
     for title, number in zip(titles, (5, 6, 7), strict=False):
         assert f"Fig. {number})" in title
-        assert title.endswith(": synthetic")
-    assert "(21)-(23)" in titles[3]
+    assert all(title.endswith(": synthetic") for title in titles)
+    assert titles[3].startswith("Tip path")
+    assert "(21)-(23)" in titles[4]
+    assert "(10)-(11)" in titles[5]
     assert len(saved[0].axes) == 2  # position: one axes per task axis
-    assert len(saved[3].axes) == 3  # gains: A, B, c
+    assert len(saved[4].axes) == 3  # gains: A, B, c
 
 
 def test_paper_figures_of_an_incomplete_run_say_so(tmp_path, monkeypatch):
@@ -74,7 +83,15 @@ def test_paper_figures_default_numbers_and_gains_name(tmp_path):
         "fig2_position.png",
         "fig3_force.png",
         "fig4_torque.png",
+        "path_fig2-4.png",
         "gains.png",
+        "lyapunov_fig2-4.png",
+    ]
+    named = plotting.paper_figures(res, tmp_path / "n", name="paper", formats=("png",), dpi=40)
+    assert [p.name for p in named][3:] == [
+        "path_paper.png",
+        "gains_paper.png",
+        "lyapunov_paper.png",
     ]
 
 
@@ -85,6 +102,8 @@ def test_paper_figures_default_numbers_and_gains_name(tmp_path):
         ({"numbers": "abc"}, "three figure numbers"),
         ({"gains_name": "sub/gains"}, "gains_name"),
         ({"gains_name": ""}, "gains_name"),
+        ({"name": "a/b"}, "name must be a plain file name"),
+        ({"name": 3}, "name must be a plain file name"),
     ],
 )
 def test_paper_figures_rejects_bad_arguments(tmp_path, kwargs, match):
@@ -94,8 +113,9 @@ def test_paper_figures_rejects_bad_arguments(tmp_path, kwargs, match):
 
 
 def test_paper_figures_of_a_baseline_has_no_gains_figure(tmp_path):
-    """A controller that adapts nothing gets the three paper figures and no
-    gains figure (which would refuse it), not a half-written folder."""
+    """A controller that adapts nothing gets the three paper figures and the
+    path, and no gains or Lyapunov figure (which would refuse it), not a
+    half-written folder."""
     paths = plotting.paper_figures(
         make_result(n_samples=20, controller="classical"), tmp_path, formats=("png",), dpi=20
     )
@@ -103,5 +123,6 @@ def test_paper_figures_of_a_baseline_has_no_gains_figure(tmp_path):
         "fig2_position.png",
         "fig3_force.png",
         "fig4_torque.png",
+        "path_fig2-4.png",
     ]
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(p.name for p in paths)

@@ -49,8 +49,9 @@ def test_csv_header_rows_and_values(tmp_path):
         "A_hat_y_x",
         "A_hat_y_y",
     ]
-    # t; 3 joint fields of 3; 10 task fields and 5 task diagnostics of 2; 2 matrices; the state
-    assert len(header) == 1 + 3 * 3 + 15 * 2 + 2 * 4 + k
+    # t; 3 joint fields of 3; 10 task fields and 5 task diagnostics of 2; 2 matrices; V; the state
+    assert len(header) == 1 + 3 * 3 + 15 * 2 + 2 * 4 + 1 + k
+    assert header[-k - 1] == "V"
     assert len(header) == len(set(header))
     assert header == res.csv_columns()
     assert len(lines) == 1 + 25

@@ -97,7 +97,9 @@ def test_migrated_diagnostics(kind, loaded, fresh):
         spec, fresh_spec = old.diagnostics.spec(name), new.diagnostics.spec(name)
         assert (spec.unit, spec.kind) == (fresh_spec.unit, fresh_spec.kind), name
     if kind == "adaptive":
-        assert old.diagnostics.specs == new.diagnostics.specs
+        # format 1 had no Lyapunov function V: the rest is the same
+        assert "V" not in old.diagnostics
+        assert old.diagnostics.specs == {k: v for k, v in new.diagnostics.specs.items() if k != "V"}
     else:
         # the baselines' zero varpi and constant A_hat, B_hat of format 1 are gone
         assert not {"varpi", "A_hat", "B_hat", "c_hat", "e_m"} & set(old.diagnostics)

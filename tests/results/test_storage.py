@@ -17,7 +17,7 @@ import pytest
 from result_factory import DIAGNOSTIC_SPECS, make_result, truncated
 
 import impedance
-from impedance.errors import InvalidInputError, OutputError
+from impedance.errors import InvalidInputError, OutputError, OutputExistsError
 from impedance.results import FIELDS, FORMAT_VERSION, SimulationResult, check_save_target, storage
 from impedance.results.storage import READABLE_VERSIONS
 
@@ -144,8 +144,11 @@ def test_check_save_target(tmp_path):
 def test_save_refuses_to_overwrite(tmp_path):
     out = make_result(n_samples=20).save(tmp_path / "run")
     before = {name: (out / name).read_bytes() for name in listing(out)}
-    with pytest.raises(OutputError, match=r"result\.npz already exists.*overwrite=True.*--force"):
+    with pytest.raises(OutputExistsError, match=r"result\.npz exists; pass overwrite=True") as info:
         make_result(n_samples=30).save(out)
+    # the command line names its own flag (impedance.cli), from the same error
+    assert info.value.message("--force").endswith("exists; pass --force to replace it")
+    assert "overwrite=True" not in info.value.message("--force")
     assert {name: (out / name).read_bytes() for name in listing(out)} == before
 
 
@@ -153,7 +156,7 @@ def test_save_refuses_to_overwrite_a_lone_meta_json(tmp_path):
     out = tmp_path / "run"
     out.mkdir()
     (out / "meta.json").write_text("{}")
-    with pytest.raises(OutputError, match=r"meta\.json already exists"):
+    with pytest.raises(OutputExistsError, match=r"meta\.json exists"):
         make_result(n_samples=20).save(out)
     assert listing(out) == ["meta.json"]
 

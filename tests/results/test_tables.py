@@ -59,9 +59,15 @@ def test_metrics_table():
     row = dict(zip((h.strip() for h in header), (c.strip() for c in cells[2]), strict=True))
     assert row["run"] == "paper"
     assert row["window [s]"] == "5–10"
-    assert row["‖e‖ peak [mm]"] == "14.14"  # 10 mm * sqrt(2)
-    assert row["τ peak per joint [N m]"] == "1, 2"
-    assert row["settling [s]"] == f"{math.log(10 * math.sqrt(2)):.4g}"
+    assert row["‖e‖ max, whole run [mm]"] == "14.14"  # 10 mm * sqrt(2), at t = 0
+    assert row["‖e‖ max, window [mm]"] == f"{10 * math.sqrt(2) * math.exp(-5.0):.4g}"  # at t = 5 s
+    assert row["τ max per joint, whole run [N m]"] == "1, 2"  # at t = 0
+    # |cos t| over 5-10 s peaks at t = 2π: j + 1 again
+    assert row["τ max per joint, window [N m]"] == "1, 2"
+    assert row["‖f_d − f‖ max, whole run [N]"] == f"{150 * 0.01 * math.sqrt(2):.4g}"
+    assert row["‖f_d − f‖ max, window [N]"] == f"{150 * 0.01 * math.sqrt(2) * math.exp(-5):.4g}"
+    assert row["‖e‖ at the end [mm]"] == f"{10 * math.sqrt(2) * math.exp(-10.0):.4g}"
+    assert row["settling time, whole run [s]"] == f"{math.log(10 * math.sqrt(2)):.4g}"
     assert lines[3].startswith("| no\\|settle |")
     assert "never" in lines[3]
 
@@ -69,7 +75,7 @@ def test_metrics_table():
 def test_metrics_table_empty_and_bad_rows():
     assert len(metrics_table({}).splitlines()) == 2
     with pytest.raises(InvalidInputError, match="row 'x'"):
-        metrics_table({"x": {"position_error_max": 1.0}})
+        metrics_table({"x": {"position_error_max_window": 1.0}})
 
 
 def test_compare_columns_with_a_controller_label():
@@ -82,7 +88,7 @@ def test_compare_columns_with_a_controller_label():
     header, _, *rows = cells_of(table)
     assert header == ["controller", "window [s]", *(COLUMNS[k].header for k in COMPARE_COLUMNS)]
     assert [row[0] for row in rows] == ["adaptive", "classical"]
-    normal = header.index("normal-force error max [N]")
+    normal = header.index("normal-force error max, window [N]")
     expected = 150.0 * 0.01 * math.exp(-5.0)  # K_E E0 exp(-5 s), result_factory
     assert rows[0][normal] == f"{expected:.4g}"
 
@@ -93,16 +99,16 @@ def test_rows_table_marks_incomplete_runs_and_empty_numbers():
     table = rows_table(
         [{"k": 1.0, "seed": 3, **done}, {"k": 2.0, "seed": 4, **failed}],
         ["k", "seed"],
-        ["settling_time", "torque_peak", "force_error_bound"],
+        ["settling_time", "torque_max_run", "force_error_norm_max_run"],
     )
     header, _, first, second = cells_of(table)
     assert header == [
         "k",
         "seed",
         "window [s]",
-        "settling [s]",
-        "τ peak per joint [N m]",
-        "‖f_d − f‖ peak [N]",
+        "settling time, whole run [s]",
+        "τ max per joint, whole run [N m]",
+        "‖f_d − f‖ max, whole run [N]",
     ]
     # labels left-aligned, numbers (the window too) right-aligned
     assert table.splitlines()[1] == "|---|---|---:|---:|---:|---:|"
@@ -116,8 +122,31 @@ def test_rows_table_rejects_unknown_columns():
         rows_table([], ["run"], ["speed"])
 
 
+def test_every_header_names_its_span_and_unit():
+    """A header says which span of time its number is over (the window, the
+    whole run, the end), never "peak" or "bound" alone, and holds no "|"
+    (which would split a Markdown cell); each Metrics field's name ends in
+    its span, as the header says."""
+    spans = {"window": ", window [", "run": ", whole run [", "end": " at the end ["}
+    suffixes = {"window": "_window", "run": ("_run", "settling_time"), "end": "_final"}
+    for key, column in COLUMNS.items():
+        assert spans[column.span] in column.header, key
+        assert column.header.endswith(f"[{column.unit}]"), key
+        assert "|" not in column.header, key
+        assert "peak" not in column.header, key
+        assert "bound" not in column.header, key
+        assert key.endswith(suffixes[column.span]), key
+    windowed = [k for k in COMPARE_COLUMNS if COLUMNS[k].span == "window"]
+    assert windowed
+    assert all(k.endswith("_window") for k in windowed)
+    # the whole-run force maximum is the t = 0 value, the same for every
+    # controller: not a comparison column
+    assert "force_error_norm_max_run" not in COMPARE_COLUMNS
+    assert "force_error_norm_max_run" in RUN_COLUMNS
+
+
 def test_column_cells():
-    mm = COLUMNS["position_error_max"]
+    mm = COLUMNS["position_error_max_window"]
     assert mm.cell(0.0123456) == "12.35"
     assert mm.cell(None) == "n/a"
     assert mm.cell(float("nan")) == "n/a"
@@ -167,9 +196,9 @@ def test_write_csv_of_metrics_rows(tmp_path):
     path = write_csv(tmp_path / "m.csv", [row])
     with path.open(newline="", encoding="utf-8") as fh:
         (read,) = list(csv.DictReader(fh))
-    assert float(read["position_error_peak"]) == row["position_error_peak"]
-    assert json.loads(read["torque_peak"]) == row["torque_peak"]
-    assert read["normal_force_error"] == ""
+    assert float(read["position_error_max_run"]) == row["position_error_max_run"]
+    assert json.loads(read["torque_max_run"]) == row["torque_max_run"]
+    assert read["normal_force_error_max_window"] == ""
 
 
 def test_write_csv_errors(tmp_path, monkeypatch):

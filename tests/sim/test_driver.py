@@ -56,7 +56,7 @@ def test_the_result_describes_its_run(short_problem, short_run):
     assert res.environment == short_problem.contact.as_dict()
     assert res.scenario == short_problem.scenario
     assert res.name == "paper"
-    assert set(res.diagnostics) == {"u0", "e_m", "de_m", "varpi", "A_hat", "B_hat", "c_hat"}
+    assert set(res.diagnostics) == {"u0", "e_m", "de_m", "varpi", "A_hat", "B_hat", "c_hat", "V"}
     assert res.controller_state.shape[0] == res.n_samples
     assert res.stats["mode"] == "continuous"
     assert res.stats["method"] == "LSODA"

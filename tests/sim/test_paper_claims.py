@@ -48,7 +48,7 @@ def test_force_error_stays_bounded(request, run_name):
     assert np.max(force_error) <= _force_bound(res)
     # bounded: no growth from the first half of the run to the second
     assert np.max(force_error[_window(res, 5.0, 10.0)]) <= np.max(force_error[_window(res, 0, 5)])
-    assert res.metrics().force_error_bound == pytest.approx(np.max(force_error), rel=1e-12)
+    assert res.metrics().force_error_norm_max_run == pytest.approx(np.max(force_error), rel=1e-12)
 
 
 def test_disturbance_never_exceeds_its_bound(disturbed_run):

@@ -44,11 +44,11 @@ def _independent_summary(result: SimulationResult) -> dict[str, object]:
     tw, ew = t[late], e[late]
     rms = math.sqrt(np.trapezoid(ew**2, tw) / (tw[-1] - tw[0]))
     return {
-        "position_error_rms": rms,
-        "position_error_max": float(ew.max()),
-        "force_error_bound": float(np.linalg.norm(result.f_d - result.f, axis=1).max()),
-        "normal_force_error": float(np.abs((result.f_d - result.f)[late] @ N).max()),
-        "torque_peak": np.abs(result.tau).max(axis=0).tolist(),  # per joint
+        "position_error_rms_window": rms,
+        "position_error_max_window": float(ew.max()),
+        "force_error_norm_max_run": float(np.linalg.norm(result.f_d - result.f, axis=1).max()),
+        "normal_force_error_max_window": float(np.abs((result.f_d - result.f)[late] @ N).max()),
+        "torque_max_run": np.abs(result.tau).max(axis=0).tolist(),  # per joint
     }
 
 
@@ -95,7 +95,7 @@ def test_the_metrics_are_each_runs_with_the_constraint_normal(compared):
         assert isinstance(metrics, Metrics)
         expected = comparison.results[name].metrics(normal=normal)
         assert metrics.row() == expected.row(), name
-        assert math.isfinite(metrics.normal_force_error)
+        assert math.isfinite(metrics.normal_force_error_max_window)
     table = metrics_table(comparison.metrics, COMPARE_COLUMNS, label="controller")
     assert comparison.table == table
 
@@ -131,7 +131,7 @@ def _partial_classical() -> dict:
 
 def test_a_scenario_without_a_normal_has_no_normal_force_error():
     comparison = compare(_partial_classical(), ["classical"])
-    assert math.isnan(comparison.metrics["classical"].normal_force_error)
+    assert math.isnan(comparison.metrics["classical"].normal_force_error_max_window)
     assert "| classical | " in comparison.table
     assert "n/a" in comparison.table.splitlines()[2]
 
@@ -155,8 +155,8 @@ def test_overwrite_replaces_earlier_results(tmp_path):
 def test_the_force_tracking_row_reaches_the_normal_force_target():
     """On compare_normal_force.toml only the force-tracking law settles on 10 n N."""
     comparison = compare("compare_normal_force", ["classical", "force-tracking"])
-    assert comparison.metrics["force-tracking"].normal_force_error < 0.1
-    assert comparison.metrics["classical"].normal_force_error > 0.1
+    assert comparison.metrics["force-tracking"].normal_force_error_max_window < 0.1
+    assert comparison.metrics["classical"].normal_force_error_max_window > 0.1
     assert comparison.paths == ()
     direct = impedance.simulate(
         load_scenario("compare_normal_force").with_overrides({"controller.kind": "classical"})
@@ -188,24 +188,28 @@ def test_comparison_metrics_have_their_closed_forms():
     result = make_result(n_samples=20001)
     metrics = result.metrics(normal=np.array([2.0, 0.0]))
     assert metrics.window == (5.0, 10.0)
-    assert metrics.normal_force_error == pytest.approx(K_E * E0 * math.exp(-5.0), rel=1e-12)
-    assert metrics.position_error_max == pytest.approx(math.sqrt(2) * E0 * math.exp(-5.0))
+    assert metrics.normal_force_error_max_window == pytest.approx(
+        K_E * E0 * math.exp(-5.0), rel=1e-12
+    )
+    assert metrics.position_error_max_window == pytest.approx(math.sqrt(2) * E0 * math.exp(-5.0))
     assert metrics.settling_time == pytest.approx(math.log(math.sqrt(2) * E0 / 1e-3), abs=1e-6)
-    np.testing.assert_allclose(metrics.torque_peak, [1.0, 2.0])  # tau_j = (j + 1) cos t
+    np.testing.assert_allclose(metrics.torque_max_run, [1.0, 2.0])  # tau_j = (j + 1) cos t
     rms = math.sqrt(2) * E0 * math.sqrt((math.exp(-10) - math.exp(-20)) / (2 * 5.0))
-    assert metrics.position_error_rms == pytest.approx(rms, rel=1e-6)
+    assert metrics.position_error_rms_window == pytest.approx(rms, rel=1e-6)
     row = metrics.row()
     assert set(COMPARE_COLUMNS) <= set(row)
     assert list(row) == [
-        "position_error_max",
-        "position_error_rms",
-        "position_error_peak",
+        "position_error_max_window",
+        "position_error_rms_window",
+        "force_error_max_window",
+        "force_error_norm_max_window",
+        "normal_force_error_max_window",
+        "torque_max_window",
+        "position_error_max_run",
+        "force_error_norm_max_run",
+        "torque_max_run",
         "position_error_final",
         "settling_time",
-        "force_error_max",
-        "force_error_bound",
-        "normal_force_error",
-        "torque_peak",
         "settling_tolerance",
         "complete",
         "message",
@@ -215,8 +219,8 @@ def test_comparison_metrics_have_their_closed_forms():
     assert (row["window_start"], row["window_end"]) == (5.0, 10.0)
     # without a normal the normal-force error is not defined: nan, None in the row
     plain = result.metrics()
-    assert math.isnan(plain.normal_force_error)
-    assert plain.row()["normal_force_error"] is None
+    assert math.isnan(plain.normal_force_error_max_window)
+    assert plain.row()["normal_force_error_max_window"] is None
 
 
 def test_compare_table_scales_to_millimetres_and_marks_incomplete_runs():
@@ -225,8 +229,8 @@ def test_compare_table_scales_to_millimetres_and_marks_incomplete_runs():
     table = metrics_table({"a": done, "b": partial}, COMPARE_COLUMNS, label="controller")
     lines = table.splitlines()
     assert len(lines) == 4
-    assert lines[0].startswith("| controller | window [s] | ‖e‖ rms [mm] |")
-    assert lines[2].startswith(f"| a | 5–10 | {1e3 * done.position_error_rms:.4g} |")
+    assert lines[0].startswith("| controller | window [s] | ‖e‖ rms, window [mm] |")
+    assert lines[2].startswith(f"| a | 5–10 | {1e3 * done.position_error_rms_window:.4g} |")
     assert lines[3].startswith("| b (incomplete) |")
 
 

@@ -29,10 +29,10 @@ def test_rows_are_the_metrics_of_independent_runs(serial, base):
     expected = direct.metrics(normal=base.constraint_normal()).row()
     assert {k: row[k] for k in expected} == expected
     assert list(row) == ["run_id", "disturbance.kind", "seed", *expected]
-    assert row["normal_force_error"] is not None
+    assert row["normal_force_error_max_window"] is not None
     # the other seed is another run: the band-limited disturbance and sensor seeds changed
     assert result.rows[1]["seed"] == 1
-    assert result.rows[1]["position_error_max"] != row["position_error_max"]
+    assert result.rows[1]["position_error_max_window"] != row["position_error_max_window"]
 
 
 def test_execute_returns_the_record_of_one_task(base):
@@ -56,7 +56,7 @@ def test_a_run_that_stops_early_is_summarised_up_to_where_it_stopped(base):
     assert record.row["complete"] is False
     assert "singularity" in record.row["message"]
     assert 0.5 < record.row["window_end"] < 3.0
-    assert record.row["position_error_peak"] > 0.0
+    assert record.row["position_error_max_run"] > 0.0
 
 
 def test_a_run_that_cannot_start_gets_an_empty_row(base, monkeypatch):
@@ -71,9 +71,9 @@ def test_a_run_that_cannot_start_gets_an_empty_row(base, monkeypatch):
     record = execute(task)
     assert record.row["complete"] is False
     assert record.row["message"] == "could not start"
-    assert record.row["position_error_rms"] is None
+    assert record.row["position_error_rms_window"] is None
     assert record.row["window_start"] is None
-    assert record.row["torque_peak"] == []
+    assert record.row["torque_max_run"] == []
 
 
 def test_other_exceptions_propagate(base, monkeypatch):

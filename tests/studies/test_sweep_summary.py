@@ -33,10 +33,12 @@ def test_one_panel_per_compared_number(serial):
     assert figure.get_suptitle() == "sweep over disturbance.kind: 4 runs"
     rms = axes[0]
     (line,) = rms.get_lines()
-    scale = COLUMNS["position_error_rms"].scale
+    scale = COLUMNS["position_error_rms_window"].scale
     by_kind = {
         kind: [
-            scale * r["position_error_rms"] for r in result.rows if r["disturbance.kind"] == kind
+            scale * r["position_error_rms_window"]
+            for r in result.rows
+            if r["disturbance.kind"] == kind
         ]
         for kind in ("band_limited", "rotating")
     }
@@ -49,8 +51,8 @@ def test_a_number_with_no_value_says_so(serial):
     """The normal-force error is empty without a constraint normal: its panel
     says there is nothing to draw."""
     _, result = serial
-    rows = [{**row, "normal_force_error": None} for row in result.rows]
+    rows = [{**row, "normal_force_error_max_window": None} for row in result.rows]
     figure = summary_figures(rows, ["disturbance.kind"])["disturbance_kind"]
-    panel = figure.axes[list(COMPARE_COLUMNS).index("normal_force_error")]
+    panel = figure.axes[list(COMPARE_COLUMNS).index("normal_force_error_max_window")]
     assert not panel.get_lines()
     assert [t.get_text() for t in panel.texts] == ["no values (never)"]

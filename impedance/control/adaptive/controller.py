@@ -5,6 +5,11 @@ The task-space law is :func:`~impedance.control.adaptive.law.adaptive_law`
 (:mod:`impedance.control.torque_map`). The controller's evolving state is
 ``(e_m, de_m, ∫ϖ, ∫ϖ ėᵀ, ∫ϖ eᵀ)`` (docs/paper-reading.md): a flat vector of
 length ``3m + 2m^2`` that the simulator integrates with the plant.
+
+Beside the law's own quantities the controller records one diagnostic of
+Theorem 1's proof: the tracking part of the Lyapunov function,
+``V = xᵀ P x`` with ``x = (ξ, ξ̇)``, ``ξ = e - e_m`` (eqs. 10-11)
+(:meth:`AdaptiveImpedanceController.tracking_lyapunov`).
 """
 
 from __future__ import annotations
@@ -48,6 +53,8 @@ class AdaptiveImpedanceController(TaskSpaceController):
         "A_hat": SignalSpec("1/s", "adapted damping Â", "task_matrix"),
         "B_hat": SignalSpec("1/s^2", "adapted stiffness B̂", "task_matrix"),
         "c_hat": SignalSpec("m/s^2", "adapted offset ĉ", "task"),
+        # P is fixed only up to Q (eq. 11), and P_0 is completed when not given.
+        "V": SignalSpec("", "tracking Lyapunov function xᵀ P x, x = (ξ, ξ̇)", "scalar"),
     }
 
     def __init__(self, model: RobotModel, gains: AdaptiveGains) -> None:
@@ -59,6 +66,7 @@ class AdaptiveImpedanceController(TaskSpaceController):
                 f"gains are for task dimension {gains.dim}, the model's is {model.task_dim}"
             )
         self._gains = gains
+        self._P = gains.lyapunov().P
 
     @property
     def gains(self) -> AdaptiveGains:
@@ -84,6 +92,22 @@ class AdaptiveImpedanceController(TaskSpaceController):
     def law(self, reference, r, dr, f, state) -> AdaptiveLawOutput:
         """:func:`adaptive_law`; the measured force enters only the torque map."""
         return adaptive_law(self._gains, reference, r, dr, state)
+
+    def tracking_lyapunov(self, xi: np.ndarray, dxi: np.ndarray) -> np.ndarray:
+        """``V = xᵀ P x`` with ``x = (ξ, ξ̇)``: the tracking part of the Lyapunov
+        function of Theorem 1, with ``P = [[P_0, P_1], [P_1ᵀ, P_2]]`` of eq. (11)
+        (:meth:`AdaptiveGains.lyapunov`) and ``ξ = e - e_m`` [m], ``ξ̇ = ė - ė_m``
+        [m/s] of the error system (10). Broadcasts over leading axes; its unit
+        is that of ``P`` times m². It is not monotone in general: the proof's
+        full function adds the estimation errors of ``Â, B̂, ĉ``."""
+        x = np.concatenate([np.asarray(xi, dtype=float), np.asarray(dxi, dtype=float)], axis=-1)
+        return np.einsum("...i,ij,...j->...", x, self._P, x)
+
+    def diagnostics(self, law: Any) -> dict[str, np.ndarray]:
+        """The law's recorded quantities and :meth:`tracking_lyapunov` as ``V``."""
+        recorded = {name: getattr(law, name) for name in self.DIAGNOSTICS if name != "V"}
+        recorded["V"] = self.tracking_lyapunov(law.e - law.e_m, law.de - law.de_m)
+        return recorded
 
     def parameters(self) -> dict[str, Any]:
         return self._gains.as_dict()

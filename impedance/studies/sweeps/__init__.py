@@ -19,7 +19,9 @@ spelled, and editing the base scenario changes every id. When a run finishes,
 its record (id, grid values, seed, :meth:`~impedance.results.metrics.Metrics.row`,
 wall time) is written atomically to ``DIR/runs/<id>.json``; a rerun skips every
 id that already has a file, so an interrupted sweep loses only the runs that
-were in flight. The worker processes only compute; the parent writes.
+were in flight. The worker processes only compute; the parent writes. A
+folder holds one sweep: a different sweep into it is refused unless
+``overwrite`` (``--force``) clears it first.
 
 The modules, in the order a sweep goes through them: :mod:`.grid` (the
 command line's ``--grid``), :mod:`.plan` (runs and ids), :mod:`.runs` (one
@@ -31,19 +33,29 @@ from .executors import EXECUTORS, check_executor, describe_executor
 from .grid import parse_grid
 from .plan import SEEDED_KEYS, SweepPlan, plan_sweep, run_id
 from .progress import SweepProgress, progress_line
-from .runner import SweepResult, run_sweep, sweep
+from .runner import (
+    SWEEP_FORMAT,
+    SweepResult,
+    check_sweep_folder,
+    clear_sweep_folder,
+    run_sweep,
+    sweep,
+)
 from .runs import RunRecord, RunTask, execute
 from .summary import summary_figures
 
 __all__ = [
     "EXECUTORS",
     "SEEDED_KEYS",
+    "SWEEP_FORMAT",
     "RunRecord",
     "RunTask",
     "SweepPlan",
     "SweepProgress",
     "SweepResult",
     "check_executor",
+    "check_sweep_folder",
+    "clear_sweep_folder",
     "describe_executor",
     "execute",
     "parse_grid",

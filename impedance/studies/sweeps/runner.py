@@ -7,11 +7,18 @@ Outputs (``DIR``)::
     table.md                the same as a Markdown table (numbers in table units)
     table.parquet           the same, when pyarrow is installed
     summary_<key>.png       every table number against each grid key
-    sweep.json              the plan: base scenario, grid, seeds, run ids
+    sweep.json              the plan: format, base scenario, grid, seeds, run ids
+
+A folder holds one sweep. Running the same sweep again resumes it; a
+different one (another grid, seeds, base scenario, or a sweep of another
+format) is refused with :class:`~impedance.errors.OutputExistsError` unless
+``overwrite`` is true, which first deletes the files a sweep writes
+(:func:`check_sweep_folder`, :func:`clear_sweep_folder`); other files are left.
 """
 
 from __future__ import annotations
 
+import json
 import math
 import os
 import time
@@ -20,7 +27,8 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
-from ...io import atomic_write, atomic_write_text, write_json
+from ...errors import OutputError, OutputExistsError
+from ...io import atomic_write, atomic_write_text, os_reason, remove_stale_temps, write_json
 from ...plotting.save import save_figure
 from ...results.tables import COMPARE_COLUMNS, rows_table, write_csv
 from ...scenario.scenario import Scenario
@@ -30,7 +38,23 @@ from .progress import SweepProgress
 from .runs import read_record, record_path
 from .summary import summary_figures
 
-__all__ = ["SweepResult", "run_sweep", "sweep"]
+__all__ = [
+    "SWEEP_FORMAT",
+    "SweepResult",
+    "check_sweep_folder",
+    "clear_sweep_folder",
+    "run_sweep",
+    "sweep",
+]
+
+SWEEP_FORMAT = "2"
+"""Version of ``sweep.json`` and the run records. 2: the metrics' columns name
+their windows (``*_window``, ``*_run``); a folder of another format is a
+different sweep."""
+
+PLAN_FILE = "sweep.json"
+_OUTPUTS = ("table.csv", "table.md", "table.parquet", PLAN_FILE)
+"""The files a sweep writes at the top of its folder (with ``summary_*.png``)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -58,6 +82,93 @@ class SweepResult:
         return 60.0 * self.ran / self.wall_time_s if self.wall_time_s > 0 else math.nan
 
 
+def _plan_record(plan: SweepPlan) -> dict[str, Any]:
+    """What ``sweep.json`` holds for ``plan`` (JSON-normalised)."""
+    record = {
+        "format": SWEEP_FORMAT,
+        "scenario": plan.scenario.data,
+        "source": str(plan.scenario.source) if plan.scenario.source else None,
+        "grid": plan.grid,
+        "seeds": plan.seeds,
+        "runs": [task.run_id for task in plan.tasks],
+    }
+    return json.loads(json.dumps(record))
+
+
+_IDENTITY = ("format", "grid", "seeds", "runs")
+"""What makes two plans the same sweep: the runs' ids cover the base scenario,
+the grid values and the seeds; the grid's keys name the table's columns."""
+
+
+def check_sweep_folder(
+    plan: SweepPlan, out: str | os.PathLike[str], *, overwrite: bool = False
+) -> Path:
+    """Check that ``plan`` may run into the folder ``out``: it does not exist,
+    is empty, or holds this same sweep (which then resumes). Returns ``out``.
+
+    Raises :class:`~impedance.errors.OutputExistsError` when it holds a
+    different sweep, or files and no ``sweep.json``, and ``overwrite`` is
+    false; :class:`~impedance.errors.OutputError` when ``out`` is a file.
+    """
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise OutputError(f"cannot write a sweep into {out}: it is a file, not a folder")
+    if overwrite or not out.is_dir():
+        return out
+    stored = out / PLAN_FILE
+    if not stored.is_file():
+        others = sorted(p.name for p in out.iterdir())
+        if others:
+            shown = ", ".join(others[:3]) + (", ..." if len(others) > 3 else "")
+            raise OutputExistsError(f"{out} holds files of no sweep ({shown}; no {PLAN_FILE})")
+        return out
+    try:
+        old = json.loads(stored.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError):
+        old = None
+    if not isinstance(old, dict):
+        raise OutputExistsError(f"{out} holds a sweep whose {PLAN_FILE} cannot be read")
+    new = _plan_record(plan)
+    differ = [key for key in _IDENTITY if old.get(key) != new[key]]
+    if differ:
+        what = (
+            f"written by another version of impedance (format {old.get('format', '1')!r}, "
+            f"this one writes {SWEEP_FORMAT!r})"
+            if "format" in differ
+            else "its "
+            + ", ".join("run ids" if key == "runs" else key for key in differ)
+            + " differ"
+        )
+        raise OutputExistsError(f"{out} holds a different sweep ({what})")
+    return out
+
+
+def clear_sweep_folder(out: str | os.PathLike[str]) -> list[Path]:
+    """Delete what a sweep wrote into ``out`` (its records, tables, summary
+    figures, ``sweep.json`` and stale temporary files; other files stay);
+    return the paths deleted. Raises :class:`~impedance.errors.OutputError`."""
+    out = Path(out)
+    if not out.is_dir():
+        return []
+    runs = out / "runs"
+    doomed = [out / name for name in _OUTPUTS if (out / name).is_file()]
+    doomed += sorted(out.glob("summary_*.png"))
+    if runs.is_dir():
+        doomed += sorted(runs.glob("*.json"))
+    removed = remove_stale_temps(out) + remove_stale_temps(runs)
+    for path in doomed:
+        try:
+            path.unlink()
+        except OSError as exc:
+            raise OutputError(
+                f"cannot clear the sweep folder {out}: {path}: {os_reason(exc)}"
+            ) from exc
+        removed.append(path)
+    if runs.is_dir() and not any(runs.iterdir()):
+        runs.rmdir()
+    return removed
+
+
 def run_sweep(
     plan: SweepPlan,
     out: str | os.PathLike[str],
@@ -66,22 +177,20 @@ def run_sweep(
     executor: str = "process",
     scheduler: str | None = None,
     progress: Callable[[SweepProgress], None] | None = None,
+    overwrite: bool = False,
 ) -> SweepResult:
     """Run the plan's pending runs into ``out`` (see the module docstring), then
-    write the tables and summary figures. ``progress`` is called after every run."""
+    write the tables and summary figures. ``progress`` is called after every run.
+    ``overwrite`` replaces a different sweep in ``out`` (else
+    :class:`~impedance.errors.OutputExistsError`, before any run)."""
     check_executor(workers, executor, scheduler)
-    out = Path(out)
+    out = check_sweep_folder(plan, out, overwrite=overwrite)
     start = time.perf_counter()
-    write_json(
-        out / "sweep.json",
-        {
-            "scenario": plan.scenario.data,
-            "source": str(plan.scenario.source) if plan.scenario.source else None,
-            "grid": plan.grid,
-            "seeds": plan.seeds,
-            "runs": [task.run_id for task in plan.tasks],
-        },
-    )
+    if overwrite:
+        clear_sweep_folder(out)
+    remove_stale_temps(out)
+    remove_stale_temps(out / "runs")
+    write_json(out / PLAN_FILE, _plan_record(plan))
     todo = plan.pending(out)
     skipped = len(plan.tasks) - len(todo)
     ran = failed = 0
@@ -132,11 +241,18 @@ def sweep(
     executor: str = "process",
     scheduler: str | None = None,
     progress: Callable[[SweepProgress], None] | None = None,
+    overwrite: bool = False,
 ) -> SweepResult:
     """:func:`plan_sweep` then :func:`run_sweep`."""
     plan = plan_sweep(scenario, grid, seeds)
     return run_sweep(
-        plan, out, workers=workers, executor=executor, scheduler=scheduler, progress=progress
+        plan,
+        out,
+        workers=workers,
+        executor=executor,
+        scheduler=scheduler,
+        progress=progress,
+        overwrite=overwrite,
     )
 
 

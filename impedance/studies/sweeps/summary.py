@@ -1,8 +1,14 @@
-"""A sweep's summary figures: every table number against each grid key."""
+"""A sweep's summary figures: every table number against each grid key.
+
+A number that does not vary over the sweep beyond round-off (a relative
+spread below :data:`FLAT_SPREAD`) is drawn as the flat line it is, with its
+value written in the panel, instead of an axis magnified onto round-off.
+"""
 
 from __future__ import annotations
 
 import json
+import math
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -13,7 +19,12 @@ from matplotlib.figure import Figure
 from ...results.tables import COLUMNS, COMPARE_COLUMNS
 from .plan import canonical
 
-__all__ = ["summary_figures"]
+__all__ = ["FLAT_SPREAD", "summary_figures"]
+
+FLAT_SPREAD = 1e-6
+"""A panel whose values spread by less than this fraction of their largest
+magnitude does not vary: the integration's tolerances (``rtol`` 5e-8 by
+default) put differences of that order into any number of a run."""
 
 
 def _is_number(value: Any) -> bool:
@@ -42,16 +53,22 @@ def summary_figures(rows: Sequence[Mapping[str, Any]], keys: Sequence[str]) -> d
             name = ", ".join(f"{k}={canonical(row[k])}" for k in others)
             groups.setdefault(name, []).append(row)
         # Fixed margins: constrained layout would be half the sweep's serial tail.
-        fig = Figure(figsize=(9.0, 7.5))
-        fig.subplots_adjust(left=0.09, right=0.98, bottom=0.07, top=0.93, wspace=0.3, hspace=0.42)
-        axes = fig.subplots(3, 2, squeeze=False).ravel()
-        for ax, column in zip(axes, (COLUMNS[key] for key in COMPARE_COLUMNS), strict=True):
+        n_rows = math.ceil(len(COMPARE_COLUMNS) / 2)
+        fig = Figure(figsize=(9.0, 2.5 * n_rows))
+        fig.subplots_adjust(left=0.09, right=0.98, bottom=0.06, top=0.94, wspace=0.3, hspace=0.5)
+        axes = fig.subplots(n_rows, 2, squeeze=False).ravel()
+        for ax in axes[len(COMPARE_COLUMNS) :]:
+            ax.set_visible(False)
+        for ax, column in zip(axes, (COLUMNS[key] for key in COMPARE_COLUMNS), strict=False):
+            ax.ticklabel_format(axis="y", useOffset=False)
             drawn = [
                 _summary_line(ax, members, key, column.key, column.scale, position, f"C{i}", name)
                 for i, (name, members) in enumerate(groups.items())
             ]
             if not any(drawn):
                 ax.text(0.5, 0.5, "no values (never)", ha="center", transform=ax.transAxes)
+            else:
+                _mark_flat(ax, column.unit)
             ax.set_ylabel(column.header, fontsize="small")
             ax.set_xlabel(key)
             ax.grid(True, alpha=0.35)
@@ -62,6 +79,32 @@ def summary_figures(rows: Sequence[Mapping[str, Any]], keys: Sequence[str]) -> d
         fig.suptitle(f"sweep over {key}: {len(rows)} runs")
         figures[key.replace(".", "_")] = fig
     return figures
+
+
+def _mark_flat(ax: Axes, unit: str) -> bool:
+    """When the panel's values do not vary (:data:`FLAT_SPREAD`), centre a
+    window of +-5 % (or +-1 for zero) on them and write the value; True then."""
+    values = np.concatenate([np.asarray(line.get_ydata(), dtype=float) for line in ax.get_lines()])
+    values = values[np.isfinite(values)]
+    if values.size == 0:
+        return False
+    low, high = float(values.min()), float(values.max())
+    size = max(abs(low), abs(high))
+    if high - low > FLAT_SPREAD * size:
+        return False
+    middle = 0.5 * (low + high)
+    half = 0.05 * size if size > 0.0 else 1.0
+    ax.set_ylim(middle - half, middle + half)
+    ax.text(
+        0.5,
+        0.88,
+        f"does not vary: {middle:.6g} {unit} (spread {high - low:.1g})",
+        ha="center",
+        va="top",
+        fontsize="small",
+        transform=ax.transAxes,
+    )
+    return True
 
 
 def _summary_line(
