@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import csv
 import importlib
+import json
 import re
 import shutil
 import socket
@@ -79,6 +80,61 @@ def test_cli_list(capsys):
         assert description
         assert description == load_scenario(path).data["description"]
     assert any("Figs. 5-7" in line for line in lines if line.startswith("paper_disturbed"))
+
+
+# ------------------------------------------------------------ show
+
+
+@pytest.mark.parametrize("name", sorted(list_scenarios()))
+def test_cli_show_prints_a_scenario_that_loads_back_the_same(name, tmp_path, capsys):
+    """Every key resolved, defaults filled: the text loads to the same scenario."""
+    assert main(["show", name]) == 0
+    text = capsys.readouterr().out
+    path = tmp_path / "shown.toml"
+    path.write_text(text, encoding="utf-8")
+    assert load_scenario(path).data == load_scenario(name).data
+    assert text.startswith(f"# Scenario {name!r} from ")
+
+
+def test_cli_show_has_every_key_with_its_unit(capsys):
+    from impedance.scenario.schema import SCHEMA, Key
+
+    assert main(["show", "paper", "--set", "simulation.horizon=2.5"]) == 0
+    text = capsys.readouterr().out
+    assert "\nhorizon = 2.5                   # [s]\n" in text
+    # a default the file leaves out is filled in, with its meaning
+    assert '\nkind = "none"                   # f_tilde model\n' in text
+    for table in ("robot", "desired", "environment.rest", "controller.force_tracking", "gains"):
+        assert f"\n[{table}]\n" in text
+    for key, spec in SCHEMA["simulation"].items():
+        assert isinstance(spec, Key)
+        assert f"\n{key} = " in text, key
+    # a table the chosen controller does not read says so
+    assert "[controller.impedance]\n# not read by the 'adaptive' controller" in text
+    assert "# P_0: not set" in text
+
+
+def test_cli_show_writes_a_relative_urdf_path_absolute(tmp_path, capsys):
+    """A scenario beside its own URDF: the shown text works from any folder."""
+    folder = tmp_path / "mine"
+    folder.mkdir()
+    urdf = scenario_dir().parent / "urdf" / "planar_2link.urdf"
+    (folder / "arm.urdf").write_text(urdf.read_text(encoding="utf-8"), encoding="utf-8")
+    text = _paper_toml_text().replace('urdf = "planar_2link.urdf"', 'urdf = "arm.urdf"')
+    (folder / "s.toml").write_text(text, encoding="utf-8")
+    assert main(["show", str(folder / "s.toml")]) == 0
+    shown = capsys.readouterr().out
+    assert f"urdf = {json.dumps(str((folder / 'arm.urdf').resolve()))}" in shown
+    elsewhere = tmp_path / "elsewhere.toml"
+    elsewhere.write_text(shown, encoding="utf-8")
+    assert load_scenario(elsewhere).urdf_path() == (folder / "arm.urdf").resolve()
+
+
+def test_cli_show_of_a_bad_scenario_is_one_line(capsys):
+    assert main(["show", "papr"]) == 2
+    err = capsys.readouterr().err
+    assert "did you mean 'paper'" in err
+    _one_line_error(err, "show")
 
 
 def test_the_console_script_and_the_module_run(tmp_path):
@@ -179,7 +235,8 @@ def test_cli_refuses_to_overwrite_without_force(cli_run, tmp_path, capsys):
     err = capsys.readouterr().err
     assert code == 2
     assert "already holds a result" in err
-    assert "--force" in err
+    assert err.rstrip().endswith("pass --force to replace it")
+    assert "overwrite=True" not in err  # the Python argument, not the flag
     _one_line_error(err, "run")
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
 
@@ -317,7 +374,8 @@ def test_cli_paper_writes_the_figures_players_and_metrics(tmp_path, monkeypatch,
     capsys.readouterr()
     assert main(["paper", "--out", str(out)]) == 2
     err = capsys.readouterr().err
-    assert "--force" in err
+    assert "pass --force to replace it" in err
+    assert "overwrite=True" not in err
     _one_line_error(err, "paper")
     assert main(["paper", "--out", str(out), "--force"]) == 0
 
@@ -425,7 +483,8 @@ def test_compare_refuses_to_overwrite_without_force(tmp_path, capsys):
     status = main(["compare", "paper", "--controllers", "classical", "--out", str(out)])
     err = capsys.readouterr().err
     assert status == 2
-    assert "--force" in err
+    assert "pass --force to replace it" in err
+    assert "overwrite=True" not in err
     _one_line_error(err, "compare")
     assert (out / "classical" / "result.npz").stat().st_mtime_ns == before
     assert main([*argv, "--out", str(out), "--force"]) == 0

@@ -6,6 +6,8 @@ import errno
 import json
 import os
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -20,6 +22,7 @@ from impedance.io import (
     json_default,
     make_dir,
     os_reason,
+    remove_stale_temps,
     write_json,
     write_temp,
 )
@@ -183,3 +186,49 @@ def test_write_json(tmp_path):
     with pytest.raises(ValueError, match=r"(?i)float|finite|nan"):  # finite numbers only
         write_json(tmp_path / "bad.json", {"x": float("nan")})
     assert not (tmp_path / "bad.json").exists()
+
+
+# ------------------------------------------------- stale temporary files
+
+
+def _dead_pid() -> int:
+    proc = subprocess.Popen([sys.executable, "-c", "pass"])
+    proc.wait()
+    return proc.pid
+
+
+def test_remove_stale_temps_takes_only_the_package_files_of_dead_processes(tmp_path):
+    """Of write_temp's names (.<target>.<pid>.<8 hex>.tmp), those whose process
+    is gone; never a live process's (a save in progress), this process's, or
+    another name."""
+    dead = _dead_pid()
+    stale = [
+        tmp_path / f".result.npz.{dead}.0a1b2c3d{TEMP_SUFFIX}",
+        tmp_path / f"..x.{dead}.ffffffff.tmp",
+    ]
+    kept = [
+        tmp_path / f".result.npz.{os.getpid()}.0a1b2c3d{TEMP_SUFFIX}",  # this process
+        tmp_path / f".meta.json.{os.getppid()}.0a1b2c3d{TEMP_SUFFIX}",  # a live one
+        tmp_path / f".result.npz.{dead}.0A1B2C3D{TEMP_SUFFIX}",  # not lower-case hex
+        tmp_path / f".result.npz.{dead}.0a1b2c{TEMP_SUFFIX}",  # 6 hex digits
+        tmp_path / f"result.npz.{dead}.0a1b2c3d{TEMP_SUFFIX}",  # not hidden
+        tmp_path / f".result.npz.{dead}.0a1b2c3d.tmp.bak",
+        tmp_path / "result.npz",
+    ]
+    for path in stale + kept:
+        path.write_text("x")
+    (tmp_path / f".dir.{dead}.0a1b2c3d{TEMP_SUFFIX}").mkdir()  # a folder: never removed
+    assert sorted(remove_stale_temps(tmp_path)) == sorted(stale)
+    assert all(p.exists() for p in kept)
+    assert remove_stale_temps(tmp_path) == []
+    assert remove_stale_temps(tmp_path / "missing") == []
+
+
+def test_a_real_temp_name_matches_the_pattern(tmp_path):
+    """write_temp's own names are what remove_stale_temps recognises (here with
+    this process's pid, so kept; a dead pid in their place is removed)."""
+    tmp = write_temp(tmp_path / "data.bin", lambda fh: fh.write(b"x"))
+    assert remove_stale_temps(tmp_path) == []
+    dead = tmp.with_name(tmp.name.replace(f".{os.getpid()}.", f".{_dead_pid()}."))
+    tmp.rename(dead)
+    assert remove_stale_temps(tmp_path) == [dead]

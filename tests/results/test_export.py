@@ -1,16 +1,18 @@
 """A run as CSV (SimulationResult.to_csv, impedance.results.export): the
-columns, their order and names, exact values, atomic writing."""
+columns, their order and names, exact values, atomic writing; and as a
+DataFrame (SimulationResult.to_pandas) with units."""
 
 from __future__ import annotations
 
 import errno
 import os
+import sys
 
 import numpy as np
 import pytest
 from result_factory import make_arrays, make_result
 
-from impedance.errors import OutputError
+from impedance.errors import InvalidInputError, OutputError
 from impedance.results.export import csv_columns
 from impedance.results.fields import CONTROLLER_STATE
 from impedance.signals import SignalSpec
@@ -153,3 +155,35 @@ def test_csv_columns_of_every_kind():
         "state_2",
         "state_3",
     ]
+
+
+# ------------------------------------------------------------------ DataFrame
+
+
+def test_to_pandas_is_the_csv_with_units(tmp_path):
+    """The same columns and values as the CSV (read back by pandas itself), each
+    column's unit and label in attrs, and the run's name, controller, completeness."""
+    pd = pytest.importorskip("pandas")
+    res = make_result(n_samples=40, n=3)
+    frame = res.to_pandas()
+    from_csv = pd.read_csv(res.to_csv(tmp_path / "r.csv"))
+    assert list(frame.columns) == res.csv_columns() == list(from_csv.columns)
+    np.testing.assert_array_equal(frame.to_numpy(), from_csv.to_numpy())
+    units, labels = frame.attrs["units"], frame.attrs["labels"]
+    assert set(units) == set(labels) == set(frame.columns)
+    assert (units["t"], units["q_3"], units["f_x"], units["tau_1"]) == ("s", "rad", "N", "N m")
+    assert (units["A_hat_x_y"], units["c_hat_y"], units["V"]) == ("1/s", "m/s^2", "")
+    assert labels["r_d_y"] == "desired position"
+    assert units["state_1"] == ""
+    assert (frame.attrs["name"], frame.attrs["controller"], frame.attrs["complete"]) == (
+        "synthetic",
+        "adaptive",
+        True,
+    )
+    np.testing.assert_array_equal(frame["e_y"].to_numpy(), res.e[:, 1])
+
+
+def test_to_pandas_without_pandas_says_how_to_get_it(monkeypatch):
+    monkeypatch.setitem(sys.modules, "pandas", None)  # `import pandas` raises ImportError
+    with pytest.raises(InvalidInputError, match=r"pip install 'impedance\[pandas\]'"):
+        make_result(n_samples=10).to_pandas()

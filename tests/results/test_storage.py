@@ -8,6 +8,8 @@ import errno
 import json
 import os
 import shutil
+import subprocess
+import sys
 import zipfile
 import zlib
 from pathlib import Path
@@ -18,6 +20,7 @@ from result_factory import DIAGNOSTIC_SPECS, make_result, truncated
 
 import impedance
 from impedance.errors import InvalidInputError, OutputError, OutputExistsError
+from impedance.io import TEMP_SUFFIX
 from impedance.results import FIELDS, FORMAT_VERSION, SimulationResult, check_save_target, storage
 from impedance.results.storage import READABLE_VERSIONS
 
@@ -435,3 +438,19 @@ def test_read_folder_gives_format_2(tmp_path):
     arrays, meta = storage.read_folder(res.save(tmp_path / "run"))
     assert meta["format_version"] == "2"
     assert set(arrays) == {*FIELDS, "controller_state", "diagnostics.u0", "diagnostics.c"}
+
+
+def test_a_save_removes_the_temporary_files_of_a_killed_save(tmp_path):
+    """A process killed while saving leaves `.result.npz.<pid>.<hex>.tmp`; the
+    next save into the folder, with overwrite or not, removes it."""
+    proc = subprocess.Popen([sys.executable, "-c", "pass"])
+    proc.wait()
+    out = tmp_path / "run"
+    out.mkdir()
+    stale = out / f".result.npz.{proc.pid}.89abcdef{TEMP_SUFFIX}"
+    stale.write_bytes(b"half an archive")
+    make_result(n_samples=20).save(out)
+    assert listing(out) == ["meta.json", "result.npz"]
+    stale.write_bytes(b"half an archive")
+    make_result(n_samples=20).save(out, overwrite=True)
+    assert listing(out) == ["meta.json", "result.npz"]

@@ -68,6 +68,18 @@ def test_the_result_describes_its_run(short_problem, short_run):
     )
 
 
+def test_the_recorded_lyapunov_function_is_of_the_recorded_errors(short_problem, short_run):
+    """V = xᵀ P x with x = (e - e_m, de - de_m) from the run's own fields and
+    diagnostics, P the gains' (eq. 11): rounding only (rel 1e-12)."""
+    res = short_run
+    xi = res.e - res.e_m
+    dxi = res.de - res.de_m
+    x = np.hstack([xi, dxi])
+    P = short_problem.controller.gains.lyapunov().P
+    np.testing.assert_allclose(res.V, np.einsum("ni,ij,nj->n", x, P, x), rtol=1e-12, atol=0)
+    assert np.max(res.V) > 0.0
+
+
 def test_e_and_de_are_the_desired_minus_the_actual(short_run):
     """Eq. (6): e = r_d - r, and r is the plant's forward kinematics of q."""
     res = short_run

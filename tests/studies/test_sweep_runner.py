@@ -27,9 +27,8 @@ def test_the_folder_holds_every_table_and_the_plan(serial, base, grid):
         table = list(csv.DictReader(fh))
     assert [r["run_id"] for r in table] == [r["run_id"] for r in result.rows]
     row = result.rows[0]
-    assert (
-        float(table[0]["position_error_rms_window"]) == row["position_error_rms_window"]
-    )  # exact text
+    rms = "position_error_rms_window"
+    assert float(table[0][rms]) == row[rms]  # exact text
     assert json.loads(table[0]["torque_max_run"]) == row["torque_max_run"]  # per joint, as JSON
     assert (out / "summary_disturbance_kind.png").stat().st_size > 1000
     # table.md: the rows under the grid keys and the seed, in the comparison's columns

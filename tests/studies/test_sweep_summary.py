@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pytest
+
 from impedance.results.tables import COLUMNS, COMPARE_COLUMNS
 from impedance.studies.sweeps import summary_figures
 
@@ -56,3 +58,51 @@ def test_a_number_with_no_value_says_so(serial):
     panel = figure.axes[list(COMPARE_COLUMNS).index("normal_force_error_max_window")]
     assert not panel.get_lines()
     assert [t.get_text() for t in panel.texts] == ["no values (never)"]
+
+
+def _rows(values, column="force_error_norm_max_window"):
+    """Rows of a one-key sweep with ``column`` taking ``values`` (others 1.0)."""
+    base = {key: 1.0 for key in COMPARE_COLUMNS}
+    return [{**base, "k": float(i), column: v, "complete": True} for i, v in enumerate(values)]
+
+
+def test_a_number_flat_to_round_off_is_drawn_flat_and_said_so():
+    """10.6066031 N with a 1e-7 N spread (integration round-off) is not drawn as
+    a trend under an offset label: the panel spans +-5 % around it and says it
+    does not vary; a number that does vary keeps its autoscaled axis."""
+    values = [10.60660312, 10.60660318, 10.60660315]
+    rows = _rows(values)
+    rows = [{**row, "position_error_rms_window": 0.01 * (1 + i)} for i, row in enumerate(rows)]
+    figure = summary_figures(rows, ["k"])["k"]
+    panels = dict(zip(COMPARE_COLUMNS, figure.axes, strict=False))
+    flat = panels["force_error_norm_max_window"]
+    low, high = flat.get_ylim()
+    middle = (max(values) + min(values)) / 2
+    assert (low, high) == pytest.approx((0.95 * middle, 1.05 * middle), rel=1e-9)
+    (note,) = [t.get_text() for t in flat.texts]
+    assert note == f"does not vary: {middle:.6g} N (spread {max(values) - min(values):.1g})"
+    figure.canvas.draw()
+    assert flat.yaxis.get_offset_text().get_text() == ""  # no "1e-7 + 1.06e1"
+    varying = panels["position_error_rms_window"]
+    assert not varying.texts
+    low, high = varying.get_ylim()  # autoscaled around 10-30 mm, not centred at +-5 %
+    assert low <= 10.0
+    assert high >= 30.0
+    assert high - low < 2 * 20.0
+
+
+def test_a_flat_zero_and_a_real_change():
+    zero = summary_figures(_rows([0.0, 0.0], "normal_force_error_max_window"), ["k"])["k"]
+    panel = zero.axes[list(COMPARE_COLUMNS).index("normal_force_error_max_window")]
+    assert panel.get_ylim() == (-1.0, 1.0)
+    assert panel.texts[0].get_text().startswith("does not vary: 0 N")
+    changing = summary_figures(_rows([10.0, 10.1]), ["k"])["k"]
+    panel = changing.axes[list(COMPARE_COLUMNS).index("force_error_norm_max_window")]
+    assert not panel.texts
+
+
+def test_one_panel_per_column_and_no_empty_ones():
+    figure = summary_figures(_rows([1.0, 2.0]), ["k"])["k"]
+    visible = [ax for ax in figure.axes if ax.get_visible()]
+    assert len(visible) == len(COMPARE_COLUMNS)
+    assert all(not ax.get_visible() for ax in figure.axes[len(COMPARE_COLUMNS) :])

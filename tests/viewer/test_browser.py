@@ -243,3 +243,21 @@ def test_format_1_result_plays(page, tmp_path):
             drawn = _mask(image, rgb).sum()
             assert drawn > MIN_PIXELS, f"{name} is not drawn at t = {t} s ({drawn} px)"
     assert page.errors == []
+
+
+def test_the_player_shows_the_time_of_the_frame(page, run, tmp_path):
+    """The readout follows seeking (the scrubber) and playing: t0 + the clock."""
+    path = viewer.write_html(run, tmp_path / "playback.html")
+    page.goto(path.as_uri())
+    page.wait_for_function("window.meshcatPlayerReady === true", timeout=20_000)
+    for t in (0.5, 0.25, run.horizon):
+        page.evaluate("t => { viewer.animator.pause(); viewer.animator.seek(t); }", t)
+        _settle(page)
+        text = page.evaluate("document.getElementById('time-readout').textContent")
+        assert text == f"t = {run.t[0] + t:.2f} s"
+    page.evaluate("viewer.animator.seek(0); viewer.animator.play()")
+    page.wait_for_function(
+        "parseFloat(document.getElementById('time-readout').textContent.slice(4)) > 0.05",
+        timeout=20_000,
+    )
+    assert page.errors == []

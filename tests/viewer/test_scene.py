@@ -18,6 +18,8 @@ from result_factory import make_result
 import impedance.viewer as viewer
 from impedance import RobotModel
 from impedance.results import SimulationResult
+from impedance.viewer._nodes import COLOURS, Palette, _clash, choose_palette
+from impedance.viewer._primitives import hex_color
 
 FORMAT1 = Path(__file__).resolve().parents[1] / "fixtures" / "format1"
 
@@ -241,3 +243,47 @@ def test_a_synthetic_result_on_a_real_robot_is_drawn():
     _, wall_q = _animation(scene)[scene.nodes["wall"]]["tracks"][".quaternion"]
     along = _rotation_from_js_quaternion(wall_q[0])[:, 0]
     np.testing.assert_allclose(along, scene.view.right, atol=1e-9)
+
+
+def test_the_html_player_has_a_time_readout_from_the_runs_start(run, scene):
+    assert scene.window.time_origin == run.t[0] == 0.0
+    page = scene.html()
+    assert '<div id="time-readout">t = 0.00 s</div>' in page
+    assert "(0.0 + time).toFixed(2)" in page
+    # a bare player (no run) has none
+    assert 'id="time-readout"' not in viewer.player_html([])
+
+
+def test_the_overlay_colours_are_named_in_the_caption(scene):
+    """The paper arm (blue and orange links): red trace, green desired path,
+    purple force, as the caption says."""
+    caption = scene.window.caption
+    assert "red: tip trace; green: desired path and r_d(t);" in caption
+    assert "purple: force arrow" in caption
+    for node, name in (("trace", "red"), ("path", "green")):
+        material = scene.window.decoded(scene.nodes[node])["object"]["object"]["materials"][0]
+        assert material["color"] == hex_color(COLOURS[name]), node
+
+
+def test_colours_avoid_the_robots_own():
+    """example-robot-data's double pendulum has a red, a green and a blue link:
+    the trace and the desired path take other colours, and the caption says so."""
+    links = [(1.0, 0.0, 0.0, 1.0), (0.0, 1.0, 0.0, 1.0), (0.0, 0.0, 1.0, 1.0)]
+    palette = choose_palette(links)
+    assert palette == Palette(trace="magenta", desired="cyan", force="purple")
+    chosen = [COLOURS[name] for name in (palette.trace, palette.desired, palette.force)]
+    for colour in chosen:
+        assert not any(_clash(colour, link[:3]) for link in links)
+    assert len(set(chosen)) == 3
+    assert choose_palette([]) == Palette()  # the defaults
+    # a robot of every hue: the last resort, black, for each role
+    rainbow = [colour for name, colour in COLOURS.items() if name != "black"]
+    assert choose_palette(rainbow).trace == "black"
+
+
+def test_the_double_pendulum_is_drawn_in_other_colours(pendulum):
+    """A run on the double pendulum (red, green and blue links) names the
+    colours it drew in the caption: none of them red or green."""
+    res = make_result(n_samples=20, robot=pendulum.spec)
+    caption = viewer.build_scene(res, fps=5).window.caption
+    assert "magenta: tip trace; cyan: desired path" in caption

@@ -131,14 +131,15 @@ def check_sweep_folder(
     new = _plan_record(plan)
     differ = [key for key in _IDENTITY if old.get(key) != new[key]]
     if differ:
-        what = (
-            f"written by another version of impedance (format {old.get('format', '1')!r}, "
-            f"this one writes {SWEEP_FORMAT!r})"
-            if "format" in differ
-            else "its "
-            + ", ".join("run ids" if key == "runs" else key for key in differ)
-            + " differ"
-        )
+        if "format" in differ:
+            what = (
+                f"written by another version of impedance (format {old.get('format', '1')!r}, "
+                f"this one writes {SWEEP_FORMAT!r})"
+            )
+        elif differ == ["runs"]:
+            what = "its runs differ: another base scenario"
+        else:
+            what = f"its {' and '.join(differ)} differ"
         raise OutputExistsError(f"{out} holds a different sweep ({what})")
     return out
 
