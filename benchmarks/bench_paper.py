@@ -12,7 +12,11 @@ Prints, measured in one run on this machine:
    and with LSODA, each at the loosest tolerance of a ladder that makes it at
    least as accurate as the package (tip position against a tight DOP853
    reference), on the package's output grid; the ratio is taken to the faster
-   of the two.
+   of the two;
+4. the wall time of the light command-line calls (``impedance list``,
+   ``impedance --help``, ``impedance --version``), each a fresh process of the
+   installed console script, beside a bare ``python -c pass`` (the
+   interpreter's own start-up), median of several calls.
 
 Usage: ``make bench`` or ``.venv/bin/python benchmarks/bench_paper.py [--repeats N]``.
 Timings on a shared machine are noisy: compare medians and ratios of one run.
@@ -22,6 +26,7 @@ from __future__ import annotations
 
 import argparse
 import statistics
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -69,6 +74,25 @@ def step_latency_us(calls: int) -> float:
         controller.compute(t, q, dq, f, reference, xc)
         samples.append(clock() - start)
     return statistics.median(samples) / 1e3
+
+
+CLI_CALLS = (["list"], ["--help"], ["--version"])
+"""The command-line calls that must stay light (target <= 0.5 s each)."""
+
+
+def cli_walls(repeats: int) -> dict[str, float]:
+    """Median wall time [s] of each of :data:`CLI_CALLS`, and of ``python -c
+    pass``, each a new process (calls interleaved)."""
+    script = str(Path(sys.executable).parent / "impedance")
+    commands = {"python -c pass": [sys.executable, "-c", "pass"]}
+    commands.update({f"impedance {' '.join(a)}": [script, *a] for a in CLI_CALLS})
+    times: dict[str, list[float]] = {name: [] for name in commands}
+    for _ in range(repeats):
+        for name, argv in commands.items():
+            start = time.perf_counter()
+            subprocess.run(argv, check=True, capture_output=True)
+            times[name].append(time.perf_counter() - start)
+    return {name: statistics.median(ts) for name, ts in times.items()}
 
 
 def median_walls(functions, repeats: int) -> list[tuple[float, object]]:
@@ -133,6 +157,11 @@ def main(argv: list[str] | None = None) -> int:
         )
     fastest = min(plain_wall for plain_wall, _ in plain_timed.values())
     print(f"  ratio impedance / fastest plain: {wall / fastest:5.2f}   (target <= 0.5)")
+    cli_repeats = max(args.repeats, 7)
+    print(f"command line, a new process each (median of {cli_repeats}):")
+    for name, cli_wall in cli_walls(cli_repeats).items():
+        target = "" if name.startswith("python") else "   (target <= 0.5 s)"
+        print(f"  {name:22s} {cli_wall:6.3f} s{target}")
     return 0
 
 

@@ -13,7 +13,9 @@ from __future__ import annotations
 import difflib
 import math
 import numbers
+import os
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -25,6 +27,7 @@ __all__ = [
     "as_integer",
     "as_matrix",
     "as_number",
+    "as_path",
     "as_string",
     "as_vector",
     "check_positive_definite",
@@ -96,6 +99,16 @@ def as_string(value: Any, name: str, *, error: Error = InvalidInputError) -> str
     return value
 
 
+def as_path(value: Any, name: str, *, error: Error = InvalidInputError) -> Path:
+    """``value`` (a ``str`` or ``os.PathLike``, not empty) as a :class:`~pathlib.Path`,
+    else ``error`` naming ``name``."""
+    if isinstance(value, os.PathLike):
+        value = os.fspath(value)
+    if not isinstance(value, str) or not value:
+        raise error(f"{name}: expected a file or folder path, got {_quote(value)}")
+    return Path(value)
+
+
 def as_vector(
     value: Any,
     size: int,
@@ -115,7 +128,7 @@ def as_vector(
     if arr.shape != (size,):
         raise error(f"{name}: expected shape ({size},), got {arr.shape}")
     if not np.all(np.isfinite(arr)):
-        raise error(f"{name}: must be finite, got {arr.tolist()}")
+        raise error(f"{name}: must be finite, got {_quote(arr.tolist())}")
     return arr
 
 
@@ -129,7 +142,7 @@ def as_matrix(
     """``value`` as a finite ``size x size`` float matrix. A scalar ``s`` becomes
     ``s * I`` and a vector of length ``size`` becomes a diagonal matrix."""
     if isinstance(value, bool) or value is None:
-        raise error(f"{name}: expected a scalar or a {size}x{size} matrix, got {value!r}")
+        raise error(f"{name}: expected a scalar or a {size}x{size} matrix, got {_quote(value)}")
     _check_real(value, name, error)
     try:
         arr = np.array(value, dtype=float)
@@ -142,7 +155,7 @@ def as_matrix(
     elif arr.shape == (size,):
         arr = np.diag(arr)
     if not np.all(np.isfinite(arr)):
-        raise error(f"{name}: must be finite, got {arr.tolist()}")
+        raise error(f"{name}: must be finite, got {_quote(arr.tolist())}")
     if arr.shape != (size, size):
         raise error(
             f"{name}: expected a scalar, a length-{size} diagonal or a {size}x{size} "
@@ -166,13 +179,13 @@ def check_positive_definite(
     """
     scale = max(1.0, float(np.max(np.abs(matrix))))
     if symmetric and not np.allclose(matrix, matrix.T, rtol=0.0, atol=1e-12 * scale):
-        raise error(f"{name} must be symmetric, got {matrix.tolist()}")
+        raise error(f"{name} must be symmetric, got {_quote(matrix.tolist())}")
     eig = np.linalg.eigvalsh(0.5 * (matrix + matrix.T))
     if eig[0] <= 0.0:
         raise error(
             f"{name} must be positive definite; its smallest eigenvalue "
             f"{'' if symmetric else '(of the symmetric part) '}is {eig[0]:.6g}. "
-            f"Got {matrix.tolist()}"
+            f"Got {_quote(matrix.tolist())}"
         )
 
 

@@ -28,6 +28,7 @@ from typing import IO, Any
 
 import numpy as np
 
+from ._validate import as_path
 from .errors import InvalidInputError, OutputError
 
 __all__ = [
@@ -129,11 +130,12 @@ def atomic_write(target: str | os.PathLike[str], write: Callable[[IO[bytes]], No
     """Write ``target`` atomically: ``write(fh)`` into a temporary file in the same
     folder, then ``os.replace`` it. Creates missing parent folders.
 
-    Raises :class:`OutputError` (with the path and the OS reason) when the folder
+    Raises :class:`InvalidInputError` when ``target`` is not a path,
+    :class:`OutputError` (with the path and the OS reason) when the folder
     cannot be created or written; other exceptions from ``write`` propagate. No
     temporary file is left behind either way.
     """
-    target = Path(target)
+    target = as_path(target, "path")
     make_dir(target.parent)
     try:
         tmp = write_temp(target, write)

@@ -34,6 +34,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
+from .._native import captured_stderr
 from .._validate import as_number, as_vector
 from ..errors import (
     InvalidInputError,
@@ -161,10 +162,12 @@ class RobotModel:
         path = Path(path)
         if not path.is_file():
             raise ModelLoadError(f"URDF file not found: {path}")
+        native = captured_stderr()  # urdfdom prints its own report to stderr
         try:
-            model = pin.buildModelFromUrdf(str(path))
+            with native:
+                model = pin.buildModelFromUrdf(str(path))
         except Exception as exc:  # Pinocchio raises ValueError/RuntimeError from C++
-            raise ModelLoadError(f"could not parse URDF {path}: {exc}") from exc
+            raise ModelLoadError(f"could not parse URDF {path}: {exc}{native.detail()}") from exc
         locked = _names(locked_joints, "locked_joints")
         model = _lock(model, locked, pin.neutral(model), str(path))
         kwargs.setdefault("name", path.stem)

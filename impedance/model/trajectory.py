@@ -70,11 +70,10 @@ class CosineTrajectory:
     float and a point costs four array operations), else ``(False, 0, 0)``."""
 
     def __post_init__(self) -> None:
-        offset = np.atleast_1d(np.asarray(self.offset, dtype=float))
-        m = offset.shape[0]
+        m = _length(self.offset) or 1
         for name in ("offset", "amplitude", "omega", "phase"):
             value = getattr(self, name)
-            value = np.full(m, float(value)) if np.ndim(value) == 0 else value
+            value = [value] * m if _length(value) == 0 else value  # a scalar: on every axis
             object.__setattr__(self, name, readonly(as_vector(value, m, f"trajectory {name}")))
         velocity = readonly(-self.amplitude * self.omega)
         object.__setattr__(self, "_rates", (velocity, readonly(velocity * self.omega)))
@@ -109,6 +108,16 @@ class CosineTrajectory:
             "omega": self.omega.tolist(),
             "phase": self.phase.tolist(),
         }
+
+
+def _length(value: Any) -> int | None:
+    """The length of a sequence, 0 for a scalar (anything without a shape), None
+    when ``value`` has no shape (a ragged list): ``as_vector`` then says why."""
+    try:
+        shape = np.shape(value)
+    except ValueError:
+        return None
+    return shape[0] if shape else 0
 
 
 class CallableTrajectory:

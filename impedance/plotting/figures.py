@@ -22,6 +22,7 @@ else ``1 ... m``; titles carry the run's name.
 
 from __future__ import annotations
 
+import inspect
 from collections.abc import Callable
 from typing import Any
 
@@ -287,4 +288,10 @@ def plot(result: RunLike, kind: str = "all", **kwargs: Any) -> Figure | dict[str
         raise InvalidInputError(
             f"plot: unknown kind {kind!r}; expected 'all' or one of {', '.join(FIGURE_KINDS)}"
         ) from None
+    options = [name for name in inspect.signature(make).parameters if name != "result"]
+    unknown = sorted(set(kwargs) - set(options))
+    if unknown:
+        raise InvalidInputError(
+            f"plot: kind {kind!r} takes the options {', '.join(options)}; got {', '.join(unknown)}"
+        )
     return make(result, **kwargs)

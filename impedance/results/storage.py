@@ -35,7 +35,7 @@ from typing import IO, Any
 
 import numpy as np
 
-from .._validate import as_matrix
+from .._validate import as_matrix, as_path
 from ..errors import InvalidInputError, OutputError, OutputExistsError
 from ..io import make_dir, os_reason, remove_stale_temps, write_temp
 from .fields import FIELDS
@@ -79,7 +79,7 @@ def check_save_target(directory: str | os.PathLike[str], *, overwrite: bool = Fa
     or ``meta.json``) and ``overwrite`` is false, or cannot be created. Saving
     checks this itself; call it before a long run to fail before the work.
     """
-    directory = Path(directory)
+    directory = as_path(directory, "result folder")
     make_dir(directory)
     if not directory.is_dir():
         raise OutputError(f"cannot create folder {directory}: a file of that name exists")
@@ -155,8 +155,13 @@ def read_folder(directory: str | os.PathLike[str]) -> tuple[dict[str, np.ndarray
     save), :class:`InvalidInputError` when their content is not a result of a
     readable format.
     """
-    directory = Path(directory)
+    directory = as_path(directory, "result folder")
     npz_path, meta_path = directory / RESULT_FILE, directory / META_FILE
+    if directory.is_file():
+        raise OutputError(
+            f"cannot load a result from {directory}: it is a file; give the folder that "
+            f"holds {RESULT_FILE} and {META_FILE}"
+        )
     if not directory.is_dir():
         raise OutputError(f"cannot load a result from {directory}: no such folder")
     if not meta_path.is_file():
@@ -179,6 +184,11 @@ def read_folder(directory: str | os.PathLike[str]) -> tuple[dict[str, np.ndarray
         raise InvalidInputError(
             f"{meta_path}: unsupported format_version {version!r}; this version of "
             f"impedance reads formats {', '.join(READABLE_VERSIONS)}"
+        )
+    if not zipfile.is_zipfile(npz_path):
+        raise InvalidInputError(
+            f"{npz_path} is not a result archive (not a zip file); it is damaged or not "
+            "written by impedance: run the simulation again"
         )
     try:
         with np.load(npz_path, allow_pickle=False) as data:

@@ -145,6 +145,10 @@ def load_scenario(spec: str | os.PathLike[str] | Mapping[str, Any]) -> Scenario:
                 f"no bundled scenario {str(spec)!r}{hint} (available: {', '.join(bundled)})"
             )
         path = bundled[str(spec)]
+    if path.is_dir():
+        raise ScenarioError(
+            f"{path} is a folder; a scenario is a TOML file such as sims/paper.toml"
+        )
     if not path.is_file():
         raise ScenarioError(f"scenario file not found: {path}")
     try:

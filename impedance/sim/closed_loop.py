@@ -22,7 +22,7 @@ from collections.abc import Callable
 import numpy as np
 
 from ..control.output import Kinematics
-from ..errors import ImpedanceError
+from ..errors import ImpedanceError, InvalidInputError
 from ..model.terms import singular_values
 from ..model.trajectory import TrajectoryPoint
 from .problem import Problem
@@ -45,6 +45,10 @@ class ClosedLoop:
     """
 
     def __init__(self, problem: Problem) -> None:
+        if not isinstance(problem, Problem):
+            raise InvalidInputError(
+                f"ClosedLoop: expected a Problem (Scenario.build()), got {type(problem).__name__}"
+            )
         self.p = problem
         self.n = problem.plant.nq
         self.errors: list[str] = []

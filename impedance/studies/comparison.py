@@ -17,13 +17,14 @@ from __future__ import annotations
 
 import difflib
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from .._validate import as_path
 from ..errors import ScenarioError, SimulationError
-from ..io import atomic_write_text
+from ..io import atomic_write_text, remove_stale_temps
 from ..plotting.overlay import overlay_figures
 from ..plotting.save import save_figure
 from ..results.metrics import Metrics
@@ -40,13 +41,18 @@ if TYPE_CHECKING:  # pragma: no cover - matplotlib is imported only to draw
 __all__ = ["Comparison", "check_controllers", "compare"]
 
 
-def check_controllers(names: Sequence[str]) -> tuple[str, ...]:
-    """``names`` (a sequence, or one comma-separated string) as a tuple, or
+def check_controllers(names: Iterable[str]) -> tuple[str, ...]:
+    """``names`` (an iterable of names, or one comma-separated string) as a tuple, or
     :class:`ScenarioError` for an empty list, a repeated name or one that is not
     a controller kind (listing the known ones)."""
     known = controller_kinds()
     if isinstance(names, str):
         names = names.split(",")
+    if not isinstance(names, Iterable):
+        raise ScenarioError(
+            f"controllers: expected a list of names from {', '.join(known)}, got "
+            f"{type(names).__name__}"
+        )
     names = tuple(str(n).strip() for n in names)
     if not names or any(not n for n in names):
         raise ScenarioError(f"controllers: expected a list of names from {', '.join(known)}")
@@ -108,8 +114,10 @@ def compare(
     # not cost the other simulations.
     runs = {name: scenario.with_overrides({"controller.kind": name}) for name in names}
     if out is not None:
+        out = as_path(out, "compare: out")
         for name in names:
-            check_save_target(Path(out) / name, overwrite=overwrite)
+            check_save_target(out / name, overwrite=overwrite)
+        remove_stale_temps(out)  # left in the folder by a save that was killed
     results: dict[str, SimulationResult] = {}
     paths: list[Path] = []
     for name, run in runs.items():

@@ -379,7 +379,7 @@ def test_load_rejects_bad_npz(tmp_path):
         SimulationResult.load(out)
 
     (out / "result.npz").write_bytes(b"garbage, not a zip file")
-    with pytest.raises(InvalidInputError, match="not a readable result archive"):
+    with pytest.raises(InvalidInputError, match=r"not a result archive \(not a zip file\)"):
         SimulationResult.load(out)
 
 

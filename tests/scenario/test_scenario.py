@@ -83,7 +83,7 @@ def test_a_missing_file_is_named(tmp_path):
 
 
 def test_a_folder_is_not_a_scenario_file(tmp_path):
-    with pytest.raises(ScenarioError, match="scenario file not found"):
+    with pytest.raises(ScenarioError, match="is a folder; a scenario is a TOML file"):
         load_scenario(tmp_path)
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numbers
 import tomllib
 from dataclasses import dataclass, field, fields
 from typing import Any
@@ -108,7 +109,7 @@ class AdaptiveGains:
         c_hat0 = values.pop("c_hat0")
         if isinstance(c_hat0, bool) or c_hat0 is None:
             raise GainsError(f"c_hat0: expected a number or {dim} numbers [m/s^2], got {c_hat0!r}")
-        if np.ndim(c_hat0) == 0:
+        if isinstance(c_hat0, numbers.Real):
             c_hat0 = np.full(dim, c_hat0)
         c_hat0 = as_vector(c_hat0, dim, "c_hat0 [m/s^2]", error=GainsError)
         matrices = {

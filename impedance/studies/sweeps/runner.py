@@ -27,6 +27,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
+from ..._validate import as_path
 from ...errors import OutputError, OutputExistsError
 from ...io import atomic_write, atomic_write_text, os_reason, remove_stale_temps, write_json
 from ...plotting.save import save_figure
@@ -110,7 +111,7 @@ def check_sweep_folder(
     different sweep, or files and no ``sweep.json``, and ``overwrite`` is
     false; :class:`~impedance.errors.OutputError` when ``out`` is a file.
     """
-    out = Path(out)
+    out = as_path(out, "sweep folder")
     if out.exists() and not out.is_dir():
         raise OutputError(f"cannot write a sweep into {out}: it is a file, not a folder")
     if overwrite or not out.is_dir():
