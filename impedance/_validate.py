@@ -39,10 +39,15 @@ Error = type[InvalidInputError]
 
 
 def _bounds_text(low: float | None, high: float | None, strict_low: bool) -> str:
-    """``" and >= 0 and <= 1"``-style text for the bounds that are given."""
-    bounds = [f"{'>' if strict_low else '>='} {low:g}"] if low is not None else []
-    bounds += [f"<= {high:g}"] if high is not None else []
+    """``" and >= 0 and <= 1"``-style text for the finite bounds that are given
+    (an infinite one bounds nothing a finite number could break)."""
+    bounds = [f"{'>' if strict_low else '>='} {low:g}"] if _finite(low) else []
+    bounds += [f"<= {high:g}"] if _finite(high) else []
     return "".join(" and " + b for b in bounds)
+
+
+def _finite(bound: float | None) -> bool:
+    return bound is not None and math.isfinite(bound)
 
 
 def as_number(
