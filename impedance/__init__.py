@@ -226,8 +226,30 @@ __all__ = [
 """Every public name; tests/test_lazy_imports.py checks it against _EXPORTS."""
 
 
+_MODULES = (
+    "cli",
+    "control",
+    "environment",
+    "errors",
+    "io",
+    "model",
+    "plotting",
+    "resources",
+    "results",
+    "scenario",
+    "signals",
+    "sim",
+    "studies",
+    "viewer",
+)
+"""The sub-packages and modules reachable as attributes (``impedance.model``)
+without an import of their own, as when this module imported them all."""
+
+
 def __getattr__(name: str) -> Any:
     """Import the sub-package that defines ``name`` on first use (PEP 562)."""
+    if name in _MODULES:
+        return importlib.import_module(f".{name}", __name__)
     module = _HOME.get(name)
     if module is None:
         raise AttributeError(f"module 'impedance' has no attribute {name!r}")
@@ -237,4 +259,4 @@ def __getattr__(name: str) -> Any:
 
 
 def __dir__() -> list[str]:
-    return sorted({*globals(), *__all__})
+    return sorted({*globals(), *__all__, *_MODULES})

@@ -852,6 +852,21 @@ class CliCase(NamedTuple):
     match: str
 
 
+def _run_set(item: str, match: str) -> CliCase:
+    """``impedance run paper --set ITEM``, refused with ``match``."""
+    return CliCase(lambda f, out: ["run", "paper", "--out", str(out), "--set", item], match)
+
+
+def _run_file(name: str, match: str) -> CliCase:
+    """``impedance run <a file of the fixture>``, refused with ``match``."""
+    return CliCase(lambda f, out: ["run", str(f.root / name), "--out", str(out)], match)
+
+
+def _sweep_grid(grid: str, match: str) -> CliCase:
+    """``impedance sweep paper --grid GRID``, refused with ``match``."""
+    return CliCase(lambda f, out: ["sweep", "paper", "--grid", grid, "--out", str(out)], match)
+
+
 CLI: dict[str, CliCase] = {
     "run a result archive": CliCase(
         lambda f, out: ["run", str(f.result / "result.npz"), "--out", str(out)], "not a text file"
@@ -860,42 +875,17 @@ CLI: dict[str, CliCase] = {
     "run UTF-16": CliCase(
         lambda f, out: ["run", str(f.root / "utf16.toml"), "--out", str(out)], "not a text file"
     ),
-    "run truncated TOML": CliCase(
-        lambda f, out: ["run", str(f.root / "truncated.toml"), "--out", str(out)],
-        "not valid TOML",
+    "run truncated TOML": _run_file("truncated.toml", "not valid TOML"),
+    "run a NaN horizon": _run_file("nan_horizon.toml", "must be finite and > 0, got nan"),
+    "run a binary URDF": _run_file("binary_urdf.toml", "could not parse URDF"),
+    "run an unknown frame": _run_file("bad_frame.toml", "frame 'tipp'"),
+    "run --set NaN": _run_set(
+        "simulation.horizon=nan", "simulation.horizon: must be finite and > 0, got nan"
     ),
-    "run a NaN horizon": CliCase(
-        lambda f, out: ["run", str(f.root / "nan_horizon.toml"), "--out", str(out)],
-        "must be finite and > 0, got nan",
-    ),
-    "run a binary URDF": CliCase(
-        lambda f, out: ["run", str(f.root / "binary_urdf.toml"), "--out", str(out)],
-        "could not parse URDF",
-    ),
-    "run an unknown frame": CliCase(
-        lambda f, out: ["run", str(f.root / "bad_frame.toml"), "--out", str(out)],
-        "frame 'tipp'",
-    ),
-    "run --set NaN": CliCase(
-        lambda f, out: ["run", "paper", "--out", str(out), "--set", "simulation.horizon=nan"],
-        "simulation.horizon: must be finite and > 0, got nan",
-    ),
-    "run --set inf gain": CliCase(
-        lambda f, out: ["run", "paper", "--out", str(out), "--set", "gains.Q_a=inf"],
-        "gains.Q_a: must be finite, got inf",
-    ),
-    "run --set a string": CliCase(
-        lambda f, out: ["run", "paper", "--out", str(out), "--set", "gains.Q_a=fast"],
-        "gains.Q_a: expected a number, got 'fast'",
-    ),
-    "run --set a table": CliCase(
-        lambda f, out: ["run", "paper", "--out", str(out), "--set", "gains=1"],
-        "'gains' is a table",
-    ),
-    "run --set no value": CliCase(
-        lambda f, out: ["run", "paper", "--out", str(out), "--set", "gains.Q_a"],
-        "--set expects key=value",
-    ),
+    "run --set inf gain": _run_set("gains.Q_a=inf", "gains.Q_a: must be finite, got inf"),
+    "run --set a string": _run_set("gains.Q_a=fast", "gains.Q_a: expected a number, got 'fast'"),
+    "run --set a table": _run_set("gains=1", "'gains' is a table"),
+    "run --set no value": _run_set("gains.Q_a", "--set expects key=value"),
     "run under a file": CliCase(
         lambda f, out: ["run", "paper", "--out", str(f.root / "afile" / "x")], "Not a directory"
     ),
@@ -980,30 +970,18 @@ CLI: dict[str, CliCase] = {
         lambda f, out: ["compare", "paper", "--out", str(f.root / "afile" / "c")],
         "Not a directory",
     ),
-    "sweep a NaN grid value": CliCase(
-        lambda f, out: ["sweep", "paper", "--grid", "gains.Q_a=1,nan", "--out", str(out)],
-        "--grid gains.Q_a: values must be finite",
+    "sweep a NaN grid value": _sweep_grid(
+        "gains.Q_a=1,nan", "--grid gains.Q_a: values must be finite"
     ),
-    "sweep an inf grid value": CliCase(
-        lambda f, out: ["sweep", "paper", "--grid", "gains.Q_a=inf", "--out", str(out)],
-        "--grid gains.Q_a: values must be finite",
+    "sweep an inf grid value": _sweep_grid(
+        "gains.Q_a=inf", "--grid gains.Q_a: values must be finite"
     ),
-    "sweep a NaN inside a list": CliCase(
-        lambda f, out: ["sweep", "paper", "--grid", "sensor.bias=[nan, 0]", "--out", str(out)],
-        "sensor.bias",
+    "sweep a NaN inside a list": _sweep_grid("sensor.bias=[nan, 0]", "sensor.bias"),
+    "sweep a string grid value": _sweep_grid(
+        "gains.Q_a=fast", "gains.Q_a: expected a number, got 'fast'"
     ),
-    "sweep a string grid value": CliCase(
-        lambda f, out: ["sweep", "paper", "--grid", "gains.Q_a=fast", "--out", str(out)],
-        "gains.Q_a: expected a number, got 'fast'",
-    ),
-    "sweep an empty grid value": CliCase(
-        lambda f, out: ["sweep", "paper", "--grid", "gains.Q_a=1,,2", "--out", str(out)],
-        "empty value",
-    ),
-    "sweep an unknown key": CliCase(
-        lambda f, out: ["sweep", "paper", "--grid", "gains.Qa=1", "--out", str(out)],
-        "did you mean 'gains.Q_a'",
-    ),
+    "sweep an empty grid value": _sweep_grid("gains.Q_a=1,,2", "empty value"),
+    "sweep an unknown key": _sweep_grid("gains.Qa=1", "did you mean 'gains.Q_a'"),
     "sweep nothing": CliCase(lambda f, out: ["sweep", "paper", "--out", str(out)], "nothing to"),
     "sweep zero seeds": CliCase(
         lambda f, out: ["sweep", "paper", "--seeds", "0", "--out", str(out)], "seeds"

@@ -82,6 +82,19 @@ def test_the_type_checking_imports_are_the_exports():
     assert imported == impedance._EXPORTS
 
 
+def test_sub_packages_are_attributes_without_an_import():
+    """``import impedance; impedance.model.RobotModel`` works, as when the package
+    imported its sub-packages eagerly."""
+    loaded = _modules_after(
+        "import impedance\nassert impedance.model.RobotModel is impedance.RobotModel\n"
+        "assert impedance.viewer.write_html\nassert impedance.studies.compare"
+    )
+    assert "pinocchio" in loaded
+    for name in impedance._MODULES:
+        module = getattr(impedance, name)
+        assert module.__name__ == f"impedance.{name}"
+
+
 def test_an_unknown_name_is_an_attribute_error():
     with pytest.raises(AttributeError, match="module 'impedance' has no attribute 'simulat'"):
         impedance.simulat  # noqa: B018
