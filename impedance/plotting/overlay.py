@@ -62,7 +62,8 @@ def overlay(
             ax.axhline(value, color="0.4", linestyle=":", label=text)
             drawn.append(np.array([value]))
         if log:
-            floor_log_axis(ax, drawn)
+            unit = ylabel.rsplit("[", 1)[-1].rstrip("]") if ylabel.endswith("]") else ""
+            floor_log_axis(ax, drawn, unit)
         ax.set_ylabel(ylabel)
     return finish(fig, axes, title)
 
