@@ -5,6 +5,8 @@ are tested with their modules (tests/sim, tests/studies)."""
 from __future__ import annotations
 
 import csv
+import importlib
+import json
 import re
 import shutil
 import socket
@@ -21,7 +23,7 @@ from impedance.cli import build_parser, main
 from impedance.errors import SimulationError
 from impedance.resources import scenario_dir
 from impedance.results.result import SimulationResult
-from impedance.scenario import CONTROLLERS, list_scenarios
+from impedance.scenario import CONTROLLERS, list_scenarios, load_scenario
 
 FIGURES = ("position", "force", "torque", "gains")
 PAPER_TOML = scenario_dir() / "paper.toml"
@@ -63,12 +65,76 @@ def test_a_command_is_required(capsys):
 
 
 def test_cli_list(capsys):
+    """Each bundled scenario: its name and one-line description, then its file."""
     assert main(["list"]) == 0
     lines = capsys.readouterr().out.splitlines()
-    names = [line.split()[0] for line in lines if line.strip()]
-    assert names == sorted(list_scenarios())
+    scenarios = list_scenarios()
+    assert len(lines) == 2 * len(scenarios)
+    names = [line.split()[0] for line in lines[::2]]
+    assert names == sorted(scenarios)
     assert {"paper", "paper_as_printed", "paper_disturbed"} <= set(names)
+    for first, second, (name, path) in zip(lines[::2], lines[1::2], scenarios.items(), strict=True):
+        assert first.startswith(name)
+        assert second.strip() == str(path)
+        description = first[len(name) :].strip()
+        assert description
+        assert description == load_scenario(path).data["description"]
     assert any("Figs. 5-7" in line for line in lines if line.startswith("paper_disturbed"))
+
+
+# ------------------------------------------------------------ show
+
+
+@pytest.mark.parametrize("name", sorted(list_scenarios()))
+def test_cli_show_prints_a_scenario_that_loads_back_the_same(name, tmp_path, capsys):
+    """Every key resolved, defaults filled: the text loads to the same scenario."""
+    assert main(["show", name]) == 0
+    text = capsys.readouterr().out
+    path = tmp_path / "shown.toml"
+    path.write_text(text, encoding="utf-8")
+    assert load_scenario(path).data == load_scenario(name).data
+    assert text.startswith(f"# Scenario {name!r} from ")
+
+
+def test_cli_show_has_every_key_with_its_unit(capsys):
+    from impedance.scenario.schema import SCHEMA, Key
+
+    assert main(["show", "paper", "--set", "simulation.horizon=2.5"]) == 0
+    text = capsys.readouterr().out
+    assert "\nhorizon = 2.5                   # [s]\n" in text
+    # a default the file leaves out is filled in, with its meaning
+    assert '\nkind = "none"                   # f_tilde model\n' in text
+    for table in ("robot", "desired", "environment.rest", "controller.force_tracking", "gains"):
+        assert f"\n[{table}]\n" in text
+    for key, spec in SCHEMA["simulation"].items():
+        assert isinstance(spec, Key)
+        assert f"\n{key} = " in text, key
+    # a table the chosen controller does not read says so
+    assert "[controller.impedance]\n# not read by the 'adaptive' controller" in text
+    assert "# P_0: not set" in text
+
+
+def test_cli_show_writes_a_relative_urdf_path_absolute(tmp_path, capsys):
+    """A scenario beside its own URDF: the shown text works from any folder."""
+    folder = tmp_path / "mine"
+    folder.mkdir()
+    urdf = scenario_dir().parent / "urdf" / "planar_2link.urdf"
+    (folder / "arm.urdf").write_text(urdf.read_text(encoding="utf-8"), encoding="utf-8")
+    text = _paper_toml_text().replace('urdf = "planar_2link.urdf"', 'urdf = "arm.urdf"')
+    (folder / "s.toml").write_text(text, encoding="utf-8")
+    assert main(["show", str(folder / "s.toml")]) == 0
+    shown = capsys.readouterr().out
+    assert f"urdf = {json.dumps(str((folder / 'arm.urdf').resolve()))}" in shown
+    elsewhere = tmp_path / "elsewhere.toml"
+    elsewhere.write_text(shown, encoding="utf-8")
+    assert load_scenario(elsewhere).urdf_path() == (folder / "arm.urdf").resolve()
+
+
+def test_cli_show_of_a_bad_scenario_is_one_line(capsys):
+    assert main(["show", "papr"]) == 2
+    err = capsys.readouterr().err
+    assert "did you mean 'paper'" in err
+    _one_line_error(err, "show")
 
 
 def test_the_console_script_and_the_module_run(tmp_path):
@@ -118,7 +184,7 @@ def test_cli_run_prints_the_metrics_table(tmp_path, capsys):
     assert main(["run", "paper", "--out", str(out), "--set", "simulation.horizon=0.2"]) == 0
     stdout = capsys.readouterr().out
     table = [line for line in stdout.splitlines() if line.startswith("|")]
-    assert table[0].startswith("| run | window [s] | ‖e‖ max [mm] |")
+    assert table[0].startswith("| run | window [s] | ‖e‖ max, window [mm] |")
     assert table[2].startswith("| paper | 0–0.2 |")
     assert f"written to {out}" in stdout
 
@@ -169,7 +235,8 @@ def test_cli_refuses_to_overwrite_without_force(cli_run, tmp_path, capsys):
     err = capsys.readouterr().err
     assert code == 2
     assert "already holds a result" in err
-    assert "--force" in err
+    assert err.rstrip().endswith("pass --force to replace it")
+    assert "overwrite=True" not in err  # the Python argument, not the flag
     _one_line_error(err, "run")
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
 
@@ -278,9 +345,10 @@ def test_ctrl_c_is_exit_130(monkeypatch, capsys):
 def test_cli_paper_writes_the_figures_players_and_metrics(tmp_path, monkeypatch, capsys):
     """`impedance paper` on both paper scenarios, shortened to 0.2 s (the full
     runs are tests/sim/test_paper_claims.py's)."""
-    real = cli.load_scenario
+    module = importlib.import_module("impedance.scenario.scenario")
+    real = module.load_scenario
     monkeypatch.setattr(
-        cli, "load_scenario", lambda name: real(name).with_overrides({"simulation.horizon": 0.2})
+        module, "load_scenario", lambda name: real(name).with_overrides({"simulation.horizon": 0.2})
     )
     out = tmp_path / "paper"
     assert main(["paper", "--out", str(out)]) == 0
@@ -289,7 +357,8 @@ def test_cli_paper_writes_the_figures_players_and_metrics(tmp_path, monkeypatch,
         assert (out / f"fig{number}_{stem}.png").read_bytes()[:8] == PNG
         assert (out / f"fig{number + 3}_{stem}.svg").stat().st_size > 1000
     for name in ("paper", "paper_disturbed"):
-        assert (out / f"gains_{name}.png").read_bytes()[:8] == PNG
+        for figure in ("gains", "path", "lyapunov"):
+            assert (out / f"{figure}_{name}.png").read_bytes()[:8] == PNG
         res = SimulationResult.load(out / name)
         assert res.scenario["name"] == name
         assert (out / name / "playback.html").stat().st_size > 10_000
@@ -305,7 +374,8 @@ def test_cli_paper_writes_the_figures_players_and_metrics(tmp_path, monkeypatch,
     capsys.readouterr()
     assert main(["paper", "--out", str(out)]) == 2
     err = capsys.readouterr().err
-    assert "--force" in err
+    assert "pass --force to replace it" in err
+    assert "overwrite=True" not in err
     _one_line_error(err, "paper")
     assert main(["paper", "--out", str(out), "--force"]) == 0
 
@@ -330,7 +400,11 @@ def test_cli_view_html(cli_run, tmp_path, capsys):
 def test_cli_view_live_passes_every_flag(cli_run, monkeypatch):
     _, out = cli_run
     calls = []
-    monkeypatch.setattr(cli, "play_live", lambda *args, **kwargs: calls.append((args, kwargs)))
+    monkeypatch.setattr(
+        importlib.import_module("impedance.viewer"),
+        "play_live",
+        lambda *args, **kwargs: calls.append((args, kwargs)),
+    )
     argv = ["view", str(out), "--live", "--port", "8123", "--fps", "12", "--open"]
     assert main([*argv, "--duration", "0.5"]) == 0
     assert calls == [
@@ -381,16 +455,19 @@ def test_cli_compare_the_readme_command(tmp_path, capsys):
 
 
 def test_cli_compare_defaults(tmp_path, monkeypatch):
-    """Without --controllers every registered kind; without --out out/compare/<name>."""
+    """Without --controllers compare's default (every registered kind); without
+    --out out/compare/<name>."""
     seen = {}
 
     def fake_compare(scenario, controllers, out, *, overwrite):
         seen.update(scenario=scenario, controllers=controllers, out=out, overwrite=overwrite)
         raise SimulationError("stop here")
 
-    monkeypatch.setattr(cli, "compare", fake_compare)
+    monkeypatch.setattr(
+        importlib.import_module("impedance.studies.comparison"), "compare", fake_compare
+    )
     assert main(["compare", "paper"]) == 2
-    assert seen["controllers"] == list(CONTROLLERS)
+    assert seen["controllers"] is None  # compare's default: every registered kind
     assert seen["out"] == Path("out") / "compare" / "paper"
     assert seen["overwrite"] is False
     assert main(["compare", "paper", "--controllers", "classical", "--force"]) == 2
@@ -406,7 +483,8 @@ def test_compare_refuses_to_overwrite_without_force(tmp_path, capsys):
     status = main(["compare", "paper", "--controllers", "classical", "--out", str(out)])
     err = capsys.readouterr().err
     assert status == 2
-    assert "--force" in err
+    assert "pass --force to replace it" in err
+    assert "overwrite=True" not in err
     _one_line_error(err, "compare")
     assert (out / "classical" / "result.npz").stat().st_mtime_ns == before
     assert main([*argv, "--out", str(out), "--force"]) == 0

@@ -217,19 +217,21 @@ def _settling(
     return float(t[k + 1] - start)
 
 
-CONTACT_COLUMN_SPECS: tuple[tuple[str, str, float, str], ...] = (
-    ("first_contact", "first touch [s]", 1.0, "never"),
-    ("contact_losses", "contact losses", 1.0, "n/a"),
-    ("impact_force_peak", "impact f_n peak [N]", 1.0, "n/a"),
-    ("steady_contact_force", "steady f_n [N]", 1.0, "n/a"),
-    ("impact_overshoot", "impact overshoot [N]", 1.0, "n/a"),
-    ("force_settling_time", "f_n settling (5 %) [s]", 1.0, "never"),
-    ("normal_force_error_rms", "f_n error rms in contact [N]", 1.0, "n/a"),
-    ("normal_force_error_contact_max", "f_n error max in contact [N]", 1.0, "n/a"),
-    ("tangential_force_max", "‖f_t‖ max [N]", 1.0, "n/a"),
-    ("penetration_max", "penetration max [mm]", 1e3, "n/a"),
+CONTACT_COLUMN_SPECS: tuple[tuple[str, str, str, str, float, str], ...] = (
+    ("first_contact", "first touch", "s", "run", 1.0, "never"),
+    ("contact_losses", "contact losses", "", "touch", 1.0, "n/a"),
+    ("impact_force_peak", "f_n max", "N", "impact", 1.0, "n/a"),
+    ("steady_contact_force", "f_n median", "N", "steady", 1.0, "n/a"),
+    ("impact_overshoot", "f_n overshoot", "N", "impact", 1.0, "n/a"),
+    ("force_settling_time", "f_n settling (5 %)", "s", "touch", 1.0, "never"),
+    ("normal_force_error_rms", "f_n error rms", "N", "contact", 1.0, "n/a"),
+    ("normal_force_error_contact_max", "f_n error max", "N", "contact", 1.0, "n/a"),
+    ("tangential_force_max", "‖f_t‖ max", "N", "contact", 1.0, "n/a"),
+    ("penetration_max", "penetration max", "mm", "run", 1e3, "n/a"),
 )
-"""The contact columns of the tables: key, header, scale, text of an empty cell."""
+"""The contact columns of the tables (:class:`~impedance.results.tables.Column`'s
+fields): key, quantity, unit, span (the windows of the module docstring),
+scale, text of an empty cell."""
 
 CONTACT_COLUMNS = tuple(spec[0] for spec in CONTACT_COLUMN_SPECS)
 """Keys of the contact columns, in table order."""

@@ -37,9 +37,9 @@ from typing import IO, Any
 
 import numpy as np
 
-from .._validate import as_matrix
-from ..errors import InvalidInputError, OutputError
-from ..io import make_dir, os_reason, write_temp
+from .._validate import as_matrix, as_path
+from ..errors import InvalidInputError, OutputError, OutputExistsError
+from ..io import make_dir, os_reason, remove_stale_temps, write_temp
 from .fields import FIELDS
 
 __all__ = [
@@ -85,17 +85,14 @@ def check_save_target(directory: str | os.PathLike[str], *, overwrite: bool = Fa
     or ``meta.json``) and ``overwrite`` is false, or cannot be created. Saving
     checks this itself; call it before a long run to fail before the work.
     """
-    directory = Path(directory)
+    directory = as_path(directory, "result folder")
     make_dir(directory)
     if not directory.is_dir():
         raise OutputError(f"cannot create folder {directory}: a file of that name exists")
     if not overwrite:
         for path in (directory / RESULT_FILE, directory / META_FILE):
             if path.exists():
-                raise OutputError(
-                    f"{directory} already holds a result: {path} already exists; pass "
-                    "overwrite=True (--force on the command line) to replace it"
-                )
+                raise OutputExistsError(f"{directory} already holds a result: {path} exists")
     return directory
 
 
@@ -111,11 +108,14 @@ def write_folder(
     Each goes to a temporary file in the folder first and is moved into place
     with ``os.replace``; the old ``meta.json`` is removed before the new
     ``result.npz`` goes in, so an old ``meta.json`` never vouches for a new
-    ``result.npz``. On failure no temporary file is left and no new file is
-    left half-written. Raises :class:`OutputError` (path and OS reason), or
-    when the folder holds a result and ``overwrite`` is false.
+    ``result.npz``. Temporary files that a killed save left in the folder are
+    removed first (:func:`~impedance.io.remove_stale_temps`). On failure no
+    temporary file is left and no new file is left half-written. Raises
+    :class:`OutputError` (path and OS reason), :class:`OutputExistsError` when
+    the folder holds a result and ``overwrite`` is false.
     """
     directory = check_save_target(directory, overwrite=overwrite)
+    remove_stale_temps(directory)  # left by a save that was killed
     npz_path, meta_path = directory / RESULT_FILE, directory / META_FILE
 
     def write_npz(fh: IO[bytes]) -> None:
@@ -161,8 +161,13 @@ def read_folder(directory: str | os.PathLike[str]) -> tuple[dict[str, np.ndarray
     save), :class:`InvalidInputError` when their content is not a result of a
     readable format.
     """
-    directory = Path(directory)
+    directory = as_path(directory, "result folder")
     npz_path, meta_path = directory / RESULT_FILE, directory / META_FILE
+    if directory.is_file():
+        raise OutputError(
+            f"cannot load a result from {directory}: it is a file; give the folder that "
+            f"holds {RESULT_FILE} and {META_FILE}"
+        )
     if not directory.is_dir():
         raise OutputError(f"cannot load a result from {directory}: no such folder")
     if not meta_path.is_file():
@@ -185,6 +190,11 @@ def read_folder(directory: str | os.PathLike[str]) -> tuple[dict[str, np.ndarray
         raise InvalidInputError(
             f"{meta_path}: unsupported format_version {version!r}; this version of "
             f"impedance reads formats {', '.join(READABLE_VERSIONS)}"
+        )
+    if not zipfile.is_zipfile(npz_path):
+        raise InvalidInputError(
+            f"{npz_path} is not a result archive (not a zip file); it is damaged or not "
+            "written by impedance: run the simulation again"
         )
     try:
         with np.load(npz_path, allow_pickle=False) as data:

@@ -142,7 +142,7 @@ def test_tables_show_the_contact_columns_when_a_row_has_them():
     table = metrics_table({"table": with_contact, "spring": plain}, COMPARE_COLUMNS)
     header, _, contact_row, plain_row = table.splitlines()
     assert "contact losses" in header
-    assert "penetration max [mm]" in header
+    assert "penetration max, whole run [mm]" in header
     assert "| 30 |" in contact_row  # the impact peak [N]
     assert "| 6 |" in contact_row  # the penetration [mm]
     assert plain_row.count("n/a") >= len(CONTACT_COLUMNS) - 1  # empty contact cells

@@ -8,6 +8,8 @@ import errno
 import json
 import os
 import shutil
+import subprocess
+import sys
 import zipfile
 import zlib
 from pathlib import Path
@@ -17,7 +19,8 @@ import pytest
 from result_factory import DIAGNOSTIC_SPECS, make_result, truncated
 
 import impedance
-from impedance.errors import InvalidInputError, OutputError
+from impedance.errors import InvalidInputError, OutputError, OutputExistsError
+from impedance.io import TEMP_SUFFIX
 from impedance.results import FIELDS, FORMAT_VERSION, SimulationResult, check_save_target, storage
 from impedance.results.storage import READABLE_VERSIONS
 
@@ -144,8 +147,11 @@ def test_check_save_target(tmp_path):
 def test_save_refuses_to_overwrite(tmp_path):
     out = make_result(n_samples=20).save(tmp_path / "run")
     before = {name: (out / name).read_bytes() for name in listing(out)}
-    with pytest.raises(OutputError, match=r"result\.npz already exists.*overwrite=True.*--force"):
+    with pytest.raises(OutputExistsError, match=r"result\.npz exists; pass overwrite=True") as info:
         make_result(n_samples=30).save(out)
+    # the command line names its own flag (impedance.cli), from the same error
+    assert info.value.message("--force").endswith("exists; pass --force to replace it")
+    assert "overwrite=True" not in info.value.message("--force")
     assert {name: (out / name).read_bytes() for name in listing(out)} == before
 
 
@@ -153,7 +159,7 @@ def test_save_refuses_to_overwrite_a_lone_meta_json(tmp_path):
     out = tmp_path / "run"
     out.mkdir()
     (out / "meta.json").write_text("{}")
-    with pytest.raises(OutputError, match=r"meta\.json already exists"):
+    with pytest.raises(OutputExistsError, match=r"meta\.json exists"):
         make_result(n_samples=20).save(out)
     assert listing(out) == ["meta.json"]
 
@@ -373,7 +379,7 @@ def test_load_rejects_bad_npz(tmp_path):
         SimulationResult.load(out)
 
     (out / "result.npz").write_bytes(b"garbage, not a zip file")
-    with pytest.raises(InvalidInputError, match="not a readable result archive"):
+    with pytest.raises(InvalidInputError, match=r"not a result archive \(not a zip file\)"):
         SimulationResult.load(out)
 
 
@@ -432,3 +438,19 @@ def test_read_folder_gives_format_2(tmp_path):
     arrays, meta = storage.read_folder(res.save(tmp_path / "run"))
     assert meta["format_version"] == "2"
     assert set(arrays) == {*FIELDS, "controller_state", "diagnostics.u0", "diagnostics.c"}
+
+
+def test_a_save_removes_the_temporary_files_of_a_killed_save(tmp_path):
+    """A process killed while saving leaves `.result.npz.<pid>.<hex>.tmp`; the
+    next save into the folder, with overwrite or not, removes it."""
+    proc = subprocess.Popen([sys.executable, "-c", "pass"])
+    proc.wait()
+    out = tmp_path / "run"
+    out.mkdir()
+    stale = out / f".result.npz.{proc.pid}.89abcdef{TEMP_SUFFIX}"
+    stale.write_bytes(b"half an archive")
+    make_result(n_samples=20).save(out)
+    assert listing(out) == ["meta.json", "result.npz"]
+    stale.write_bytes(b"half an archive")
+    make_result(n_samples=20).save(out, overwrite=True)
+    assert listing(out) == ["meta.json", "result.npz"]

@@ -56,7 +56,7 @@ def test_the_result_describes_its_run(short_problem, short_run):
     assert res.environment == short_problem.contact.as_dict()
     assert res.scenario == short_problem.scenario
     assert res.name == "paper"
-    assert set(res.diagnostics) == {"u0", "e_m", "de_m", "varpi", "A_hat", "B_hat", "c_hat"}
+    assert set(res.diagnostics) == {"u0", "e_m", "de_m", "varpi", "A_hat", "B_hat", "c_hat", "V"}
     assert res.controller_state.shape[0] == res.n_samples
     assert res.stats["mode"] == "continuous"
     assert res.stats["method"] == "LSODA"
@@ -66,6 +66,18 @@ def test_the_result_describes_its_run(short_problem, short_run):
     np.testing.assert_array_equal(
         res.controller_state[0], short_problem.initial_state()[2 * res.n_joints :]
     )
+
+
+def test_the_recorded_lyapunov_function_is_of_the_recorded_errors(short_problem, short_run):
+    """V = xᵀ P x with x = (e - e_m, de - de_m) from the run's own fields and
+    diagnostics, P the gains' (eq. 11): rounding only (rel 1e-12)."""
+    res = short_run
+    xi = res.e - res.e_m
+    dxi = res.de - res.de_m
+    x = np.hstack([xi, dxi])
+    P = short_problem.controller.gains.lyapunov().P
+    np.testing.assert_allclose(res.V, np.einsum("ni,ij,nj->n", x, P, x), rtol=1e-12, atol=0)
+    assert np.max(res.V) > 0.0
 
 
 def test_e_and_de_are_the_desired_minus_the_actual(short_run):
