@@ -18,16 +18,20 @@ __all__ = ["ControlOutput", "Kinematics", "LawOutput"]
 
 
 class Kinematics(NamedTuple):
-    """What the torque map needs of the robot's kinematics, over a run (N, ...)."""
+    """What the torque map needs of the robot's kinematics, over a run (N, ...):
+    :meth:`RobotModel.kinematics_batch <impedance.model.robot.RobotModel.kinematics_batch>`.
+    ``m_t`` translation axes, m task rows (``m_t + 3`` for a pose)."""
 
     r: np.ndarray
-    """Tip position [m], (N, m)."""
+    """Tip position [m], (N, m_t)."""
     dr: np.ndarray
-    """Tip velocity [m/s], (N, m)."""
+    """Tip velocity [m/s], (N, m_t)."""
     J: np.ndarray
-    """Task Jacobian [m/rad], (N, m, n)."""
+    """Task Jacobian [m/rad; rad/rad for a pose's angular rows], (N, m, n)."""
     drift: np.ndarray
-    """``dJ dq`` [m/s^2], (N, m)."""
+    """``dJ dq`` [m/s^2; rad/s^2], (N, m)."""
+    R: np.ndarray
+    """The task frame's rotation, frame axes in world axes, (N, 3, 3)."""
 
 
 @runtime_checkable

@@ -1,4 +1,14 @@
-"""Inverse kinematics of a square task (m = n) by damped Gauss-Newton steps.
+"""Inverse kinematics by damped Gauss-Newton steps.
+
+* A square position task (m = n, the paper's arm): :func:`solve` from a fan
+  of seeds (:func:`seeds`), the solution chosen by the sign of the last joint.
+* Any other task (redundant, m < n, or a pose): :func:`posture_newton` from
+  the rest posture, with the task error as a residual and the redundancy
+  resolved towards the rest posture through the dynamically consistent
+  null-space projector ``N = I - J̄ J`` (``J̄ = M⁻¹ Jᵀ (J M⁻¹ Jᵀ)⁻¹``). Its
+  fixed point, the task reached with ``N (q_rest - q) = 0``, is the posture at
+  which the posture task of :mod:`impedance.control.posture` is at rest
+  (``N x₀ = 0``), so a run that starts there has no null-space transient.
 
 Plain functions of the robot's kinematics (passed in as callables), used by
 :meth:`RobotModel.inverse_kinematics <impedance.model.robot.RobotModel.inverse_kinematics>`
@@ -12,14 +22,21 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 from scipy.linalg.lapack import dgesv as _dgesv
+from scipy.linalg.lapack import dposv as _dposv
 
-__all__ = ["MAX_JOINT_STEP", "newton", "seeds"]
+__all__ = ["MAX_JOINT_STEP", "POSTURE_TOLERANCE", "newton", "posture_newton", "seeds", "solve"]
 
 MAX_JOINT_STEP = 0.5
 """Largest change of one joint in one Newton step [rad]."""
 
+POSTURE_TOLERANCE = 1e-9
+""":func:`posture_newton` stops when the null-space step towards the rest posture
+is below this [rad] (and the task error below its tolerance)."""
+
 PositionAndJacobian = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
 Position = Callable[[np.ndarray], np.ndarray]
+Residual = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
+InverseMass = Callable[[np.ndarray], np.ndarray]
 
 
 def seeds(n: int, elbow: int, count: int = 8) -> list[np.ndarray]:
@@ -79,3 +96,46 @@ def solve(
         if error <= tol and np.sign(q[-1]) == elbow:
             return q, error
     return None, best_error
+
+
+def posture_newton(
+    residual: Residual,
+    inverse_mass: InverseMass,
+    q: np.ndarray,
+    rest: np.ndarray,
+    tol: float,
+    max_iter: int,
+    *,
+    posture_tol: float = POSTURE_TOLERANCE,
+) -> tuple[np.ndarray, float]:
+    """Damped Newton from ``q`` [rad] on ``residual(q) = (err, J)``: each step
+    ``J̄ err + N (rest - q)`` (module docstring), each joint's step clipped to
+    :data:`MAX_JOINT_STEP`; ``J̄`` and ``N`` from ``inverse_mass(q) = M⁻¹``.
+    ``err`` is the task error (m,), zero at the solution (target minus position
+    [m], then for a pose the orientation error [rad]), ``J`` its Jacobian
+    (m, n). Stops when ``|err| <= tol`` and the null-space step is at most
+    ``posture_tol`` [rad]. Returns the joint angles (not wrapped: joint limits
+    say which angles are valid) and the final ``|err|``."""
+    q = np.array(q, dtype=float)
+    m = None
+    miss = math.inf
+    for _ in range(max_iter):
+        err, J = residual(q)
+        miss = math.sqrt(err @ err)
+        m = len(err) if m is None else m
+        JM = J @ inverse_mass(q)
+        # Λ = (J M⁻¹ Jᵀ)⁻¹ applied to [err, J (rest - q)] in one Cholesky solve;
+        # a tiny ridge keeps the step finite at a singular posture.
+        away = rest - q
+        rhs = np.column_stack([err, J @ away])
+        solved, info = _dposv(JM @ J.T + 1e-12 * np.eye(m), rhs, lower=1)[1:]
+        if info != 0:
+            break
+        task_step = JM.T @ solved[:, 0]  # J̄ err
+        null_step = away - JM.T @ solved[:, 1]  # N (rest - q)
+        if miss <= tol and math.sqrt(null_step @ null_step) <= posture_tol:
+            break
+        step = task_step + null_step
+        q += np.maximum(np.minimum(step, MAX_JOINT_STEP), -MAX_JOINT_STEP)
+    err, _ = residual(q)
+    return q, math.sqrt(err @ err)

@@ -54,4 +54,6 @@ def perturbed_model(
         max_condition=model.max_condition,
         name=model.name if identity else f"{model.name} ({label})",
         source=(spec.source, spec.name, spec.locked_joints),
+        task=model.task.kind,
+        reference_posture=model.reference_posture,
     )

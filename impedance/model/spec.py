@@ -1,7 +1,8 @@
 """How a robot was loaded: the typed record every result keeps of its robot.
 
 A :class:`RobotSpec` names the robot's description (a URDF file, or a robot
-of ``example-robot-data``), the joints locked out of it, the task frame and
+of ``example-robot-data``), the joints locked out of it, the task frame, the
+task's kind (``"position"`` or ``"pose"``, :mod:`impedance.model.task`) and
 axes and the gravity vector: enough to load the same robot again
 (:meth:`RobotModel.from_spec <impedance.model.robot.RobotModel.from_spec>`),
 so that a saved run replays on the robot it ran on. Its ``joint_names`` let a
@@ -16,13 +17,11 @@ from typing import Any, Literal
 
 from .._validate import as_choice, as_string, as_vector
 from ..errors import InvalidInputError
+from .task import AXES, TASK_KINDS, check_task_axes
 
 __all__ = ["AXES", "SOURCES", "RobotSpec", "check_task_axes"]
 
 Source = Literal["urdf", "example_robot_data", "model"]
-
-AXES = ("x", "y", "z")
-"""The world translation axes a task can be made of."""
 
 SOURCES: tuple[str, ...] = ("urdf", "example_robot_data", "model")
 """Where a robot comes from: a URDF file, example-robot-data by name, or a
@@ -48,9 +47,14 @@ class RobotSpec:
     """Joints removed from the description (held at their reference position)."""
     joint_names: tuple[str, ...] = ()
     """The model's joints after locking, in order (n of them)."""
+    task: str = "position"
+    """The task's kind: ``"position"`` (the translation along ``task_axes``) or
+    ``"pose"`` (translation and orientation). Results written before the kind
+    existed were all position tasks."""
 
     def __post_init__(self) -> None:
         as_choice(self.source, "robot source", SOURCES)
+        as_choice(self.task, "robot task", TASK_KINDS)
         as_string(self.name, "robot name")
         as_string(self.frame, "robot frame")
         if isinstance(self.task_axes, str):
@@ -87,6 +91,7 @@ class RobotSpec:
             "gravity": list(self.gravity),
             "locked_joints": list(self.locked_joints),
             "joint_names": list(self.joint_names),
+            "task": self.task,
         }
 
     @classmethod
@@ -98,24 +103,8 @@ class RobotSpec:
         missing = [key for key in required if key not in data]
         if missing:
             raise InvalidInputError(f"robot: missing {', '.join(missing)}")
-        known = {*required, "locked_joints", "joint_names"}
+        known = {*required, "locked_joints", "joint_names", "task"}
         unknown = sorted(set(data) - known)
         if unknown:
             raise InvalidInputError(f"robot: unknown key(s) {', '.join(unknown)}")
         return cls(**{key: data[key] for key in data})
-
-
-def check_task_axes(task_axes: Any) -> tuple[str, ...]:
-    """``task_axes`` as a tuple of distinct names among ``x, y, z`` (a string
-    ``"xy"`` is read as its letters), or :class:`InvalidInputError`."""
-    if isinstance(task_axes, str):
-        task_axes = tuple(task_axes)
-    try:
-        axes = tuple(task_axes)
-    except TypeError:
-        axes = ()
-    if not axes or any(a not in AXES for a in axes) or len(set(axes)) != len(axes):
-        raise InvalidInputError(
-            f"task_axes must be distinct names among 'x', 'y', 'z', got {task_axes!r}"
-        )
-    return axes

@@ -23,7 +23,7 @@ from ..environment.disturbance import (
     RotatingDisturbance,
 )
 from ..environment.sensor import SensorModel
-from ..errors import ScenarioError
+from ..errors import InvalidInputError, ModelLoadError, ScenarioError
 from ..model.mismatch import perturbed_model
 from ..model.robot import RobotModel
 from ..model.trajectory import CosineTrajectory, Trajectory
@@ -48,11 +48,25 @@ def urdf_path(data: Mapping[str, Any], source: Path | None) -> Path:
 
 
 def build_robot(data: Mapping[str, Any], source: Path | None) -> RobotModel:
-    """The nominal robot of the ``[robot]`` table."""
+    """The nominal robot of the ``[robot]`` table: a robot of example-robot-data
+    by name, or a URDF; its locked joints, task frame, task kind and axes.
+    Raises :class:`ScenarioError` naming the key that does not fit."""
     robot = data["robot"]
-    return RobotModel.from_urdf(
-        urdf_path(data, source), robot["frame"], robot["task_axes"], robot["gravity"]
-    )
+    common = {"locked_joints": robot["locked_joints"], "task": robot["task"]}
+    try:
+        if robot["example_robot_data"]:
+            return RobotModel.from_example_robot_data(
+                robot["example_robot_data"],
+                robot["frame"],
+                robot["task_axes"],
+                robot["gravity"],
+                **common,
+            )
+        return RobotModel.from_urdf(
+            urdf_path(data, source), robot["frame"], robot["task_axes"], robot["gravity"], **common
+        )
+    except (ModelLoadError, InvalidInputError) as exc:  # each message names its key
+        raise ScenarioError(f"[robot] {exc}") from None
 
 
 def build_problem(data: Mapping[str, Any], source: Path | None = None) -> Problem:

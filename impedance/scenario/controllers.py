@@ -17,10 +17,14 @@ from ..control.adaptive.gains import AdaptiveGains
 from ..control.baselines.classical import ClassicalImpedanceController
 from ..control.baselines.force_tracking import ForceTrackingImpedanceController
 from ..control.controller import TaskSpaceController
-from ..errors import InvalidInputError
+from ..control.operational import SingularityDamping
+from ..control.orientation import OrientationImpedance
+from ..control.posture import PostureTask
+from ..errors import InvalidInputError, ScenarioError
+from ..model.orientation import rotation_from_rpy
 from ..model.robot import RobotModel
 
-__all__ = ["CONTROLLERS", "ControllerEntry", "controller_kinds", "register"]
+__all__ = ["CONTROLLERS", "ControllerEntry", "controller_kinds", "register", "task_options"]
 
 Builder = Callable[[Mapping[str, Any], RobotModel], TaskSpaceController]
 
@@ -58,13 +62,63 @@ def controller_kinds() -> tuple[str, ...]:
     return tuple(CONTROLLERS)
 
 
+def task_options(data: Mapping[str, Any], model: RobotModel) -> dict[str, Any]:
+    """The torque map's options every controller takes (``posture``,
+    ``orientation``, ``damping``) from the tables ``[posture]``,
+    ``[orientation]`` and ``[controller.singularity]``; :class:`ScenarioError`
+    naming the key for a value that does not fit ``model``."""
+    posture, orientation = data["posture"], data["orientation"]
+    try:
+        posture_task = PostureTask.create(
+            model,
+            rest=posture["rest"] or None,
+            stiffness=posture["stiffness"],
+            damping=posture["damping"],
+            inertia_weighted=posture["inertia_weighted"],
+            compensate=posture["compensate"],
+        )
+    except InvalidInputError as exc:
+        raise ScenarioError(f"[posture]: {exc}") from None
+    impedance = None
+    rpy = orientation["target_rpy"]
+    if model.task.is_pose:
+        if not rpy:
+            raise ScenarioError(
+                "orientation.target_rpy: robot.task = 'pose' needs the target orientation "
+                "of the task frame as [roll, pitch, yaw] [rad] (world x, y, z axes)"
+            )
+        try:
+            impedance = OrientationImpedance(
+                rotation_from_rpy(rpy, "orientation.target_rpy [rad]"),
+                orientation["stiffness"],
+                orientation["damping"],
+            )
+        except InvalidInputError as exc:
+            raise ScenarioError(f"[orientation]: {exc}") from None
+    elif rpy:
+        raise ScenarioError(
+            f"orientation.target_rpy is set but robot.task = 'position' ({model.task.describe()}): "
+            "a position task has no orientation rows; set robot.task = 'pose' or remove it"
+        )
+    singularity = data["controller"]["singularity"]
+    try:
+        damping = SingularityDamping(singularity["threshold"], singularity["max_damping"])
+    except InvalidInputError as exc:
+        raise ScenarioError(f"[controller.singularity]: {exc}") from None
+    return {"posture": posture_task, "orientation": impedance, "damping": damping}
+
+
 def _adaptive(data: Mapping[str, Any], model: RobotModel) -> TaskSpaceController:
-    return AdaptiveImpedanceController(model, AdaptiveGains.create(model.task_dim, **data["gains"]))
+    return AdaptiveImpedanceController(
+        model, AdaptiveGains.create(model.task_dim, **data["gains"]), **task_options(data, model)
+    )
 
 
 def _classical(data: Mapping[str, Any], model: RobotModel) -> TaskSpaceController:
     impedance = data["controller"]["impedance"]
-    return ClassicalImpedanceController(model, **impedance, f_d=data["force"]["desired"])
+    return ClassicalImpedanceController(
+        model, **impedance, f_d=data["force"]["desired"], **task_options(data, model)
+    )
 
 
 def _force_tracking(data: Mapping[str, Any], model: RobotModel) -> TaskSpaceController:
@@ -75,6 +129,7 @@ def _force_tracking(data: Mapping[str, Any], model: RobotModel) -> TaskSpaceCont
         f_d=data["force"]["desired"],
         K_I=tracking["K_I"],
         normal=tracking["normal"],
+        **task_options(data, model),
     )
 
 

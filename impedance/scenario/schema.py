@@ -3,7 +3,9 @@
 A scenario (see ``sims/paper.toml``) has the tables ``[robot]``,
 ``[desired]``, ``[environment]`` (with ``[environment.rest]``), ``[force]``,
 ``[disturbance]``, ``[controller]``, ``[mismatch]``, ``[sensor]``, ``[gains]``,
-``[initial]`` and ``[simulation]``. :func:`validate` checks types, shapes and
+``[initial]`` and ``[simulation]``; a redundant or spatial arm (see
+``sims/panda_plane.toml``) also ``[posture]``, ``[orientation]`` (a pose task)
+and ``[controller.singularity]``. :func:`validate` checks types, shapes and
 values, fills documented defaults for keys a file leaves out, and rejects
 unknown keys, naming the nearest valid one. A table that only some
 controllers read (``[gains]`` for the adaptive law, ``[controller.impedance]``
@@ -25,11 +27,12 @@ from typing import Any
 from .._validate import as_choice, as_integer, as_number, as_string
 from ..errors import ScenarioError
 from ..model.paper import PAPER_GRAVITY
+from ..model.task import AXES, TASK_KINDS
 from ..resources import PAPER_URDF
 from ..sim.options import METHODS, MODES
 from .controllers import CONTROLLERS, controller_kinds
 
-__all__ = ["REQUIRED", "SCHEMA", "TASK_VECTORS", "ZERO", "Key", "validate"]
+__all__ = ["AUTO_AXES", "REQUIRED", "SCHEMA", "TASK_VECTORS", "ZERO", "Key", "validate"]
 
 
 @dataclass(frozen=True)
@@ -108,6 +111,32 @@ def _axes(value: Any, where: str) -> list[str]:
     return value
 
 
+def _names(value: Any, where: str) -> list[str]:
+    if not isinstance(value, list) or not all(isinstance(a, str) for a in value):
+        raise ScenarioError(f"{where}: expected a list of joint names, got {value!r}")
+    return value
+
+
+def _boolean(value: Any, where: str) -> bool:
+    if not isinstance(value, bool):
+        raise ScenarioError(f"{where}: expected true or false, got {value!r}")
+    return value
+
+
+def _vector_or_default(value: Any, where: str) -> list[float]:
+    """A list of numbers, or ``[]`` for "the default" (documented per key)."""
+    if value == []:
+        return []
+    return _vector()(value, where)
+
+
+def _joint_gain(value: Any, where: str) -> float | list[float]:
+    """A scalar (every joint) or one number per joint (checked against n later)."""
+    if isinstance(value, list):
+        return _vector()(value, where)
+    return _number(0.0)(value, where)
+
+
 _TRAJECTORY = {
     "kind": Key(_choice("cosine"), "cosine", "p(t) = offset + amplitude cos(omega t + phase)"),
     "offset": Key(_vector(), REQUIRED, "[m]"),
@@ -119,14 +148,41 @@ _TRAJECTORY = {
 ZERO: list[float] = []
 """The default of a task vector that is zero: filled with one zero per task axis."""
 
+AUTO_AXES = None
+"""The default of ``robot.task_axes``: ``["x", "y"]`` for a position task, and a
+pose's ``["x", "y", "z"]`` (filled in by :func:`validate`)."""
+
 SCHEMA: dict[str, Any] = {
     "name": Key(_string, REQUIRED, "scenario name"),
     "description": Key(_string, "", "free text"),
     "robot": {
         "urdf": Key(_string, PAPER_URDF, "bundled URDF name, or a path"),
+        "example_robot_data": Key(
+            _string, "", "a robot of example-robot-data by name (e.g. 'panda'), instead of urdf"
+        ),
+        "locked_joints": Key(_names, [], "joints held at the reference posture (e.g. fingers)"),
         "frame": Key(_string, "tip", "end-effector frame"),
-        "task_axes": Key(_axes, ["x", "y"], "world axes forming r"),
+        "task": Key(_choice(*TASK_KINDS), "position", "'position' (translation) or 'pose'"),
+        "task_axes": Key(
+            _axes, AUTO_AXES, "world axes forming r (default x, y; a pose's are x, y, z)"
+        ),
         "gravity": Key(_vector(3), list(PAPER_GRAVITY), "[m/s^2], world frame"),
+    },
+    "posture": {
+        "rest": Key(
+            _vector_or_default, [], "q_rest [rad], one per joint; [] = the robot's reference"
+        ),
+        "stiffness": Key(_joint_gain, 25.0, "K_p [1/s^2] (inertia-weighted, else [N m/rad])"),
+        "damping": Key(_joint_gain, 10.0, "K_d [1/s] (inertia-weighted, else [N m s/rad])"),
+        "inertia_weighted": Key(_boolean, True, "tau_0 = M x_0 (true) or x_0 (false)"),
+        "compensate": Key(_boolean, True, "add C dq + G to tau_0 (null-space gravity)"),
+    },
+    "orientation": {
+        "target_rpy": Key(
+            _vector_or_default, [], "pose task: R_d as roll, pitch, yaw [rad] (world x, y, z)"
+        ),
+        "stiffness": Key(_gain, 100.0, "K_R [1/s^2]: scalar, per world axis, or matrix"),
+        "damping": Key(_gain, 20.0, "D_R [1/s]: scalar, per world axis, or matrix"),
     },
     "desired": dict(_TRAJECTORY),
     "environment": {
@@ -153,6 +209,12 @@ SCHEMA: dict[str, Any] = {
         "force_tracking": {
             "K_I": Key(_number(0.0, strict_lo=True), 5.0, "force-error integral gain [1/s]"),
             "normal": Key(_vector(), REQUIRED, "constraint normal n (unit vector)"),
+        },
+        "singularity": {
+            "threshold": Key(
+                _number(0.0), 0.0, "damp below this smallest singular value of J [m/rad]; 0 = off"
+            ),
+            "max_damping": Key(_number(0.0), 0.0, "lambda^2 at a singularity [1/kg]"),
         },
     },
     "mismatch": {
@@ -220,7 +282,16 @@ def validate(data: Mapping[str, Any]) -> dict[str, Any]:
     optional = {
         table for other in CONTROLLERS.values() for table in other.tables if table not in used
     }
-    return _validate(data, SCHEMA, "", optional)
+    robot = data.get("robot") if isinstance(data, Mapping) else None
+    if isinstance(robot, Mapping) and "urdf" in robot and robot.get("example_robot_data"):
+        raise ScenarioError(
+            "robot: give either urdf or example_robot_data, not both "
+            f"(urdf = {robot['urdf']!r}, example_robot_data = {robot['example_robot_data']!r})"
+        )
+    out = _validate(data, SCHEMA, "", optional)
+    if out["robot"]["task_axes"] is AUTO_AXES:
+        out["robot"]["task_axes"] = list(AXES if out["robot"]["task"] == "pose" else ("x", "y"))
+    return out
 
 
 def _validate(

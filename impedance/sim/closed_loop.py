@@ -5,7 +5,10 @@ The simulated state is ``y = [q, dq, x_c]``: the plant's joint positions
 (for the adaptive law, :class:`~impedance.control.adaptive.state.AdaptiveState`).
 The plant is eq. (1) with the contact force and the unmeasured disturbance::
 
-    M(q) ddq + C dq + G = tau + J^T (f + f_tilde),   f = contact(t, r)
+    M(q) ddq + C dq + G = tau + J_t^T (f + f_tilde),   f = contact(t, r)
+
+(``J_t``: the task Jacobian's translation rows; a pose task's angular rows
+carry no contact force: the environment pushes on the tool's point.)
 
 evaluated by Pinocchio's ABA on the plant's own :class:`RobotModel` (the
 controller may hold a different one). The controller sees ``(q, dq)``, the
@@ -50,6 +53,8 @@ class ClosedLoop:
         self.errors: list[str] = []
         self.shared_kinematics = problem.plant.same_robot(problem.controller.model)
         """Plant and controller models are identical: one kinematics pass serves both."""
+        self._force_rows = slice(0, problem.plant.task_dim) if problem.plant.task.is_pose else None
+        """The rows of J the contact force acts on (all of them but for a pose task)."""
         # The right-hand side's callees, bound once (it runs thousands of times a run).
         self._kinematics = problem.controller.model.kinematics
         self._contact_force = problem.contact.force
@@ -64,6 +69,8 @@ class ClosedLoop:
         self, t: float, q: np.ndarray, dq: np.ndarray, tau: np.ndarray, J, f
     ) -> np.ndarray:
         """Eq. (1) with ``f + f_tilde`` on the tip (ABA)."""
+        if self._force_rows is not None:
+            J = J[self._force_rows]
         return self.p.plant.aba(q, dq, tau + J.T @ (f + self.p.disturbance.force(t)))
 
     def contact(self, t: float, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -12,6 +12,7 @@ from ..results.result import SimulationResult
 from .closed_loop import ClosedLoop
 from .continuous import run_continuous
 from .integration import Integration
+from .limits import first_limit_crossing
 from .outputs import assemble
 from .path_check import check_trajectory
 from .problem import Problem
@@ -29,9 +30,10 @@ def run(problem: Problem, *, check_path: bool = True) -> SimulationResult:
     With ``check_path`` the desired trajectory is first checked for
     reachability and singularities (:func:`check_trajectory`). Raises
     :class:`SimulationError` when the solver fails, the state becomes
-    non-finite or the arm reaches a singularity mid-run; its ``result`` is the
-    run up to the last good sample, marked incomplete. (To simulate a scenario
-    by name or file, use :func:`impedance.simulate`.)
+    non-finite, the arm reaches a singularity mid-run or a joint leaves its
+    limits (checked at every sample, :mod:`impedance.sim.limits`); its
+    ``result`` is the run up to the last good sample, marked incomplete. (To
+    simulate a scenario by name or file, use :func:`impedance.simulate`.)
     """
     if not isinstance(problem, Problem):
         raise InvalidInputError(
@@ -45,11 +47,13 @@ def run(problem: Problem, *, check_path: bool = True) -> SimulationResult:
         check_times = np.arange(0.0, opts.horizon + 1e-12, step)
         if check_times[-1] < opts.horizon:  # the run ends between two check times
             check_times = np.append(check_times, opts.horizon)
-        check_trajectory(problem.plant, problem.desired, check_times, problem.elbow)
+        check_trajectory(
+            problem.plant, problem.desired, check_times, problem.elbow, **problem.ik_options()
+        )
     loop = ClosedLoop(problem)
     y0 = problem.initial_state()
     out = run_continuous(loop, y0) if opts.mode == "continuous" else run_sampled(loop, y0)
-    out = _truncated(out)
+    out = _within_limits(problem, _truncated(out))
     result = assemble(loop, out, start)
     if out.failure is not None:
         t_fail = float(out.t[-1]) if len(out.t) else 0.0
@@ -74,3 +78,16 @@ def _truncated(run: Integration) -> Integration:
     if measured is not None:
         measured = Reading(*(a[:last] for a in measured))
     return Integration(run.t[:last], run.Y[:last], measured, run.stats, failure)
+
+
+def _within_limits(problem: Problem, run: Integration) -> Integration:
+    """``run`` up to its last sample within the joint limits, with a failure
+    naming the joint when a later one is outside them."""
+    crossing = first_limit_crossing(problem.plant, run.t, run.Y[:, : problem.plant.nq])
+    if crossing is None:
+        return run
+    k, failure = crossing
+    measured = run.measured
+    if measured is not None:
+        measured = Reading(*(a[:k] for a in measured))
+    return Integration(run.t[:k], run.Y[:k], measured, run.stats, failure)

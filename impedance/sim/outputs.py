@@ -31,15 +31,18 @@ def assemble(loop: ClosedLoop, run: Integration, start: float) -> SimulationResu
     r, dr = plant_kinematics.r, plant_kinematics.dr
     # The controller's too when it measures the true state of the same robot: computed once.
     shared = run.measured is None and p.plant.same_robot(p.controller.model)
-    kinematics = plant_kinematics if shared else None
     f = p.contact.force(t, r)
     ref = p.desired.evaluate(t)
     measured = Reading(q, dq, f) if run.measured is None else run.measured
+    kinematics = (
+        plant_kinematics if shared else p.controller.kinematics_batch(measured.q, measured.dq)
+    )
     tau, law = p.controller.compute_batch(*measured, ref, xc, kinematics)
-    specs = p.controller.DIAGNOSTICS
-    diagnostics = {
-        name: (values, specs[name]) for name, values in p.controller.diagnostics(law).items()
-    }
+    specs = p.controller.diagnostic_specs
+    recorded = p.controller.diagnostics(law)
+    # the torque map's own (cond(J), damping, orientation error), where they apply
+    recorded.update(p.controller.task_diagnostics(kinematics))
+    diagnostics = {name: (values, specs[name]) for name, values in recorded.items()}
     stats = {**run.stats, "wall_time_s": time.perf_counter() - start}
     return SimulationResult(
         t=t,

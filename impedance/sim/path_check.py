@@ -25,9 +25,17 @@ def check_trajectory(
     elbow: int = 1,
     *,
     resolution: float = 1e-3,
+    rest: np.ndarray | None = None,
+    orientation: np.ndarray | None = None,
 ) -> np.ndarray:
     """Joint path along ``trajectory`` at ``times`` by inverse kinematics with
     continuation.
+
+    ``rest`` and ``orientation`` are passed to
+    :meth:`~impedance.model.robot.RobotModel.inverse_kinematics` for redundant
+    and pose tasks (:meth:`Problem.ik_options <impedance.sim.problem.Problem.ik_options>`):
+    the path's postures are then those the posture task would hold, and must
+    lie within the joint limits.
 
     Raises :class:`WorkspaceError` at the first time the point cannot be
     reached with the given elbow, and :class:`SingularConfigurationError` at
@@ -36,19 +44,22 @@ def check_trajectory(
     ``resolution`` [s]; the message names it.
     """
     times = np.asarray(times, dtype=float)
+    options = (
+        {} if rest is None and orientation is None else {"rest": rest, "orientation": orientation}
+    )
     path = np.empty((len(times), model.nq))
     q = None
     for k, t in enumerate(times):
         guess = q
         if k > 1:  # linear extrapolation (angles wrapped): Newton then needs fewer steps
             guess = q + (np.mod(q - path[k - 2] + np.pi, 2.0 * np.pi) - np.pi)
-        q_next, problem = _path_point(model, trajectory, float(t), elbow, guess)
+        q_next, problem = _path_point(model, trajectory, float(t), elbow, guess, options)
         if problem is not None:
             if k > 0:  # bisect (t_good, t_bad] with continuation from the good side
                 good, bad = float(times[k - 1]), float(t)
                 while bad - good > resolution:
                     middle = 0.5 * (good + bad)
-                    q_mid, problem_mid = _path_point(model, trajectory, middle, elbow, q)
+                    q_mid, problem_mid = _path_point(model, trajectory, middle, elbow, q, options)
                     if problem_mid is None:
                         good, q = middle, q_mid
                     else:
@@ -61,16 +72,16 @@ def check_trajectory(
     return path
 
 
-def _path_point(model: RobotModel, trajectory: Trajectory, t: float, elbow: int, q_guess):
+def _path_point(model: RobotModel, trajectory: Trajectory, t: float, elbow: int, q_guess, options):
     """``(q, None)`` at time ``t``, or ``(None, (error class, what, detail))``."""
     p = trajectory.evaluate(t).p
     q = None
     if q_guess is not None:
         with contextlib.suppress(WorkspaceError):
-            q = model.inverse_kinematics(p, elbow, q_guess=q_guess)
+            q = model.inverse_kinematics(p, elbow, q_guess=q_guess, **options)
     if q is None:
         try:
-            q = model.inverse_kinematics(p, elbow)
+            q = model.inverse_kinematics(p, elbow, **options)
         except WorkspaceError as exc:
             return None, (WorkspaceError, "leaves the workspace", exc)
     try:

@@ -15,7 +15,7 @@ from ..control.controller import TaskSpaceController
 from ..environment.contact import Contact
 from ..environment.disturbance import Disturbance, NoDisturbance
 from ..environment.sensor import SensorModel
-from ..errors import InvalidInputError
+from ..errors import InvalidInputError, WorkspaceError
 from ..model.robot import RobotModel
 from ..model.trajectory import Trajectory
 from .options import SimulationOptions
@@ -45,7 +45,8 @@ class Problem:
     initial_offset: np.ndarray | None = None
     """r(0) - r_d(0) [m]; the arm starts at rest. Default zero."""
     elbow: int = 1
-    """Initial inverse-kinematics solution by the sign of the last joint."""
+    """Initial inverse-kinematics solution by the sign of the last joint (a square
+    position task only; other tasks start from the posture task's rest posture)."""
     scenario: dict[str, Any] = field(default_factory=lambda: {"name": "custom"})
     """A JSON-serialisable description, stored with the result."""
     sensor: SensorModel | None = None
@@ -98,11 +99,34 @@ class Problem:
         """The scenario's name (``"custom"`` when it has none)."""
         return str(self.scenario.get("name", "custom"))
 
+    def ik_options(self) -> dict[str, Any]:
+        """What inverse kinematics needs besides the point, for this task: nothing
+        for a square position task (the elbow picks the solution), else the
+        posture task's rest posture (start and null-space target) and, for a
+        pose, the orientation impedance's target."""
+        plant, controller = self.plant, self.controller
+        if plant.task_rows == plant.nq and not plant.task.is_pose:
+            return {}
+        orientation = controller.orientation
+        return {
+            "rest": controller.posture.rest,
+            "orientation": None if orientation is None else orientation.target,
+        }
+
     def initial_state(self) -> np.ndarray:
-        """``y(0) = [q0, 0, x_c(0)]`` with ``r(0) = r_d(0) + offset``, the arm at rest."""
+        """``y(0) = [q0, 0, x_c(0)]`` with ``r(0) = r_d(0) + offset``, the arm at rest
+        (for a redundant task at the posture where the posture task is at rest,
+        for a pose at the orientation target; :meth:`ik_options`)."""
         ref = self.desired.evaluate(0.0)
-        q0 = self.plant.inverse_kinematics(ref.p + self.initial_offset, self.elbow)
+        target = ref.p + self.initial_offset
+        q0 = self.plant.inverse_kinematics(target, self.elbow, **self.ik_options())
         self.plant.check_invertible(q0)
+        outside = self.plant.limit_violations(q0)
+        if outside:
+            raise WorkspaceError(
+                f"the initial posture for r(0) = {target.tolist()} [m] is outside the joint "
+                f"limits: {'; '.join(outside)}; move the start of the trajectory"
+            )
         dq0 = np.zeros(self.plant.nq)
         r0 = self.plant.forward_kinematics(q0)
         xc0 = self.controller.initial_state(ref.p - r0, ref.v)

@@ -215,13 +215,16 @@ def test_gains_of_the_wrong_dimension(paper_arm):
         AdaptiveImpedanceController(paper_arm, paper_like_1d())
 
 
-def test_non_square_task_is_rejected(paper_gains):
+def test_redundant_task_takes_gains_of_its_dimension(paper_gains):
+    """m = 1 < n = 2: the law runs on the one task axis (the null space is the
+    posture task's, tests/control/test_operational.py); 2-D gains are refused."""
     one_axis = RobotModel.from_example_robot_data("double_pendulum_simple", "link3", ("y",))
     assert one_axis.task_dim == 1
     assert one_axis.nq == 2
-    with pytest.raises(InvalidInputError, match="as many task axes as joints"):
-        AdaptiveImpedanceController(one_axis, paper_like_1d())
-    with pytest.raises(InvalidInputError):
+    controller = AdaptiveImpedanceController(one_axis, paper_like_1d())
+    assert controller.dim == 1
+    assert set(controller.diagnostic_specs) >= {"cond_J", "damping"}
+    with pytest.raises(InvalidInputError, match="task dimension"):
         AdaptiveImpedanceController(one_axis, paper_gains)
 
 

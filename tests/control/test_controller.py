@@ -215,11 +215,18 @@ def test_a_pinocchio_model_is_not_a_robot_model(paper_arm, kind):
 
 
 @pytest.mark.parametrize("kind", ["classical", "force-tracking"])
-def test_baselines_need_a_square_task(kind):
+def test_baselines_take_a_redundant_task(kind, rng):
+    """m = 1 < n = 2: the baselines build on a redundant task and command a
+    finite torque (the operational form; its equations are tested in
+    tests/control/test_operational.py)."""
     one_axis = RobotModel.from_example_robot_data("double_pendulum_simple", "link3", ("y",))
     build = {
         "classical": lambda m: ClassicalImpedanceController(m, f_d=[1.0]),
         "force-tracking": lambda m: ForceTrackingImpedanceController(m, f_d=[1.0], normal=[1.0]),
     }[kind]
-    with pytest.raises(InvalidInputError, match="as many task axes as joints"):
-        build(one_axis)
+    ctrl = build(one_axis)
+    q, dq = np.array([0.3, 0.8]), np.array([0.1, -0.2])
+    ref = TrajectoryPoint(np.array([0.1]), np.array([0.0]), np.array([0.0]))
+    out = ctrl.compute(0.0, q, dq, np.array([0.5]), ref, np.zeros(ctrl.state_size))
+    assert out.tau.shape == (2,)
+    assert np.all(np.isfinite(out.tau))

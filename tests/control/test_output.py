@@ -63,7 +63,7 @@ def test_kinematics_batch_is_the_models(rng, paper_arm):
     q, dq = rng.uniform(-1.0, 1.0, (5, 2)), rng.uniform(-1.0, 1.0, (5, 2))
     kin = ctrl.kinematics_batch(q, dq)
     assert isinstance(kin, Kinematics)
-    assert Kinematics._fields == ("r", "dr", "J", "drift")
+    assert Kinematics._fields == ("r", "dr", "J", "drift", "R")
     for got, want in zip(kin, paper_arm.kinematics_batch(q, dq), strict=True):
         np.testing.assert_array_equal(got, want)
     assert kin.J.shape == (5, 2, 2)

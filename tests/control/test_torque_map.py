@@ -26,7 +26,7 @@ def _samples(rng, robot, count=N_STATES):
     for _ in range(count):
         q = regular_q(rng, robot)
         dq = rng.uniform(-2.0, 2.0, robot.nq)
-        _, _, J, drift = robot.kinematics(q, dq)
+        _, _, J, drift, _ = robot.kinematics(q, dq)
         yield q, dq, J, drift, rng.uniform(-5.0, 5.0, robot.task_dim), rng.uniform(-10, 10, 2)
 
 

@@ -25,9 +25,23 @@ def test_invalid_elbow(paper_arm):
         paper_arm.inverse_kinematics([0.3, 0.3], elbow=True)  # a bool is not +1
 
 
-def test_inverse_kinematics_needs_a_square_task():
+def test_redundant_task_resolves_towards_the_rest_posture():
+    """One task axis (x) on the two-joint arm: one redundant joint. The solution
+    reaches x and, among the postures that do, is the one whose null-space step
+    towards the rest posture vanishes: N (rest - q) = 0 with the dynamically
+    consistent N = I - M⁻¹Jᵀ(JM⁻¹Jᵀ)⁻¹J (checked here from the closed-form J and
+    M, not the solver's own projector)."""
     one_axis = RobotModel.from_urdf(urdf_dir() / PAPER_URDF, "tip", ("x",))
-    with pytest.raises(InvalidInputError, match="as many task axes as joints"):
+    rest = np.array([0.4, 1.2])
+    q = one_axis.inverse_kinematics([0.3], rest=rest)
+    assert cf.fk(q)[0] == pytest.approx(0.3, abs=1e-12)
+    J = cf.J(q)[:1]
+    Minv = np.linalg.inv(cf.M(q))
+    N = np.eye(2) - Minv @ J.T @ np.linalg.inv(J @ Minv @ J.T) @ J
+    np.testing.assert_allclose(N @ (rest - q), 0.0, atol=1e-9)
+    assert np.linalg.norm(rest - q) > 0.05  # the rest posture itself does not reach x = 0.3
+    # From the stretched-out neutral posture (J = 0 there) no step can be taken.
+    with pytest.raises(WorkspaceError, match="rest posture"):
         one_axis.inverse_kinematics([0.3])
 
 

@@ -118,11 +118,13 @@ def test_jacobian_time_variation_is_derivative_of_jacobian(any_robot, rng):
 
 
 def test_kinematics_agrees_with_terms(any_robot, rng):
-    """kinematics() (the controller's fast path) returns r, J dq, J and dJ dq."""
+    """kinematics() (the controller's fast path) returns r, J dq, J, dJ dq and
+    the frame's rotation."""
     for _ in range(N_STATES):
         q, dq = random_state(rng, any_robot)
         terms = any_robot.terms(q, dq)
-        r, dr, J, drift = any_robot.kinematics(q, dq)
+        r, dr, J, drift, R = any_robot.kinematics(q, dq)
+        np.testing.assert_allclose(R, any_robot.frame_rotation(q), rtol=0, atol=1e-15)
         # Same quantities from different Pinocchio algorithms: agreement to rounding.
         np.testing.assert_allclose(r, terms.r, rtol=0, atol=1e-14)
         np.testing.assert_allclose(J, terms.J, rtol=0, atol=1e-14)
@@ -138,7 +140,7 @@ def test_one_joint_robot_has_matrix_jacobians(one_link_urdf, rng):
     J_closed = np.array([[0.3 * np.cos(q[0])]])  # y = 0.3 sin q
     dJ_closed = np.array([[-0.3 * np.sin(q[0]) * dq[0]]])
     terms = robot.terms(q, dq)
-    r, dr, J, drift = robot.kinematics(q, dq)
+    r, dr, J, drift, _ = robot.kinematics(q, dq)
     for value in (terms.J, J, robot.jacobian(q), robot.position_and_jacobian(q)[1]):
         np.testing.assert_allclose(value, J_closed, rtol=0, atol=1e-15)
     np.testing.assert_allclose(terms.dJ, dJ_closed, rtol=0, atol=1e-15)

@@ -319,8 +319,10 @@ def test_task_axes_in_any_order_select_those_rows(pendulum, rng):
     full = RobotModel.from_example_robot_data("double_pendulum_simple", "link3", ("x", "y"))
     for _ in range(5):
         q, dq = rng.uniform(-2.0, 2.0, 2), rng.uniform(-1.0, 1.0, 2)
-        for mine, theirs in zip(swapped.kinematics(q, dq), pendulum.kinematics(q, dq), strict=True):
-            np.testing.assert_array_equal(mine, theirs[::-1])
+        mine, theirs = swapped.kinematics(q, dq), pendulum.kinematics(q, dq)
+        for got, want in zip(mine[:4], theirs[:4], strict=True):  # r, dr, J, drift
+            np.testing.assert_array_equal(got, want[::-1])
+        np.testing.assert_array_equal(mine[4], theirs[4])  # the frame's rotation
         np.testing.assert_array_equal(swapped.jacobian(q), pendulum.jacobian(q)[::-1])
         _, J = swapped.position_and_jacobian(q)
         np.testing.assert_array_equal(J, pendulum.jacobian(q)[::-1])

@@ -90,6 +90,7 @@ def test_as_dict_from_dict_round_trip(spec):
         "gravity",
         "locked_joints",
         "joint_names",
+        "task",
     }
 
 

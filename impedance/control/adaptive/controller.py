@@ -30,11 +30,15 @@ class AdaptiveImpedanceController(TaskSpaceController):
     Parameters
     ----------
     model:
-        The controller's model of the robot (it may differ from the plant's).
-        Needs a square task Jacobian (as many task axes as joints).
+        The controller's model of the robot (it may differ from the plant's);
+        any task with m <= n rows.
     gains:
         :class:`~impedance.control.adaptive.gains.AdaptiveGains` of the model's
-        task dimension.
+        task dimension (its translation axes: the law adapts on the translation
+        rows only; a pose's angular rows have a fixed impedance).
+    posture, orientation, damping:
+        The torque map's options, as in
+        :class:`~impedance.control.controller.TaskSpaceController`.
     """
 
     name = "adaptive"
@@ -50,8 +54,8 @@ class AdaptiveImpedanceController(TaskSpaceController):
         "c_hat": SignalSpec("m/s^2", "adapted offset ĉ", "task"),
     }
 
-    def __init__(self, model: RobotModel, gains: AdaptiveGains) -> None:
-        super().__init__(model)
+    def __init__(self, model: RobotModel, gains: AdaptiveGains, **options: Any) -> None:
+        super().__init__(model, **options)
         if not isinstance(gains, AdaptiveGains):
             raise InvalidInputError(f"gains must be AdaptiveGains, got {type(gains).__name__}")
         if gains.dim != model.task_dim:

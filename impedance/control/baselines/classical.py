@@ -49,7 +49,9 @@ class ImpedanceLawOutput(NamedTuple):
 class ClassicalImpedanceController(TaskSpaceController):
     """Classical impedance control, eq. (4), with constant ``M_m`` [kg],
     ``D_m`` [N s/m], ``K_m`` [N/m] (scalars broadcast to ``s I``) and the
-    desired contact force ``f_d`` [N]. No state of its own."""
+    desired contact force ``f_d`` [N]. No state of its own. ``options`` are the
+    torque map's (``posture``, ``orientation``, ``damping``:
+    :class:`~impedance.control.controller.TaskSpaceController`)."""
 
     name = "classical"
 
@@ -58,8 +60,10 @@ class ClassicalImpedanceController(TaskSpaceController):
         "c": SignalSpec("m/s^2", "impedance offset M_m⁻¹ (f_d − f)", "task"),
     }
 
-    def __init__(self, model: RobotModel, M_m=1.0, D_m=20.0, K_m=400.0, *, f_d) -> None:
-        super().__init__(model)
+    def __init__(
+        self, model: RobotModel, M_m=1.0, D_m=20.0, K_m=400.0, *, f_d, **options: Any
+    ) -> None:
+        super().__init__(model, **options)
         m = self.dim
         M_m = as_matrix(M_m, m, "M_m [kg]", error=GainsError)
         check_positive_definite(M_m, "M_m [kg]", error=GainsError)

@@ -63,9 +63,18 @@ class ForceTrackingImpedanceController(ClassicalImpedanceController):
     }
 
     def __init__(
-        self, model: RobotModel, M_m=1.0, D_m=20.0, K_m=400.0, *, f_d, K_I=5.0, normal
+        self,
+        model: RobotModel,
+        M_m=1.0,
+        D_m=20.0,
+        K_m=400.0,
+        *,
+        f_d,
+        K_I=5.0,
+        normal,
+        **options: Any,
     ) -> None:
-        TaskSpaceController.__init__(self, model)  # the model's type, before reading it
+        TaskSpaceController.__init__(self, model, **options)  # the model's type, before reading it
         n = as_vector(normal, model.task_dim, "normal", error=GainsError)
         length = float(np.linalg.norm(n))
         if not length > 0.0:
@@ -75,7 +84,7 @@ class ForceTrackingImpedanceController(ClassicalImpedanceController):
         self.normal = readonly(n)
         self.K_I = K_I
         self._N = readonly(np.outer(n, n))
-        super().__init__(model, M_m, D_m, K_m, f_d=f_d)
+        super().__init__(model, M_m, D_m, K_m, f_d=f_d, **options)
 
     def _stiffness(self) -> np.ndarray:
         return self.K_m @ (np.eye(self.dim) - self._N)

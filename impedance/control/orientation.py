@@ -1,0 +1,69 @@
+"""The rotational rows of a pose task: a fixed orientation impedance.
+
+A pose task (:mod:`impedance.model.task`) has three angular rows after the
+translation rows. The translation rows carry the task-space law (the paper's
+adaptive law, or a baseline); the angular rows a fixed rotational spring and
+damper toward a constant target orientation ``R_d``::
+
+    u_ω = K_R e_R - D_R ω,      e_R = log3(R_d Rᵀ)   (world axes)
+
+``ω = J_ω q̇`` [rad/s] is the frame's angular velocity (world axes), ``K_R``
+[1/s^2] and ``D_R`` [1/s] are per-axis (diagonal, world axes) or full
+symmetric positive definite matrices, ``e_R`` [rad] the SO(3) log error of
+:func:`~impedance.model.orientation.orientation_error` (correct near pi, no
+quaternion sign flip). With an exact model the angular rows obey
+``ω̇ = u_ω``: for small errors ``ë_R + D_R ė_R + K_R e_R = 0``, e.g.
+``K_R = ω_R²``, ``D_R = 2 ω_R`` for a critically damped rotation at ``ω_R``
+[rad/s]. The target is constant (``ω_d = ω̇_d = 0``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .._validate import as_matrix, check_positive_definite, readonly
+from ..errors import GainsError
+from ..model.orientation import check_rotation, orientation_error, rpy_from_rotation
+
+__all__ = ["OrientationImpedance"]
+
+
+@dataclass(frozen=True, eq=False)
+class OrientationImpedance:
+    """``u_ω = K_R log3(R_d Rᵀ) - D_R ω`` (module docstring)."""
+
+    target: np.ndarray
+    """``R_d``: the target rotation, frame axes in world axes, (3, 3)."""
+    stiffness: Any
+    """``K_R`` [1/s^2]: a scalar, 3 per-axis values (world axes) or a 3 x 3 matrix."""
+    damping: Any
+    """``D_R`` [1/s]: likewise."""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(
+            self, "target", readonly(check_rotation(self.target, "orientation target"))
+        )
+        for name, unit in (("stiffness", "[1/s^2]"), ("damping", "[1/s]")):
+            matrix = as_matrix(
+                getattr(self, name), 3, f"orientation {name} {unit}", error=GainsError
+            )
+            check_positive_definite(matrix, f"orientation {name} {unit}", error=GainsError)
+            object.__setattr__(self, name, readonly(matrix))
+
+    def acceleration(self, R: np.ndarray, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(u_ω [rad/s^2], e_R [rad])`` at frame rotation ``R`` and angular
+        velocity ``omega`` [rad/s]. No validation (hot path)."""
+        e_R = orientation_error(self.target, R)
+        return self.stiffness @ e_R - self.damping @ omega, e_R
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-friendly parameters (stored with results); ``target_rpy`` [rad] too."""
+        return {
+            "target": self.target.tolist(),
+            "target_rpy": rpy_from_rotation(self.target).tolist(),
+            "stiffness": self.stiffness.tolist(),
+            "damping": self.damping.tolist(),
+        }
