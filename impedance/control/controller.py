@@ -240,14 +240,18 @@ class TaskSpaceController(ABC):
         return ControlOutput(self._torque(q, dq, J, drift, R, law.u0, f), law)
 
     def _torque(self, q, dq, J, drift, R, u0, f) -> np.ndarray:
-        """The torque of one sample beyond the paper's task (module docstring)."""
+        """The torque of one sample beyond the paper's task (module docstring);
+        ``u0`` (m_t,), or (k, m_t) for k torques at the same state."""
         damping = self._damping.at(singular_values(J)[-1]) if self._damping.enabled else 0.0
         if self._pose:
             u_omega, _ = self._orientation.acceleration(R, J[3:] @ dq)  # type: ignore[union-attr]
-            u0 = np.concatenate((u0, u_omega))
-        if self._square and damping == 0.0:
-            return joint_torque(self._model.rnea, q, dq, J, drift, u0, f)
+            u_omega = np.broadcast_to(u_omega, (*u0.shape[:-1], 3))
+            u0 = np.concatenate((u0, u_omega), axis=-1)
         model = self._model
+        if self._square and damping == 0.0:
+            if u0.ndim == 1:
+                return joint_torque(model.rnea, q, dq, J, drift, u0, f)
+            return np.array([joint_torque(model.rnea, q, dq, J, drift, u, f) for u in u0])
         h = model.nonlinear_effects(q, dq)
         tau0 = None
         if self._null_space:
@@ -255,6 +259,38 @@ class TaskSpaceController(ABC):
             M = model.mass_matrix(q) if posture.inertia_weighted else None
             tau0 = posture.torque(q, dq, M, h)
         return operational_torque(model.inverse_mass_matrix(q), h, J, drift, u0, f, tau0, damping)
+
+    def compute_states(
+        self,
+        q: np.ndarray,
+        dq: np.ndarray,
+        f: np.ndarray,
+        reference: TrajectoryPoint,
+        states: np.ndarray,
+        kinematics: tuple[np.ndarray, ...],
+    ) -> tuple[np.ndarray, LawOutput]:
+        """:meth:`compute` at one plant state ``(q, dq)`` (measured ``f``, its
+        ``kinematics``) for k controller ``states`` (k, state_size): the torques
+        (k, n) and the law's output (k, ...). The torque map is affine in ``u_0``:
+        its factorisation is shared by the k torques (what the closed loop's
+        Jacobian needs: :meth:`impedance.sim.closed_loop.ClosedLoop.jacobian`)."""
+        k = len(states)
+
+        def rows(a: np.ndarray) -> np.ndarray:
+            return np.broadcast_to(a, (k, *np.shape(a)))
+
+        if self._paper_form:  # as compute_batch on k copies of the state (the paper's runs)
+            return self.compute_batch(
+                rows(q),
+                rows(dq),
+                rows(f),
+                TrajectoryPoint(*(rows(a) for a in reference)),
+                states,
+                Kinematics(*(rows(a) for a in kinematics)),
+            )
+        r, dr, J, drift, R = kinematics
+        law = self.law(reference, r, dr, f, states)
+        return self._torque(q, dq, J, drift, R, law.u0, f), law
 
     def task_diagnostics(self, kinematics: Kinematics) -> dict[str, np.ndarray]:
         """The torque map's diagnostics over a run (:data:`TASK_DIAGNOSTICS`,

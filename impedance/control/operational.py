@@ -184,6 +184,8 @@ def operational_torque(
     ``= J̇ q̇`` (m,), ``u0`` the commanded task acceleration (m,), ``f`` [N]
     the measured force on the translation rows (its first ``len(f)`` rows), ``tau0``
     the posture torque [N m] or ``None`` (zero), ``damping`` ``λ²`` [1/kg].
+    ``u0`` may also be k accelerations (k, m) at the same state: the torques
+    (k, n) then share one factorisation (the closed loop's Jacobian needs them).
     No validation (hot path); raises :class:`SingularConfigurationError` when
     ``J M⁻¹ Jᵀ + λ² I`` is not positive definite.
     """
@@ -191,16 +193,16 @@ def operational_torque(
     inverse = JMinv @ J.T  # Λ⁻¹ = J M⁻¹ Jᵀ
     if damping:
         inverse.flat[:: len(inverse) + 1] += damping
-    a = u0 - drift + JMinv @ (h if tau0 is None else h - tau0)
+    a = u0 - (drift - JMinv @ (h if tau0 is None else h - tau0))
     # LAPACK directly (a Cholesky solve): scipy.linalg.solve's checks cost 5x the solve.
-    y, info = _dposv(inverse, a, lower=1)[1:]
+    y, info = _dposv(inverse, a.T, lower=1)[1:]
     if info != 0:
         raise SingularConfigurationError(
             "J M⁻¹ Jᵀ is singular: the task Jacobian has lost rank; damp the inverse "
             "(SingularityDamping) or keep the task away from the singularity"
         )
-    y[: f.shape[0]] -= f
-    tau = J.T @ y
+    y[: f.shape[0]] -= f if y.ndim == 1 else f[:, None]
+    tau = (J.T @ y).T
     return tau if tau0 is None else tau + tau0
 
 

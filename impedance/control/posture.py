@@ -6,9 +6,10 @@ adds ``Nᵀ τ₀``, which changes no task acceleration; :class:`PostureTask`
 makes ``τ₀`` a joint-space PD toward a rest posture ``q_rest`` (the robot's
 SRDF ``default`` where it has one)::
 
-    x₀ = K_p (q_rest - q) - K_d q̇                          [rad/s^2] or [N m]
-    τ₀ = M x₀ + (C q̇ + G)        inertia-weighted, compensated (the default)
-    τ₀ =   x₀ + (C q̇ + G)        not inertia-weighted ([N m/rad], [N m s/rad] gains)
+    x₀ = K_p (q_rest - q) - K_d q̇                          [N m] or [rad/s^2]
+    τ₀ =   x₀ + (C q̇ + G)        joint-space PD, compensated (the default;
+                                  K_p [N m/rad], K_d [N m s/rad])
+    τ₀ = M x₀ + (C q̇ + G)        inertia-weighted (K_p [1/s^2], K_d [1/s])
 
 and without ``compensate`` the ``C q̇ + G`` term is left out.
 
@@ -16,11 +17,20 @@ Why the compensation (not in the notes' formula, docs/paper-reading.md): the
 torque map compensates gravity and Coriolis only through ``μ + p``, i.e. in
 the task directions. With ``τ₀ = M x₀`` alone the joint acceleration is
 ``q̈ = J̄ (u₀ - J̇ q̇) + N (x₀ - M⁻¹ h)``: the null space falls under gravity
-and the posture sags until the PD balances ``N M⁻¹ G``. With ``h`` added,
-``τ = M q̈* + h`` with ``q̈* = J̄ (u₀ - J̇ q̇) + N x₀`` (the dynamically consistent
-inverse dynamics), and the null-space motion is exactly the projected PD. The
-inertia-weighted gains are then rates: ``K_p = ω²``, ``K_d = 2 ζ ω`` for a
-null-space motion of natural frequency ``ω`` [rad/s] and damping ratio ``ζ``.
+and the posture sags until the PD balances ``N M⁻¹ G``. With ``h`` added the
+null space follows the PD alone: ``q̈ = J̄ (u₀ - J̇ q̇) + N M⁻¹ x₀``, or, inertia-
+weighted, ``q̈ = J̄ (u₀ - J̇ q̇) + N x₀`` (then ``τ = M q̈* + h``: the dynamically
+consistent inverse dynamics), whose gains are rates: ``K_p = ω²``, ``K_d = 2 ζ ω``.
+
+Where the posture settles: at ``N M⁻¹ (q_rest - q) = 0``, i.e. ``q_rest - q``
+in the range of ``Jᵀ``, the posture nearest ``q_rest`` in joint angles on the
+task's self-motion manifold (joint-space PD); or at ``N (q_rest - q) = 0``,
+nearest in the inertia metric (inertia-weighted). The inertia metric makes
+self-motions of little inertia cheap: on the Panda's pose task (one null-space
+dimension, mostly joints 1 and 3 counter-rotating) its resting posture swings
+by 1.9 rad in joint 1 over one lap of ``sims/panda_plane.toml``, against
+0.10 rad for the joint-space PD. Hence the default. The initial state's inverse
+kinematics starts the arm at the resting posture of the weighting chosen.
 
 A square task (m = n) has no null space (``N = 0``): its posture task is not
 applied by the torque map; its rest posture is still where the initial state's
@@ -40,10 +50,10 @@ from ..model.robot import RobotModel
 
 __all__ = ["DEFAULT_POSTURE_DAMPING", "DEFAULT_POSTURE_STIFFNESS", "PostureTask"]
 
-DEFAULT_POSTURE_STIFFNESS = 25.0
-"""``K_p`` [1/s^2] when none is given: a 5 rad/s null-space motion (inertia-weighted)."""
-DEFAULT_POSTURE_DAMPING = 10.0
-"""``K_d`` [1/s] when none is given: critically damped at 5 rad/s (inertia-weighted)."""
+DEFAULT_POSTURE_STIFFNESS = 10.0
+"""``K_p`` [N m/rad] when none is given (joint-space PD)."""
+DEFAULT_POSTURE_DAMPING = 5.0
+"""``K_d`` [N m s/rad] when none is given (joint-space PD)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -53,11 +63,11 @@ class PostureTask:
     rest: np.ndarray
     """``q_rest`` [rad], (n,), within the joint limits."""
     stiffness: np.ndarray
-    """``K_p`` per joint, (n,): [1/s^2] inertia-weighted, else [N m/rad]."""
+    """``K_p`` per joint, (n,): [N m/rad], or [1/s^2] inertia-weighted."""
     damping: np.ndarray
-    """``K_d`` per joint, (n,): [1/s] inertia-weighted, else [N m s/rad]."""
-    inertia_weighted: bool = True
-    """``τ₀ = M x₀`` (True) or ``τ₀ = x₀`` (False), plus the compensation."""
+    """``K_d`` per joint, (n,): [N m s/rad], or [1/s] inertia-weighted."""
+    inertia_weighted: bool = False
+    """``τ₀ = x₀`` (False) or ``τ₀ = M x₀`` (True), plus the compensation."""
     compensate: bool = True
     """Add ``C q̇ + G`` to ``τ₀`` (the null space then follows the PD exactly)."""
 
@@ -69,7 +79,7 @@ class PostureTask:
         stiffness: Any = DEFAULT_POSTURE_STIFFNESS,
         damping: Any = DEFAULT_POSTURE_DAMPING,
         *,
-        inertia_weighted: bool = True,
+        inertia_weighted: bool = False,
         compensate: bool = True,
     ) -> PostureTask:
         """The posture task of ``model``: ``rest`` [rad] defaults to the model's

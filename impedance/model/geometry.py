@@ -9,11 +9,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
 import pinocchio as pin
 
 from ..errors import ModelLoadError
 from ..resources import urdf_dir
+from . import example_robots
 from .spec import RobotSpec
 
 __all__ = ["visual_geometry"]
@@ -36,18 +36,11 @@ def visual_geometry(spec: RobotSpec, model: pin.Model) -> pin.GeometryModel:
         except Exception as exc:  # Pinocchio raises ValueError/RuntimeError from C++
             raise ModelLoadError(f"could not read the visual geometry of {path}: {exc}") from exc
     if spec.source == "example_robot_data":
-        import example_robot_data  # lazy: its import loads every robot's loader
-
-        try:
-            wrapper = example_robot_data.load(spec.name)
-        except Exception as exc:
-            raise ModelLoadError(f"example-robot-data could not load {spec.name!r}: {exc}") from exc
-        geometry = wrapper.visual_model
+        robot = example_robots.load_model(spec.name)
+        geometry = example_robots.load_visual_geometry(spec.name, robot.model)
         if spec.locked_joints:
-            ids = [wrapper.model.getJointId(j) for j in spec.locked_joints]
-            _, geometry = pin.buildReducedModel(
-                wrapper.model, geometry, ids, np.asarray(wrapper.q0)
-            )
+            ids = [robot.model.getJointId(j) for j in spec.locked_joints]
+            _, geometry = pin.buildReducedModel(robot.model, geometry, ids, robot.q0)
         return geometry
     raise ModelLoadError(
         f"robot {spec.name!r} was built from a Pinocchio model in Python: it has no "

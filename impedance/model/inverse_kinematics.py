@@ -4,11 +4,13 @@
   of seeds (:func:`seeds`), the solution chosen by the sign of the last joint.
 * Any other task (redundant, m < n, or a pose): :func:`posture_newton` from
   the rest posture, with the task error as a residual and the redundancy
-  resolved towards the rest posture through the dynamically consistent
-  null-space projector ``N = I - J̄ J`` (``J̄ = M⁻¹ Jᵀ (J M⁻¹ Jᵀ)⁻¹``). Its
-  fixed point, the task reached with ``N (q_rest - q) = 0``, is the posture at
-  which the posture task of :mod:`impedance.control.posture` is at rest
-  (``N x₀ = 0``), so a run that starts there has no null-space transient.
+  resolved towards the rest posture in a metric ``W``: the Euclidean one
+  (``W = I``: the posture nearest the rest posture in joint angles,
+  ``(I - J⁺ J)(q_rest - q) = 0``) or the inertia ``W = M`` (the dynamically
+  consistent ``N (q_rest - q) = 0``, ``N = I - J̄ J``, ``J̄ = M⁻¹ Jᵀ (J M⁻¹ Jᵀ)⁻¹``).
+  Either fixed point is where the posture task of
+  :mod:`impedance.control.posture` of the same weighting is at rest, so a run
+  that starts there has no null-space transient.
 
 Plain functions of the robot's kinematics (passed in as callables), used by
 :meth:`RobotModel.inverse_kinematics <impedance.model.robot.RobotModel.inverse_kinematics>`
@@ -36,7 +38,7 @@ is below this [rad] (and the task error below its tolerance)."""
 PositionAndJacobian = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
 Position = Callable[[np.ndarray], np.ndarray]
 Residual = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
-InverseMass = Callable[[np.ndarray], np.ndarray]
+InverseMetric = Callable[[np.ndarray], np.ndarray]
 
 
 def seeds(n: int, elbow: int, count: int = 8) -> list[np.ndarray]:
@@ -100,7 +102,7 @@ def solve(
 
 def posture_newton(
     residual: Residual,
-    inverse_mass: InverseMass,
+    inverse_metric: InverseMetric | None,
     q: np.ndarray,
     rest: np.ndarray,
     tol: float,
@@ -110,7 +112,12 @@ def posture_newton(
 ) -> tuple[np.ndarray, float]:
     """Damped Newton from ``q`` [rad] on ``residual(q) = (err, J)``: each step
     ``J̄ err + N (rest - q)`` (module docstring), each joint's step clipped to
-    :data:`MAX_JOINT_STEP`; ``J̄`` and ``N`` from ``inverse_mass(q) = M⁻¹``.
+    :data:`MAX_JOINT_STEP`; ``J̄ = W⁻¹ Jᵀ (J W⁻¹ Jᵀ)⁻¹`` and ``N = I - J̄ J`` from
+    ``inverse_metric(q) = W⁻¹`` (``None``: ``W = I``). This is the Gauss-Newton
+    step of ``min ½ |q - rest|²_W`` subject to the task (the KKT system with
+    ``W`` frozen): the task error converges quadratically, the null-space part
+    linearly (the constraint's curvature is left out), so once the null-space
+    step is below ``posture_tol`` only task steps are taken.
     ``err`` is the task error (m,), zero at the solution (target minus position
     [m], then for a pose the orientation error [rad]), ``J`` its Jacobian
     (m, n). Stops when ``|err| <= tol`` and the null-space step is at most
@@ -123,19 +130,21 @@ def posture_newton(
         err, J = residual(q)
         miss = math.sqrt(err @ err)
         m = len(err) if m is None else m
-        JM = J @ inverse_mass(q)
-        # Λ = (J M⁻¹ Jᵀ)⁻¹ applied to [err, J (rest - q)] in one Cholesky solve;
-        # a tiny ridge keeps the step finite at a singular posture.
+        JM = J if inverse_metric is None else J @ inverse_metric(q)
+        # Λ = (J M⁻¹ Jᵀ)⁻¹ applied to [err, J (rest - q)] in one Cholesky solve. No
+        # ridge: a damped N would not be a null-space projector, and its leak into the
+        # task (ridge x Λ J (rest - q)) would floor the error. A singular J ends the search.
         away = rest - q
         rhs = np.column_stack([err, J @ away])
-        solved, info = _dposv(JM @ J.T + 1e-12 * np.eye(m), rhs, lower=1)[1:]
+        solved, info = _dposv(JM @ J.T, rhs, lower=1)[1:]
         if info != 0:
             break
         task_step = JM.T @ solved[:, 0]  # J̄ err
         null_step = away - JM.T @ solved[:, 1]  # N (rest - q)
-        if miss <= tol and math.sqrt(null_step @ null_step) <= posture_tol:
+        resolved = math.sqrt(null_step @ null_step) <= posture_tol
+        if miss <= tol and resolved:
             break
-        step = task_step + null_step
+        step = task_step if resolved else task_step + null_step
         q += np.maximum(np.minimum(step, MAX_JOINT_STEP), -MAX_JOINT_STEP)
     err, _ = residual(q)
     return q, math.sqrt(err @ err)

@@ -53,6 +53,7 @@ from ..errors import (
     WorkspaceError,
 )
 from ..resources import PAPER_URDF, urdf_dir
+from . import example_robots
 from . import inverse_kinematics as ik
 from .orientation import check_rotation
 from .paper import PAPER_FRAME, PAPER_GRAVITY
@@ -101,8 +102,9 @@ class RobotModel:
     reference_posture:
         The robot's reference joint positions [rad] (the SRDF ``default`` of an
         example-robot-data robot; the loaders set it), the posture task's
-        default rest posture. ``None``: Pinocchio's neutral configuration. It
-        must lie within the joint limits.
+        default rest posture. ``None``: Pinocchio's neutral configuration, each
+        joint outside its limits moved to the nearest limit. It must lie within
+        the joint limits.
     """
 
     def __init__(
@@ -179,8 +181,8 @@ class RobotModel:
             raise ModelLoadError(
                 f"{self._name}: joints {bad_limits} have a lower position limit above the upper one"
             )
-        if reference_posture is None:
-            posture = pin.neutral(model)
+        if reference_posture is None:  # the neutral posture, moved into the limits where outside
+            posture = np.clip(pin.neutral(model), self._lower, self._upper)
         else:
             posture = as_vector(
                 reference_posture, model.nv, f"{self._name}: reference_posture [rad]"
@@ -220,9 +222,7 @@ class RobotModel:
     @staticmethod
     def example_robot_data_names() -> tuple[str, ...]:
         """The robots ``example-robot-data`` can load by name (its own list, on this machine)."""
-        import example_robot_data  # lazy: its import loads every robot's loader
-
-        return tuple(sorted(example_robot_data.robots_loader.ROBOTS))
+        return example_robots.robot_names()
 
     @classmethod
     def paper_arm(cls, **kwargs: Any) -> RobotModel:
@@ -253,8 +253,6 @@ class RobotModel:
         defaults as in the constructor. An unknown robot raises
         :class:`ModelLoadError` naming the nearest known names.
         """
-        import example_robot_data  # lazy: its import loads every robot's loader
-
         if not isinstance(robot, str):
             raise InvalidInputError(f"robot: expected an example-robot-data name, got {robot!r}")
         known = cls.example_robot_data_names()
@@ -265,14 +263,11 @@ class RobotModel:
                 f"example_robot_data = {robot!r} is not a robot of example-robot-data{hint} "
                 f"Its robots: {', '.join(known)}"
             )
-        try:
-            wrapper = example_robot_data.load(robot)
-        except Exception as exc:
-            raise ModelLoadError(f"example-robot-data could not load {robot!r}: {exc}") from exc
+        loaded = example_robots.load_model(robot)  # model and SRDF posture, no meshes
         locked = _names(locked_joints, "locked_joints")
-        q0 = np.asarray(wrapper.q0, dtype=float)
-        model = _lock(wrapper.model, locked, q0, robot)
-        kept = [wrapper.model.idx_qs[wrapper.model.getJointId(j)] for j in model.names[1:]]
+        q0 = loaded.q0
+        model = _lock(loaded.model, locked, q0, robot)
+        kept = [loaded.model.idx_qs[loaded.model.getJointId(j)] for j in model.names[1:]]
         kwargs.setdefault("name", robot)
         kwargs.setdefault("reference_posture", q0[kept] if model.nq == model.nv else None)
         source = ("example_robot_data", robot, locked)
@@ -620,6 +615,8 @@ class RobotModel:
         rest=None,
         tol: float = 1e-12,
         max_iter: int | None = None,
+        posture_tol: float = ik.POSTURE_TOLERANCE,
+        inertia_weighted: bool = False,
     ) -> np.ndarray:
         """Joint positions [rad] that put the task frame at ``r`` [m] (and, for a
         pose task, at the rotation ``orientation``, a 3 x 3 matrix).
@@ -632,9 +629,12 @@ class RobotModel:
           from ``q_guess``); angles are wrapped to [-pi, pi).
         * Redundant (m < n) or pose tasks: damped Newton from ``q_guess``
           (default ``rest``), the redundancy resolved towards ``rest`` (default
-          :attr:`reference_posture`) through the dynamically consistent null
-          space (:func:`~impedance.model.inverse_kinematics.posture_newton`);
-          ``elbow`` is not used. The solution must lie within the joint limits.
+          :attr:`reference_posture`) in joint angles, or with
+          ``inertia_weighted`` through the dynamically consistent null space
+          (:func:`~impedance.model.inverse_kinematics.posture_newton`, to
+          ``posture_tol`` [rad]): the posture where a posture task of that
+          weighting is at rest. ``elbow`` is not used. The solution must lie
+          within the joint limits.
 
         Raises :class:`WorkspaceError` when no solution reaches the target to
         ``tol`` ([m], and [rad] for the orientation).
@@ -691,11 +691,12 @@ class RobotModel:
 
         q, miss = ik.posture_newton(
             residual,
-            self.inverse_mass_matrix,
+            self.inverse_mass_matrix if inertia_weighted else None,
             start,
             rest_q,
             tol,
             200 if max_iter is None else max_iter,
+            posture_tol=posture_tol,
         )
         what = f"r = {target.tolist()} [m]" + (" with the given orientation" if self._pose else "")
         if not miss <= tol:

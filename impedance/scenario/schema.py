@@ -137,12 +137,17 @@ def _joint_gain(value: Any, where: str) -> float | list[float]:
     return _number(0.0)(value, where)
 
 
+def _number_or_vector(value: Any, where: str) -> float | list[float]:
+    """A scalar (every axis), or one number per task axis (checked against m later)."""
+    return _vector()(value, where) if isinstance(value, list) else _number()(value, where)
+
+
 _TRAJECTORY = {
     "kind": Key(_choice("cosine"), "cosine", "p(t) = offset + amplitude cos(omega t + phase)"),
     "offset": Key(_vector(), REQUIRED, "[m]"),
     "amplitude": Key(_vector(), REQUIRED, "[m]"),
-    "omega": Key(_number(), 0.0, "[rad/s]"),
-    "phase": Key(_number(), 0.0, "[rad]"),
+    "omega": Key(_number_or_vector, 0.0, "[rad/s], one for every axis or one per axis"),
+    "phase": Key(_number_or_vector, 0.0, "[rad], one for every axis or one per axis"),
 }
 
 ZERO: list[float] = []
@@ -156,7 +161,9 @@ SCHEMA: dict[str, Any] = {
     "name": Key(_string, REQUIRED, "scenario name"),
     "description": Key(_string, "", "free text"),
     "robot": {
-        "urdf": Key(_string, PAPER_URDF, "bundled URDF name, or a path"),
+        "urdf": Key(
+            _string, PAPER_URDF, "bundled URDF name, or a path ('' with example_robot_data)"
+        ),
         "example_robot_data": Key(
             _string, "", "a robot of example-robot-data by name (e.g. 'panda'), instead of urdf"
         ),
@@ -172,9 +179,9 @@ SCHEMA: dict[str, Any] = {
         "rest": Key(
             _vector_or_default, [], "q_rest [rad], one per joint; [] = the robot's reference"
         ),
-        "stiffness": Key(_joint_gain, 25.0, "K_p [1/s^2] (inertia-weighted, else [N m/rad])"),
-        "damping": Key(_joint_gain, 10.0, "K_d [1/s] (inertia-weighted, else [N m s/rad])"),
-        "inertia_weighted": Key(_boolean, True, "tau_0 = M x_0 (true) or x_0 (false)"),
+        "stiffness": Key(_joint_gain, 10.0, "K_p [N m/rad] (inertia-weighted: [1/s^2])"),
+        "damping": Key(_joint_gain, 5.0, "K_d [N m s/rad] (inertia-weighted: [1/s])"),
+        "inertia_weighted": Key(_boolean, False, "tau_0 = x_0 (false) or M x_0 (true)"),
         "compensate": Key(_boolean, True, "add C dq + G to tau_0 (null-space gravity)"),
     },
     "orientation": {
@@ -283,12 +290,14 @@ def validate(data: Mapping[str, Any]) -> dict[str, Any]:
         table for other in CONTROLLERS.values() for table in other.tables if table not in used
     }
     robot = data.get("robot") if isinstance(data, Mapping) else None
-    if isinstance(robot, Mapping) and "urdf" in robot and robot.get("example_robot_data"):
+    if isinstance(robot, Mapping) and robot.get("urdf") and robot.get("example_robot_data"):
         raise ScenarioError(
             "robot: give either urdf or example_robot_data, not both "
             f"(urdf = {robot['urdf']!r}, example_robot_data = {robot['example_robot_data']!r})"
         )
     out = _validate(data, SCHEMA, "", optional)
+    if out["robot"]["example_robot_data"]:
+        out["robot"]["urdf"] = ""  # not used: the robot comes from example-robot-data
     if out["robot"]["task_axes"] is AUTO_AXES:
         out["robot"]["task_axes"] = list(AXES if out["robot"]["task"] == "pose" else ("x", "y"))
     return out

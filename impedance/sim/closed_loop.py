@@ -24,10 +24,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..control.output import Kinematics
 from ..errors import ImpedanceError
 from ..model.terms import singular_values
-from ..model.trajectory import TrajectoryPoint
 from .problem import Problem
 
 __all__ = ["FD_STEP", "ClosedLoop"]
@@ -108,8 +106,9 @@ class ClosedLoop:
         Each plant column (``q``, ``dq``) costs one right-hand side. The
         controller-state columns share everything that does not depend on
         ``x_c`` (kinematics, contact force, reference) and evaluate the
-        controller for all of them in one batched call; the laws here are
-        affine in ``x_c``, so those columns are exact up to rounding.
+        controller for all of them in one batched call
+        (:meth:`TaskSpaceController.compute_states`); the laws here are affine
+        in ``x_c``, so those columns are exact up to rounding.
         """
         n, p = self.n, self.p
         f0 = self.rhs(t, y)
@@ -129,17 +128,9 @@ class ClosedLoop:
         if kinematics is None:
             kinematics = p.controller.model.kinematics(q, dq)
 
-        def rows(a: np.ndarray) -> np.ndarray:
-            return np.broadcast_to(a, (k, *np.shape(a)))
-
         try:  # errors at trial points: as in rhs (recorded there), NaN for the solver
-            tau, law = p.controller.compute_batch(
-                rows(q),
-                rows(dq),
-                rows(f),
-                TrajectoryPoint(*(rows(a) for a in self._reference(t))),
-                xc + np.diag(steps),
-                Kinematics(*(rows(a) for a in kinematics)),
+            tau, law = p.controller.compute_states(
+                q, dq, f, self._reference(t), xc + np.diag(steps), kinematics
             )
         except ImpedanceError:
             return np.full((size, size), np.nan)

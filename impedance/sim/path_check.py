@@ -15,7 +15,12 @@ from ..errors import SingularConfigurationError, WorkspaceError
 from ..model.robot import RobotModel
 from ..model.trajectory import Trajectory
 
-__all__ = ["check_trajectory"]
+__all__ = ["PATH_POSTURE_TOLERANCE", "check_trajectory"]
+
+PATH_POSTURE_TOLERANCE = 1e-4
+"""How closely [rad] the path check resolves a redundant task's null space towards the
+rest posture: it needs the postures only to test reach, joint limits and conditioning
+(the initial state resolves it to 1e-9 rad)."""
 
 
 def check_trajectory(
@@ -27,11 +32,12 @@ def check_trajectory(
     resolution: float = 1e-3,
     rest: np.ndarray | None = None,
     orientation: np.ndarray | None = None,
+    inertia_weighted: bool = False,
 ) -> np.ndarray:
     """Joint path along ``trajectory`` at ``times`` by inverse kinematics with
     continuation.
 
-    ``rest`` and ``orientation`` are passed to
+    ``rest``, ``orientation`` and ``inertia_weighted`` are passed to
     :meth:`~impedance.model.robot.RobotModel.inverse_kinematics` for redundant
     and pose tasks (:meth:`Problem.ik_options <impedance.sim.problem.Problem.ik_options>`):
     the path's postures are then those the posture task would hold, and must
@@ -44,9 +50,14 @@ def check_trajectory(
     ``resolution`` [s]; the message names it.
     """
     times = np.asarray(times, dtype=float)
-    options = (
-        {} if rest is None and orientation is None else {"rest": rest, "orientation": orientation}
-    )
+    options: dict = {}
+    if rest is not None or orientation is not None:
+        options = {
+            "rest": rest,
+            "orientation": orientation,
+            "inertia_weighted": inertia_weighted,
+            "posture_tol": PATH_POSTURE_TOLERANCE,
+        }
     path = np.empty((len(times), model.nq))
     q = None
     for k, t in enumerate(times):

@@ -111,6 +111,7 @@ class Problem:
         return {
             "rest": controller.posture.rest,
             "orientation": None if orientation is None else orientation.target,
+            "inertia_weighted": controller.posture.inertia_weighted,
         }
 
     def initial_state(self) -> np.ndarray:
