@@ -249,6 +249,8 @@ class TaskSpaceController(ABC):
             u0 = np.concatenate((u0, u_omega), axis=-1)
         model = self._model
         if self._square and damping == 0.0:
+            if self._pose:  # the contact force acts on the translation rows only
+                f = np.concatenate((f, np.zeros(3)))
             if u0.ndim == 1:
                 return joint_torque(model.rnea, q, dq, J, drift, u0, f)
             return np.array([joint_torque(model.rnea, q, dq, J, drift, u, f) for u in u0])
@@ -279,17 +281,14 @@ class TaskSpaceController(ABC):
         def rows(a: np.ndarray) -> np.ndarray:
             return np.broadcast_to(a, (k, *np.shape(a)))
 
+        reference_rows = TrajectoryPoint(*(rows(a) for a in reference))
         if self._paper_form:  # as compute_batch on k copies of the state (the paper's runs)
+            kinematics_rows = Kinematics(*(rows(a) for a in kinematics))
             return self.compute_batch(
-                rows(q),
-                rows(dq),
-                rows(f),
-                TrajectoryPoint(*(rows(a) for a in reference)),
-                states,
-                Kinematics(*(rows(a) for a in kinematics)),
+                rows(q), rows(dq), rows(f), reference_rows, states, kinematics_rows
             )
         r, dr, J, drift, R = kinematics
-        law = self.law(reference, r, dr, f, states)
+        law = self.law(reference_rows, rows(r), rows(dr), rows(f), states)
         return self._torque(q, dq, J, drift, R, law.u0, f), law
 
     def task_diagnostics(self, kinematics: Kinematics) -> dict[str, np.ndarray]:

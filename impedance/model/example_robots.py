@@ -59,7 +59,9 @@ def load_visual_geometry(name: str, model: pin.Model) -> pin.GeometryModel:
         if files is None:
             return _wrapper(name).visual_model
         urdf, package_dirs, _ = files
-        return pin.buildGeomFromUrdf(model, urdf, pin.GeometryType.VISUAL, package_dirs)
+        return pin.buildGeomFromUrdf(
+            model, urdf, pin.GeometryType.VISUAL, package_dirs=package_dirs
+        )
     except ModelLoadError:
         raise
     except Exception as exc:  # Pinocchio raises ValueError/RuntimeError from C++

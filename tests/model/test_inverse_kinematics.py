@@ -25,20 +25,28 @@ def test_invalid_elbow(paper_arm):
         paper_arm.inverse_kinematics([0.3, 0.3], elbow=True)  # a bool is not +1
 
 
-def test_redundant_task_resolves_towards_the_rest_posture():
+@pytest.mark.parametrize("inertia_weighted", [False, True])
+def test_redundant_task_resolves_towards_the_rest_posture(inertia_weighted):
     """One task axis (x) on the two-joint arm: one redundant joint. The solution
     reaches x and, among the postures that do, is the one whose null-space step
-    towards the rest posture vanishes: N (rest - q) = 0 with the dynamically
-    consistent N = I - M⁻¹Jᵀ(JM⁻¹Jᵀ)⁻¹J (checked here from the closed-form J and
-    M, not the solver's own projector)."""
+    towards the rest posture vanishes: ``(I - J⁺J)(rest - q) = 0`` (joint-space
+    metric, the default) or ``N (rest - q) = 0`` with the dynamically consistent
+    ``N = I - M⁻¹Jᵀ(JM⁻¹Jᵀ)⁻¹J`` (inertia-weighted); checked here from the
+    closed-form J and M, not the solver's own projector. The two metrics give
+    different postures (each condition fails for the other's solution)."""
     one_axis = RobotModel.from_urdf(urdf_dir() / PAPER_URDF, "tip", ("x",))
     rest = np.array([0.4, 1.2])
-    q = one_axis.inverse_kinematics([0.3], rest=rest)
+    q = one_axis.inverse_kinematics([0.3], rest=rest, inertia_weighted=inertia_weighted)
+    other = one_axis.inverse_kinematics([0.3], rest=rest, inertia_weighted=not inertia_weighted)
     assert cf.fk(q)[0] == pytest.approx(0.3, abs=1e-12)
-    J = cf.J(q)[:1]
-    Minv = np.linalg.inv(cf.M(q))
-    N = np.eye(2) - Minv @ J.T @ np.linalg.inv(J @ Minv @ J.T) @ J
-    np.testing.assert_allclose(N @ (rest - q), 0.0, atol=1e-9)
+
+    def projector(q: np.ndarray, weighted: bool) -> np.ndarray:
+        J = cf.J(q)[:1]
+        Winv = np.linalg.inv(cf.M(q)) if weighted else np.eye(2)
+        return np.eye(2) - Winv @ J.T @ np.linalg.inv(J @ Winv @ J.T) @ J
+
+    np.testing.assert_allclose(projector(q, inertia_weighted) @ (rest - q), 0.0, atol=1e-9)
+    assert np.linalg.norm(projector(other, inertia_weighted) @ (rest - other)) > 1e-3
     assert np.linalg.norm(rest - q) > 0.05  # the rest posture itself does not reach x = 0.3
     # From the stretched-out neutral posture (J = 0 there) no step can be taken.
     with pytest.raises(WorkspaceError, match="rest posture"):
