@@ -147,13 +147,17 @@ def operational_terms(
     and ``dJ`` (m, n), ``dq`` [rad/s] (n,), ``damping`` ``λ²`` [1/kg].
 
     Raises :class:`SingularConfigurationError` when ``J M⁻¹ Jᵀ + λ² I`` is
-    singular (``J`` rank deficient and no damping)."""
+    singular to working precision (condition number above 1e16: ``J`` rank
+    deficient and no damping)."""
     m = J.shape[0]
     M_factor = cho_factor(M, lower=True)
     Minv_JT = cho_solve(M_factor, J.T)  # M⁻¹ Jᵀ (n, m)
     inverse = J @ Minv_JT + damping * np.eye(m)  # Λ⁻¹
     try:
         Lambda_factor = cho_factor(inverse, lower=True)
+        pivots = np.abs(np.diag(Lambda_factor[0]))
+        if not pivots.min() > 1e-8 * pivots.max():  # cond(Λ⁻¹) > 1e16: numerically singular
+            raise np.linalg.LinAlgError
     except np.linalg.LinAlgError:
         raise SingularConfigurationError(
             "J M⁻¹ Jᵀ is singular: the task Jacobian has lost rank; damp the inverse "
@@ -186,8 +190,9 @@ def operational_torque(
     the posture torque [N m] or ``None`` (zero), ``damping`` ``λ²`` [1/kg].
     ``u0`` may also be k accelerations (k, m) at the same state: the torques
     (k, n) then share one factorisation (the closed loop's Jacobian needs them).
-    No validation (hot path); raises :class:`SingularConfigurationError` when
-    ``J M⁻¹ Jᵀ + λ² I`` is not positive definite.
+    No validation (hot path); raises :class:`SingularConfigurationError` when the
+    Cholesky factorisation of ``J M⁻¹ Jᵀ + λ² I`` fails (at an exact singularity
+    rounding may let it pass with an enormous torque: damp the inverse).
     """
     JMinv = J @ Minv
     inverse = JMinv @ J.T  # Λ⁻¹ = J M⁻¹ Jᵀ
