@@ -383,7 +383,10 @@ class SimulationResult:
         k = self.controller_state.shape[1]
         signals = [
             *((name, spec, 0) for name, spec in FIELDS.items()),
-            *((name, spec, 0) for name, spec in self.diagnostics.specs.items()),
+            *(
+                (name, spec, self.diagnostics[name].shape[-1] if spec.kind == "vector" else 0)
+                for name, spec in self.diagnostics.specs.items()
+            ),
             ("state", CONTROLLER_STATE, k),
         ]
         return csv_columns(signals, self.task_axes, self.n_joints)

@@ -48,8 +48,11 @@ def animate(
     wall_rotation: np.ndarray,
     normal: np.ndarray,
     up: np.ndarray,
+    arrow_to_tip: bool = False,
 ) -> Animation:
-    """Record the animation into ``vis`` (played once, from the start) and return it."""
+    """Record the animation into ``vis`` (played once, from the start) and return it.
+    With ``arrow_to_tip`` the force arrow ends at the tip instead of starting there
+    (a spatial task's tool would hide an arrow pushing into it)."""
     data, gdata = model.createData(), geometry.createData()
     ids = {name: geometry.getGeometryId(name) for name in arm_nodes}
     animation = Animation(default_framerate=fps)
@@ -71,7 +74,8 @@ def animate(
             frame["tip"].set_transform(translation(tip))
             frame["marker"].set_transform(translation(frames.desired[k]))
             frame["wall"].set_transform(pose(wall_rotation, frames.rest[k]))
-            frame["force_arrow"].set_transform(pose(frame_with_y(direction, normal), tip + lift))
+            base = tip + lift - (length * direction if arrow_to_tip else 0.0)
+            frame["force_arrow"].set_transform(pose(frame_with_y(direction, normal), base))
             frame["force_arrow/shaft"].set_property(
                 "scale", "vector3", [1.0, max(shaft, _TINY), 1.0]
             )

@@ -25,11 +25,13 @@ from ._primitives import unit
 __all__ = [
     "AXES",
     "CAMERA_FOV_DEG",
+    "SPATIAL_ELEVATION_DEG",
     "Framing",
     "ViewFrame",
     "frame_scene",
     "legend_text",
     "nice_scale",
+    "plane_normal",
     "view_frame",
     "wall_direction",
 ]
@@ -38,6 +40,9 @@ AXES = {"x": 0, "y": 1, "z": 2}
 CAMERA_FOV_DEG = 30.0
 """Vertical field of view set on meshcat's default camera [deg] (meshcat's own 75
 exaggerates perspective in a face-on view)."""
+SPATIAL_ELEVATION_DEG = 30.0
+"""A spatial (three-axis) task is seen from this far above the side view [deg], so
+that a path on a near-horizontal surface is an ellipse, not a line."""
 
 
 @dataclass(frozen=True)
@@ -81,9 +86,10 @@ class ViewFrame:
 
 
 def view_frame(
-    task_axes: tuple[str, ...], gravity: np.ndarray
+    task_axes: tuple[str, ...], gravity: np.ndarray, elevation_deg: float = 0.0
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``(right, up, normal)`` world unit vectors of the face-on view.
+    """``(right, up, normal)`` world unit vectors of the face-on view, tilted
+    ``elevation_deg`` about ``right`` (the viewer raised, looking down).
 
     With two task axes the view looks at their plane: ``up`` is minus gravity
     projected onto the plane (the second task axis if that is zero), ``right``
@@ -110,7 +116,24 @@ def view_frame(
     right = unit(pick - (pick @ up) * up)
     assert right is not None  # the least aligned of two or three orthogonal axes
     normal = np.cross(right, up)
+    if elevation_deg:
+        c, s = math.cos(math.radians(elevation_deg)), math.sin(math.radians(elevation_deg))
+        up, normal = c * up - s * normal, c * normal + s * up
     return right, up, normal
+
+
+def plane_normal(environment: Mapping[str, Any], dim: int) -> np.ndarray | None:
+    """The unit normal of a contact surface in task coordinates: the stiffest
+    eigenvector of the result's contact stiffness ``K_e`` when one direction is
+    much stiffer than the others (10 times), else ``None``."""
+    try:
+        K = as_matrix(environment.get("stiffness"), dim, "environment.stiffness")
+        w, V = np.linalg.eigh(0.5 * (K + K.T))
+    except (InvalidInputError, TypeError, ValueError, AttributeError, np.linalg.LinAlgError):
+        return None
+    if dim < 2 or not w[-1] > 10.0 * abs(w[-2]):
+        return None
+    return V[:, -1]
 
 
 def wall_direction(

@@ -14,7 +14,10 @@ Nodes (paths relative to the visualizer's root ``/meshcat``):
 ``marker``
     a sphere at ``r_d(t)``;
 ``wall``
-    the constraint: a thin box through the rest point ``r_e(t)``;
+    the constraint: a thin box through the rest point ``r_e(t)``; for a
+    spatial (three-axis) task with a contact surface, a translucent slab whose
+    top face is the surface (through the rest path's centre, normal to the
+    stiffest direction of ``K_e``), still;
 ``force_arrow``
     the contact force ``f(t)`` on the tip: a ``shaft`` (cylinder) and a
     ``head`` (cone), scaled so the arrow is ``force_scale * |f|`` long;
@@ -45,6 +48,7 @@ __all__ = [
     "draw_arrow",
     "draw_legend",
     "draw_paths",
+    "draw_slab",
     "draw_wall",
     "set_up_view",
 ]
@@ -129,6 +133,23 @@ def draw_wall(vis: meshcat.Visualizer, direction: np.ndarray, framing: Framing) 
     vis["wall"].set_object(
         mg.Box([length, 0.012 * framing.reach, 0.08 * framing.reach]),
         mg.MeshLambertMaterial(color=hex_color(WALL_GREY), opacity=0.55, transparent=True),
+    )
+    return rotation
+
+
+def draw_slab(
+    vis: meshcat.Visualizer, normal: np.ndarray, size: float, thickness: float
+) -> np.ndarray:
+    """The translucent slab of a surface with unit ``normal``: ``size`` square,
+    ``thickness`` deep below its top face [m]; returns its rotation (z along the
+    normal). The caller places it (its centre half the thickness below the surface)."""
+    helper = np.eye(3)[int(np.argmin(np.abs(normal)))]
+    u = unit(np.cross(helper, normal))
+    assert u is not None  # helper is the axis least aligned with the normal
+    rotation = np.column_stack([u, np.cross(normal, u), normal])
+    vis["wall"].set_object(
+        mg.Box([size, size, thickness]),
+        mg.MeshLambertMaterial(color=hex_color(WALL_GREY), opacity=0.35, transparent=True),
     )
     return rotation
 

@@ -39,6 +39,12 @@ _CDN = re.compile(r"(?i)\bcdn[a-z0-9-]*\.|jsdelivr\.|unpkg\.|googleapis\.|cloudf
 """A content-delivery host name. Every pattern holds a dot, which base64 (the
 encoded commands) never does, so random data cannot match."""
 _XHTML_NS = '"http://www.w3.org/1999/xhtml"'
+_COLLADA_NS = "http://www.collada.org/2005/11/COLLADASchema"
+"""The XML namespace every COLLADA (``.dae``) mesh declares: a name, not a resource
+(nothing is ever fetched from it), but an absolute URL in the page."""
+_COLLADA_URN = "urn:x-collada:2005:11:COLLADASchema"
+"""What the recorder writes in its place: three.js's COLLADA loader finds elements by
+their local names and ignores the namespace."""
 
 
 def _split_path(path: str) -> list[str]:
@@ -78,6 +84,8 @@ class RecordingWindow:
         kind = data["type"]
         if kind not in _MESHCAT_COMMANDS:
             raise ImpedanceError(f"the recorder cannot keep a {kind!r} command")
+        if kind == "set_object":
+            _name_collada_namespace(data)
         path = _split_path(data.get("path", ""))
         packed = umsgpack.packb(data)
         self.n_commands += 1
@@ -159,6 +167,15 @@ class RecordingWindow:
 
         visit(self.tree, "")
         return out
+
+
+def _name_collada_namespace(data: dict[str, Any]) -> None:
+    """A COLLADA mesh's namespace URL replaced by a URN, in place (see
+    :data:`_COLLADA_URN`): the robots' visual meshes (the Panda's, the UR5's) are
+    ``.dae`` files, embedded whole in the player."""
+    obj = data.get("object", {}).get("object", {})
+    if obj.get("format") == "dae" and isinstance(obj.get("data"), str):
+        obj["data"] = obj["data"].replace(_COLLADA_NS, _COLLADA_URN)
 
 
 @functools.cache

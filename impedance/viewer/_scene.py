@@ -5,7 +5,9 @@ animation (:mod:`._animation`), and the :class:`Scene` it returns.
 Everything is drawn under the visualizer's root ``/meshcat`` in the robot's
 world frame (metres). Task-space vectors (``r_d``, ``r_e``, ``f``) have only the
 task axes; the other world coordinates of points are those of the tip at the
-first sample (zero for the paper's planar arm), of forces zero. The robot is
+first sample (zero for the paper's planar arm), of forces zero. A spatial task
+(three axes) is seen from above the side (:data:`SPATIAL_ELEVATION_DEG`), its
+contact surface drawn as a translucent slab and its paths where they are. The robot is
 the one the result records (:attr:`SimulationResult.robot
 <impedance.results.result.SimulationResult.robot>`), the wall's direction
 comes from its ``environment``: the viewer never reads the scenario.
@@ -26,7 +28,16 @@ from ..model.geometry import visual_geometry
 from ..model.robot import RobotModel
 from ..results.result import SimulationResult
 from ._animation import Frames, animate
-from ._framing import AXES, ViewFrame, frame_scene, legend_text, view_frame, wall_direction
+from ._framing import (
+    AXES,
+    SPATIAL_ELEVATION_DEG,
+    ViewFrame,
+    frame_scene,
+    legend_text,
+    plane_normal,
+    view_frame,
+    wall_direction,
+)
 from ._input import DEFAULT_FPS, check_force_scale, check_fps, load_result, robot_of
 from ._meshcat import Animation, meshcat
 from ._nodes import (
@@ -36,18 +47,21 @@ from ._nodes import (
     draw_arrow,
     draw_legend,
     draw_paths,
+    draw_slab,
     draw_wall,
     set_up_view,
 )
 from ._primitives import interp
 from ._recorder import RecordingWindow
 
-__all__ = ["MAX_FRAMES", "MAX_LINE_POINTS", "Scene", "build_scene"]
+__all__ = ["MAX_FRAMES", "MAX_LINE_POINTS", "SLAB_THICKNESS", "Scene", "build_scene"]
 
 MAX_FRAMES = 200_000
 """Largest number of animation frames (horizon x fps) accepted."""
 MAX_LINE_POINTS = 4000
 """Line strips (``path``, ``trace``) keep at most this many points of the run."""
+SLAB_THICKNESS = 0.01
+"""Depth [m] of the slab drawn under a spatial task's contact surface."""
 
 
 @dataclass(eq=False)
@@ -162,7 +176,8 @@ def build_scene(
         out[rows] = v
         return out
 
-    axes = view_frame(robot.task_axes, robot.gravity)
+    spatial = len(robot.task_axes) == 3
+    axes = view_frame(robot.task_axes, robot.gravity, SPATIAL_ELEVATION_DEG if spatial else 0.0)
     stride = max(1, math.ceil(result.n_samples / MAX_LINE_POINTS))
     line_idx = np.unique(np.r_[np.arange(0, result.n_samples, stride), result.n_samples - 1])
     trace = np.array([tip_of(q) for q in result.q[line_idx]])
@@ -172,24 +187,36 @@ def build_scene(
     for q in q_frames:
         pin.forwardKinematics(model, data, q)
         joints.extend(oMi.translation.copy() for oMi in data.oMi)
+    if spatial:  # the meshes reach well past the joints: frame their bounding boxes
+        joints.extend(_mesh_corners(model, geometry, q_frames[:: max(1, len(q_frames) // 8)]))
     points = np.vstack([trace, path, rest, np.array(joints)])
     forces = np.array([embed_vector(v) for v in result.f[line_idx]])
     framing = frame_scene(points, trace, forces, axes, force_scale)
     view, reach = framing.view, framing.reach
-    lift = OVERLAY_LIFT * reach * view.normal
+    lift = (0.0 if spatial else OVERLAY_LIFT * reach) * view.normal
 
     set_up_view(vis, framing)
     viz, arm_nodes = draw_arm(vis, model, geometry, q_frames[0])
     draw_paths(vis, trace, path, reach, lift)
-    direction = wall_direction(result.environment, robot.task_axes, embed_vector, axes)
-    wall_rotation = draw_wall(vis, direction, framing)
+    surface = plane_normal(result.environment, len(rows)) if spatial else None
+    if surface is None:
+        direction = wall_direction(result.environment, robot.task_axes, embed_vector, axes)
+        wall_rotation = draw_wall(vis, direction, framing)
+        wall_at = interp(frame_times, t, result.r_e)
+    else:  # a slab under the surface, through the centre of the rest path, still
+        normal = embed_vector(surface)
+        extent = float(np.max(np.ptp(rest, axis=0)))
+        size = max(3.0 * extent, 0.25 * reach)
+        wall_rotation = draw_slab(vis, normal, size, SLAB_THICKNESS)
+        centre = rest.mean(axis=0) - 0.5 * SLAB_THICKNESS * normal
+        wall_at = np.repeat(centre[rows][None, :], len(frame_times), axis=0)
     head_length = draw_arrow(vis, reach)
     legend = draw_legend(vis, framing)
 
     frames = Frames(
         q=q_frames,
         desired=np.array([embed(v) for v in interp(frame_times, t, result.r_d)]) + lift,
-        rest=np.array([embed(v) for v in interp(frame_times, t, result.r_e)]),
+        rest=np.array([embed(v) for v in wall_at]),
         force=np.array([embed_vector(v) for v in interp(frame_times, t, result.f)]),
     )
     viz_names = {
@@ -210,6 +237,7 @@ def build_scene(
         wall_rotation=wall_rotation,
         normal=view.normal,
         up=view.up,
+        arrow_to_tip=spatial,
     )
 
     if isinstance(vis.window, RecordingWindow):
@@ -237,3 +265,29 @@ def build_scene(
         arm_nodes=arm_nodes,
         head_length=head_length,
     )
+
+
+def _mesh_corners(
+    model: pin.Model, geometry: pin.GeometryModel, postures: np.ndarray
+) -> list[np.ndarray]:
+    """The world corners of every mesh's bounding box at each of ``postures``."""
+    data, gdata = model.createData(), geometry.createData()
+    boxes = []
+    for g in geometry.geometryObjects:
+        shape = g.geometry
+        if not hasattr(shape, "computeLocalAABB"):
+            continue
+        shape.computeLocalAABB()
+        lo, hi = shape.aabb_local.min_ * g.meshScale, shape.aabb_local.max_ * g.meshScale
+        corners = np.array(
+            [[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
+        )
+        boxes.append((geometry.getGeometryId(g.name), corners))
+    out: list[np.ndarray] = []
+    for q in postures:
+        pin.forwardKinematics(model, data, q)
+        pin.updateGeometryPlacements(model, data, geometry, gdata)
+        for gid, corners in boxes:
+            placement = gdata.oMg[gid]
+            out.extend(corners @ placement.rotation.T + placement.translation)
+    return out
