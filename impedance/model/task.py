@@ -73,6 +73,13 @@ class TaskSpace:
             raise InvalidInputError(
                 f"task: expected one of {', '.join(repr(k) for k in TASK_KINDS)}, got {kind!r}"
             )
+        if kind == "pose" and n_joints is not None and n_joints < 6:
+            raise InvalidInputError(
+                f"task = 'pose' has m = 6 rows (3 translation, 3 orientation) but {robot} "
+                f"has only n = {n_joints} joints (m > n): a pose needs 6 joints or more. "
+                "A planar arm holds a position task: set task = 'position' with at most "
+                f"{n_joints} task_axes"
+            )
         if axes is None:
             axes = AXES if kind == "pose" else ("x", "y")
         checked = check_task_axes(axes)
@@ -84,13 +91,6 @@ class TaskSpace:
             )
         task = cls(kind, checked)  # type: ignore[arg-type]
         if n_joints is not None and task.dim > n_joints:
-            if kind == "pose":
-                raise InvalidInputError(
-                    f"task = 'pose' has m = 6 rows (3 translation, 3 orientation) but {robot} "
-                    f"has only n = {n_joints} joints (m > n): a pose needs 6 joints or more. "
-                    "A planar arm holds a position task: set task = 'position' with at most "
-                    f"{n_joints} task_axes"
-                )
             raise InvalidInputError(
                 f"task_axes {list(checked)} has m = {task.dim} axes but {robot} has only "
                 f"n = {n_joints} joints (m > n); choose at most {n_joints} axes"

@@ -24,8 +24,8 @@ from ..environment.sensor import SensorModel
 from ..errors import ImpedanceError, InvalidInputError, ScenarioError
 from ..resources import scenario_dir
 from ..sim.problem import Problem
-from .builder import build_problem, urdf_path
-from .schema import SCHEMA, TASK_VECTORS, ZERO, validate
+from .builder import build_problem, build_robot, urdf_path
+from .schema import PER_AXIS, SCHEMA, TASK_VECTORS, ZERO, validate
 
 __all__ = ["Scenario", "list_scenarios", "load_scenario", "parse_value"]
 
@@ -42,6 +42,16 @@ class Scenario:
     def from_dict(cls, data: Mapping[str, Any], source: Path | None = None) -> Scenario:
         checked = validate(data)
         m = len(checked["robot"]["task_axes"])
+        build_robot(checked, source)  # the robot and its task first: a task it cannot hold
+        for path in PER_AXIS:
+            value = checked[path[0]]
+            for part in path[1:]:
+                value = value[part]
+            if isinstance(value, list) and len(value) != m:
+                raise ScenarioError(
+                    f"{'.'.join(path)}: expected one number, or {m} (one per task axis "
+                    f"{checked['robot']['task_axes']}), got {len(value)}"
+                )
         for path in TASK_VECTORS:
             table = checked
             for part in path[:-1]:

@@ -32,7 +32,16 @@ from ..resources import PAPER_URDF
 from ..sim.options import METHODS, MODES
 from .controllers import CONTROLLERS, controller_kinds
 
-__all__ = ["AUTO_AXES", "REQUIRED", "SCHEMA", "TASK_VECTORS", "ZERO", "Key", "validate"]
+__all__ = [
+    "AUTO_AXES",
+    "PER_AXIS",
+    "REQUIRED",
+    "SCHEMA",
+    "TASK_VECTORS",
+    "ZERO",
+    "Key",
+    "validate",
+]
 
 
 @dataclass(frozen=True)
@@ -266,6 +275,14 @@ SCHEMA: dict[str, Any] = {
         "atol": Key(_number(0.0, strict_lo=True), 1e-10, "absolute tolerance"),
     },
 }
+
+PER_AXIS = (
+    ("desired", "omega"),
+    ("desired", "phase"),
+    ("environment", "rest", "omega"),
+    ("environment", "rest", "phase"),
+)
+"""Keys that take one number for every task axis or a list of one per axis."""
 
 TASK_VECTORS = (
     ("controller", "force_tracking", "normal"),

@@ -24,3 +24,21 @@ def run() -> SimulationResult:
 def scene(run) -> viewer.Scene:
     """``run`` drawn at FPS = 30 frames per second on the in-process recorder."""
     return viewer.build_scene(run, fps=FPS)
+
+
+ARM_HORIZON = 1.0
+"""Length of the Panda run the viewer tests draw [s]."""
+
+
+@pytest.fixture(scope="session")
+def panda_run() -> SimulationResult:
+    """sims/panda_plane.toml over ARM_HORIZON = 1 s (about 0.3 s to compute)."""
+    return simulate(
+        load_scenario("panda_plane").with_overrides({"simulation.horizon": ARM_HORIZON})
+    )
+
+
+@pytest.fixture(scope="session")
+def panda_scene(panda_run) -> viewer.Scene:
+    """``panda_run`` drawn at 20 frames per second on the in-process recorder."""
+    return viewer.build_scene(panda_run, fps=20.0)

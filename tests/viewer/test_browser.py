@@ -243,3 +243,84 @@ def test_format_1_result_plays(page, tmp_path):
             drawn = _mask(image, rgb).sum()
             assert drawn > MIN_PIXELS, f"{name} is not drawn at t = {t} s ({drawn} px)"
     assert page.errors == []
+
+
+# ------------------------------------------------------------ real arms
+def _world_matrix(page, path: list[str]) -> np.ndarray:
+    """The 4x4 world matrix (three.js, after the last render) of the node at ``path``."""
+    elements = page.evaluate(
+        "p => Array.from(viewer.scene_tree.find(p).object.matrixWorld.elements)", path
+    )
+    return np.array(elements).reshape(4, 4).T  # three.js stores column-major
+
+
+def _project(page, point: np.ndarray) -> np.ndarray:
+    """Pixel (x right, y down) of a point of the viewer's frame, by the camera's matrices."""
+    view = np.array(page.evaluate("Array.from(viewer.camera.matrixWorldInverse.elements)"))
+    projection = np.array(page.evaluate("Array.from(viewer.camera.projectionMatrix.elements)"))
+    clip = projection.reshape(4, 4).T @ view.reshape(4, 4).T @ np.r_[point, 1.0]
+    ndc = clip[:2] / clip[3]
+    return np.array([(ndc[0] + 1) / 2 * VIEWPORT["width"], (1 - ndc[1]) / 2 * VIEWPORT["height"]])
+
+
+def test_panda_player_draws_the_robot_and_moves_the_tool_as_kinematics_says(
+    page, panda_run, panda_scene, tmp_path
+):
+    """The Panda's player (its COLLADA meshes embedded, 15 MB): every mesh is
+    loaded; the robot is drawn (showing and hiding the arm changes many pixels,
+    among them the pixel where the hand's origin projects); the hand mesh sits
+    where forward kinematics puts it at two times 0.9 s apart, to float32
+    precision, and the two places are 4 cm or more apart."""
+    import pinocchio as pin
+
+    path = viewer.write_html(panda_run, tmp_path / "panda.html", fps=panda_scene.fps)
+    requests: list[str] = []
+    page.on("request", lambda request: requests.append(request.url))
+    page.goto(path.as_uri())
+    page.wait_for_function("window.meshcatPlayerReady === true", timeout=60_000)
+    assert page.errors == []
+    assert [u for u in requests if not u.startswith(("file://", "data:"))] == []
+    vertices = page.evaluate(
+        "(() => { let n = 0; viewer.scene_tree.find(['meshcat', 'arm']).object.traverse("
+        "o => { if (o.isMesh) n += o.geometry.attributes.position.count; }); return n; })()"
+    )
+    assert vertices > 100_000  # every link's mesh (404 772 vertices when written)
+
+    robot = RobotModel.from_spec(panda_run.robot)
+    model, geometry = (
+        robot.pin_model,
+        viewer._scene.visual_geometry(panda_run.robot, robot.pin_model),
+    )
+    data, gdata = model.createData(), geometry.createData()
+    hand_id = geometry.getGeometryId("panda_hand_0")
+    # three.js is y-up: meshcat turns its z-up world by -90 deg about x into three.js's.
+    y_up = np.array([[1.0, 0, 0, 0], [0, 0, 1, 0], [0, -1, 0, 0], [0, 0, 0, 1]])
+    root = y_up @ panda_scene.view.root_transform()
+    hand_path = ["meshcat", "arm", "visuals", "panda_hand_0"]
+    places = []
+    for t in (0.05, 0.95):
+        shown = _show_time(page, t)
+        page.evaluate(
+            "viewer.scene_tree.find(['meshcat', 'arm']).object.visible = false;"
+            " viewer.needs_render = true"
+        )
+        _settle(page)
+        hidden = _pixels(page.screenshot())
+        page.evaluate(
+            "viewer.scene_tree.find(['meshcat', 'arm']).object.visible = true;"
+            " viewer.needs_render = true"
+        )
+        _settle(page)
+        robot_pixels = np.any(np.abs(shown - hidden) > 0.05, axis=2)
+        assert robot_pixels.sum() > 20_000, f"the arm is not drawn at t = {t} s"
+        k = round(t * panda_scene.fps)
+        pin.forwardKinematics(model, data, panda_scene.q_frames[k])
+        pin.updateGeometryPlacements(model, data, geometry, gdata)
+        expected = root @ gdata.oMg[hand_id].homogeneous  # the hand in three.js's world
+        drawn = _world_matrix(page, hand_path)
+        np.testing.assert_allclose(drawn, expected, rtol=0, atol=2e-6)  # float32 on ~1 m
+        x, y = np.round(_project(page, drawn[:3, 3])).astype(int)
+        window = robot_pixels[max(y - 3, 0) : y + 4, max(x - 3, 0) : x + 4]
+        assert window.any(), f"nothing of the robot drawn where the hand is at t = {t} s"
+        places.append(drawn[:3, 3])
+    assert np.linalg.norm(places[1] - places[0]) > 0.04
