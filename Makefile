@@ -8,7 +8,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 PYTEST_ARGS ?=
 
-.PHONY: all install test lint format paper lab bench bench-sweep clean
+.PHONY: all install test lint format paper lab bench bench-arms bench-sweep clean
 
 all: test
 
@@ -42,6 +42,10 @@ lab: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_paper.py
+	$(BIN)/python benchmarks/bench_arms.py
+
+bench-arms: $(STAMP)
+	$(BIN)/python benchmarks/bench_arms.py
 
 bench-sweep: $(STAMP)
 	$(BIN)/python benchmarks/bench_sweep.py
