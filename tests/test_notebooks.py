@@ -29,6 +29,7 @@ EXPECTED = (
     "02_paper_reproduction.ipynb",
     "03_gains_and_environment.ipynb",
     "04_robustness.ipynb",
+    "05_redundant_arms.ipynb",
 )
 KERNEL_NAME = "python3"
 CELL_TIMEOUT = 120  # [s] per cell
