@@ -85,7 +85,8 @@ def _task_acceleration(model, q, dq, tau, f):
 def test_closed_loop_is_the_commanded_acceleration(rng, arm, kind):
     model = ROBOTS[arm]()
     for _ in range(3):
-        stiff = PostureTask.create(  # a large and varying tau_0: stiff, random rest, no compensation
+        # a large and varying tau_0: stiff, a random rest posture, no compensation
+        stiff = PostureTask.create(
             model, rest=_rest(model) + rng.uniform(-0.3, 0.3, model.nq), stiffness=300.0,
             damping=50.0, compensate=False,
         )  # fmt: skip
@@ -111,8 +112,10 @@ def test_the_null_space_moves_the_elbow_not_the_tool(rng, arm):
     model = ROBOTS[arm]()
     for _ in range(3):
         a = _controller("classical", model)
-        b = _controller("classical", model, posture=PostureTask.create(
-            model, rest=_rest(model) + rng.uniform(-0.5, 0.5, model.nq), stiffness=50.0))  # fmt: skip
+        rest = _rest(model) + rng.uniform(-0.5, 0.5, model.nq)
+        b = _controller(
+            "classical", model, posture=PostureTask.create(model, rest=rest, stiffness=50.0)
+        )
         q, dq, f, ref, state = _inputs(rng, model, a)
         ddr_a, ddq_a = _task_acceleration(model, q, dq, a.compute(0, q, dq, f, ref, state).tau, f)
         ddr_b, ddq_b = _task_acceleration(model, q, dq, b.compute(0, q, dq, f, ref, state).tau, f)
@@ -151,7 +154,7 @@ def test_batch_and_states_equal_single_calls(rng, arm):
     q, dq, f = (np.array([s[i] for s in samples]) for i in range(3))
     ref = TrajectoryPoint(*(np.array([s[3][k] for s in samples]) for k in range(3)))
     states = np.array([s[4] for s in samples])
-    tau, law = controller.compute_batch(q, dq, f, ref, states)
+    tau, _ = controller.compute_batch(q, dq, f, ref, states)
     for k, sample in enumerate(samples):
         out = controller.compute(0.0, *sample)
         np.testing.assert_allclose(tau[k], out.tau, rtol=1e-12, atol=1e-12)

@@ -18,12 +18,13 @@ SingularityDamping, and its use by every controller).
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pinocchio as pin
 import pytest
 from arm_cases import UR5_HOME, mass_matrix, panda, random_state, ur5
 
-from impedance.control.adaptive.controller import AdaptiveImpedanceController
 from impedance.control.baselines.classical import ClassicalImpedanceController
 from impedance.control.operational import SingularityDamping, torque_bound
 from impedance.control.orientation import OrientationImpedance
@@ -38,14 +39,16 @@ PASS_BOUND = 100.0
 
 def test_schedule():
     d = DAMPING
-    assert d.enabled and not SingularityDamping().enabled
-    assert d.at(0.05) == 0.0 and d.at(1.0) == 0.0 and d.at(0.0500001) == 0.0
+    assert d.enabled
+    assert not SingularityDamping().enabled
+    for sigma in (0.05, 0.0500001, 1.0):
+        assert d.at(sigma) == 0.0
     assert d.at(0.0) == pytest.approx(0.1)
     assert d.at(0.025) == pytest.approx(0.1 * (1.0 - 0.5**2))  # λ²_max (1 - (σ/ε)²)
     assert d.at(0.05 * (1 - 1e-9)) == pytest.approx(0.0, abs=1e-9)  # continuous at ε
     sigmas = np.linspace(0.0, 0.05, 50)
     values = [d.at(s) for s in sigmas]
-    assert all(a >= b for a, b in zip(values, values[1:], strict=False))  # monotone
+    assert all(a >= b for a, b in itertools.pairwise(values))  # monotone
     assert SingularityDamping().at(0.0) == 0.0
     assert d.as_dict() == {"threshold": 0.05, "max_damping": 0.1}
 

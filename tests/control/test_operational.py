@@ -78,7 +78,8 @@ def test_terms_against_their_definitions_by_finite_differences(arm, rng):
         p = (Minv @ J.T @ Lambda).T @ G
         _close(ops.p, p, 1e3 * FD_RTOL, "p")
         # The terms are not trivial (each would pass a check against zero otherwise).
-        assert np.abs(ops.mu).max() > 1e-3 and np.abs(ops.p).max() > 1e-2
+        assert np.abs(ops.mu).max() > 1e-3
+        assert np.abs(ops.p).max() > 1e-2
 
 
 def test_the_terms_are_the_dynamics_seen_from_the_task(arm, rng):
@@ -193,6 +194,6 @@ def test_rank_deficient_task_blows_up_undamped_and_not_damped():
     except SingularConfigurationError:
         undamped = np.inf
     assert undamped > 1e6 * bound, (undamped, bound, np.linalg.norm(damped))
+    t = arm.terms(q, dq)
     with pytest.raises(SingularConfigurationError):  # the explicit terms refuse
-        t = arm.terms(q, dq)
         operational_terms(t.M, t.C, t.G, t.J, t.dJ, dq)

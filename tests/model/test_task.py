@@ -58,7 +58,9 @@ def test_pose_kinematics_against_finite_differences(robot, rng):
     for _ in range(4):
         q, dq = random_state(rng, arm)
         r, dr, J, drift, R = arm.kinematics(q, dq)
-        assert J.shape == (6, arm.nq) and drift.shape == (6,) and r.shape == dr.shape == (3,)
+        assert J.shape == (6, arm.nq)
+        assert drift.shape == (6,)
+        assert r.shape == dr.shape == (3,)
         np.testing.assert_allclose(J, fd_jacobian(arm, q), rtol=0, atol=1e-8)
         np.testing.assert_allclose(drift, fd_drift(arm, q, dq), rtol=0, atol=1e-7)
         np.testing.assert_allclose(dr, J[:3] @ dq, rtol=0, atol=1e-15)

@@ -55,9 +55,11 @@ def test_the_scenario_builds_its_robot_and_task(name):
     scenario = load_scenario(name)
     problem = scenario.build()
     plant, controller = problem.plant, problem.controller
-    assert plant.task.is_pose and plant.task_dim == 3 and plant.task_rows == 6
+    assert plant.task.is_pose
+    assert (plant.task_dim, plant.task_rows) == (3, 6)
     assert plant.spec.source == "example_robot_data"
-    assert controller.damping.enabled and controller.orientation is not None
+    assert controller.damping.enabled
+    assert controller.orientation is not None
     # the tool's z axis into the plane: R_d's third column is -n
     n = np.array([0.0, -np.sin(np.radians(15.0)), np.cos(np.radians(15.0))])
     np.testing.assert_allclose(controller.orientation.target[:, 2], -n, atol=1e-12)
@@ -118,7 +120,8 @@ def test_nothing_is_written_for_a_scenario_that_fails_to_load(tmp_path, capsys):
     out = tmp_path / "out"
     assert main(["run", str(bad), "--out", str(out)]) == 2
     err = capsys.readouterr().err
-    assert "did you mean 'panda'" in err and err.count("\n") == 1
+    assert "did you mean 'panda'" in err
+    assert err.count("\n") == 1
     assert not out.exists()
     assert main(["compare", str(bad), "--out", str(out)]) == 2
     assert not out.exists()

@@ -39,7 +39,8 @@ def _error_after(result, t0):
 
 
 def test_panda_tracks_the_circle_after_the_first_lap(panda):
-    assert panda.complete and panda.t[-1] == pytest.approx(12.0)
+    assert panda.complete
+    assert panda.t[-1] == pytest.approx(12.0)
     assert _error_after(panda, FIRST_LAP) < 1.0e-3
     assert _error_after(panda, 8.0) < 0.5e-3
     # the first lap is where the adaptation works: the error there is larger
@@ -48,7 +49,8 @@ def test_panda_tracks_the_circle_after_the_first_lap(panda):
     force = panda.f[panda.t >= FIRST_LAP] @ np.array(
         [0.0, -np.sin(np.radians(15)), np.cos(np.radians(15))]
     )
-    assert force.min() > 12.0 and force.max() < 18.0
+    assert force.min() > 12.0
+    assert force.max() < 18.0
 
 
 def test_panda_joints_within_their_limits_at_every_sample(panda):
@@ -60,13 +62,16 @@ def test_panda_joints_within_their_limits_at_every_sample(panda):
 def test_panda_records_the_torque_maps_diagnostics(panda):
     d = panda.diagnostics
     assert {"cond_J", "damping", "e_R"} <= set(d)
-    assert d.spec("e_R").unit == "rad" and d["e_R"].shape == (len(panda.t), 3)
+    assert d.spec("e_R").unit == "rad"
+    assert d["e_R"].shape == (len(panda.t), 3)
     assert np.all(d["damping"] == 0.0)  # the path keeps far from singularities
-    assert 5.0 < d["cond_J"].min() and d["cond_J"].max() < 15.0
+    assert d["cond_J"].min() > 5.0
+    assert d["cond_J"].max() < 15.0
     # the orientation holds within 2 deg once the first second is over (1.5 measured)
     assert np.degrees(np.linalg.norm(d["e_R"][panda.t >= 1.0], axis=1)).max() < 2.0
     assert set(panda.controller_parameters) >= {"Q_a", "A_m"}
-    assert panda.robot.task == "pose" and panda.robot.name == "panda"
+    assert panda.robot.task == "pose"
+    assert panda.robot.name == "panda"
 
 
 def test_adaptation_is_what_removes_the_payloads_error(panda):
@@ -133,7 +138,8 @@ def test_a_run_that_leaves_a_joint_limit_fails_naming_the_joint():
     ) as info:
         run(narrow, check_path=False)
     partial = info.value.result
-    assert not partial.complete and 0.0 < partial.t[-1] < 2.0
+    assert not partial.complete
+    assert 0.0 < partial.t[-1] < 2.0
     assert np.all(np.abs(partial.q[:, 0] - q0[0]) <= 0.05)
     assert "stiffen the posture task" in partial.message
 

@@ -43,8 +43,9 @@ def test_every_visual_mesh_is_drawn_from_its_collada_file(panda_scene):
     total = 0
     for name, path in panda_scene.arm_nodes.items():
         obj = panda_scene.window.decoded(path)["object"]["object"]["object"]
-        assert obj["type"] == "_meshfile_object" and obj["format"] == "dae", name
-        assert "<COLLADA" in obj["data"] and "collada.org" not in obj["data"], name
+        assert (obj["type"], obj["format"]) == ("_meshfile_object", "dae"), name
+        assert "<COLLADA" in obj["data"], name
+        assert "collada.org" not in obj["data"], name
         total += len(obj["data"])
     assert total > 5e6  # the Panda's visual meshes are 10.6 MB of COLLADA text
 
@@ -82,7 +83,8 @@ def test_the_surface_is_a_still_translucent_slab(panda_run, panda_scene):
     assert geometry["type"] == "BoxGeometry"
     assert geometry["depth"] == pytest.approx(SLAB_THICKNESS)
     assert geometry["width"] == geometry["height"] >= 0.15  # about the 0.1 m circle
-    assert material["transparent"] and material["opacity"] < 0.5
+    assert material["transparent"]
+    assert material["opacity"] < 0.5
     tracks = _tracks(panda_scene, panda_scene.nodes["wall"])
     centre = panda_run.r_e.mean(axis=0)
     for k in (0, panda_scene.n_frames - 1):
