@@ -37,7 +37,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import plain_arms
-from bench_paper import median_walls
+from bench_paper import PLAIN_METHODS, as_accurate, median_walls
 
 from impedance import RobotModel, simulate
 from impedance.control.adaptive.controller import AdaptiveImpedanceController
@@ -53,7 +53,8 @@ TOLERANCE_LADDER = (
     (3e-8, 1e-11),
     (1e-8, 3e-12),
 )
-PLAIN_METHODS = ("RK45", "LSODA")
+"""Tolerances tried for the plain loop, loosest first (one step looser than the
+paper benchmark's: the Panda's loop is smoother at its scale)."""
 
 
 def step_latency_us(controller, problem, result, calls: int) -> float:
@@ -124,14 +125,14 @@ def main(argv: list[str] | None = None) -> int:
     tight = {"simulation.method": "DOP853", "simulation.rtol": 1e-11, "simulation.atol": 1e-13}
     reference = simulate(panda.with_overrides(tight))
     error = float(np.max(np.abs(panda_run.r - reference.r)))
-    plain = {}  # method -> (rtol, atol, tool error)
-    for method in PLAIN_METHODS:
-        for rtol, atol in TOLERANCE_LADDER:
-            run = plain_arms.run(horizon=horizon, dt=dt, rtol=rtol, atol=atol, method=method)
-            plain_error = float(np.max(np.abs(run.r - reference.r)))
-            if plain_error <= error * 1.01:  # as accurate, up to rounding
-                break
-        plain[method] = (rtol, atol, plain_error)
+    plain = as_accurate(  # method -> (rtol, atol, tool error)
+        lambda rtol, atol, method: plain_arms.run(
+            horizon=horizon, dt=dt, rtol=rtol, atol=atol, method=method
+        ),
+        reference.r,
+        error,
+        TOLERANCE_LADDER,
+    )
 
     def plain_run(method: str):
         rtol, atol, _ = plain[method]

@@ -71,6 +71,20 @@ def step_latency_us(calls: int) -> float:
     return statistics.median(samples) / 1e3
 
 
+def as_accurate(run, reference_r, error, ladder=TOLERANCE_LADDER, methods=PLAIN_METHODS):
+    """For each method, the loosest ``(rtol, atol)`` of ``ladder`` at which
+    ``run(rtol, atol, method)`` is as accurate as ``error`` [m] (its ``r`` against
+    ``reference_r``, up to rounding): ``{method: (rtol, atol, its error)}``."""
+    found = {}
+    for method in methods:
+        for rtol, atol in ladder:
+            plain_error = float(np.max(np.abs(run(rtol, atol, method).r - reference_r)))
+            if plain_error <= error * 1.01:  # as accurate, up to rounding
+                break
+        found[method] = (rtol, atol, plain_error)
+    return found
+
+
 def median_walls(functions, repeats: int) -> list[tuple[float, object]]:
     """Median wall time [s] and last output of each function, the calls
     interleaved so that drifting machine load affects all of them alike."""
@@ -97,14 +111,13 @@ def main(argv: list[str] | None = None) -> int:
 
     latency = step_latency_us(args.calls)
     error = float(np.max(np.abs(simulate(scenario).r - reference.r)))
-    plain = {}  # method -> (rtol, atol, tip error)
-    for method in PLAIN_METHODS:
-        for rtol, atol in TOLERANCE_LADDER:
-            run = plain_numpy.run(horizon=horizon, dt=dt, rtol=rtol, atol=atol, method=method)
-            plain_error = float(np.max(np.abs(run.r - reference.r)))
-            if plain_error <= error * 1.01:  # as accurate, up to rounding
-                break
-        plain[method] = (rtol, atol, plain_error)
+    plain = as_accurate(  # method -> (rtol, atol, tip error)
+        lambda rtol, atol, method: plain_numpy.run(
+            horizon=horizon, dt=dt, rtol=rtol, atol=atol, method=method
+        ),
+        reference.r,
+        error,
+    )
 
     def plain_run(method: str):
         rtol, atol, _ = plain[method]
