@@ -111,7 +111,7 @@ class RobotModel:
         self,
         pin_model: pin.Model,
         frame: str,
-        task_axes: Sequence[str] | None = ("x", "y"),
+        task_axes: Sequence[str] | None = None,
         gravity: Sequence[float] | np.ndarray | None = None,
         *,
         max_condition: float = 1e6,
@@ -145,8 +145,6 @@ class RobotModel:
                 f"frame {frame!r} is not in model {name or model.name!r}{_nearest(frame, frames)}; "
                 f"its frames are: {', '.join(frames)}"
             )
-        if task == "pose" and task_axes == ("x", "y"):
-            task_axes = None  # the positional default of a position task: a pose takes x, y, z
         self._task = TaskSpace.create(task, task_axes, model.nv, robot=name or model.name)
         self._axes = self._task.axes
         if gravity is not None:
@@ -196,7 +194,7 @@ class RobotModel:
         cls,
         path: str | Path,
         frame: str,
-        task_axes: Sequence[str] = ("x", "y"),
+        task_axes: Sequence[str] | None = None,
         gravity: Sequence[float] | None = None,
         *,
         locked_joints: Sequence[str] = (),
