@@ -1,6 +1,8 @@
 """Controllers: the shared interface and torque map of Section 4, the paper's
 adaptive scheme (:mod:`~impedance.control.adaptive`) and the fixed-impedance
-baselines (:mod:`~impedance.control.baselines`).
+baselines (:mod:`~impedance.control.baselines`); for redundant and spatial
+arms the operational-space torque map (:mod:`~impedance.control.operational`),
+the posture task and the orientation impedance.
 
 Independent of the environment layer: a controller measures the contact force
 and knows none of the contact's parameters.
@@ -18,7 +20,16 @@ from .adaptive import (
 )
 from .baselines import ClassicalImpedanceController, ForceTrackingImpedanceController
 from .controller import TaskSpaceController
+from .operational import (
+    OperationalTerms,
+    SingularityDamping,
+    operational_terms,
+    operational_torque,
+    torque_bound,
+)
+from .orientation import OrientationImpedance
 from .output import ControlOutput, Kinematics, LawOutput
+from .posture import PostureTask
 from .torque_map import joint_torque
 
 __all__ = [
@@ -32,9 +43,16 @@ __all__ = [
     "Kinematics",
     "LawOutput",
     "LyapunovDesign",
+    "OperationalTerms",
+    "OrientationImpedance",
+    "PostureTask",
+    "SingularityDamping",
     "TaskSpaceController",
     "adaptive_law",
     "design_from_Q",
     "joint_torque",
+    "operational_terms",
+    "operational_torque",
     "recover_Q",
+    "torque_bound",
 ]
