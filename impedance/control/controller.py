@@ -245,7 +245,8 @@ class TaskSpaceController(ABC):
         damping = self._damping.at(singular_values(J)[-1]) if self._damping.enabled else 0.0
         if self._pose:
             u_omega, _ = self._orientation.acceleration(R, J[3:] @ dq)  # type: ignore[union-attr]
-            u_omega = np.broadcast_to(u_omega, (*u0.shape[:-1], 3))
+            if u0.ndim > 1:  # k accelerations at one state: the same angular rows for each
+                u_omega = np.broadcast_to(u_omega, (*u0.shape[:-1], 3))
             u0 = np.concatenate((u0, u_omega), axis=-1)
         model = self._model
         if self._square and damping == 0.0:
