@@ -336,8 +336,8 @@ API: dict[str, Case] = {
         ModelLoadError,
         "nq != nv",
     ),
-    "task axes None": Case(
-        lambda f: RobotModel.from_urdf(PAPER_URDF, "tip", None), InvalidInputError, "task_axes"
+    "task axes a number": Case(
+        lambda f: RobotModel.from_urdf(PAPER_URDF, "tip", 5), InvalidInputError, "task_axes"
     ),
     "task axes repeated": Case(
         lambda f: RobotModel.from_urdf(PAPER_URDF, "tip", ["x", "x"]),

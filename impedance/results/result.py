@@ -405,7 +405,10 @@ class SimulationResult:
         k = self.controller_state.shape[1]
         signals = [
             *((name, spec, 0) for name, spec in FIELDS.items()),
-            *((name, spec, 0) for name, spec in self.diagnostics.specs.items()),
+            *(
+                (name, spec, self.diagnostics[name].shape[-1] if spec.kind == "vector" else 0)
+                for name, spec in self.diagnostics.specs.items()
+            ),
             ("state", CONTROLLER_STATE, k),
         ]
         if self.contact_state is not None:

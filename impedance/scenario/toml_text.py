@@ -29,7 +29,8 @@ COMMENT_COLUMN = 32
 def scenario_toml(scenario: Scenario) -> str:
     """``scenario`` as TOML text (see the module docstring); ends with a newline."""
     data: dict[str, Any] = json.loads(json.dumps(scenario.data))  # a copy to edit
-    if not (urdf_dir() / data["robot"]["urdf"]).is_file():  # a bundled name stays a name
+    robot = data["robot"]
+    if robot["urdf"] and not (urdf_dir() / robot["urdf"]).is_file():  # a bundled name stays one
         data["robot"]["urdf"] = str(scenario.urdf_path().resolve())
     kind = data["controller"]["kind"]
     used = set(CONTROLLERS[kind].tables) if kind in CONTROLLERS else set()

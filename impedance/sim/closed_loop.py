@@ -5,7 +5,10 @@ The simulated state is ``y = [q, dq, x_c]``: the plant's joint positions
 (for the adaptive law, :class:`~impedance.control.adaptive.state.AdaptiveState`).
 The plant is eq. (1) with the contact force and the unmeasured disturbance::
 
-    M(q) ddq + C dq + G = tau + J^T (f + f_tilde),   f = contact(t, r, dr)
+    M(q) ddq + C dq + G = tau + J_t^T (f + f_tilde),   f = contact(t, r, dr)
+
+(``J_t``: the task Jacobian's translation rows; a pose task's angular rows
+carry no contact force: the environment pushes on the tool's point.)
 
 evaluated by Pinocchio's ABA on the plant's own :class:`RobotModel` (the
 controller may hold a different one). The controller sees ``(q, dq)``, the
@@ -25,10 +28,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..control.output import Kinematics
 from ..errors import ImpedanceError, InvalidInputError
 from ..model.terms import singular_values
-from ..model.trajectory import TrajectoryPoint
 from .problem import Problem
 
 __all__ = ["FD_STEP", "ClosedLoop"]
@@ -60,6 +61,8 @@ class ClosedLoop:
         """The first non-finite contact force met, when and why (for the failure message)."""
         self.shared_kinematics = problem.plant.same_robot(problem.controller.model)
         """Plant and controller models are identical: one kinematics pass serves both."""
+        self._force_rows = slice(0, problem.plant.task_dim) if problem.plant.task.is_pose else None
+        """The rows of J the contact force acts on (all of them but for a pose task)."""
         # The right-hand side's callees, bound once (it runs thousands of times a run).
         self._kinematics = problem.controller.model.kinematics
         self._contact_force = problem.contact.force
@@ -76,14 +79,19 @@ class ClosedLoop:
         self, t: float, q: np.ndarray, dq: np.ndarray, tau: np.ndarray, J, f
     ) -> np.ndarray:
         """Eq. (1) with ``f + f_tilde`` on the tip (ABA)."""
-        return self.p.plant.aba(q, dq, tau + J.T @ (f + self.p.disturbance.force(t)))
+        J_t = self._translation(J)
+        return self.p.plant.aba(q, dq, tau + J_t.T @ (f + self.p.disturbance.force(t)))
 
     def contact(
         self, t: float, q: np.ndarray, dq: np.ndarray, touching: bool | None = None
     ) -> tuple[np.ndarray, np.ndarray]:
         """Plant tip Jacobian and contact force ``f(t, r, dr)``, e.g. eq. (5)."""
         r, J = self.p.plant.position_and_jacobian(q)
-        return J, self._contact_force(t, r, J @ dq, touching)
+        return J, self._contact_force(t, r, self._translation(J) @ dq, touching)
+
+    def _translation(self, J: np.ndarray) -> np.ndarray:
+        """The rows of ``J`` the contact acts on (a pose task's translation rows)."""
+        return J if self._force_rows is None else J[self._force_rows]
 
     def gap(self, t: float, y: np.ndarray) -> float:
         """The contact's signed gap [m] at the state ``y`` (negative: the surface pushes)."""
@@ -91,7 +99,7 @@ class ClosedLoop:
         q, dq = y[:n], y[n : 2 * n]
         r, J = self.p.plant.position_and_jacobian(q)
         try:
-            return float(self.p.contact.gap(t, r, J @ dq))
+            return float(self.p.contact.gap(t, r, self._translation(J) @ dq))
         except ImpedanceError as exc:
             self._contact_failed(t, exc, y)
             return float("nan")
@@ -164,8 +172,9 @@ class ClosedLoop:
         Each plant column (``q``, ``dq``) costs one right-hand side. The
         controller-state columns share everything that does not depend on
         ``x_c`` (kinematics, contact force, reference) and evaluate the
-        controller for all of them in one batched call; the laws here are
-        affine in ``x_c``, so those columns are exact up to rounding.
+        controller for all of them in one batched call
+        (:meth:`TaskSpaceController.compute_states`); the laws here are affine
+        in ``x_c``, so those columns are exact up to rounding.
         """
         n, p = self.n, self.p
         f0 = self.rhs(t, y, touching)
@@ -185,17 +194,9 @@ class ClosedLoop:
         if kinematics is None:
             kinematics = p.controller.model.kinematics(q, dq)
 
-        def rows(a: np.ndarray) -> np.ndarray:
-            return np.broadcast_to(a, (k, *np.shape(a)))
-
         try:  # errors at trial points: as in rhs (recorded there), NaN for the solver
-            tau, law = p.controller.compute_batch(
-                rows(q),
-                rows(dq),
-                rows(f),
-                TrajectoryPoint(*(rows(a) for a in self._reference(t))),
-                xc + np.diag(steps),
-                Kinematics(*(rows(a) for a in kinematics)),
+            tau, law = p.controller.compute_states(
+                q, dq, f, self._reference(t), xc + np.diag(steps), kinematics
             )
         except ImpedanceError:
             return np.full((size, size), np.nan)

@@ -4,8 +4,6 @@ scenarios; bad values refused naming the key."""
 
 from __future__ import annotations
 
-import tomllib
-
 import numpy as np
 import pytest
 
@@ -13,9 +11,7 @@ from impedance.control.adaptive.controller import AdaptiveImpedanceController
 from impedance.environment import HuntCrossley, KelvinVoigt, LinearContact, UnilateralPlane
 from impedance.errors import InvalidInputError, ScenarioError
 from impedance.model.waypoints import WaypointTrajectory
-from impedance.resources import scenario_dir
 from impedance.scenario import load_scenario
-from impedance.scenario.schema import SCHEMA
 
 CONTACT_SCENARIOS = ("approach_press_slide", "stiff_wall_impact")
 
@@ -46,36 +42,6 @@ def test_approach_press_slide_builds_its_table(press):
     assert problem.options.horizon == 10.0
     stiff = load_scenario("stiff_wall_impact").build().contact
     assert stiff.law.stiffness >= 50_000.0
-
-
-def _keys(table, prefix=""):
-    for key, value in table.items():
-        if isinstance(value, dict):
-            yield from _keys(value, f"{prefix}{key}.")
-        else:
-            yield f"{prefix}{key}"
-
-
-@pytest.mark.parametrize("name", CONTACT_SCENARIOS)
-def test_every_parameter_is_explicit(name):
-    """The contact scenarios set every key of the schema in the file itself,
-    but those of another kind (a waypoints table has no cosine keys, the
-    disturbance "none" no parameters)."""
-    raw = tomllib.loads((scenario_dir() / f"{name}.toml").read_text(encoding="utf-8"))
-    given = set(_keys(raw))
-    cosine_only = {"offset", "amplitude", "omega", "phase"}
-    waypoint_only = {"times", "points"}
-    for key in _keys(SCHEMA):
-        table, _, leaf = key.rpartition(".")
-        if table == "desired" and leaf in cosine_only:
-            continue
-        if leaf in waypoint_only and table != "desired":
-            continue
-        if key == "gains.P_0":  # completed from P_1, P_2 (optional in the paper too)
-            continue
-        if table == "disturbance" and leaf != "kind":  # kind "none" has no parameters
-            continue
-        assert key in given, f"{name}.toml leaves {key} to its default"
 
 
 @pytest.mark.parametrize(

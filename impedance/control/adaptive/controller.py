@@ -36,15 +36,19 @@ class AdaptiveImpedanceController(TaskSpaceController):
     Parameters
     ----------
     model:
-        The controller's model of the robot (it may differ from the plant's).
-        Needs a square task Jacobian (as many task axes as joints).
+        The controller's model of the robot (it may differ from the plant's);
+        any task with m <= n rows.
     gains:
         :class:`~impedance.control.adaptive.gains.AdaptiveGains` of the model's
-        task dimension.
+        task dimension (its translation axes: the law adapts on the translation
+        rows only; a pose's angular rows have a fixed impedance).
     out_of_contact:
         What the adaptation does while the measured force says "no contact"
         (:class:`~impedance.control.adaptive.free_space.OutOfContact`); ``None``:
         the paper's law, which adapts everywhere.
+    posture, orientation, damping:
+        The torque map's options, as in
+        :class:`~impedance.control.controller.TaskSpaceController`.
     """
 
     name = "adaptive"
@@ -63,9 +67,13 @@ class AdaptiveImpedanceController(TaskSpaceController):
     }
 
     def __init__(
-        self, model: RobotModel, gains: AdaptiveGains, out_of_contact: OutOfContact | None = None
+        self,
+        model: RobotModel,
+        gains: AdaptiveGains,
+        out_of_contact: OutOfContact | None = None,
+        **options: Any,
     ) -> None:
-        super().__init__(model)
+        super().__init__(model, **options)
         if out_of_contact is not None and not isinstance(out_of_contact, OutOfContact):
             raise InvalidInputError(
                 f"out_of_contact must be OutOfContact or None, got {type(out_of_contact).__name__}"
