@@ -13,6 +13,7 @@ __all__ = [
     "ImpedanceError",
     "InvalidInputError",
     "ModelLoadError",
+    "OptionalDependencyError",
     "OutputError",
     "OutputExistsError",
     "ScenarioError",
@@ -34,6 +35,11 @@ class InvalidInputError(ImpedanceError, ValueError):
 class ModelLoadError(ImpedanceError):
     """A robot description could not be loaded or is not supported (missing or
     malformed URDF, no joints, joints with nq != nv)."""
+
+
+class OptionalDependencyError(ImpedanceError, ImportError):
+    """A feature needs an optional extra that is not installed; the message
+    names the ``pip install 'impedance[...]'`` that brings it."""
 
 
 class UnknownFrameError(ModelLoadError, KeyError):

@@ -49,8 +49,8 @@ class Passive(TaskSpaceController):
         zero = np.zeros_like(np.asarray(r, dtype=float))
         return PassiveOutput(zero, reference.p - r, reference.v - dr, zero[..., :0])
 
-    def compute(self, t, q, dq, f, reference, state, kinematics=None):
-        out = super().compute(t, q, dq, f, reference, state, kinematics)
+    def _compute(self, t, q, dq, f, reference, state, kinematics=None):
+        out = super()._compute(t, q, dq, f, reference, state, kinematics)
         return out._replace(tau=np.zeros_like(out.tau))
 
     def compute_batch(self, q, dq, f, reference, states, kinematics=None):

@@ -2,7 +2,9 @@
 adaptive scheme (:mod:`~impedance.control.adaptive`) and the fixed-impedance
 baselines (:mod:`~impedance.control.baselines`); for redundant and spatial
 arms the operational-space torque map (:mod:`~impedance.control.operational`),
-the posture task and the orientation impedance.
+the posture task and the orientation impedance; the discrete-time API
+(:meth:`TaskSpaceController.step`, :class:`ControlLoop`, torque limits, a
+wrist sensor's convention: :mod:`~impedance.control.step`).
 
 Independent of the environment layer: a controller measures the contact force
 and knows none of the contact's parameters.
@@ -19,7 +21,9 @@ from .adaptive import (
     recover_Q,
 )
 from .baselines import ClassicalImpedanceController, ForceTrackingImpedanceController
-from .controller import TaskSpaceController
+from .controller import DEFAULT_MAX_CONDITION, TaskSpaceController
+from .force_sensor import ForceSensor
+from .loop import ControlLoop
 from .operational import (
     OperationalTerms,
     SingularityDamping,
@@ -30,24 +34,32 @@ from .operational import (
 from .orientation import OrientationImpedance
 from .output import ControlOutput, Kinematics, LawOutput
 from .posture import PostureTask
+from .step import Command, Measurement, StepState, TorqueLimits
 from .torque_map import joint_torque
 
 __all__ = [
+    "DEFAULT_MAX_CONDITION",
     "AdaptiveGains",
     "AdaptiveImpedanceController",
     "AdaptiveLawOutput",
     "AdaptiveState",
     "ClassicalImpedanceController",
+    "Command",
+    "ControlLoop",
     "ControlOutput",
+    "ForceSensor",
     "ForceTrackingImpedanceController",
     "Kinematics",
     "LawOutput",
     "LyapunovDesign",
+    "Measurement",
     "OperationalTerms",
     "OrientationImpedance",
     "PostureTask",
     "SingularityDamping",
+    "StepState",
     "TaskSpaceController",
+    "TorqueLimits",
     "adaptive_law",
     "design_from_Q",
     "joint_torque",

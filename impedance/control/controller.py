@@ -40,6 +40,20 @@ A controller holds no mutable state: its evolving state is a flat vector that
 the simulator integrates with the plant, and :meth:`compute` is a pure function
 of its inputs (the robot model's Pinocchio ``Data`` is scratch space, never
 read before it is written).
+
+Two interfaces share the law (module :mod:`impedance.control.step`):
+
+* continuous time, :meth:`TaskSpaceController.compute`: the torque and the
+  state derivative ``dstate`` at one instant, for an ODE integrator (the
+  continuous simulation integrates ``dstate`` with the plant);
+* discrete time, :meth:`TaskSpaceController.reset` and
+  :meth:`TaskSpaceController.step`: the torque to hold over one control
+  period and the next state (forward Euler), with the optional torque limits;
+  what a real 1 kHz loop calls, and what the sampled simulation calls.
+
+The public methods check their inputs (shapes, finiteness, a singular
+Jacobian) and raise package errors naming the argument; the simulator calls
+the unchecked ``_compute`` and ``_step`` on its hot path.
 """
 
 from __future__ import annotations
@@ -50,19 +64,40 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from ..errors import InvalidInputError
+from .._validate import as_number
+from ..errors import InvalidInputError, SingularConfigurationError
 from ..model.orientation import orientation_error_batch
 from ..model.robot import RobotModel
 from ..model.terms import condition, singular_values
 from ..model.trajectory import TrajectoryPoint
 from ..signals import SignalSpec
+from .force_sensor import ForceSensor
 from .operational import SingularityDamping, operational_torque
 from .orientation import OrientationImpedance
 from .output import ControlOutput, Kinematics, LawOutput
 from .posture import PostureTask
+from .step import (
+    Command,
+    StepState,
+    TorqueLimits,
+    as_measurement,
+    as_reference,
+    as_step_state,
+    checked_vector,
+)
 from .torque_map import joint_torque, joint_torque_batch
 
-__all__ = ["TASK_DIAGNOSTICS", "TaskSpaceController"]
+__all__ = ["DEFAULT_MAX_CONDITION", "TASK_DIAGNOSTICS", "TaskSpaceController"]
+
+DEFAULT_MAX_CONDITION = 1e3
+"""The largest condition number of ``J`` that :meth:`TaskSpaceController.compute`
+and :meth:`~TaskSpaceController.step` accept without damping (above it they
+raise :class:`~impedance.errors.SingularConfigurationError`). On the paper's
+arm cond(J) = 1e3 is 0.3 degrees from the stretched elbow (q2 = 5e-3 rad), where the
+law's torque for a 1 m/s^2 task acceleration is already some 10^3 times its
+value at the paper's postures (cond(J) <= 2.8 along its run; the Panda's and
+the UR5's scenarios stay below 10). Damping on (``SingularityDamping``)
+replaces the check: the damped inverse bounds the torque instead."""
 
 TASK_DIAGNOSTICS: dict[str, SignalSpec] = {
     "cond_J": SignalSpec("", "condition number of J", "scalar"),
@@ -85,7 +120,13 @@ class TaskSpaceController(ABC):
     ``orientation`` (an :class:`OrientationImpedance`) is required by a pose
     task and refused by a position task; ``damping`` (a
     :class:`SingularityDamping`, default off) damps the inverse near
-    singularities.
+    singularities. The discrete-time API's options: ``limits`` (a
+    :class:`~impedance.control.step.TorqueLimits`, default none) saturates and
+    rate-limits the torque in :meth:`step`; ``force_sensor`` (a
+    :class:`~impedance.control.force_sensor.ForceSensor`) makes :meth:`step`
+    take a wrist sensor's reading as its force; ``max_condition`` (default
+    :data:`DEFAULT_MAX_CONDITION`) is the largest cond(J) that :meth:`compute`
+    and :meth:`step` accept without damping.
     """
 
     name: ClassVar[str] = "task-space"
@@ -102,6 +143,9 @@ class TaskSpaceController(ABC):
         posture: PostureTask | None = None,
         orientation: OrientationImpedance | None = None,
         damping: SingularityDamping | None = None,
+        limits: TorqueLimits | None = None,
+        force_sensor: ForceSensor | None = None,
+        max_condition: float = DEFAULT_MAX_CONDITION,
     ) -> None:
         if not isinstance(model, RobotModel):
             raise InvalidInputError(f"model must be a RobotModel, got {type(model).__name__}")
@@ -127,6 +171,20 @@ class TaskSpaceController(ABC):
         damping = SingularityDamping() if damping is None else damping
         if not isinstance(damping, SingularityDamping):
             raise InvalidInputError(f"damping must be a SingularityDamping, got {damping!r}")
+        if limits is not None and (not isinstance(limits, TorqueLimits) or limits.dim != model.nq):
+            raise InvalidInputError(
+                f"limits must be TorqueLimits of {model.nq} joints (or None), got {limits!r}"
+            )
+        if force_sensor is not None and not isinstance(force_sensor, ForceSensor):
+            raise InvalidInputError(
+                f"force_sensor must be a ForceSensor or None, got {force_sensor!r}"
+            )
+        self._max_condition = as_number(max_condition, "max_condition", low=1.0, strict_low=True)
+        self._limits = limits if limits is not None and limits.active else None
+        self._force_sensor = force_sensor
+        self._task_axes = model.task.translation_rows
+        self._unlimited = np.zeros(model.nq, dtype=bool)
+        self._unlimited.flags.writeable = False
         self._orientation = orientation
         self._posture = posture
         self._damping = damping
@@ -155,6 +213,21 @@ class TaskSpaceController(ABC):
     def damping(self) -> SingularityDamping:
         """The damped inverse's schedule."""
         return self._damping
+
+    @property
+    def limits(self) -> TorqueLimits | None:
+        """The torque limits :meth:`step` applies (``None``: none)."""
+        return self._limits
+
+    @property
+    def force_sensor(self) -> ForceSensor | None:
+        """The wrist sensor whose readings :meth:`step` takes (``None``: the law's ``f``)."""
+        return self._force_sensor
+
+    @property
+    def max_condition(self) -> float:
+        """The largest cond(J) :meth:`compute` and :meth:`step` accept undamped."""
+        return self._max_condition
 
     @property
     def diagnostic_specs(self) -> dict[str, SignalSpec]:
@@ -217,6 +290,43 @@ class TaskSpaceController(ABC):
     def compute(
         self,
         t: float,
+        q: Any,
+        dq: Any,
+        f: Any,
+        reference: Any,
+        state: Any,
+    ) -> ControlOutput:
+        """Joint torque, state derivative and diagnostics at one instant (the
+        continuous-time interface; for a loop at a fixed rate use :meth:`step`).
+
+        ``q`` [rad], ``dq`` [rad/s] are the measured joint state, ``f`` [N] the
+        measured contact force on the tip by the environment (world task axes),
+        ``reference`` the desired ``(r_d, dr_d, ddr_d)`` at ``t`` [s] (a
+        :class:`TrajectoryPoint`, a ``(p, v, a)`` tuple, an object with those
+        arrays or ``position, velocity, acceleration``, or a trajectory,
+        evaluated at ``t``), ``state`` the controller state (:attr:`state_size`).
+        The laws are time-invariant: ``t`` enters only through ``reference``.
+
+        Checks every input (:class:`InvalidInputError` naming it) and, without
+        damping, that cond(J) is at most :attr:`max_condition`
+        (:class:`SingularConfigurationError`); a non-finite result raises too.
+        """
+        t = as_number(t, "t [s]")
+        n, m = self._model.nq, self.dim
+        q = checked_vector(q, n, "q [rad]")
+        dq = checked_vector(dq, n, "dq [rad/s]")
+        f = checked_vector(f, m, "f [N]")
+        reference = as_reference(reference, m, t)
+        state = checked_vector(state, self.state_size, "state (the controller state)")
+        kinematics = self._model.kinematics(q, dq)
+        self._check_conditioning(q, kinematics[2])
+        out = self._compute(t, q, dq, f, reference, state, kinematics)
+        self._check_output(q, out.tau, out.dstate)
+        return out
+
+    def _compute(
+        self,
+        t: float,
         q: np.ndarray,
         dq: np.ndarray,
         f: np.ndarray,
@@ -224,20 +334,140 @@ class TaskSpaceController(ABC):
         state: np.ndarray,
         kinematics: tuple[np.ndarray, ...] | None = None,
     ) -> ControlOutput:
-        """Joint torque, state derivative and diagnostics at one instant.
-
-        ``q`` [rad], ``dq`` [rad/s] are the measured joint state, ``f`` [N] the
-        measured contact force on the tip, ``reference`` the desired
-        ``(r_d, dr_d, ddr_d)`` at ``t`` [s], ``state`` the controller state.
-        The laws are time-invariant: ``t`` enters only through ``reference``.
-        ``kinematics`` is the controller model's ``kinematics(q, dq)``, when
-        the caller has it already (the simulator shares it with an identical plant).
-        """
+        """:meth:`compute` without any check (the simulator's hot path): float
+        arrays of the right lengths. ``kinematics`` is the controller model's
+        ``kinematics(q, dq)``, when the caller has it already (the simulator
+        shares it with an identical plant)."""
         r, dr, J, drift, R = self._model.kinematics(q, dq) if kinematics is None else kinematics
         law = self.law(reference, r, dr, f, state)
         if self._paper_form:
             return ControlOutput(joint_torque(self._model.rnea, q, dq, J, drift, law.u0, f), law)
         return ControlOutput(self._torque(q, dq, J, drift, R, law.u0, f), law)
+
+    # ------------------------------------------------------------ discrete time
+    def reset(self, measurement: Any, reference: Any, t: float = 0.0, tau: Any = None) -> StepState:
+        """The controller's state at ``t`` [s] for the measured state: ``e(0) =
+        r_d - r``, ``de(0) = dr_d - dr`` from the controller model's kinematics at
+        ``measurement.q, measurement.dq``, then :meth:`initial_state`.
+
+        ``measurement`` is a :class:`~impedance.control.step.Measurement`, a
+        ``(q, dq, f)`` tuple or an object with ``q, dq, f`` (``f`` is not used
+        here); ``reference`` as in :meth:`compute` (a trajectory is evaluated at
+        ``t``); ``tau`` [N m], optional, the torque applied before ``t`` (the rate
+        limit's start; ``None``: the first step is not rate limited).
+        """
+        t = as_number(t, "t [s]")
+        n = self._model.nq
+        measured = as_measurement(measurement, n, self._force_sizes())
+        point = as_reference(reference, self.dim, t)
+        r, dr = self._model.kinematics(measured.q, measured.dq)[:2]
+        x = self.initial_state(point.p - r, point.v - dr)
+        previous = None if tau is None else checked_vector(tau, n, "tau [N m]").copy()
+        return StepState(np.array(x, dtype=float), t, previous)
+
+    def step(self, state: StepState, measurement: Any, reference: Any, dt: float) -> Command:
+        """One control step of period ``dt`` [s]: the torque to hold over
+        ``[t_k, t_k + dt]`` and the next state (module :mod:`impedance.control.step`)::
+
+            tau_k = J^T (Λ u_0 + μ + p - f) + N^T tau_0      the law at t_k (Section 4)
+            x_k+1 = x_k + dt * dx_c(t_k)                      forward Euler, as the sampled mode
+            tau_k = the limits applied (``limits``: rate, then saturation)
+
+        ``state`` is what :meth:`reset` or the previous ``Command.state`` returned;
+        ``measurement`` the measured ``(q [rad], dq [rad/s], f [N])`` at ``t_k``;
+        ``reference`` the desired point at ``t_k`` (as in :meth:`compute`; a
+        trajectory is evaluated at ``state.t``).
+
+        **Force convention**: ``f`` is the force on the tip **by the
+        environment**, in **world axes**, on the task's axes (eq. 1). A wrist
+        F/T sensor reports the opposite (the tool's force on the environment) in
+        its own frame: give the controller a
+        :class:`~impedance.control.force_sensor.ForceSensor` (``force_sensor=``)
+        and pass the sensor's reading (3 forces or a 6-entry wrench, sensor
+        frame) as ``f``; it is converted with the task frame's rotation at ``q``.
+
+        Checks every input and raises :class:`InvalidInputError` naming it; a
+        cond(J) above :attr:`max_condition` without damping raises
+        :class:`SingularConfigurationError`; a non-finite torque raises.
+        """
+        n = self._model.nq
+        state = as_step_state(state, self.state_size, n)
+        dt = as_number(dt, "dt [s]", low=0.0, strict_low=True)
+        measured = as_measurement(measurement, n, self._force_sizes())
+        point = as_reference(reference, self.dim, state.t)
+        kinematics = self._model.kinematics(measured.q, measured.dq)
+        command = self._step(state, *measured, point, dt, kinematics)
+        self._check_output(measured.q, command.tau_requested, command.law.dstate)
+        return command
+
+    def _step(
+        self,
+        state: StepState,
+        q: np.ndarray,
+        dq: np.ndarray,
+        f: np.ndarray,
+        reference: TrajectoryPoint,
+        dt: float,
+        kinematics: tuple[np.ndarray, ...] | None = None,
+    ) -> Command:
+        """:meth:`step` without the input checks: the sampled simulation's call,
+        and the public method's after its checks (one code path). It keeps the
+        conditioning check (:attr:`max_condition`): a real loop's safety check."""
+        if kinematics is None:
+            kinematics = self._model.kinematics(q, dq)
+        self._check_conditioning(q, kinematics[2])
+        if self._force_sensor is not None:  # the sensor's reading to the law's convention
+            f = self._force_sensor.to_world(f, kinematics[4])[self._task_axes]
+        out = self._compute(state.t, q, dq, f, reference, state.x, kinematics)
+        tau = out.tau
+        if self._limits is None:
+            limited = self._unlimited
+        else:
+            tau, limited = self._limits.apply(tau, state.tau, dt)
+        x = state.x + dt * out.law.dstate
+        return Command(tau, StepState(x, state.t + dt, tau), out.law, out.tau, limited)
+
+    def _force_sizes(self) -> int | tuple[int, ...]:
+        """The lengths a measured ``f`` may have: the task's, or a sensor's 3 or 6."""
+        return self.dim if self._force_sensor is None else (3, 6)
+
+    def _check_conditioning(self, q: np.ndarray, J: np.ndarray) -> None:
+        """:class:`SingularConfigurationError` when cond(J) > :attr:`max_condition`
+        and the inverse is not damped."""
+        if self._damping.enabled:
+            return
+        sigma = singular_values(J)
+        cond = condition(sigma)
+        if not cond <= self._max_condition:
+            raise SingularConfigurationError(
+                f"the task Jacobian is (nearly) singular at q = {np.round(q, 6).tolist()} [rad]: "
+                f"cond(J) = {cond:.3g} > max_condition {self._max_condition:.3g}, where the "
+                "law's torque grows without bound. Stop the arm, move it away from the "
+                "singularity, or damp the inverse ([controller.singularity], SingularityDamping)"
+            )
+
+    def _check_output(self, q: np.ndarray, tau: np.ndarray, dstate: np.ndarray) -> None:
+        if not (np.isfinite(tau).all() and np.isfinite(dstate).all()):
+            raise SingularConfigurationError(
+                f"the law's torque or state derivative is not finite at q = "
+                f"{np.round(q, 6).tolist()} [rad] (tau = {tau.tolist()} N m): do not apply it"
+            )
+
+    def warm_up(self) -> None:
+        """Evaluate the law once, on one sample and on a run of two, at the
+        model's reference posture: a law with compiled (numba) code compiles it
+        here, or loads it from numba's cache, instead of in the first step.
+        The controllers that have such code call it when constructed."""
+        q = np.array(self._model.reference_posture, dtype=float)
+        r, dr = self._model.kinematics(q, np.zeros_like(q))[:2]
+        m = self.dim
+        point = TrajectoryPoint(r.copy(), np.zeros(m), np.zeros(m))
+        x = np.array(self.initial_state(np.zeros(m), np.zeros(m)), dtype=float)
+        self.law(point, r, dr, np.zeros(m), x)
+        rows = TrajectoryPoint(*(np.tile(a, (2, 1)) for a in point))
+        self.law(
+            rows, np.tile(r, (2, 1)), np.tile(dr, (2, 1)), np.zeros((2, m)), np.tile(x, (2, 1))
+        )
 
     def _torque(self, q, dq, J, drift, R, u0, f) -> np.ndarray:
         """The torque of one sample beyond the paper's task (module docstring);

@@ -16,7 +16,7 @@ import numpy as np
 
 from .._validate import as_matrix, check_positive_definite, readonly
 from ..errors import InvalidInputError
-from ..model.trajectory import Trajectory
+from ..model.trajectory import Trajectory, trajectory_position
 
 __all__ = ["Contact", "LinearContact", "describe_trajectory"]
 
@@ -87,7 +87,7 @@ class LinearContact:
     ) -> np.ndarray:
         """Contact force on the tip [N] at time(s) ``t`` and tip position(s) ``r`` [m];
         it does not depend on the velocity ``dr`` or on ``touching``."""
-        return (self.rest.evaluate(t).p - r) @ self.stiffness.T
+        return (trajectory_position(self.rest, t) - r) @ self.stiffness.T
 
     def gap(self, t: float | np.ndarray, r: np.ndarray, dr: Any = None) -> Any:
         """Always in contact: ``-inf`` (never called by the simulator, which

@@ -24,7 +24,7 @@ import pinocchio as pin
 
 from ..errors import ModelLoadError
 
-__all__ = ["ExampleRobot", "load_model", "load_visual_geometry", "robot_names"]
+__all__ = ["ExampleRobot", "load_model", "load_visual_geometry", "robot_names", "urdf_file"]
 
 
 @dataclass(frozen=True)
@@ -49,6 +49,16 @@ def load_model(name: str) -> ExampleRobot:
     Raises :class:`ModelLoadError` when it cannot be loaded."""
     model, q0 = _cached_model(name)
     return ExampleRobot(name, pin.Model(model), q0.copy())
+
+
+def urdf_file(name: str) -> str:
+    """The URDF file of the robot ``name`` (another engine loads the same
+    description: MuJoCo's importer). Raises :class:`ModelLoadError` for a robot
+    described otherwise (SDF)."""
+    files = _files(name)
+    if files is None:
+        raise ModelLoadError(f"example-robot-data describes {name!r} without a URDF file")
+    return files[0]
 
 
 def load_visual_geometry(name: str, model: pin.Model) -> pin.GeometryModel:

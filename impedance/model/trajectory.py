@@ -24,6 +24,7 @@ __all__ = [
     "CosineTrajectory",
     "Trajectory",
     "TrajectoryPoint",
+    "trajectory_position",
 ]
 
 
@@ -100,6 +101,14 @@ class CosineTrajectory:
             self.offset + self.amplitude * cos, velocity * sin, acceleration * cos
         )
 
+    def position(self, t: float | np.ndarray) -> np.ndarray:
+        """``evaluate(t).p`` alone [m] (a contact's rest point needs no derivative):
+        the same numbers, a third of the work on the simulator's hot path."""
+        common, omega, phase = self._common_angle
+        if isinstance(t, float) and common:
+            return self.offset + self.amplitude * math.cos(omega * t + phase)
+        return self.evaluate(t).p
+
     def as_dict(self) -> dict:
         return {
             "kind": "cosine",
@@ -108,6 +117,13 @@ class CosineTrajectory:
             "omega": self.omega.tolist(),
             "phase": self.phase.tolist(),
         }
+
+
+def trajectory_position(trajectory: Trajectory, t: float | np.ndarray) -> np.ndarray:
+    """``trajectory.evaluate(t).p`` [m], through the trajectory's ``position(t)``
+    where it has one (:meth:`CosineTrajectory.position`)."""
+    position = getattr(trajectory, "position", None)
+    return position(t) if callable(position) else trajectory.evaluate(t).p
 
 
 def _length(value: Any) -> int | None:

@@ -36,7 +36,7 @@ from ..sim.options import SimulationOptions
 from ..sim.problem import Problem
 from .controllers import CONTROLLERS
 
-__all__ = ["build_problem", "build_robot", "contact", "trajectory", "urdf_path"]
+__all__ = ["build_problem", "build_robot", "contact", "options", "trajectory", "urdf_path"]
 
 
 def urdf_path(data: Mapping[str, Any], source: Path | None) -> Path:
@@ -90,12 +90,32 @@ def build_problem(data: Mapping[str, Any], source: Path | None = None) -> Proble
         contact=contact(data["environment"]),
         f_d=np.array(data["force"]["desired"]),
         disturbance=disturbance(data["disturbance"], m),
-        options=SimulationOptions(**data["simulation"]),
+        options=options(data),
         initial_offset=np.array(data["initial"]["offset"]),
         elbow=data["initial"]["elbow"],
         scenario=dict(data),
         sensor=SensorModel(dim=m, **data["sensor"]),
     )
+
+
+def options(data: Mapping[str, Any]) -> SimulationOptions:
+    """The ``[simulation]`` and ``[plant]`` tables; finite ``[limits]`` need the
+    sampled mode (the continuous mode has no control instants to limit)."""
+    plant = data["plant"]
+    opts = SimulationOptions(
+        **data["simulation"],
+        engine=plant["engine"],
+        physics_step=plant["timestep"],
+        physics_integrator=plant["integrator"],
+    )
+    limits = data["limits"]
+    given = [key for key in ("torque", "torque_rate") if np.any(np.asarray(limits[key]) > 0.0)]
+    if given and opts.mode != "sampled":
+        raise ScenarioError(
+            f"limits.{given[0]} is set: torque limits act at the control instants of the "
+            'sampled mode; set simulation.mode = "sampled" (or the limits to 0: none)'
+        )
+    return opts
 
 
 def trajectory(spec: Mapping[str, Any], where: str = "trajectory") -> Trajectory:

@@ -12,6 +12,8 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
 from ..control.adaptive.controller import AdaptiveImpedanceController
 from ..control.adaptive.free_space import OutOfContact
 from ..control.adaptive.gains import AdaptiveGains
@@ -21,11 +23,19 @@ from ..control.controller import TaskSpaceController
 from ..control.operational import SingularityDamping
 from ..control.orientation import OrientationImpedance
 from ..control.posture import PostureTask
+from ..control.step import TorqueLimits
 from ..errors import InvalidInputError, ScenarioError
 from ..model.orientation import rotation_from_rpy
 from ..model.robot import RobotModel
 
-__all__ = ["CONTROLLERS", "ControllerEntry", "controller_kinds", "register", "task_options"]
+__all__ = [
+    "CONTROLLERS",
+    "ControllerEntry",
+    "controller_kinds",
+    "register",
+    "task_options",
+    "torque_limits",
+]
 
 Builder = Callable[[Mapping[str, Any], RobotModel], TaskSpaceController]
 
@@ -106,7 +116,29 @@ def task_options(data: Mapping[str, Any], model: RobotModel) -> dict[str, Any]:
         damping = SingularityDamping(singularity["threshold"], singularity["max_damping"])
     except InvalidInputError as exc:
         raise ScenarioError(f"[controller.singularity]: {exc}") from None
-    return {"posture": posture_task, "orientation": impedance, "damping": damping}
+    return {
+        "posture": posture_task,
+        "orientation": impedance,
+        "damping": damping,
+        "limits": torque_limits(data, model),
+        "max_condition": singularity["max_condition"],
+    }
+
+
+def torque_limits(data: Mapping[str, Any], model: RobotModel) -> TorqueLimits | None:
+    """The ``[limits]`` table for ``model``'s joints (0: no limit); ``None``
+    when neither limit is set."""
+    limits = data.get("limits", {})
+    values = []
+    for key in ("torque", "torque_rate"):
+        value = np.asarray(limits.get(key, 0.0), dtype=float)
+        values.append(None if not np.any(value > 0.0) else np.where(value > 0.0, value, np.inf))
+    if values == [None, None]:
+        return None
+    try:
+        return TorqueLimits(model.nq, *values)
+    except InvalidInputError as exc:
+        raise ScenarioError(str(exc)) from None
 
 
 def _adaptive(data: Mapping[str, Any], model: RobotModel) -> TaskSpaceController:

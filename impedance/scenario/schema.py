@@ -30,7 +30,7 @@ from ..errors import ScenarioError
 from ..model.paper import PAPER_GRAVITY
 from ..model.task import AXES, TASK_KINDS
 from ..resources import PAPER_URDF
-from ..sim.options import METHODS, MODES
+from ..sim.options import ENGINES, HOLDS, METHODS, MODES, PHYSICS_INTEGRATORS
 from .controllers import CONTROLLERS, controller_kinds
 
 __all__ = [
@@ -131,6 +131,19 @@ def _boolean(value: Any, where: str) -> bool:
     if not isinstance(value, bool):
         raise ScenarioError(f"{where}: expected true or false, got {value!r}")
     return value
+
+
+def _limit(value: Any, where: str) -> float | list[float]:
+    """A torque limit: a number >= 0 for every joint, or one per joint (checked
+    against n later); 0 is no limit (a scenario is JSON, which has no inf)."""
+    values = value if isinstance(value, list) else [value]
+    if not values:
+        raise ScenarioError(f"{where}: expected a number or one number per joint, got []")
+    for i, v in enumerate(values):
+        label = f"{where}[{i}]" if isinstance(value, list) else where
+        if isinstance(v, bool) or not isinstance(v, int | float) or not 0.0 <= v < float("inf"):
+            raise ScenarioError(f"{label}: expected a finite number >= 0 (0: no limit), got {v!r}")
+    return [float(v) for v in values] if isinstance(value, list) else float(value)
 
 
 def _vector_or_default(value: Any, where: str) -> list[float]:
@@ -295,6 +308,11 @@ SCHEMA: dict[str, Any] = {
                 _number(0.0), 0.0, "damp below this smallest singular value of J [m/rad]; 0 = off"
             ),
             "max_damping": Key(_number(0.0), 0.0, "lambda^2 at a singularity [1/kg]"),
+            "max_condition": Key(
+                _number(1.0, strict_lo=True),
+                1e3,
+                "step and compute refuse cond(J) above this when not damped",
+            ),
         },
     },
     "mismatch": {
@@ -329,11 +347,32 @@ SCHEMA: dict[str, Any] = {
         "offset": Key(_vector(), ZERO, "r(0) - r_d(0) [m] (default zero); the arm starts at rest"),
         "elbow": Key(_choice(1, -1), 1, "IK solution by the sign of the last joint"),
     },
+    "limits": {
+        "torque": Key(_limit, 0.0, "[N m] |tau_i| <= torque_i (sampled mode); 0 = no limit"),
+        "torque_rate": Key(
+            _limit, 0.0, "[N m/s] |tau_i(t_k) - tau_i(t_k-1)| <= rate_i T; 0 = no limit"
+        ),
+    },
+    "plant": {
+        "engine": Key(
+            _choice(*ENGINES), "pinocchio", "the plant: pinocchio, or mujoco (sampled mode)"
+        ),
+        "timestep": Key(
+            _number(0.0, strict_lo=True), 1e-4, "mujoco: physics step [s], divides control_period"
+        ),
+        "integrator": Key(_choice(*PHYSICS_INTEGRATORS), "RK4", "mujoco: its integrator"),
+    },
     "simulation": {
         "horizon": Key(_number(0.0, strict_lo=True), 10.0, "[s]"),
         "sample_period": Key(_number(0.0, strict_lo=True), 5e-3, "result sampling [s]"),
         "mode": Key(_choice(*MODES), "continuous", "controller timing"),
         "control_period": Key(_number(0.0, strict_lo=True), 1e-3, "sampled mode [s]"),
+        "hold": Key(
+            _choice(*HOLDS),
+            "rk4",
+            "sampled mode: the plant over a hold, fixed-step rk4 or adaptive (method, rtol, atol)",
+        ),
+        "hold_steps": Key(_integer(1), 1, "sampled mode, hold = rk4: RK4 steps per control period"),
         "method": Key(_choice(*METHODS), "auto", "solve_ivp method, or auto"),
         "rtol": Key(_number(0.0, strict_lo=True), 5e-8, "relative tolerance"),
         "atol": Key(_number(0.0, strict_lo=True), 1e-10, "absolute tolerance"),

@@ -28,6 +28,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from ..environment.disturbance import NoDisturbance
 from ..errors import ImpedanceError, InvalidInputError
 from ..model.terms import singular_values
 from .problem import Problem
@@ -67,7 +68,12 @@ class ClosedLoop:
         self._kinematics = problem.controller.model.kinematics
         self._contact_force = problem.contact.force
         self._reference = problem.desired.evaluate
-        self._compute = problem.controller.compute
+        self._compute = problem.controller._compute  # the unchecked twin (hot path)
+        self._position_and_jacobian = problem.plant.position_and_jacobian
+        self._aba = problem.plant.aba
+        self._disturbance = problem.disturbance.force
+        self._disturbed = not isinstance(problem.disturbance, NoDisturbance)
+        """Whether the plant feels an unmeasured ``f_tilde`` (the hot paths skip a zero one)."""
         self.unilateral = bool(problem.contact.unilateral)
         """The contact switches: the drivers locate its events (:mod:`.events`)."""
 
@@ -222,6 +228,32 @@ class ClosedLoop:
             return np.concatenate((dq, self.plant_acceleration(t, q, dq, tau, J, f)))
 
         return rhs
+
+    def plant_derivative(
+        self, t: float, y: np.ndarray, tau: np.ndarray, touching: bool | None = None
+    ) -> np.ndarray:
+        """d/dt [q, dq] under the torque ``tau`` with no check at all: the
+        fixed-step hold's hot path (:mod:`impedance.sim.hold`), which checks the
+        state it reaches instead (a non-finite force propagates as NaN). The
+        same arithmetic as :meth:`plant_rhs`."""
+        n = self.n
+        q, dq = y[:n], y[n:]
+        r, J = self._position_and_jacobian(q)
+        J_t = J if self._force_rows is None else J[self._force_rows]
+        f = self._contact_force(t, r, J_t @ dq, touching)
+        if self._disturbed:
+            f = f + self._disturbance(t)
+        return np.concatenate((dq, self._aba(q, dq, tau + J_t.T @ f)))
+
+    def plant_acceleration_at(
+        self, t: float, q: np.ndarray, dq: np.ndarray, tau: np.ndarray, J: np.ndarray, f
+    ) -> np.ndarray:
+        """:meth:`plant_acceleration` with the disturbance skipped when there is
+        none (the fixed-step hold's first stage, at a control instant)."""
+        J_t = J if self._force_rows is None else J[self._force_rows]
+        if self._disturbed:
+            f = f + self._disturbance(t)
+        return self._aba(q, dq, tau + J_t.T @ f)
 
     def singularity_event(self, t: float, y: np.ndarray) -> float:
         """Crosses zero when cond(J) exceeds the plant's ``max_condition``."""

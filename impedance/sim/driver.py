@@ -6,13 +6,13 @@ import time
 
 import numpy as np
 
-from ..environment.sensor import Reading
 from ..errors import InvalidInputError, SimulationError
 from ..results.result import SimulationResult
 from .closed_loop import ClosedLoop
 from .continuous import run_continuous
 from .integration import Integration
 from .limits import first_limit_crossing
+from .mujoco_plant import MujocoPlant
 from .outputs import assemble
 from .path_check import check_trajectory
 from .problem import Problem
@@ -52,7 +52,11 @@ def run(problem: Problem, *, check_path: bool = True) -> SimulationResult:
         )
     loop = ClosedLoop(problem)
     y0 = problem.initial_state()
-    out = run_continuous(loop, y0) if opts.mode == "continuous" else run_sampled(loop, y0)
+    if opts.mode == "continuous":
+        out = run_continuous(loop, y0)
+    else:
+        plant = MujocoPlant(loop) if opts.engine == "mujoco" else None
+        out = run_sampled(loop, y0, plant)
     out = _within_limits(problem, _truncated(out, loop.force_failure))
     result = assemble(loop, out, start)
     if out.failure is not None:
@@ -75,13 +79,7 @@ def _truncated(run: Integration, cause: str | None = None) -> Integration:
         return run
     good = np.all(np.isfinite(run.Y), axis=1)
     last = int(np.argmin(good)) if not good.all() else len(run.t)
-    measured = run.measured
-    if measured is not None:
-        measured = Reading(*(a[:last] for a in measured))
-    contact = run.contact
-    if contact is not None:
-        contact = contact.until(last, float(run.t[last - 1]) if last else 0.0)
-    return Integration(run.t[:last], run.Y[:last], measured, run.stats, failure, contact)
+    return run.until(last, failure)
 
 
 def _within_limits(problem: Problem, run: Integration) -> Integration:
@@ -91,10 +89,4 @@ def _within_limits(problem: Problem, run: Integration) -> Integration:
     if crossing is None:
         return run
     k, failure = crossing
-    measured = run.measured
-    if measured is not None:
-        measured = Reading(*(a[:k] for a in measured))
-    contact = run.contact
-    if contact is not None:
-        contact = contact.until(k, float(run.t[k - 1]) if k else 0.0)
-    return Integration(run.t[:k], run.Y[:k], measured, run.stats, failure, contact)
+    return run.until(k, failure)

@@ -30,7 +30,7 @@ import numpy as np
 from scipy.integrate import BDF, DOP853, LSODA, RK23, RK45, OdeSolver, Radau
 from scipy.optimize import brentq
 
-__all__ = ["MAX_SWITCHES_AT_ONCE", "Hybrid", "integrate"]
+__all__ = ["MAX_SWITCHES_AT_ONCE", "Hybrid", "NonFiniteDerivativeError", "finite_rhs", "integrate"]
 
 SOLVERS: dict[str, type[OdeSolver]] = {
     "RK45": RK45,
@@ -95,6 +95,8 @@ def integrate(
     jac: Callable[[bool], Any] | None = None,
     first_step: float | None = None,
     stop: Callable[[float, np.ndarray], float] | None = None,
+    max_steps: int | None = None,
+    check_finite: bool = False,
 ) -> Hybrid:
     """Integrate from ``(t0, y0)`` in contact state ``touching`` to ``t_bound``.
 
@@ -103,7 +105,11 @@ def integrate(
     contact's signed gap [m] (negative in contact). Output samples are taken
     at ``t_eval`` (increasing, in ``(t0, t_bound]``). ``stop(t, y)`` is a
     terminal event: the integration ends where it falls through zero (the
-    arm reaching a singularity). ``first_step`` as in ``solve_ivp``.
+    arm reaching a singularity). ``first_step`` as in ``solve_ivp``. With
+    ``max_steps`` the integration fails after that many steps (a contact too
+    stiff to integrate, whose steps shrink towards rounding). With
+    ``check_finite`` a non-finite right-hand side ends the integration with a
+    failure (SciPy's step-size control would otherwise shrink a NaN step forever).
     """
     out = Hybrid(state=touching, t_end=t0, y_end=np.array(y0, dtype=float))
     grid = np.asarray(t_eval, dtype=float)
@@ -112,6 +118,7 @@ def integrate(
     at_once, last_switch = 0, -np.inf
     cls = SOLVERS[method]
     step = first_step
+    taken = 0
     while True:
         options: dict[str, Any] = {"rtol": rtol, "atol": atol}
         if step is not None:
@@ -119,14 +126,30 @@ def integrate(
         step = None  # after a switch the solver picks its own first step
         if jac is not None and method in ("Radau", "BDF", "LSODA"):
             options["jac"] = jac(touching)
-        solver = cls(rhs(touching), t, y, t_bound, **options)
+        fun = rhs(touching)
+        try:
+            solver = cls(finite_rhs(fun) if check_finite else fun, t, y, t_bound, **options)
+        except NonFiniteDerivativeError as exc:
+            out.failure = str(exc)
+            break
         g_old = gap(t, y)
         s_old = stop(t, y) if stop is not None else None
         event = None
         while solver.status == "running":
-            message = solver.step()
+            try:
+                message = solver.step()
+            except NonFiniteDerivativeError as exc:
+                out.failure = str(exc)
+                break
             if solver.status == "failed":
                 out.failure = str(message)
+                break
+            taken += 1
+            if max_steps is not None and taken > max_steps:
+                out.failure = (
+                    f"more than {max_steps} steps by t = {solver.t:.9g} s (step "
+                    f"{solver.t - solver.t_old:.3g} s): the contact is too stiff to integrate"
+                )
                 break
             t_old, t_new = solver.t_old, solver.t
             g_new = gap(t_new, solver.y)
@@ -184,6 +207,24 @@ def integrate(
             break
     out.state = touching
     return out
+
+
+class NonFiniteDerivativeError(ArithmeticError):
+    """A right-hand side returned a non-finite derivative (see ``check_finite``)."""
+
+
+def finite_rhs(fun: Rhs) -> Rhs:
+    """``fun`` raising :class:`NonFiniteDerivativeError` instead of returning NaN or inf."""
+
+    def checked(t: float, y: np.ndarray) -> np.ndarray:
+        out = fun(t, y)
+        if not np.isfinite(out).all():
+            raise NonFiniteDerivativeError(
+                f"the plant's derivative became non-finite at t = {t:.6g} s"
+            )
+        return out
+
+    return checked
 
 
 class _Dense:

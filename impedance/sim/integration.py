@@ -8,7 +8,7 @@ import numpy as np
 
 from ..environment.sensor import Reading
 
-__all__ = ["ContactTrace", "Integration"]
+__all__ = ["ContactTrace", "Integration", "TorqueRecord"]
 
 
 class ContactTrace(NamedTuple):
@@ -28,6 +28,21 @@ class ContactTrace(NamedTuple):
         return ContactTrace(self.touching[:count], self.switches[keep], self.initial)
 
 
+class TorqueRecord(NamedTuple):
+    """What the torque limits did at the record times (sampled mode with
+    ``[limits]``): the torque applied, the law's, and where they differ."""
+
+    tau: np.ndarray
+    """The torque applied to the plant [N m], (N, n)."""
+    requested: np.ndarray
+    """The law's torque before the limits [N m], (N, n)."""
+    limited: np.ndarray
+    """Whether a limit changed joint i's torque, (N, n) bool."""
+
+    def until(self, count: int) -> TorqueRecord:
+        return TorqueRecord(*(a[:count] for a in self))
+
+
 class Integration(NamedTuple):
     """The states at the record times, before the outputs are reconstructed."""
 
@@ -44,3 +59,23 @@ class Integration(NamedTuple):
     """Why the run stopped early, or ``None``."""
     contact: ContactTrace | None = None
     """The contact events and states (a unilateral contact), else ``None``."""
+    torque: TorqueRecord | None = None
+    """The applied and requested torques (sampled mode with torque limits), else
+    ``None`` (the torque is the law's, recomputed from the states)."""
+    force: np.ndarray | None = None
+    """The contact force on the plant at ``t`` [N], (N, m), when the plant
+    engine computes it (a MuJoCo contact), else ``None`` (the contact model's)."""
+
+    def until(self, count: int, failure: str | None) -> Integration:
+        """The first ``count`` records, with ``failure``."""
+        t_last = float(self.t[count - 1]) if count else 0.0
+        return Integration(
+            self.t[:count],
+            self.Y[:count],
+            None if self.measured is None else Reading(*(a[:count] for a in self.measured)),
+            self.stats,
+            failure,
+            None if self.contact is None else self.contact.until(count, t_last),
+            None if self.torque is None else self.torque.until(count),
+            None if self.force is None else self.force[:count],
+        )

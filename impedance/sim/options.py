@@ -6,10 +6,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validate import as_choice, as_number
+from .._validate import as_choice, as_integer, as_number
 from ..errors import InvalidInputError
 
-__all__ = ["IMPLICIT_METHODS", "METHODS", "MODES", "SimulationOptions"]
+__all__ = [
+    "ENGINES",
+    "HOLDS",
+    "IMPLICIT_METHODS",
+    "METHODS",
+    "MODES",
+    "PHYSICS_INTEGRATORS",
+    "SimulationOptions",
+]
 
 METHODS = ("auto", "RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
 """``simulation.method`` values: ``"auto"`` or a :func:`scipy.integrate.solve_ivp` method."""
@@ -17,6 +25,13 @@ IMPLICIT_METHODS = ("Radau", "BDF", "LSODA")
 """Methods that use the right-hand side's Jacobian (:meth:`ClosedLoop.jacobian`)."""
 MODES = ("continuous", "sampled")
 """``simulation.mode`` values."""
+HOLDS = ("rk4", "adaptive")
+"""``simulation.hold`` values: how the sampled mode integrates the plant over a
+hold (:mod:`impedance.sim.hold`)."""
+ENGINES = ("pinocchio", "mujoco")
+"""``plant.engine`` values: the package's plant, or MuJoCo's (sampled mode)."""
+PHYSICS_INTEGRATORS = ("RK4", "Euler", "implicitfast")
+"""``plant.integrator`` values: MuJoCo's integrator for its physics steps."""
 
 
 @dataclass(frozen=True)
@@ -44,6 +59,21 @@ class SimulationOptions:
     within 1e-7 m of a 100x tighter solution (tested)."""
     atol: float = 1e-10
     """Absolute tolerance."""
+    hold: str = "rk4"
+    """Sampled mode: the plant over a hold by a fixed-step ``"rk4"`` (the
+    holds where a unilateral contact may switch by the event-locating solver),
+    or ``"adaptive"``: ``method`` at ``rtol``, ``atol`` on every hold (what the
+    sampled mode did before; :mod:`impedance.sim.hold`)."""
+    hold_steps: int = 1
+    """Sampled mode, ``hold = "rk4"``: RK4 steps per control period."""
+    engine: str = "pinocchio"
+    """Sampled mode: the plant, the package's own (``"pinocchio"``) or
+    ``"mujoco"`` (:mod:`impedance.sim.mujoco_plant`, ``pip install 'impedance[mujoco]'``)."""
+    physics_step: float = 1e-4
+    """``engine = "mujoco"``: MuJoCo's physics step [s] (a whole fraction of
+    ``control_period``)."""
+    physics_integrator: str = "RK4"
+    """``engine = "mujoco"``: MuJoCo's integrator (``PHYSICS_INTEGRATORS``)."""
 
     def __post_init__(self) -> None:
         units = {"horizon": "[s]", "sample_period": "[s]", "control_period": "[s]"}
@@ -58,6 +88,26 @@ class SimulationOptions:
             object.__setattr__(self, name, value)
         as_choice(self.mode, "simulation.mode", MODES)
         as_choice(self.method, "simulation.method", METHODS)
+        as_choice(self.hold, "simulation.hold", HOLDS)
+        as_integer(self.hold_steps, "simulation.hold_steps", low=1)
+        as_choice(self.engine, "plant.engine", ENGINES)
+        as_choice(self.physics_integrator, "plant.integrator", PHYSICS_INTEGRATORS)
+        physics = as_number(
+            self.physics_step, "plant.timestep", low=0.0, strict_low=True, unit="[s]"
+        )
+        object.__setattr__(self, "physics_step", physics)
+        if self.engine != "pinocchio" and self.mode != "sampled":
+            raise InvalidInputError(
+                f"plant.engine = {self.engine!r} steps its plant between control instants: "
+                'it needs simulation.mode = "sampled"'
+            )
+        if self.engine == "mujoco":
+            ratio = self.control_period / physics
+            if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+                raise InvalidInputError(
+                    f"plant.timestep ({physics} s) must divide simulation.control_period "
+                    f"({self.control_period} s) a whole number of times"
+                )
         if self.sample_period > self.horizon:
             raise InvalidInputError(
                 f"simulation.sample_period {self.sample_period} s exceeds the horizon "
@@ -77,6 +127,11 @@ class SimulationOptions:
         if self.method != "auto":
             return self.method
         return "LSODA" if self.mode == "continuous" else "RK45"
+
+    @property
+    def physics_substeps(self) -> int:
+        """``engine = "mujoco"``: physics steps per control period."""
+        return max(1, round(self.control_period / self.physics_step))
 
     def sample_times(self) -> np.ndarray:
         """The result's time grid [s]: 0, sample_period, ..., horizon."""

@@ -11,10 +11,18 @@ import numpy as np
 from ..control.output import Kinematics
 from ..environment.sensor import Reading
 from ..results.result import SimulationResult
+from ..signals import SignalSpec
 from .closed_loop import ClosedLoop
 from .integration import ContactTrace, Integration
 
-__all__ = ["assemble"]
+__all__ = ["LIMIT_DIAGNOSTICS", "assemble"]
+
+LIMIT_DIAGNOSTICS = {
+    "tau_requested": SignalSpec("N m", "the law's torque before the limits", "joint"),
+    "limited": SignalSpec("", "a torque limit acted on the joint (1) or not (0)", "joint"),
+}
+"""What a sampled run with ``[limits]`` records beside the law's diagnostics; its
+``tau`` is the torque the plant got (after the limits)."""
 
 
 def assemble(loop: ClosedLoop, run: Integration, start: float) -> SimulationResult:
@@ -31,15 +39,20 @@ def assemble(loop: ClosedLoop, run: Integration, start: float) -> SimulationResu
     r, dr = plant_kinematics.r, plant_kinematics.dr
     # The controller's too when it measures the true state of the same robot: computed once.
     shared = run.measured is None and p.plant.same_robot(p.controller.model)
-    f = p.contact.force(t, r, dr)
+    f = p.contact.force(t, r, dr) if run.force is None else run.force
     ref = p.desired.evaluate(t)
     measured = Reading(q, dq, f) if run.measured is None else run.measured
     kinematics = (
         plant_kinematics if shared else p.controller.kinematics_batch(measured.q, measured.dq)
     )
     tau, law = p.controller.compute_batch(*measured, ref, xc, kinematics)
-    specs = p.controller.diagnostic_specs
+    specs = dict(p.controller.diagnostic_specs)
     recorded = p.controller.diagnostics(law)
+    if run.torque is not None:  # the torque limits acted: the plant got the limited torque
+        tau = run.torque.tau
+        recorded["tau_requested"] = run.torque.requested
+        recorded["limited"] = run.torque.limited.astype(float)
+        specs.update(LIMIT_DIAGNOSTICS)
     # the torque map's own (cond(J), damping, orientation error), where they apply
     recorded.update(p.controller.task_diagnostics(kinematics))
     diagnostics = {name: (values, specs[name]) for name, values in recorded.items()}

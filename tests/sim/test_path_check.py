@@ -16,7 +16,7 @@ from impedance.errors import SingularConfigurationError, WorkspaceError
 from impedance.model.trajectory import CosineTrajectory
 from impedance.sim import Problem, check_trajectory, run
 from impedance.sim import continuous as continuous_module
-from impedance.sim import sampled as sampled_module
+from impedance.sim import hold as hold_module
 
 LINK = 0.3
 """Link length of the paper's arm [m] (SPEC-NOTES): the reach is 2 * LINK = 0.6 m."""
@@ -33,9 +33,10 @@ def _no_solver(*args, **kwargs):
 
 @pytest.fixture
 def no_solver(monkeypatch):
-    """Both drivers' solve_ivp fail the test if called."""
+    """Both drivers' integrators fail the test if called: the continuous mode's
+    solve_ivp and the sampled mode's hold (fixed-step or adaptive)."""
     monkeypatch.setattr(continuous_module, "solve_ivp", _no_solver)
-    monkeypatch.setattr(sampled_module, "solve_ivp", _no_solver)
+    monkeypatch.setattr(hold_module.PinocchioPlant, "advance", _no_solver)
 
 
 def test_the_solver_guard_works(paper_scenario, no_solver):

@@ -40,14 +40,32 @@ def _assert_identical(a: SimulationResult, b: SimulationResult) -> None:
 
 def test_sampled_mode_agrees_with_continuous(paper_run, sampled_run):
     """A 1 kHz zero-order hold against the continuous law: the hold's error is
-    O(T |tau_dot|), well under 1e-4 m over the whole 10 s."""
+    O(T |tau_dot|), well under 1e-4 m over the whole 10 s (measured 1.9e-5 m,
+    the same with the fixed-step RK4 hold as with the adaptive one)."""
     assert sampled_run.stats["mode"] == "sampled"
     assert sampled_run.stats["control_period"] == 1e-3
-    assert sampled_run.stats["method"] == "RK45"
+    assert sampled_run.stats["hold"] == "rk4"
+    assert sampled_run.stats["hold_steps"] == 1
     np.testing.assert_allclose(sampled_run.t, paper_run.t, atol=1e-12)
     diff = np.max(np.abs(sampled_run.r - paper_run.r))
     assert diff < 1e-4
     assert diff > 0.0  # it really is a different computation
+
+
+def test_the_fixed_step_hold_is_as_accurate_as_the_adaptive_one(paper_scenario, sampled_run):
+    """RK4 at h = T = 1 ms against RK45 at rtol 5e-8 on every hold, same control:
+    RK4's global error is O(h^4) (h^4 = 1e-12 s^4, times the tip's ~1 m/s^4
+    scale of its fourth derivative, over 10 s of a loop whose controller damps
+    errors), the adaptive solver's ~rtol times the state: both far below the
+    1.9e-5 m the hold itself causes. Measured 9e-13 m; required 1e-9 m (2e4
+    times smaller than the sampled mode's own error)."""
+    adaptive = impedance.simulate(
+        paper_scenario.with_overrides({"simulation.mode": "sampled", "simulation.hold": "adaptive"})
+    )
+    assert adaptive.stats["hold"] == "adaptive"
+    assert adaptive.stats["method"] == "RK45"
+    assert np.max(np.abs(sampled_run.r - adaptive.r)) < 1e-9
+    assert sampled_run.stats["nfev"] == 3 * 10_000  # the first stage is the control instant's
 
 
 def test_an_ideal_sensor_reads_the_plant_exactly(paper_scenario):

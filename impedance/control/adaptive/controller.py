@@ -46,9 +46,13 @@ class AdaptiveImpedanceController(TaskSpaceController):
         What the adaptation does while the measured force says "no contact"
         (:class:`~impedance.control.adaptive.free_space.OutOfContact`); ``None``:
         the paper's law, which adapts everywhere.
-    posture, orientation, damping:
-        The torque map's options, as in
+    posture, orientation, damping, limits, force_sensor, max_condition:
+        The torque map's and the discrete-time API's options, as in
         :class:`~impedance.control.controller.TaskSpaceController`.
+
+    Its law's arithmetic is compiled by numba (:mod:`~impedance.control.adaptive.kernel`):
+    the constructor compiles it, or loads it from numba's cache, so that the
+    first :meth:`step` costs what every other one does.
     """
 
     name = "adaptive"
@@ -87,6 +91,7 @@ class AdaptiveImpedanceController(TaskSpaceController):
             )
         self._gains = gains
         self._P = gains.lyapunov().P
+        self.warm_up()  # the compiled kernel: compiled or loaded from cache now, not in a step
 
     @property
     def gains(self) -> AdaptiveGains:

@@ -1,0 +1,82 @@
+"""A wrist force/torque sensor's convention, and the law's.
+
+The law takes ``f``: the force **on the tip by the environment**, in **world
+axes**, on the task's translation axes (eq. 1; docs/architecture.md,
+"Frames"). A wrist F/T sensor (an ATI Mini45 on a Franka, a UR's built-in
+one) reports a wrench in **its own frame**, and most report the force the
+**tool exerts on the environment** (what the tool pushes with). The two
+differ by a rotation and, for the second, a sign::
+
+    f_world = s R R_s f_sensor,       s = -1 (the sensor measures the tool on the
+                                            environment) or +1 (the environment on the tool)
+
+with ``R`` the task frame's rotation (frame axes in world axes, from the
+controller's kinematics at the measured ``q``) and ``R_s`` the sensor's
+mounting: its axes in the task frame's axes. A rigid tool passes the same
+force vector from the tip to the wrist; only the moment changes with the
+point, and the law uses no moment, so a wrench's last three entries (the
+torque) are dropped. The law then takes the world force's task axes (a
+planar task's ``x, y``; its third component is carried by the arm's
+structure, as a plane's normal load is for the paper's arm).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .._validate import as_choice, readonly
+from ..errors import InvalidInputError
+from ..model.orientation import check_rotation
+
+__all__ = ["CONVENTIONS", "ForceSensor"]
+
+CONVENTIONS = ("tool_on_environment", "environment_on_tool")
+"""What a sensor reports: the force the tool exerts on the environment (most
+wrist sensors, and ``s = -1``), or the force on the tool (``s = +1``)."""
+
+
+@dataclass(frozen=True, eq=False)
+class ForceSensor:
+    """A wrist F/T sensor: its mounting ``rotation`` ``R_s`` (its axes in the
+    task frame's axes, 3 x 3; default: aligned) and what it ``measures``
+    (:data:`CONVENTIONS`). Give it to a controller (``force_sensor=``) and its
+    :meth:`~impedance.control.controller.TaskSpaceController.step` takes the
+    sensor's reading as ``measurement.f`` (3 forces, or a 6-entry wrench,
+    force first, in the sensor frame)."""
+
+    rotation: np.ndarray = field(default_factory=lambda: np.eye(3))
+    """``R_s``: the sensor frame's axes in the task frame's axes."""
+    measures: str = "tool_on_environment"
+    """One of :data:`CONVENTIONS`."""
+
+    def __post_init__(self) -> None:
+        rotation = check_rotation(self.rotation, "ForceSensor.rotation")
+        object.__setattr__(self, "rotation", readonly(rotation))
+        as_choice(self.measures, "ForceSensor.measures", CONVENTIONS)
+
+    @property
+    def sign(self) -> float:
+        """``s`` of the module docstring."""
+        return -1.0 if self.measures == "tool_on_environment" else 1.0
+
+    def to_world(self, reading: np.ndarray, R: np.ndarray) -> np.ndarray:
+        """The force on the tip by the environment [N], world axes (3,), from the
+        sensor's ``reading`` (3 forces or a 6-entry wrench [N; N m], sensor frame)
+        and the task frame's rotation ``R`` (3, 3)."""
+        reading = np.asarray(reading, dtype=float)
+        if reading.shape not in ((3,), (6,)):
+            raise InvalidInputError(
+                f"ForceSensor: a reading is 3 forces or a 6-entry wrench, got shape {reading.shape}"
+            )
+        return self.sign * (R @ (self.rotation @ reading[:3]))
+
+    def from_world(self, f_world: np.ndarray, R: np.ndarray) -> np.ndarray:
+        """What the sensor reads [N], sensor frame (3,), for the force ``f_world``
+        [N] on the tip by the environment in world axes (3,): the inverse of
+        :meth:`to_world` (a simulated sensor, and the round trip's test)."""
+        return self.sign * (self.rotation.T @ (R.T @ np.asarray(f_world, dtype=float)))
+
+    def as_dict(self) -> dict[str, object]:
+        return {"rotation": self.rotation.tolist(), "measures": self.measures}

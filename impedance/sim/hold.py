@@ -1,0 +1,206 @@
+"""The plant over one hold of the sampled mode: ``[q, dq]`` from ``t_k`` to
+``t_k + T`` under a held torque, on Pinocchio (:class:`PinocchioPlant`).
+
+Two integrators (``simulation.hold``):
+
+* ``"rk4"`` (the default): the classical fourth-order Runge-Kutta method with
+  a fixed step ``h = T / hold_steps``. The torque is constant over the hold
+  and the plant smooth, so the method keeps its order: on the paper's run at
+  1 kHz with one step per hold its tip differs from the adaptive solver's by
+  9e-13 m (tested to 1e-9 m), against the 1.9e-5 m by which the hold itself
+  (and the controller's Euler step) moves the run away from the continuous
+  mode. The first stage reuses the control instant's kinematics and force.
+* ``"adaptive"``: :func:`scipy.integrate.solve_ivp`'s ``simulation.method``
+  (RK45 by default) at ``rtol``, ``atol`` on every hold, restarted at each
+  control instant: what the sampled mode did before (and about 5 times
+  slower).
+
+A unilateral contact's force has a kink (and, with damping, a jump) where the
+contact begins or ends; a fixed step over it would lose its order and smear
+the switch over the step. The ``"rk4"`` hold therefore integrates in the
+contact state of the hold's start, on that state's smooth branch, and checks
+the contact's gap after every step; when the gap crosses zero, or comes
+within one step's change of it (a contact could begin and end inside the
+step), it drops the hold and integrates it again with the event-locating
+solver (:func:`impedance.sim.events.integrate`), which finds the switch to
+rounding. Only those few holds (4 of the 12 000 of
+``sims/approach_press_slide.toml``: the touch-down and the lift-off, and a
+hold beside each) cost the adaptive price; ``stats["located_holds"]`` counts them.
+"""
+
+from __future__ import annotations
+
+import functools
+from typing import NamedTuple
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from .closed_loop import ClosedLoop
+from .events import NonFiniteDerivativeError, finite_rhs, integrate
+
+__all__ = ["HOLD_METHODS", "Hold", "PinocchioPlant", "hold_failure"]
+
+HOLD_METHODS = ("rk4", "adaptive")
+"""``simulation.hold`` values (module docstring)."""
+MAX_HOLD_STEPS = 10_000
+"""The most steps the event-locating solver may take over one hold: beyond
+them the contact is too stiff to integrate (a run fails instead of hanging)."""
+
+
+class Hold(NamedTuple):
+    """One hold of the plant, from ``t_k`` to ``t_k + T``."""
+
+    y: np.ndarray
+    """``[q, dq]`` at the end of the hold."""
+    touching: bool
+    """The contact state at the end (a bilateral contact: always ``False``)."""
+    switches: list[tuple[float, bool]]
+    """The contact events inside the hold: their time [s] and the state after them."""
+    nfev: int
+    """Plant right-hand sides evaluated."""
+    failure: str | None
+    """Why the hold could not be integrated, or ``None``."""
+    located: bool = False
+    """The hold went to the event-locating solver (a contact switch near)."""
+
+
+class PinocchioPlant:
+    """The package's own plant (eq. 1 on the plant's :class:`RobotModel`, the
+    contact and disturbance of the problem) under a held torque: what the
+    sampled driver (:func:`impedance.sim.sampled.run_sampled`) advances."""
+
+    engine = "pinocchio"
+
+    def __init__(self, loop: ClosedLoop) -> None:
+        opts = loop.p.options
+        self.loop = loop
+        self._method = opts.hold
+        self._steps = opts.hold_steps
+        self._solver = opts.solver()
+        self._rtol, self._atol = opts.rtol, opts.atol
+        self._derivative = loop.plant_derivative
+
+    def describe(self) -> dict[str, object]:
+        """The integrator's settings, for the run's statistics."""
+        if self._method == "rk4":
+            return {"hold": "rk4", "hold_steps": self._steps}
+        return {"hold": "adaptive", "method": self._solver, "rtol": self._rtol, "atol": self._atol}
+
+    def advance(
+        self,
+        t: float,
+        y: np.ndarray,
+        tau: np.ndarray,
+        T: float,
+        touching: bool,
+        start: tuple[np.ndarray, np.ndarray] | None = None,
+    ) -> Hold:
+        """``[q, dq]`` from ``(t, y)`` over ``T`` [s] under ``tau`` [N m], in contact
+        state ``touching``. ``start`` is the plant's ``(J, f)`` at ``(t, y)`` when the
+        caller has them (the control instant's kinematics: a bilateral contact only)."""
+        loop = self.loop
+        if self._method == "adaptive":
+            return self._adaptive(t, y, tau, T, touching)
+        branch = touching if loop.unilateral else None
+        hold = self._rk4(t, y, tau, T, branch, start)
+        if not np.isfinite(hold.y).all():  # NaN or overflow: the checked solver says why
+            return self._adaptive(t, y, tau, T, touching)  # the checked path names the cause
+        if loop.unilateral and hold.failure is not None:  # a switch near: locate it
+            located = self._adaptive(t, y, tau, T, touching)
+            return located._replace(nfev=located.nfev + hold.nfev, located=True)
+        return hold
+
+    def _rk4(self, t, y, tau, T, branch, start, *, checked: bool = False) -> Hold:
+        """``hold_steps`` classical RK4 steps; for a unilateral contact, a
+        ``failure`` (``"switch"``) where the gap contradicts ``branch`` or comes
+        near zero after a step (module docstring). ``checked``: through
+        :meth:`ClosedLoop.plant_rhs`, which records why a force is not finite."""
+        loop, derivative = self.loop, self._derivative
+        if checked:
+            rhs = loop.plant_rhs(tau, branch)
+
+            def derivative(t, y, tau, branch):
+                return rhs(t, y)
+
+        steps = self._steps
+        h = T / steps
+        half, sixth = 0.5 * h, h / 6.0
+        n = loop.n
+        nfev = 0
+        g_old = loop.gap(t, y) if branch is not None else 0.0
+        for i in range(steps):
+            ts = t + i * h
+            if i == 0 and start is not None:  # the control instant's J and f
+                dq = y[n:]
+                k1 = np.concatenate((dq, loop.plant_acceleration_at(ts, y[:n], dq, tau, *start)))
+            else:
+                k1 = derivative(ts, y, tau, branch)
+                nfev += 1
+            k2 = derivative(ts + half, y + half * k1, tau, branch)
+            k3 = derivative(ts + half, y + half * k2, tau, branch)
+            k4 = derivative(ts + h, y + h * k3, tau, branch)
+            y = y + sixth * (k1 + k4 + 2.0 * (k2 + k3))
+            nfev += 3
+            if branch is not None:
+                g_new = loop.gap(ts + h, y)
+                wrong = g_new > 0.0 if branch else g_new < 0.0
+                near = min(abs(g_old), abs(g_new)) <= abs(g_new - g_old)
+                if wrong or near or not np.isfinite(g_new):
+                    return Hold(y, branch, [], nfev, "switch")
+                g_old = g_new
+        return Hold(y, bool(branch), [], nfev, None)
+
+    def _adaptive(self, t, y, tau, T, touching) -> Hold:
+        """The hold by ``solve_ivp``'s method (the event-locating solver for a
+        unilateral contact), error-controlled at ``rtol``, ``atol``."""
+        loop = self.loop
+        if loop.unilateral:
+            run = integrate(
+                functools.partial(loop.plant_rhs, tau),
+                loop.gap,
+                t,
+                y,
+                t + T,
+                touching,
+                method=self._solver,
+                rtol=self._rtol,
+                atol=self._atol,
+                first_step=T,
+                max_steps=MAX_HOLD_STEPS,
+                check_finite=True,
+            )
+            failure = run.failure
+            if failure is None and not np.isfinite(run.y_end).all():
+                failure = "non-finite state"
+            return Hold(run.y_end, run.state, run.switches, run.nfev, failure)
+        try:
+            sol = solve_ivp(
+                finite_rhs(loop.plant_rhs(tau)),
+                (t, t + T),
+                y,
+                method=self._solver,
+                rtol=self._rtol,
+                atol=self._atol,
+                first_step=(t + T) - t,  # the hold: no initial-step search (error-controlled)
+            )
+        except NonFiniteDerivativeError as exc:
+            return Hold(np.full_like(y, np.nan), False, [], 0, str(exc))
+        failure = None if sol.status == 0 else str(sol.message)
+        y_end = sol.y[:, -1]
+        if failure is None and not np.isfinite(y_end).all():
+            failure = "non-finite state"
+        return Hold(y_end, False, [], int(sol.nfev), failure)
+
+    def measure(self, t: float, y: np.ndarray) -> np.ndarray:
+        """The contact force [N] on the tip at ``(t, y)``: what an ideal sensor reads.
+        Raises the contact model's :class:`~impedance.errors.ImpedanceError`."""
+        n = self.loop.n
+        return self.loop.contact(t, y[:n], y[n:])[1]
+
+
+def hold_failure(loop: ClosedLoop, t_k: float, message: str) -> str:
+    """Why the plant's integration over the hold from ``t_k`` [s] failed."""
+    if loop.force_failure is not None:
+        return loop.force_failure
+    return f"the solver failed at t = {t_k:.6g} s: {message}"
