@@ -43,6 +43,13 @@ __all__ = ["HOLD_METHODS", "Hold", "PinocchioPlant", "hold_failure"]
 
 HOLD_METHODS = ("rk4", "adaptive")
 """``simulation.hold`` values (module docstring)."""
+STIFFNESS_LIMIT = 0.1
+"""The largest ``h |λ|`` a fixed RK4 step takes, ``λ`` the plant's fastest rate
+along the step as its stages estimate it (module docstring): above it the hold
+is taken again with twice the steps. RK4's error per step is ``(h |λ|)^5 / 120``
+of the state's change: 8e-6 at the limit."""
+MAX_RK4_STEPS = 64
+"""The most RK4 steps per hold; a hold stiffer still goes to the error-controlled solver."""
 MAX_HOLD_STEPS = 10_000
 """The most steps the event-locating solver may take over one hold: beyond
 them the contact is too stiff to integrate (a run fails instead of hanging)."""
@@ -62,7 +69,11 @@ class Hold(NamedTuple):
     failure: str | None
     """Why the hold could not be integrated, or ``None``."""
     located: bool = False
-    """The hold went to the event-locating solver (a contact switch near)."""
+    """The hold went to the error-controlled solver (a contact switch near, or too stiff)."""
+    refined: bool = False
+    """The fixed step was divided (a stiff stretch: :data:`STIFFNESS_LIMIT`)."""
+    stiffness: float = 0.0
+    """The largest ``h |λ|`` the RK4 stages estimated over the hold."""
 
 
 class PinocchioPlant:
@@ -80,6 +91,8 @@ class PinocchioPlant:
         self._solver = opts.solver()
         self._rtol, self._atol = opts.rtol, opts.atol
         self._derivative = loop.plant_derivative
+        self._current = self._steps
+        """The RK4 steps the next hold starts with (more through a stiff stretch)."""
 
     def describe(self) -> dict[str, object]:
         """The integrator's settings, for the run's statistics."""
@@ -103,19 +116,35 @@ class PinocchioPlant:
         if self._method == "adaptive":
             return self._adaptive(t, y, tau, T, touching)
         branch = touching if loop.unilateral else None
-        hold = self._rk4(t, y, tau, T, branch, start)
-        if not np.isfinite(hold.y).all():  # NaN or overflow: the checked solver says why
-            return self._adaptive(t, y, tau, T, touching)  # the checked path names the cause
+        steps = self._current
+        hold = self._rk4(t, y, tau, T, steps, branch, start)
+        nfev = hold.nfev
+        while hold.failure == "stiff" and steps < MAX_RK4_STEPS:  # a finer step where it must
+            ratio = hold.stiffness / STIFFNESS_LIMIT  # > 1: the step's h |λ| over the limit
+            steps = min(MAX_RK4_STEPS, steps * 2 ** max(1, int(np.ceil(np.log2(ratio)))))
+            hold = self._rk4(t, y, tau, T, steps, branch, start)
+            nfev += hold.nfev
+        if hold.failure is None and steps > self._steps and hold.stiffness < STIFFNESS_LIMIT / 4:
+            steps //= 2  # the stiff stretch is over: try a longer step on the next hold
+        self._current = steps
+        if hold.failure == "stiff":  # too stiff for a fixed step: the error-controlled solver
+            located = self._adaptive(t, y, tau, T, touching)
+            return located._replace(nfev=located.nfev + nfev, located=True)
+        if not np.isfinite(hold.y).all():  # NaN or overflow: the checked right-hand side says why
+            self._rk4(t, y, tau, T, steps, branch, None, checked=True)
+            return hold._replace(failure="non-finite state", nfev=nfev)
         if loop.unilateral and hold.failure is not None:  # a switch near: locate it
             located = self._adaptive(t, y, tau, T, touching)
-            return located._replace(nfev=located.nfev + hold.nfev, located=True)
-        return hold
+            return located._replace(nfev=located.nfev + nfev, located=True)
+        return hold._replace(nfev=nfev, refined=steps > self._steps)
 
-    def _rk4(self, t, y, tau, T, branch, start, *, checked: bool = False) -> Hold:
-        """``hold_steps`` classical RK4 steps; for a unilateral contact, a
-        ``failure`` (``"switch"``) where the gap contradicts ``branch`` or comes
-        near zero after a step (module docstring). ``checked``: through
-        :meth:`ClosedLoop.plant_rhs`, which records why a force is not finite."""
+    def _rk4(self, t, y, tau, T, steps, branch, start, *, checked: bool = False) -> Hold:
+        """``steps`` classical RK4 steps over the hold. ``failure`` is
+        ``"stiff"`` where a step's stiffness estimate exceeds
+        :data:`STIFFNESS_LIMIT`, and for a unilateral contact ``"switch"`` where
+        the gap contradicts ``branch`` or comes near zero after a step (module
+        docstring). ``checked``: through :meth:`ClosedLoop.plant_rhs`, which
+        records why a force is not finite."""
         loop, derivative = self.loop, self._derivative
         if checked:
             rhs = loop.plant_rhs(tau, branch)
@@ -123,11 +152,11 @@ class PinocchioPlant:
             def derivative(t, y, tau, branch):
                 return rhs(t, y)
 
-        steps = self._steps
         h = T / steps
         half, sixth = 0.5 * h, h / 6.0
         n = loop.n
         nfev = 0
+        stiffness = 0.0
         g_old = loop.gap(t, y) if branch is not None else 0.0
         for i in range(steps):
             ts = t + i * h
@@ -139,6 +168,12 @@ class PinocchioPlant:
                 nfev += 1
             k2 = derivative(ts + half, y + half * k1, tau, branch)
             k3 = derivative(ts + half, y + half * k2, tau, branch)
+            # h |λ| along the stages: k3 - k2 = f(y + h/2 k2) - f(y + h/2 k1) ≈ (h/2) Jf (k2 - k1)
+            spread = np.abs(k2 - k1).max()
+            if spread > 0.0:
+                stiffness = max(stiffness, 2.0 * np.abs(k3 - k2).max() / spread)
+                if stiffness > STIFFNESS_LIMIT:
+                    return Hold(y, bool(branch), [], nfev + 2, "stiff", stiffness=stiffness)
             k4 = derivative(ts + h, y + h * k3, tau, branch)
             y = y + sixth * (k1 + k4 + 2.0 * (k2 + k3))
             nfev += 3
@@ -147,9 +182,9 @@ class PinocchioPlant:
                 wrong = g_new > 0.0 if branch else g_new < 0.0
                 near = min(abs(g_old), abs(g_new)) <= abs(g_new - g_old)
                 if wrong or near or not np.isfinite(g_new):
-                    return Hold(y, branch, [], nfev, "switch")
+                    return Hold(y, branch, [], nfev, "switch", stiffness=stiffness)
                 g_old = g_new
-        return Hold(y, bool(branch), [], nfev, None)
+        return Hold(y, bool(branch), [], nfev, None, stiffness=stiffness)
 
     def _adaptive(self, t, y, tau, T, touching) -> Hold:
         """The hold by ``solve_ivp``'s method (the event-locating solver for a
