@@ -15,7 +15,7 @@ all: test
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[test,notebooks,dev,dask,parquet,pandas]'
+	$(BIN)/python -m pip install --quiet -e '.[test,notebooks,dev,dask,parquet,pandas,mujoco]'
 	touch $(STAMP)
 
 install: $(STAMP)

@@ -31,7 +31,7 @@ hold beside each) cost the adaptive price; ``stats["located_holds"]`` counts the
 from __future__ import annotations
 
 import functools
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -145,7 +145,8 @@ class PinocchioPlant:
         the gap contradicts ``branch`` or comes near zero after a step (module
         docstring). ``checked``: through :meth:`ClosedLoop.plant_rhs`, which
         records why a force is not finite."""
-        loop, derivative = self.loop, self._derivative
+        loop = self.loop
+        derivative: Any = self._derivative
         if checked:
             rhs = loop.plant_rhs(tau, branch)
 

@@ -182,12 +182,8 @@ def _dynamics_urdf(robot: RobotModel) -> str:
             continue
         xyz, rpy = _xyz_rpy(joint.find("origin"))
         axis_element = joint.find("axis")
-        axis = np.array(
-            [
-                float(v)
-                for v in (axis_element.get("xyz") if axis_element is not None else "1 0 0").split()
-            ]
-        )
+        axis_text = axis_element.get("xyz") if axis_element is not None else None
+        axis = np.array([float(v) for v in (axis_text or "1 0 0").split()])
         placement = pin.SE3(pin.rpy.rpyToMatrix(*rpy), xyz)
         value = locked[name]
         if joint.get("type") == "prismatic":
@@ -293,6 +289,7 @@ def _add_plane(
 def _set_contact(model: Any, plane: UnilateralPlane, tip: int) -> None:
     """``solref = (-K_e Â, -D_e Â)`` and ``solimp = (imp, imp, ...)`` on both geoms."""
     law = plane.law
+    assert isinstance(law, KelvinVoigt)  # _check_plane refused the others
     approx = float(model.body_invweight0[tip, 0])  # Â: the world body adds nothing
     for name in ("impedance_tip", "impedance_plane"):
         geom = model.geom(name).id
@@ -406,6 +403,7 @@ class MujocoPlant:
 
     def _plane_force(self) -> np.ndarray:
         mujoco, model, data = self._mujoco, self.robot.model, self._data
+        assert self._plane is not None
         wrench = np.zeros(6)
         normal_force = 0.0
         for i in range(data.ncon):

@@ -307,7 +307,7 @@ def test_step_with_a_sensor_takes_the_sensor_reading(problem, instant):
     expected = free.step(state, measurement, reference, DT)
     got = with_sensor.step(state, measurement._replace(f=reading), reference, DT)
     np.testing.assert_allclose(got.tau, expected.tau, rtol=0, atol=1e-12)
-    with pytest.raises(InvalidInputError, match="measurement.f"):
+    with pytest.raises(InvalidInputError, match=r"measurement\.f"):
         with_sensor.step(state, measurement._replace(f=np.ones(4)), reference, DT)
 
 

@@ -158,12 +158,12 @@ def test_contacts_mujoco_does_not_model_alike_are_refused(overrides, match):
 
 
 def test_the_mujoco_engine_needs_the_sampled_mode(paper_scenario):
-    with pytest.raises(impedance.InvalidInputError, match='simulation.mode = "sampled"'):
+    with pytest.raises(impedance.InvalidInputError, match=r'simulation\.mode = "sampled"'):
         paper_scenario.with_overrides({"plant.engine": "mujoco"})
 
 
 def test_the_physics_step_must_divide_the_control_period(paper_scenario):
-    with pytest.raises(impedance.InvalidInputError, match="plant.timestep"):
+    with pytest.raises(impedance.InvalidInputError, match=r"plant\.timestep"):
         paper_scenario.with_overrides(
             {"simulation.mode": "sampled", "plant.engine": "mujoco", "plant.timestep": 3e-4}
         )
