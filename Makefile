@@ -43,6 +43,7 @@ lab: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_paper.py
 	$(BIN)/python benchmarks/bench_arms.py
+	$(BIN)/python benchmarks/bench_step.py
 
 bench-arms: $(STAMP)
 	$(BIN)/python benchmarks/bench_arms.py

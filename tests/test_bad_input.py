@@ -36,7 +36,9 @@ from impedance import (
     BandLimitedDisturbance,
     ClassicalImpedanceController,
     ClosedLoop,
+    ControlLoop,
     CosineTrajectory,
+    ForceSensor,
     ForceTrackingImpedanceController,
     GainsError,
     ImpedanceError,
@@ -44,6 +46,7 @@ from impedance import (
     LinearContact,
     ModelLoadError,
     NoDisturbance,
+    OptionalDependencyError,
     OutputError,
     RobotModel,
     RotatingDisturbance,
@@ -51,6 +54,10 @@ from impedance import (
     SensorModel,
     SimulationOptions,
     SimulationResult,
+    SingularConfigurationError,
+    StepState,
+    TorqueLimits,
+    TrajectoryPoint,
     UnknownFrameError,
     design_from_Q,
     load_scenario,
@@ -291,6 +298,257 @@ def _arm() -> RobotModel:
 
 
 REST = CosineTrajectory(offset=[0.05, 0.3], amplitude=[-0.1, -0.1], omega=2.0)
+
+
+# ------------------------------------------------- the discrete-time controller API
+
+
+def _controller(**options: Any) -> AdaptiveImpedanceController:
+    return AdaptiveImpedanceController(_arm(), AdaptiveGains.create(2, **GAINS), **options)
+
+
+_Q, _DQ, _F = [0.9, 1.6], [0.2, -0.1], [1.0, -2.0]
+_POINT = TrajectoryPoint(np.array([0.0, 0.35]), np.zeros(2), np.zeros(2))
+
+
+def _step(q=_Q, dq=_DQ, f=_F, reference=_POINT, dt=1e-3, state=None, **options) -> Any:
+    controller = _controller(**options)
+    if state is None:
+        state = controller.reset((_Q, _DQ, _F), _POINT)
+    return controller.step(state, (q, dq, f), reference, dt)
+
+
+def _compute(q=_Q, dq=_DQ, f=_F, reference=_POINT, state=None) -> Any:
+    controller = _controller()
+    x = np.zeros(14) if state is None else state
+    return controller.compute(0.0, q, dq, f, reference, x)
+
+
+_STEP_CASES: dict[str, Case] = {
+    "step q too long": Case(
+        lambda f: _step(q=[0.1, 0.2, 0.3]),
+        InvalidInputError,
+        r"measurement\.q \[rad\]: expected shape \(2,\)",
+    ),
+    "step q NaN": Case(
+        lambda f: _step(q=[math.nan, 1.0]), InvalidInputError, r"measurement\.q .*must be finite"
+    ),
+    "step dq inf": Case(
+        lambda f: _step(dq=[0.0, math.inf]), InvalidInputError, r"measurement\.dq .*must be finite"
+    ),
+    "step q a string": Case(
+        lambda f: _step(q="ab"), InvalidInputError, r"measurement\.q .*real numbers"
+    ),
+    "step f of 3": Case(
+        lambda f: _step(f=[1.0, 2.0, 3.0]), InvalidInputError, r"measurement\.f \[N\]"
+    ),
+    "step f None": Case(lambda f: _step(f=None), InvalidInputError, r"measurement\.f"),
+    "step reference a tuple of 2": Case(
+        lambda f: _step(reference=(1.0, 2.0)),
+        InvalidInputError,
+        "reference: expected a TrajectoryPoint",
+    ),
+    "step reference NaN": Case(
+        lambda f: _step(reference=TrajectoryPoint([math.nan, 0.3], [0, 0], [0, 0])),
+        InvalidInputError,
+        r"reference\.p \[m\]: must be finite",
+    ),
+    "step reference ragged": Case(
+        lambda f: _step(reference=([0.0], [0.0, 0.0], [0.0, 0.0])),
+        InvalidInputError,
+        r"reference\.p",
+    ),
+    "step dt zero": Case(
+        lambda f: _step(dt=0.0), InvalidInputError, r"dt \[s\]: must be finite and > 0"
+    ),
+    "step dt a string": Case(
+        lambda f: _step(dt="1ms"), InvalidInputError, r"dt \[s\]: expected a number"
+    ),
+    "step state a tuple": Case(
+        lambda f: _step(state=(np.zeros(14), 0.0, None)),
+        InvalidInputError,
+        "state: expected the StepState",
+    ),
+    "step state too short": Case(
+        lambda f: _step(state=StepState(np.zeros(3), 0.0)),
+        InvalidInputError,
+        r"state\.x .*shape \(14,\)",
+    ),
+    "step state NaN": Case(
+        lambda f: _step(state=StepState(np.full(14, math.nan), 0.0)),
+        InvalidInputError,
+        r"state\.x .*finite",
+    ),
+    "step at a singularity": Case(
+        lambda f: _step(q=[0.5, 0.0]), SingularConfigurationError, r"cond\(J\) = .* > max_condition"
+    ),
+    "step near a singularity": Case(
+        lambda f: _step(q=[0.5, 1e-3]),
+        SingularConfigurationError,
+        "move it away from the singularity",
+    ),
+    "compute at a singularity": Case(
+        lambda f: _compute(q=[0.5, 0.0]), SingularConfigurationError, "damp the inverse"
+    ),
+    "compute q NaN": Case(
+        lambda f: _compute(q=[math.nan, 0.0]), InvalidInputError, r"q \[rad\]: must be finite"
+    ),
+    "compute f too short": Case(
+        lambda f: _compute(f=[1.0]), InvalidInputError, r"f \[N\]: expected shape"
+    ),
+    "compute state of 3": Case(
+        lambda f: _compute(state=np.zeros(3)), InvalidInputError, "state \\(the controller state\\)"
+    ),
+    "compute reference a dict": Case(
+        lambda f: _compute(reference={"p": 1}), InvalidInputError, "reference: expected"
+    ),
+    "reset q of 1": Case(
+        lambda f: _controller().reset(([0.1], _DQ, _F), _POINT),
+        InvalidInputError,
+        r"measurement\.q",
+    ),
+    "reset tau NaN": Case(
+        lambda f: _controller().reset((_Q, _DQ, _F), _POINT, tau=[math.nan, 0.0]),
+        InvalidInputError,
+        r"tau \[N m\]",
+    ),
+    "reset trajectory without a time": Case(
+        lambda f: _controller().reset((_Q, _DQ, _F), REST, t=math.nan),
+        InvalidInputError,
+        r"t \[s\]",
+    ),
+    "max_condition below 1": Case(
+        lambda f: _controller(max_condition=0.5), InvalidInputError, "max_condition"
+    ),
+    "limits a string": Case(
+        lambda f: TorqueLimits(2, torque="high"), InvalidInputError, r"limits\.torque \[N m\]"
+    ),
+    "limits negative": Case(
+        lambda f: TorqueLimits(2, torque_rate=-1.0), InvalidInputError, "must be > 0"
+    ),
+    "limits of 3 joints": Case(
+        lambda f: _controller(limits=TorqueLimits(3, torque=1.0)),
+        InvalidInputError,
+        "TorqueLimits of 2 joints",
+    ),
+    "limits wrong shape": Case(
+        lambda f: TorqueLimits(2, torque=[1.0, 2.0, 3.0]), InvalidInputError, "one per joint"
+    ),
+    "force sensor not a rotation": Case(
+        lambda f: ForceSensor(np.ones((3, 3))),
+        InvalidInputError,
+        r"ForceSensor\.rotation: not a rotation",
+    ),
+    "force sensor unknown convention": Case(
+        lambda f: ForceSensor(measures="wrist"), InvalidInputError, r"ForceSensor\.measures"
+    ),
+    "force sensor a string": Case(
+        lambda f: _controller(force_sensor="ati"),
+        InvalidInputError,
+        "force_sensor must be a ForceSensor",
+    ),
+    "force sensor reading of 4": Case(
+        lambda f: _step(f=[1.0, 2.0, 3.0, 4.0], force_sensor=ForceSensor()),
+        InvalidInputError,
+        r"measurement\.f",
+    ),
+    "loop of a number": Case(
+        lambda f: ControlLoop(42, REST, 1e-3), InvalidInputError, "TaskSpaceController"
+    ),
+    "loop period negative": Case(
+        lambda f: ControlLoop(_controller(), REST, -1e-3), InvalidInputError, r"period \[s\]"
+    ),
+    "loop time backwards": Case(lambda f: _loop_backwards(), InvalidInputError, "does not follow"),
+    "loop q NaN": Case(
+        lambda f: ControlLoop(_controller(), REST, 1e-3)(0.0, [math.nan, 1.0], _DQ, _F),
+        InvalidInputError,
+        r"measurement\.q",
+    ),
+    "mujoco missing": Case(
+        lambda f: _without_mujoco(), OptionalDependencyError, r"pip install 'impedance\[mujoco\]'"
+    ),
+    "mujoco plane with friction": Case(
+        lambda f: simulate(
+            load_scenario("approach_press_slide").with_overrides(
+                {"simulation.mode": "sampled", "plant.engine": "mujoco", "simulation.horizon": 0.01}
+            )
+        ),
+        InvalidInputError,
+        "frictionless",
+    ),
+    "mujoco in continuous mode": Case(
+        lambda f: load_scenario("paper").with_overrides({"plant.engine": "mujoco"}),
+        InvalidInputError,
+        'needs simulation.mode = "sampled"',
+    ),
+    "limits in continuous mode": Case(
+        lambda f: load_scenario("paper").with_overrides({"limits.torque": 2.0}),
+        ScenarioError,
+        "limits.torque is set",
+    ),
+    "limits negative in a scenario": Case(
+        lambda f: load_scenario("paper").with_overrides({"limits.torque_rate": -2.0}),
+        ScenarioError,
+        r"limits\.torque_rate: expected a finite number >= 0",
+    ),
+    "limits of 3 joints in a scenario": Case(
+        lambda f: load_scenario("paper").with_overrides(
+            {"simulation.mode": "sampled", "limits.torque": [1.0, 2.0, 3.0]}
+        ),
+        ScenarioError,
+        "one per joint",
+    ),
+    "hold unknown": Case(
+        lambda f: load_scenario("paper").with_overrides({"simulation.hold": "rk5"}),
+        ScenarioError,
+        "did you mean 'rk4'",
+    ),
+    "hold steps zero": Case(
+        lambda f: load_scenario("paper").with_overrides({"simulation.hold_steps": 0}),
+        ScenarioError,
+        "hold_steps",
+    ),
+    "engine unknown": Case(
+        lambda f: load_scenario("paper").with_overrides({"plant.engine": "mujocco"}),
+        ScenarioError,
+        "did you mean 'mujoco'",
+    ),
+    "physics step zero": Case(
+        lambda f: load_scenario("paper").with_overrides({"plant.timestep": 0.0}),
+        ScenarioError,
+        "plant.timestep",
+    ),
+    "max_condition in a scenario": Case(
+        lambda f: load_scenario("paper").with_overrides(
+            {"controller.singularity.max_condition": 0.5}
+        ),
+        ScenarioError,
+        "max_condition",
+    ),
+}
+
+
+def _loop_backwards() -> Any:
+    loop = ControlLoop(_controller(), REST, 1e-3)
+    loop(0.1, _Q, _DQ, _F)
+    return loop(0.05, _Q, _DQ, _F)
+
+
+def _without_mujoco() -> Any:
+    saved = sys.modules.get("mujoco", "absent")
+    sys.modules["mujoco"] = None  # type: ignore[assignment]  # import mujoco raises ImportError
+    try:
+        return simulate(
+            load_scenario("paper").with_overrides(
+                {"simulation.mode": "sampled", "plant.engine": "mujoco", "simulation.horizon": 0.01}
+            )
+        )
+    finally:
+        if saved == "absent":
+            del sys.modules["mujoco"]
+        else:
+            sys.modules["mujoco"] = saved
+
 
 API: dict[str, Case] = {
     # robots
@@ -807,6 +1065,8 @@ API: dict[str, Case] = {
     "live duration NaN": Case(
         lambda f: viewer.play_live(f.run, duration=math.nan), InvalidInputError, "duration"
     ),
+    # the discrete-time controller API (reset, step, compute, ControlLoop)
+    **_STEP_CASES,
 }
 
 
@@ -886,6 +1146,9 @@ CLI: dict[str, CliCase] = {
     "run --set a string": _run_set("gains.Q_a=fast", "gains.Q_a: expected a number, got 'fast'"),
     "run --set a table": _run_set("gains=1", "'gains' is a table"),
     "run --set no value": _run_set("gains.Q_a", "--set expects key=value"),
+    "run --set limits in continuous mode": _run_set("limits.torque=2", "limits.torque is set"),
+    "run --set engine unknown": _run_set("plant.engine=bullet", "plant.engine: must be one of"),
+    "run --set hold unknown": _run_set("simulation.hold=euler", "simulation.hold: must be one of"),
     "run under a file": CliCase(
         lambda f, out: ["run", "paper", "--out", str(f.root / "afile" / "x")], "Not a directory"
     ),

@@ -133,7 +133,7 @@ def torque_limits(data: Mapping[str, Any], model: RobotModel) -> TorqueLimits | 
     for key in ("torque", "torque_rate"):
         value = np.asarray(limits.get(key, 0.0), dtype=float)
         values.append(None if not np.any(value > 0.0) else np.where(value > 0.0, value, np.inf))
-    if values == [None, None]:
+    if all(value is None for value in values):
         return None
     try:
         return TorqueLimits(model.nq, *values)

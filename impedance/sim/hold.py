@@ -31,6 +31,7 @@ hold beside each) cost the adaptive price; ``stats["located_holds"]`` counts the
 from __future__ import annotations
 
 import functools
+import math
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -170,9 +171,10 @@ class PinocchioPlant:
             k2 = derivative(ts + half, y + half * k1, tau, branch)
             k3 = derivative(ts + half, y + half * k2, tau, branch)
             # h |λ| along the stages: k3 - k2 = f(y + h/2 k2) - f(y + h/2 k1) ≈ (h/2) Jf (k2 - k1)
-            spread = np.abs(k2 - k1).max()
+            d1, d2 = k2 - k1, k3 - k2
+            spread = d1 @ d1
             if spread > 0.0:
-                stiffness = max(stiffness, 2.0 * np.abs(k3 - k2).max() / spread)
+                stiffness = max(stiffness, 2.0 * math.sqrt((d2 @ d2) / spread))
                 if stiffness > STIFFNESS_LIMIT:
                     return Hold(y, bool(branch), [], nfev + 2, "stiff", stiffness=stiffness)
             k4 = derivative(ts + h, y + h * k3, tau, branch)
