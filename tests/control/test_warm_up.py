@@ -53,12 +53,19 @@ def _python(script: str, env: dict[str, str], prefix: tuple[str, ...] = (), **kw
 
 @pytest.mark.slow
 def test_the_first_step_does_not_compile(tmp_path):
-    """A fresh process with an empty numba cache (so the kernel really
+    """Fresh processes, each with an empty numba cache (so the kernel really
     compiles): construction compiles it, and the first step then costs at most
-    10 times the median step (a compile in it would be 10^4 times)."""
-    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba")}
-    out = _python(_FIRST_STEP, env, cwd=ROOT)
-    assert out["first"] <= 10 * out["median"], out
+    10 times the median step (a compile in it would be 10^4 times). Measured
+    about 7 times: the first call after construction still pays for memory the
+    construction's churn left cold (page faults), which no warm-up removes; the
+    best of three processes keeps that noise from failing the test, a compile
+    would be in all three."""
+    ratios = []
+    for i in range(3):
+        env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / f"numba{i}")}
+        out = _python(_FIRST_STEP, env, cwd=ROOT)
+        ratios.append(out["first"] / out["median"])
+    assert min(ratios) <= 10, ratios
 
 
 _CACHE = """
