@@ -2,7 +2,8 @@
 
 Prints, measured in one run on this machine:
 
-1. the controller step latency (``TaskSpaceController.compute``), median over
+1. the controller step latency (``TaskSpaceController._compute``, unchecked: the
+   simulator's call; ``bench_step.py`` times the checked ``step``), median over
    many calls at states of a run, of: the adaptive law on the Panda's
    position task (m = 3, n = 7) with its posture task (target <= 40 us); on
    the Panda's pose task (m = 6, the scenario's); on the UR5's 6-D task
@@ -80,7 +81,7 @@ def step_latency_us(controller, problem, result, calls: int) -> float:
     for k in range(calls):
         t, q, dq, f, reference, xc = states[k % len(states)]
         start = clock()
-        controller.compute(t, q, dq, f, reference, xc)
+        controller._compute(t, q, dq, f, reference, xc)  # the unchecked hot path (ClosedLoop.rhs)
         samples.append(clock() - start)
     return statistics.median(samples) / 1e3
 

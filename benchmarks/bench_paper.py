@@ -2,7 +2,9 @@
 
 Prints, measured in one run on this machine:
 
-1. the controller's step latency (``AdaptiveImpedanceController.compute``),
+1. the controller's step latency (``AdaptiveImpedanceController._compute``, the
+   unchecked evaluation the continuous simulation makes; ``bench_step.py`` times
+   the checked ``step``),
    median over many calls at states taken from a paper run [us];
 2. the wall time and real-time factor of the 10 s paper scenario at the
    default accuracy, outputs included (``impedance.simulate``), median
@@ -74,7 +76,7 @@ def step_latency_us(calls: int) -> float:
         f = contact.force(t, result.r[::10][i])
         reference = problem.desired.evaluate(t)
         start = clock()
-        controller.compute(t, q, dq, f, reference, xc)
+        controller._compute(t, q, dq, f, reference, xc)  # the unchecked hot path (ClosedLoop.rhs)
         samples.append(clock() - start)
     return statistics.median(samples) / 1e3
 
