@@ -58,7 +58,9 @@ plane are refused. Contact switches are seen at the physics step (0.1 ms),
 not located to rounding as the package's events are.
 
 ``import mujoco`` happens when a MuJoCo plant is built (an optional extra:
-``pip install 'impedance[mujoco]'``).
+``pip install 'impedance[mujoco]'``). MuJoCo's passive-force callback is one
+per process: a process runs one MuJoCo plant's hold at a time (the sweeps'
+workers are processes).
 """
 
 from __future__ import annotations
