@@ -12,20 +12,34 @@ Two integrators (``simulation.hold``):
   mode. The first stage reuses the control instant's kinematics and force.
 * ``"adaptive"``: :func:`scipy.integrate.solve_ivp`'s ``simulation.method``
   (RK45 by default) at ``rtol``, ``atol`` on every hold, restarted at each
-  control instant: what the sampled mode did before (and about 5 times
-  slower).
+  control instant: what the sampled mode did before (2.5 times slower on the
+  paper's run).
 
-A unilateral contact's force has a kink (and, with damping, a jump) where the
-contact begins or ends; a fixed step over it would lose its order and smear
-the switch over the step. The ``"rk4"`` hold therefore integrates in the
-contact state of the hold's start, on that state's smooth branch, and checks
-the contact's gap after every step; when the gap crosses zero, or comes
-within one step's change of it (a contact could begin and end inside the
-step), it drops the hold and integrates it again with the event-locating
-solver (:func:`impedance.sim.events.integrate`), which finds the switch to
-rounding. Only those few holds (4 of the 12 000 of
-``sims/approach_press_slide.toml``: the touch-down and the lift-off, and a
-hold beside each) cost the adaptive price; ``stats["located_holds"]`` counts them.
+A fixed step must not step over what it cannot resolve; two guards hand a
+hold to a finer step or to the error-controlled solver:
+
+* **contact switches.** A unilateral contact's force has a kink (and, with
+  damping, a jump) where the contact begins or ends; a fixed step over it
+  would lose its order and smear the switch over the step. The ``"rk4"`` hold
+  integrates in the contact state of the hold's start, on that state's smooth
+  branch, and checks the contact's gap after every step; when the gap crosses
+  zero, or comes within one step's change of it (a contact could begin and end
+  inside the step), it drops the hold and integrates it again with the
+  event-locating solver (:func:`impedance.sim.events.integrate`), which finds
+  the switch to rounding. Only those few holds (6 of the 10 000 of
+  ``sims/approach_press_slide.toml``: around the touch-down and the lift-off)
+  cost the adaptive price; ``stats["located_holds"]`` counts them.
+* **stiffness.** The stages estimate the step's ``h |λ|`` along the stage
+  direction, ``2 |k3 - k2| / |k2 - k1|`` (``k3 - k2 ≈ (h/2) J_f (k2 - k1)``,
+  the stiffness test of Hairer's codes, at no extra evaluation); above
+  :data:`STIFFNESS_LIMIT` the hold is taken again with as many more steps as
+  the estimate asks for (the next hold starts from there, and halves back
+  when the stretch is over), up to :data:`MAX_RK4_STEPS`, past which the
+  adaptive solver takes it. The paper's run never needs it; a regularised
+  Coulomb friction (6000 N s/m on the tip while sliding on
+  ``approach_press_slide``, ``h |λ| ≈ 2`` at 1 ms) does, and the run then
+  costs what the adaptive hold does, at its accuracy (tip 1e-8 m, force 0.3 mN).
+  ``stats["refined_holds"]`` counts the holds that took more steps.
 """
 
 from __future__ import annotations

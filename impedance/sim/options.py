@@ -52,8 +52,10 @@ class SimulationOptions:
     """A :func:`scipy.integrate.solve_ivp` method, or ``"auto"``: ``"LSODA"`` in
     continuous mode (it switches to a stiff method when large adaptation gains
     make the loop stiff, and took a third of RK45's evaluations on the
-    paper run), ``"RK45"`` in sampled mode (restarted at every hold interval,
-    where a one-step method needs a single step). See :meth:`solver`."""
+    paper run), ``"RK45"`` in sampled mode, for the holds the adaptive solver
+    takes (``hold = "adaptive"``, and the fixed-step hold's located ones),
+    restarted at every hold interval, where a one-step method needs a single
+    step. See :meth:`solver`."""
     rtol: float = 5e-8
     """Relative tolerance; with ``atol`` it keeps the paper runs' tip positions
     within 1e-7 m of a 100x tighter solution (tested)."""
