@@ -74,14 +74,7 @@ def _truncated(run: Integration, cause: str | None = None) -> Integration:
     if failure is None:
         return run
     good = np.all(np.isfinite(run.Y), axis=1)
-    last = int(np.argmin(good)) if not good.all() else len(run.t)
-    measured = run.measured
-    if measured is not None:
-        measured = Reading(*(a[:last] for a in measured))
-    contact = run.contact
-    if contact is not None:
-        contact = contact.until(last, float(run.t[last - 1]) if last else 0.0)
-    return Integration(run.t[:last], run.Y[:last], measured, run.stats, failure, contact)
+    return _head(run, int(np.argmin(good)) if not good.all() else len(run.t), failure)
 
 
 def _within_limits(problem: Problem, run: Integration) -> Integration:
@@ -91,6 +84,12 @@ def _within_limits(problem: Problem, run: Integration) -> Integration:
     if crossing is None:
         return run
     k, failure = crossing
+    return _head(run, k, failure)
+
+
+def _head(run: Integration, k: int, failure: str) -> Integration:
+    """The first ``k`` records of ``run`` (states, readings, contact record),
+    stopped by ``failure``."""
     measured = run.measured
     if measured is not None:
         measured = Reading(*(a[:k] for a in measured))
