@@ -62,7 +62,7 @@ STIFFNESS_LIMIT = 0.1
 """The largest ``h |λ|`` a fixed RK4 step takes, ``λ`` the plant's fastest rate
 along the step as its stages estimate it (module docstring): above it the hold
 is taken again with twice the steps. RK4's error per step is ``(h |λ|)^5 / 120``
-of the state's change: 8e-6 at the limit."""
+of the state's change: 8e-8 at the limit."""
 MAX_RK4_STEPS = 64
 """The most RK4 steps per hold; a hold stiffer still goes to the error-controlled solver."""
 MAX_HOLD_STEPS = 10_000

@@ -357,3 +357,38 @@ def test_a_bad_loop_is_refused(problem, args, match):
     controller = problem.controller if controller == "controller" else controller
     with pytest.raises(InvalidInputError, match=match):
         ControlLoop(controller, reference or problem.desired, period)
+
+
+@pytest.mark.parametrize(
+    ("scenario", "kind"),
+    [
+        ("paper", "adaptive"),
+        ("paper", "classical"),
+        ("paper", "force-tracking"),
+        ("panda_plane", "adaptive"),
+        ("panda_plane", "classical"),
+        ("ur5_plane", "force-tracking"),
+    ],
+)
+def test_every_controller_steps_on_every_arm(scenario, kind):
+    """reset and step on each controller kind and task (the Panda's pose task
+    with its posture, the UR5's 6-D one): the step's torque is compute's at the
+    instant and the state takes compute's forward-Euler step; a wrong-length q
+    is refused by name."""
+    problem = impedance.load_scenario(scenario).with_overrides({"controller.kind": kind}).build()
+    controller = problem.controller
+    q = problem.initial_state()[: problem.plant.nq] + 0.05
+    dq = np.full_like(q, 0.1)
+    r = problem.plant.forward_kinematics(q)
+    f = problem.contact.force(0.2, r)
+    reference = problem.desired.evaluate(0.2)
+    state = controller.reset(Measurement(q, dq, f), reference, t=0.2)
+    assert state.x.shape == (controller.state_size,)
+    command = controller.step(state, (q, dq, f), problem.desired, DT)
+    out = controller.compute(0.2, q, dq, f, reference, state.x)
+    assert command.tau.shape == q.shape
+    assert np.isfinite(command.tau).all()
+    np.testing.assert_array_equal(command.tau, out.tau)
+    np.testing.assert_array_equal(command.state.x, state.x + DT * out.dstate)
+    with pytest.raises(InvalidInputError, match=r"measurement\.q"):
+        controller.step(state, (q[:-1], dq, f), reference, DT)
