@@ -15,7 +15,7 @@ all: test
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[test,notebooks,dev,dask,parquet,pandas]'
+	$(BIN)/python -m pip install --quiet -e '.[test,notebooks,dev,dask,parquet,pandas,mujoco]'
 	touch $(STAMP)
 
 install: $(STAMP)
@@ -43,6 +43,7 @@ lab: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_paper.py
 	$(BIN)/python benchmarks/bench_arms.py
+	$(BIN)/python benchmarks/bench_step.py
 
 bench-arms: $(STAMP)
 	$(BIN)/python benchmarks/bench_arms.py
