@@ -112,6 +112,10 @@ def test_cli_show_has_every_key_with_its_unit(capsys):
     # a table the chosen controller does not read says so
     assert "[controller.impedance]\n# not read by the 'adaptive' controller" in text
     assert "# P_0: not set" in text
+    # every gain is printed with its unit (docs/paper-reading.md: the units of the gains)
+    gains = text.split("\n[gains]\n", 1)[1].split("\n[", 1)[0]
+    for line in gains.splitlines():
+        assert re.search(r"\[[^\]]+\]", line.split("#", 1)[1]), line
 
 
 def test_cli_show_writes_a_relative_urdf_path_absolute(tmp_path, capsys):

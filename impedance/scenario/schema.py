@@ -330,19 +330,19 @@ SCHEMA: dict[str, Any] = {
     "gains": {
         name: Key(_gain, REQUIRED, doc)
         for name, doc in [
-            ("Q_a", "eq. (22)"),
-            ("Q_b", "eq. (23)"),
-            ("Q_c", "eq. (21)"),
+            ("Q_a", "eq. (22) [1/m^2] on int varpi de^T (P_2 unitless; see docs)"),
+            ("Q_b", "eq. (23) [1/(m^2 s^2)] on int varpi e^T (P_2 unitless)"),
+            ("Q_c", "eq. (21) [1/s^2] on int varpi (P_2 unitless)"),
             ("A_m", "eq. (8) [1/s]"),
             ("B_m", "eq. (8) [1/s^2]"),
-            ("P_1", "eq. (11)"),
-            ("P_2", "eq. (11)"),
+            ("P_1", "eq. (11) [1/s]: varpi = P_1 xi + P_2 dxi in m/s"),
+            ("P_2", "eq. (11) [1], unitless: sets the unit of varpi, m/s"),
             ("A_hat0", "A_hat(0) [1/s]"),
             ("B_hat0", "B_hat(0) [1/s^2]"),
             ("c_hat0", "c_hat(0) [m/s^2]"),
         ]
     }
-    | {"P_0": Key(_gain, None, "eq. (11), optional: completed from P_1, P_2 when absent")},
+    | {"P_0": Key(_gain, None, "eq. (11) [1/s^2], optional: completed from P_1, P_2 when absent")},
     "initial": {
         "offset": Key(_vector(), ZERO, "r(0) - r_d(0) [m] (default zero); the arm starts at rest"),
         "elbow": Key(_choice(1, -1), 1, "IK solution by the sign of the last joint"),
