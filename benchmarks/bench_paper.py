@@ -18,7 +18,7 @@ Prints, measured in one run on this machine:
    least as accurate as the package (tip position against a tight DOP853
    reference), on the package's output grid; the ratio is taken to the faster
    of the two;
-4. the wall time of the light command-line calls (``impedance list``,
+5. the wall time of the light command-line calls (``impedance list``,
    ``impedance --help``, ``impedance --version``), each a fresh process of the
    installed console script, beside a bare ``python -c pass`` (the
    interpreter's own start-up), median of several calls.

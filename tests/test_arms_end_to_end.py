@@ -23,6 +23,7 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 
 import plain_arms
+from oracle_compare import assert_field_matches
 
 import impedance
 from impedance.scenario import load_scenario
@@ -55,11 +56,7 @@ def test_same_samples(runs):
     ],
 )
 def test_package_matches_plain_implementation(runs, field, tolerance):
-    package, plain = runs
-    ours = package.diagnostics[field] if field in package.diagnostics else getattr(package, field)
-    assert np.shape(ours) == np.shape(getattr(plain, field)), field
-    diff = np.max(np.abs(ours - getattr(plain, field)))
-    assert diff < tolerance, f"{field}: max difference {diff:.3g}"
+    assert_field_matches(*runs, field, tolerance)
 
 
 def test_plain_run_is_not_trivial(runs):

@@ -276,8 +276,10 @@ class TaskSpaceController(ABC):
         return {}
 
     def task_parameters(self) -> dict[str, Any]:
-        """The torque map's parameters that apply, JSON-friendly: ``posture`` (a
-        redundant task), ``orientation`` (a pose task), ``singularity`` (damping on)."""
+        """The torque map's and the step's parameters that apply, JSON-friendly:
+        ``posture`` (a redundant task), ``orientation`` (a pose task),
+        ``singularity`` (damping on), ``limits`` (torque limits set). A run
+        records them with :meth:`parameters` (``controller_parameters``)."""
         out: dict[str, Any] = {}
         if self._null_space:
             out["posture"] = self._posture.as_dict()
@@ -285,6 +287,8 @@ class TaskSpaceController(ABC):
             out["orientation"] = self._orientation.as_dict()
         if self._damping.enabled:
             out["singularity"] = self._damping.as_dict()
+        if self._limits is not None:
+            out["limits"] = self._limits.as_dict()
         return out
 
     def compute(

@@ -74,7 +74,7 @@ def assemble(loop: ClosedLoop, run: Integration, start: float) -> SimulationResu
         de=ref.v - dr,
         diagnostics=diagnostics,
         controller=p.controller.name,
-        controller_parameters=p.controller.parameters(),
+        controller_parameters={**p.controller.parameters(), **p.controller.task_parameters()},
         controller_state=xc,
         robot=p.plant.spec,
         environment=p.contact.as_dict(),

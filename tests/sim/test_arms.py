@@ -69,7 +69,9 @@ def test_panda_records_the_torque_maps_diagnostics(panda):
     assert d["cond_J"].max() < 15.0
     # the orientation holds within 2 deg once the first second is over (1.5 measured)
     assert np.degrees(np.linalg.norm(d["e_R"][panda.t >= 1.0], axis=1)).max() < 2.0
-    assert set(panda.controller_parameters) >= {"Q_a", "A_m"}
+    assert set(panda.controller_parameters) >= {"Q_a", "A_m", "posture", "orientation"}
+    assert np.all(np.asarray(panda.controller_parameters["posture"]["stiffness"]) == 10.0)
+    assert "singularity" in panda.controller_parameters  # damping on in panda_plane
     assert panda.robot.task == "pose"
     assert panda.robot.name == "panda"
 

@@ -145,6 +145,10 @@ def test_the_limits_hold_at_every_sample_of_a_run_that_hits_them(paper_scenario)
     assert limited.any()
     np.testing.assert_array_equal(tau[~limited], requested[~limited])
     assert result.diagnostics.spec("tau_requested").unit == "N m"
+    assert result.controller_parameters["limits"] == {
+        "torque": [3.0, 3.0],
+        "torque_rate": [5.0, 5.0],
+    }
 
 
 def test_limits_need_the_sampled_mode(paper_scenario):
