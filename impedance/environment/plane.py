@@ -120,6 +120,12 @@ class UnilateralPlane:
     def dim(self) -> int:
         return self.rest.dim
 
+    @property
+    def fixed(self) -> bool:
+        """The plane does not move: its point is a fixed vector or a cosine
+        trajectory of zero amplitude or frequency (the normal is constant)."""
+        return self._fixed is not None
+
     def _relative(self, t: Any, r: np.ndarray, dr: np.ndarray):
         """``(δ, δ̇, ṙ - ṗ₀)``: penetration [m], its rate [m/s], the relative velocity."""
         point = self.rest.evaluate(t)

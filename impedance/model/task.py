@@ -116,6 +116,13 @@ class TaskSpace:
         """Indices of the translation rows in a 6-row frame Jacobian."""
         return np.array([_AXIS_INDEX[a] for a in self.axes])
 
+    def to_world(self, vector: Any) -> np.ndarray:
+        """A translation vector on the task's axes (a force [N], a normal) as a
+        world 3-vector, zero on the axes the task does not have."""
+        world = np.zeros(3)
+        world[self.translation_rows] = np.asarray(vector, dtype=float)
+        return world
+
     @property
     def rows(self) -> np.ndarray:
         """Indices of the task's rows in a 6-row frame Jacobian (linear, then angular)."""

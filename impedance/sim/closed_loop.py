@@ -84,9 +84,12 @@ class ClosedLoop:
     def plant_acceleration(
         self, t: float, q: np.ndarray, dq: np.ndarray, tau: np.ndarray, J, f
     ) -> np.ndarray:
-        """Eq. (1) with ``f + f_tilde`` on the tip (ABA)."""
-        J_t = self._translation(J)
-        return self.p.plant.aba(q, dq, tau + J_t.T @ (f + self.p.disturbance.force(t)))
+        """Eq. (1) with ``f + f_tilde`` on the tip (ABA; ``f_tilde`` skipped when
+        the problem has none)."""
+        J_t = J if self._force_rows is None else J[self._force_rows]
+        if self._disturbed:
+            f = f + self._disturbance(t)
+        return self._aba(q, dq, tau + J_t.T @ f)
 
     def contact(
         self, t: float, q: np.ndarray, dq: np.ndarray, touching: bool | None = None
@@ -244,16 +247,6 @@ class ClosedLoop:
         if self._disturbed:
             f = f + self._disturbance(t)
         return np.concatenate((dq, self._aba(q, dq, tau + J_t.T @ f)))
-
-    def plant_acceleration_at(
-        self, t: float, q: np.ndarray, dq: np.ndarray, tau: np.ndarray, J: np.ndarray, f
-    ) -> np.ndarray:
-        """:meth:`plant_acceleration` with the disturbance skipped when there is
-        none (the fixed-step hold's first stage, at a control instant)."""
-        J_t = J if self._force_rows is None else J[self._force_rows]
-        if self._disturbed:
-            f = f + self._disturbance(t)
-        return self._aba(q, dq, tau + J_t.T @ f)
 
     def singularity_event(self, t: float, y: np.ndarray) -> float:
         """Crosses zero when cond(J) exceeds the plant's ``max_condition``."""

@@ -178,7 +178,7 @@ class PinocchioPlant:
             ts = t + i * h
             if i == 0 and start is not None:  # the control instant's J and f
                 dq = y[n:]
-                k1 = np.concatenate((dq, loop.plant_acceleration_at(ts, y[:n], dq, tau, *start)))
+                k1 = np.concatenate((dq, loop.plant_acceleration(ts, y[:n], dq, tau, *start)))
             else:
                 k1 = derivative(ts, y, tau, branch)
                 nfev += 1

@@ -275,8 +275,8 @@ def _add_plane(
     sphere.density = 0.0  # no mass: the arm's inertia is the URDF's
     sphere.condim = 1
     sphere.name = "impedance_tip"
-    normal = _world(robot, plane.normal)
-    point = _world(robot, plane.rest_position(0.0)) - TIP_RADIUS * normal
+    normal = robot.task.to_world(plane.normal)
+    point = robot.task.to_world(plane.rest_position(0.0)) - TIP_RADIUS * normal
     quat = np.zeros(4)
     mujoco.mju_quatZ2Vec(quat, normal)
     geom = spec.worldbody.add_geom()
@@ -297,12 +297,6 @@ def _set_contact(model: Any, plane: UnilateralPlane, tip: int) -> None:
         geom = model.geom(name).id
         model.geom_solref[geom] = (-law.stiffness * approx, -law.damping * approx)
         model.geom_solimp[geom] = (CONTACT_IMPEDANCE, CONTACT_IMPEDANCE, 1e-3, 0.5, 2.0)
-
-
-def _world(robot: RobotModel, task_vector: Any) -> np.ndarray:
-    world = np.zeros(3)
-    world[robot.task.translation_rows] = np.asarray(task_vector, dtype=float)
-    return world
 
 
 def mujoco_terms(
@@ -333,7 +327,7 @@ class MujocoPlant:
         plane = None
         if isinstance(contact, UnilateralPlane):
             plane = contact
-            _check_plane(problem.plant, plane)
+            _check_plane(plane)
         elif not isinstance(contact, LinearContact):
             raise InvalidInputError(
                 f"the MuJoCo plant models the paper's spring and a plane, not a "
@@ -450,7 +444,7 @@ class MujocoPlant:
         return Hold(out, touching, switches, self._steps, failure)
 
 
-def _check_plane(robot: RobotModel, plane: UnilateralPlane) -> None:
+def _check_plane(plane: UnilateralPlane) -> None:
     """:class:`InvalidInputError` for a plane MuJoCo does not model as the package does."""
     if not isinstance(plane.law, KelvinVoigt):
         raise InvalidInputError(
@@ -464,11 +458,8 @@ def _check_plane(robot: RobotModel, plane: UnilateralPlane) -> None:
             "package's regularised Coulomb law; set environment.friction.mu = 0 or use the "
             "pinocchio engine"
         )
-    times = np.linspace(0.0, 10.0, 11)
-    rest = np.asarray(plane.rest_position(times))
-    normals = np.array([plane.normal for t in times])
-    if np.ptp(rest, axis=0).max() > 0.0 or np.ptp(normals, axis=0).max() > 0.0:
+    if not plane.fixed:
         raise InvalidInputError(
             "the MuJoCo plant's plane is fixed in the world: a moving plane "
-            "(environment.rest with an amplitude, or a moving normal) needs the pinocchio engine"
+            "(environment.rest with an amplitude) needs the pinocchio engine"
         )

@@ -111,7 +111,9 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray, plant: SampledPlant | None = N
         own = kinematics if reading.q is q and reading.dq is dq else None
         measured_f = reading.f
         if force_sensor is not None:  # what a wrist sensor would read (the step converts it back)
-            measured_f = force_sensor.from_world(_world(p, reading.f), _rotation(p, q, kinematics))
+            measured_f = force_sensor.from_world(
+                p.plant.task.to_world(reading.f), _rotation(p, q, kinematics)
+            )
         try:
             command = controller._step(
                 state, reading.q, reading.dq, measured_f, desired.evaluate(t_k), T, own
@@ -180,13 +182,6 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray, plant: SampledPlant | None = N
         )
     force = np.array(forces).reshape(-1, m) if own_force else None
     return Integration(t, Y, measured, stats, failure, trace, torque, force)
-
-
-def _world(p: Any, f: np.ndarray) -> np.ndarray:
-    """The task-axes force ``f`` [N] as a world vector (3,) (zero on the other axes)."""
-    world = np.zeros(3)
-    world[p.plant.task.translation_rows] = f
-    return world
 
 
 def _rotation(p: Any, q: np.ndarray, kinematics: Any) -> np.ndarray:

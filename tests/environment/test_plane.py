@@ -186,3 +186,14 @@ def test_a_non_finite_surface_gives_a_non_finite_force():
     surface = plane(rest=_Escaping())
     assert np.all(np.isfinite(surface.force(1.0, np.array([0.0, 0.29]), np.zeros(2))))
     assert not np.all(np.isfinite(surface.force(3.0, np.array([0.0, 0.29]), np.zeros(2))))
+
+
+def test_a_plane_knows_whether_it_moves():
+    """``fixed``: a vector point, or a cosine point of zero amplitude or frequency;
+    a point with an amplitude and a frequency moves."""
+    law = KelvinVoigt(1000.0)
+    assert UnilateralPlane([0.0, 0.3], [0.0, 1.0], law).fixed
+    still = CosineTrajectory(offset=[0.0, 0.3], amplitude=[0.0, 0.01], omega=0.0)
+    assert UnilateralPlane(still, [0.0, 1.0], law).fixed
+    moving = CosineTrajectory(offset=[0.0, 0.3], amplitude=[0.0, 0.01], omega=1.0)
+    assert not UnilateralPlane(moving, [0.0, 1.0], law).fixed

@@ -26,6 +26,9 @@ def test_task_space_rows_and_dimensions():
     assert (pose.dim, pose.translation_dim, pose.rows.tolist()) == (6, 3, [0, 1, 2, 3, 4, 5])
     assert pose.row_index() == slice(0, 6)
     assert pose.describe() == "pose (x, y, z + orientation)"
+    # a task-axes vector in world axes: zero on the axes the task lacks
+    assert swapped.to_world([1.0, 2.0]).tolist() == [2.0, 0.0, 1.0]
+    assert pose.to_world([1.0, 2.0, 3.0]).tolist() == [1.0, 2.0, 3.0]
 
 
 @pytest.mark.parametrize(
