@@ -12,13 +12,15 @@ Prints, measured in one run on this machine:
    construction against the median (the kernel is compiled when the
    controller is built);
 2. the sampled mode on the paper scenario at 1 kHz (10 s, outputs included,
-   median of several runs interleaved): the fixed-step RK4 hold against the
-   adaptive hold (``simulation.hold = "adaptive"``: ``solve_ivp`` on every
-   hold, the sampled mode before), the ratio (target >= 5), and each one's tip
-   error against the continuous mode (target: no worse than the adaptive
-   hold's 1.9e-5 m);
+   median of several runs interleaved) with each hold: the fixed-step RK4
+   and Heun holds against the adaptive hold (``simulation.hold = "adaptive"``:
+   ``solve_ivp`` on every hold, the sampled mode before), the ratios (target
+   >= 5), each one's tip error against the continuous mode (target: no worse
+   than the adaptive hold's 1.9e-5 m), and the same run as one hand-inlined
+   loop (``plain_sampled.py``: the floor of a Python loop over Pinocchio's
+   calls, with none of the package's checks);
 3. the same for ``sims/approach_press_slide.toml`` (unilateral table, a stiff
-   regularised friction), where the RK4 hold divides its step;
+   regularised friction), where the fixed-step holds divide their step;
 4. the paper scenario on the MuJoCo plant (if installed), at 1 and 10 physics
    steps per control period.
 
@@ -39,9 +41,11 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from bench_paper import median_walls
+from plain_sampled import plain_sampled
 
 from impedance import Measurement, simulate
 from impedance.scenario import load_scenario
+from impedance.sim.hold import HOLD_METHODS
 
 BUDGET_US = 1000.0
 """A 1 kHz loop's period [us]."""
@@ -85,6 +89,52 @@ def step_latencies(name: str, steps: int) -> tuple[np.ndarray, float]:
     return samples / 1e3, first
 
 
+def sampled_holds(name: str, repeats: int) -> None:
+    """Scenario ``name`` in sampled mode at 1 kHz with each hold (and, for the
+    paper, the hand-inlined loop of ``plain_sampled.py``), interleaved: wall
+    times, ratios to the adaptive hold, accuracy against the continuous mode."""
+    scenario = load_scenario(name)
+    continuous = simulate(scenario)
+    sampled = scenario.with_overrides({"simulation.mode": "sampled"})
+    runs = {hold: sampled.with_overrides({"simulation.hold": hold}) for hold in HOLD_METHODS}
+    calls = [lambda s=run: simulate(s) for run in runs.values()]
+    plain = name == "paper"
+    if plain:
+        problem = runs["heun"].build()
+        calls.append(lambda: plain_sampled(problem))
+    timed = median_walls(calls, repeats)
+    walls = {hold: wall for hold, (wall, _) in zip(runs, timed, strict=False)}
+    results = {hold: out for hold, (_, out) in zip(runs, timed, strict=False)}
+    adaptive = results["adaptive"]
+    print(
+        f"{name}, sampled at 1 kHz, {scenario['simulation.horizon']:g} s, outputs included "
+        f"(median of {repeats}); ratio: the adaptive hold's time over each's:"
+    )
+    for hold in HOLD_METHODS:
+        run = results[hold]
+        extra = "" if hold == "adaptive" else f"  holds refined {run.stats['refined_holds']}"
+        against = (
+            ""
+            if hold == "adaptive"
+            else f"; vs adaptive: tip {np.abs(run.r - adaptive.r).max():.1e} m, "
+            f"force {np.abs(run.f - adaptive.f).max():.1e} N"
+        )
+        print(
+            f"  {hold:8s} {walls[hold]:6.3f} s  ratio {walls['adaptive'] / walls[hold]:4.2f}  "
+            f"nfev {run.stats['nfev']:6d}  tip vs continuous "
+            f"{np.abs(run.r - continuous.r).max():.2e} m{against}{extra}"
+        )
+    if plain:
+        wall, tips = timed[-1]
+        print(
+            f"  plain loop (plain_sampled.py: Heun's arithmetic, no checks, no named "
+            f"results) {wall:6.3f} s  ratio {walls['adaptive'] / wall:4.2f}  tip vs the heun "
+            f"hold {np.abs(tips - results['heun'].r).max():.1e} m\n"
+            f"  target: >= 5 x the adaptive hold (the sampled mode before), at no more "
+            f"than its {np.abs(adaptive.r - continuous.r).max():.2e} m from the continuous mode"
+        )
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=100_000, help="steps timed per robot")
@@ -106,31 +156,7 @@ def main(argv: list[str] | None = None) -> int:
         )
 
     for name in ("paper", "approach_press_slide"):
-        scenario = load_scenario(name)
-        continuous = simulate(scenario)
-        sampled = scenario.with_overrides({"simulation.mode": "sampled"})
-        adaptive = sampled.with_overrides({"simulation.hold": "adaptive"})
-        (fixed_wall, fixed), (adaptive_wall, old) = median_walls(
-            [lambda s=sampled: simulate(s), lambda s=adaptive: simulate(s)], args.repeats
-        )
-        print(
-            f"{name}, sampled at 1 kHz, {scenario['simulation.horizon']:g} s, outputs included "
-            f"(median of {args.repeats}):\n"
-            f"  RK4 hold:      {fixed_wall:6.3f} s  nfev {fixed.stats['nfev']:6d}  tip vs "
-            f"continuous {np.abs(fixed.r - continuous.r).max():.2e} m"
-            + (
-                f"  holds refined {fixed.stats['refined_holds']}"
-                if "refined_holds" in fixed.stats
-                else ""
-            )
-            + "\n"
-            f"  adaptive hold: {adaptive_wall:6.3f} s  nfev {old.stats['nfev']:6d}  tip vs "
-            f"continuous {np.abs(old.r - continuous.r).max():.2e} m\n"
-            f"  ratio adaptive / RK4: {adaptive_wall / fixed_wall:5.2f}"
-            + ("   (target >= 5)" if name == "paper" else "")
-            + f"   RK4 vs adaptive: tip {np.abs(fixed.r - old.r).max():.1e} m, "
-            f"force {np.abs(fixed.f - old.f).max():.1e} N"
-        )
+        sampled_holds(name, args.repeats)
 
     if importlib.util.find_spec("mujoco") is None:
         print("MuJoCo plant: not installed (pip install 'impedance[mujoco]')")

@@ -12,6 +12,7 @@ import pytest
 
 from impedance._validate import (
     MAX_QUOTE,
+    all_finite,
     as_matrix,
     as_number,
     as_path,
@@ -94,3 +95,21 @@ def test_as_path():
     for bad in (None, 3, "", b"bytes", ["a"]):
         with pytest.raises(InvalidInputError, match="p: expected a file or folder path"):
             as_path(bad, "p")
+
+
+@pytest.mark.parametrize(
+    ("values", "finite"),
+    [
+        ([0.0, -1.5, 3e10], True),
+        ([], True),
+        ([1.0, math.nan], False),
+        ([math.inf, 1.0], False),
+        ([-math.inf, math.inf], False),  # inf - inf in a sum would be NaN: still False
+        ([1.5e308, 1.5e308], True),  # the sum overflows: NumPy decides
+        ([1.5e308, math.nan], False),
+    ],
+)
+def test_all_finite_is_numpys_isfinite_all(values, finite):
+    x = np.array(values, dtype=float)
+    assert all_finite(x) is finite
+    assert finite == bool(np.isfinite(x).all())

@@ -64,11 +64,11 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from .._validate import as_number
+from .._validate import all_finite, as_number
 from ..errors import InvalidInputError, SingularConfigurationError
 from ..model.orientation import orientation_error_batch
 from ..model.robot import RobotModel
-from ..model.terms import condition, singular_values
+from ..model.terms import condition, condition_number, singular_values
 from ..model.trajectory import TrajectoryPoint
 from ..signals import SignalSpec
 from .force_sensor import ForceSensor
@@ -440,8 +440,7 @@ class TaskSpaceController(ABC):
         and the inverse is not damped."""
         if self._damping.enabled:
             return
-        sigma = singular_values(J)
-        cond = condition(sigma)
+        cond = condition_number(J)
         if not cond <= self._max_condition:
             raise SingularConfigurationError(
                 f"the task Jacobian is (nearly) singular at q = {np.round(q, 6).tolist()} [rad]: "
@@ -451,7 +450,7 @@ class TaskSpaceController(ABC):
             )
 
     def _check_output(self, q: np.ndarray, tau: np.ndarray, dstate: np.ndarray) -> None:
-        if not (np.isfinite(tau).all() and np.isfinite(dstate).all()):
+        if not (all_finite(tau) and all_finite(dstate)):
             raise SingularConfigurationError(
                 f"the law's torque or state derivative is not finite at q = "
                 f"{np.round(q, 6).tolist()} [rad] (tau = {tau.tolist()} N m): do not apply it"

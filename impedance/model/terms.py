@@ -3,8 +3,8 @@
 * :class:`JointSpaceTerms`: ``M, C, G, J, dJ, r, dr`` (eqs. 1-2), from
   :meth:`~impedance.model.robot.RobotModel.terms`;
 * :func:`operational_space`: ``M_r, C_r, G_r`` of eq. (3) for a square ``J``;
-* :func:`singular_values`, :func:`condition`, :func:`check_invertible`: how
-  far ``J`` is from a singularity.
+* :func:`singular_values`, :func:`condition`, :func:`condition_number`,
+  :func:`check_invertible`: how far ``J`` is from a singularity.
 
 Time derivatives are written ``d<name>`` throughout the package: ``dq`` is
 ``q̇``, ``dJ`` is ``J̇``, ``ddq`` is ``q̈`` (docs/architecture.md, "Names").
@@ -12,6 +12,7 @@ Time derivatives are written ``d<name>`` throughout the package: ``dq`` is
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -24,6 +25,7 @@ __all__ = [
     "OperationalSpaceTerms",
     "check_invertible",
     "condition",
+    "condition_number",
     "operational_space",
     "singular_values",
 ]
@@ -113,6 +115,28 @@ def singular_values(J: np.ndarray) -> np.ndarray:
 def condition(sigma: np.ndarray) -> float:
     """The 2-norm condition number from descending singular values (inf when singular)."""
     return float(sigma[0] / sigma[-1]) if sigma[-1] > 0.0 else float("inf")
+
+
+def condition_number(J: np.ndarray) -> float:
+    """The 2-norm condition number of ``J`` [1] (inf when singular): what
+    ``condition(singular_values(J))`` gives, in closed form for a 2 x 2 ``J``
+    (a planar task; a controller checks it every step) and by the SVD otherwise.
+
+    For ``J = [[a, b], [c, d]]`` with ``ad - bc > 0`` (else negate the second
+    row: the same singular values), ``σ₁ + σ₂ = hypot(a + d, b - c)``,
+    ``σ₁ - σ₂ = hypot(a - d, b + c)`` and ``σ₁ σ₂ = ad - bc``, so
+    ``σ₁ / σ₂ = σ₁² / (ad - bc)``: no subtraction of nearly equal numbers at
+    any conditioning (tested against the SVD from cond = 1 to 1e12)."""
+    if J.shape != (2, 2):
+        return condition(singular_values(J))
+    a, b, c, d = J.ravel().tolist()
+    det = a * d - b * c
+    if det == 0.0:
+        return float("inf")
+    if det < 0.0:  # (a NaN entry propagates to the result)
+        d, c = -d, -c  # a reflection: the same singular values, a positive determinant
+    sigma_1 = 0.5 * (math.hypot(a + d, b - c) + math.hypot(a - d, b + c))
+    return sigma_1 * sigma_1 / abs(det)
 
 
 def check_invertible(J: np.ndarray, q: np.ndarray, *, max_condition: float = 1e6) -> float:

@@ -370,9 +370,12 @@ SCHEMA: dict[str, Any] = {
         "hold": Key(
             _choice(*HOLDS),
             "rk4",
-            "sampled mode: the plant over a hold, fixed-step rk4 or adaptive (method, rtol, atol)",
+            "sampled mode: the plant over a hold, fixed-step rk4 or heun (2nd order, faster) "
+            "or adaptive (method, rtol, atol)",
         ),
-        "hold_steps": Key(_integer(1), 1, "sampled mode, hold = rk4: RK4 steps per control period"),
+        "hold_steps": Key(
+            _integer(1), 1, "sampled mode, hold = rk4 or heun: steps per control period"
+        ),
         "method": Key(_choice(*METHODS), "auto", "solve_ivp method, or auto"),
         "rtol": Key(_number(0.0, strict_lo=True), 5e-8, "relative tolerance"),
         "atol": Key(_number(0.0, strict_lo=True), 1e-10, "absolute tolerance"),

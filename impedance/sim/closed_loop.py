@@ -248,6 +248,23 @@ class ClosedLoop:
             f = f + self._disturbance(t)
         return np.concatenate((dq, self._aba(q, dq, tau + J_t.T @ f)))
 
+    def plant_end(
+        self, t: float, y: np.ndarray, tau: np.ndarray, touching: bool | None = None
+    ) -> tuple[np.ndarray, tuple[np.ndarray, ...] | None, np.ndarray]:
+        """:meth:`plant_derivative` at the end of a hold, keeping what the next
+        control instant needs: ``(d/dt [q, dq], kinematics, f)`` with the
+        controller's ``kinematics(q, dq)`` when plant and controller are one
+        robot (else ``None``) and the contact force ``f`` [N] on ``touching``'s
+        branch. No check (the hold's hot path)."""
+        if not self.shared_kinematics:
+            return self.plant_derivative(t, y, tau, touching), None, np.empty(0)
+        n = self.n
+        q, dq = y[:n], y[n:]
+        kinematics = self._kinematics(q, dq)
+        f = self._contact_force(t, kinematics[0], kinematics[1], touching)
+        ddq = self.plant_acceleration(t, q, dq, tau, kinematics[2], f)
+        return np.concatenate((dq, ddq)), kinematics, f
+
     def singularity_event(self, t: float, y: np.ndarray) -> float:
         """Crosses zero when cond(J) exceeds the plant's ``max_condition``."""
         sigma = singular_values(self.p.plant.position_and_jacobian(y[: self.n])[1])

@@ -1,7 +1,7 @@
 """The plant over one hold of the sampled mode: ``[q, dq]`` from ``t_k`` to
 ``t_k + T`` under a held torque, on Pinocchio (:class:`PinocchioPlant`).
 
-Two integrators (``simulation.hold``):
+Three integrators (``simulation.hold``):
 
 * ``"rk4"`` (the default): the classical fourth-order Runge-Kutta method with
   a fixed step ``h = T / hold_steps``. The torque is constant over the hold
@@ -10,17 +10,30 @@ Two integrators (``simulation.hold``):
   9e-13 m (tested to 1e-9 m), against the 1.9e-5 m by which the hold itself
   (and the controller's Euler step) moves the run away from the continuous
   mode. The first stage reuses the control instant's kinematics and force.
+* ``"heun"``: Heun's method (the explicit trapezoidal rule, second order) with
+  the same fixed step, each step closed by the derivative at the state it
+  reaches, "first same as last": that derivative is the next step's first
+  stage, gives the stiffness estimate below, and at the end of the hold its
+  kinematics and contact force are the next control instant's (one
+  kinematics pass serves plant and controller). Two plant derivatives per
+  step, against RK4's three plus the control instant's kinematics: a run
+  takes 20 % less time on the paper's scenario (0.62 s against 0.78 s), 10 %
+  on the Panda's, none under stiff friction (it divides more holds). Its
+  error is second order: the paper's tip moves by 3.4e-7 m from the adaptive hold's (tested
+  to 1e-6 m), still 50 times under the hold's own 1.9e-5 m (against the
+  continuous mode it is 1.86e-5 m); on the stiff contacts the force differs
+  by 15 mN of 50-100 N (RK4: 0.1 mN). For sweeps; RK4 for reference numbers.
 * ``"adaptive"``: :func:`scipy.integrate.solve_ivp`'s ``simulation.method``
   (RK45 by default) at ``rtol``, ``atol`` on every hold, restarted at each
-  control instant: what the sampled mode did before (2.5 times slower on the
-  paper's run).
+  control instant: what the sampled mode did before (2.5 times RK4's time
+  and 3 times Heun's on the paper's run).
 
 A fixed step must not step over what it cannot resolve; two guards hand a
 hold to a finer step or to the error-controlled solver:
 
 * **contact switches.** A unilateral contact's force has a kink (and, with
   damping, a jump) where the contact begins or ends; a fixed step over it
-  would lose its order and smear the switch over the step. The ``"rk4"`` hold
+  would lose its order and smear the switch over the step. A fixed-step hold
   integrates in the contact state of the hold's start, on that state's smooth
   branch, and checks the contact's gap after every step; when the gap crosses
   zero, or comes within one step's change of it (a contact could begin and end
@@ -29,40 +42,53 @@ hold to a finer step or to the error-controlled solver:
   the switch to rounding. Only those few holds (6 of the 10 000 of
   ``sims/approach_press_slide.toml``: around the touch-down and the lift-off)
   cost the adaptive price; ``stats["located_holds"]`` counts them.
-* **stiffness.** The stages estimate the step's ``h |λ|`` along the stage
-  direction, ``2 |k3 - k2| / |k2 - k1|`` (``k3 - k2 ≈ (h/2) J_f (k2 - k1)``,
-  the stiffness test of Hairer's codes, at no extra evaluation); above
-  :data:`STIFFNESS_LIMIT` the hold is taken again with as many more steps as
-  the estimate asks for (the next hold starts from there, and halves back
-  when the stretch is over), up to :data:`MAX_RK4_STEPS`, past which the
-  adaptive solver takes it. The paper's run never needs it; a regularised
+* **stiffness.** Three derivatives of a step estimate its ``h |λ|`` along the
+  stage direction, ``2 |k3 - k2| / |k2 - k1|``: for RK4 ``k3 - k2 =
+  f(y + h/2 k2) - f(y + h/2 k1) ≈ (h/2) J_f (k2 - k1)``, the stiffness test of
+  Hairer's codes; for Heun, with ``k3`` the derivative at the step's end, the
+  end state minus the Euler predictor is ``(h/2)(k2 - k1)``, the same
+  relation; both at no extra evaluation, and in the same units top and bottom
+  (the ratio of two derivative differences). Above the method's limit
+  (:data:`STIFFNESS_LIMIT` for RK4, :data:`HEUN_LIMIT` for Heun, where each
+  method's local error is about 1e-7 and 2e-5 of the state's change) the
+  hold is taken again with as many more steps as the estimate asks for (the
+  next hold starts from there, and halves back when the stretch is over), up
+  to :data:`MAX_RK4_STEPS`, past which the adaptive solver takes it. The
+  paper's run never needs it (its largest ``h |λ|`` is 0.035); a regularised
   Coulomb friction (6000 N s/m on the tip while sliding on
   ``approach_press_slide``, ``h |λ| ≈ 2`` at 1 ms) does, and the run then
-  costs what the adaptive hold does, at its accuracy (tip 1e-8 m, force 0.3 mN).
-  ``stats["refined_holds"]`` counts the holds that took more steps.
+  costs what the adaptive hold does, at its accuracy (RK4: tip 1e-8 m, force
+  0.3 mN). ``stats["refined_holds"]`` counts the holds that took more steps.
+
+The vector arithmetic of the stages is compiled (:mod:`impedance.sim.stages`).
 """
 
 from __future__ import annotations
 
 import functools
-import math
 from typing import Any, NamedTuple
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from .._validate import all_finite
 from .closed_loop import ClosedLoop
 from .events import NonFiniteDerivativeError, finite_rhs, integrate
+from .stages import axpy, rk4_step, stiffness_estimate, trapezoid
 
 __all__ = ["HOLD_METHODS", "Hold", "PinocchioPlant", "hold_failure"]
 
-HOLD_METHODS = ("rk4", "adaptive")
+HOLD_METHODS = ("heun", "rk4", "adaptive")
 """``simulation.hold`` values (module docstring)."""
 STIFFNESS_LIMIT = 0.1
 """The largest ``h |λ|`` a fixed RK4 step takes, ``λ`` the plant's fastest rate
 along the step as its stages estimate it (module docstring): above it the hold
 is taken again with twice the steps. RK4's error per step is ``(h |λ|)^5 / 120``
 of the state's change: 8e-8 at the limit."""
+HEUN_LIMIT = 0.05
+"""The largest ``h |λ|`` a fixed Heun step takes (module docstring). Heun's
+error per step is about ``(h |λ|)^3 / 6`` of the state's change: 2e-5 at the
+limit, which the paper's run (0.035 at most) stays under."""
 MAX_RK4_STEPS = 64
 """The most RK4 steps per hold; a hold stiffer still goes to the error-controlled solver."""
 MAX_HOLD_STEPS = 10_000
@@ -88,7 +114,11 @@ class Hold(NamedTuple):
     refined: bool = False
     """The fixed step was divided (a stiff stretch: :data:`STIFFNESS_LIMIT`)."""
     stiffness: float = 0.0
-    """The largest ``h |λ|`` the RK4 stages estimated over the hold."""
+    """The largest ``h |λ|`` the fixed-step stages estimated over the hold."""
+    end: tuple[Any, np.ndarray] | None = None
+    """``(kinematics, f)`` at the end state when the hold computed them: the
+    controller model's kinematics (or ``None``) and the contact force [N] on
+    the hold's branch, for the next control instant."""
 
 
 class PinocchioPlant:
@@ -107,12 +137,16 @@ class PinocchioPlant:
         self._rtol, self._atol = opts.rtol, opts.atol
         self._derivative = loop.plant_derivative
         self._current = self._steps
-        """The RK4 steps the next hold starts with (more through a stiff stretch)."""
+        """The fixed steps the next hold starts with (more through a stiff stretch)."""
+        self._fixed = (
+            (self._heun, HEUN_LIMIT) if self._method == "heun" else (self._rk4, STIFFNESS_LIMIT)
+        )
+        """The fixed-step method of ``simulation.hold`` and its stiffness limit."""
 
     def describe(self) -> dict[str, object]:
         """The integrator's settings, for the run's statistics."""
-        if self._method == "rk4":
-            return {"hold": "rk4", "hold_steps": self._steps}
+        if self._method != "adaptive":
+            return {"hold": self._method, "hold_steps": self._steps}
         return {"hold": "adaptive", "method": self._solver, "rtol": self._rtol, "atol": self._atol}
 
     def advance(
@@ -131,27 +165,88 @@ class PinocchioPlant:
         if self._method == "adaptive":
             return self._adaptive(t, y, tau, T, touching)
         branch = touching if loop.unilateral else None
+        fixed, limit = self._fixed
         steps = self._current
-        hold = self._rk4(t, y, tau, T, steps, branch, start)
+        hold = fixed(t, y, tau, T, steps, branch, start)
+        if hold.failure is None and steps == self._steps and all_finite(hold.y):
+            return hold  # the common case: one pass at the scenario's step
         nfev = hold.nfev
         while hold.failure == "stiff" and steps < MAX_RK4_STEPS:  # a finer step where it must
-            ratio = hold.stiffness / STIFFNESS_LIMIT  # > 1: the step's h |λ| over the limit
+            ratio = hold.stiffness / limit  # > 1: the step's h |λ| over the limit
             steps = min(MAX_RK4_STEPS, steps * 2 ** max(1, int(np.ceil(np.log2(ratio)))))
-            hold = self._rk4(t, y, tau, T, steps, branch, start)
+            hold = fixed(t, y, tau, T, steps, branch, start)
             nfev += hold.nfev
-        if hold.failure is None and steps > self._steps and hold.stiffness < STIFFNESS_LIMIT / 4:
+        if hold.failure is None and steps > self._steps and hold.stiffness < limit / 4:
             steps //= 2  # the stiff stretch is over: try a longer step on the next hold
         self._current = steps
         if hold.failure == "stiff":  # too stiff for a fixed step: the error-controlled solver
             located = self._adaptive(t, y, tau, T, touching)
             return located._replace(nfev=located.nfev + nfev, located=True)
-        if not np.isfinite(hold.y).all():  # NaN or overflow: the checked right-hand side says why
-            self._rk4(t, y, tau, T, steps, branch, None, checked=True)
-            return hold._replace(failure="non-finite state", nfev=nfev)
+        if not all_finite(hold.y):  # NaN or overflow: the checked right-hand side says why
+            fixed(t, y, tau, T, steps, branch, None, checked=True)
+            return hold._replace(failure="non-finite state", nfev=nfev, end=None)
         if loop.unilateral and hold.failure is not None:  # a switch near: locate it
             located = self._adaptive(t, y, tau, T, touching)
             return located._replace(nfev=located.nfev + nfev, located=True)
         return hold._replace(nfev=nfev, refined=steps > self._steps)
+
+    def _heun(self, t, y, tau, T, steps, branch, start, *, checked: bool = False) -> Hold:
+        """``steps`` Heun steps over the hold (the explicit trapezoidal rule),
+        each closed by the derivative at its end state (first-same-as-last: the
+        next step's first stage, and at the hold's end the next control
+        instant's kinematics and force). ``failure`` as in :meth:`_rk4`, the
+        stiffness estimate from the three derivatives of a step."""
+        loop = self.loop
+        derivative: Any = self._derivative
+        end_stage: Any = loop.plant_end
+        if checked:
+            rhs = loop.plant_rhs(tau, branch)
+
+            def derivative(t, y, tau, branch):
+                return rhs(t, y)
+
+            def end_stage(t, y, tau, branch):
+                return rhs(t, y), None, np.empty(0)
+
+        h = T / steps
+        half = 0.5 * h
+        n = loop.n
+        nfev = 0
+        stiffness = 0.0
+        g_old = loop.gap(t, y) if branch is not None else 0.0
+        if start is not None:  # the control instant's J and f
+            dq = y[n:]
+            k1 = np.concatenate((dq, loop.plant_acceleration(t, y[:n], dq, tau, *start)))
+        else:
+            k1 = derivative(t, y, tau, branch)
+            nfev += 1
+        end = None
+        for i in range(steps):
+            ts = t + (i + 1) * h
+            k2 = derivative(ts, axpy(y, h, k1), tau, branch)
+            y = trapezoid(y, half, k1, k2)
+            if i == steps - 1:
+                k3, kinematics, f = end_stage(ts, y, tau, branch)
+                end = (kinematics, f)
+            else:
+                k3 = derivative(ts, y, tau, branch)
+            nfev += 2
+            # h |λ| from the step's derivatives: y_end - (y + h k1) = (h/2)(k2 - k1), so
+            # k3 - k2 ≈ (h/2) Jf (k2 - k1), the estimate of the RK4 hold
+            estimate = stiffness_estimate(k1, k2, k3, 2.0)
+            if estimate > stiffness:
+                stiffness = estimate
+                if stiffness > HEUN_LIMIT:
+                    return Hold(y, bool(branch), [], nfev, "stiff", stiffness=stiffness)
+            if branch is not None:
+                g_new = loop.gap(ts, y)
+                wrong = g_new > 0.0 if branch else g_new < 0.0
+                near = min(abs(g_old), abs(g_new)) <= abs(g_new - g_old)
+                if wrong or near or not np.isfinite(g_new):
+                    return Hold(y, branch, [], nfev, "switch", stiffness=stiffness)
+                g_old = g_new
+            k1 = k3
+        return Hold(y, bool(branch), [], nfev, None, stiffness=stiffness, end=end)
 
     def _rk4(self, t, y, tau, T, steps, branch, start, *, checked: bool = False) -> Hold:
         """``steps`` classical RK4 steps over the hold. ``failure`` is
@@ -169,7 +264,7 @@ class PinocchioPlant:
                 return rhs(t, y)
 
         h = T / steps
-        half, sixth = 0.5 * h, h / 6.0
+        half = 0.5 * h
         n = loop.n
         nfev = 0
         stiffness = 0.0
@@ -182,17 +277,16 @@ class PinocchioPlant:
             else:
                 k1 = derivative(ts, y, tau, branch)
                 nfev += 1
-            k2 = derivative(ts + half, y + half * k1, tau, branch)
-            k3 = derivative(ts + half, y + half * k2, tau, branch)
+            k2 = derivative(ts + half, axpy(y, half, k1), tau, branch)
+            k3 = derivative(ts + half, axpy(y, half, k2), tau, branch)
             # h |λ| along the stages: k3 - k2 = f(y + h/2 k2) - f(y + h/2 k1) ≈ (h/2) Jf (k2 - k1)
-            d1, d2 = k2 - k1, k3 - k2
-            spread = d1 @ d1
-            if spread > 0.0:
-                stiffness = max(stiffness, 2.0 * math.sqrt((d2 @ d2) / spread))
+            estimate = stiffness_estimate(k1, k2, k3, 2.0)
+            if estimate > stiffness:
+                stiffness = estimate
                 if stiffness > STIFFNESS_LIMIT:
                     return Hold(y, bool(branch), [], nfev + 2, "stiff", stiffness=stiffness)
-            k4 = derivative(ts + h, y + h * k3, tau, branch)
-            y = y + sixth * (k1 + k4 + 2.0 * (k2 + k3))
+            k4 = derivative(ts + h, axpy(y, h, k3), tau, branch)
+            y = rk4_step(y, h, k1, k2, k3, k4)
             nfev += 3
             if branch is not None:
                 g_new = loop.gap(ts + h, y)

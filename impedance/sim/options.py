@@ -25,7 +25,7 @@ IMPLICIT_METHODS = ("Radau", "BDF", "LSODA")
 """Methods that use the right-hand side's Jacobian (:meth:`ClosedLoop.jacobian`)."""
 MODES = ("continuous", "sampled")
 """``simulation.mode`` values."""
-HOLDS = ("rk4", "adaptive")
+HOLDS = ("heun", "rk4", "adaptive")
 """``simulation.hold`` values: how the sampled mode integrates the plant over a
 hold (:mod:`impedance.sim.hold`)."""
 ENGINES = ("pinocchio", "mujoco")
@@ -62,12 +62,13 @@ class SimulationOptions:
     atol: float = 1e-10
     """Absolute tolerance."""
     hold: str = "rk4"
-    """Sampled mode: the plant over a hold by a fixed-step ``"rk4"`` (the
-    holds where a unilateral contact may switch by the event-locating solver),
-    or ``"adaptive"``: ``method`` at ``rtol``, ``atol`` on every hold (what the
-    sampled mode did before; :mod:`impedance.sim.hold`)."""
+    """Sampled mode: the plant over a hold by a fixed-step ``"rk4"`` or
+    ``"heun"`` (second order, about 20 % faster; the holds where a unilateral
+    contact may switch by the event-locating solver), or ``"adaptive"``:
+    ``method`` at ``rtol``, ``atol`` on every hold (what the sampled mode did
+    before; accuracy and speed of each in :mod:`impedance.sim.hold`)."""
     hold_steps: int = 1
-    """Sampled mode, ``hold = "rk4"``: RK4 steps per control period."""
+    """Sampled mode, a fixed-step hold: steps per control period."""
     engine: str = "pinocchio"
     """Sampled mode: the plant, the package's own (``"pinocchio"``) or
     ``"mujoco"`` (:mod:`impedance.sim.mujoco_plant`, ``pip install 'impedance[mujoco]'``)."""

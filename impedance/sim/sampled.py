@@ -20,6 +20,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from .._validate import all_finite
 from ..control.step import StepState
 from ..environment.sensor import Reading
 from ..errors import ImpedanceError
@@ -89,19 +90,27 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray, plant: SampledPlant | None = N
         sensed = sensor.initial_state(y0[:n], y0[n : 2 * n], plant.measure(0.0, y))
     touching = bool(loop.unilateral and loop.gap(0.0, y0) < 0.0)
     touching0, states, switches = touching, [], []
+    end: tuple[Any, np.ndarray] | None = None
+    """What the last hold computed at the state it reached (its kinematics and force)."""
     for k in range(steps + 1):
         t_k = k * T
         q, dq = y[:n], y[n:]
-        kinematics = loop._kinematics(q, dq) if share else None
+        kinematics = None
+        if share:
+            kinematics = (
+                end[0] if end is not None and end[0] is not None else loop._kinematics(q, dq)
+            )
         try:
-            if kinematics is not None:
+            if end is not None and end[0] is not None and not loop.unilateral:
+                f = end[1]  # a bilateral contact: the hold's force is the physical one
+            elif kinematics is not None:
                 f = contact.force(t_k, kinematics[0], kinematics[1])
             else:
                 f = plant.measure(t_k, y)
         except ImpedanceError as exc:
             failure = f"at t = {t_k:.6g} s the contact model failed: {exc}"
             break
-        if not np.isfinite(f).all():
+        if not all_finite(f):
             failure = f"at t = {t_k:.6g} s {loop.force_problem(t_k, f)}"
             break
         if sensor is None:
@@ -121,7 +130,7 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray, plant: SampledPlant | None = N
         except ImpedanceError as exc:
             failure = f"at t = {t_k:.6g} s: {exc}"
             break
-        if not (np.isfinite(command.tau).all() and np.isfinite(command.law.dstate).all()):
+        if not (all_finite(command.tau) and all_finite(command.law.dstate)):
             failure = f"the controller's output became non-finite at t = {t_k:.6g} s"
             break  # integrating a NaN torque would not return
         if k % stride == 0:
@@ -144,7 +153,7 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray, plant: SampledPlant | None = N
         if hold.failure is not None:
             failure = hold_failure(loop, t_k, hold.failure or "non-finite state")
             break
-        y = hold.y
+        y, end = hold.y, hold.end
         state = command.state
     t = np.arange(len(records)) * opts.sample_period
     stats: dict[str, Any] = {

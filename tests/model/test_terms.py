@@ -9,6 +9,7 @@ the closed form, in test_closed_form.py.
 from __future__ import annotations
 
 import dataclasses
+import math
 import re
 
 import closed_form as cf
@@ -22,6 +23,7 @@ from impedance.model.terms import (
     OperationalSpaceTerms,
     check_invertible,
     condition,
+    condition_number,
     operational_space,
     singular_values,
 )
@@ -125,3 +127,23 @@ def test_regular_state_is_accepted(paper_arm):
     # The condition number and the manipulability, against the closed-form J.
     assert paper_arm.condition_number(q) == pytest.approx(np.linalg.cond(cf.J(q)), rel=1e-12)
     assert paper_arm.manipulability(q) == pytest.approx(abs(np.linalg.det(cf.J(q))), rel=1e-12)
+
+
+def test_condition_number_closed_form_matches_the_svd():
+    """condition_number's 2 x 2 closed form equals the SVD's ratio to a few
+    roundings from cond 1 to 1e12, and is inf at an exact singularity, NaN for
+    a NaN entry; other shapes go through the SVD."""
+    rng = np.random.default_rng(3)
+    for target in (1.0, 2.0, 1e3, 1e6, 1e9, 1e12):
+        for _ in range(20):
+            U, _ = np.linalg.qr(rng.normal(size=(2, 2)))
+            V, _ = np.linalg.qr(rng.normal(size=(2, 2)))
+            scale = 10.0 ** rng.uniform(-3, 3)
+            J = U @ np.diag([scale * target, scale]) @ V.T
+            expected = condition(singular_values(J))
+            # the SVD's own error grows like eps * cond; the closed form's does not
+            assert condition_number(J) == pytest.approx(expected, rel=1e-13 * max(1.0, target))
+    assert condition_number(np.array([[1.0, 2.0], [2.0, 4.0]])) == math.inf
+    assert math.isnan(condition_number(np.array([[1.0, math.nan], [0.0, 1.0]])))
+    J = rng.normal(size=(3, 4))
+    assert condition_number(J) == condition(singular_values(J))

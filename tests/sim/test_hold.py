@@ -1,0 +1,85 @@
+"""The fixed-step holds of the sampled mode (impedance.sim.hold): Heun's
+method, its order, the end stage it hands to the next control instant, and
+its stiffness guard; the RK4 hold's tests are with the sampled mode's
+(tests/sim/test_sampled.py, tests/sim/test_step_loop.py)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import impedance
+from impedance.sim.closed_loop import ClosedLoop
+from impedance.sim.hold import HOLD_METHODS
+
+SAMPLED = {"simulation.mode": "sampled"}
+
+
+@pytest.fixture(scope="module")
+def runs(paper_scenario):
+    """The paper's sampled run with each hold (Heun at one and two steps per period)."""
+    sampled = paper_scenario.with_overrides(SAMPLED)
+    out = {
+        hold: impedance.simulate(sampled.with_overrides({"simulation.hold": hold}))
+        for hold in HOLD_METHODS
+    }
+    out["heun/2"] = impedance.simulate(
+        sampled.with_overrides({"simulation.hold": "heun", "simulation.hold_steps": 2})
+    )
+    return out
+
+
+def test_the_heun_hold_is_within_its_documented_accuracy(paper_run, runs):
+    """Heun against the adaptive hold on the paper's run: a second-order error,
+    measured 3.4e-7 m, required 1e-6 m; against the continuous mode no worse
+    than the 1.9e-5 m the hold itself causes (measured 1.86e-5 m). Two
+    derivatives per step, the first stage being the control instant's."""
+    heun, adaptive = runs["heun"], runs["adaptive"]
+    assert heun.stats["hold"] == "heun"
+    assert heun.stats["hold_steps"] == 1
+    assert np.max(np.abs(heun.r - adaptive.r)) < 1e-6
+    assert np.max(np.abs(heun.r - paper_run.r)) < 1.9e-5
+    assert heun.stats["nfev"] == 2 * 10_000
+    assert heun.stats["refined_holds"] == 0  # the paper's h |λ| stays under HEUN_LIMIT
+
+
+def test_the_heun_hold_converges_at_second_order(runs):
+    """Halving the step divides Heun's error against RK4 (whose own is 1e-12 m)
+    by 2^2 = 4: measured 4.0; required between 3 and 5.3 (a first- or
+    third-order method would give 2 or 8)."""
+    reference = runs["rk4"].r
+    one = np.max(np.abs(runs["heun"].r - reference))
+    two = np.max(np.abs(runs["heun/2"].r - reference))
+    assert 3.0 < one / two < 5.3
+
+
+def test_the_end_stage_serves_the_next_control_instant(paper_scenario, runs, monkeypatch):
+    """Heun's last derivative of a hold is taken with the controller's
+    kinematics, which the next instant then uses instead of computing them
+    again: a run that recomputes them is the same run (to the rounding of
+    t_k + T against (k + 1) T in the contact's rest point, 1e-12 m)."""
+
+    def without_kinematics(self, t, y, tau, touching=None):
+        return self.plant_derivative(t, y, tau, touching), None, np.empty(0)
+
+    monkeypatch.setattr(ClosedLoop, "plant_end", without_kinematics)
+    again = impedance.simulate(
+        paper_scenario.with_overrides({**SAMPLED, "simulation.hold": "heun"})
+    )
+    np.testing.assert_allclose(again.q, runs["heun"].q, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(again.f, runs["heun"].f, rtol=0, atol=1e-9)
+
+
+def test_the_heun_hold_divides_its_step_on_a_stiff_wall():
+    """stiff_wall_impact (50 000 N/m): the impacts push Heun's h |λ| over
+    HEUN_LIMIT, so it divides those holds (measured 101) and hands the contact
+    switches to the event-locating solver; the run stays within 1e-6 m and
+    0.05 N of the adaptive hold's (measured 3e-7 m, 15 mN of 50 N)."""
+    scenario = impedance.load_scenario("stiff_wall_impact").with_overrides(SAMPLED)
+    heun = impedance.simulate(scenario.with_overrides({"simulation.hold": "heun"}))
+    adaptive = impedance.simulate(scenario.with_overrides({"simulation.hold": "adaptive"}))
+    assert heun.stats["refined_holds"] > 10
+    assert 0 < heun.stats["located_holds"] <= 20
+    np.testing.assert_array_equal(heun.contact_state, adaptive.contact_state)
+    assert np.max(np.abs(heun.r - adaptive.r)) < 1e-6
+    assert np.max(np.abs(heun.f - adaptive.f)) < 0.05
