@@ -17,7 +17,7 @@ Three integrators (``simulation.hold``):
   kinematics and contact force are the next control instant's (one
   kinematics pass serves plant and controller). Two plant derivatives per
   step, against RK4's three plus the control instant's kinematics: a run
-  takes 20 % less time on the paper's scenario (0.62 s against 0.78 s), 10 %
+  takes 20 % less time on the paper's scenario (0.56 s against 0.70 s), 10 %
   on the Panda's, none under stiff friction (it divides more holds). Its
   error is second order: the paper's tip moves by 3.4e-7 m from the adaptive hold's (tested
   to 1e-6 m), still 50 times under the hold's own 1.9e-5 m (against the
@@ -25,8 +25,8 @@ Three integrators (``simulation.hold``):
   by 15 mN of 50-100 N (RK4: 0.1 mN). For sweeps; RK4 for reference numbers.
 * ``"adaptive"``: :func:`scipy.integrate.solve_ivp`'s ``simulation.method``
   (RK45 by default) at ``rtol``, ``atol`` on every hold, restarted at each
-  control instant: what the sampled mode did before (2.5 times RK4's time
-  and 3 times Heun's on the paper's run).
+  control instant: what the sampled mode did before (2.8 times RK4's time
+  and 3.5 times Heun's on the paper's run).
 
 A fixed step must not step over what it cannot resolve; two guards hand a
 hold to a finer step or to the error-controlled solver:
@@ -194,32 +194,16 @@ class PinocchioPlant:
         """``steps`` Heun steps over the hold (the explicit trapezoidal rule),
         each closed by the derivative at its end state (first-same-as-last: the
         next step's first stage, and at the hold's end the next control
-        instant's kinematics and force). ``failure`` as in :meth:`_rk4`, the
-        stiffness estimate from the three derivatives of a step."""
+        instant's kinematics and force). ``failure`` as in :meth:`_rk4`, with
+        :data:`HEUN_LIMIT`; the stiffness estimate from the step's three
+        derivatives."""
         loop = self.loop
-        derivative: Any = self._derivative
-        end_stage: Any = loop.plant_end
-        if checked:
-            rhs = loop.plant_rhs(tau, branch)
-
-            def derivative(t, y, tau, branch):
-                return rhs(t, y)
-
-            def end_stage(t, y, tau, branch):
-                return rhs(t, y), None, np.empty(0)
-
+        derivative, end_stage = self._stages(tau, branch, checked)
         h = T / steps
         half = 0.5 * h
-        n = loop.n
-        nfev = 0
         stiffness = 0.0
         g_old = loop.gap(t, y) if branch is not None else 0.0
-        if start is not None:  # the control instant's J and f
-            dq = y[n:]
-            k1 = np.concatenate((dq, loop.plant_acceleration(t, y[:n], dq, tau, *start)))
-        else:
-            k1 = derivative(t, y, tau, branch)
-            nfev += 1
+        k1, nfev = self._first_stage(derivative, t, y, tau, branch, start)
         end = None
         for i in range(steps):
             ts = t + (i + 1) * h
@@ -240,9 +224,7 @@ class PinocchioPlant:
                     return Hold(y, bool(branch), [], nfev, "stiff", stiffness=stiffness)
             if branch is not None:
                 g_new = loop.gap(ts, y)
-                wrong = g_new > 0.0 if branch else g_new < 0.0
-                near = min(abs(g_old), abs(g_new)) <= abs(g_new - g_old)
-                if wrong or near or not np.isfinite(g_new):
+                if _switch_near(g_old, g_new, branch):
                     return Hold(y, branch, [], nfev, "switch", stiffness=stiffness)
                 g_old = g_new
             k1 = k3
@@ -256,25 +238,15 @@ class PinocchioPlant:
         docstring). ``checked``: through :meth:`ClosedLoop.plant_rhs`, which
         records why a force is not finite."""
         loop = self.loop
-        derivative: Any = self._derivative
-        if checked:
-            rhs = loop.plant_rhs(tau, branch)
-
-            def derivative(t, y, tau, branch):
-                return rhs(t, y)
-
+        derivative = self._stages(tau, branch, checked)[0]
         h = T / steps
         half = 0.5 * h
-        n = loop.n
-        nfev = 0
         stiffness = 0.0
         g_old = loop.gap(t, y) if branch is not None else 0.0
+        k1, nfev = self._first_stage(derivative, t, y, tau, branch, start)
         for i in range(steps):
             ts = t + i * h
-            if i == 0 and start is not None:  # the control instant's J and f
-                dq = y[n:]
-                k1 = np.concatenate((dq, loop.plant_acceleration(ts, y[:n], dq, tau, *start)))
-            else:
+            if i > 0:
                 k1 = derivative(ts, y, tau, branch)
                 nfev += 1
             k2 = derivative(ts + half, axpy(y, half, k1), tau, branch)
@@ -290,12 +262,36 @@ class PinocchioPlant:
             nfev += 3
             if branch is not None:
                 g_new = loop.gap(ts + h, y)
-                wrong = g_new > 0.0 if branch else g_new < 0.0
-                near = min(abs(g_old), abs(g_new)) <= abs(g_new - g_old)
-                if wrong or near or not np.isfinite(g_new):
+                if _switch_near(g_old, g_new, branch):
                     return Hold(y, branch, [], nfev, "switch", stiffness=stiffness)
                 g_old = g_new
         return Hold(y, bool(branch), [], nfev, None, stiffness=stiffness)
+
+    def _stages(self, tau: np.ndarray, branch: bool | None, checked: bool) -> tuple[Any, Any]:
+        """The fixed-step holds' plant derivative and end-of-hold stage
+        (:meth:`ClosedLoop.plant_end`): unchecked (the hot path), or with
+        ``checked`` through :meth:`ClosedLoop.plant_rhs`, which records why a
+        force is not finite (and gives no kinematics)."""
+        if not checked:
+            return self._derivative, self.loop.plant_end
+        rhs = self.loop.plant_rhs(tau, branch)
+
+        def derivative(t, y, tau, branch):
+            return rhs(t, y)
+
+        def end_stage(t, y, tau, branch):
+            return rhs(t, y), None, np.empty(0)
+
+        return derivative, end_stage
+
+    def _first_stage(self, derivative, t, y, tau, branch, start) -> tuple[np.ndarray, int]:
+        """The derivative at the hold's start and the evaluations it took: from
+        the control instant's ``start = (J, f)`` when given (no evaluation)."""
+        if start is None:
+            return derivative(t, y, tau, branch), 1
+        n = self.loop.n
+        dq = y[n:]
+        return np.concatenate((dq, self.loop.plant_acceleration(t, y[:n], dq, tau, *start))), 0
 
     def _adaptive(self, t, y, tau, T, touching) -> Hold:
         """The hold by ``solve_ivp``'s method (the event-locating solver for a
@@ -343,6 +339,15 @@ class PinocchioPlant:
         Raises the contact model's :class:`~impedance.errors.ImpedanceError`."""
         n = self.loop.n
         return self.loop.contact(t, y[:n], y[n:])[1]
+
+
+def _switch_near(g_old: float, g_new: float, touching: bool) -> bool:
+    """After a fixed step from gap ``g_old`` to ``g_new`` [m] on the ``touching``
+    branch: the gap contradicts the branch, comes within one step's change of
+    zero (a contact could begin and end inside the step), or is not finite."""
+    wrong = g_new > 0.0 if touching else g_new < 0.0
+    near = min(abs(g_old), abs(g_new)) <= abs(g_new - g_old)
+    return wrong or near or not np.isfinite(g_new)
 
 
 def hold_failure(loop: ClosedLoop, t_k: float, message: str) -> str:

@@ -37,11 +37,15 @@ def assemble(loop: ClosedLoop, run: Integration, start: float) -> SimulationResu
     N, m = len(t), p.plant.task_dim
     plant_kinematics = Kinematics(*p.plant.kinematics_batch(q, dq))
     r, dr = plant_kinematics.r, plant_kinematics.dr
-    # The controller's too when it measures the true state of the same robot: computed once.
-    shared = run.measured is None and p.plant.same_robot(p.controller.model)
     f = p.contact.force(t, r, dr) if run.force is None else run.force
     ref = p.desired.evaluate(t)
     measured = Reading(q, dq, f) if run.measured is None else run.measured
+    # The controller's too when it measures the true state of the same robot (an
+    # ideal sensor's readings are the states, bit for bit): computed once.
+    shared = p.plant.same_robot(p.controller.model) and (
+        run.measured is None
+        or (np.array_equal(measured.q, q) and np.array_equal(measured.dq, dq))
+    )
     kinematics = (
         plant_kinematics if shared else p.controller.kinematics_batch(measured.q, measured.dq)
     )
