@@ -43,8 +43,7 @@ def assemble(loop: ClosedLoop, run: Integration, start: float) -> SimulationResu
     # The controller's too when it measures the true state of the same robot (an
     # ideal sensor's readings are the states, bit for bit): computed once.
     shared = p.plant.same_robot(p.controller.model) and (
-        run.measured is None
-        or (np.array_equal(measured.q, q) and np.array_equal(measured.dq, dq))
+        run.measured is None or (np.array_equal(measured.q, q) and np.array_equal(measured.dq, dq))
     )
     kinematics = (
         plant_kinematics if shared else p.controller.kinematics_batch(measured.q, measured.dq)

@@ -101,6 +101,45 @@ def test_the_sampled_simulation_and_control_loop_run_the_same_step(paper_scenari
     np.testing.assert_array_equal(sampled.Y, np.array(states))
 
 
+@pytest.mark.parametrize(("hold", "atol"), [("rk4", 0.0), ("heun", 1e-12)])
+def test_the_sampled_simulation_steps_on_what_the_sensor_read(paper_scenario, hold, atol):
+    """With a sensor that delays q, dq by two samples and adds force noise, a
+    ControlLoop fed the sensor's readings (the controller computes its own
+    kinematics from them) and driving the package's hold gives the sampled
+    simulation's states: the simulation hands the controller the plant's
+    kinematics only when the reading is the plant's state. RK4 bit for bit;
+    Heun, whose holds hand over the end state's kinematics and force, to the
+    rounding of t_k + T against (k + 1) T in the contact's rest point."""
+    scenario = paper_scenario.with_overrides(
+        {
+            "simulation.mode": "sampled",
+            "simulation.hold": hold,
+            "simulation.horizon": 0.2,
+            "simulation.sample_period": 1e-3,
+            "sensor.delay_samples": 2,
+            "sensor.noise_std": 0.05,
+            "sensor.seed": 4,
+        }
+    )
+    problem = scenario.build()
+    y0 = problem.initial_state()
+    sampled = run_sampled(ClosedLoop(problem), y0)
+    plant = PinocchioPlant(ClosedLoop(problem))
+    control = ControlLoop(problem.controller, problem.desired, 1e-3)
+    sensor = problem.sensor
+    noise = sensor.noise(201)
+    y = y0[:4].copy()
+    sensed = sensor.initial_state(y[:2], y[2:], plant.measure(0.0, y))
+    states = [y0]
+    for k in range(200):
+        t = k * 1e-3
+        reading, sensed = sensor.step(sensed, 1e-3, y[:2], y[2:], plant.measure(t, y), noise[k])
+        tau = control(t, reading.q, reading.dq, reading.f)
+        y = plant.advance(t, y, tau, 1e-3, False).y
+        states.append(np.concatenate((y, control.state.x)))
+    np.testing.assert_allclose(sampled.Y, np.array(states), rtol=0, atol=atol)
+
+
 def test_the_sampled_simulation_calls_step(paper_scenario, monkeypatch):
     """One _step per control instant: change it and the simulation changes with it."""
     scenario = paper_scenario.with_overrides(
