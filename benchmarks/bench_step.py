@@ -128,8 +128,8 @@ def sampled_holds(name: str, repeats: int) -> None:
         wall, tips = timed[-1]
         print(
             f"  plain loop (plain_sampled.py: Heun's arithmetic, no checks, no named "
-            f"results, tips only) {wall:6.3f} s  ratio {walls['adaptive'] / wall:4.2f}  tip vs the heun "
-            f"hold {np.abs(tips - results['heun'].r).max():.1e} m\n"
+            f"results, tips only) {wall:6.3f} s  ratio {walls['adaptive'] / wall:4.2f}  "
+            f"tip vs the heun hold {np.abs(tips - results['heun'].r).max():.1e} m\n"
             f"  target: >= 5 x the adaptive hold (the sampled mode before), at no more "
             f"than its {np.abs(adaptive.r - continuous.r).max():.2e} m from the continuous mode"
         )
