@@ -14,6 +14,7 @@ import re
 import numpy as np
 import pinocchio as pin
 import pytest
+from arm_cases import panda, random_state
 
 from impedance.errors import (
     ImpedanceError,
@@ -327,3 +328,32 @@ def test_task_axes_in_any_order_select_those_rows(pendulum, rng):
         _, J = swapped.position_and_jacobian(q)
         np.testing.assert_array_equal(J, pendulum.jacobian(q)[::-1])
         np.testing.assert_array_equal(full.jacobian(q)[1], pendulum.jacobian(q)[0])  # y row
+
+
+@pytest.mark.parametrize("task", ["pose", "position"])
+def test_hot_path_results_survive_later_calls_on_the_same_data(task):
+    """The unchecked calls the simulator keeps across other Pinocchio calls
+    (the sampled mode's Heun hold hands a hold's last kinematics to the next
+    control instant, after the controller's RNEA and the plant's next stages
+    ran on the same data) return arrays that later calls do not overwrite:
+    the Panda's pose task (whose r and R come out of a placement) and its
+    position task, over kinematics, position_and_jacobian, rnea and aba."""
+    robot = panda(task)
+    rng = np.random.default_rng(8)
+    qa, dqa = random_state(rng, robot)
+    qb, dqb = random_state(rng, robot)
+    first = {
+        **{f"kinematics {i}": v for i, v in enumerate(robot.kinematics(qa, dqa))},
+        **{f"position_and_jacobian {i}": v for i, v in enumerate(robot.position_and_jacobian(qa))},
+        "rnea": robot.rnea(qa, dqa, dqa),
+        "aba": robot.aba(qa, dqa, dqa),
+    }
+    snapshot = copy.deepcopy(first)
+    robot.kinematics(qb, dqb)
+    robot.position_and_jacobian(qb)
+    robot.rnea(qb, dqb, dqb)
+    robot.aba(qb, dqb, dqb)
+    junk = [pin.SE3.Random() for _ in range(1000)]  # reuse freed memory, if any was freed
+    assert len(junk) == 1000
+    for key, value in first.items():
+        np.testing.assert_array_equal(value, snapshot[key], err_msg=key)
