@@ -53,12 +53,14 @@ hold to a finer step or to the error-controlled solver:
   method's local error is about 1e-7 and 2e-5 of the state's change) the
   hold is taken again with as many more steps as the estimate asks for (the
   next hold starts from there, and halves back when the stretch is over), up
-  to :data:`MAX_RK4_STEPS`, past which the adaptive solver takes it. The
-  paper's run never needs it (its largest ``h |λ|`` is 0.035); a regularised
-  Coulomb friction (6000 N s/m on the tip while sliding on
-  ``approach_press_slide``, ``h |λ| ≈ 2`` at 1 ms) does, and the run then
-  costs what the adaptive hold does, at its accuracy (RK4: tip 1e-8 m, force
-  0.3 mN). ``stats["refined_holds"]`` counts the holds that took more steps.
+  to :data:`MAX_FIXED_STEPS`, past which the adaptive solver takes it
+  (``stats["stiff_holds"]`` counts those). The paper's run never needs it
+  (its largest ``h |λ|`` is 0.035); a regularised Coulomb friction (6000 N s/m
+  on the tip while sliding on ``approach_press_slide``, ``h |λ| ≈ 2`` at 1 ms)
+  does: RK4 divides 1 900 of its holds and hands 1 820 to the adaptive
+  solver, and the run takes 0.75 of the adaptive hold's time at its accuracy
+  (tip 1e-8 m, force 0.3 mN). ``stats["refined_holds"]`` counts the holds
+  that took more steps.
 
 The vector arithmetic of the stages is compiled (:mod:`impedance.sim.stages`).
 """
@@ -89,8 +91,14 @@ HEUN_LIMIT = 0.05
 """The largest ``h |λ|`` a fixed Heun step takes (module docstring). Heun's
 error per step is about ``(h |λ|)^3 / 6`` of the state's change: 2e-5 at the
 limit, which the paper's run (0.035 at most) stays under."""
-MAX_RK4_STEPS = 64
-"""The most RK4 steps per hold; a hold stiffer still goes to the error-controlled solver."""
+MAX_FIXED_STEPS = 8
+"""The most fixed steps per hold; a hold that would need more goes to the
+error-controlled solver, which is then the cheaper one: through a stiff
+stretch RK45 at the default tolerances takes about 14 derivatives a hold,
+RK4 with 8 steps 24 and its retries. Measured: with 64 as the limit the
+Panda's ``panda_approach_press_slide`` in sampled mode took 2.9 times the
+adaptive hold's time (8.2 s against 2.9 s over 4 s), with 8 it takes 0.95
+of it, and ``approach_press_slide`` 0.75 instead of 1.0."""
 MAX_HOLD_STEPS = 10_000
 """The most steps the event-locating solver may take over one hold: beyond
 them the contact is too stiff to integrate (a run fails instead of hanging)."""
@@ -110,7 +118,9 @@ class Hold(NamedTuple):
     failure: str | None
     """Why the hold could not be integrated, or ``None``."""
     located: bool = False
-    """The hold went to the error-controlled solver (a contact switch near, or too stiff)."""
+    """A contact switch was near: the event-locating solver took the hold."""
+    stiff: bool = False
+    """Too stiff for :data:`MAX_FIXED_STEPS` fixed steps: the error-controlled solver took it."""
     refined: bool = False
     """The fixed step was divided (a stiff stretch: :data:`STIFFNESS_LIMIT`)."""
     stiffness: float = 0.0
@@ -171,17 +181,20 @@ class PinocchioPlant:
         if hold.failure is None and steps == self._steps and all_finite(hold.y):
             return hold  # the common case: one pass at the scenario's step
         nfev = hold.nfev
-        while hold.failure == "stiff" and steps < MAX_RK4_STEPS:  # a finer step where it must
+        while hold.failure == "stiff":  # a finer step where it must
             ratio = hold.stiffness / limit  # > 1: the step's h |λ| over the limit
-            steps = min(MAX_RK4_STEPS, steps * 2 ** max(1, int(np.ceil(np.log2(ratio)))))
+            needed = steps * 2 ** max(1, int(np.ceil(np.log2(ratio))))
+            if needed > MAX_FIXED_STEPS:
+                break  # the error-controlled solver, below
+            steps = needed
             hold = fixed(t, y, tau, T, steps, branch, start)
             nfev += hold.nfev
         if hold.failure is None and steps > self._steps and hold.stiffness < limit / 4:
             steps //= 2  # the stiff stretch is over: try a longer step on the next hold
         self._current = steps
         if hold.failure == "stiff":  # too stiff for a fixed step: the error-controlled solver
-            located = self._adaptive(t, y, tau, T, touching)
-            return located._replace(nfev=located.nfev + nfev, located=True)
+            solved = self._adaptive(t, y, tau, T, touching)
+            return solved._replace(nfev=solved.nfev + nfev, stiff=True)
         if not all_finite(hold.y):  # NaN or overflow: the checked right-hand side says why
             fixed(t, y, tau, T, steps, branch, None, checked=True)
             return hold._replace(failure="non-finite state", nfev=nfev, end=None)

@@ -82,7 +82,7 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray, plant: SampledPlant | None = N
     forces: list[np.ndarray] = []
     own_force = plant.engine != "pinocchio"
     """The plant computes its contact force (MuJoCo's): record it with the states."""
-    nfev = located = refined = 0
+    nfev = located = refined = stiff = 0
     failure = None
     sensor = p.sensor if p.sensor is not None and not p.sensor.ideal else None
     if sensor is not None:
@@ -147,6 +147,7 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray, plant: SampledPlant | None = N
         hold = plant.advance(t_k, y, command.tau, T, touching, start)
         nfev += hold.nfev
         located += hold.located
+        stiff += hold.stiff
         refined += hold.refined
         switches.extend(hold.switches)
         touching = hold.touching
@@ -163,6 +164,7 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray, plant: SampledPlant | None = N
         "control_period": T,
         "nfev": int(nfev),
         "refined_holds": int(refined),
+        "stiff_holds": int(stiff),
         "status": 0 if failure is None else -1,
         "solver_message": failure or "ok",
     }
