@@ -242,28 +242,25 @@ class ClosedLoop:
         n = self.n
         q, dq = y[:n], y[n:]
         r, J = self._position_and_jacobian(q)
-        J_t = J if self._force_rows is None else J[self._force_rows]
-        f = self._contact_force(t, r, J_t @ dq, touching)
-        if self._disturbed:
-            f = f + self._disturbance(t)
-        return np.concatenate((dq, self._aba(q, dq, tau + J_t.T @ f)))
+        f = self._contact_force(t, r, self._translation(J) @ dq, touching)
+        return np.concatenate((dq, self.plant_acceleration(t, q, dq, tau, J, f)))
 
     def plant_end(
         self, t: float, y: np.ndarray, tau: np.ndarray, touching: bool | None = None
-    ) -> tuple[np.ndarray, tuple[np.ndarray, ...] | None, np.ndarray]:
+    ) -> tuple[np.ndarray, tuple[tuple[np.ndarray, ...], np.ndarray] | None]:
         """:meth:`plant_derivative` at the end of a hold, keeping what the next
-        control instant needs: ``(d/dt [q, dq], kinematics, f)`` with the
-        controller's ``kinematics(q, dq)`` when plant and controller are one
-        robot (else ``None``) and the contact force ``f`` [N] on ``touching``'s
-        branch. No check (the hold's hot path)."""
+        control instant needs: ``(d/dt [q, dq], end)`` with ``end = (kinematics,
+        f)``, the controller's ``kinematics(q, dq)`` and the contact force ``f``
+        [N] on ``touching``'s branch, when plant and controller are one robot
+        (else ``None``). No check (the hold's hot path)."""
         if not self.shared_kinematics:
-            return self.plant_derivative(t, y, tau, touching), None, np.empty(0)
+            return self.plant_derivative(t, y, tau, touching), None
         n = self.n
         q, dq = y[:n], y[n:]
         kinematics = self._kinematics(q, dq)
         f = self._contact_force(t, kinematics[0], kinematics[1], touching)
         ddq = self.plant_acceleration(t, q, dq, tau, kinematics[2], f)
-        return np.concatenate((dq, ddq)), kinematics, f
+        return np.concatenate((dq, ddq)), (kinematics, f)
 
     def singularity_event(self, t: float, y: np.ndarray) -> float:
         """Crosses zero when cond(J) exceeds the plant's ``max_condition``."""

@@ -126,9 +126,10 @@ class Hold(NamedTuple):
     stiffness: float = 0.0
     """The largest ``h |λ|`` the fixed-step stages estimated over the hold."""
     end: tuple[Any, np.ndarray] | None = None
-    """``(kinematics, f)`` at the end state when the hold computed them: the
-    controller model's kinematics (or ``None``) and the contact force [N] on
-    the hold's branch, for the next control instant."""
+    """``(kinematics, f)`` at the end state when the hold computed them (the
+    Heun hold, plant and controller one robot): the controller model's
+    kinematics and the contact force [N] on the hold's branch, for the next
+    control instant."""
 
 
 class PinocchioPlant:
@@ -223,8 +224,7 @@ class PinocchioPlant:
             k2 = derivative(ts, axpy(y, h, k1), tau, branch)
             y = trapezoid(y, half, k1, k2)
             if i == steps - 1:
-                k3, kinematics, f = end_stage(ts, y, tau, branch)
-                end = (kinematics, f)
+                k3, end = end_stage(ts, y, tau, branch)
             else:
                 k3 = derivative(ts, y, tau, branch)
             nfev += 2
@@ -293,7 +293,7 @@ class PinocchioPlant:
             return rhs(t, y)
 
         def end_stage(t, y, tau, branch):
-            return rhs(t, y), None, np.empty(0)
+            return rhs(t, y), None
 
         return derivative, end_stage
 

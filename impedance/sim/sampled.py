@@ -97,11 +97,9 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray, plant: SampledPlant | None = N
         q, dq = y[:n], y[n:]
         kinematics = None
         if share:
-            kinematics = (
-                end[0] if end is not None and end[0] is not None else loop._kinematics(q, dq)
-            )
+            kinematics = end[0] if end is not None else loop._kinematics(q, dq)
         try:
-            if end is not None and end[0] is not None and not loop.unilateral:
+            if end is not None and not loop.unilateral:
                 f = end[1]  # a bilateral contact: the hold's force is the physical one
             elif kinematics is not None:
                 f = contact.force(t_k, kinematics[0], kinematics[1])

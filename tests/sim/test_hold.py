@@ -60,7 +60,7 @@ def test_the_end_stage_serves_the_next_control_instant(paper_scenario, runs, mon
     t_k + T against (k + 1) T in the contact's rest point, 1e-12 m)."""
 
     def without_kinematics(self, t, y, tau, touching=None):
-        return self.plant_derivative(t, y, tau, touching), None, np.empty(0)
+        return self.plant_derivative(t, y, tau, touching), None
 
     monkeypatch.setattr(ClosedLoop, "plant_end", without_kinematics)
     again = impedance.simulate(
