@@ -8,18 +8,12 @@ them; build your own when a test needs a modified robot.
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from impedance import RobotModel
-
-# `from closed_form import ...` in tests, whatever pytest's import mode.
-_TESTS_DIR = str(Path(__file__).resolve().parent)
-if _TESTS_DIR not in sys.path:
-    sys.path.insert(0, _TESTS_DIR)
 
 RNG_SEED = 20240601
 

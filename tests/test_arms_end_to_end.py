@@ -14,19 +14,13 @@ a difference of millimetres.
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-
-import plain_arms
-from oracle_compare import assert_field_matches
-
 import impedance
+from benchmarks import plain_arms
 from impedance.scenario import load_scenario
+from tests.support.oracle_compare import assert_field_matches
 
 SOLVER = {"simulation.method": "RK45", "simulation.rtol": 1e-6, "simulation.atol": 1e-9}
 

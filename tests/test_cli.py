@@ -496,7 +496,7 @@ def test_compare_refuses_to_overwrite_without_force(tmp_path, capsys):
 
 
 def test_a_compare_run_that_stops_early_is_kept_and_reported(tmp_path, monkeypatch, capsys):
-    from result_factory import make_result
+    from tests.support.result_factory import make_result
 
     module = sys.modules["impedance.studies.comparison"]
     real = module.simulate

@@ -11,19 +11,13 @@ in the package would show up as a difference of millimetres.
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-
-import plain_numpy
-from oracle_compare import assert_field_matches
-
 import impedance
+from benchmarks import plain_numpy
 from impedance.scenario import load_scenario
+from tests.support.oracle_compare import assert_field_matches
 
 SOLVER = {"simulation.method": "RK45", "simulation.rtol": 3e-6, "simulation.atol": 1e-9}
 """A one-step method: its step sequence is a smooth function of the state, so

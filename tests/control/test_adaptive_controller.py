@@ -24,7 +24,14 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from adaptive_cases import (
+
+from impedance.control.adaptive.controller import AdaptiveImpedanceController
+from impedance.control.adaptive.gains import AdaptiveGains
+from impedance.control.adaptive.law import adaptive_law
+from impedance.errors import InvalidInputError
+from impedance.model.robot import RobotModel
+from impedance.model.trajectory import TrajectoryPoint
+from tests.support.adaptive_cases import (
     ACC_TOL,
     N_STATES,
     assert_close,
@@ -36,13 +43,6 @@ from adaptive_cases import (
     random_inputs,
     task_acceleration,
 )
-
-from impedance.control.adaptive.controller import AdaptiveImpedanceController
-from impedance.control.adaptive.gains import AdaptiveGains
-from impedance.control.adaptive.law import adaptive_law
-from impedance.errors import InvalidInputError
-from impedance.model.robot import RobotModel
-from impedance.model.trajectory import TrajectoryPoint
 
 # --------------------------------------------------- closed loop ddr = u0
 

@@ -12,7 +12,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from adaptive_cases import (
+
+from impedance.control.adaptive.law import AdaptiveLawOutput, adaptive_law
+from impedance.control.adaptive.state import AdaptiveState
+from impedance.control.output import LawOutput
+from impedance.errors import InvalidInputError
+from impedance.model.trajectory import TrajectoryPoint
+from tests.support.adaptive_cases import (
     N_STATES,
     assert_close,
     assert_law_matches,
@@ -22,12 +28,6 @@ from adaptive_cases import (
     random_reference,
     random_state,
 )
-
-from impedance.control.adaptive.law import AdaptiveLawOutput, adaptive_law
-from impedance.control.adaptive.state import AdaptiveState
-from impedance.control.output import LawOutput
-from impedance.errors import InvalidInputError
-from impedance.model.trajectory import TrajectoryPoint
 
 
 @pytest.mark.parametrize("m", [1, 2, 3])

@@ -20,7 +20,6 @@ import json
 
 import numpy as np
 import pytest
-from arm_cases import ROBOTS, UR5_HOME, random_state
 
 from impedance.control.adaptive.controller import AdaptiveImpedanceController
 from impedance.control.adaptive.gains import AdaptiveGains
@@ -32,6 +31,7 @@ from impedance.control.posture import PostureTask
 from impedance.errors import GainsError, InvalidInputError
 from impedance.model.orientation import orientation_error
 from impedance.model.trajectory import TrajectoryPoint
+from tests.support.arm_cases import ROBOTS, UR5_HOME, random_state
 
 ARMS = ["panda-position", "panda-pose", "ur5-pose"]
 KINDS = ["adaptive", "classical", "force-tracking"]

@@ -15,13 +15,6 @@ import json
 
 import numpy as np
 import pytest
-from adaptive_cases import (
-    ACC_TOL,
-    own_copy,
-    random_inputs,
-    random_reference,
-    task_acceleration,
-)
 
 from impedance.control.adaptive.controller import AdaptiveImpedanceController
 from impedance.control.adaptive.gains import AdaptiveGains
@@ -33,6 +26,13 @@ from impedance.errors import InvalidInputError
 from impedance.model.robot import RobotModel
 from impedance.model.trajectory import TrajectoryPoint
 from impedance.signals import SignalSpec, expected_shape
+from tests.support.adaptive_cases import (
+    ACC_TOL,
+    own_copy,
+    random_inputs,
+    random_reference,
+    task_acceleration,
+)
 
 KINDS = ["adaptive", "classical", "force-tracking"]
 

@@ -23,7 +23,6 @@ import itertools
 import numpy as np
 import pinocchio as pin
 import pytest
-from arm_cases import UR5_HOME, mass_matrix, panda, random_state, ur5
 
 from impedance.control.baselines.classical import ClassicalImpedanceController
 from impedance.control.operational import SingularityDamping, torque_bound
@@ -31,6 +30,7 @@ from impedance.control.orientation import OrientationImpedance
 from impedance.control.posture import PostureTask
 from impedance.errors import GainsError, SingularConfigurationError
 from impedance.model.trajectory import TrajectoryPoint
+from tests.support.arm_cases import UR5_HOME, mass_matrix, panda, random_state, ur5
 
 DAMPING = SingularityDamping(threshold=0.05, max_damping=0.1)
 PASS_BOUND = 100.0

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from adaptive_cases import normal_reference, random_spd
 
 from impedance.control.baselines.force_tracking import (
     ForceTrackingImpedanceController,
@@ -20,6 +19,7 @@ from impedance.control.baselines.force_tracking import (
 )
 from impedance.errors import GainsError
 from impedance.scenario import load_scenario, simulate
+from tests.support.adaptive_cases import normal_reference, random_spd
 
 K_E = 150.0  # [N/m], the paper's K_e = 150 I
 DELTA = np.array([0.05, -0.05])  # r_e - r_d [m], constant (docs/paper-reading.md)

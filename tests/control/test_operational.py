@@ -21,15 +21,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from arm_cases import (
-    ROBOTS,
-    fd_coriolis,
-    fd_drift,
-    fd_gravity,
-    fd_jacobian,
-    mass_matrix,
-    random_state,
-)
 
 from impedance.control.operational import (
     OperationalTerms,
@@ -38,6 +29,15 @@ from impedance.control.operational import (
 )
 from impedance.control.torque_map import joint_torque
 from impedance.errors import SingularConfigurationError
+from tests.support.arm_cases import (
+    ROBOTS,
+    fd_coriolis,
+    fd_drift,
+    fd_gravity,
+    fd_jacobian,
+    mass_matrix,
+    random_state,
+)
 
 N_STATES = 4
 FD_RTOL = 1e-6
@@ -176,9 +176,8 @@ def test_rank_deficient_task_blows_up_undamped_and_not_damped():
     """At the UR5's neutral posture (stretched out, wrist aligned) J loses rank:
     the undamped map's torque is enormous (or it refuses), the damped one is
     finite and within its documented bound (torque_bound, tests/control/test_damping.py)."""
-    from arm_cases import ur5
-
     from impedance.control.operational import torque_bound
+    from tests.support.arm_cases import ur5
 
     arm = ur5()
     q, dq = np.zeros(6), np.zeros(6)

@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from adaptive_cases import random_gains, random_reference, random_state
 
 from impedance.control.adaptive.controller import AdaptiveImpedanceController
 from impedance.control.adaptive.free_space import OutOfContact
@@ -15,6 +14,7 @@ from impedance.control.adaptive.law import adaptive_law
 from impedance.errors import GainsError, InvalidInputError
 from impedance.model.robot import RobotModel
 from impedance.model.trajectory import TrajectoryPoint
+from tests.support.adaptive_cases import random_gains, random_reference, random_state
 
 M = 2
 INTEGRALS = slice(2 * M, None)

@@ -8,9 +8,9 @@ import warnings
 
 import numpy as np
 import pytest
-from adaptive_cases import controller_for, random_gains, random_inputs
 
 from impedance.control.output import ControlOutput, Kinematics, LawOutput
+from tests.support.adaptive_cases import controller_for, random_gains, random_inputs
 
 
 @pytest.fixture

@@ -12,14 +12,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from adaptive_cases import (
-    assert_close,
-    law_by_loops,
-    paper_like_1d,
-    random_gains,
-    random_reference,
-    random_state,
-)
 
 from impedance.control.adaptive.kernel import law_kernel, law_rows
 from impedance.control.adaptive.law import adaptive_law
@@ -31,6 +23,14 @@ from impedance.control.adaptive.layout import (
 )
 from impedance.control.adaptive.state import AdaptiveState
 from impedance.errors import InvalidInputError
+from tests.support.adaptive_cases import (
+    assert_close,
+    law_by_loops,
+    paper_like_1d,
+    random_gains,
+    random_reference,
+    random_state,
+)
 
 MS = [1, 2, 3]
 

@@ -15,10 +15,16 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from adaptive_cases import N_STATES, controller_for, random_gains, random_inputs, regular_q
 
 from impedance.control.torque_map import joint_torque, joint_torque_batch
 from impedance.errors import SingularConfigurationError
+from tests.support.adaptive_cases import (
+    N_STATES,
+    controller_for,
+    random_gains,
+    random_inputs,
+    regular_q,
+)
 
 
 def _samples(rng, robot, count=N_STATES):

@@ -10,10 +10,11 @@ is ~1e4 ulps: rounding only.
 
 from __future__ import annotations
 
-import closed_form as cf
 import numpy as np
 import pytest
-from closed_form import PAPER, ArmParams
+
+import tests.support.closed_form as cf
+from tests.support.closed_form import PAPER, ArmParams
 
 ATOL = 1e-12
 N_STATES = 25

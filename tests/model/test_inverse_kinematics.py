@@ -8,10 +8,10 @@ closed-form inverse kinematics is in test_closed_form.py.
 
 from __future__ import annotations
 
-import closed_form as cf
 import numpy as np
 import pytest
 
+import tests.support.closed_form as cf
 from impedance.errors import InvalidInputError, WorkspaceError
 from impedance.model import inverse_kinematics as ik
 from impedance.model.robot import RobotModel

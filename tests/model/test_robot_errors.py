@@ -14,7 +14,6 @@ import re
 import numpy as np
 import pinocchio as pin
 import pytest
-from arm_cases import panda, random_state
 
 from impedance.errors import (
     ImpedanceError,
@@ -27,6 +26,7 @@ from impedance.errors import (
 from impedance.model.mismatch import perturbed_model
 from impedance.model.robot import RobotModel
 from impedance.resources import PAPER_URDF, urdf_dir
+from tests.support.arm_cases import panda, random_state
 
 PAPER_URDF_TEXT = (urdf_dir() / PAPER_URDF).read_text()
 

@@ -8,12 +8,12 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
-from arm_cases import UR5_HOME, fd_drift, fd_jacobian, panda, random_state, ur5
 
 from impedance import RobotModel
 from impedance.errors import InvalidInputError, ModelLoadError, UnknownFrameError, WorkspaceError
 from impedance.model.orientation import orientation_error
 from impedance.model.task import TaskSpace
+from tests.support.arm_cases import UR5_HOME, fd_drift, fd_jacobian, panda, random_state, ur5
 
 
 def test_task_space_rows_and_dimensions():

@@ -12,10 +12,10 @@ import dataclasses
 import math
 import re
 
-import closed_form as cf
 import numpy as np
 import pytest
 
+import tests.support.closed_form as cf
 from impedance.errors import InvalidInputError, SingularConfigurationError
 from impedance.model.robot import RobotModel
 from impedance.model.terms import (

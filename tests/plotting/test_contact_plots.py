@@ -14,11 +14,11 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 from matplotlib.patches import Polygon, Rectangle
-from result_factory import make_result
 
 from impedance import plotting
 from impedance.errors import InvalidInputError
 from impedance.plotting.contact import contact_figure, has_contact, shade_contacts
+from tests.support.result_factory import make_result
 
 SPANS = np.array([[1.0, 1.5], [2.0, 6.0]])
 

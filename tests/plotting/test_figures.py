@@ -14,12 +14,12 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 from matplotlib.figure import Figure
-from result_factory import make_arrays, make_result, truncated
 
 from impedance import plotting
 from impedance.errors import InvalidInputError
 from impedance.results import SimulationResult
 from impedance.results.metrics import SETTLING_TOLERANCE
+from tests.support.result_factory import make_arrays, make_result, truncated
 
 FORMAT1 = Path(__file__).resolve().parents[1] / "fixtures" / "format1"
 

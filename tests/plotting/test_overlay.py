@@ -8,10 +8,10 @@ matplotlib.use("Agg")
 
 import numpy as np
 import pytest
-from result_factory import make_result
 
 from impedance import plotting
 from impedance.errors import InvalidInputError
+from tests.support.result_factory import make_result
 
 
 @pytest.fixture(scope="module")

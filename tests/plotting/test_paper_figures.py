@@ -9,11 +9,11 @@ import matplotlib
 matplotlib.use("Agg")
 
 import pytest
-from result_factory import make_result
 
 import impedance.plotting.paper as paper
 from impedance import plotting
 from impedance.errors import InvalidInputError
+from tests.support.result_factory import make_result
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 

@@ -9,10 +9,10 @@ matplotlib.use("Agg")
 
 import numpy as np
 import pytest
-from result_factory import make_arrays, make_result
 
 from impedance import plotting
 from impedance.errors import InvalidInputError
+from tests.support.result_factory import make_arrays, make_result
 
 
 def lines_by_label(ax):

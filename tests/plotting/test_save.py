@@ -10,10 +10,10 @@ import matplotlib
 matplotlib.use("Agg")
 
 import pytest
-from result_factory import make_result
 
 from impedance import plotting
 from impedance.errors import InvalidInputError, OutputError
+from tests.support.result_factory import make_result
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 PDF_SIGNATURE = b"%PDF-"

@@ -10,7 +10,6 @@ import math
 
 import numpy as np
 import pytest
-from result_factory import make_result
 
 from impedance.errors import InvalidInputError
 from impedance.results import SimulationResult
@@ -21,6 +20,7 @@ from impedance.results.contact_metrics import (
 )
 from impedance.results.storage import CONTACT_INTERVALS, CONTACT_STATE
 from impedance.results.tables import COMPARE_COLUMNS, metrics_table
+from tests.support.result_factory import make_result
 
 N = np.array([0.0, 1.0])
 """The surface's outward normal (a floor)."""

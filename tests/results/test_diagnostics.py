@@ -9,11 +9,16 @@ import pickle
 
 import numpy as np
 import pytest
-from result_factory import ADAPTIVE_DIAGNOSTICS, DIAGNOSTIC_SPECS, make_arrays, make_result
 
 from impedance.errors import InvalidInputError
 from impedance.results import Diagnostics
 from impedance.signals import SignalSpec
+from tests.support.result_factory import (
+    ADAPTIVE_DIAGNOSTICS,
+    DIAGNOSTIC_SPECS,
+    make_arrays,
+    make_result,
+)
 
 N, n, m = 6, 3, 2
 """Samples, joints and task axes of the direct Diagnostics tests (all different,

@@ -10,12 +10,12 @@ import sys
 
 import numpy as np
 import pytest
-from result_factory import make_arrays, make_result
 
 from impedance.errors import InvalidInputError, OutputError
 from impedance.results.export import csv_columns
 from impedance.results.fields import CONTROLLER_STATE
 from impedance.signals import SignalSpec
+from tests.support.result_factory import make_arrays, make_result
 
 
 def listing(directory):

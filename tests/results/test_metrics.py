@@ -18,7 +18,6 @@ import math
 
 import numpy as np
 import pytest
-from result_factory import E0, F_D, K_E, T_END, e_norm, make_result, truncated
 
 from impedance.errors import InvalidInputError
 from impedance.results import (
@@ -27,6 +26,7 @@ from impedance.results import (
     Metrics,
     compute_metrics,
 )
+from tests.support.result_factory import E0, F_D, K_E, T_END, e_norm, make_result, truncated
 
 
 def test_defaults():

@@ -12,12 +12,12 @@ import pickle
 
 import numpy as np
 import pytest
-from result_factory import make_arrays, make_result, robot_spec, truncated
 
 from impedance.errors import InvalidInputError
 from impedance.model.spec import RobotSpec
 from impedance.results import FIELDS, SimulationResult
 from impedance.results.fields import CONTROLLER_STATE
+from tests.support.result_factory import make_arrays, make_result, robot_spec, truncated
 
 ARRAY_NAMES = list(FIELDS)
 

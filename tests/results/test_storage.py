@@ -16,13 +16,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from result_factory import DIAGNOSTIC_SPECS, make_result, truncated
 
 import impedance
 from impedance.errors import InvalidInputError, OutputError, OutputExistsError
 from impedance.io import TEMP_SUFFIX
 from impedance.results import FIELDS, FORMAT_VERSION, SimulationResult, check_save_target, storage
 from impedance.results.storage import READABLE_VERSIONS
+from tests.support.result_factory import DIAGNOSTIC_SPECS, make_result, truncated
 
 FIXTURES = Path(__file__).resolve().parents[1] / "fixtures" / "format1"
 

@@ -12,7 +12,6 @@ import os
 
 import numpy as np
 import pytest
-from result_factory import make_result
 
 from impedance.errors import InvalidInputError, OutputError
 from impedance.results import (
@@ -26,6 +25,7 @@ from impedance.results import (
     write_csv,
 )
 from impedance.results.contact_metrics import CONTACT_COLUMNS
+from tests.support.result_factory import make_result
 
 
 def cells_of(table: str) -> list[list[str]]:

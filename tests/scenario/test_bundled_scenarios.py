@@ -6,10 +6,10 @@ from __future__ import annotations
 import tomllib
 
 import pytest
-from scenario_keys import missing_keys, schema_keys, unused_keys
 
 from impedance.resources import scenario_dir
 from impedance.scenario import list_scenarios, load_scenario
+from tests.support.scenario_keys import missing_keys, schema_keys, unused_keys
 
 BUNDLED = sorted(list_scenarios())
 

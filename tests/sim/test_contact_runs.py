@@ -8,7 +8,6 @@ import re
 
 import numpy as np
 import pytest
-from contact_cases import falling_problem
 
 import impedance
 from impedance.environment import KelvinVoigt, UnilateralPlane
@@ -16,6 +15,7 @@ from impedance.errors import SimulationError
 from impedance.model.trajectory import CallableTrajectory
 from impedance.scenario import load_scenario
 from impedance.sim.driver import run
+from tests.support.contact_cases import falling_problem
 
 SHORT = {"simulation.horizon": 3.0}
 """The approach, the touch and the press (the slide starts at 3 s)."""

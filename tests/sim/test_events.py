@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from contact_cases import FLOOR, falling_problem, floor
 from scipy.integrate import solve_ivp
 
 from impedance.environment import HuntCrossley, KelvinVoigt
@@ -21,6 +20,7 @@ from impedance.sim.closed_loop import ClosedLoop
 from impedance.sim.driver import run
 from impedance.sim.integration import ContactTrace
 from impedance.sim.outputs import intervals
+from tests.support.contact_cases import FLOOR, falling_problem, floor
 
 
 def reference_crossings(problem, horizon: float, scan: float = 1e-4) -> np.ndarray:

@@ -11,7 +11,6 @@ import sys
 
 import numpy as np
 import pytest
-from result_factory import E0, K_E, make_result
 
 import impedance
 from impedance import OutputError, ScenarioError, SimulationError
@@ -21,6 +20,7 @@ from impedance.results.result import SimulationResult
 from impedance.results.tables import COLUMNS, COMPARE_COLUMNS, metrics_table
 from impedance.scenario import CONTROLLERS, load_scenario
 from impedance.studies.comparison import Comparison, check_controllers, compare
+from tests.support.result_factory import E0, K_E, make_result
 
 HORIZON = 6.0  # [s]: the "last 5 s" window is then (1, 6) s
 N = np.array([1.0, -1.0]) / np.sqrt(2.0)

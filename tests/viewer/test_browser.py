@@ -20,13 +20,13 @@ from pathlib import Path
 import numpy as np
 import psutil
 import pytest
-from processes import alive
 
 import impedance.viewer as viewer
 from impedance import RobotModel, load_scenario, simulate
 from impedance.results import SimulationResult
 from impedance.viewer._animation import CONTACT_COLOR
 from impedance.viewer._nodes import WALL_GREY
+from tests.support.processes import alive
 
 pytestmark = pytest.mark.browser
 

@@ -8,13 +8,13 @@ import math
 from pathlib import Path
 
 import pytest
-from result_factory import make_result
 
 import impedance.viewer as viewer
 from impedance.errors import InvalidInputError, OutputError
 from impedance.model.spec import RobotSpec
 from impedance.results import SimulationResult
 from impedance.viewer._input import robot_of
+from tests.support.result_factory import make_result
 
 
 def test_folder_without_a_result(tmp_path):

@@ -7,10 +7,10 @@ import re
 import time
 
 import pytest
-from processes import alive
 
 import impedance.viewer as viewer
 from impedance.errors import OutputError
+from tests.support.processes import alive
 
 
 def test_live_server_stops_on_ctrl_c():

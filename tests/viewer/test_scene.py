@@ -13,13 +13,13 @@ from pathlib import Path
 import numpy as np
 import psutil
 import pytest
-from result_factory import make_result
 
 import impedance.viewer as viewer
 from impedance import RobotModel
 from impedance.results import SimulationResult
 from impedance.viewer._nodes import COLOURS, Palette, _clash, choose_palette
 from impedance.viewer._primitives import hex_color
+from tests.support.result_factory import make_result
 
 FORMAT1 = Path(__file__).resolve().parents[1] / "fixtures" / "format1"
 

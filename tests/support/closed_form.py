@@ -2,7 +2,7 @@
 
 Not a test module: an independent reference for the Pinocchio-based
 :class:`impedance.RobotModel`, importable from tests and benchmarks as
-``from closed_form import ...`` (``tests/`` is put on ``sys.path`` by ``conftest.py``).
+``from tests.support.closed_form import ...``.
 
 Conventions (docs/paper-reading.md, Section 5): joints rotate about z, the arm moves in the
 world x-y plane, gravity ``g`` along -y, ``q = (q1, q2)`` with ``q1`` measured

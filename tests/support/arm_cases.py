@@ -4,8 +4,7 @@ finite-difference oracles of the kinematics and dynamics written from their
 definitions (forward kinematics, the inertia matrix, the potential energy), not
 from Pinocchio's derivative algorithms.
 
-Not a test module: import it as ``from arm_cases import ...`` (``tests/`` is put
-on ``sys.path`` by ``conftest.py``).
+Not a test module: import it as ``from tests.support.arm_cases import ...``.
 """
 
 from __future__ import annotations

@@ -1,8 +1,8 @@
 """Shared cases of the control tests (tests/control/): random full gains, random
 controller inputs, and the adaptive law written out index by index.
 
-Not a test module: import it as ``from adaptive_cases import ...`` (``tests/``
-is put on ``sys.path`` by ``conftest.py``). Everything here is independent of
+Not a test module: import it as ``from tests.support.adaptive_cases import ...``.
+Everything here is independent of
 the package's layout helpers: the flat controller state is indexed by hand, in
 the documented order ``e_m, de_m, ∫ϖ, ∫ϖ deᵀ (row-major), ∫ϖ eᵀ (row-major)``.
 """

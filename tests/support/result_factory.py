@@ -1,7 +1,6 @@
 """Synthetic :class:`~impedance.results.result.SimulationResult` objects with known metrics.
 
-Not a test module: ``from result_factory import make_result`` in tests
-(``tests/`` is on ``sys.path``, see ``conftest.py``).
+Not a test module: ``from tests.support.result_factory import make_result`` in tests.
 
 The signals are smooth and chosen so that the metrics have closed forms, with
 ``t = linspace(0, T, N)``, ``T = 10 s``:
