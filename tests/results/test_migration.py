@@ -5,12 +5,14 @@ paper scenario over 0.5 s with 10 ms samples, one per controller kind. Each
 must load through :func:`impedance.results.storage.migrate` into the same run
 a fresh simulation gives now, and save again as format 2.
 
-Tolerance of the comparisons with the fresh run: 1e-12 absolute. The fixtures
-were bit-identical to a fresh run when checked (the same arithmetic in the same
-order); 1e-12 leaves room for a harmless reordering of floating-point sums
-(a few ulp of signals of size 1e-3 .. 1e2) and catches any change of the
-model, the controller or the solver settings, which moves the signals by
-orders of magnitude more.
+Tolerance of the comparisons with the fresh run: the integrator's accuracy
+(docs/testing.md, case 3: ``10 (rtol · scale + atol)`` with the scenario's
+``rtol = 5e-8``, ``atol = 1e-10``, e.g. 1.5e-6 rad for ``q``). The fixtures were
+recorded on another machine: they were bit-identical to a fresh run there, and
+are 8e-12 from one here with NumPy's AVX2 kernels and numba's host CPU off, and
+1.2e-9 on another x86-64 machine (LSODA's step sequence follows round-off).
+A change of the model, the controller or the solver's tolerances moves the
+signals by more than the tolerance (``test_a_changed_model_is_caught``).
 """
 
 from __future__ import annotations
@@ -26,12 +28,14 @@ import impedance
 from impedance.errors import InvalidInputError
 from impedance.results import FIELDS, SimulationResult
 from impedance.results.storage import migrate, read_folder
+from tests.support.tolerance import assert_integrated_close
 
 FIXTURES = Path(__file__).resolve().parents[1] / "fixtures" / "format1"
 KINDS = {"adaptive": "paper_adaptive", "classical": "paper_classical"}
 KINDS["force-tracking"] = "paper_force_tracking"
 ADAPTIVE = ("u0", "e_m", "de_m", "varpi", "A_hat", "B_hat", "c_hat")
-ATOL = 1e-12
+RTOL, ATOL = 5e-8, 1e-10
+"""The paper scenario's solver tolerances, with which the fixtures were made."""
 
 
 def fixture_dir(kind: str) -> Path:
@@ -77,12 +81,28 @@ def test_format_1_loads_as_the_fresh_run(kind, loaded, fresh):
     assert (old.n_samples, old.n_joints, old.task_dim) == (51, 2, 2)
     assert old.t[-1] == pytest.approx(0.5)
     for name in FIELDS:
-        np.testing.assert_allclose(
-            getattr(old, name), getattr(new, name), rtol=0, atol=ATOL, err_msg=name
-        )
+        assert_integrated_close(getattr(old, name), getattr(new, name), RTOL, ATOL, name=name)
     assert old.complete is True
     assert old.message == ""
     assert old.controller_state.shape == (51, 0)  # format 1 kept no controller state
+
+
+@pytest.mark.parametrize(
+    "change", [{"gains.Q_a": 1.6}, {"mismatch.mass_scale": 1.001}, {"simulation.rtol": 5e-6}]
+)
+def test_a_changed_model_is_caught(change, loaded):
+    """The tolerance is tight enough to mean something: a 7 % change of ``Q_a``
+    (over 0.5 s the gain with the least effect: 4.6 tolerances), 0.1 % of the
+    link masses (108) or a 100 times looser solver (50) fails it."""
+    scenario = impedance.load_scenario("paper").with_overrides(
+        {"simulation.horizon": 0.5, "simulation.sample_period": 0.01, **change}
+    )
+    changed = impedance.simulate(scenario)
+    with pytest.raises(AssertionError, match="max difference"):
+        for name in FIELDS:
+            assert_integrated_close(
+                getattr(loaded["adaptive"], name), getattr(changed, name), RTOL, ATOL, name=name
+            )
 
 
 @pytest.mark.parametrize("kind", list(KINDS))
@@ -91,9 +111,7 @@ def test_migrated_diagnostics(kind, loaded, fresh):
     expected = ADAPTIVE if kind == "adaptive" else ("u0", "c")
     assert tuple(old.diagnostics) == expected
     for name in expected:
-        np.testing.assert_allclose(
-            old.diagnostics[name], new.diagnostics[name], rtol=0, atol=ATOL, err_msg=name
-        )
+        assert_integrated_close(old.diagnostics[name], new.diagnostics[name], RTOL, ATOL, name=name)
         spec, fresh_spec = old.diagnostics.spec(name), new.diagnostics.spec(name)
         assert (spec.unit, spec.kind) == (fresh_spec.unit, fresh_spec.kind), name
     if kind == "adaptive":
