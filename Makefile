@@ -1,54 +1,82 @@
-# Single entry point. Every target sets up .venv and installs the package when
-# needed, so on a fresh machine with Python 3.11 and make, `make paper` and
-# `make test` work alone.
+# Single entry point. Every target sets up .venv and installs what it needs on
+# first use, so on a fresh machine with Python 3.11 and make, `make paper` and
+# `make test` work alone. `make paper` installs only the runtime dependencies;
+# the test, lint, notebook, documentation and optional-engine extras are
+# installed by the targets that use them (one stamp file per set).
 
 PYTHON ?= $(shell command -v python3.11 2>/dev/null || command -v python3)
 VENV   := .venv
 BIN    := $(VENV)/bin
-STAMP  := $(VENV)/.installed
 PYTEST_ARGS ?=
+# Worker processes of the test suite (pytest-xdist): one per core.
+JOBS   ?= auto
+SCENARIO ?= paper
+RUN_ARGS ?=
 
-.PHONY: all install test lint format paper lab bench bench-arms bench-sweep clean
+# What each set installs, on top of the runtime dependencies.
+EXTRAS_test := test,mujoco,dask,parquet,pandas
+EXTRAS_dev  := dev,mujoco,dask,pandas
+EXTRAS_lab  := notebooks
+EXTRAS_docs := docs,test,mujoco
+EXTRAS_bench := mujoco
+
+.PHONY: all install test test-fast lint format paper run lab docs bench bench-arms bench-sweep clean
 
 all: test
 
-$(STAMP): pyproject.toml
+$(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[test,notebooks,dev,dask,parquet,pandas,mujoco]'
-	touch $(STAMP)
 
-install: $(STAMP)
+# The runtime install: what `impedance run` and `make paper` need.
+$(VENV)/.installed-run: pyproject.toml | $(BIN)/python
+	$(BIN)/python -m pip install --quiet -e .
+	touch $@
 
-test: $(STAMP)
-	$(BIN)/python -m pytest $(PYTEST_ARGS)
+$(VENV)/.installed-%: pyproject.toml $(VENV)/.installed-run
+	$(BIN)/python -m pip install --quiet -e '.[$(EXTRAS_$*)]'
+	touch $@
 
-lint: $(STAMP)
+install: $(VENV)/.installed-run
+
+test: $(VENV)/.installed-test
+	$(BIN)/python -m pytest -n $(JOBS) $(PYTEST_ARGS)
+
+# The edit loop: no browser, notebook or long-run tests.
+test-fast: $(VENV)/.installed-test
+	$(BIN)/python -m pytest -n $(JOBS) -m "not slow and not browser and not notebook" $(PYTEST_ARGS)
+
+lint: $(VENV)/.installed-dev
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 	$(BIN)/lint-imports
 	$(BIN)/mypy
 
-format: $(STAMP)
+format: $(VENV)/.installed-dev
 	$(BIN)/ruff format .
 	$(BIN)/ruff check --fix .
 
 # out/paper is a build folder: regenerate it.
-paper: $(STAMP)
+paper: $(VENV)/.installed-run
 	$(BIN)/impedance paper --out out/paper --force
 
-lab: $(STAMP)
+# One scenario: make run SCENARIO=panda_plane RUN_ARGS="--html --force"
+run: $(VENV)/.installed-run
+	$(BIN)/impedance run $(SCENARIO) $(RUN_ARGS)
+
+lab: $(VENV)/.installed-lab
 	$(BIN)/jupyter lab --ip=127.0.0.1 --notebook-dir=notebooks
 
-bench: $(STAMP)
+bench: $(VENV)/.installed-bench
 	$(BIN)/python benchmarks/bench_paper.py
 	$(BIN)/python benchmarks/bench_arms.py
 	$(BIN)/python benchmarks/bench_step.py
+	$(BIN)/python benchmarks/bench_outputs.py
 
-bench-arms: $(STAMP)
+bench-arms: $(VENV)/.installed-bench
 	$(BIN)/python benchmarks/bench_arms.py
 
-bench-sweep: $(STAMP)
+bench-sweep: $(VENV)/.installed-bench
 	$(BIN)/python benchmarks/bench_sweep.py
 
 clean:

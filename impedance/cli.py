@@ -5,10 +5,12 @@
     impedance list
     impedance show SCENARIO [--set key=value ...]
     impedance run SCENARIO [--out DIR] [--set key=value ...] [--force] [--html]
-    impedance paper [--out DIR] [--force]
+                  [--figures png|svg|png,svg|none] [--csv]
+    impedance paper [--out DIR] [--force] [--figures ...]
     impedance view RESULT_DIR (--html FILE | --live [--port N])
+    impedance export RESULT_DIR [--csv FILE]
     impedance compare SCENARIO [--controllers adaptive,classical,force-tracking] [--out DIR]
-                      [--set key=value ...] [--force]
+                      [--set key=value ...] [--force] [--figures ...]
     impedance sweep SCENARIO [--grid key=v1,v2,... ...] [--seeds N] [--set key=value ...]
                     [--workers K] [--executor process|dask] [--scheduler ADDRESS] [--out DIR]
                     [--force]
@@ -16,7 +18,13 @@
 
 Exit status: 0 on success, 2 on bad input or a failed run (the message says
 what and where; a failed run's partial result is still written, marked
-incomplete).
+incomplete). A command that fails after its run was saved (writing a figure,
+the CSV or the player) marks the saved result incomplete, with the reason, so
+that a folder never reads as a complete result of a command that failed.
+
+Figures are PNG unless ``--figures`` says otherwise (``svg``, ``png,svg``, or
+``none`` for no figure at all); the time series as CSV only with ``--csv``
+(or later, ``impedance export``).
 
 Each command imports what it needs when it runs: ``impedance list``, ``show``'s
 parsing and ``--help`` do not load NumPy, Pinocchio or matplotlib (``make
@@ -36,10 +44,13 @@ from ._version import __version__
 from .errors import ImpedanceError, OutputExistsError, ScenarioError, SimulationError
 from .resources import bundled_scenarios
 
-__all__ = ["EXECUTOR_CHOICES", "PAPER_RUNS", "build_parser", "main"]
+__all__ = ["EXECUTOR_CHOICES", "FIGURE_FORMATS", "PAPER_RUNS", "build_parser", "main"]
 
 PAPER_RUNS = (("paper", (2, 3, 4)), ("paper_disturbed", (5, 6, 7)))
 """The paper's two simulations and the figure numbers they reproduce."""
+
+FIGURE_FORMATS = ("png", "svg")
+"""What ``--figures`` may name (comma-separated), besides ``none``."""
 
 EXECUTOR_CHOICES = ("process", "dask")
 """``--executor``'s choices: :data:`impedance.studies.sweeps.EXECUTORS`, written
@@ -75,10 +86,63 @@ def _draw_offscreen() -> None:
     matplotlib.use("Agg")
 
 
-def _run_one(scenario: Any, out: Path, *, force: bool, html: bool) -> Any:
-    """Simulate, then write the result, its CSV and (optionally) the player."""
+def figure_formats(text: str) -> tuple[str, ...]:
+    """``--figures``' value as the formats to write: ``png``, ``svg``, both
+    comma-separated, or ``none`` (no figure)."""
+    if text.strip() == "none":
+        return ()
+    formats = tuple(dict.fromkeys(part.strip() for part in text.split(",")))
+    unknown = [f for f in formats if f not in FIGURE_FORMATS]
+    if unknown or not formats:
+        raise argparse.ArgumentTypeError(
+            f"unknown figure format {', '.join(unknown) or repr(text)}: "
+            f"choose {', '.join(FIGURE_FORMATS)}, png,svg or none"
+        )
+    return formats
+
+
+def _outputs_failed(result: Any, out: Path, exc: BaseException, command: str) -> None:
+    """The run was saved, then writing its outputs failed: save it again,
+    marked incomplete with the reason, so the folder does not vouch for a
+    command that failed."""
+    import dataclasses
+
+    message = f"impedance {command}: writing the outputs failed after the run: {exc}"
+    try:
+        dataclasses.replace(result, complete=False, message=message).save(out, overwrite=True)
+    except Exception:  # the original failure is the one to report
+        (out / "meta.json").unlink(missing_ok=True)
+
+
+def _remove_earlier_outputs(out: Path, kinds: Any) -> None:
+    """A result replaced with ``--force`` takes its CSV, player and figures with
+    it: nothing in the folder describes another run."""
+    stale = ["result.csv", "playback.html"]
+    stale += [f"{kind}.{fmt}" for kind in kinds for fmt in FIGURE_FORMATS]
+    for name in stale:
+        (out / name).unlink(missing_ok=True)
+
+
+def _run_one(
+    scenario: Any,
+    out: Path,
+    *,
+    force: bool,
+    html: bool,
+    csv: bool = False,
+    figures: tuple[str, ...] = ("png",),
+    command: str = "run",
+) -> tuple[Any, Any]:
+    """Simulate, then write the result, its figures (``figures``: formats),
+    and with ``csv`` / ``html`` the CSV and the player. Returns the result and
+    its metrics (computed before anything is written: a run whose metrics
+    cannot be computed leaves no result that reads as complete)."""
+    from .plotting.figures import FIGURE_KINDS, applicable_kinds
+    from .plotting.save import save_figure
+    from .results.storage import check_save_target
     from .scenario.run import simulate
 
+    check_save_target(out, overwrite=force)
     try:
         result = simulate(scenario)
     except SimulationError as exc:
@@ -86,13 +150,23 @@ def _run_one(scenario: Any, out: Path, *, force: bool, html: bool) -> Any:
             exc.result.save(out, overwrite=force)
             print(f"partial result (incomplete) written to {out}", file=sys.stderr)
         raise
+    metrics = result.metrics()
     result.save(out, overwrite=force)
-    result.to_csv(out / "result.csv")
-    if html:
-        from .viewer import write_html
+    _remove_earlier_outputs(out, FIGURE_KINDS)
+    try:
+        if csv:
+            result.to_csv(out / "result.csv")
+        if html:
+            from .viewer import write_html
 
-        write_html(result, out / "playback.html")
-    return result
+            write_html(result, out / "playback.html")
+        if figures and command == "run":
+            for kind in applicable_kinds(result):
+                save_figure(FIGURE_KINDS[kind](result), out / kind, figures)
+    except BaseException as exc:
+        _outputs_failed(result, out, exc, command)
+        raise
+    return result, metrics
 
 
 def _cmd_list(args: argparse.Namespace) -> int:
@@ -117,8 +191,6 @@ def _cmd_show(args: argparse.Namespace) -> int:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from .plotting.figures import FIGURE_KINDS, applicable_kinds
-    from .plotting.save import save_figure
     from .results.storage import check_save_target
     from .results.tables import metrics_table
 
@@ -126,10 +198,10 @@ def _cmd_run(args: argparse.Namespace) -> int:
     scenario = _scenario(args)
     out = Path(args.out) if args.out else Path("out") / scenario.name
     check_save_target(out, overwrite=args.force)
-    result = _run_one(scenario, out, force=args.force, html=args.html)
-    for kind in applicable_kinds(result):
-        save_figure(FIGURE_KINDS[kind](result), out / kind)
-    print(metrics_table({scenario.name: result.metrics()}))
+    _, metrics = _run_one(
+        scenario, out, force=args.force, html=args.html, csv=args.csv, figures=args.figures
+    )
+    print(metrics_table({scenario.name: metrics}))
     print(f"\nwritten to {out}")
     return 0
 
@@ -148,9 +220,16 @@ def _cmd_paper(args: argparse.Namespace) -> int:
     remove_stale_temps(out)
     rows = {}
     for name, numbers in PAPER_RUNS:
-        result = _run_one(load_scenario(name), out / name, force=args.force, html=True)
-        paper_figures(result, out, numbers, name=name)
-        rows[name] = result.metrics()
+        result, metrics = _run_one(
+            load_scenario(name), out / name, force=args.force, html=True, command="paper"
+        )
+        if args.figures:
+            try:
+                paper_figures(result, out, numbers, name=name, formats=args.figures)
+            except BaseException as exc:
+                _outputs_failed(result, out / name, exc, "paper")
+                raise
+        rows[name] = metrics
         print(
             f"{name}: {result.stats['wall_time_s']:.2f} s wall, {result.stats['nfev']} evaluations"
         )
@@ -158,7 +237,17 @@ def _cmd_paper(args: argparse.Namespace) -> int:
     atomic_write_text(out / "metrics.md", table + "\n")
     print()
     print(table)
-    print(f"\nFigures 2-7, the path and Lyapunov figures and the players written to {out}")
+    drawn = "Figures 2-7, the path and Lyapunov figures and the" if args.figures else "The"
+    print(f"\n{drawn} players written to {out}")
+    return 0
+
+
+def _cmd_export(args: argparse.Namespace) -> int:
+    from .results.result import SimulationResult
+
+    result = SimulationResult.load(args.result)
+    path = Path(args.csv) if args.csv else Path(args.result) / "result.csv"
+    print(f"CSV written to {result.to_csv(path)}")
     return 0
 
 
@@ -169,9 +258,10 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     scenario = _scenario(args)
     out = Path(args.out) if args.out else Path("out") / "compare" / scenario.name
     controllers = args.controllers.split(",") if args.controllers is not None else None
-    comparison = compare(scenario, controllers, out, overwrite=args.force)
+    comparison = compare(scenario, controllers, out, overwrite=args.force, formats=args.figures)
     print(comparison.table)
-    print(f"\nresults, metrics.md, metrics.csv and overlay figures written to {out}")
+    figures = " and overlay figures" if args.figures else ""
+    print(f"\nresults, metrics.md, metrics.csv{figures} written to {out}")
     if comparison.failed:
         stopped = "; ".join(f"{name}: {why}" for name, why in comparison.failed.items())
         raise SimulationError(f"some runs stopped early (kept, marked incomplete): {stopped}")
@@ -243,6 +333,17 @@ def _add_set(parser: argparse.ArgumentParser, text: str) -> None:
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help=text)
 
 
+def _add_figures(parser: argparse.ArgumentParser) -> None:
+    """``--figures``: the formats of the figures written."""
+    parser.add_argument(
+        "--figures",
+        type=figure_formats,
+        default=("png",),
+        metavar="png|svg|png,svg|none",
+        help="figure formats to write (default png; none: no figure)",
+    )
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="impedance",
@@ -269,11 +370,14 @@ def build_parser() -> argparse.ArgumentParser:
     _add_set(p, "override a scenario key, e.g. --set gains.Q_a=2.0 (repeatable)")
     p.add_argument("--force", action="store_true", help="overwrite an existing result")
     p.add_argument("--html", action="store_true", help="also write playback.html (meshcat)")
+    p.add_argument("--csv", action="store_true", help="also write result.csv (every signal)")
+    _add_figures(p)
     p.set_defaults(func=_cmd_run)
 
     p = sub.add_parser("paper", help="reproduce the paper's Figures 2-7 and print the metrics")
     p.add_argument("--out", default="out/paper", help="output folder (default out/paper)")
     p.add_argument("--force", action="store_true", help="overwrite existing results")
+    _add_figures(p)
     p.set_defaults(func=_cmd_paper)
 
     p = sub.add_parser("view", help="play a result in meshcat")
@@ -289,6 +393,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.set_defaults(func=_cmd_view)
 
+    p = sub.add_parser("export", help="write a saved result's signals as CSV")
+    p.add_argument("result", help="a result folder (holding result.npz and meta.json)")
+    p.add_argument("--csv", metavar="FILE", help="CSV file (default RESULT_DIR/result.csv)")
+    p.set_defaults(func=_cmd_export)
+
     p = sub.add_parser("compare", help="run several controllers on one scenario and compare them")
     p.add_argument("scenario", help="bundled scenario name or TOML path")
     p.add_argument(
@@ -303,6 +412,7 @@ def build_parser() -> argparse.ArgumentParser:
         p, "override a scenario key for every run, e.g. --set simulation.horizon=5 (repeatable)"
     )
     p.add_argument("--force", action="store_true", help="overwrite existing results")
+    _add_figures(p)
     p.set_defaults(func=_cmd_compare)
 
     p = sub.add_parser("sweep", help="run a grid / Monte Carlo sweep in parallel (resumable)")

@@ -20,7 +20,7 @@ import pytest
 
 from impedance import cli
 from impedance.cli import build_parser, main
-from impedance.errors import SimulationError
+from impedance.errors import InvalidInputError, OutputError, SimulationError
 from impedance.resources import scenario_dir
 from impedance.results.result import SimulationResult
 from impedance.scenario import CONTROLLERS, list_scenarios, load_scenario
@@ -156,7 +156,8 @@ def test_the_console_script_and_the_module_run(tmp_path):
 @pytest.fixture(scope="module")
 def cli_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("cli") / "disturbed"
-    code = main(["run", "paper_disturbed", "--out", str(out), "--set", "simulation.horizon=1.0"])
+    argv = ["run", "paper_disturbed", "--out", str(out), "--set", "simulation.horizon=1.0"]
+    code = main([*argv, "--csv", "--figures", "png,svg"])
     return code, out
 
 
@@ -177,20 +178,108 @@ def test_cli_run_writes_everything(cli_run):
     assert res.scenario["simulation"]["horizon"] == 1.0
     assert np.max(np.linalg.norm(res.f_dist, axis=1)) == pytest.approx(0.25)
     rows = (out / "result.csv").read_text().splitlines()
-    assert rows[0].split(",") == res.csv_columns()
+    assert [h.split(" [")[0] for h in rows[0].split(",")] == res.csv_columns()
     assert len(rows) == 1 + res.n_samples
     assert (out / "position.png").read_bytes()[:8] == PNG
     assert b"<svg" in (out / "position.svg").read_bytes()[:1000]
 
 
 def test_cli_run_prints_the_metrics_table(tmp_path, capsys):
+    """A row per metric, in 100 columns; by default PNG figures, no SVG, no CSV."""
     out = tmp_path / "short"
     assert main(["run", "paper", "--out", str(out), "--set", "simulation.horizon=0.2"]) == 0
     stdout = capsys.readouterr().out
     table = [line for line in stdout.splitlines() if line.startswith("|")]
-    assert table[0].startswith("| run | window [s] | ‖e‖ max, window [mm] |")
-    assert table[2].startswith("| paper | 0–0.2 |")
+    assert table[0] == "| metric | paper |"
+    assert table[2] == "| window [s] | 0–0.2 |"
+    assert table[3].startswith("| ‖e‖ max, window [mm] | ")
+    assert max(len(line) for line in stdout.splitlines()) <= 100
     assert f"written to {out}" in stdout
+    names = {p.name for p in out.iterdir()}
+    assert {f"{stem}.png" for stem in FIGURES} <= names
+    assert not [n for n in names if n.endswith(".svg")]
+    assert "result.csv" not in names
+
+
+def test_cli_run_figures_none_writes_no_image_and_export_writes_the_csv(tmp_path, capsys):
+    out = tmp_path / "bare"
+    argv = ["run", "paper", "--out", str(out), "--set", "simulation.horizon=0.1"]
+    assert main([*argv, "--figures", "none"]) == 0
+    assert sorted(p.name for p in out.iterdir()) == ["meta.json", "result.npz"]
+    capsys.readouterr()
+    assert main(["export", str(out)]) == 0
+    assert f"CSV written to {out / 'result.csv'}" in capsys.readouterr().out
+    res = SimulationResult.load(out)
+    header = (out / "result.csv").read_text().splitlines()[0].split(",")
+    assert [h.split(" [")[0] for h in header] == res.csv_columns()
+    assert header[:2] == ["t [s]", "q_1 [rad]"]
+    assert main(["export", str(out), "--csv", str(tmp_path / "elsewhere.csv")]) == 0
+    assert (tmp_path / "elsewhere.csv").read_text() == (out / "result.csv").read_text()
+
+
+@pytest.mark.parametrize("value", ["jpg", "png,gif", "", "none,png"])
+def test_cli_run_refuses_an_unknown_figure_format_before_any_run(tmp_path, capsys, value):
+    out = tmp_path / "never"
+    with pytest.raises(SystemExit) as stop:
+        main(["run", "paper", "--out", str(out), "--figures", value])
+    assert stop.value.code == 2
+    err = capsys.readouterr().err
+    assert "argument --figures: unknown figure format" in err
+    assert "choose png, svg, png,svg or none" in err
+    assert "Traceback" not in err
+    assert not out.exists()
+
+
+def test_cli_run_into_a_folder_that_takes_no_file_fails_before_the_run(tmp_path, capsys):
+    """--csv (or any output) into a folder that cannot be written: one message,
+    no simulation, nothing written (as root, permissions do not stop a write:
+    a read-only mount does, or a folder whose name is taken by a file)."""
+    blocker = tmp_path / "a_file"
+    blocker.write_text("x")
+    code = main(["run", "paper", "--out", str(blocker / "sub"), "--csv"])
+    err = capsys.readouterr().err
+    assert code == 2
+    _one_line_error(err, "run")
+    assert "a_file" in err
+    assert blocker.read_text() == "x"
+
+
+def test_cli_run_whose_outputs_fail_leaves_no_complete_result(tmp_path, capsys, monkeypatch):
+    """The run is saved, then a figure cannot be drawn: exit 2 with one line,
+    and the saved result reads as incomplete, with the reason."""
+    save = importlib.import_module("impedance.plotting.save")
+
+    def broken(*args, **kwargs):
+        raise InvalidInputError("the figure could not be drawn")
+
+    monkeypatch.setattr(save, "save_figure", broken)
+    out = tmp_path / "half"
+    code = main(["run", "paper", "--out", str(out), "--set", "simulation.horizon=0.1"])
+    err = capsys.readouterr().err
+    assert code == 2
+    _one_line_error(err, "run")
+    res = SimulationResult.load(out)
+    assert not res.complete
+    assert "writing the outputs failed after the run: the figure could not be drawn" in res.message
+    assert res.t[-1] == pytest.approx(0.1)  # the run itself is kept
+
+
+def test_cli_run_whose_metrics_fail_saves_nothing(tmp_path, capsys, monkeypatch):
+    """The metrics are computed before the result is saved: if they fail, no
+    folder reads as a complete result."""
+    result_module = importlib.import_module("impedance.results.result")
+
+    def broken(self, *args, **kwargs):
+        raise InvalidInputError("normal must be nonzero")
+
+    monkeypatch.setattr(result_module.SimulationResult, "metrics", broken)
+    out = tmp_path / "none"
+    code = main(["run", "paper", "--out", str(out), "--set", "simulation.horizon=0.1"])
+    assert code == 2
+    _one_line_error(capsys.readouterr().err, "run")
+    assert not (out / "meta.json").exists()
+    with pytest.raises(OutputError):
+        SimulationResult.load(out)
 
 
 def test_cli_run_of_a_baseline_writes_no_gains_figure(tmp_path):
@@ -249,8 +338,10 @@ def test_cli_refuses_to_overwrite_without_force(cli_run, tmp_path, capsys):
     res = SimulationResult.load(out)
     assert res.scenario["name"] == "paper"
     assert res.t[-1] == pytest.approx(0.5)
-    csv_rows = (out / "result.csv").read_text().splitlines()
-    assert len(csv_rows) == 1 + res.n_samples  # the CSV was replaced too
+    # the earlier run's CSV and SVG figures are gone with it: nothing stale
+    assert not (out / "result.csv").exists()
+    assert not list(out.glob("*.svg"))
+    assert (out / "position.png").exists()
     assert _no_temp_files(out)
 
 
@@ -359,20 +450,20 @@ def test_cli_paper_writes_the_figures_players_and_metrics(tmp_path, monkeypatch,
     stdout = capsys.readouterr().out
     for number, stem in [(2, "position"), (3, "force"), (4, "torque")]:
         assert (out / f"fig{number}_{stem}.png").read_bytes()[:8] == PNG
-        assert (out / f"fig{number + 3}_{stem}.svg").stat().st_size > 1000
+        assert (out / f"fig{number + 3}_{stem}.png").stat().st_size > 1000
+        assert not (out / f"fig{number + 3}_{stem}.svg").exists()  # SVG only when asked
     for name in ("paper", "paper_disturbed"):
         for figure in ("gains", "path", "lyapunov"):
             assert (out / f"{figure}_{name}.png").read_bytes()[:8] == PNG
         res = SimulationResult.load(out / name)
         assert res.scenario["name"] == name
         assert (out / name / "playback.html").stat().st_size > 10_000
-        assert (out / name / "result.csv").exists()
+        assert not (out / name / "result.csv").exists()  # only with --csv
         assert f"{name}: " in stdout
         assert " evaluations" in stdout
     table = (out / "metrics.md").read_text()
-    assert table.startswith("| run | window [s] |")
-    assert "| paper | " in table
-    assert "| paper_disturbed | " in table
+    assert table.startswith("| metric | paper | paper_disturbed |\n")
+    assert "\n| window [s] | 0–0.2 | 0–0.2 |\n" in table
     assert table.strip() in stdout
     # a second time without --force is refused before any run; with it, redone
     capsys.readouterr()
@@ -463,8 +554,9 @@ def test_cli_compare_defaults(tmp_path, monkeypatch):
     --out out/compare/<name>."""
     seen = {}
 
-    def fake_compare(scenario, controllers, out, *, overwrite):
+    def fake_compare(scenario, controllers, out, *, overwrite, formats):
         seen.update(scenario=scenario, controllers=controllers, out=out, overwrite=overwrite)
+        seen["formats"] = formats
         raise SimulationError("stop here")
 
     monkeypatch.setattr(
@@ -476,6 +568,9 @@ def test_cli_compare_defaults(tmp_path, monkeypatch):
     assert seen["overwrite"] is False
     assert main(["compare", "paper", "--controllers", "classical", "--force"]) == 2
     assert (seen["controllers"], seen["overwrite"]) == (["classical"], True)
+    assert seen["formats"] == ("png",)
+    assert main(["compare", "paper", "--figures", "svg"]) == 2
+    assert seen["formats"] == ("svg",)
 
 
 def test_compare_refuses_to_overwrite_without_force(tmp_path, capsys):
@@ -572,7 +667,7 @@ def test_cli_sweep_with_every_flag(tmp_path, capsys):
         ("1.2", "1.5", "0"),
         ("1.2", "1.5", "1"),
     ]
-    assert all(float(r["window_end"]) == pytest.approx(0.2) for r in rows)
+    assert all(float(r["window_end [s]"]) == pytest.approx(0.2) for r in rows)
     # rerun: everything is skipped, in this process
     assert main(argv) == 0
     err = capsys.readouterr().err

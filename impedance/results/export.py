@@ -5,11 +5,12 @@ Columns: ``t``; the plant's fields of :data:`~impedance.results.fields.FIELDS`
 flattened (joint fields as ``q_1 ... q_n``, task fields as ``r_x, r_y`` with
 the task axis names, matrices as ``A_hat_x_y``, row axis then column axis);
 then the controller's diagnostics in the same way; then the controller state
-as ``state_1 ... state_k``. In the CSV, values have 17 significant digits, so
-they read back exactly. The ``DataFrame`` (:func:`to_dataframe`; pandas is the
-optional extra ``impedance[pandas]``) has the same columns and values, and
-each column's unit and label in ``DataFrame.attrs["units"]`` and
-``attrs["labels"]``.
+as ``state_1 ... state_k``. In the CSV each header carries its column's unit
+(``t [s]``, ``q_1 [rad]``, ``f_x [N]``; :func:`csv_headers`), and values have
+17 significant digits, so they read back exactly. The ``DataFrame``
+(:func:`to_dataframe`; pandas is the optional extra ``impedance[pandas]``)
+has the same columns (without units) and values, and each column's unit and
+label in ``DataFrame.attrs["units"]`` and ``attrs["labels"]``.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ from ..errors import InvalidInputError
 from ..io import atomic_write
 from ..signals import SignalSpec
 
-__all__ = ["column_specs", "csv_columns", "to_dataframe", "write_csv_table"]
+__all__ = ["column_specs", "csv_columns", "csv_headers", "to_dataframe", "write_csv_table"]
 
 
 def _columns(name: str, spec: SignalSpec, axes: Sequence[str], n: int, k: int) -> list[str]:
@@ -55,6 +56,12 @@ def csv_columns(
 ) -> list[str]:
     """The headers of ``signals`` (name, spec, vector length) flattened in order."""
     return [column for column, _ in column_specs(signals, axes, n)]
+
+
+def csv_headers(columns: Sequence[tuple[str, SignalSpec]]) -> list[str]:
+    """The CSV headers of :func:`column_specs`' columns: each name with its
+    signal's unit in brackets (``"q_1 [rad]"``; a unitless column as it is)."""
+    return [f"{name} [{spec.unit}]" if spec.unit else name for name, spec in columns]
 
 
 def _table(arrays: Mapping[str, np.ndarray]) -> np.ndarray:

@@ -44,7 +44,7 @@ from ..signals import SignalSpec, expected_shape
 from . import storage
 from .contact_metrics import compute_contact_metrics
 from .diagnostics import RESERVED, Diagnostics
-from .export import column_specs, to_dataframe, write_csv_table
+from .export import column_specs, csv_headers, to_dataframe, write_csv_table
 from .fields import CONTROLLER_STATE, FIELDS
 from .metrics import SETTLING_TOLERANCE, Metrics, compute_metrics
 
@@ -422,15 +422,15 @@ class SimulationResult:
         return arrays
 
     def csv_columns(self) -> list[str]:
-        """The column headers of :meth:`to_csv` and :meth:`to_pandas` (see
-        :mod:`impedance.results.export`)."""
+        """The column names of :meth:`to_pandas` and, each with its unit in
+        brackets, of :meth:`to_csv` (see :mod:`impedance.results.export`)."""
         return [name for name, _ in self._columns()]
 
     def to_csv(self, path: str | os.PathLike[str]) -> Path:
         """Write every signal as CSV to ``path`` (atomically; parents created; an
         existing file is replaced), one row per sample; with contact phases, a last
         column ``contact_state`` (1 in contact, 0 apart). Returns the path."""
-        return write_csv_table(path, self.csv_columns(), self._table_arrays())
+        return write_csv_table(path, csv_headers(self._columns()), self._table_arrays())
 
     def to_pandas(self) -> Any:
         """Every signal as a ``pandas.DataFrame``: the columns and values of

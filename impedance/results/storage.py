@@ -82,13 +82,20 @@ def check_save_target(directory: str | os.PathLike[str], *, overwrite: bool = Fa
     """Create the folder ``directory`` (with its parents) for a save, and return it.
 
     Raises :class:`OutputError` when it already holds a result (``result.npz``
-    or ``meta.json``) and ``overwrite`` is false, or cannot be created. Saving
-    checks this itself; call it before a long run to fail before the work.
+    or ``meta.json``) and ``overwrite`` is false, or cannot be created or
+    written into (a file is created and removed to find out). Saving checks
+    this itself; call it before a long run to fail before the work.
     """
     directory = as_path(directory, "result folder")
     make_dir(directory)
     if not directory.is_dir():
         raise OutputError(f"cannot create folder {directory}: a file of that name exists")
+    probe = directory / f".write-test-{os.getpid()}"
+    try:
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as exc:
+        raise OutputError(f"cannot write into {directory}: {os_reason(exc)}") from exc
     if not overwrite:
         for path in (directory / RESULT_FILE, directory / META_FILE):
             if path.exists():

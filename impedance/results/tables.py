@@ -10,6 +10,12 @@ names its column's span: ``window`` (that evaluation window), ``whole run``
 (from the first sample), ``at the end`` (the last sample). Numbers are shown
 in the column's unit (millimetres for position errors) with four significant
 digits; per-axis and per-joint values are comma-separated.
+
+A table wider than :data:`TERMINAL_WIDTH` characters is transposed
+(:func:`fit_width`): a row per metric, a column per run, and list values split
+into a row per joint or axis if it is still too wide. The CSV
+(:func:`write_csv`) holds the same numbers in the same units, its column
+names carrying them (``position_error_max_window [mm]``).
 """
 
 from __future__ import annotations
@@ -34,13 +40,19 @@ __all__ = [
     "COMPARE_COLUMNS",
     "RUN_COLUMNS",
     "SPANS",
+    "TERMINAL_WIDTH",
     "Column",
+    "csv_header",
+    "fit_width",
     "metrics_table",
     "render_markdown",
     "rows_table",
     "write_csv",
 ]
 
+
+TERMINAL_WIDTH = 100
+"""Characters a table's line may take before :func:`fit_width` transposes it."""
 
 SPANS = {
     "window": ", window",
@@ -72,6 +84,9 @@ class Column:
     """Shown value = ``scale`` * SI value."""
     empty: str = "n/a"
     """What an empty number (nan, ``None``) shows, e.g. ``never`` for a settling time."""
+    per: str = ""
+    """``"joint"`` or ``"axis"`` for a list value (one number per joint or task
+    axis), ``""`` for a number."""
 
     @property
     def header(self) -> str:
@@ -87,19 +102,28 @@ class Column:
             return self.empty
         return f"{self.scale * value:.4g}"
 
+    def shown(self, value: Any) -> Any:
+        """``value`` in the shown unit (``scale`` applied; lists element-wise,
+        ``None`` kept): what the CSV writes."""
+        if isinstance(value, list):
+            return [self.shown(v) for v in value]
+        if value is None or isinstance(value, bool) or not isinstance(value, int | float):
+            return value
+        return value if self.scale == 1.0 else self.scale * value
+
 
 COLUMNS: dict[str, Column] = {
     c.key: c
     for c in (
         Column("position_error_max_window", "‖e‖ max", "mm", "window", 1e3),
         Column("position_error_rms_window", "‖e‖ rms", "mm", "window", 1e3),
-        Column("force_error_max_window", "f_d − f max per axis", "N", "window"),
+        Column("force_error_max_window", "f_d − f max per axis", "N", "window", per="axis"),
         Column("force_error_norm_max_window", "‖f_d − f‖ max", "N", "window"),
         Column("normal_force_error_max_window", "normal-force error max", "N", "window"),
-        Column("torque_max_window", "τ max per joint", "N m", "window"),
+        Column("torque_max_window", "τ max per joint", "N m", "window", per="joint"),
         Column("position_error_max_run", "‖e‖ max", "mm", "run", 1e3),
         Column("force_error_norm_max_run", "‖f_d − f‖ max", "N", "run"),
-        Column("torque_max_run", "τ max per joint", "N m", "run"),
+        Column("torque_max_run", "τ max per joint", "N m", "run", per="joint"),
         Column("position_error_final", "‖e‖", "mm", "end", 1e3),
         Column("settling_time", "settling time", "s", "run", empty="never"),
     )
@@ -148,14 +172,65 @@ def render_markdown(headers: Sequence[str], rows: Sequence[Sequence[str]], label
     return "\n".join(lines)
 
 
+def render_transposed(
+    headers: Sequence[str],
+    rows: Sequence[Sequence[str]],
+    labels: int = 1,
+    split: Mapping[int, str] | None = None,
+) -> str:
+    """The table of :func:`render_markdown` turned on its side: a ``metric``
+    column of the headers after the first ``labels``, then one column per row
+    (headed by its labels). ``split`` maps a column index to ``"joint"`` or
+    ``"axis"``: that column's comma-separated cells become a row per element."""
+    split = split or {}
+    names = [" / ".join(str(c) for c in cells[:labels]) for cells in rows]
+    lines: list[list[str]] = []
+    for j in range(labels, len(headers)):
+        values = [cells[j] for cells in rows]
+        if j in split and any(", " in v for v in values):
+            parts = [v.split(", ") for v in values]
+            for k in range(max(len(p) for p in parts)):
+                element = [p[k] if k < len(p) else "" for p in parts]
+                lines.append([f"{headers[j]}, {split[j]} {k + 1}", *element])
+        else:
+            lines.append([headers[j], *values])
+    return render_markdown(["metric", *names], lines, 1)
+
+
+def fit_width(
+    headers: Sequence[str],
+    rows: Sequence[Sequence[str]],
+    labels: int = 1,
+    split: Mapping[int, str] | None = None,
+    width: int = TERMINAL_WIDTH,
+) -> str:
+    """:func:`render_markdown` if its lines fit ``width`` characters (or there
+    is no row), else :func:`render_transposed` (list cells split per joint or
+    axis if the turned table is still too wide, and only then)."""
+
+    def widest(text: str) -> int:
+        return max(len(line) for line in text.splitlines())
+
+    wide = render_markdown(headers, rows, labels)
+    if widest(wide) <= width or not rows:
+        return wide
+    turned = render_transposed(headers, rows, labels)
+    if widest(turned) <= width or not split:
+        return turned
+    return render_transposed(headers, rows, labels, split)
+
+
 def rows_table(
     rows: Sequence[Mapping[str, Any]],
     labels: Sequence[str],
     columns: Sequence[str] = COMPARE_COLUMNS,
+    *,
+    width: int | None = None,
 ) -> str:
     """A Markdown table of rows holding :meth:`Metrics.row` entries: the
     ``labels`` columns as given (an incomplete run marked), the window, then
-    ``columns`` (keys of :data:`COLUMNS`)."""
+    ``columns`` (keys of :data:`COLUMNS`). With ``width``, fitted to that many
+    characters by :func:`fit_width` (a few rows turned on their side)."""
     unknown = [key for key in columns if key not in COLUMNS]
     if unknown:
         raise InvalidInputError(f"unknown table column(s) {unknown}; known: {list(COLUMNS)}")
@@ -169,13 +244,23 @@ def rows_table(
         cells.append("n/a" if start is None else f"{start:.4g}–{end:.4g}")
         cells.extend(COLUMNS[key].cell(row[key]) for key in columns)
         table.append(cells)
-    return render_markdown(headers, table, len(labels))
+    if width is None:
+        return render_markdown(headers, table, len(labels))
+    first = len(labels) + 1  # the labels and the window
+    split = {first + j: COLUMNS[key].per for j, key in enumerate(columns) if COLUMNS[key].per}
+    return fit_width(headers, table, len(labels), split, width)
 
 
 def metrics_table(
-    rows: Mapping[str, Metrics], columns: Sequence[str] = RUN_COLUMNS, *, label: str = "run"
+    rows: Mapping[str, Metrics],
+    columns: Sequence[str] = RUN_COLUMNS,
+    *,
+    label: str = "run",
+    width: int | None = TERMINAL_WIDTH,
 ) -> str:
-    """A Markdown table of :class:`Metrics`, one row per named run (no trailing newline)."""
+    """A Markdown table of :class:`Metrics`, one row per named run (no trailing
+    newline), fitted to ``width`` characters (:func:`fit_width`; ``None``: one
+    row per run whatever its width)."""
     table = []
     for name, m in rows.items():
         if not isinstance(m, Metrics):
@@ -183,12 +268,26 @@ def metrics_table(
                 f"metrics_table: row {name!r} is a {type(m).__name__}, expected Metrics"
             )
         table.append({label: name, **m.row()})
-    return rows_table(table, [label], with_contact_columns(tuple(columns), table))
+    return rows_table(table, [label], with_contact_columns(tuple(columns), table), width=width)
+
+
+def csv_header(key: str) -> str:
+    """The CSV column name of a row entry: the key and the unit its numbers are
+    in (:data:`COLUMNS`' shown unit; ``[s]`` for the window bounds; nothing for
+    a label, a count or a flag), e.g. ``"position_error_max_window [mm]"``."""
+    if key in COLUMNS:
+        unit = COLUMNS[key].unit
+    else:
+        unit = "s" if key in ("window_start", "window_end") else ""
+    return f"{key} [{unit}]" if unit else key
 
 
 def write_csv(path: str | os.PathLike[str], rows: Sequence[Mapping[str, Any]]) -> Path:
-    """Write ``rows`` (dicts with the same keys) as CSV, atomically. Floats are
-    written exactly (``repr``), ``None`` as an empty cell, lists as JSON."""
+    """Write ``rows`` (dicts with the same keys) as CSV, atomically: the numbers
+    of :data:`COLUMNS` in the unit the Markdown table shows (millimetres for
+    position errors), each column named with its unit (:func:`csv_header`).
+    Floats are written exactly (``repr``), ``None`` as an empty cell, lists as
+    JSON."""
     if not rows:
         raise InvalidInputError("write_csv: no rows to write")
     columns = list(rows[0])
@@ -204,9 +303,11 @@ def write_csv(path: str | os.PathLike[str], rows: Sequence[Mapping[str, Any]]) -
         text = io.TextIOWrapper(fh, encoding="utf-8", newline="")
         try:
             writer = csv.writer(text)
-            writer.writerow(columns)
+            writer.writerow([csv_header(c) for c in columns])
             for row in rows:
-                writer.writerow([encode(row[c]) for c in columns])
+                writer.writerow(
+                    [encode(COLUMNS[c].shown(row[c]) if c in COLUMNS else row[c]) for c in columns]
+                )
             text.flush()
         finally:
             text.detach()

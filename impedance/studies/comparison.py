@@ -6,7 +6,7 @@ folder writes::
 
     DIR/<controller>/result.npz, meta.json   every run (SimulationResult.save)
     DIR/metrics.md, DIR/metrics.csv          one row per controller (COMPARE_COLUMNS)
-    DIR/overlay_<kind>.png, .svg             the runs overlaid (OVERLAY_KINDS)
+    DIR/overlay_<kind>.png                   the runs overlaid (OVERLAY_KINDS), in ``formats``
 
 The numbers are the runs' :class:`~impedance.results.metrics.Metrics`, with
 the normal-force error along the scenario's constraint normal
@@ -96,6 +96,7 @@ def compare(
     out: str | os.PathLike[str] | None = None,
     *,
     overwrite: bool = False,
+    formats: Sequence[str] = ("png",),
 ) -> Comparison:
     """Run ``scenario`` once per controller kind (default: every registered
     kind) and compare the runs.
@@ -104,7 +105,8 @@ def compare(
     is kept, marked incomplete, and the others still run. With ``out`` the
     files of the module docstring are written; ``overwrite`` replaces earlier
     results there (else :class:`~impedance.errors.OutputError`, raised before
-    any run).
+    any run). The overlays are drawn in ``formats`` (``("png", "svg")`` for
+    both; ``()`` draws none, and :attr:`Comparison.figures` is empty).
     """
     names = check_controllers(controller_kinds() if controllers is None else controllers)
     if not isinstance(scenario, Scenario):
@@ -133,12 +135,12 @@ def compare(
     normal = scenario.constraint_normal()
     metrics = {name: result.metrics(normal=normal) for name, result in results.items()}
     table = metrics_table(metrics, COMPARE_COLUMNS, label="controller")
-    figures = overlay_figures(results, normal)
+    figures = overlay_figures(results, normal) if formats else {}
     if out is not None:
         out = Path(out)
         paths.append(atomic_write_text(out / "metrics.md", table + "\n"))
         rows = [{"controller": name, **m.row()} for name, m in metrics.items()]
         paths.append(write_csv(out / "metrics.csv", rows))
         for kind, figure in figures.items():
-            paths.extend(save_figure(figure, out / f"overlay_{kind}"))
+            paths.extend(save_figure(figure, out / f"overlay_{kind}", formats))
     return Comparison(results, metrics, table, figures, tuple(paths))

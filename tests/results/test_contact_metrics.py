@@ -139,7 +139,7 @@ def test_the_one_summary_holds_them():
 
 def test_tables_show_the_contact_columns_when_a_row_has_them():
     with_contact, plain = contact_result().metrics(), make_result(n_samples=50).metrics()
-    table = metrics_table({"table": with_contact, "spring": plain}, COMPARE_COLUMNS)
+    table = metrics_table({"table": with_contact, "spring": plain}, COMPARE_COLUMNS, width=None)
     header, _, contact_row, plain_row = table.splitlines()
     assert "contact losses" in header
     assert "penetration max, whole run [mm]" in header

@@ -22,11 +22,33 @@ def listing(directory):
     return sorted(p.name for p in directory.iterdir())
 
 
+def name_of(header: str) -> str:
+    """A CSV header without its unit: ``"q_1 [rad]"`` -> ``"q_1"``."""
+    return header.split(" [")[0]
+
+
 def read_csv(path):
+    """The column names (units stripped: test_csv_headers_carry_units checks
+    them), the lines and the numbers."""
     lines = path.read_text().splitlines()
-    header = lines[0].split(",")
+    header = [name_of(h) for h in lines[0].split(",")]
     table = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
     return header, lines, table
+
+
+def test_csv_headers_carry_units(tmp_path):
+    """Each header is the column's name and its signal's unit, as to_pandas's
+    attrs give it; a unitless column (V, the controller state) has none."""
+    res = make_result(n_samples=5, n=3)
+    headers = res.to_csv(tmp_path / "run.csv").read_text().splitlines()[0].split(",")
+    assert headers[:3] == ["t [s]", "q_1 [rad]", "q_2 [rad]"]
+    assert {"f_x [N]", "tau_1 [N m]", "A_hat_x_y [1/s]", "c_hat_y [m/s^2]", "V"} <= set(headers)
+    assert headers[-1] == f"state_{res.controller_state.shape[1]}"
+    pytest.importorskip("pandas")
+    units = res.to_pandas().attrs["units"]
+    for header in headers:
+        unit = units[name_of(header)]
+        assert header == (f"{name_of(header)} [{unit}]" if unit else name_of(header))
 
 
 def test_csv_header_rows_and_values(tmp_path):
@@ -100,7 +122,7 @@ def test_csv_of_the_baselines(tmp_path, controller, diagnostics, state):
 
 def test_csv_numbers_task_axes_without_a_robot(tmp_path):
     res = make_result(n_samples=5, robot=None)
-    header = res.to_csv(tmp_path / "run.csv").read_text().splitlines()[0].split(",")
+    header, _, _ = read_csv(res.to_csv(tmp_path / "run.csv"))
     assert "r_1" in header
     assert "A_hat_1_2" in header
     assert "r_x" not in header
@@ -110,7 +132,7 @@ def test_csv_replaces_an_existing_file(tmp_path):
     path = tmp_path / "run.csv"
     path.write_text("old")
     make_result(n_samples=5).to_csv(path)
-    assert path.read_text().startswith("t,q_1,")
+    assert path.read_text().startswith("t [s],q_1 [rad],")
     assert listing(tmp_path) == ["run.csv"]
 
 
@@ -167,7 +189,7 @@ def test_to_pandas_is_the_csv_with_units(tmp_path):
     res = make_result(n_samples=40, n=3)
     frame = res.to_pandas()
     from_csv = pd.read_csv(res.to_csv(tmp_path / "r.csv"))
-    assert list(frame.columns) == res.csv_columns() == list(from_csv.columns)
+    assert list(frame.columns) == res.csv_columns() == [name_of(c) for c in from_csv.columns]
     np.testing.assert_array_equal(frame.to_numpy(), from_csv.to_numpy())
     units, labels = frame.attrs["units"], frame.attrs["labels"]
     assert set(units) == set(labels) == set(frame.columns)

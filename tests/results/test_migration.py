@@ -98,11 +98,15 @@ def test_a_changed_model_is_caught(change, loaded):
         {"simulation.horizon": 0.5, "simulation.sample_period": 0.01, **change}
     )
     changed = impedance.simulate(scenario)
-    with pytest.raises(AssertionError, match="max difference"):
-        for name in FIELDS:
+    caught = []
+    for name in FIELDS:
+        try:
             assert_integrated_close(
                 getattr(loaded["adaptive"], name), getattr(changed, name), RTOL, ATOL, name=name
             )
+        except AssertionError as exc:
+            caught.append(str(exc))
+    assert caught, f"{change}: no field differs by more than the tolerance"
 
 
 @pytest.mark.parametrize("kind", list(KINDS))

@@ -25,6 +25,7 @@ from impedance.results import (
     write_csv,
 )
 from impedance.results.contact_metrics import CONTACT_COLUMNS
+from tests.support.metrics_csv import read_metrics_csv
 from tests.support.result_factory import make_result
 
 
@@ -35,7 +36,7 @@ def cells_of(table: str) -> list[list[str]]:
 def test_metrics_table():
     ok = make_result(n_samples=2001).metrics()
     bad = make_result(n_samples=50, e=np.full((50, 2), 0.01)).metrics()
-    table = metrics_table({"paper": ok, "no|settle": bad})
+    table = metrics_table({"paper": ok, "no|settle": bad}, width=None)
     lines = table.splitlines()
     assert len(lines) == 4
     assert not table.endswith("\n")
@@ -74,7 +75,7 @@ def test_metrics_table():
 
 
 def test_metrics_table_empty_and_bad_rows():
-    assert len(metrics_table({}).splitlines()) == 2
+    assert len(metrics_table({}).splitlines()) == 2  # nothing to turn on its side
     with pytest.raises(InvalidInputError, match="row 'x'"):
         metrics_table({"x": {"position_error_max_window": 1.0}})
 
@@ -85,6 +86,7 @@ def test_compare_columns_with_a_controller_label():
         {c: r.metrics(normal=[1.0, 0.0]) for c, r in runs.items()},
         COMPARE_COLUMNS,
         label="controller",
+        width=None,
     )
     header, _, *rows = cells_of(table)
     assert header == ["controller", "window [s]", *(COLUMNS[k].header for k in COMPARE_COLUMNS)]
@@ -208,9 +210,15 @@ def test_write_csv_of_metrics_rows(tmp_path):
     path = write_csv(tmp_path / "m.csv", [row])
     with path.open(newline="", encoding="utf-8") as fh:
         (read,) = list(csv.DictReader(fh))
-    assert float(read["position_error_max_run"]) == row["position_error_max_run"]
-    assert json.loads(read["torque_max_run"]) == row["torque_max_run"]
-    assert read["normal_force_error_max_window"] == ""
+    # the Markdown table's units, named in the header: millimetres for position errors
+    assert float(read["position_error_max_run [mm]"]) == 1e3 * row["position_error_max_run"]
+    assert json.loads(read["torque_max_run [N m]"]) == row["torque_max_run"]
+    assert read["normal_force_error_max_window [N]"] == ""
+    assert float(read["window_start [s]"]) == row["window_start"]
+    assert (read["run"], read["complete"]) == ("paper", "True")
+    assert [float(v) for v in (read_metrics_csv(path)[0]["position_error_max_run"],)] == [
+        pytest.approx(row["position_error_max_run"], rel=1e-15)
+    ]
 
 
 def test_write_csv_errors(tmp_path, monkeypatch):

@@ -4,8 +4,6 @@ check_controllers, Comparison) and the metrics it tabulates. The command line
 
 from __future__ import annotations
 
-import csv
-import json
 import math
 import sys
 
@@ -20,6 +18,7 @@ from impedance.results.result import SimulationResult
 from impedance.results.tables import COLUMNS, COMPARE_COLUMNS, metrics_table
 from impedance.scenario import CONTROLLERS, load_scenario
 from impedance.studies.comparison import Comparison, check_controllers, compare
+from tests.support.metrics_csv import read_metrics_csv
 from tests.support.result_factory import E0, K_E, make_result
 
 HORIZON = 6.0  # [s]: the "last 5 s" window is then (1, 6) s
@@ -56,8 +55,7 @@ def test_compare_writes_every_run_the_tables_and_the_overlays(compared):
     out, comparison = compared
     assert isinstance(comparison, Comparison)
     assert comparison.failed == {}
-    with (out / "metrics.csv").open(newline="") as fh:
-        rows = list(csv.DictReader(fh))
+    rows = read_metrics_csv(out / "metrics.csv")  # in SI units again
     assert [row["controller"] for row in rows] == list(CONTROLLERS)
     for row in rows:
         result = SimulationResult.load(out / row["controller"])
@@ -65,20 +63,22 @@ def test_compare_writes_every_run_the_tables_and_the_overlays(compared):
         assert result.controller == row["controller"]
         assert result.t[-1] == pytest.approx(HORIZON)
         for key, value in _independent_summary(result).items():
-            stored = json.loads(row[key])  # a number, or a JSON list per joint
+            stored = row[key]  # a number, or a list per joint
             assert stored == pytest.approx(value, rel=1e-9, abs=1e-12), key
         assert (float(row["window_start"]), float(row["window_end"])) == (HORIZON - 5.0, HORIZON)
         assert row["settling_time"] == ""  # none enters the 1 mm band here
         assert row["complete"] == "True"
     table = (out / "metrics.md").read_text()
     assert table == comparison.table + "\n"
-    assert table.count("\n") == 2 + len(CONTROLLERS)
+    # turned on its side to fit 100 columns: a row per metric, a column per controller
+    assert table.splitlines()[0] == "| metric | " + " | ".join(CONTROLLERS) + " |"
+    assert max(len(line) for line in table.splitlines()) <= 100
     for key in COMPARE_COLUMNS:
         assert COLUMNS[key].header in table
-    assert table.startswith("| controller | window [s] |")
+    assert table.splitlines()[2].startswith("| window [s] |")
     for kind in ("position", "error", "force", "torque"):
-        for suffix in ("png", "svg"):
-            assert (out / f"overlay_{kind}.{suffix}").stat().st_size > 1000
+        assert (out / f"overlay_{kind}.png").stat().st_size > 1000
+        assert not (out / f"overlay_{kind}.svg").exists()  # SVG only when asked
     assert set(comparison.figures) == {"position", "error", "force", "torque"}
     written = {p.relative_to(out).as_posix() for p in comparison.paths}
     assert {"metrics.md", "metrics.csv", "adaptive/result.npz", "overlay_force.png"} <= written
@@ -132,8 +132,8 @@ def _partial_classical() -> dict:
 def test_a_scenario_without_a_normal_has_no_normal_force_error():
     comparison = compare(_partial_classical(), ["classical"])
     assert math.isnan(comparison.metrics["classical"].normal_force_error_max_window)
-    assert "| classical | " in comparison.table
-    assert "n/a" in comparison.table.splitlines()[2]
+    assert comparison.table.splitlines()[0] == "| metric | classical |"
+    assert "| normal-force error max, window [N] | n/a |" in comparison.table
 
 
 def test_every_controllers_scenario_is_checked_before_the_first_run(tmp_path):
@@ -226,7 +226,9 @@ def test_comparison_metrics_have_their_closed_forms():
 def test_compare_table_scales_to_millimetres_and_marks_incomplete_runs():
     done = make_result().metrics(normal=[1.0, 0.0])
     partial = make_result(complete=False, message="stopped").metrics(normal=[1.0, 0.0])
-    table = metrics_table({"a": done, "b": partial}, COMPARE_COLUMNS, label="controller")
+    table = metrics_table(
+        {"a": done, "b": partial}, COMPARE_COLUMNS, label="controller", width=None
+    )
     lines = table.splitlines()
     assert len(lines) == 4
     assert lines[0].startswith("| controller | window [s] | ‖e‖ rms, window [mm] |")

@@ -28,8 +28,9 @@ def test_the_folder_holds_every_table_and_the_plan(serial, base, grid):
     assert [r["run_id"] for r in table] == [r["run_id"] for r in result.rows]
     row = result.rows[0]
     rms = "position_error_rms_window"
-    assert float(table[0][rms]) == row[rms]  # exact text
-    assert json.loads(table[0]["torque_max_run"]) == row["torque_max_run"]  # per joint, as JSON
+    assert float(table[0][f"{rms} [mm]"]) == 1e3 * row[rms]  # the Markdown table's unit
+    # per joint, as JSON
+    assert json.loads(table[0]["torque_max_run [N m]"]) == row["torque_max_run"]
     assert (out / "summary_disturbance_kind.png").stat().st_size > 1000
     # table.md: the rows under the grid keys and the seed, in the comparison's columns
     markdown = (out / "table.md").read_text()
