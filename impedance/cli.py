@@ -52,6 +52,11 @@ PAPER_RUNS = (("paper", (2, 3, 4)), ("paper_disturbed", (5, 6, 7)))
 FIGURE_FORMATS = ("png", "svg")
 """What ``--figures`` may name (comma-separated), besides ``none``."""
 
+FIGURE_NAMES = ("position", "force", "torque", "gains", "error", "path", "lyapunov", "contact")
+"""The figures ``impedance run`` may write (:data:`impedance.plotting.figures.FIGURE_KINDS`,
+written out so that a run without figures does not import matplotlib; a test
+checks they agree)."""
+
 EXECUTOR_CHOICES = ("process", "dask")
 """``--executor``'s choices: :data:`impedance.studies.sweeps.EXECUTORS`, written
 out so that parsing does not import the sweeps (a test checks they agree)."""
@@ -114,13 +119,23 @@ def _outputs_failed(result: Any, out: Path, exc: BaseException, command: str) ->
         (out / "meta.json").unlink(missing_ok=True)
 
 
-def _remove_earlier_outputs(out: Path, kinds: Any) -> None:
+def _remove_earlier_outputs(out: Path) -> None:
     """A result replaced with ``--force`` takes its CSV, player and figures with
     it: nothing in the folder describes another run."""
     stale = ["result.csv", "playback.html"]
-    stale += [f"{kind}.{fmt}" for kind in kinds for fmt in FIGURE_FORMATS]
+    stale += [f"{kind}.{fmt}" for kind in FIGURE_NAMES for fmt in FIGURE_FORMATS]
     for name in stale:
         (out / name).unlink(missing_ok=True)
+
+
+def _draw_figures(result: Any, out: Path, formats: tuple[str, ...]) -> None:
+    """Every figure that applies to ``result``, in ``formats``, into ``out``."""
+    from .plotting.figures import FIGURE_KINDS, applicable_kinds
+    from .plotting.save import save_figure
+
+    _draw_offscreen()
+    for kind in applicable_kinds(result):
+        save_figure(FIGURE_KINDS[kind](result), out / kind, formats)
 
 
 def _run_one(
@@ -137,8 +152,6 @@ def _run_one(
     and with ``csv`` / ``html`` the CSV and the player. Returns the result and
     its metrics (computed before anything is written: a run whose metrics
     cannot be computed leaves no result that reads as complete)."""
-    from .plotting.figures import FIGURE_KINDS, applicable_kinds
-    from .plotting.save import save_figure
     from .results.storage import check_save_target
     from .scenario.run import simulate
 
@@ -152,7 +165,7 @@ def _run_one(
         raise
     metrics = result.metrics()
     result.save(out, overwrite=force)
-    _remove_earlier_outputs(out, FIGURE_KINDS)
+    _remove_earlier_outputs(out)
     try:
         if csv:
             result.to_csv(out / "result.csv")
@@ -161,8 +174,7 @@ def _run_one(
 
             write_html(result, out / "playback.html")
         if figures and command == "run":
-            for kind in applicable_kinds(result):
-                save_figure(FIGURE_KINDS[kind](result), out / kind, figures)
+            _draw_figures(result, out, figures)
     except BaseException as exc:
         _outputs_failed(result, out, exc, command)
         raise
@@ -194,7 +206,6 @@ def _cmd_run(args: argparse.Namespace) -> int:
     from .results.storage import check_save_target
     from .results.tables import metrics_table
 
-    _draw_offscreen()
     scenario = _scenario(args)
     out = Path(args.out) if args.out else Path("out") / scenario.name
     check_save_target(out, overwrite=args.force)
