@@ -18,7 +18,7 @@ from .._validate import readonly
 from ..errors import InvalidInputError
 from ..signals import KINDS, SignalSpec, expected_shape
 
-__all__ = ["RESERVED", "Diagnostics"]
+__all__ = ["RESERVED", "Diagnostics", "as_diagnostics"]
 
 RESERVED: set[str] = set()
 """Names a diagnostic may not take: the result container's fields and
@@ -117,3 +117,23 @@ def _float_array(value: Any, name: str) -> np.ndarray:
     if arr.dtype.kind not in "iuf":
         raise InvalidInputError(f"{name}: expected real numbers, got an array of dtype {arr.dtype}")
     return arr.astype(float, copy=True)
+
+
+def as_diagnostics(value: Any, N: int, n: int, m: int) -> Diagnostics:
+    """``value`` (a :class:`Diagnostics` or ``{name: (array, SignalSpec)}``) validated
+    against the run's shape."""
+    if isinstance(value, Diagnostics):
+        return Diagnostics(dict(value), value.specs, N=N, n=n, m=m)
+    if not isinstance(value, Mapping):
+        raise InvalidInputError(
+            f"diagnostics: expected {{name: (array, SignalSpec)}}, got {type(value).__name__}"
+        )
+    arrays, specs = {}, {}
+    for name, item in value.items():
+        if not (isinstance(item, tuple) and len(item) == 2 and isinstance(item[1], SignalSpec)):
+            raise InvalidInputError(
+                f"diagnostics[{name!r}]: expected an (array, SignalSpec) pair, got "
+                f"{type(item).__name__}"
+            )
+        arrays[name], specs[name] = item
+    return Diagnostics(arrays, specs, N=N, n=n, m=m)

@@ -28,7 +28,6 @@ import dataclasses
 import math
 import numbers
 import os
-from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -36,17 +35,17 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .._validate import readonly
-from .._version import __version__
 from ..errors import InvalidInputError
 from ..io import json_copy
 from ..model.spec import RobotSpec
-from ..signals import SignalSpec, expected_shape
+from ..signals import SignalSpec
 from . import storage
 from .contact_metrics import compute_contact_metrics
-from .diagnostics import RESERVED, Diagnostics
+from .diagnostics import RESERVED, Diagnostics, as_diagnostics
 from .export import column_specs, csv_headers, to_dataframe, write_csv_table
 from .fields import CONTROLLER_STATE, FIELDS
 from .metrics import SETTLING_TOLERANCE, Metrics, compute_metrics
+from .validation import check_arrays, contact_record
 
 if TYPE_CHECKING:  # pragma: no cover - matplotlib is imported only to draw
     from matplotlib.figure import Figure
@@ -58,20 +57,6 @@ _CONTACT_COLUMN = SignalSpec("", "in contact (1) or apart (0)", "scalar")
 
 Signal = tuple[Any, SignalSpec]
 """A diagnostic given to the constructor: its array and its spec."""
-
-
-def _as_float_array(value: Any, name: str) -> np.ndarray:
-    """``value`` as a new float64 array (never a view of the caller's data)."""
-    spec = FIELDS.get(name, CONTROLLER_STATE)
-    try:
-        arr = np.array(value)
-    except (TypeError, ValueError) as exc:  # ragged nested lists
-        raise InvalidInputError(f"{name} ({spec.label}): not an array of numbers ({exc})") from None
-    if arr.dtype.kind not in "iuf":
-        raise InvalidInputError(
-            f"{name} ({spec.label}): expected real numbers, got an array of dtype {arr.dtype}"
-        )
-    return arr.astype(float, copy=False) if arr.dtype != np.float64 else arr
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -153,46 +138,9 @@ class SimulationResult:
     end ends at ``t[-1]``. ``None`` with ``contact_state``."""
 
     def __post_init__(self) -> None:
-        arrays = {name: _as_float_array(getattr(self, name), name) for name in FIELDS}
-        t, q, r = arrays["t"], arrays["q"], arrays["r"]
-        if t.ndim != 1 or t.shape[0] < 1:
-            raise InvalidInputError(
-                f"t (time): expected shape (N,) with N >= 1 samples, got {t.shape}"
-            )
-        N = t.shape[0]
-        if q.ndim != 2 or q.shape[0] != N or q.shape[1] < 1:
-            raise InvalidInputError(
-                f"q (joint position): expected shape (N, n) = ({N}, n) with N = len(t), "
-                f"got {q.shape}"
-            )
-        if r.ndim != 2 or r.shape[0] != N or r.shape[1] < 1:
-            raise InvalidInputError(
-                f"r (tip position): expected shape (N, m) = ({N}, m) with N = len(t), got {r.shape}"
-            )
-        n, m = q.shape[1], r.shape[1]
-        state = np.zeros((N, 0)) if self.controller_state is None else self.controller_state
-        arrays["controller_state"] = _as_float_array(state, "controller_state")
-        if arrays["controller_state"].ndim != 2:
-            raise InvalidInputError(
-                f"controller_state ({CONTROLLER_STATE.label}): expected shape (N, k) = ({N}, k), "
-                f"got {arrays['controller_state'].shape}"
-            )
-        for name, arr in arrays.items():
-            spec = FIELDS.get(name, CONTROLLER_STATE)
-            k = arr.shape[1] if arr.ndim == 2 else None
-            expected = expected_shape(spec.kind, N, n, m, k)
-            if arr.shape != expected:
-                raise InvalidInputError(
-                    f"{name} ({spec.label}): expected shape {_symbolic(spec.kind)} = {expected} "
-                    f"(N={N} samples, n={n} joints, m={m} task axes), got {arr.shape}"
-                )
-            _check_finite(name, spec.label, arr, t)
-        if N > 1 and not np.all(np.diff(t) > 0.0):
-            k = int(np.argmin(np.diff(t) > 0.0))
-            raise InvalidInputError(
-                f"t (time): must be strictly increasing; t[{k}] = {t[k]:.9g} s, "
-                f"t[{k + 1}] = {t[k + 1]:.9g} s"
-            )
+        arrays = check_arrays(self, self.controller_state)
+        t = arrays["t"]
+        N, n, m = t.shape[0], arrays["q"].shape[1], arrays["r"].shape[1]
         for name, kind in (("complete", bool | np.bool_), ("message", str), ("controller", str)):
             if not isinstance(getattr(self, name), kind):
                 raise InvalidInputError(
@@ -211,12 +159,12 @@ class SimulationResult:
                     f"robot: its {len(self.robot.task_axes)} task axes and "
                     f"{len(self.robot.joint_names)} joints do not fit the run's m={m}, n={n}"
                 )
-        diagnostics = _diagnostics(self.diagnostics, N, n, m)
-        state, spans = _contact_record(self.contact_state, self.contact_intervals, t)
+        diagnostics = as_diagnostics(self.diagnostics, N, n, m)
+        state, spans = contact_record(self.contact_state, self.contact_intervals, t)
         object.__setattr__(self, "contact_state", state)
         object.__setattr__(self, "contact_intervals", spans)
         for name, arr in arrays.items():
-            # _as_float_array made a copy the caller cannot reach, so read-only
+            # check_arrays made a copy the caller cannot reach, so read-only
             # really means unchanging.
             object.__setattr__(self, name, readonly(arr))
         object.__setattr__(self, "diagnostics", diagnostics)
@@ -316,35 +264,7 @@ class SimulationResult:
         atomically (:func:`~impedance.results.storage.write_folder`). Returns the
         folder. Raises :class:`~impedance.errors.OutputError` when it holds a
         result and ``overwrite`` is false, or cannot be written."""
-        arrays = dict(self.arrays())
-        arrays[storage.STATE_ARRAY] = self.controller_state
-        for name, arr in self.diagnostics.items():
-            arrays[storage.DIAGNOSTIC_PREFIX + name] = arr
-        if self.contact_state is not None:
-            arrays[storage.CONTACT_STATE] = self.contact_state
-            arrays[storage.CONTACT_INTERVALS] = self.contact_intervals
-        meta = {
-            "format_version": storage.FORMAT_VERSION,
-            "package_version": __version__,
-            "complete": self.complete,
-            "message": self.message,
-            "n_samples": self.n_samples,
-            "n_joints": self.n_joints,
-            "task_dim": self.task_dim,
-            "fields": {name: spec.as_dict() for name, spec in FIELDS.items()},
-            "controller": {
-                "kind": self.controller,
-                "parameters": self.controller_parameters,
-                "state_size": int(self.controller_state.shape[1]),
-                "diagnostics": {
-                    name: spec.as_dict() for name, spec in self.diagnostics.specs.items()
-                },
-            },
-            "robot": None if self.robot is None else self.robot.as_dict(),
-            "environment": self.environment,
-            "scenario": self.scenario,
-            "stats": self.stats,
-        }
+        arrays, meta = storage.stored_form(self)
         return storage.write_folder(directory, arrays, meta, overwrite=overwrite)
 
     @classmethod
@@ -358,47 +278,9 @@ class SimulationResult:
         """
         arrays, meta = storage.read_folder(directory)
         try:
-            return cls._from_stored(arrays, meta)
+            return cls(**storage.constructor_arguments(arrays, meta))
         except InvalidInputError as exc:
             raise InvalidInputError(f"{directory}: {exc}") from None
-
-    @classmethod
-    def _from_stored(
-        cls, arrays: Mapping[str, np.ndarray], meta: Mapping[str, Any]
-    ) -> SimulationResult:
-        missing = [name for name in (*FIELDS, storage.STATE_ARRAY) if name not in arrays]
-        keys = ("complete", "message", "scenario", "stats", "controller", "robot")
-        missing += [key for key in keys if key not in meta]
-        if missing:
-            raise InvalidInputError(f"missing {', '.join(missing)}")
-        controller = meta["controller"]
-        if not isinstance(controller, dict) or not isinstance(controller.get("diagnostics"), dict):
-            raise InvalidInputError("meta.json: controller.diagnostics must be a table")
-        diagnostics = {}
-        for name, spec in controller["diagnostics"].items():
-            key = storage.DIAGNOSTIC_PREFIX + name
-            if key not in arrays:
-                raise InvalidInputError(f"missing the array of diagnostic {name!r}")
-            try:
-                diagnostics[name] = (arrays[key], SignalSpec(**spec))
-            except TypeError:
-                raise InvalidInputError(f"meta.json: bad spec of diagnostic {name!r}") from None
-        robot = meta["robot"]
-        return cls(
-            **{name: arrays[name] for name in FIELDS},
-            diagnostics=diagnostics,
-            controller=controller.get("kind", ""),
-            controller_parameters=controller.get("parameters", {}),
-            controller_state=arrays[storage.STATE_ARRAY],
-            robot=None if robot is None else RobotSpec.from_dict(robot),
-            environment=meta.get("environment", {}),
-            scenario=meta["scenario"],
-            stats=meta["stats"],
-            complete=meta["complete"],
-            message=meta["message"],
-            contact_state=arrays.get(storage.CONTACT_STATE),
-            contact_intervals=arrays.get(storage.CONTACT_INTERVALS),
-        )
 
     def _columns(self) -> list[tuple[str, SignalSpec]]:
         """The table's columns with the spec of the signal each comes from."""
@@ -506,79 +388,3 @@ RESERVED.update(
     {"state", *FIELDS, *(f.name for f in dataclasses.fields(SimulationResult))},
     (name for name in dir(SimulationResult) if not name.startswith("__")),
 )
-
-
-def _symbolic(kind: str) -> str:
-    return {"time": "(N,)", "joint": "(N, n)", "task": "(N, m)", "vector": "(N, k)"}.get(
-        kind, "(N, m, m)"
-    )
-
-
-def _check_finite(name: str, label: str, arr: np.ndarray, t: np.ndarray) -> None:
-    if np.all(np.isfinite(arr)):
-        return
-    bad = tuple(int(i) for i in np.argwhere(~np.isfinite(arr))[0])
-    when = f" (t = {t[bad[0]]:.6g} s)" if name != "t" else ""
-    raise InvalidInputError(
-        f"{name} ({label}): must be finite; first non-finite value {arr[bad]} at index {bad}{when}"
-    )
-
-
-def _contact_record(state: Any, spans: Any, t: np.ndarray) -> tuple[Any, Any]:
-    """The contact state (N,) bool and intervals (K, 2) [s], checked (read-only
-    copies), or ``(None, None)``."""
-    if state is None and spans is None:
-        return None, None
-    if state is None or spans is None:
-        raise InvalidInputError(
-            "contact_state and contact_intervals: give both (a unilateral contact) or neither"
-        )
-    state_arr = np.array(state)
-    if state_arr.dtype != bool or state_arr.shape != t.shape:
-        raise InvalidInputError(
-            f"contact_state (in contact at each sample): expected {t.shape} booleans, got "
-            f"{state_arr.dtype} of shape {state_arr.shape}"
-        )
-    try:
-        spans_arr = np.array(spans, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InvalidInputError(f"contact_intervals: not an array of times [s] ({exc})") from None
-    if spans_arr.size == 0:
-        spans_arr = spans_arr.reshape(0, 2)
-    if spans_arr.ndim != 2 or spans_arr.shape[1] != 2:
-        raise InvalidInputError(
-            f"contact_intervals (start, end of each contact [s]): expected shape (K, 2), got "
-            f"{spans_arr.shape}"
-        )
-    flat = spans_arr.ravel()
-    if not (np.all(np.isfinite(flat)) and np.all(np.diff(flat) >= 0.0)):
-        raise InvalidInputError(
-            "contact_intervals: must be finite, each start <= its end <= the next start, got "
-            f"{spans_arr.tolist()[:5]}"
-        )
-    if len(flat) and (flat[0] < t[0] - 1e-9 or flat[-1] > t[-1] + 1e-9):
-        raise InvalidInputError(
-            f"contact_intervals: must lie within the run [{t[0]:.6g}, {t[-1]:.6g}] s, got "
-            f"[{flat[0]:.6g}, {flat[-1]:.6g}] s"
-        )
-    return readonly(state_arr), readonly(spans_arr)
-
-
-def _diagnostics(value: Any, N: int, n: int, m: int) -> Diagnostics:
-    """``value`` (a :class:`Diagnostics` or ``{name: (array, SignalSpec)}``) validated
-    against the run's shape."""
-    if isinstance(value, Diagnostics):
-        return Diagnostics(dict(value), value.specs, N=N, n=n, m=m)
-    if not isinstance(value, Mapping):
-        raise InvalidInputError(
-            f"diagnostics: expected {{name: (array, SignalSpec)}}, got {type(value).__name__}"
-        )
-    arrays, specs = {}, {}
-    for name, item in value.items():
-        if not (isinstance(item, tuple) and len(item) == 2 and isinstance(item[1], SignalSpec)):
-            raise InvalidInputError(
-                f"diagnostics[{name!r}]: expected an (array, SignalSpec) pair, got "
-                f"{type(item).__name__}"
-            )
-        arrays[name], specs[name] = item
-    return Diagnostics(arrays, specs, N=N, n=n, m=m)

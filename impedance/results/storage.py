@@ -38,8 +38,11 @@ from typing import IO, Any
 import numpy as np
 
 from .._validate import as_matrix, as_path
+from .._version import __version__
 from ..errors import InvalidInputError, OutputError, OutputExistsError
 from ..io import make_dir, os_reason, remove_stale_temps, write_temp
+from ..model.spec import RobotSpec
+from ..signals import SignalSpec
 from .fields import FIELDS
 
 __all__ = [
@@ -158,6 +161,83 @@ def write_folder(
             ) from exc
         raise
     return directory
+
+
+def stored_form(result: Any) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+    """The arrays of ``result.npz`` and the metadata of ``meta.json`` of
+    ``result`` (a :class:`~impedance.results.result.SimulationResult`), in
+    format :data:`FORMAT_VERSION`: every parameter as the run recorded it."""
+    arrays = dict(result.arrays())
+    arrays[STATE_ARRAY] = result.controller_state
+    for name, arr in result.diagnostics.items():
+        arrays[DIAGNOSTIC_PREFIX + name] = arr
+    if result.contact_state is not None:
+        arrays[CONTACT_STATE] = result.contact_state
+        arrays[CONTACT_INTERVALS] = result.contact_intervals
+    meta = {
+        "format_version": FORMAT_VERSION,
+        "package_version": __version__,
+        "complete": result.complete,
+        "message": result.message,
+        "n_samples": result.n_samples,
+        "n_joints": result.n_joints,
+        "task_dim": result.task_dim,
+        "fields": {name: spec.as_dict() for name, spec in FIELDS.items()},
+        "controller": {
+            "kind": result.controller,
+            "parameters": result.controller_parameters,
+            "state_size": int(result.controller_state.shape[1]),
+            "diagnostics": {
+                name: spec.as_dict() for name, spec in result.diagnostics.specs.items()
+            },
+        },
+        "robot": None if result.robot is None else result.robot.as_dict(),
+        "environment": result.environment,
+        "scenario": result.scenario,
+        "stats": result.stats,
+    }
+    return arrays, meta
+
+
+def constructor_arguments(
+    arrays: Mapping[str, np.ndarray], meta: Mapping[str, Any]
+) -> dict[str, Any]:
+    """The keyword arguments of :class:`~impedance.results.result.SimulationResult`
+    from a folder's arrays and metadata (format 2: :func:`read_folder` migrates
+    older ones). Raises :class:`InvalidInputError` naming what is missing."""
+    missing = [name for name in (*FIELDS, STATE_ARRAY) if name not in arrays]
+    keys = ("complete", "message", "scenario", "stats", "controller", "robot")
+    missing += [key for key in keys if key not in meta]
+    if missing:
+        raise InvalidInputError(f"missing {', '.join(missing)}")
+    controller = meta["controller"]
+    if not isinstance(controller, dict) or not isinstance(controller.get("diagnostics"), dict):
+        raise InvalidInputError("meta.json: controller.diagnostics must be a table")
+    diagnostics = {}
+    for name, spec in controller["diagnostics"].items():
+        key = DIAGNOSTIC_PREFIX + name
+        if key not in arrays:
+            raise InvalidInputError(f"missing the array of diagnostic {name!r}")
+        try:
+            diagnostics[name] = (arrays[key], SignalSpec(**spec))
+        except TypeError:
+            raise InvalidInputError(f"meta.json: bad spec of diagnostic {name!r}") from None
+    robot = meta["robot"]
+    return dict(
+        **{name: arrays[name] for name in FIELDS},
+        diagnostics=diagnostics,
+        controller=controller.get("kind", ""),
+        controller_parameters=controller.get("parameters", {}),
+        controller_state=arrays[STATE_ARRAY],
+        robot=None if robot is None else RobotSpec.from_dict(robot),
+        environment=meta.get("environment", {}),
+        scenario=meta["scenario"],
+        stats=meta["stats"],
+        complete=meta["complete"],
+        message=meta["message"],
+        contact_state=arrays.get(CONTACT_STATE),
+        contact_intervals=arrays.get(CONTACT_INTERVALS),
+    )
 
 
 def read_folder(directory: str | os.PathLike[str]) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
