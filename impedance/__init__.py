@@ -24,228 +24,24 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING, Any
 
-from ._version import __version__
+from ._version import __version__ as __version__
 
 if TYPE_CHECKING:  # the same names, for type checkers and editors
-    from .control import (
-        AdaptiveGains,
-        AdaptiveImpedanceController,
-        AdaptiveLawOutput,
-        AdaptiveState,
-        ClassicalImpedanceController,
-        Command,
-        ControlLoop,
-        ControlOutput,
-        ForceSensor,
-        ForceTrackingImpedanceController,
-        LawOutput,
-        LyapunovDesign,
-        Measurement,
-        StepState,
-        TaskSpaceController,
-        TorqueLimits,
-        adaptive_law,
-        design_from_Q,
-        recover_Q,
-    )
-    from .environment import (
-        BandLimitedDisturbance,
-        LinearContact,
-        NoDisturbance,
-        RotatingDisturbance,
-        SensorModel,
-    )
-    from .errors import (
-        GainsError,
-        ImpedanceError,
-        InvalidInputError,
-        ModelLoadError,
-        OptionalDependencyError,
-        OutputError,
-        ScenarioError,
-        SimulationError,
-        SingularConfigurationError,
-        UnknownFrameError,
-        WorkspaceError,
-    )
-    from .model import (
-        CallableTrajectory,
-        CosineTrajectory,
-        JointSpaceTerms,
-        OperationalSpaceTerms,
-        RobotModel,
-        RobotSpec,
-        TrajectoryPoint,
-        operational_space,
-        paper_constraint,
-        paper_desired,
-        paper_desired_as_printed,
-        perturbed_model,
-    )
-    from .results import (
-        Diagnostics,
-        Metrics,
-        SimulationResult,
-        metrics_table,
-    )
-    from .scenario import (
-        Scenario,
-        build_problem,
-        list_scenarios,
-        load_scenario,
-        simulate,
-    )
-    from .sim import (
-        ClosedLoop,
-        Problem,
-        SimulationOptions,
-        check_trajectory,
-    )
+    from .control import *  # noqa: F403
+    from .environment import *  # noqa: F403
+    from .errors import *  # noqa: F403
+    from .model import *  # noqa: F403
+    from .results import *  # noqa: F403
+    from .scenario import *  # noqa: F403
+    from .sim import *  # noqa: F403
 
-_EXPORTS: dict[str, tuple[str, ...]] = {
-    # sub-package: the public names it gives this module
-    "control": (
-        "AdaptiveGains",
-        "AdaptiveImpedanceController",
-        "AdaptiveLawOutput",
-        "AdaptiveState",
-        "ClassicalImpedanceController",
-        "Command",
-        "ControlLoop",
-        "ControlOutput",
-        "ForceSensor",
-        "ForceTrackingImpedanceController",
-        "LawOutput",
-        "LyapunovDesign",
-        "Measurement",
-        "StepState",
-        "TaskSpaceController",
-        "TorqueLimits",
-        "adaptive_law",
-        "design_from_Q",
-        "recover_Q",
-    ),
-    "environment": (
-        "BandLimitedDisturbance",
-        "LinearContact",
-        "NoDisturbance",
-        "RotatingDisturbance",
-        "SensorModel",
-    ),
-    "errors": (
-        "GainsError",
-        "ImpedanceError",
-        "InvalidInputError",
-        "ModelLoadError",
-        "OptionalDependencyError",
-        "OutputError",
-        "ScenarioError",
-        "SimulationError",
-        "SingularConfigurationError",
-        "UnknownFrameError",
-        "WorkspaceError",
-    ),
-    "model": (
-        "CallableTrajectory",
-        "CosineTrajectory",
-        "JointSpaceTerms",
-        "OperationalSpaceTerms",
-        "RobotModel",
-        "RobotSpec",
-        "TrajectoryPoint",
-        "operational_space",
-        "paper_constraint",
-        "paper_desired",
-        "paper_desired_as_printed",
-        "perturbed_model",
-    ),
-    "results": (
-        "Diagnostics",
-        "Metrics",
-        "SimulationResult",
-        "metrics_table",
-    ),
-    "scenario": (
-        "Scenario",
-        "build_problem",
-        "list_scenarios",
-        "load_scenario",
-        "simulate",
-    ),
-    "sim": (
-        "ClosedLoop",
-        "Problem",
-        "SimulationOptions",
-        "check_trajectory",
-    ),
-}
-_HOME = {name: module for module, names in _EXPORTS.items() for name in names}
-
-__all__ = [
-    "AdaptiveGains",
-    "AdaptiveImpedanceController",
-    "AdaptiveLawOutput",
-    "AdaptiveState",
-    "BandLimitedDisturbance",
-    "CallableTrajectory",
-    "ClassicalImpedanceController",
-    "ClosedLoop",
-    "Command",
-    "ControlLoop",
-    "ControlOutput",
-    "CosineTrajectory",
-    "Diagnostics",
-    "ForceSensor",
-    "ForceTrackingImpedanceController",
-    "GainsError",
-    "ImpedanceError",
-    "InvalidInputError",
-    "JointSpaceTerms",
-    "LawOutput",
-    "LinearContact",
-    "LyapunovDesign",
-    "Measurement",
-    "Metrics",
-    "ModelLoadError",
-    "NoDisturbance",
-    "OperationalSpaceTerms",
-    "OptionalDependencyError",
-    "OutputError",
-    "Problem",
-    "RobotModel",
-    "RobotSpec",
-    "RotatingDisturbance",
-    "Scenario",
-    "ScenarioError",
-    "SensorModel",
-    "SimulationError",
-    "SimulationOptions",
-    "SimulationResult",
-    "SingularConfigurationError",
-    "StepState",
-    "TaskSpaceController",
-    "TorqueLimits",
-    "TrajectoryPoint",
-    "UnknownFrameError",
-    "WorkspaceError",
-    "__version__",
-    "adaptive_law",
-    "build_problem",
-    "check_trajectory",
-    "design_from_Q",
-    "list_scenarios",
-    "load_scenario",
-    "metrics_table",
-    "operational_space",
-    "paper_constraint",
-    "paper_desired",
-    "paper_desired_as_printed",
-    "perturbed_model",
-    "recover_Q",
-    "simulate",
-]
-"""Every public name; tests/test_lazy_imports.py checks it against _EXPORTS."""
-
+_REEXPORTED = ("errors", "model", "environment", "control", "results", "sim", "scenario")
+"""The modules whose public names (each one's ``__all__``, the one list of them)
+this module gives. A name is looked for in this order, bottom layer first, so it
+loads its own module and those before it: the lighter layers, or ones its own
+imports anyway (``environment`` costs 26 ms beside ``control``'s 1 s of numba).
+tests/test_lazy_imports.py checks that the ``TYPE_CHECKING`` block star-imports
+these modules and that no name is in two of them."""
 
 _MODULES = (
     "cli",
@@ -267,17 +63,38 @@ _MODULES = (
 without an import of their own, as when this module imported them all."""
 
 
+def _module(name: str) -> Any:
+    return importlib.import_module(f".{name}", __name__)
+
+
+def _public_names() -> list[str]:
+    """``__all__``: the :data:`_REEXPORTED` modules' names (importing them all)."""
+    return sorted({"__version__", *(n for m in _REEXPORTED for n in _module(m).__all__)})
+
+
+def _find(name: str) -> Any:
+    """The object the first of :data:`_REEXPORTED` that exports ``name`` gives."""
+    for module in map(_module, _REEXPORTED):
+        if name in module.__all__:
+            return getattr(module, name)
+    raise AttributeError(f"module 'impedance' has no attribute {name!r}")
+
+
 def __getattr__(name: str) -> Any:
-    """Import the sub-package that defines ``name`` on first use (PEP 562)."""
+    """Import what ``name`` needs on first use (PEP 562): a module of
+    :data:`_MODULES`, a public name, or ``__all__`` (every re-exported module,
+    as ``from impedance import *`` would)."""
     if name in _MODULES:
-        return importlib.import_module(f".{name}", __name__)
-    module = _HOME.get(name)
-    if module is None:
+        return _module(name)
+    if name == "__all__":
+        value = _public_names()
+    elif name.startswith("_"):  # a probe (IPython's, pickle's) imports nothing
         raise AttributeError(f"module 'impedance' has no attribute {name!r}")
-    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    else:
+        value = _find(name)
     globals()[name] = value  # later lookups do not come here
     return value
 
 
 def __dir__() -> list[str]:
-    return sorted({*globals(), *__all__, *_MODULES})
+    return sorted({*globals(), *_public_names(), *_MODULES})

@@ -10,61 +10,27 @@ Independent of the environment layer: a controller measures the contact force
 and knows none of the contact's parameters.
 """
 
-from .adaptive import (
-    AdaptiveGains,
-    AdaptiveImpedanceController,
-    AdaptiveLawOutput,
-    AdaptiveState,
-    LyapunovDesign,
-    adaptive_law,
-    design_from_Q,
-    recover_Q,
-)
-from .baselines import ClassicalImpedanceController, ForceTrackingImpedanceController
-from .controller import DEFAULT_MAX_CONDITION, TaskSpaceController
-from .force_sensor import ForceSensor
-from .loop import ControlLoop
-from .operational import (
-    OperationalTerms,
-    SingularityDamping,
-    operational_terms,
-    operational_torque,
-    torque_bound,
-)
-from .orientation import OrientationImpedance
-from .output import ControlOutput, Kinematics, LawOutput
-from .posture import PostureTask
-from .step import Command, Measurement, StepState, TorqueLimits
-from .torque_map import joint_torque
+from .. import _exports
+from .adaptive import *  # noqa: F403
+from .baselines import *  # noqa: F403
+from .controller import DEFAULT_MAX_CONDITION as DEFAULT_MAX_CONDITION
+from .controller import TaskSpaceController as TaskSpaceController
+from .force_sensor import ForceSensor as ForceSensor
+from .loop import ControlLoop as ControlLoop
+from .operational import OperationalTerms as OperationalTerms
+from .operational import SingularityDamping as SingularityDamping
+from .operational import operational_terms as operational_terms
+from .operational import operational_torque as operational_torque
+from .operational import torque_bound as torque_bound
+from .orientation import OrientationImpedance as OrientationImpedance
+from .output import ControlOutput as ControlOutput
+from .output import Kinematics as Kinematics
+from .output import LawOutput as LawOutput
+from .posture import PostureTask as PostureTask
+from .step import Command as Command
+from .step import Measurement as Measurement
+from .step import StepState as StepState
+from .step import TorqueLimits as TorqueLimits
+from .torque_map import joint_torque as joint_torque
 
-__all__ = [
-    "DEFAULT_MAX_CONDITION",
-    "AdaptiveGains",
-    "AdaptiveImpedanceController",
-    "AdaptiveLawOutput",
-    "AdaptiveState",
-    "ClassicalImpedanceController",
-    "Command",
-    "ControlLoop",
-    "ControlOutput",
-    "ForceSensor",
-    "ForceTrackingImpedanceController",
-    "Kinematics",
-    "LawOutput",
-    "LyapunovDesign",
-    "Measurement",
-    "OperationalTerms",
-    "OrientationImpedance",
-    "PostureTask",
-    "SingularityDamping",
-    "StepState",
-    "TaskSpaceController",
-    "TorqueLimits",
-    "adaptive_law",
-    "design_from_Q",
-    "joint_torque",
-    "operational_terms",
-    "operational_torque",
-    "recover_Q",
-    "torque_bound",
-]
+_exports.define_all(globals())

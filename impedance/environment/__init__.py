@@ -7,27 +7,21 @@ Independent of the control layer: a controller knows none of these
 parameters; it measures the force they produce.
 """
 
-from .contact import Contact, LinearContact
-from .disturbance import BandLimitedDisturbance, Disturbance, NoDisturbance, RotatingDisturbance
-from .friction import RegularisedCoulomb
-from .normal_law import HuntCrossley, KelvinVoigt, NormalLaw
-from .plane import UnilateralPlane
-from .sensor import Reading, SensorModel, SensorState, SensorStep
+from .. import _exports
+from .contact import Contact as Contact
+from .contact import LinearContact as LinearContact
+from .disturbance import BandLimitedDisturbance as BandLimitedDisturbance
+from .disturbance import Disturbance as Disturbance
+from .disturbance import NoDisturbance as NoDisturbance
+from .disturbance import RotatingDisturbance as RotatingDisturbance
+from .friction import RegularisedCoulomb as RegularisedCoulomb
+from .normal_law import HuntCrossley as HuntCrossley
+from .normal_law import KelvinVoigt as KelvinVoigt
+from .normal_law import NormalLaw as NormalLaw
+from .plane import UnilateralPlane as UnilateralPlane
+from .sensor import Reading as Reading
+from .sensor import SensorModel as SensorModel
+from .sensor import SensorState as SensorState
+from .sensor import SensorStep as SensorStep
 
-__all__ = [
-    "BandLimitedDisturbance",
-    "Contact",
-    "Disturbance",
-    "HuntCrossley",
-    "KelvinVoigt",
-    "LinearContact",
-    "NoDisturbance",
-    "NormalLaw",
-    "Reading",
-    "RegularisedCoulomb",
-    "RotatingDisturbance",
-    "SensorModel",
-    "SensorState",
-    "SensorStep",
-    "UnilateralPlane",
-]
+_exports.define_all(globals())

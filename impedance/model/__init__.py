@@ -7,39 +7,25 @@ The lowest physical layer: it imports nothing of the package but the
 errors, validators and data folders.
 """
 
-from .mismatch import perturbed_model
-from .orientation import orientation_error, rotation_from_rpy
-from .paper import PAPER_GRAVITY, paper_constraint, paper_desired, paper_desired_as_printed
-from .robot import RobotModel
-from .spec import RobotSpec
-from .task import TaskSpace
-from .terms import (
-    JointSpaceTerms,
-    OperationalSpaceTerms,
-    check_invertible,
-    operational_space,
-    singular_values,
-)
-from .trajectory import CallableTrajectory, CosineTrajectory, Trajectory, TrajectoryPoint
+from .. import _exports
+from .mismatch import perturbed_model as perturbed_model
+from .orientation import orientation_error as orientation_error
+from .orientation import rotation_from_rpy as rotation_from_rpy
+from .paper import PAPER_GRAVITY as PAPER_GRAVITY
+from .paper import paper_constraint as paper_constraint
+from .paper import paper_desired as paper_desired
+from .paper import paper_desired_as_printed as paper_desired_as_printed
+from .robot import RobotModel as RobotModel
+from .spec import RobotSpec as RobotSpec
+from .task import TaskSpace as TaskSpace
+from .terms import JointSpaceTerms as JointSpaceTerms
+from .terms import OperationalSpaceTerms as OperationalSpaceTerms
+from .terms import check_invertible as check_invertible
+from .terms import operational_space as operational_space
+from .terms import singular_values as singular_values
+from .trajectory import CallableTrajectory as CallableTrajectory
+from .trajectory import CosineTrajectory as CosineTrajectory
+from .trajectory import Trajectory as Trajectory
+from .trajectory import TrajectoryPoint as TrajectoryPoint
 
-__all__ = [
-    "PAPER_GRAVITY",
-    "CallableTrajectory",
-    "CosineTrajectory",
-    "JointSpaceTerms",
-    "OperationalSpaceTerms",
-    "RobotModel",
-    "RobotSpec",
-    "TaskSpace",
-    "Trajectory",
-    "TrajectoryPoint",
-    "check_invertible",
-    "operational_space",
-    "orientation_error",
-    "paper_constraint",
-    "paper_desired",
-    "paper_desired_as_printed",
-    "perturbed_model",
-    "rotation_from_rpy",
-    "singular_values",
-]
+_exports.define_all(globals())

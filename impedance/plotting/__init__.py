@@ -7,56 +7,30 @@ model layer, so that :meth:`SimulationResult.plot
 <impedance.results.result.SimulationResult.plot>` calls down into it.
 """
 
-from .figures import (
-    BAND,
-    FIGURE_KINDS,
-    applicable_kinds,
-    error_figure,
-    force_figure,
-    gains_figure,
-    lyapunov_figure,
-    path_figure,
-    plot,
-    position_figure,
-    torque_figure,
-)
-from .overlay import OVERLAY_KINDS, overlay, overlay_figures
-from .paper import paper_figures
-from .protocol import RunLike
-from .save import save_figure
-from .style import (
-    column_axes,
-    figure_title,
-    finish,
-    floor_log_axis,
-    new_figure,
-    series_style,
-    task_symbol,
-)
+from .. import _exports
+from .figures import BAND as BAND
+from .figures import FIGURE_KINDS as FIGURE_KINDS
+from .figures import applicable_kinds as applicable_kinds
+from .figures import error_figure as error_figure
+from .figures import force_figure as force_figure
+from .figures import gains_figure as gains_figure
+from .figures import lyapunov_figure as lyapunov_figure
+from .figures import path_figure as path_figure
+from .figures import plot as plot
+from .figures import position_figure as position_figure
+from .figures import torque_figure as torque_figure
+from .overlay import OVERLAY_KINDS as OVERLAY_KINDS
+from .overlay import overlay as overlay
+from .overlay import overlay_figures as overlay_figures
+from .paper import paper_figures as paper_figures
+from .protocol import RunLike as RunLike
+from .save import save_figure as save_figure
+from .style import column_axes as column_axes
+from .style import figure_title as figure_title
+from .style import finish as finish
+from .style import floor_log_axis as floor_log_axis
+from .style import new_figure as new_figure
+from .style import series_style as series_style
+from .style import task_symbol as task_symbol
 
-__all__ = [
-    "BAND",
-    "FIGURE_KINDS",
-    "OVERLAY_KINDS",
-    "RunLike",
-    "applicable_kinds",
-    "column_axes",
-    "error_figure",
-    "figure_title",
-    "finish",
-    "floor_log_axis",
-    "force_figure",
-    "gains_figure",
-    "lyapunov_figure",
-    "new_figure",
-    "overlay",
-    "overlay_figures",
-    "paper_figures",
-    "path_figure",
-    "plot",
-    "position_figure",
-    "save_figure",
-    "series_style",
-    "task_symbol",
-    "torque_figure",
-]
+_exports.define_all(globals())

@@ -1,38 +1,23 @@
 """The record of a run: the result container, its files, and the one summary
 system (metrics and tables) every table of the package is made from."""
 
-from .diagnostics import Diagnostics
-from .fields import FIELDS
-from .metrics import DEFAULT_WINDOW, SETTLING_TOLERANCE, Metrics, compute_metrics
-from .result import SimulationResult
-from .storage import FORMAT_VERSION, check_save_target
-from .tables import (
-    COLUMNS,
-    COMPARE_COLUMNS,
-    RUN_COLUMNS,
-    Column,
-    metrics_table,
-    render_markdown,
-    rows_table,
-    write_csv,
-)
+from .. import _exports
+from .diagnostics import Diagnostics as Diagnostics
+from .fields import FIELDS as FIELDS
+from .metrics import DEFAULT_WINDOW as DEFAULT_WINDOW
+from .metrics import SETTLING_TOLERANCE as SETTLING_TOLERANCE
+from .metrics import Metrics as Metrics
+from .metrics import compute_metrics as compute_metrics
+from .result import SimulationResult as SimulationResult
+from .storage import FORMAT_VERSION as FORMAT_VERSION
+from .storage import check_save_target as check_save_target
+from .tables import COLUMNS as COLUMNS
+from .tables import COMPARE_COLUMNS as COMPARE_COLUMNS
+from .tables import RUN_COLUMNS as RUN_COLUMNS
+from .tables import Column as Column
+from .tables import metrics_table as metrics_table
+from .tables import render_markdown as render_markdown
+from .tables import rows_table as rows_table
+from .tables import write_csv as write_csv
 
-__all__ = [
-    "COLUMNS",
-    "COMPARE_COLUMNS",
-    "DEFAULT_WINDOW",
-    "FIELDS",
-    "FORMAT_VERSION",
-    "RUN_COLUMNS",
-    "SETTLING_TOLERANCE",
-    "Column",
-    "Diagnostics",
-    "Metrics",
-    "SimulationResult",
-    "check_save_target",
-    "compute_metrics",
-    "metrics_table",
-    "render_markdown",
-    "rows_table",
-    "write_csv",
-]
+_exports.define_all(globals())

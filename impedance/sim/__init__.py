@@ -3,25 +3,18 @@ the continuous and sampled drivers, the sampled mode's plants (the package's,
 :class:`PinocchioPlant`, and MuJoCo's, :class:`MujocoPlant`), and
 :func:`run`, which returns a :class:`~impedance.results.result.SimulationResult`."""
 
-from .closed_loop import ClosedLoop
-from .driver import run
-from .hold import PinocchioPlant
-from .mujoco_plant import MujocoPlant
-from .options import ENGINES, HOLDS, IMPLICIT_METHODS, METHODS, MODES, SimulationOptions
-from .path_check import check_trajectory
-from .problem import Problem
+from .. import _exports
+from .closed_loop import ClosedLoop as ClosedLoop
+from .driver import run as run
+from .hold import PinocchioPlant as PinocchioPlant
+from .mujoco_plant import MujocoPlant as MujocoPlant
+from .options import ENGINES as ENGINES
+from .options import HOLDS as HOLDS
+from .options import IMPLICIT_METHODS as IMPLICIT_METHODS
+from .options import METHODS as METHODS
+from .options import MODES as MODES
+from .options import SimulationOptions as SimulationOptions
+from .path_check import check_trajectory as check_trajectory
+from .problem import Problem as Problem
 
-__all__ = [
-    "ENGINES",
-    "HOLDS",
-    "IMPLICIT_METHODS",
-    "METHODS",
-    "MODES",
-    "ClosedLoop",
-    "MujocoPlant",
-    "PinocchioPlant",
-    "Problem",
-    "SimulationOptions",
-    "check_trajectory",
-    "run",
-]
+_exports.define_all(globals())

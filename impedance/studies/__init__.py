@@ -2,16 +2,10 @@
 (:mod:`~impedance.studies.comparison`) and parameter sweeps
 (:mod:`~impedance.studies.sweeps`)."""
 
-from .comparison import Comparison, check_controllers, compare
-from .sweeps import SweepPlan, SweepResult, plan_sweep, run_sweep, sweep
+from .. import _exports
+from .comparison import Comparison as Comparison
+from .comparison import check_controllers as check_controllers
+from .comparison import compare as compare
+from .sweeps import *  # noqa: F403
 
-__all__ = [
-    "Comparison",
-    "SweepPlan",
-    "SweepResult",
-    "check_controllers",
-    "compare",
-    "plan_sweep",
-    "run_sweep",
-    "sweep",
-]
+_exports.define_all(globals())

@@ -35,34 +35,25 @@ import time
 from pathlib import Path
 from typing import Any
 
+from .. import _exports
 from .._validate import as_number
 from ..errors import InvalidInputError, OutputError
 from ..io import atomic_write_text
 from ..results.result import SimulationResult
-from ._framing import ViewFrame, view_frame, wall_direction
-from ._input import DEFAULT_FPS, check_fps, load_result
-from ._live import LiveWindow, live_server
-from ._nodes import NODE_NAMES
-from ._recorder import RecordingWindow, check_self_contained, player_html
-from ._scene import Scene, build_scene
-
-__all__ = [
-    "DEFAULT_FPS",
-    "NODE_NAMES",
-    "LiveWindow",
-    "RecordingWindow",
-    "Scene",
-    "ViewFrame",
-    "build_scene",
-    "check_self_contained",
-    "live_server",
-    "play_live",
-    "player_html",
-    "show",
-    "view_frame",
-    "wall_direction",
-    "write_html",
-]
+from ._framing import ViewFrame as ViewFrame
+from ._framing import view_frame as view_frame
+from ._framing import wall_direction as wall_direction
+from ._input import DEFAULT_FPS as DEFAULT_FPS
+from ._input import check_fps as _check_fps
+from ._input import load_result as _load_result
+from ._live import LiveWindow as LiveWindow
+from ._live import live_server as live_server
+from ._nodes import NODE_NAMES as NODE_NAMES
+from ._recorder import RecordingWindow as RecordingWindow
+from ._recorder import check_self_contained as check_self_contained
+from ._recorder import player_html as player_html
+from ._scene import Scene as Scene
+from ._scene import build_scene as build_scene
 
 ResultLike = SimulationResult | str | os.PathLike[str]
 
@@ -143,8 +134,8 @@ def play_live(
     then stops the server (no process is left behind). ``port`` is the web port
     (``None``: a free one); ``open_browser`` opens the system's browser.
     """
-    result = load_result(result_or_dir)
-    fps = check_fps(fps)
+    result = _load_result(result_or_dir)
+    fps = _check_fps(fps)
     duration = _check_duration(duration)
     try:
         with live_server(port) as (vis, url):
@@ -164,3 +155,6 @@ def play_live(
                 _pause(min(0.2, max(deadline - time.monotonic(), 0.0)))
     except KeyboardInterrupt:
         print("\nstopped", file=sys.stderr)
+
+
+_exports.define_all(globals())  # the names imported `as` themselves, and the functions above

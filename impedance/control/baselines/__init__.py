@@ -1,12 +1,10 @@
 """Baseline controllers with a fixed target impedance: classical (eq. 4) and
 force-tracking. They share the adaptive controller's torque map."""
 
-from .classical import ClassicalImpedanceController, ImpedanceLawOutput
-from .force_tracking import ForceTrackingImpedanceController, ForceTrackingLawOutput
+from ... import _exports
+from .classical import ClassicalImpedanceController as ClassicalImpedanceController
+from .classical import ImpedanceLawOutput as ImpedanceLawOutput
+from .force_tracking import ForceTrackingImpedanceController as ForceTrackingImpedanceController
+from .force_tracking import ForceTrackingLawOutput as ForceTrackingLawOutput
 
-__all__ = [
-    "ClassicalImpedanceController",
-    "ForceTrackingImpedanceController",
-    "ForceTrackingLawOutput",
-    "ImpedanceLawOutput",
-]
+_exports.define_all(globals())

@@ -29,40 +29,26 @@ run and its record), :mod:`.executors` (processes, Dask), :mod:`.progress`,
 :mod:`.summary` (figures) and :mod:`.runner` (the folder and its tables).
 """
 
-from .executors import EXECUTORS, check_executor, describe_executor
-from .grid import parse_grid
-from .plan import SEEDED_KEYS, SweepPlan, plan_sweep, run_id
-from .progress import SweepProgress, progress_line
-from .runner import (
-    SWEEP_FORMAT,
-    SweepResult,
-    check_sweep_folder,
-    clear_sweep_folder,
-    run_sweep,
-    sweep,
-)
-from .runs import RunRecord, RunTask, execute
-from .summary import summary_figures
+from ... import _exports
+from .executors import EXECUTORS as EXECUTORS
+from .executors import check_executor as check_executor
+from .executors import describe_executor as describe_executor
+from .grid import parse_grid as parse_grid
+from .plan import SEEDED_KEYS as SEEDED_KEYS
+from .plan import SweepPlan as SweepPlan
+from .plan import plan_sweep as plan_sweep
+from .plan import run_id as run_id
+from .progress import SweepProgress as SweepProgress
+from .progress import progress_line as progress_line
+from .runner import SWEEP_FORMAT as SWEEP_FORMAT
+from .runner import SweepResult as SweepResult
+from .runner import check_sweep_folder as check_sweep_folder
+from .runner import clear_sweep_folder as clear_sweep_folder
+from .runner import run_sweep as run_sweep
+from .runner import sweep as sweep
+from .runs import RunRecord as RunRecord
+from .runs import RunTask as RunTask
+from .runs import execute as execute
+from .summary import summary_figures as summary_figures
 
-__all__ = [
-    "EXECUTORS",
-    "SEEDED_KEYS",
-    "SWEEP_FORMAT",
-    "RunRecord",
-    "RunTask",
-    "SweepPlan",
-    "SweepProgress",
-    "SweepResult",
-    "check_executor",
-    "check_sweep_folder",
-    "clear_sweep_folder",
-    "describe_executor",
-    "execute",
-    "parse_grid",
-    "plan_sweep",
-    "progress_line",
-    "run_id",
-    "run_sweep",
-    "summary_figures",
-    "sweep",
-]
+_exports.define_all(globals())
