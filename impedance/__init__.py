@@ -11,8 +11,8 @@ trajectories) and ``plotting``; ``environment`` (contact, disturbances,
 sensor) and ``control`` (the torque map, the adaptive law, the baselines);
 ``results``; ``sim``; ``scenario``; ``studies`` (compare, sweeps) and
 ``viewer``; ``cli``. This module re-exports the public names of the lower
-layers; the studies and the viewer are imported on their own
-(``impedance.studies``, ``impedance.viewer``).
+layers (each sub-package's ``__all__``, :data:`_REEXPORTED`); the studies and
+the viewer are imported on their own (``impedance.studies``, ``impedance.viewer``).
 
 The names are loaded when first used (PEP 562): ``import impedance`` and the
 command line's ``impedance list`` or ``--help`` do not import NumPy, SciPy,
@@ -97,4 +97,5 @@ def __getattr__(name: str) -> Any:
 
 
 def __dir__() -> list[str]:
+    """The module's attributes and every public name (importing the sub-packages)."""
     return sorted({*globals(), *_public_names(), *_MODULES})
