@@ -200,8 +200,10 @@ def test_type_checkers_see_the_root_names():
     file's errors under the path it first had, and without the project's
     config, which names the files to check.)"""
     api = pytest.importorskip("mypy.api")
-    for flags in ([], ["--strict"]):
-        out, err, _status = api.run([*flags, "--config-file=", "--no-error-summary", "-c", SNIPPET])
+    for name, flags in (("default", []), ("strict", ["--strict"])):
+        cache = PACKAGE.parent / ".mypy_cache" / f"test_lazy_imports_{name}"  # warm on reruns
+        options = [*flags, "--config-file=", f"--cache-dir={cache}", "--no-error-summary"]
+        out, err, _status = api.run([*options, "-c", SNIPPET])
         lines = [line for line in out.splitlines() if line.startswith("<string>:")]
         notes = [line.split("Revealed type is ")[-1] for line in lines if "note:" in line]
         errors = [line for line in lines if "error:" in line]
