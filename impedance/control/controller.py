@@ -345,7 +345,7 @@ class TaskSpaceController(ABC):
         r, dr, J, drift, R = self._model.kinematics(q, dq) if kinematics is None else kinematics
         law = self.law(reference, r, dr, f, state)
         if self._paper_form:
-            return ControlOutput(joint_torque(self._model.rnea, q, dq, J, drift, law.u0, f), law)
+            return ControlOutput(joint_torque(self._model._rnea, q, dq, J, drift, law.u0, f), law)
         return ControlOutput(self._torque(q, dq, J, drift, R, law.u0, f), law)
 
     # ------------------------------------------------------------ discrete time
@@ -486,8 +486,8 @@ class TaskSpaceController(ABC):
             if self._pose:  # the contact force acts on the translation rows only
                 f = np.concatenate((f, np.zeros(3)))
             if u0.ndim == 1:
-                return joint_torque(model.rnea, q, dq, J, drift, u0, f)
-            return np.array([joint_torque(model.rnea, q, dq, J, drift, u, f) for u in u0])
+                return joint_torque(model._rnea, q, dq, J, drift, u0, f)
+            return np.array([joint_torque(model._rnea, q, dq, J, drift, u, f) for u in u0])
         h = model.nonlinear_effects(q, dq)
         tau0 = None
         if self._null_space:
@@ -562,7 +562,7 @@ class TaskSpaceController(ABC):
         kin = self.kinematics_batch(q, dq) if kinematics is None else kinematics
         law = self.law(reference, kin.r, kin.dr, f, states)
         if self._paper_form:
-            tau = joint_torque_batch(self._model.rnea, q, dq, kin.J, kin.drift, law.u0, f)
+            tau = joint_torque_batch(self._model._rnea, q, dq, kin.J, kin.drift, law.u0, f)
             return tau, law
         samples = zip(q, dq, kin.J, kin.drift, kin.R, law.u0, f, strict=True)
         return np.array([self._torque(*sample) for sample in samples]), law

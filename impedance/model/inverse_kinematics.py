@@ -1,4 +1,4 @@
-"""Inverse kinematics by damped Gauss-Newton steps.
+"""Inverse kinematics by damped Gauss-Newton steps, and its front end.
 
 * A square position task (m = n, the paper's arm): :func:`solve` from a fan
   of seeds (:func:`seeds`), the solution chosen by the sign of the last joint.
@@ -12,21 +12,39 @@
   :mod:`impedance.control.posture` of the same weighting is at rest, so a run
   that starts there has no null-space transient.
 
-Plain functions of the robot's kinematics (passed in as callables), used by
+The solvers are plain functions of the robot's kinematics (passed in as
+callables). :func:`inverse_kinematics` is the front end of
 :meth:`RobotModel.inverse_kinematics <impedance.model.robot.RobotModel.inverse_kinematics>`
-and, through it, by the initial state and the path check.
+(and, through it, of the initial state and the path check): it checks the
+inputs with the robot's validators (an :class:`IKRobot`), chooses the solver and
+raises :class:`~impedance.errors.WorkspaceError` for a target it cannot reach.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
+from typing import Any, Protocol
 
 import numpy as np
 from scipy.linalg.lapack import dgesv as _dgesv
 from scipy.linalg.lapack import dposv as _dposv
 
-__all__ = ["MAX_JOINT_STEP", "POSTURE_TOLERANCE", "newton", "posture_newton", "seeds", "solve"]
+from ..errors import InvalidInputError, WorkspaceError
+from .orientation import check_rotation
+from .task import TaskSpace
+
+__all__ = [
+    "MAX_JOINT_STEP",
+    "POSTURE_TOLERANCE",
+    "IKRobot",
+    "TaskKinematics",
+    "inverse_kinematics",
+    "newton",
+    "posture_newton",
+    "seeds",
+    "solve",
+]
 
 MAX_JOINT_STEP = 0.5
 """Largest change of one joint in one Newton step [rad]."""
@@ -148,3 +166,141 @@ def posture_newton(
         q += np.maximum(np.minimum(step, MAX_JOINT_STEP), -MAX_JOINT_STEP)
     err, _ = residual(q)
     return q, math.sqrt(err @ err)
+
+
+class TaskKinematics(Protocol):
+    """The unchecked kinematics the front end calls (an
+    :class:`~impedance.model.evaluator.Evaluator` has them)."""
+
+    def position(self, q: np.ndarray) -> np.ndarray: ...
+    def position_and_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]: ...
+    def task_error(
+        self, q: np.ndarray, target: np.ndarray, rotation: np.ndarray | None
+    ) -> tuple[np.ndarray, np.ndarray]: ...
+    def inverse_mass_matrix(self, q: np.ndarray) -> np.ndarray: ...
+
+
+class IKRobot(Protocol):
+    """What the front end asks of the robot (a
+    :class:`~impedance.model.robot.RobotModel` has it): its label, sizes, task,
+    reference posture, validators and joint limits."""
+
+    @property
+    def name(self) -> str: ...
+    @property
+    def nq(self) -> int: ...
+    @property
+    def task_dim(self) -> int: ...
+    @property
+    def task(self) -> TaskSpace: ...
+    @property
+    def reference_posture(self) -> np.ndarray: ...
+    def check_q(self, q: Any, name: str = ...) -> np.ndarray: ...
+    def check_r(self, r: Any, name: str = ...) -> np.ndarray: ...
+    def limit_violations(self, q: Any) -> list[str]: ...
+
+
+def inverse_kinematics(
+    robot: IKRobot,
+    kinematics: TaskKinematics,
+    r: Any,
+    elbow: int = +1,
+    *,
+    q_guess: Any = None,
+    orientation: Any = None,
+    rest: Any = None,
+    tol: float = 1e-12,
+    max_iter: int | None = None,
+    posture_tol: float = POSTURE_TOLERANCE,
+    inertia_weighted: bool = False,
+) -> np.ndarray:
+    """Joint positions [rad] that put ``robot``'s task frame at ``r`` [m] (and, for
+    a pose task, at the rotation ``orientation``, a 3 x 3 matrix), computed with
+    ``kinematics`` (the robot's evaluator); the inputs are checked with the
+    robot's validators. The front end of
+    :meth:`RobotModel.inverse_kinematics <impedance.model.robot.RobotModel.inverse_kinematics>`.
+
+    * Square position task (m = n, the paper's arm): ``elbow`` (+1 or -1)
+      selects the solution by the sign of the last joint angle: for the
+      planar arm, +1 is the elbow solution with ``q2 > 0``
+      (docs/paper-reading.md). Solved by :func:`solve` (``max_iter`` default
+      100) from :func:`seeds` (or from ``q_guess``); angles are wrapped to
+      [-pi, pi).
+    * Redundant (m < n) or pose tasks: damped Newton from ``q_guess``
+      (default ``rest``), the redundancy resolved towards ``rest`` (default
+      ``robot.reference_posture``) in joint angles, or with
+      ``inertia_weighted`` through the dynamically consistent null space
+      (:func:`posture_newton`, ``max_iter`` default 200, to ``posture_tol``
+      [rad]): the posture where a posture task of that weighting is at rest.
+      ``elbow`` is checked but not used. The solution must lie within the
+      joint limits.
+
+    Raises :class:`~impedance.errors.WorkspaceError` when no solution reaches
+    the target to ``tol`` ([m], and [rad] for the orientation).
+    """
+    name, pose = robot.name, robot.task.is_pose
+    square = robot.task_dim == robot.nq and not pose
+    if elbow not in (1, -1) or isinstance(elbow, bool):
+        raise InvalidInputError(f"elbow must be +1 or -1, got {elbow!r}")
+    target = robot.check_r(r)
+    R_d = None
+    if pose:
+        if orientation is None:
+            raise InvalidInputError(
+                f"{name}: a pose task's inverse kinematics needs the target "
+                "orientation (a 3 x 3 rotation matrix)"
+            )
+        R_d = check_rotation(orientation, "orientation")
+    elif orientation is not None:
+        raise InvalidInputError(
+            f"{name}: orientation given for a position task (task "
+            f"{robot.task.describe()}); it has no orientation rows"
+        )
+    if square:
+        starts = (
+            [robot.check_q(q_guess, "q_guess [rad]")]
+            if q_guess is not None
+            else seeds(robot.nq, elbow)
+        )
+        q, miss = solve(
+            kinematics.position_and_jacobian,
+            kinematics.position,
+            target,
+            elbow,
+            starts,
+            tol,
+            100 if max_iter is None else max_iter,
+        )
+        if q is None:
+            raise WorkspaceError(
+                f"{name}: no inverse-kinematics solution with elbow={elbow:+d} "
+                f"reaches r = {target.tolist()} [m] (closest miss {miss:.3g} m). The "
+                "point is outside the workspace or on its boundary."
+            )
+        return q
+    rest_q = robot.reference_posture if rest is None else robot.check_q(rest, "rest [rad]")
+    start = rest_q if q_guess is None else robot.check_q(q_guess, "q_guess [rad]")
+    q, miss = posture_newton(
+        lambda q: kinematics.task_error(q, target, R_d),
+        kinematics.inverse_mass_matrix if inertia_weighted else None,
+        start,
+        rest_q,
+        tol,
+        200 if max_iter is None else max_iter,
+        posture_tol=posture_tol,
+    )
+    what = f"r = {target.tolist()} [m]" + (" with the given orientation" if pose else "")
+    if not miss <= tol:
+        raise WorkspaceError(
+            f"{name}: inverse kinematics from the rest posture does not reach {what} "
+            f"(closest miss {miss:.3g}). The point is outside the workspace, on its "
+            "boundary, or far from the rest posture: move the target or the rest posture."
+        )
+    bad = robot.limit_violations(q)
+    if bad:
+        raise WorkspaceError(
+            f"{name}: the inverse-kinematics solution nearest the rest posture for "
+            f"{what} is outside the joint limits ({'; '.join(bad)}); move the target, or "
+            "choose a rest posture nearer to it."
+        )
+    return q

@@ -1,32 +1,33 @@
 """A fixed-base robot loaded into Pinocchio, seen through one task frame.
 
-:class:`RobotModel` evaluates the terms of the paper's eq. (1)-(3) at a state
-``(q, dq)``: the joint-space dynamics ``M, C, G``, the task Jacobian ``J`` and
-its time derivative ``dJ``, the tip position ``r`` and velocity ``dr``, and
-(via :func:`~impedance.model.terms.operational_space`) the operational-space
-terms ``M_r, C_r, G_r`` of a square task. It knows the robot's joint limits
-and its reference posture (the SRDF ``default`` of an example-robot-data
-robot), and solves inverse kinematics for square, redundant and pose tasks.
+:class:`RobotModel` is a frozen, validated model. It evaluates the terms of the
+paper's eq. (1)-(3) at a state ``(q, dq)``: the joint-space dynamics
+``M, C, G``, the task Jacobian ``J`` and its time derivative ``dJ``, the tip
+position ``r`` and velocity ``dr``, and (via
+:func:`~impedance.model.terms.operational_space`) the operational-space terms
+``M_r, C_r, G_r`` of a square task. It knows the robot's joint limits and its
+reference posture (the SRDF ``default`` of an example-robot-data robot), and
+solves inverse kinematics for square, redundant and pose tasks. Its parts:
 
-Conventions
+* loading (URDF, example-robot-data, locked joints, what a model must be):
+  :mod:`~impedance.model.loading`;
+* the evaluators: one :class:`~impedance.model.evaluator.Evaluator`, which owns
+  the robot's ``pinocchio.Data`` (its module states the conventions of ``r``,
+  ``J`` [translation rows, then for a pose angular rows, world axes] and ``C``);
+* inverse kinematics: :func:`impedance.model.inverse_kinematics.inverse_kinematics`.
 
-* The task is a :class:`~impedance.model.task.TaskSpace`: the frame's
-  translation along ``task_axes`` (``task="position"``, default axes
-  ``("x", "y")``), or its whole pose (``task="pose"``: translation along x, y,
-  z, then orientation).
-* ``r`` is the position [m] of the end-effector frame's origin in the world
-  frame, restricted to the task's translation axes; ``task_dim`` is its
-  dimension (the dimension of every task vector of the laws: ``r_d``, ``f``).
-* ``J`` is made of the task's rows of the frame Jacobian expressed in
-  ``LOCAL_WORLD_ALIGNED`` (the frame's origin, world axes): translation rows
-  [m/rad], so ``dr = J[:task_dim] dq``, then, for a pose, angular rows
-  [rad/rad] giving the frame's angular velocity in world axes. It has
-  ``task_rows`` rows (``m``; ``m <= n``).
-* ``C`` is Pinocchio's ``computeCoriolisMatrix``, built from the Christoffel
-  symbols of ``M``; this is what makes ``dM - 2C`` skew-symmetric
-  (the paper's Property 2).
-* A task-space force ``f`` [N] is the force the environment exerts on the tip,
-  world axes (paper eq. (1)); it enters the joints as ``J^T f``.
+The task is a :class:`~impedance.model.task.TaskSpace`: the frame's translation
+along ``task_axes`` (``task="position"``, default axes ``("x", "y")``), or its
+whole pose (``task="pose"``: translation along x, y, z, then orientation).
+A task-space force ``f`` [N] is the force the environment exerts on the tip,
+world axes (paper eq. (1)); it enters the joints as ``J^T f``.
+
+Public entry points validate their inputs; the hot paths (:meth:`~RobotModel.kinematics`,
+``kinematics_batch``, ``position_and_jacobian``, ``mass_matrix``,
+``inverse_mass_matrix``, ``nonlinear_effects`` and the simulator's and
+controllers' ``_rnea`` and ``_aba``) take float arrays of length n and check
+nothing. ``rnea`` and ``aba`` are the checked :meth:`~RobotModel.inverse_dynamics`
+and :meth:`~RobotModel.forward_dynamics`.
 
 The Pinocchio model is never modified after loading, and the evaluator owns its
 ``pinocchio.Data``. Returned arrays are fresh copies: Pinocchio's buffers are
@@ -37,7 +38,6 @@ give each thread or process its own (it pickles by rebuilding). Its
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -45,18 +45,21 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from .._native import captured_stderr
 from .._validate import as_number, as_vector
-from ..errors import (
-    InvalidInputError,
-    ModelLoadError,
-    UnknownFrameError,
-    WorkspaceError,
-)
+from ..errors import InvalidInputError, ModelLoadError
 from ..resources import PAPER_URDF, urdf_dir
 from . import example_robots
 from . import inverse_kinematics as ik
-from .orientation import check_rotation
+from .evaluator import Evaluator, Kinematics
+from .joint_limits import JointLimits
+from .loading import (
+    LoadedModel,
+    Source,
+    check_structure,
+    load_example_robot_data,
+    load_spec,
+    load_urdf,
+)
 from .paper import PAPER_FRAME, PAPER_GRAVITY
 from .spec import RobotSpec
 from .task import TaskSpace
@@ -70,8 +73,6 @@ from .terms import (
 )
 
 __all__ = ["RobotModel"]
-
-_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
 class RobotModel:
@@ -117,7 +118,7 @@ class RobotModel:
         *,
         max_condition: float = 1e6,
         name: str | None = None,
-        source: tuple[str, str, tuple[str, ...]] | None = None,
+        source: Source | None = None,
         task: str = "position",
         reference_posture: Sequence[float] | np.ndarray | None = None,
     ) -> None:
@@ -128,24 +129,7 @@ class RobotModel:
         if not isinstance(frame, str):
             raise InvalidInputError(f"frame: expected a frame name (str), got {frame!r}")
         model = pin.Model(pin_model)
-        bad = [
-            f"{model.names[i]} (nq={j.nq}, nv={j.nv})"
-            for i, j in enumerate(model.joints)
-            if i > 0 and j.nq != j.nv
-        ]
-        if bad:
-            raise ModelLoadError(
-                f"joints with nq != nv are not supported: {', '.join(bad)}. In URDF use "
-                "'revolute' joints with wide limits instead of 'continuous'."
-            )
-        if model.nv == 0:
-            raise ModelLoadError("the model has no joints (nv = 0)")
-        if not model.existFrame(frame):
-            frames = [f.name for f in model.frames]
-            raise UnknownFrameError(
-                f"frame {frame!r} is not in model {name or model.name!r}{_nearest(frame, frames)}; "
-                f"its frames are: {', '.join(frames)}"
-            )
+        check_structure(model, frame, name or model.name)
         self._task = TaskSpace.create(task, task_axes, model.nv, robot=name or model.name)
         self._axes = self._task.axes
         if gravity is not None:
@@ -153,35 +137,13 @@ class RobotModel:
             model.gravity = pin.Motion(g, np.zeros(3))
         self._max_condition = as_number(max_condition, "max_condition", low=1.0, strict_low=True)
         self._model = model
-        self._data = model.createData()
+        self._evaluator = Evaluator(model, model.getFrameId(frame), self._task)
         self._frame_name = frame
-        self._frame_id = model.getFrameId(frame)
-        self._rows = self._task.translation_rows
-        task_rows = self._task.row_index()
-        self._jacobian_rows = (task_rows, None) if model.nv == 1 else task_rows
-        """The task rows of a fresh 6 x n frame Jacobian: a slice where possible,
-        for a view (an index array would copy, at 1 us a call on the hot path).
-        With one joint, Pinocchio's bindings return that Jacobian as a vector (6,),
-        so the index also restores its column."""
-        self._pose = self._task.is_pose
-        self._translation = slice(0, self._task.translation_dim)
-        self._zero_v = np.zeros(model.nv)
-        self._zero_v.flags.writeable = False
         self._name = name or model.name
         self._source = source if source is not None else ("model", self._name, ())
-        self._lower = _readonly(model.lowerPositionLimit.copy())
-        self._upper = _readonly(model.upperPositionLimit.copy())
-        bad_limits = [
-            self._model.names[i + 1]
-            for i in range(model.nv)
-            if not self._lower[i] <= self._upper[i]
-        ]
-        if bad_limits:
-            raise ModelLoadError(
-                f"{self._name}: joints {bad_limits} have a lower position limit above the upper one"
-            )
+        self._limits = JointLimits.of(model, self._name)
         if reference_posture is None:  # the neutral posture, moved into the limits where outside
-            posture = np.clip(pin.neutral(model), self._lower, self._upper)
+            posture = np.clip(pin.neutral(model), self._limits.lower, self._limits.upper)
         else:
             posture = as_vector(
                 reference_posture, model.nv, f"{self._name}: reference_posture [rad]"
@@ -203,22 +165,7 @@ class RobotModel:
     ) -> RobotModel:
         """Load a fixed-base URDF (no floating root joint); ``locked_joints``
         are removed (held at their neutral position, ``pinocchio.buildReducedModel``)."""
-        if not isinstance(path, str | Path):
-            raise InvalidInputError(f"path: expected a URDF file path, got {path!r}")
-        path = Path(path)
-        if not path.is_file():
-            raise ModelLoadError(f"URDF file not found: {path}")
-        native = captured_stderr()  # urdfdom prints its own report to stderr
-        try:
-            with native:
-                model = pin.buildModelFromUrdf(str(path))
-        except Exception as exc:  # Pinocchio raises ValueError/RuntimeError from C++
-            raise ModelLoadError(f"could not parse URDF {path}: {exc}{native.detail()}") from exc
-        locked = _names(locked_joints, "locked_joints")
-        model = _lock(model, locked, pin.neutral(model), str(path))
-        kwargs.setdefault("name", path.stem)
-        source = ("urdf", _urdf_name(path), locked)
-        return cls(model, frame, task_axes, gravity, source=source, **kwargs)
+        return cls._from_loaded(load_urdf(path, locked_joints), frame, task_axes, gravity, kwargs)
 
     @staticmethod
     def example_robot_data_names() -> tuple[str, ...]:
@@ -254,25 +201,8 @@ class RobotModel:
         defaults as in the constructor. An unknown robot raises
         :class:`ModelLoadError` naming the nearest known names.
         """
-        if not isinstance(robot, str):
-            raise InvalidInputError(f"robot: expected an example-robot-data name, got {robot!r}")
-        known = cls.example_robot_data_names()
-        if robot not in known:
-            near = difflib.get_close_matches(robot, known, n=3, cutoff=0.5)
-            hint = f"; did you mean {' or '.join(repr(n) for n in near)}?" if near else ""
-            raise ModelLoadError(
-                f"example_robot_data = {robot!r} is not a robot of example-robot-data{hint} "
-                f"Its robots: {', '.join(known)}"
-            )
-        loaded = example_robots.load_model(robot)  # model and SRDF posture, no meshes
-        locked = _names(locked_joints, "locked_joints")
-        q0 = loaded.q0
-        model = _lock(loaded.model, locked, q0, robot)
-        kept = [loaded.model.idx_qs[loaded.model.getJointId(j)] for j in model.names[1:]]
-        kwargs.setdefault("name", robot)
-        kwargs.setdefault("reference_posture", q0[kept] if model.nq == model.nv else None)
-        source = ("example_robot_data", robot, locked)
-        return cls(model, frame, task_axes, gravity, source=source, **kwargs)
+        loaded = load_example_robot_data(robot, locked_joints)
+        return cls._from_loaded(loaded, frame, task_axes, gravity, kwargs)
 
     @classmethod
     def from_spec(cls, spec: RobotSpec, **kwargs: Any) -> RobotModel:
@@ -284,25 +214,24 @@ class RobotModel:
         if not isinstance(spec, RobotSpec):
             raise InvalidInputError(f"spec: expected a RobotSpec, got {type(spec).__name__}")
         common = {"locked_joints": spec.locked_joints, "task": spec.task, **kwargs}
-        if spec.source == "urdf":
-            bundled = urdf_dir() / spec.name
-            path = bundled if bundled.is_file() else Path(spec.name)
-            robot = cls.from_urdf(path, spec.frame, spec.task_axes, spec.gravity, **common)
-        elif spec.source == "example_robot_data":
-            robot = cls.from_example_robot_data(
-                spec.name, spec.frame, spec.task_axes, spec.gravity, **common
-            )
-        else:
-            raise ModelLoadError(
-                f"robot {spec.name!r} was built from a Pinocchio model in Python and has no "
-                "description to load again; pass the RobotModel itself"
-            )
+        loaded = load_spec(spec, common.pop("locked_joints"))
+        robot = cls._from_loaded(loaded, spec.frame, spec.task_axes, spec.gravity, common)
         if spec.joint_names and robot.joint_names != spec.joint_names:
             raise ModelLoadError(
                 f"the robot loaded from {spec.name!r} has joints {list(robot.joint_names)}, "
                 f"not the recorded {list(spec.joint_names)}: its description changed"
             )
         return robot
+
+    @classmethod
+    def _from_loaded(
+        cls, loaded: LoadedModel, frame: str, task_axes: Any, gravity: Any, kwargs: dict[str, Any]
+    ) -> RobotModel:
+        """The robot of a loader's result; ``kwargs`` (the constructor's keywords)
+        override its name and reference posture."""
+        kwargs.setdefault("name", loaded.name)
+        kwargs.setdefault("reference_posture", loaded.reference_posture)
+        return cls(loaded.model, frame, task_axes, gravity, source=loaded.source, **kwargs)
 
     def __reduce__(self) -> tuple[Any, ...]:
         return (
@@ -358,12 +287,12 @@ class RobotModel:
     @property
     def lower_limits(self) -> np.ndarray:
         """Lower joint position limits [rad] (the URDF's), read-only, (n,)."""
-        return self._lower
+        return self._limits.lower
 
     @property
     def upper_limits(self) -> np.ndarray:
         """Upper joint position limits [rad] (the URDF's), read-only, (n,)."""
-        return self._upper
+        return self._limits.upper
 
     @property
     def reference_posture(self) -> np.ndarray:
@@ -404,7 +333,7 @@ class RobotModel:
         )
 
     def __repr__(self) -> str:
-        task = "" if not self._pose else ", task='pose'"
+        task = "" if not self._task.is_pose else ", task='pose'"
         return (
             f"RobotModel(name={self._name!r}, n={self.nq}, frame={self._frame_name!r}, "
             f"task_axes={self._axes}{task}, gravity={self.gravity.tolist()})"
@@ -432,47 +361,18 @@ class RobotModel:
     def limit_violations(self, q) -> list[str]:
         """The joints of ``q`` [rad] outside their limits, each as
         ``"name = value rad < lower"`` (or ``> upper``); empty when within."""
-        q = np.asarray(q, dtype=float)
-        out = []
-        for i in np.flatnonzero((q < self._lower) | (q > self._upper)):
-            side = (
-                f"< lower limit {self._lower[i]:.6g}"
-                if q[i] < self._lower[i]
-                else (f"> upper limit {self._upper[i]:.6g}")
-            )
-            out.append(f"{self._model.names[int(i) + 1]} = {q[i]:.6g} rad {side}")
-        return out
+        return self._limits.violations(q)
 
     def check_limits(self, q, name: str = "q [rad]") -> np.ndarray:
         """``q`` as a new vector of length n within the joint limits, or
         :class:`InvalidInputError` naming the joints outside them."""
-        q = self.check_q(q, name)
-        bad = self.limit_violations(q)
-        if bad:
-            raise InvalidInputError(
-                f"{self._name}: {name} is outside the joint limits: {'; '.join(bad)}. "
-                "Choose joint positions within the robot's limits "
-                f"(lower {np.round(self._lower, 4).tolist()}, upper "
-                f"{np.round(self._upper, 4).tolist()} rad)"
-            )
-        return q
+        return self._limits.check(self.check_q(q, name), name, self._name)
 
-    # --------------------------------------------------------------- evaluation
+    # ------------------------------------------------- evaluation, checked inputs
     def terms(self, q, dq) -> JointSpaceTerms:
         """``M, C, G, J, dJ, r, dr`` at ``(q, dq)`` (eqs. 1-2)."""
         q = self.check_q(q)
-        dq = self.check_q(dq, "dq [rad/s]")
-        model, data, fid, rows = self._model, self._data, self._frame_id, self._rows
-        pin.computeJointJacobiansTimeVariation(model, data, q, dq)
-        pin.updateFramePlacement(model, data, fid)
-        J = pin.getFrameJacobian(model, data, fid, _LWA)[self._jacobian_rows]
-        dJ = pin.getFrameJacobianTimeVariation(model, data, fid, _LWA)[self._jacobian_rows]
-        r = data.oMf[fid].translation[rows]
-        M = pin.crba(model, data, q)  # the Python binding returns it symmetric
-        C = pin.computeCoriolisMatrix(model, data, q, dq).copy()
-        G = pin.computeGeneralizedGravity(model, data, q).copy()
-        dr = J[self._translation] @ dq
-        return JointSpaceTerms(q=q, dq=dq, M=M, C=C, G=G, J=J, dJ=dJ, r=r, dr=dr)
+        return self._evaluator.terms(q, self.check_q(dq, "dq [rad/s]"))
 
     def operational_terms(self, q, dq) -> OperationalSpaceTerms:
         """``M_r, C_r, G_r`` of eq. (3) at ``(q, dq)``; needs m = n and a regular ``J``."""
@@ -480,96 +380,22 @@ class RobotModel:
 
     def forward_kinematics(self, q) -> np.ndarray:
         """Tip position ``r = Phi(q)`` [m] (eq. 2), world frame, task axes."""
-        return self._fk(self.check_q(q))
+        return self._evaluator.position(self.check_q(q))
 
     def jacobian(self, q) -> np.ndarray:
         """Task Jacobian ``J(q)``, (m, n): [m/rad] translation rows, then [rad/rad]
         angular rows for a pose."""
-        q = self.check_q(q)
-        J6 = pin.computeFrameJacobian(self._model, self._data, q, self._frame_id, _LWA)
-        return J6[self._jacobian_rows]
-
-    def kinematics(
-        self, q, dq
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """``(r, dr, J, dJ @ dq, R)``: what a task-space controller needs, in one pass.
-
-        ``r`` [m], ``dr`` [m/s] are the frame origin's position and velocity on the
-        translation axes, ``J`` the task Jacobian (m rows), ``dJ @ dq`` (m,) the
-        frame's classical acceleration at zero joint acceleration (linear [m/s^2],
-        then for a pose angular [rad/s^2]), ``R`` the frame's rotation (3, 3),
-        frame axes in world axes. No validation: the caller passes float arrays
-        of length n.
-        """
-        model, data, fid, rows = self._model, self._data, self._frame_id, self._rows
-        pin.forwardKinematics(model, data, q, dq, self._zero_v)
-        placement = pin.updateFramePlacement(model, data, fid)
-        acceleration = pin.getFrameClassicalAcceleration(model, data, fid, _LWA)
-        J = pin.computeFrameJacobian(model, data, q, fid, _LWA)[self._jacobian_rows]
-        if self._pose:
-            drift = acceleration.vector
-            return placement.translation, J[:3] @ dq, J, drift, placement.rotation
-        r = placement.translation[rows]
-        return r, J @ dq, J, acceleration.linear[rows], placement.rotation
-
-    def kinematics_batch(
-        self, q: np.ndarray, dq: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """:meth:`kinematics` at every sample of ``q, dq`` (N, n): arrays
-        ``r`` (N, m_t), ``dr`` (N, m_t), ``J`` (N, m, n), ``dJ @ dq`` (N, m) and
-        ``R`` (N, 3, 3), with ``m_t`` = :attr:`task_dim` and m = :attr:`task_rows`."""
-        N, m_t, m = len(q), self.task_dim, self.task_rows
-        r, dr = np.empty((N, m_t)), np.empty((N, m_t))
-        J, drift = np.empty((N, m, self.nq)), np.empty((N, m))
-        R = np.empty((N, 3, 3))
-        for k in range(N):
-            r[k], dr[k], J[k], drift[k], R[k] = self.kinematics(q[k], dq[k])
-        return r, dr, J, drift, R
+        return self._evaluator.jacobian(self.check_q(q))
 
     def frame_rotation(self, q) -> np.ndarray:
         """The task frame's rotation at ``q`` [rad]: frame axes in world axes, (3, 3)."""
-        pin.framesForwardKinematics(self._model, self._data, self.check_q(q))
-        return self._data.oMf[self._frame_id].rotation.copy()
-
-    def mass_matrix(self, q: np.ndarray) -> np.ndarray:
-        """``M(q)`` [kg m^2] (CRBA), symmetric. No validation (hot path)."""
-        return pin.crba(self._model, self._data, q)
-
-    def inverse_mass_matrix(self, q: np.ndarray) -> np.ndarray:
-        """``M(q)^-1`` [1/(kg m^2)], Pinocchio's ``computeMinverse`` (an ABA-like
-        recursion, no generic inverse), symmetric. No validation (hot path)."""
-        return pin.computeMinverse(self._model, self._data, q)
-
-    def nonlinear_effects(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
-        """``C(q, dq) dq + G(q)`` [N m] (RNEA at zero acceleration). No validation."""
-        return pin.nonLinearEffects(self._model, self._data, q, dq)
-
-    def rnea(self, q: np.ndarray, dq: np.ndarray, ddq: np.ndarray) -> np.ndarray:
-        """``M ddq + C dq + G`` [N m] (RNEA). No validation: the hot-path twin of
-        :meth:`inverse_dynamics` for float arrays of length n."""
-        return pin.rnea(self._model, self._data, q, dq, ddq).copy()
-
-    def aba(self, q: np.ndarray, dq: np.ndarray, tau: np.ndarray) -> np.ndarray:
-        """Joint acceleration [rad/s^2] under joint torque ``tau`` (ABA), no contact.
-        No validation: the hot-path twin of :meth:`forward_dynamics`."""
-        return pin.aba(self._model, self._data, q, dq, tau).copy()
-
-    def position_and_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """``(r, J)`` at ``q`` in one pass: ``r`` on the translation axes, ``J``
-        all m task rows. No validation (hot path)."""
-        model, data, fid = self._model, self._data, self._frame_id
-        J = pin.computeFrameJacobian(model, data, q, fid, _LWA)[self._jacobian_rows]
-        return pin.updateFramePlacement(model, data, fid).translation[self._rows], J
-
-    def _fk(self, q: np.ndarray) -> np.ndarray:
-        pin.framesForwardKinematics(self._model, self._data, q)
-        return self._data.oMf[self._frame_id].translation[self._rows]
+        return self._evaluator.frame_rotation(self.check_q(q))
 
     def inverse_dynamics(self, q, dq, ddq) -> np.ndarray:
         """Joint torque [N m] that produces ``ddq`` at ``(q, dq)`` with no contact (RNEA):
         ``M ddq + C dq + G``."""
         q, dq = self.check_q(q), self.check_q(dq, "dq [rad/s]")
-        return self.rnea(q, dq, self.check_q(ddq, "ddq [rad/s^2]"))
+        return self._rnea(q, dq, self.check_q(ddq, "ddq [rad/s^2]"))
 
     def forward_dynamics(self, q, dq, tau, f=None) -> np.ndarray:
         """Joint acceleration [rad/s^2] from eq. (1), ``M ddq + C dq + G = tau + J^T f``
@@ -577,17 +403,62 @@ class RobotModel:
         q, dq = self.check_q(q), self.check_q(dq, "dq [rad/s]")
         tau = self.check_q(tau, "tau [N m]")
         if f is not None:
-            tau = tau + self.jacobian(q)[self._translation].T @ self.check_r(f, "f [N]")
-        return self.aba(q, dq, tau)
+            J = self._evaluator.jacobian(q)
+            tau = tau + J[: self.task_dim].T @ self.check_r(f, "f [N]")
+        return self._aba(q, dq, tau)
+
+    rnea = inverse_dynamics
+    aba = forward_dynamics
 
     def kinetic_energy(self, q, dq) -> float:
         """``0.5 dq^T M dq`` [J]."""
         q, dq = self.check_q(q), self.check_q(dq, "dq [rad/s]")
-        return float(pin.computeKineticEnergy(self._model, self._data, q, dq))
+        return self._evaluator.kinetic_energy(q, dq)
 
     def potential_energy(self, q) -> float:
         """Gravitational potential energy [J], zero at the world origin's height."""
-        return float(pin.computePotentialEnergy(self._model, self._data, self.check_q(q)))
+        return self._evaluator.potential_energy(self.check_q(q))
+
+    # ------------------------------------------------------- hot paths, unchecked
+    def kinematics(self, q: np.ndarray, dq: np.ndarray) -> Kinematics:
+        """``(r, dr, J, dJ @ dq, R)`` in one pass: position [m] and velocity [m/s] on
+        the translation axes, task Jacobian, drift (m,) and frame rotation (3, 3)
+        (:meth:`Evaluator.kinematics <impedance.model.evaluator.Evaluator.kinematics>`).
+        No validation: the caller passes float arrays of length n."""
+        return self._evaluator.kinematics(q, dq)
+
+    def kinematics_batch(self, q: np.ndarray, dq: np.ndarray) -> Kinematics:
+        """:meth:`kinematics` at every sample of ``q, dq`` (N, n): arrays
+        ``r`` (N, m_t), ``dr`` (N, m_t), ``J`` (N, m, n), ``dJ @ dq`` (N, m) and
+        ``R`` (N, 3, 3), with ``m_t`` = :attr:`task_dim` and m = :attr:`task_rows`."""
+        return self._evaluator.kinematics_batch(q, dq)
+
+    def position_and_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(r, J)`` at ``q`` in one pass: ``r`` on the translation axes, ``J``
+        all m task rows. No validation (hot path)."""
+        return self._evaluator.position_and_jacobian(q)
+
+    def mass_matrix(self, q: np.ndarray) -> np.ndarray:
+        """``M(q)`` [kg m^2] (CRBA), symmetric. No validation (hot path)."""
+        return self._evaluator.mass_matrix(q)
+
+    def inverse_mass_matrix(self, q: np.ndarray) -> np.ndarray:
+        """``M(q)^-1`` [1/(kg m^2)], Pinocchio's ``computeMinverse`` (an ABA-like
+        recursion, no generic inverse), symmetric. No validation (hot path)."""
+        return self._evaluator.inverse_mass_matrix(q)
+
+    def nonlinear_effects(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+        """``C(q, dq) dq + G(q)`` [N m] (RNEA at zero acceleration). No validation."""
+        return self._evaluator.nonlinear_effects(q, dq)
+
+    def _rnea(self, q: np.ndarray, dq: np.ndarray, ddq: np.ndarray) -> np.ndarray:
+        """``M ddq + C dq + G`` [N m] (RNEA): :meth:`inverse_dynamics` unchecked."""
+        return self._evaluator.rnea(q, dq, ddq)
+
+    def _aba(self, q: np.ndarray, dq: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """Joint acceleration [rad/s^2] under ``tau`` [N m] (ABA), no contact:
+        :meth:`forward_dynamics` unchecked."""
+        return self._evaluator.aba(q, dq, tau)
 
     # -------------------------------------------------------------- singularity
     def condition_number(self, q) -> float:
@@ -622,138 +493,37 @@ class RobotModel:
         """Joint positions [rad] that put the task frame at ``r`` [m] (and, for a
         pose task, at the rotation ``orientation``, a 3 x 3 matrix).
 
-        * Square position task (m = n, the paper's arm): ``elbow`` (+1 or -1)
-          selects the solution by the sign of the last joint angle: for the
-          planar arm, +1 is the elbow solution with ``q2 > 0``
-          (docs/paper-reading.md). Solved by damped Newton iterations
-          (:mod:`impedance.model.inverse_kinematics`) from a fan of seeds (or
-          from ``q_guess``); angles are wrapped to [-pi, pi).
-        * Redundant (m < n) or pose tasks: damped Newton from ``q_guess``
-          (default ``rest``), the redundancy resolved towards ``rest`` (default
-          :attr:`reference_posture`) in joint angles, or with
-          ``inertia_weighted`` through the dynamically consistent null space
-          (:func:`~impedance.model.inverse_kinematics.posture_newton`, to
-          ``posture_tol`` [rad]): the posture where a posture task of that
-          weighting is at rest. ``elbow`` is not used. The solution must lie
-          within the joint limits.
+        A square position task (m = n, the paper's arm) takes the solution whose
+        last joint angle has the sign ``elbow`` (+1 or -1; for the planar arm +1
+        is ``q2 > 0``, docs/paper-reading.md), from a fan of seeds or ``q_guess``.
+        A redundant (m < n) or pose task is solved from ``q_guess`` (default
+        ``rest``), the redundancy resolved towards ``rest`` (default
+        :attr:`reference_posture`) in joint angles, or with ``inertia_weighted``
+        in the dynamically consistent null space, to ``posture_tol`` [rad]; the
+        solution must lie within the joint limits. How:
+        :func:`impedance.model.inverse_kinematics.inverse_kinematics`.
 
         Raises :class:`WorkspaceError` when no solution reaches the target to
         ``tol`` ([m], and [rad] for the orientation).
         """
-        square = self.task_dim == self.nq and not self._pose
-        if elbow not in (1, -1) or isinstance(elbow, bool):
-            raise InvalidInputError(f"elbow must be +1 or -1, got {elbow!r}")
-        target = self.check_r(r)
-        if self._pose:
-            if orientation is None:
-                raise InvalidInputError(
-                    f"{self._name}: a pose task's inverse kinematics needs the target "
-                    "orientation (a 3 x 3 rotation matrix)"
-                )
-            R_d = check_rotation(orientation, "orientation")
-        elif orientation is not None:
-            raise InvalidInputError(
-                f"{self._name}: orientation given for a position task (task "
-                f"{self._task.describe()}); it has no orientation rows"
-            )
-        if square:
-            starts = (
-                [self.check_q(q_guess, "q_guess [rad]")]
-                if q_guess is not None
-                else ik.seeds(self.nq, elbow)
-            )
-            q, miss = ik.solve(
-                self.position_and_jacobian,
-                self._fk,
-                target,
-                elbow,
-                starts,
-                tol,
-                100 if max_iter is None else max_iter,
-            )
-            if q is None:
-                raise WorkspaceError(
-                    f"{self._name}: no inverse-kinematics solution with elbow={elbow:+d} "
-                    f"reaches r = {target.tolist()} [m] (closest miss {miss:.3g} m). The "
-                    "point is outside the workspace or on its boundary."
-                )
-            return q
-        rest_q = self._reference_posture if rest is None else self.check_q(rest, "rest [rad]")
-        start = rest_q if q_guess is None else self.check_q(q_guess, "q_guess [rad]")
-        model, data, fid, rows = self._model, self._data, self._frame_id, self._rows
-
-        def residual(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-            J = pin.computeFrameJacobian(model, data, q, fid, _LWA)[self._jacobian_rows]
-            placement = pin.updateFramePlacement(model, data, fid)
-            err = target - placement.translation[rows]
-            if self._pose:
-                err = np.concatenate([err, pin.log3(R_d @ placement.rotation.T)])
-            return err, J
-
-        q, miss = ik.posture_newton(
-            residual,
-            self.inverse_mass_matrix if inertia_weighted else None,
-            start,
-            rest_q,
-            tol,
-            200 if max_iter is None else max_iter,
+        return ik.inverse_kinematics(
+            self,
+            self._evaluator,
+            r,
+            elbow,
+            q_guess=q_guess,
+            orientation=orientation,
+            rest=rest,
+            tol=tol,
+            max_iter=max_iter,
             posture_tol=posture_tol,
+            inertia_weighted=inertia_weighted,
         )
-        what = f"r = {target.tolist()} [m]" + (" with the given orientation" if self._pose else "")
-        if not miss <= tol:
-            raise WorkspaceError(
-                f"{self._name}: inverse kinematics from the rest posture does not reach {what} "
-                f"(closest miss {miss:.3g}). The point is outside the workspace, on its "
-                "boundary, or far from the rest posture: move the target or the rest posture."
-            )
-        bad = self.limit_violations(q)
-        if bad:
-            raise WorkspaceError(
-                f"{self._name}: the inverse-kinematics solution nearest the rest posture for "
-                f"{what} is outside the joint limits ({'; '.join(bad)}); move the target, or "
-                "choose a rest posture nearer to it."
-            )
-        return q
-
-
-def _nearest(name: str, names: Sequence[str]) -> str:
-    """``"; did you mean 'x'?"`` for the names closest to ``name``, or ``""``."""
-    near = difflib.get_close_matches(name, list(names), n=2, cutoff=0.6)
-    return f" (did you mean {' or '.join(repr(n) for n in near)}?)" if near else ""
 
 
 def _readonly(a: np.ndarray) -> np.ndarray:
     a.flags.writeable = False
     return a
-
-
-def _names(value: Any, name: str) -> tuple[str, ...]:
-    if isinstance(value, str) or not all(isinstance(v, str) for v in value):
-        raise InvalidInputError(f"{name}: expected a list of joint names, got {value!r}")
-    return tuple(value)
-
-
-def _lock(model: pin.Model, locked: tuple[str, ...], q_ref: np.ndarray, where: str) -> pin.Model:
-    """``model`` without the joints ``locked`` (held at ``q_ref``), or unchanged."""
-    if not locked:
-        return model
-    names = list(model.names)[1:]
-    unknown = [j for j in locked if j not in names]
-    if unknown:
-        hints = "".join(_nearest(j, names) for j in unknown)
-        raise ModelLoadError(
-            f"locked_joints: {unknown} not among the joints of {where}{hints}; its joints are: "
-            f"{names}. Name joints to lock from that list"
-        )
-    ids = [model.getJointId(j) for j in locked]
-    return pin.buildReducedModel(model, ids, q_ref)
-
-
-def _urdf_name(path: Path) -> str:
-    """A bundled URDF's file name (portable across machines), else the absolute path."""
-    resolved = path.resolve()
-    bundled = urdf_dir().resolve() / resolved.name
-    return resolved.name if bundled == resolved else str(resolved)
 
 
 def _rebuild(

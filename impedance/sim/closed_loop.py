@@ -70,7 +70,7 @@ class ClosedLoop:
         self._reference = problem.desired.evaluate
         self._compute = problem.controller._compute  # the unchecked twin (hot path)
         self._position_and_jacobian = problem.plant.position_and_jacobian
-        self._aba = problem.plant.aba
+        self._aba = problem.plant._aba
         self._disturbance = problem.disturbance.force
         self._disturbed = not isinstance(problem.disturbance, NoDisturbance)
         """Whether the plant feels an unmeasured ``f_tilde`` (the hot paths skip a zero one)."""

@@ -337,7 +337,7 @@ def test_hot_path_results_survive_later_calls_on_the_same_data(task):
     control instant, after the controller's RNEA and the plant's next stages
     ran on the same data) return arrays that later calls do not overwrite:
     the Panda's pose task (whose r and R come out of a placement) and its
-    position task, over kinematics, position_and_jacobian, rnea and aba."""
+    position task, over kinematics, position_and_jacobian, _rnea and _aba."""
     robot = panda(task)
     rng = np.random.default_rng(8)
     qa, dqa = random_state(rng, robot)
@@ -345,14 +345,14 @@ def test_hot_path_results_survive_later_calls_on_the_same_data(task):
     first = {
         **{f"kinematics {i}": v for i, v in enumerate(robot.kinematics(qa, dqa))},
         **{f"position_and_jacobian {i}": v for i, v in enumerate(robot.position_and_jacobian(qa))},
-        "rnea": robot.rnea(qa, dqa, dqa),
-        "aba": robot.aba(qa, dqa, dqa),
+        "rnea": robot._rnea(qa, dqa, dqa),
+        "aba": robot._aba(qa, dqa, dqa),
     }
     snapshot = copy.deepcopy(first)
     robot.kinematics(qb, dqb)
     robot.position_and_jacobian(qb)
-    robot.rnea(qb, dqb, dqb)
-    robot.aba(qb, dqb, dqb)
+    robot._rnea(qb, dqb, dqb)
+    robot._aba(qb, dqb, dqb)
     junk = [pin.SE3.Random() for _ in range(1000)]  # reuse freed memory, if any was freed
     assert len(junk) == 1000
     for key, value in first.items():
