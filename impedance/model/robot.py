@@ -1,39 +1,28 @@
 """A fixed-base robot loaded into Pinocchio, seen through one task frame.
 
-:class:`RobotModel` is a frozen, validated model. It evaluates the terms of the
-paper's eq. (1)-(3) at a state ``(q, dq)``: the joint-space dynamics
-``M, C, G``, the task Jacobian ``J`` and its time derivative ``dJ``, the tip
-position ``r`` and velocity ``dr``, and (via
-:func:`~impedance.model.terms.operational_space`) the operational-space terms
-``M_r, C_r, G_r`` of a square task. It knows the robot's joint limits and its
-reference posture (the SRDF ``default`` of an example-robot-data robot), and
-solves inverse kinematics for square, redundant and pose tasks. Its parts:
-
-* loading (URDF, example-robot-data, locked joints, what a model must be):
-  :mod:`~impedance.model.loading`;
-* the evaluators: one :class:`~impedance.model.evaluator.Evaluator`, which owns
-  the robot's ``pinocchio.Data`` (its module states the conventions of ``r``,
-  ``J`` [translation rows, then for a pose angular rows, world axes] and ``C``);
-* inverse kinematics: :func:`impedance.model.inverse_kinematics.inverse_kinematics`.
-
-The task is a :class:`~impedance.model.task.TaskSpace`: the frame's translation
-along ``task_axes`` (``task="position"``, default axes ``("x", "y")``), or its
-whole pose (``task="pose"``: translation along x, y, z, then orientation).
+:class:`RobotModel` is a frozen, validated model: a Pinocchio model (never
+modified after loading), its task frame and task (a
+:class:`~impedance.model.task.TaskSpace`: the frame's translation along
+``task_axes``, or its whole pose), joint limits and reference posture (the SRDF
+``default`` of an example-robot-data robot). It evaluates the terms of the
+paper's eqs. (1)-(3) at a state ``(q, dq)`` (``M, C, G``, ``J``, ``dJ``, ``r``,
+``dr``; ``M_r, C_r, G_r`` of a square task) and solves inverse kinematics.
+Its parts: loading (:mod:`~impedance.model.loading`), the evaluators (one
+:class:`~impedance.model.evaluator.Evaluator`, the only owner of the robot's
+``pinocchio.Data``; its module states the conventions of ``r``, ``J``, ``C``),
+the IK front end (:func:`impedance.model.inverse_kinematics.inverse_kinematics`).
 A task-space force ``f`` [N] is the force the environment exerts on the tip,
-world axes (paper eq. (1)); it enters the joints as ``J^T f``.
+world axes (eq. (1)); it enters the joints as ``J^T f``.
 
-Public entry points validate their inputs; the hot paths (:meth:`~RobotModel.kinematics`,
-``kinematics_batch``, ``position_and_jacobian``, ``mass_matrix``,
-``inverse_mass_matrix``, ``nonlinear_effects`` and the simulator's and
-controllers' ``_rnea`` and ``_aba``) take float arrays of length n and check
-nothing. ``rnea`` and ``aba`` are the checked :meth:`~RobotModel.inverse_dynamics`
-and :meth:`~RobotModel.forward_dynamics`.
-
-The Pinocchio model is never modified after loading, and the evaluator owns its
-``pinocchio.Data``. Returned arrays are fresh copies: Pinocchio's buffers are
-overwritten by the next call. A ``RobotModel`` is not thread-safe (one ``Data``);
-give each thread or process its own (it pickles by rebuilding). Its
-:attr:`~RobotModel.spec` records how it was loaded, so a result can load it again.
+Public entry points validate their inputs (``rnea`` and ``aba`` are the checked
+:meth:`~RobotModel.inverse_dynamics` and :meth:`~RobotModel.forward_dynamics`);
+the hot paths (``kinematics``, ``kinematics_batch``, ``position_and_jacobian``,
+``mass_matrix``, ``inverse_mass_matrix``, ``nonlinear_effects`` and the
+simulator's and controllers' ``_rnea`` and ``_aba``) take float arrays of
+length n and check nothing. Returned arrays are fresh copies. A ``RobotModel``
+is not thread-safe (one ``Data``); give each thread or process its own (it
+pickles by rebuilding). Its :attr:`~RobotModel.spec` records how it was
+loaded, so a result can load it again.
 """
 
 from __future__ import annotations
@@ -148,7 +137,8 @@ class RobotModel:
             posture = as_vector(
                 reference_posture, model.nv, f"{self._name}: reference_posture [rad]"
             )
-        self._reference_posture = _readonly(np.asarray(posture, dtype=float).copy())
+        self._reference_posture = np.asarray(posture, dtype=float).copy()
+        self._reference_posture.flags.writeable = False
         self.check_limits(self._reference_posture, "reference_posture [rad]")
 
     # ------------------------------------------------------------------ loading
@@ -190,17 +180,11 @@ class RobotModel:
         locked_joints: Sequence[str] = (),
         **kwargs: Any,
     ) -> RobotModel:
-        """Load a robot of ``example-robot-data`` by name, e.g.
-        ``RobotModel.from_example_robot_data("double_pendulum_simple", "link3", ("y", "z"))``
-        or ``RobotModel.from_example_robot_data("panda", "panda_hand_tcp", task="pose",
-        locked_joints=["panda_finger_joint1", "panda_finger_joint2"])``.
-
-        ``locked_joints`` are held at the robot's reference posture ``q0`` (its SRDF
-        ``default`` where it has one), which also becomes the model's
-        :attr:`reference_posture` (without the locked joints). ``task_axes``
-        defaults as in the constructor. An unknown robot raises
-        :class:`ModelLoadError` naming the nearest known names.
-        """
+        """Load a robot of ``example-robot-data`` by name, e.g. ``("panda",
+        "panda_hand_tcp", task="pose", locked_joints=["panda_finger_joint1",
+        "panda_finger_joint2"])``. ``locked_joints`` are held at the robot's SRDF
+        reference posture, which becomes :attr:`reference_posture` (without them);
+        an unknown robot raises :class:`ModelLoadError` naming the nearest names."""
         loaded = load_example_robot_data(robot, locked_joints)
         return cls._from_loaded(loaded, frame, task_axes, gravity, kwargs)
 
@@ -421,21 +405,17 @@ class RobotModel:
 
     # ------------------------------------------------------- hot paths, unchecked
     def kinematics(self, q: np.ndarray, dq: np.ndarray) -> Kinematics:
-        """``(r, dr, J, dJ @ dq, R)`` in one pass: position [m] and velocity [m/s] on
-        the translation axes, task Jacobian, drift (m,) and frame rotation (3, 3)
-        (:meth:`Evaluator.kinematics <impedance.model.evaluator.Evaluator.kinematics>`).
-        No validation: the caller passes float arrays of length n."""
+        """``(r, dr, J, dJ @ dq, R)`` in one pass, unchecked
+        (:meth:`Evaluator.kinematics <impedance.model.evaluator.Evaluator.kinematics>`)."""
         return self._evaluator.kinematics(q, dq)
 
     def kinematics_batch(self, q: np.ndarray, dq: np.ndarray) -> Kinematics:
-        """:meth:`kinematics` at every sample of ``q, dq`` (N, n): arrays
-        ``r`` (N, m_t), ``dr`` (N, m_t), ``J`` (N, m, n), ``dJ @ dq`` (N, m) and
-        ``R`` (N, 3, 3), with ``m_t`` = :attr:`task_dim` and m = :attr:`task_rows`."""
+        """:meth:`kinematics` at every sample of ``q, dq`` (N, n), unchecked: arrays
+        with a first axis N (``m_t`` = :attr:`task_dim`, m = :attr:`task_rows`)."""
         return self._evaluator.kinematics_batch(q, dq)
 
     def position_and_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """``(r, J)`` at ``q`` in one pass: ``r`` on the translation axes, ``J``
-        all m task rows. No validation (hot path)."""
+        """``(r, J)`` at ``q`` in one pass (translation axes, all m rows), unchecked."""
         return self._evaluator.position_and_jacobian(q)
 
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
@@ -443,8 +423,7 @@ class RobotModel:
         return self._evaluator.mass_matrix(q)
 
     def inverse_mass_matrix(self, q: np.ndarray) -> np.ndarray:
-        """``M(q)^-1`` [1/(kg m^2)], Pinocchio's ``computeMinverse`` (an ABA-like
-        recursion, no generic inverse), symmetric. No validation (hot path)."""
+        """``M(q)^-1`` [1/(kg m^2)] (``computeMinverse``), symmetric. No validation."""
         return self._evaluator.inverse_mass_matrix(q)
 
     def nonlinear_effects(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
@@ -519,11 +498,6 @@ class RobotModel:
             posture_tol=posture_tol,
             inertia_weighted=inertia_weighted,
         )
-
-
-def _readonly(a: np.ndarray) -> np.ndarray:
-    a.flags.writeable = False
-    return a
 
 
 def _rebuild(
