@@ -7,8 +7,8 @@
 * :func:`load_spec`: the description a :class:`~impedance.model.spec.RobotSpec`
   records (the bundled URDF by file name, else by path);
 * :func:`check_structure`: what :class:`~impedance.model.robot.RobotModel`
-  accepts (one-DoF joints with ``nq == nv``, at least one joint, the task
-  frame, ordered joint limits).
+  accepts (joints with ``nq == nv``, at least one, and the task frame; the
+  joint limits are checked by :mod:`~impedance.model.joint_limits`).
 
 Joints named in ``locked_joints`` are removed from the model, held at the
 robot's reference posture (``pinocchio.buildReducedModel``). Each loader returns

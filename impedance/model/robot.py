@@ -405,13 +405,13 @@ class RobotModel:
 
     # ------------------------------------------------------- hot paths, unchecked
     def kinematics(self, q: np.ndarray, dq: np.ndarray) -> Kinematics:
-        """``(r, dr, J, dJ @ dq, R)`` in one pass, unchecked
-        (:meth:`Evaluator.kinematics <impedance.model.evaluator.Evaluator.kinematics>`)."""
+        """``(r [m], dr [m/s], J, dJ @ dq, R)`` in one pass, unchecked: what a
+        task-space controller needs (:meth:`.evaluator.Evaluator.kinematics`)."""
         return self._evaluator.kinematics(q, dq)
 
     def kinematics_batch(self, q: np.ndarray, dq: np.ndarray) -> Kinematics:
-        """:meth:`kinematics` at every sample of ``q, dq`` (N, n), unchecked: arrays
-        with a first axis N (``m_t`` = :attr:`task_dim`, m = :attr:`task_rows`)."""
+        """:meth:`kinematics` at every sample of ``q, dq`` (N, n), unchecked: ``r``, ``dr``
+        (N, :attr:`task_dim`), ``J`` (N, m, n), ``dJ @ dq`` (N, m), ``R`` (N, 3, 3)."""
         return self._evaluator.kinematics_batch(q, dq)
 
     def position_and_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
