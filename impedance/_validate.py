@@ -14,12 +14,14 @@ import difflib
 import math
 import numbers
 import os
+import reprlib
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from .bounds import nesting_depth
 from .errors import InvalidInputError
 
 __all__ = [
@@ -32,6 +34,7 @@ __all__ = [
     "as_string",
     "as_vector",
     "check_positive_definite",
+    "quote",
     "readonly",
 ]
 
@@ -67,7 +70,14 @@ def as_number(
     suffix = f" {unit}" if unit else ""
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise error(f"{name}: expected a number{suffix}, got {_quote(value)}")
-    number = float(value)
+    try:
+        number = float(value)
+    except OverflowError:  # an integer of hundreds of digits
+        limits = _bounds_text(low, high, strict_low)
+        raise error(
+            f"{name}: must be finite{limits}{suffix}, got an integer of "
+            f"{_digits(value)} digits (beyond the largest float)"
+        ) from None
     above = low is None or (number > low if strict_low else number >= low)
     if not (math.isfinite(number) and above and (high is None or number <= high)):
         limits = _bounds_text(low, high, strict_low)
@@ -76,14 +86,28 @@ def as_number(
 
 
 def as_integer(
-    value: Any, name: str, *, low: int | None = None, error: Error = InvalidInputError
+    value: Any,
+    name: str,
+    *,
+    low: int | None = None,
+    high: int | None = None,
+    error: Error = InvalidInputError,
 ) -> int:
-    """``value`` as an ``int`` (a bool is not one) ``>= low`` where given, or ``error``."""
+    """``value`` as an ``int`` (a bool is not one) ``>= low`` and ``<= high``
+    where given, or ``error``."""
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
         raise error(f"{name}: expected an integer, got {_quote(value)}")
-    if low is not None and value < low:
-        raise error(f"{name}: expected an integer >= {low}, got {value}")
+    if (low is not None and value < low) or (high is not None and value > high):
+        bounds = [f">= {low}"] if low is not None else []
+        bounds += [f"<= {high:_}"] if high is not None else []
+        raise error(f"{name}: expected an integer {' and '.join(bounds)}, got {_quote(value)}")
     return int(value)
+
+
+def _digits(value: int) -> int:
+    """The number of decimal digits of ``value`` (without converting it to text,
+    which Python refuses past 4300 digits)."""
+    return int(abs(value).bit_length() * math.log10(2)) + 1
 
 
 def as_choice(
@@ -127,6 +151,8 @@ def as_vector(
     _check_real(value, name, error)
     try:
         arr = np.array(value, dtype=float)
+    except OverflowError:
+        raise error(f"{name}: must be finite, got an integer beyond the largest float") from None
     except (TypeError, ValueError) as exc:
         raise error(f"{name}: expected {size} numbers, got {_quote(value)} ({exc})") from None
     if arr.ndim == 0 and size == 1:
@@ -152,6 +178,8 @@ def as_matrix(
     _check_real(value, name, error)
     try:
         arr = np.array(value, dtype=float)
+    except OverflowError:
+        raise error(f"{name}: must be finite, got an integer beyond the largest float") from None
     except (TypeError, ValueError) as exc:
         raise error(
             f"{name}: expected a scalar or a {size}x{size} matrix, got {_quote(value)} ({exc})"
@@ -225,7 +253,30 @@ MAX_QUOTE = 80
 """At most this many characters of a bad value are quoted in a message."""
 
 
-def _quote(value: Any) -> str:
-    """``repr(value)``, cut to :data:`MAX_QUOTE` characters."""
-    text = repr(value)
+class _ShortRepr(reprlib.Repr):
+    def repr_int(self, x: int, level: int) -> str:
+        if x.bit_length() > 1000:  # repr refuses past 4300 digits
+            return f"<an integer of {_digits(x)} digits>"
+        return super().repr_int(x, level)
+
+
+_SHORT = _ShortRepr()
+_SHORT.maxlevel = 4
+_SHORT.maxother = _SHORT.maxstring = MAX_QUOTE
+"""A ``repr`` that stops at a depth: a value nested thousands deep, or an
+integer too long for ``repr``, still quotes in a few characters."""
+
+
+def quote(value: Any) -> str:
+    """``repr(value)``, cut to :data:`MAX_QUOTE` characters; a value nested
+    deeper than a few levels, or an integer of more digits than ``repr``
+    allows, quoted by a depth-limited ``repr`` (no recursion)."""
+    try:
+        deep = nesting_depth(value, stop=_SHORT.maxlevel) >= _SHORT.maxlevel
+        text = _SHORT.repr(value) if deep else repr(value)
+    except ValueError:  # an integer too long for repr
+        text = _SHORT.repr(value)
     return text if len(text) <= MAX_QUOTE else text[: MAX_QUOTE - 3] + "..."
+
+
+_quote = quote

@@ -31,6 +31,7 @@ from typing import Any
 import numpy as np
 
 from .._validate import as_vector, readonly
+from ..bounds import safe_norm
 from ..errors import InvalidInputError
 from ..model.trajectory import CosineTrajectory, Trajectory
 from .contact import describe_trajectory
@@ -67,7 +68,7 @@ def constant_normal(normal: Any, dim: int) -> np.ndarray:
             )
         normal = samples[0]
     n = as_vector(normal, dim, f"{key} (outward unit normal)")
-    length = float(np.linalg.norm(n))
+    length = safe_norm(n)  # [1e308, 1e308] has a length; np.linalg.norm says inf
     if not length > 1e-12:
         raise InvalidInputError(
             f"{key}: the outward normal must be a nonzero vector, got {n.tolist()} (length "

@@ -17,6 +17,7 @@ from typing import Any, NamedTuple, Protocol, runtime_checkable
 import numpy as np
 
 from .._validate import as_vector, readonly
+from ..bounds import MAX_ACCELERATION, MAX_SPEED
 from ..errors import InvalidInputError
 
 __all__ = [
@@ -76,6 +77,7 @@ class CosineTrajectory:
             value = getattr(self, name)
             value = [value] * m if _length(value) == 0 else value  # a scalar: on every axis
             object.__setattr__(self, name, readonly(as_vector(value, m, f"trajectory {name}")))
+        _check_rates(self.amplitude, self.omega)
         velocity = readonly(-self.amplitude * self.omega)
         object.__setattr__(self, "_rates", (velocity, readonly(velocity * self.omega)))
         common = bool(np.all(self.omega == self.omega[0]) and np.all(self.phase == self.phase[0]))
@@ -124,6 +126,21 @@ def trajectory_position(trajectory: Trajectory, t: float | np.ndarray) -> np.nda
     where it has one (:meth:`CosineTrajectory.position`)."""
     position = getattr(trajectory, "position", None)
     return position(t) if callable(position) else trajectory.evaluate(t).p
+
+
+def _check_rates(amplitude: np.ndarray, omega: np.ndarray) -> None:
+    """Refuse a peak speed ``|a omega|`` or acceleration ``|a| omega^2`` above
+    :data:`~impedance.bounds.MAX_SPEED` / :data:`~impedance.bounds.MAX_ACCELERATION`
+    (Python floats: a product that overflows is ``inf``, and refused)."""
+    for axis, (a, w) in enumerate(zip(amplitude.tolist(), omega.tolist(), strict=True)):
+        speed, acceleration = abs(a) * abs(w), abs(a) * w * w
+        if speed > MAX_SPEED or acceleration > MAX_ACCELERATION:
+            raise InvalidInputError(
+                f"trajectory omega, amplitude: on axis {axis} the peak speed |amplitude omega| = "
+                f"{speed:.3g} m/s and acceleration |amplitude| omega^2 = {acceleration:.3g} m/s^2 "
+                f"must stay <= {MAX_SPEED:g} m/s and <= {MAX_ACCELERATION:g} m/s^2 "
+                "(impedance.bounds.MAX_SPEED, MAX_ACCELERATION): lower omega or the amplitude"
+            )
 
 
 def _length(value: Any) -> int | None:

@@ -47,6 +47,7 @@ from typing import Any
 import numpy as np
 
 from .._validate import as_number, as_vector
+from ..bounds import safe_norm
 from ..errors import InvalidInputError
 
 __all__ = [
@@ -145,7 +146,7 @@ def compute_contact_metrics(
     contact state (N,) and intervals (K, 2) [s] the simulator recorded."""
     m = r.shape[1]
     n = as_vector(normal, m, "contact metrics: normal")
-    length = float(np.linalg.norm(n))
+    length = safe_norm(n)  # without overflow for entries near 1e308
     if not length > 0.0:
         raise InvalidInputError(f"contact metrics: normal must be nonzero, got {n.tolist()}")
     n = n / length

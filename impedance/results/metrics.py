@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 
 from .._validate import as_number, readonly
+from ..bounds import safe_norm
 from ..errors import InvalidInputError
 
 __all__ = ["DEFAULT_WINDOW", "SETTLING_TOLERANCE", "Metrics", "compute_metrics", "resolve_window"]
@@ -218,7 +219,7 @@ def compute_metrics(
             n = np.asarray(normal, dtype=float)
         except (TypeError, ValueError):
             n = np.full(0, math.nan)
-        length = float(np.linalg.norm(n)) if n.shape == (e.shape[1],) else math.nan
+        length = safe_norm(n) if n.shape == (e.shape[1],) else math.nan
         if not (math.isfinite(length) and length > 0.0):
             raise InvalidInputError(
                 f"metrics: normal must be a nonzero vector of {e.shape[1]} numbers, got {normal!r}"

@@ -9,12 +9,19 @@ sensor and options come from their tables.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from ..bounds import (
+    BYTES_PER_SAMPLE_VALUE,
+    MAX_MEMORY_FRACTION,
+    MAX_PHASE,
+    available_memory,
+)
 from ..environment.contact import Contact, LinearContact
 from ..environment.disturbance import (
     BandLimitedDisturbance,
@@ -36,7 +43,16 @@ from ..sim.options import SimulationOptions
 from ..sim.problem import Problem
 from .controllers import CONTROLLERS
 
-__all__ = ["build_problem", "build_robot", "contact", "options", "trajectory", "urdf_path"]
+__all__ = [
+    "VALUES_PER_SAMPLE",
+    "build_problem",
+    "build_robot",
+    "check_extent",
+    "contact",
+    "options",
+    "trajectory",
+    "urdf_path",
+]
 
 
 def urdf_path(data: Mapping[str, Any], source: Path | None) -> Path:
@@ -83,6 +99,8 @@ def build_problem(data: Mapping[str, Any], source: Path | None = None) -> Proble
         nominal, mass_scale=mismatch["mass_scale"], inertia_scale=mismatch["inertia_scale"]
     )
     m = plant.task_dim
+    opts = options(data)  # its sample and step counts first
+    check_extent(data, plant.nq, m)
     return Problem(
         plant=plant,
         controller=CONTROLLERS[data["controller"]["kind"]].build(data, belief),
@@ -90,7 +108,7 @@ def build_problem(data: Mapping[str, Any], source: Path | None = None) -> Proble
         contact=contact(data["environment"]),
         f_d=np.array(data["force"]["desired"]),
         disturbance=disturbance(data["disturbance"], m),
-        options=options(data),
+        options=opts,
         initial_offset=np.array(data["initial"]["offset"]),
         elbow=data["initial"]["elbow"],
         scenario=dict(data),
@@ -119,15 +137,74 @@ def options(data: Mapping[str, Any]) -> SimulationOptions:
 
 
 def trajectory(spec: Mapping[str, Any], where: str = "trajectory") -> Trajectory:
-    """A trajectory table (``kind = "cosine"`` or ``"waypoints"``) at ``where``."""
-    if spec["kind"] == "waypoints":
-        missing = [key for key in ("times", "points") if spec.get(key) is None]
-        if missing:
-            raise ScenarioError(f"missing key {where}.{missing[0]!r} (kind 'waypoints')")
-        return WaypointTrajectory(spec["times"], spec["points"])
-    return CosineTrajectory(
-        offset=spec["offset"], amplitude=spec["amplitude"], omega=spec["omega"], phase=spec["phase"]
-    )
+    """A trajectory table (``kind = "cosine"`` or ``"waypoints"``) at ``where``;
+    a value the trajectory refuses is a :class:`ScenarioError` naming ``where``."""
+    try:
+        if spec["kind"] == "waypoints":
+            missing = [key for key in ("times", "points") if spec.get(key) is None]
+            if missing:
+                raise ScenarioError(f"missing key {where}.{missing[0]!r} (kind 'waypoints')")
+            return WaypointTrajectory(spec["times"], spec["points"])
+        return CosineTrajectory(
+            offset=spec["offset"],
+            amplitude=spec["amplitude"],
+            omega=spec["omega"],
+            phase=spec["phase"],
+        )
+    except ScenarioError:
+        raise
+    except InvalidInputError as exc:
+        raise ScenarioError(f"[{where}] {exc}") from None
+
+
+VALUES_PER_SAMPLE = (4, 10, 32)
+"""A result sample holds about ``4 n + 10 m + 32`` floats (joints ``q, dq, tau``
+and the requested torque; the task's positions, velocities, forces and
+targets; time, contact and the controller's diagnostics) besides the
+controller state: the memory estimate of :func:`check_extent`."""
+
+
+def check_extent(data: Mapping[str, Any], n: int, m: int) -> None:
+    """Refuse what overflows or exhausts before a run starts, naming the key:
+    a phase ``omega * horizon`` above :data:`~impedance.bounds.MAX_PHASE` (of
+    the trajectories and the disturbances) and a result estimated to need more
+    than :data:`~impedance.bounds.MAX_MEMORY_FRACTION` of the available memory
+    (``n`` joints, ``m`` task axes)."""
+    horizon = data["simulation"]["horizon"]
+    rates: list[tuple[str, float]] = []
+    for where, spec in (
+        ("desired", data["desired"]),
+        ("environment.rest", data["environment"]["rest"]),
+    ):
+        if spec["kind"] == "cosine":
+            omega = spec["omega"] if isinstance(spec["omega"], list) else [spec["omega"]]
+            rates.append((f"{where}.omega [rad/s]", max(abs(w) for w in omega)))
+    disturbance = data["disturbance"]
+    if disturbance["kind"] == "rotating":
+        rates.append(("disturbance.omega [rad/s]", abs(disturbance["omega"])))
+    elif disturbance["kind"] == "band_limited":
+        rates.append(
+            ("disturbance.cutoff (2 pi cutoff) [rad/s]", 2.0 * math.pi * disturbance["cutoff"])
+        )
+    for key, rate in rates:
+        if rate * horizon > MAX_PHASE:
+            raise ScenarioError(
+                f"{key} = {rate:.3g} over simulation.horizon = {horizon:g} s turns "
+                f"{rate * horizon:.3g} rad, more than {MAX_PHASE:g} (impedance.bounds.MAX_PHASE): "
+                f"keep |omega| <= {MAX_PHASE / horizon:.3g} rad/s or shorten the horizon"
+            )
+    available = available_memory()
+    samples = horizon / data["simulation"]["sample_period"] + 1.0
+    per_joint, per_axis, fixed = VALUES_PER_SAMPLE
+    values = per_joint * n + per_axis * m + fixed + 4 * m * m  # + the adaptive state, about 4 m^2
+    estimate = samples * values * BYTES_PER_SAMPLE_VALUE
+    if available is not None and estimate > MAX_MEMORY_FRACTION * available:
+        raise ScenarioError(
+            f"simulation.horizon / simulation.sample_period = {samples:.3g} samples need about "
+            f"{estimate / 2**30:.3g} GiB, more than {MAX_MEMORY_FRACTION:g} of the "
+            f"{available / 2**30:.3g} GiB available: lengthen simulation.sample_period or "
+            "shorten the horizon"
+        )
 
 
 def contact(spec: Mapping[str, Any]) -> Contact:

@@ -25,7 +25,18 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from .._validate import as_choice, as_integer, as_number, as_string
+from .._validate import as_choice, as_integer, as_number, as_string, quote
+from ..bounds import (
+    MAX_COMPONENTS,
+    MAX_DELAY_SAMPLES,
+    MAX_GRAVITY,
+    MAX_MAGNITUDE,
+    MAX_SCALE,
+    MAX_SEED,
+    MAX_STEPS_PER_HOLD,
+    MIN_SCALE,
+    MIN_TOLERANCE,
+)
 from ..errors import ScenarioError
 from ..model.paper import PAPER_GRAVITY
 from ..model.task import AXES, TASK_KINDS
@@ -60,15 +71,30 @@ REQUIRED = object()
 
 # ----------------------------------------------------------------- checkers
 def _number(lo: float | None = None, hi: float | None = None, *, strict_lo: bool = False):
+    """A finite number in the given range, and at most
+    :data:`~impedance.bounds.MAX_MAGNITUDE` in magnitude (so that no product
+    of two overflows)."""
+
     def check(value: Any, where: str) -> float:
-        return as_number(value, where, low=lo, high=hi, strict_low=strict_lo, error=ScenarioError)
+        number = as_number(value, where, low=lo, high=hi, strict_low=strict_lo, error=ScenarioError)
+        if abs(number) > MAX_MAGNITUDE:
+            low = (
+                f"{'>' if strict_lo else '>='} {lo:g}"
+                if lo is not None
+                else f">= {-MAX_MAGNITUDE:g}"
+            )
+            raise ScenarioError(
+                f"{where}: must be {low} and <= {MAX_MAGNITUDE:g} "
+                f"(impedance.bounds.MAX_MAGNITUDE), got {number:g}"
+            )
+        return number
 
     return check
 
 
-def _integer(lo: int) -> Callable[[Any, str], int]:
+def _integer(lo: int, hi: int) -> Callable[[Any, str], int]:
     def check(value: Any, where: str) -> int:
-        return as_integer(value, where, low=lo, error=ScenarioError)
+        return as_integer(value, where, low=lo, high=hi, error=ScenarioError)
 
     return check
 
@@ -90,13 +116,17 @@ def _string(value: Any, where: str) -> str:
     return as_string(value, where, error=ScenarioError)
 
 
-def _vector(size: int | None = None) -> Callable[[Any, str], list[float]]:
-    """A list of numbers; ``size=None`` means the task dimension (checked later)."""
+def _vector(
+    size: int | None = None, bound: float | None = None
+) -> Callable[[Any, str], list[float]]:
+    """A list of numbers (each within ``±bound`` where given); ``size=None``
+    means the task dimension (checked later)."""
+    entry = _number(None if bound is None else -bound, bound)
 
     def check(value: Any, where: str) -> list[float]:
         if not isinstance(value, list) or not value:
-            raise ScenarioError(f"{where}: expected a list of numbers, got {value!r}")
-        out = [_number()(v, f"{where}[{i}]") for i, v in enumerate(value)]
+            raise ScenarioError(f"{where}: expected a list of numbers, got {quote(value)}")
+        out = [entry(v, f"{where}[{i}]") for i, v in enumerate(value)]
         if size is not None and len(out) != size:
             raise ScenarioError(f"{where}: expected {size} numbers, got {len(out)}")
         return out
@@ -116,20 +146,20 @@ def _gain(value: Any, where: str) -> float | list:
 def _axes(value: Any, where: str) -> list[str]:
     if not isinstance(value, list) or not all(isinstance(a, str) for a in value):
         raise ScenarioError(
-            f"{where}: expected a list of axis names like ['x', 'y'], got {value!r}"
+            f"{where}: expected a list of axis names like ['x', 'y'], got {quote(value)}"
         )
     return value
 
 
 def _names(value: Any, where: str) -> list[str]:
     if not isinstance(value, list) or not all(isinstance(a, str) for a in value):
-        raise ScenarioError(f"{where}: expected a list of joint names, got {value!r}")
+        raise ScenarioError(f"{where}: expected a list of joint names, got {quote(value)}")
     return value
 
 
 def _boolean(value: Any, where: str) -> bool:
     if not isinstance(value, bool):
-        raise ScenarioError(f"{where}: expected true or false, got {value!r}")
+        raise ScenarioError(f"{where}: expected true or false, got {quote(value)}")
     return value
 
 
@@ -141,8 +171,11 @@ def _limit(value: Any, where: str) -> float | list[float]:
         raise ScenarioError(f"{where}: expected a number or one number per joint, got []")
     for i, v in enumerate(values):
         label = f"{where}[{i}]" if isinstance(value, list) else where
-        if isinstance(v, bool) or not isinstance(v, int | float) or not 0.0 <= v < float("inf"):
-            raise ScenarioError(f"{label}: expected a finite number >= 0 (0: no limit), got {v!r}")
+        if isinstance(v, bool) or not isinstance(v, int | float) or not 0.0 <= v <= MAX_MAGNITUDE:
+            raise ScenarioError(
+                f"{label}: expected a finite number >= 0 and <= {MAX_MAGNITUDE:g} (0: no limit), "
+                f"got {quote(v)}"
+            )
     return [float(v) for v in values] if isinstance(value, list) else float(value)
 
 
@@ -168,7 +201,9 @@ def _number_or_vector(value: Any, where: str) -> float | list[float]:
 def _points(value: Any, where: str) -> list[list[float]]:
     """A list of points, each a list of numbers (their length is the task's, checked later)."""
     if not isinstance(value, list) or not value:
-        raise ScenarioError(f"{where}: expected a list of points (lists of numbers), got {value!r}")
+        raise ScenarioError(
+            f"{where}: expected a list of points (lists of numbers), got {quote(value)}"
+        )
     return [_vector()(point, f"{where}[{i}]") for i, point in enumerate(value)]
 
 
@@ -226,7 +261,7 @@ SCHEMA: dict[str, Any] = {
         "task_axes": Key(
             _axes, AUTO_AXES, "world axes forming r (default x, y; a pose's are x, y, z)"
         ),
-        "gravity": Key(_vector(3), list(PAPER_GRAVITY), "[m/s^2], world frame"),
+        "gravity": Key(_vector(3, MAX_GRAVITY), list(PAPER_GRAVITY), "[m/s^2], world frame"),
     },
     "posture": {
         "rest": Key(
@@ -277,8 +312,8 @@ SCHEMA: dict[str, Any] = {
         "omega": Key(_number(), 5.0, "rotating: [rad/s]"),
         "bound": Key(_number(0.0), 0.25, "band_limited: bound on |f_tilde| [N]"),
         "cutoff": Key(_number(0.0, strict_lo=True), 2.0, "band_limited: [Hz]"),
-        "seed": Key(_integer(0), 0, "band_limited: RNG seed"),
-        "components": Key(_integer(1), 8, "band_limited: sinusoids"),
+        "seed": Key(_integer(0, MAX_SEED), 0, "band_limited: RNG seed"),
+        "components": Key(_integer(1, MAX_COMPONENTS), 8, "band_limited: sinusoids"),
     },
     "controller": {
         "kind": Key(_controller_kind, "adaptive", "a registered kind: adaptive | classical | ..."),
@@ -316,16 +351,18 @@ SCHEMA: dict[str, Any] = {
         },
     },
     "mismatch": {
-        "mass_scale": Key(_number(0.0, strict_lo=True), 1.0, "controller's link masses / plant's"),
-        "inertia_scale": Key(_number(0.0, strict_lo=True), 1.0, "controller's inertias / plant's"),
-        "payload": Key(_number(0.0), 0.0, "unmodelled tip payload on the plant [kg]"),
+        "mass_scale": Key(_number(MIN_SCALE, MAX_SCALE), 1.0, "controller's link masses / plant's"),
+        "inertia_scale": Key(_number(MIN_SCALE, MAX_SCALE), 1.0, "controller's inertias / plant's"),
+        "payload": Key(_number(0.0, MAX_SCALE), 0.0, "unmodelled tip payload on the plant [kg]"),
     },
     "sensor": {
         "noise_std": Key(_number(0.0), 0.0, "white force noise per axis and sample [N]"),
         "bias": Key(_vector(), ZERO, "constant force-sensor offset [N] (default zero)"),
         "filter_cutoff": Key(_number(0.0), 0.0, "first-order low-pass cutoff [Hz]; 0 = off"),
-        "delay_samples": Key(_integer(0), 0, "delay of q, dq, f in control periods"),
-        "seed": Key(_integer(0), 0, "noise RNG seed"),
+        "delay_samples": Key(
+            _integer(0, MAX_DELAY_SAMPLES), 0, "delay of q, dq, f in control periods"
+        ),
+        "seed": Key(_integer(0, MAX_SEED), 0, "noise RNG seed"),
     },
     "gains": {
         name: Key(_gain, REQUIRED, doc)
@@ -374,11 +411,13 @@ SCHEMA: dict[str, Any] = {
             "or adaptive (method, rtol, atol)",
         ),
         "hold_steps": Key(
-            _integer(1), 1, "sampled mode, hold = rk4 or heun: steps per control period"
+            _integer(1, MAX_STEPS_PER_HOLD),
+            1,
+            "sampled mode, hold = rk4 or heun: steps per control period",
         ),
         "method": Key(_choice(*METHODS), "auto", "solve_ivp method, or auto"),
-        "rtol": Key(_number(0.0, strict_lo=True), 5e-8, "relative tolerance"),
-        "atol": Key(_number(0.0, strict_lo=True), 1e-10, "absolute tolerance"),
+        "rtol": Key(_number(MIN_TOLERANCE), 5e-8, "relative tolerance"),
+        "atol": Key(_number(MIN_TOLERANCE), 1e-10, "absolute tolerance"),
     },
 }
 
@@ -422,7 +461,7 @@ def validate(data: Mapping[str, Any]) -> dict[str, Any]:
     if isinstance(robot, Mapping) and robot.get("urdf") and robot.get("example_robot_data"):
         raise ScenarioError(
             "robot: give either urdf or example_robot_data, not both "
-            f"(urdf = {robot['urdf']!r}, example_robot_data = {robot['example_robot_data']!r})"
+            f"(urdf = {quote(robot['urdf'])}, example_robot_data = {quote(robot['example_robot_data'])})"
         )
     out = _validate(data, SCHEMA, "", optional)
     if out["robot"]["example_robot_data"]:
@@ -436,7 +475,7 @@ def _validate(
     data: Mapping[str, Any], schema: dict[str, Any], where: str, optional: set[str]
 ) -> dict[str, Any]:
     if not isinstance(data, Mapping):
-        raise ScenarioError(f"{where or 'scenario'}: expected a table, got {data!r}")
+        raise ScenarioError(f"{where or 'scenario'}: expected a table, got {quote(data)}")
     unknown = [k for k in data if k not in schema]
     if unknown:
         key = unknown[0]

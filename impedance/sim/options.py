@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import bounds
 from .._validate import as_choice, as_integer, as_number
 from ..errors import InvalidInputError
 
@@ -92,7 +93,9 @@ class SimulationOptions:
         as_choice(self.mode, "simulation.mode", MODES)
         as_choice(self.method, "simulation.method", METHODS)
         as_choice(self.hold, "simulation.hold", HOLDS)
-        as_integer(self.hold_steps, "simulation.hold_steps", low=1)
+        as_integer(self.hold_steps, "simulation.hold_steps", low=1, high=bounds.MAX_STEPS_PER_HOLD)
+        for name in ("rtol", "atol"):
+            as_number(getattr(self, name), f"simulation.{name}", low=bounds.MIN_TOLERANCE)
         as_choice(self.engine, "plant.engine", ENGINES)
         as_choice(self.physics_integrator, "plant.integrator", PHYSICS_INTEGRATORS)
         physics = as_number(
@@ -116,6 +119,7 @@ class SimulationOptions:
                 f"simulation.sample_period {self.sample_period} s exceeds the horizon "
                 f"{self.horizon} s"
             )
+        self._check_counts()
         if self.mode == "sampled":
             ratio = self.sample_period / self.control_period
             if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
@@ -124,6 +128,42 @@ class SimulationOptions:
                     f"({self.sample_period} s) must be a whole multiple of "
                     f"simulation.control_period ({self.control_period} s)"
                 )
+
+    def _check_counts(self) -> None:
+        """Refuse a run whose sample, step or physics-step counts exceed the
+        bounds of :mod:`impedance.bounds`, naming the keys (before any work)."""
+        samples = self.horizon / self.sample_period + 1.0
+        if samples > bounds.MAX_SAMPLES:
+            raise InvalidInputError(
+                f"simulation.horizon / simulation.sample_period = {samples:.3g} samples exceeds "
+                f"{bounds.MAX_SAMPLES:_} (impedance.bounds.MAX_SAMPLES): lengthen "
+                f"simulation.sample_period to >= {self.horizon / (bounds.MAX_SAMPLES - 1):.3g} s "
+                "or shorten the horizon"
+            )
+        if self.mode != "sampled":
+            return
+        steps = self.horizon / self.control_period
+        if steps > bounds.MAX_CONTROL_STEPS:
+            raise InvalidInputError(
+                f"simulation.horizon / simulation.control_period = {steps:.3g} control steps "
+                f"exceeds {bounds.MAX_CONTROL_STEPS:_} (impedance.bounds.MAX_CONTROL_STEPS): "
+                f"lengthen simulation.control_period to >= "
+                f"{self.horizon / bounds.MAX_CONTROL_STEPS:.3g} s or shorten the horizon"
+            )
+        fixed = steps * self.hold_steps
+        if self.hold != "adaptive" and fixed > bounds.MAX_FIXED_STEPS_TOTAL:
+            raise InvalidInputError(
+                f"simulation.hold_steps = {self.hold_steps} over {steps:.3g} control steps is "
+                f"{fixed:.3g} plant steps, more than {bounds.MAX_FIXED_STEPS_TOTAL:_} "
+                "(impedance.bounds.MAX_FIXED_STEPS_TOTAL): lower simulation.hold_steps"
+            )
+        physics = self.horizon / self.physics_step
+        if self.engine == "mujoco" and physics > bounds.MAX_PHYSICS_STEPS:
+            raise InvalidInputError(
+                f"simulation.horizon / plant.timestep = {physics:.3g} physics steps exceeds "
+                f"{bounds.MAX_PHYSICS_STEPS:_} (impedance.bounds.MAX_PHYSICS_STEPS): lengthen "
+                "plant.timestep or shorten the horizon"
+            )
 
     def solver(self) -> str:
         """The :func:`~scipy.integrate.solve_ivp` method used (``"auto"`` resolved)."""

@@ -21,6 +21,7 @@ from typing import Any, ClassVar, NamedTuple
 import numpy as np
 
 from ..._validate import as_number, as_vector, readonly
+from ...bounds import safe_norm
 from ...errors import GainsError
 from ...model.robot import RobotModel
 from ...signals import SignalSpec
@@ -76,7 +77,7 @@ class ForceTrackingImpedanceController(ClassicalImpedanceController):
     ) -> None:
         TaskSpaceController.__init__(self, model, **options)  # the model's type, before reading it
         n = as_vector(normal, model.task_dim, "normal", error=GainsError)
-        length = float(np.linalg.norm(n))
+        length = safe_norm(n)  # without overflow for entries near 1e308
         if not length > 0.0:
             raise GainsError("normal must be a nonzero vector")
         K_I = as_number(K_I, "K_I", low=0.0, strict_low=True, unit="[1/s]", error=GainsError)
