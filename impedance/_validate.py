@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from .bounds import nesting_depth
+from .bounds import MAX_MAGNITUDE, nesting_depth
 from .errors import InvalidInputError
 
 __all__ = [
@@ -33,6 +33,7 @@ __all__ = [
     "as_path",
     "as_string",
     "as_vector",
+    "check_magnitude",
     "check_positive_definite",
     "quote",
     "readonly",
@@ -110,6 +111,26 @@ def _digits(value: int) -> int:
     return int(abs(value).bit_length() * math.log10(2)) + 1
 
 
+def check_magnitude(
+    value: Any,
+    name: str,
+    *,
+    bound: float = MAX_MAGNITUDE,
+    bound_name: str = "MAX_MAGNITUDE",
+    error: Error = InvalidInputError,
+) -> None:
+    """Raise ``error`` naming ``name`` unless every entry of the finite
+    ``value`` (a number or an array) is at most ``bound`` in magnitude (by
+    default :data:`~impedance.bounds.MAX_MAGNITUDE`, so that no product of two
+    accepted numbers overflows)."""
+    largest = float(np.max(np.abs(value))) if np.size(value) else 0.0
+    if largest > bound:
+        raise error(
+            f"{name}: must be at most {bound:g} in magnitude (impedance.bounds.{bound_name}), "
+            f"got {largest:g}"
+        )
+
+
 def as_choice(
     value: Any, name: str, options: Sequence[Any], *, error: Error = InvalidInputError
 ) -> Any:
@@ -170,9 +191,11 @@ def as_matrix(
     name: str,
     *,
     error: Error = InvalidInputError,
+    bound: float | None = None,
 ) -> FloatArray:
     """``value`` as a finite ``size x size`` float matrix. A scalar ``s`` becomes
-    ``s * I`` and a vector of length ``size`` becomes a diagonal matrix."""
+    ``s * I`` and a vector of length ``size`` becomes a diagonal matrix. With
+    ``bound``, every entry is at most that in magnitude (:func:`check_magnitude`)."""
     if isinstance(value, bool) or value is None:
         raise error(f"{name}: expected a scalar or a {size}x{size} matrix, got {_quote(value)}")
     _check_real(value, name, error)
@@ -195,6 +218,8 @@ def as_matrix(
             f"{name}: expected a scalar, a length-{size} diagonal or a {size}x{size} "
             f"matrix, got shape {arr.shape}"
         )
+    if bound is not None:
+        check_magnitude(arr, name, bound=bound, error=error)
     return arr
 
 

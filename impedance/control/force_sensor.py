@@ -23,10 +23,11 @@ structure, as a plane's normal load is for the paper's arm).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
-from .._validate import as_choice, readonly
+from .._validate import as_choice, as_matrix, as_vector, quote, readonly
 from ..errors import InvalidInputError
 from ..model.orientation import check_rotation
 
@@ -65,18 +66,31 @@ class ForceSensor:
         """The force on the tip by the environment [N], world axes (3,), from the
         sensor's ``reading`` (3 forces or a 6-entry wrench [N; N m], sensor frame)
         and the task frame's rotation ``R`` (3, 3)."""
-        reading = np.asarray(reading, dtype=float)
-        if reading.shape not in ((3,), (6,)):
-            raise InvalidInputError(
-                f"ForceSensor: a reading is 3 forces or a 6-entry wrench, got shape {reading.shape}"
-            )
+        size = 6 if np.shape(reading) == (6,) else 3
+        where = "ForceSensor.to_world: reading (3 forces or a 6-entry wrench)"
+        reading = as_vector(reading, size, where)
+        R = _rotation(R, "ForceSensor.to_world: R")
         return self.sign * (R @ (self.rotation @ reading[:3]))
 
     def from_world(self, f_world: np.ndarray, R: np.ndarray) -> np.ndarray:
         """What the sensor reads [N], sensor frame (3,), for the force ``f_world``
         [N] on the tip by the environment in world axes (3,): the inverse of
         :meth:`to_world` (a simulated sensor, and the round trip's test)."""
-        return self.sign * (self.rotation.T @ (R.T @ np.asarray(f_world, dtype=float)))
+        f_world = as_vector(f_world, 3, "ForceSensor.from_world: f_world [N]")
+        R = _rotation(R, "ForceSensor.from_world: R")
+        return self.sign * (self.rotation.T @ (R.T @ f_world))
 
     def as_dict(self) -> dict[str, object]:
         return {"rotation": self.rotation.tolist(), "measures": self.measures}
+
+
+def _rotation(R: Any, name: str) -> np.ndarray:
+    """``R`` as a finite 3 x 3 float matrix (the task frame's rotation), or
+    :class:`InvalidInputError` naming ``name``."""
+    try:
+        matrix_like = not isinstance(R, bool) and np.ndim(R) == 2
+    except ValueError:  # ragged
+        matrix_like = False
+    if not matrix_like:
+        raise InvalidInputError(f"{name}: expected the task frame's 3 x 3 rotation, got {quote(R)}")
+    return as_matrix(R, 3, name)

@@ -27,7 +27,8 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .._validate import as_number, as_vector, readonly
+from .._validate import as_integer, as_number, as_vector, quote, readonly
+from ..bounds import MAX_JOINTS
 from ..errors import InvalidInputError
 from ..model.trajectory import TrajectoryPoint
 
@@ -114,6 +115,7 @@ class TorqueLimits:
     """``|tau_i(t_k) - tau_i(t_k-1)| <= torque_rate_i dt`` [N m/s], (n,)."""
 
     def __post_init__(self) -> None:
+        as_integer(self.dim, "TorqueLimits.dim (joints)", low=1, high=MAX_JOINTS)
         for name, unit in (("torque", "[N m]"), ("torque_rate", "[N m/s]")):
             value = getattr(self, name)
             if value is None:
@@ -164,7 +166,7 @@ def _real(value: Any, where: str) -> Any:
         kind = "O"
     if kind not in "iuf":
         raise InvalidInputError(
-            f"{where}: expected a number or one number per joint, got {value!r}"
+            f"{where}: expected a number or one number per joint, got {quote(value)}"
         )
     return value
 

@@ -14,7 +14,7 @@ from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
-from .._validate import as_matrix, check_positive_definite, readonly
+from .._validate import as_matrix, check_magnitude, check_positive_definite, readonly
 from ..errors import InvalidInputError
 from ..model.trajectory import Trajectory, trajectory_position
 
@@ -75,6 +75,7 @@ class LinearContact:
         if not isinstance(self.rest, Trajectory):
             raise InvalidInputError(f"rest must be a Trajectory, got {type(self.rest).__name__}")
         K_e = as_matrix(self.stiffness, self.rest.dim, "K_e [N/m]")
+        check_magnitude(K_e, "K_e [N/m]")
         check_positive_definite(K_e, "K_e [N/m]")
         object.__setattr__(self, "stiffness", readonly(K_e))
 

@@ -11,7 +11,8 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from .._validate import as_integer, as_number, readonly
+from .._validate import as_integer, as_number, check_magnitude, readonly
+from ..bounds import MAX_COMPONENTS, MAX_JOINTS, MAX_SEED
 
 __all__ = [
     "BandLimitedDisturbance",
@@ -44,7 +45,7 @@ class NoDisturbance:
     """Always 0 N."""
 
     def __post_init__(self) -> None:
-        as_integer(self.dim, "disturbance dim", low=1)
+        as_integer(self.dim, "disturbance dim", low=1, high=MAX_JOINTS)
 
     def force(self, t: float | np.ndarray) -> np.ndarray:
         if isinstance(t, float):  # the simulator's hot path (np.shape costs more than the zeros)
@@ -65,6 +66,8 @@ class RotatingDisturbance:
     def __post_init__(self) -> None:
         as_number(self.amplitude, "disturbance.amplitude", low=0.0, unit="[N]")
         as_number(self.omega, "disturbance.omega", unit="[rad/s]")
+        check_magnitude(self.amplitude, "disturbance.amplitude [N]")
+        check_magnitude(self.omega, "disturbance.omega [rad/s]")
 
     @property
     def dim(self) -> int:
@@ -101,9 +104,11 @@ class BandLimitedDisturbance:
     def __post_init__(self) -> None:
         as_number(self.bound, "disturbance.bound", low=0.0, unit="[N]")
         as_number(self.cutoff, "disturbance.cutoff", low=0.0, strict_low=True, unit="[Hz]")
-        as_integer(self.components, "disturbance.components", low=1)
-        as_integer(self.seed, "disturbance.seed", low=0)
-        as_integer(self.dim, "disturbance dim", low=1)
+        check_magnitude(self.bound, "disturbance.bound [N]")
+        check_magnitude(self.cutoff, "disturbance.cutoff [Hz]")
+        as_integer(self.components, "disturbance.components", low=1, high=MAX_COMPONENTS)
+        as_integer(self.seed, "disturbance.seed", low=0, high=MAX_SEED)
+        as_integer(self.dim, "disturbance dim", low=1, high=MAX_JOINTS)
         rng = np.random.default_rng(self.seed)
         k = self.components
         nu = self.cutoff * (1.0 - rng.random(k))  # in (0, cutoff]

@@ -34,7 +34,7 @@ from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
-from .._validate import as_number
+from .._validate import as_number, check_magnitude
 
 __all__ = ["HuntCrossley", "KelvinVoigt", "NormalLaw"]
 
@@ -59,11 +59,15 @@ class NormalLaw(Protocol):
 
 
 def _positive(value: Any, key: str, unit: str) -> float:
-    return as_number(value, key, low=0.0, strict_low=True, unit=unit)
+    number = as_number(value, key, low=0.0, strict_low=True, unit=unit)
+    check_magnitude(number, f"{key} {unit}")
+    return number
 
 
 def _non_negative(value: Any, key: str, unit: str) -> float:
-    return as_number(value, key, low=0.0, unit=unit)
+    number = as_number(value, key, low=0.0, unit=unit)
+    check_magnitude(number, f"{key} {unit}")
+    return number
 
 
 @dataclass(frozen=True)

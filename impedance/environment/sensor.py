@@ -31,7 +31,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .._validate import as_integer, as_number, as_vector, readonly
+from .._validate import as_integer, as_number, as_vector, check_magnitude, readonly
+from ..bounds import MAX_DELAY_SAMPLES, MAX_JOINTS, MAX_SEED
 from ..errors import InvalidInputError
 
 __all__ = ["Reading", "SensorModel", "SensorState", "SensorStep"]
@@ -84,14 +85,17 @@ class SensorModel:
     """Seed of the noise generator (``numpy.random.default_rng``)."""
 
     def __post_init__(self) -> None:
-        as_integer(self.dim, "sensor dim", low=1)
+        as_integer(self.dim, "sensor dim", low=1, high=MAX_JOINTS)
         for name, unit in (("noise_std", "[N]"), ("filter_cutoff", "[Hz]")):
             value = as_number(getattr(self, name), f"sensor.{name}", low=0.0, unit=unit)
+            check_magnitude(value, f"sensor.{name} {unit}")
             object.__setattr__(self, name, value)
-        for name in ("delay_samples", "seed"):
-            as_integer(getattr(self, name), f"sensor.{name}", low=0)
+        as_integer(self.delay_samples, "sensor.delay_samples", low=0, high=MAX_DELAY_SAMPLES)
+        as_integer(self.seed, "sensor.seed", low=0, high=MAX_SEED)
         bias = np.zeros(self.dim) if self.bias is None else self.bias
-        object.__setattr__(self, "bias", readonly(as_vector(bias, self.dim, "sensor.bias [N]")))
+        bias = as_vector(bias, self.dim, "sensor.bias [N]")
+        check_magnitude(bias, "sensor.bias [N]")
+        object.__setattr__(self, "bias", readonly(bias))
 
     @property
     def ideal(self) -> bool:

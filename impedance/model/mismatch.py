@@ -11,7 +11,9 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from .._validate import as_number
+from .._validate import as_number, check_magnitude
+from ..bounds import MAX_SCALE, MIN_SCALE
+from ..errors import InvalidInputError
 from .robot import RobotModel
 
 __all__ = ["perturbed_model"]
@@ -33,6 +35,13 @@ def perturbed_model(
     mass_scale = as_number(mass_scale, "mass_scale", low=0.0, strict_low=True)
     inertia_scale = as_number(inertia_scale, "inertia_scale", low=0.0, strict_low=True)
     payload = as_number(payload, "payload", low=0.0, unit="[kg]")
+    for name, scale in (("mass_scale", mass_scale), ("inertia_scale", inertia_scale)):
+        if not MIN_SCALE <= scale <= MAX_SCALE:
+            raise InvalidInputError(
+                f"{name}: must be within [{MIN_SCALE:g}, {MAX_SCALE:g}] "
+                f"(impedance.bounds.MIN_SCALE, MAX_SCALE), got {scale:g}"
+            )
+    check_magnitude(payload, "payload [kg]", bound=MAX_SCALE, bound_name="MAX_SCALE")
     pm = pin.Model(model.pin_model)
     for i in range(1, pm.njoints):
         inertia = pm.inertias[i]

@@ -46,7 +46,8 @@ import numpy as np
 import pinocchio as pin
 
 from .._native import captured_stderr
-from .._validate import as_number, as_vector
+from .._validate import as_number, as_vector, check_magnitude, quote
+from ..bounds import MAX_GRAVITY
 from ..errors import (
     InvalidInputError,
     ModelLoadError,
@@ -150,6 +151,7 @@ class RobotModel:
         self._axes = self._task.axes
         if gravity is not None:
             g = as_vector(gravity, 3, "gravity [m/s^2]")
+            check_magnitude(g, "gravity [m/s^2]", bound=MAX_GRAVITY, bound_name="MAX_GRAVITY")
             model.gravity = pin.Motion(g, np.zeros(3))
         self._max_condition = as_number(max_condition, "max_condition", low=1.0, strict_low=True)
         self._model = model
@@ -728,9 +730,14 @@ def _readonly(a: np.ndarray) -> np.ndarray:
 
 
 def _names(value: Any, name: str) -> tuple[str, ...]:
-    if isinstance(value, str) or not all(isinstance(v, str) for v in value):
-        raise InvalidInputError(f"{name}: expected a list of joint names, got {value!r}")
-    return tuple(value)
+    """``value`` as a tuple of distinct joint names, or :class:`InvalidInputError`."""
+    names = tuple(value) if isinstance(value, list | tuple) else None
+    if names is None or not all(isinstance(v, str) for v in names):
+        raise InvalidInputError(f"{name}: expected a list of joint names, got {quote(value)}")
+    repeated = sorted({n for n in names if names.count(n) > 1})
+    if repeated:
+        raise InvalidInputError(f"{name}: names {repeated} more than once; name each joint once")
+    return names
 
 
 def _lock(model: pin.Model, locked: tuple[str, ...], q_ref: np.ndarray, where: str) -> pin.Model:

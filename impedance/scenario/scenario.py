@@ -20,6 +20,8 @@ from typing import Any
 
 import numpy as np
 
+from .._validate import quote
+from ..bounds import MAX_NESTING, nesting_depth
 from ..environment.sensor import SensorModel
 from ..errors import ImpedanceError, InvalidInputError, ScenarioError
 from ..resources import bundled_scenarios
@@ -40,6 +42,10 @@ class Scenario:
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], source: Path | None = None) -> Scenario:
+        if nesting_depth(data) > MAX_NESTING:
+            raise ScenarioError(
+                f"values nested more than {MAX_NESTING} levels deep (impedance.bounds.MAX_NESTING)"
+            )
         checked = validate(data)
         m = len(checked["robot"]["task_axes"])
         build_robot(checked, source)  # the robot and its task first: a task it cannot hold
@@ -85,8 +91,17 @@ class Scenario:
 
     def with_overrides(self, overrides: Mapping[str, Any]) -> Scenario:
         """A new scenario with dotted keys replaced, e.g. ``{"gains.Q_a": 2.0}``."""
+        if not isinstance(overrides, Mapping):
+            raise ScenarioError(
+                "with_overrides: expected a mapping of dotted keys to values such as "
+                f'{{"gains.Q_a": 2.0}}, got {type(overrides).__name__} {quote(overrides)}'
+            )
         data = copy.deepcopy(self.data)
         for dotted, value in overrides.items():
+            if not isinstance(dotted, str):
+                raise ScenarioError(
+                    f"with_overrides: keys are dotted names such as 'gains.Q_a', got {quote(dotted)}"
+                )
             node: Any = data
             schema: Any = SCHEMA
             parts = dotted.split(".")
@@ -162,7 +177,7 @@ def load_scenario(spec: str | os.PathLike[str] | Mapping[str, Any]) -> Scenario:
     if not path.is_file():
         raise ScenarioError(f"scenario file not found: {path}")
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
+        data = _parse_toml(path.read_text(encoding="utf-8-sig"))  # a byte-order mark is let in
     except OSError as exc:
         raise ScenarioError(
             f"cannot read the scenario file {path}: {exc.strerror or exc}"
@@ -174,16 +189,42 @@ def load_scenario(spec: str | os.PathLike[str] | Mapping[str, Any]) -> Scenario:
         ) from None
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(f"{path}: not valid TOML: {exc}") from None
+    except ScenarioError as exc:
+        raise ScenarioError(f"{path}: {exc}") from None
     try:
         return Scenario.from_dict(data, source=path.resolve())
     except ScenarioError as exc:
         raise ScenarioError(f"{path}: {exc}") from None
 
 
+def _parse_toml(text: str) -> dict[str, Any]:
+    """``tomllib.loads(text)``, with arrays and tables nested deeper than
+    :data:`~impedance.bounds.MAX_NESTING` and integers too long to read refused
+    as a :class:`ScenarioError` (``tomllib`` would raise ``RecursionError`` or
+    ``ValueError``)."""
+    too_deep = ScenarioError(
+        f"arrays or tables nested more than {MAX_NESTING} levels deep "
+        "(impedance.bounds.MAX_NESTING); a scenario's deepest value, a gain matrix in "
+        "[controller.impedance], nests 5"
+    )
+    try:
+        data = tomllib.loads(text)
+    except RecursionError:
+        raise too_deep from None
+    except ValueError as exc:
+        if isinstance(exc, tomllib.TOMLDecodeError):
+            raise
+        raise ScenarioError(f"not valid TOML: {exc}") from None  # an integer of > 4300 digits
+    if nesting_depth(data) > MAX_NESTING:
+        raise too_deep
+    return data
+
+
 def parse_value(text: str) -> Any:
     """A command-line value as TOML would read it: ``2``, ``1.5``, ``[1, 2]``,
-    ``"band_limited"``; a bare word is a string."""
+    ``"band_limited"``; a bare word is a string. A value nested deeper than
+    :data:`~impedance.bounds.MAX_NESTING` is a :class:`ScenarioError`."""
     try:
-        return tomllib.loads(f"v = {text}")["v"]
+        return _parse_toml(f"v = {text}")["v"]
     except tomllib.TOMLDecodeError:
         return text

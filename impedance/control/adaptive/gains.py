@@ -9,7 +9,15 @@ from typing import Any
 
 import numpy as np
 
-from ..._validate import as_integer, as_matrix, as_vector, check_positive_definite, readonly
+from ..._validate import (
+    as_integer,
+    as_matrix,
+    as_vector,
+    check_magnitude,
+    check_positive_definite,
+    readonly,
+)
+from ...bounds import MAX_JOINTS, MAX_MAGNITUDE
 from ...errors import GainsError, InvalidInputError
 from ...resources import scenario_dir
 from .lyapunov import LyapunovDesign, recover_Q
@@ -74,11 +82,12 @@ class AdaptiveGains:
         ]
         dim = sizes[0] if sizes else np.shape(self.c_hat0)[0]
         for name in _LAW_STACK:
-            value = as_matrix(getattr(self, name), dim, name, error=GainsError)
+            value = as_matrix(getattr(self, name), dim, name, error=GainsError, bound=MAX_MAGNITUDE)
             object.__setattr__(self, name, readonly(value))
         object.__setattr__(
             self, "c_hat0", readonly(as_vector(self.c_hat0, dim, "c_hat0", error=GainsError))
         )
+        check_magnitude(self.c_hat0, "c_hat0 [m/s^2]", error=GainsError)
         for name in ("Q_a", "Q_b", "Q_c"):
             check_positive_definite(getattr(self, name), name, error=GainsError)
         for name in ("A_m", "B_m"):
@@ -97,7 +106,7 @@ class AdaptiveGains:
         length-dim vector or dim x dim) and ``c_hat0`` (scalar or length-dim
         vector).
         """
-        dim = as_integer(dim, "AdaptiveGains.create: dim", low=1, error=GainsError)
+        dim = as_integer(dim, "AdaptiveGains.create: dim", low=1, high=MAX_JOINTS, error=GainsError)
         names = [f.name for f in fields(cls) if f.init]
         unknown = sorted(set(values) - set(names))
         missing = [n for n in names if n not in values and n != "P_0"]
@@ -113,7 +122,7 @@ class AdaptiveGains:
             c_hat0 = np.full(dim, c_hat0)
         c_hat0 = as_vector(c_hat0, dim, "c_hat0 [m/s^2]", error=GainsError)
         matrices = {
-            k: as_matrix(v, dim, k, error=GainsError)
+            k: as_matrix(v, dim, k, error=GainsError, bound=MAX_MAGNITUDE)
             for k, v in values.items()
             if not (k == "P_0" and v is None)
         }

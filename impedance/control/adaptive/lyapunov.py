@@ -24,6 +24,7 @@ import scipy.linalg
 import scipy.optimize
 
 from ..._validate import as_matrix, check_positive_definite, readonly
+from ...bounds import MAX_MAGNITUDE
 from ...errors import GainsError
 
 __all__ = ["LyapunovDesign", "design_from_Q", "error_state_matrix", "recover_Q"]
@@ -78,7 +79,7 @@ def design_from_Q(A_m, B_m, Q, *, dim: int | None = None) -> LyapunovDesign:
     if dim is None and np.ndim(A_m) == 0 and np.ndim(B_m) == 0 and np.ndim(Q) >= 1:
         dim = np.shape(Q)[0] // 2
     M_x = error_state_matrix(A_m, B_m, dim=dim)
-    Q = as_matrix(Q, M_x.shape[0], "Q", error=GainsError)
+    Q = as_matrix(Q, M_x.shape[0], "Q", error=GainsError, bound=MAX_MAGNITUDE)
     check_positive_definite(Q, "Q", error=GainsError)
     eig = np.linalg.eigvals(M_x)
     if np.max(eig.real) >= 0.0:
@@ -112,14 +113,14 @@ def recover_Q(A_m, B_m, P_1, P_2, P_0=None, *, dim: int | None = None) -> Lyapun
     """
     A_m, B_m = _pair(A_m, B_m, dim, P_1, P_2)
     m = A_m.shape[0]
-    P_1 = as_matrix(P_1, m, "P_1", error=GainsError)
-    P_2 = as_matrix(P_2, m, "P_2", error=GainsError)
+    P_1 = as_matrix(P_1, m, "P_1", error=GainsError, bound=MAX_MAGNITUDE)
+    P_2 = as_matrix(P_2, m, "P_2", error=GainsError, bound=MAX_MAGNITUDE)
     check_positive_definite(P_2, "P_2", error=GainsError)
     M_x = error_state_matrix(A_m, B_m)
     if P_0 is None:
         P_0 = _complete_P_0(P_1, P_2, M_x)
     else:
-        P_0 = as_matrix(P_0, m, "P_0", error=GainsError)
+        P_0 = as_matrix(P_0, m, "P_0", error=GainsError, bound=MAX_MAGNITUDE)
     P, Q = _P_and_Q(P_0, P_1, P_2, M_x)
     check_positive_definite(P, "P = [[P_0, P_1], [P_1^T, P_2]]", error=GainsError)
     try:
@@ -185,6 +186,6 @@ def _pair(A_m, B_m, dim: int | None, *others) -> tuple[np.ndarray, np.ndarray]:
         sizes = [np.shape(v)[0] for v in (A_m, B_m, *others) if np.ndim(v) >= 1]
         dim = sizes[0] if sizes else 1
     return (
-        as_matrix(A_m, dim, "A_m", error=GainsError),
-        as_matrix(B_m, dim, "B_m", error=GainsError),
+        as_matrix(A_m, dim, "A_m", error=GainsError, bound=MAX_MAGNITUDE),
+        as_matrix(B_m, dim, "B_m", error=GainsError, bound=MAX_MAGNITUDE),
     )
