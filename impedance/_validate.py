@@ -98,10 +98,11 @@ def as_integer(
     where given, or ``error``."""
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
         raise error(f"{name}: expected an integer, got {_quote(value)}")
-    if (low is not None and value < low) or (high is not None and value > high):
-        bounds = [f">= {low}"] if low is not None else []
-        bounds += [f"<= {high:_}"] if high is not None else []
-        raise error(f"{name}: expected an integer {' and '.join(bounds)}, got {_quote(value)}")
+    below, above = low is not None and value < low, high is not None and value > high
+    if below or above:
+        side = f">= {low}" if below else f"<= {high:_}"
+        both = f"; it works from {low} to {high:_}" if low is not None and high is not None else ""
+        raise error(f"{name}: expected an integer {side}, got {_quote(value)}{both}")
     return int(value)
 
 

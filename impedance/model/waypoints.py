@@ -72,34 +72,6 @@ class WaypointTrajectory:
     def dim(self) -> int:
         return self.points.shape[1]
 
-
-PEAK_SPEED = 35.0 / 16.0
-"""The septic profile's peak speed, in units of the mean speed ``|Δp| / T``."""
-PEAK_ACCELERATION = 7.513
-"""Its peak acceleration, in units of ``|Δp| / T²`` (``s''`` at ``τ = 0.2764``: 84√5/25)."""
-
-
-def _check_moves(times: np.ndarray, points: np.ndarray) -> None:
-    """Refuse a move whose peak speed or acceleration exceeds
-    :data:`~impedance.bounds.MAX_SPEED` / :data:`~impedance.bounds.MAX_ACCELERATION`
-    (a step between waypoints 1e-300 s apart), computed in Python floats (an
-    overflowing quotient is ``inf``, and refused)."""
-    check_magnitude(times, "waypoints.times [s]")
-    check_magnitude(points, "waypoints.points [m]")
-    t, p = times.tolist(), points.tolist()
-    for k in range(len(t) - 1):
-        duration = t[k + 1] - t[k]
-        step = safe_norm(b - a for a, b in zip(p[k], p[k + 1], strict=True))
-        speed = PEAK_SPEED * step / duration
-        acceleration = PEAK_ACCELERATION * step / duration / duration
-        if speed > MAX_SPEED or acceleration > MAX_ACCELERATION:
-            raise InvalidInputError(
-                f"waypoints: the move from t = {t[k]:g} s to {t[k + 1]:g} s peaks at "
-                f"{speed:.3g} m/s and {acceleration:.3g} m/s^2, beyond {MAX_SPEED:g} m/s or "
-                f"{MAX_ACCELERATION:g} m/s^2 (impedance.bounds.MAX_SPEED, MAX_ACCELERATION): "
-                "give the move more time"
-            )
-
     def evaluate(self, t: float | np.ndarray) -> TrajectoryPoint:
         if isinstance(t, float):  # the simulator's hot path: scalar arithmetic
             times = self._times_list
@@ -136,3 +108,31 @@ def _check_moves(times: np.ndarray, points: np.ndarray) -> None:
 
     def as_dict(self) -> dict[str, Any]:
         return {"kind": "waypoints", "times": self.times.tolist(), "points": self.points.tolist()}
+
+
+PEAK_SPEED = 35.0 / 16.0
+"""The septic profile's peak speed, in units of the mean speed ``|Δp| / T``."""
+PEAK_ACCELERATION = 7.513
+"""Its peak acceleration, in units of ``|Δp| / T²`` (``s''`` at ``τ = 0.2764``: 84√5/25)."""
+
+
+def _check_moves(times: np.ndarray, points: np.ndarray) -> None:
+    """Refuse a move whose peak speed or acceleration exceeds
+    :data:`~impedance.bounds.MAX_SPEED` / :data:`~impedance.bounds.MAX_ACCELERATION`
+    (a step between waypoints 1e-300 s apart), computed in Python floats (an
+    overflowing quotient is ``inf``, and refused)."""
+    check_magnitude(times, "waypoints.times [s]")
+    check_magnitude(points, "waypoints.points [m]")
+    t, p = times.tolist(), points.tolist()
+    for k in range(len(t) - 1):
+        duration = t[k + 1] - t[k]
+        step = safe_norm(b - a for a, b in zip(p[k], p[k + 1], strict=True))
+        speed = PEAK_SPEED * step / duration
+        acceleration = PEAK_ACCELERATION * step / duration / duration
+        if speed > MAX_SPEED or acceleration > MAX_ACCELERATION:
+            raise InvalidInputError(
+                f"waypoints: the move from t = {t[k]:g} s to {t[k + 1]:g} s peaks at "
+                f"{speed:.3g} m/s and {acceleration:.3g} m/s^2, beyond {MAX_SPEED:g} m/s or "
+                f"{MAX_ACCELERATION:g} m/s^2 (impedance.bounds.MAX_SPEED, MAX_ACCELERATION): "
+                "give the move more time"
+            )
