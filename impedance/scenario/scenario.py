@@ -100,7 +100,8 @@ class Scenario:
         for dotted, value in overrides.items():
             if not isinstance(dotted, str):
                 raise ScenarioError(
-                    f"with_overrides: keys are dotted names such as 'gains.Q_a', got {quote(dotted)}"
+                    "with_overrides: keys are dotted names such as 'gains.Q_a', "
+                    f"got {quote(dotted)}"
                 )
             node: Any = data
             schema: Any = SCHEMA

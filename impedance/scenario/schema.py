@@ -461,7 +461,8 @@ def validate(data: Mapping[str, Any]) -> dict[str, Any]:
     if isinstance(robot, Mapping) and robot.get("urdf") and robot.get("example_robot_data"):
         raise ScenarioError(
             "robot: give either urdf or example_robot_data, not both "
-            f"(urdf = {quote(robot['urdf'])}, example_robot_data = {quote(robot['example_robot_data'])})"
+            f"(urdf = {quote(robot['urdf'])}, "
+            f"example_robot_data = {quote(robot['example_robot_data'])})"
         )
     out = _validate(data, SCHEMA, "", optional)
     if out["robot"]["example_robot_data"]:
