@@ -75,9 +75,10 @@ def as_number(
         number = float(value)
     except OverflowError:  # an integer of hundreds of digits
         limits = _bounds_text(low, high, strict_low)
+        digits = f"of {_digits(value)} digits " if isinstance(value, int) else ""
         raise error(
-            f"{name}: must be finite{limits}{suffix}, got an integer of "
-            f"{_digits(value)} digits (beyond the largest float)"
+            f"{name}: must be finite{limits}{suffix}, got an integer {digits}"
+            "(beyond the largest float)"
         ) from None
     above = low is None or (number > low if strict_low else number >= low)
     if not (math.isfinite(number) and above and (high is None or number <= high)):
@@ -98,12 +99,13 @@ def as_integer(
     where given, or ``error``."""
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
         raise error(f"{name}: expected an integer, got {_quote(value)}")
-    below, above = low is not None and value < low, high is not None and value > high
+    number = int(value)
+    below, above = low is not None and number < low, high is not None and number > high
     if below or above:
         side = f">= {low}" if below else f"<= {high:_}"
         both = f"; it works from {low} to {high:_}" if low is not None and high is not None else ""
         raise error(f"{name}: expected an integer {side}, got {_quote(value)}{both}")
-    return int(value)
+    return number
 
 
 def _digits(value: int) -> int:
