@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from .._validate import as_choice, as_matrix, as_vector, quote, readonly
+from .._validate import all_finite, as_choice, as_matrix, as_vector, quote, readonly
 from ..errors import InvalidInputError
 from ..model.orientation import check_rotation
 
@@ -68,7 +68,7 @@ class ForceSensor:
         and the task frame's rotation ``R`` (3, 3)."""
         size = 6 if np.shape(reading) == (6,) else 3
         where = "ForceSensor.to_world: reading (3 forces or a 6-entry wrench)"
-        reading = as_vector(reading, size, where)
+        reading = _vector(reading, size, where)
         R = _rotation(R, "ForceSensor.to_world: R")
         return self.sign * (R @ (self.rotation @ reading[:3]))
 
@@ -76,7 +76,7 @@ class ForceSensor:
         """What the sensor reads [N], sensor frame (3,), for the force ``f_world``
         [N] on the tip by the environment in world axes (3,): the inverse of
         :meth:`to_world` (a simulated sensor, and the round trip's test)."""
-        f_world = as_vector(f_world, 3, "ForceSensor.from_world: f_world [N]")
+        f_world = _vector(f_world, 3, "ForceSensor.from_world: f_world [N]")
         R = _rotation(R, "ForceSensor.from_world: R")
         return self.sign * (self.rotation.T @ (R.T @ f_world))
 
@@ -86,7 +86,12 @@ class ForceSensor:
 
 def _rotation(R: Any, name: str) -> np.ndarray:
     """``R`` as a finite 3 x 3 float matrix (the task frame's rotation), or
-    :class:`InvalidInputError` naming ``name``."""
+    :class:`InvalidInputError` naming ``name``; a float64 3 x 3 array (the
+    controller's kinematics, at every control step) is only checked finite."""
+    if type(R) is np.ndarray and R.dtype == np.float64 and R.shape == (3, 3):
+        if not all_finite(R.reshape(9)):
+            raise InvalidInputError(f"{name}: must be finite, got {quote(R.tolist())}")
+        return R
     try:
         matrix_like = not isinstance(R, bool) and np.ndim(R) == 2
     except ValueError:  # ragged
@@ -94,3 +99,13 @@ def _rotation(R: Any, name: str) -> np.ndarray:
     if not matrix_like:
         raise InvalidInputError(f"{name}: expected the task frame's 3 x 3 rotation, got {quote(R)}")
     return as_matrix(R, 3, name)
+
+
+def _vector(value: Any, size: int, name: str) -> np.ndarray:
+    """``value`` as a finite float vector of length ``size`` (:func:`as_vector`);
+    a float64 array of that shape (every control step) is only checked finite."""
+    if type(value) is np.ndarray and value.dtype == np.float64 and value.shape == (size,):
+        if not all_finite(value):
+            raise InvalidInputError(f"{name}: must be finite, got {quote(value.tolist())}")
+        return value
+    return as_vector(value, size, name)
