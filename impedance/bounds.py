@@ -26,6 +26,7 @@ __all__ = [
     "MAX_COMPONENTS",
     "MAX_CONTROL_STEPS",
     "MAX_DELAY_SAMPLES",
+    "MAX_DERIVED",
     "MAX_FIXED_STEPS_TOTAL",
     "MAX_GRAVITY",
     "MAX_JOINTS",
@@ -54,6 +55,11 @@ MAX_MAGNITUDE = 1e9
 """Every number of a scenario is at most this in magnitude (a stiffness of
 1e9 N/m, a gain of 1e9); products of two stay below 1e24, far from overflow.
 Keys with a tighter physical range say so (below)."""
+
+MAX_DERIVED = 1e24
+"""A quantity built from sums of products of two accepted numbers, and given
+back (the adaptive gains' completed ``P_0``), is at most this in magnitude:
+``MAX_MAGNITUDE ** 2`` with room for the sums."""
 
 MIN_TOLERANCE = 1e-14
 """``simulation.rtol`` and ``atol`` are at least this (about 50 machine epsilons:

@@ -17,7 +17,7 @@ from ..._validate import (
     check_positive_definite,
     readonly,
 )
-from ...bounds import MAX_JOINTS, MAX_MAGNITUDE
+from ...bounds import MAX_DERIVED, MAX_JOINTS, MAX_MAGNITUDE
 from ...errors import GainsError, InvalidInputError
 from ...resources import scenario_dir
 from .lyapunov import LyapunovDesign, recover_Q
@@ -122,7 +122,9 @@ class AdaptiveGains:
             c_hat0 = np.full(dim, c_hat0)
         c_hat0 = as_vector(c_hat0, dim, "c_hat0 [m/s^2]", error=GainsError)
         matrices = {
-            k: as_matrix(v, dim, k, error=GainsError, bound=MAX_MAGNITUDE)
+            k: as_matrix(
+                v, dim, k, error=GainsError, bound=MAX_DERIVED if k == "P_0" else MAX_MAGNITUDE
+            )
             for k, v in values.items()
             if not (k == "P_0" and v is None)
         }

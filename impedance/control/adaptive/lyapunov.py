@@ -24,7 +24,7 @@ import scipy.linalg
 import scipy.optimize
 
 from ..._validate import as_matrix, check_positive_definite, readonly
-from ...bounds import MAX_MAGNITUDE
+from ...bounds import MAX_DERIVED, MAX_MAGNITUDE
 from ...errors import GainsError
 
 __all__ = ["LyapunovDesign", "design_from_Q", "error_state_matrix", "recover_Q"]
@@ -120,7 +120,7 @@ def recover_Q(A_m, B_m, P_1, P_2, P_0=None, *, dim: int | None = None) -> Lyapun
     if P_0 is None:
         P_0 = _complete_P_0(P_1, P_2, M_x)
     else:
-        P_0 = as_matrix(P_0, m, "P_0", error=GainsError, bound=MAX_MAGNITUDE)
+        P_0 = as_matrix(P_0, m, "P_0", error=GainsError, bound=MAX_DERIVED)
     P, Q = _P_and_Q(P_0, P_1, P_2, M_x)
     check_positive_definite(P, "P = [[P_0, P_1], [P_1^T, P_2]]", error=GainsError)
     try:
