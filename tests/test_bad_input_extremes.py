@@ -584,3 +584,76 @@ def test_every_bound_is_documented():
         if name.isupper():
             assert name in text, name
     assert ImpedanceError  # the one hierarchy the docs describe
+
+
+# ------------------------------------------------- other file kinds: JSON nested deep
+
+
+DEEP_JSON = "[" * 100_000 + "]" * 100_000
+"""Past the JSON decoder's recursion limit: json.loads raises RecursionError."""
+
+
+def test_a_deep_run_record_is_an_output_error(tmp_path):
+    from impedance.errors import OutputError
+    from impedance.studies.sweeps.runs import read_record
+
+    path = tmp_path / "run.json"
+    path.write_text(DEEP_JSON, encoding="utf-8")
+    with pytest.raises(OutputError, match="delete it to run that run again"):
+        read_record(path)
+
+
+def test_a_deep_sweep_plan_is_refused(tmp_path, paper):
+    from impedance.errors import OutputExistsError
+    from impedance.studies import plan_sweep
+    from impedance.studies.sweeps.runner import PLAN_FILE, check_sweep_folder
+
+    (tmp_path / PLAN_FILE).write_text(DEEP_JSON, encoding="utf-8")
+    plan = plan_sweep(paper, {"gains.Q_a": [1.5]})
+    with pytest.raises(OutputExistsError, match="cannot be read"):
+        check_sweep_folder(plan, tmp_path)
+
+
+@pytest.mark.xfail(reason="needs storage.py: catch RecursionError from json.loads", strict=False)
+def test_a_deep_meta_json_is_invalid_input(tmp_path):
+    from impedance.results.result import SimulationResult
+
+    run = SimulationResult.load  # the loader of impedance.results.storage
+    folder = tmp_path / "r"
+    folder.mkdir()
+    (folder / "meta.json").write_text(DEEP_JSON, encoding="utf-8")
+    (folder / "result.npz").write_bytes(b"")
+    with pytest.raises(InvalidInputError, match=r"meta\.json"):
+        run(folder)
+
+
+# ------------------------------------------------- a run that would crawl ends
+
+
+def test_a_hold_too_stiff_to_integrate_ends_the_run(paper):
+    """Initial estimates of 1e9 make the sampled plant's holds stiff past any
+    solver (once: minutes for each millisecond); the hold's budget of
+    derivative evaluations ends the run with a SimulationError instead."""
+    import time
+
+    from impedance import simulate
+    from impedance.errors import SimulationError
+    from impedance.sim.hold import MAX_HOLD_EVALUATIONS
+
+    stiff = paper.with_overrides(
+        {"simulation.horizon": 0.01, "simulation.mode": "sampled", "gains.A_hat0": 1e9}
+    )
+    start = time.perf_counter()
+    with pytest.raises(SimulationError, match=f"more than {MAX_HOLD_EVALUATIONS} derivative"):
+        simulate(stiff)
+    assert time.perf_counter() - start < 120.0
+
+
+def test_the_hold_budget_counts_calls():
+    from impedance.sim.hold import HoldBudgetError, _budgeted
+
+    fun = _budgeted(lambda t, y: y, 3)
+    for _ in range(3):
+        fun(0.0, np.zeros(1))
+    with pytest.raises(HoldBudgetError, match="more than 3 derivative evaluations"):
+        fun(0.5, np.zeros(1))

@@ -104,6 +104,35 @@ MAX_HOLD_STEPS = 10_000
 them the contact is too stiff to integrate (a run fails instead of hanging)."""
 
 
+MAX_HOLD_EVALUATIONS = 6 * MAX_HOLD_STEPS
+"""The most plant derivatives the error-controlled solver may take over one
+hold of a bilateral contact (``MAX_HOLD_STEPS`` steps of RK45's six): beyond
+them the plant is too stiff to integrate at the control period (huge gains or
+initial estimates), and the run fails instead of running for hours."""
+
+
+class HoldBudgetError(Exception):
+    """A hold took more than :data:`MAX_HOLD_EVALUATIONS` derivatives."""
+
+
+def _budgeted(fun: Any, budget: int) -> Any:
+    """``fun`` raising :class:`HoldBudgetError` on its ``budget + 1``-th call."""
+    calls = 0
+
+    def counted(t: float, y: np.ndarray) -> np.ndarray:
+        nonlocal calls
+        calls += 1
+        if calls > budget:
+            raise HoldBudgetError(
+                f"the plant is too stiff to integrate over a hold at t = {t:.6g} s (more than "
+                f"{budget} derivative evaluations): lower the gains or the initial estimates, "
+                "or shorten simulation.control_period"
+            )
+        return fun(t, y)
+
+    return counted
+
+
 class Hold(NamedTuple):
     """One hold of the plant, from ``t_k`` to ``t_k + T``."""
 
@@ -331,7 +360,7 @@ class PinocchioPlant:
             return Hold(run.y_end, run.state, run.switches, run.nfev, failure)
         try:
             sol = solve_ivp(
-                finite_rhs(loop.plant_rhs(tau)),
+                _budgeted(finite_rhs(loop.plant_rhs(tau)), MAX_HOLD_EVALUATIONS),
                 (t, t + T),
                 y,
                 method=self._solver,
@@ -339,7 +368,7 @@ class PinocchioPlant:
                 atol=self._atol,
                 first_step=(t + T) - t,  # the hold: no initial-step search (error-controlled)
             )
-        except NonFiniteDerivativeError as exc:
+        except (NonFiniteDerivativeError, HoldBudgetError) as exc:
             return Hold(np.full_like(y, np.nan), False, [], 0, str(exc))
         failure = None if sol.status == 0 else str(sol.message)
         y_end = sol.y[:, -1]

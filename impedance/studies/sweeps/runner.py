@@ -125,7 +125,7 @@ def check_sweep_folder(
         return out
     try:
         old = json.loads(stored.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, ValueError):
+    except (OSError, UnicodeDecodeError, ValueError, RecursionError):  # nested too deep
         old = None
     if not isinstance(old, dict):
         raise OutputExistsError(f"{out} holds a sweep whose {PLAN_FILE} cannot be read")

@@ -90,7 +90,7 @@ def read_record(path: Path) -> RunRecord:
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
         return RunRecord(data["run_id"], data["row"], data["wall_time_s"])
-    except (OSError, ValueError, KeyError, TypeError) as exc:
+    except (OSError, ValueError, KeyError, TypeError, RecursionError) as exc:  # nested too deep
         raise OutputError(
             f"cannot read the run record {path} ({exc}); delete it to run that run again"
         ) from None
