@@ -79,10 +79,12 @@ MAX_SPEED = 1e3
 MAX_ACCELERATION = 1e5
 """A cosine trajectory's peak acceleration ``|amplitude| omega^2`` is at most this [m/s^2]."""
 
-MAX_PHASE = 1e7
+MAX_PHASE = 1e5
 """``|omega| * horizon`` (of a trajectory, the rotating disturbance, the
-band-limited one's cutoff) is at most this [rad]: ``cos`` keeps about 1e-9
-relative accuracy at that phase."""
+band-limited one's ``2 pi cutoff``) is at most this [rad], about 16 000
+periods: a solver resolves each period with tens of steps, so more would run
+for hours (measured at the bound: a band-limited disturbance of 3.2e5 Hz over
+0.05 s took 90 s; the paper's runs turn 130 rad at most)."""
 
 MAX_SAMPLES = 2_000_000
 """A result holds at most this many samples (``horizon / sample_period + 1``;
@@ -95,9 +97,10 @@ the paper's sampled runs take 10 000, about 0.1 ms each)."""
 MAX_STEPS_PER_HOLD = 1_000
 """``simulation.hold_steps`` (fixed steps per control period) is at most this."""
 
-MAX_FIXED_STEPS_TOTAL = 20_000_000
+MAX_FIXED_STEPS_TOTAL = 4_000_000
 """A sampled run takes at most this many fixed plant steps
-(``horizon / control_period * hold_steps``)."""
+(``horizon / control_period * hold_steps``): about half an hour at the 0.45 ms
+a step measured on the paper's arm (``hold_steps = 1000``, 50 000 steps in 23 s)."""
 
 MAX_PHYSICS_STEPS = 100_000_000
 """A MuJoCo plant takes at most this many physics steps (``horizon / plant.timestep``)."""

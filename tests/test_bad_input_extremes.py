@@ -325,7 +325,7 @@ def test_bound_control_steps():
 def test_bound_steps_per_hold_and_in_all():
     with pytest.raises(InvalidInputError, match=r"simulation\.hold_steps: expected an integer <="):
         SimulationOptions(mode="sampled", hold_steps=bounds.MAX_STEPS_PER_HOLD + 1)
-    SimulationOptions(mode="sampled", hold_steps=bounds.MAX_STEPS_PER_HOLD)
+    SimulationOptions(mode="sampled", horizon=1.0, hold_steps=bounds.MAX_STEPS_PER_HOLD)
     with pytest.raises(InvalidInputError, match=r"hold_steps .*MAX_FIXED_STEPS_TOTAL"):
         SimulationOptions(mode="sampled", horizon=100.0, hold_steps=bounds.MAX_STEPS_PER_HOLD)
     # the adaptive hold takes no fixed steps
