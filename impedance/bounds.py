@@ -37,6 +37,7 @@ __all__ = [
     "MAX_PHYSICS_STEPS",
     "MAX_SAMPLES",
     "MAX_SCALE",
+    "MAX_SCENARIO_BYTES",
     "MAX_SEED",
     "MAX_SPEED",
     "MAX_STEPS_PER_HOLD",
@@ -50,6 +51,9 @@ __all__ = [
 MAX_NESTING = 32
 """A scenario's arrays and tables nest at most this deep (the schema's own
 deepest key, a gain matrix in ``[controller.impedance]``, is 4)."""
+
+MAX_SCENARIO_BYTES = 1_000_000
+"""A scenario file is at most this many bytes (the bundled ones: 10 kB at most)."""
 
 MAX_MAGNITUDE = 1e9
 """Every number of a scenario is at most this in magnitude (a stiffness of

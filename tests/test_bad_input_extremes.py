@@ -166,6 +166,21 @@ def test_a_long_integer_count_is_refused_by_its_key(paper, key):
         paper.with_overrides({key: 10**400})
 
 
+def test_dotted_table_headers_thousands_deep(tmp_path):
+    path = tmp_path / "headers.toml"
+    path.write_text(PAPER_TOML.read_text(encoding="utf-8") + "\n[" + ".".join(["a"] * 5000) + "]\n")
+    with pytest.raises(ScenarioError, match=f"nested more than {bounds.MAX_NESTING} levels"):
+        load_scenario(path)
+
+
+def test_bound_scenario_file_size(tmp_path):
+    path = tmp_path / "big.toml"
+    padding = "# " + "x" * 98 + "\n"
+    path.write_text(PAPER_TOML.read_text(encoding="utf-8") + padding * 10_001, encoding="utf-8")
+    with pytest.raises(ScenarioError, match=r"bytes, more than .*MAX_SCENARIO_BYTES"):
+        load_scenario(path)
+
+
 def test_a_byte_order_mark_is_accepted(tmp_path, paper):
     path = tmp_path / "bom.toml"
     path.write_bytes(b"\xef\xbb\xbf" + PAPER_TOML.read_bytes())

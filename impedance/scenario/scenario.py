@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from .._validate import quote
-from ..bounds import MAX_NESTING, nesting_depth
+from ..bounds import MAX_NESTING, MAX_SCENARIO_BYTES, nesting_depth
 from ..environment.sensor import SensorModel
 from ..errors import ImpedanceError, InvalidInputError, ScenarioError
 from ..resources import bundled_scenarios
@@ -177,6 +177,15 @@ def load_scenario(spec: str | os.PathLike[str] | Mapping[str, Any]) -> Scenario:
         )
     if not path.is_file():
         raise ScenarioError(f"scenario file not found: {path}")
+    try:
+        size = path.stat().st_size
+    except OSError:
+        size = 0  # the read below says why
+    if size > MAX_SCENARIO_BYTES:
+        raise ScenarioError(
+            f"{path}: {size:_} bytes, more than a scenario's {MAX_SCENARIO_BYTES:_} "
+            "(impedance.bounds.MAX_SCENARIO_BYTES): is it a scenario file?"
+        )
     try:
         data = _parse_toml(path.read_text(encoding="utf-8-sig"))  # a byte-order mark is let in
     except OSError as exc:
