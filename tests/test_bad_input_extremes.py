@@ -289,7 +289,11 @@ def test_a_trajectory_too_fast_is_refused_by_its_table(paper):
         paper.with_overrides({"desired.omega": 1e4})
     with pytest.raises(ScenarioError, match=r"\[environment\.rest\] .*MAX_SPEED"):
         paper.with_overrides(
-            {"environment.rest.omega": 1e6, "environment.rest.amplitude": [0.01, 0.0]}
+            {
+                "environment.rest.omega": 1e6,
+                "environment.rest.amplitude": [0.01, 0.0],
+                "simulation.horizon": 0.05,  # a phase within MAX_PHASE
+            }
         )
     with pytest.raises(InvalidInputError, match="peak speed"):
         CosineTrajectory([0.0], [HUGE / 2], omega=1e9)  # a product that overflows: refused

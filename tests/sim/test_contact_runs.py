@@ -4,7 +4,9 @@ what the paper's adaptation does across contact and its loss."""
 
 from __future__ import annotations
 
+import dataclasses
 import re
+from dataclasses import dataclass
 
 import numpy as np
 import pytest
@@ -89,20 +91,39 @@ def test_stiff_wall_bounces_are_counted():
     assert losses["classical"] >= 2
 
 
+@dataclass(frozen=True)
+class OverflowingLaw:
+    """A normal law whose force overflows at the first touch: what a
+    Hunt–Crossley stiffness and damping of 1e300 did before the scenario
+    bounded them (impedance.bounds.MAX_MAGNITUDE); a user's own law still can."""
+
+    stiffness: float = 2e4
+
+    def force(self, delta, ddelta):
+        return np.where(np.asarray(delta) > 0.0, np.inf, 0.0)
+
+    def branch(self, delta, ddelta):
+        return np.full(np.shape(delta), np.inf)
+
+    def contact(self, delta, ddelta):
+        return delta
+
+    def as_dict(self):
+        return {"kind": "overflowing", "stiffness": self.stiffness}
+
+
+def _overflowing(scenario):
+    """The scenario's problem with its plane's law replaced by :class:`OverflowingLaw`."""
+    problem = scenario.build()
+    plane = dataclasses.replace(problem.contact, law=OverflowingLaw())
+    return dataclasses.replace(problem, contact=plane)
+
+
 def test_a_non_finite_contact_force_stops_the_run_saying_when_and_why(press, tmp_path):
-    """A Hunt–Crossley law that overflows at the first touch (stiffness and
-    damping 1e300): the run stops there, says so, and keeps the part before."""
-    bad = press.with_overrides(
-        {
-            "environment.law": "hunt_crossley",
-            "environment.stiffness": 1e300,
-            "environment.damping": 1e300,
-            "environment.exponent": 1.0,
-            **SHORT,
-        }
-    )
+    """A normal law that overflows at the first touch: the run stops there,
+    says so, and keeps the part before."""
     with pytest.raises(SimulationError) as caught:
-        impedance.simulate(bad)
+        run(_overflowing(press.with_overrides(SHORT)))
     message = str(caught.value)
     when = re.search(r"at t = ([\d.]+) s the contact force became non-finite", message)
     assert when is not None, message
@@ -118,6 +139,16 @@ def test_a_non_finite_contact_force_stops_the_run_saying_when_and_why(press, tmp
     again = impedance.SimulationResult.load(saved)
     assert not again.complete
     assert "non-finite" in again.message
+
+
+def test_a_contact_law_that_would_overflow_is_refused_by_the_scenario(press):
+    """Stiffness and damping of 1e300 in a scenario: refused when loaded."""
+    from impedance.errors import ScenarioError
+
+    with pytest.raises(ScenarioError, match=r"environment\.stiffness: .*MAX_MAGNITUDE"):
+        press.with_overrides(
+            {"environment.law": "hunt_crossley", "environment.stiffness": 1e300, **SHORT}
+        )
 
 
 def test_a_failing_surface_trajectory_stops_the_run():
@@ -167,17 +198,8 @@ def test_freezing_out_of_contact_holds_the_integrals_until_the_touch(press):
 
 
 def test_the_sampled_mode_stops_on_a_non_finite_force_too(press):
-    bad = press.with_overrides(
-        {
-            "environment.law": "hunt_crossley",
-            "environment.stiffness": 1e300,
-            "environment.damping": 1e300,
-            "environment.exponent": 1.0,
-            "simulation.mode": "sampled",
-            **SHORT,
-        }
-    )
+    sampled = press.with_overrides({"simulation.mode": "sampled", **SHORT})
     with pytest.raises(SimulationError, match="the contact force became non-finite") as caught:
-        impedance.simulate(bad)
+        run(_overflowing(sampled))
     assert not caught.value.result.complete
     assert 1.0 < caught.value.t_fail < 1.4
