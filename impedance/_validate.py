@@ -14,12 +14,14 @@ import difflib
 import math
 import numbers
 import os
+import reprlib
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from .bounds import MAX_MAGNITUDE, nesting_depth
 from .errors import InvalidInputError
 
 __all__ = [
@@ -31,7 +33,9 @@ __all__ = [
     "as_path",
     "as_string",
     "as_vector",
+    "check_magnitude",
     "check_positive_definite",
+    "quote",
     "readonly",
 ]
 
@@ -67,7 +71,15 @@ def as_number(
     suffix = f" {unit}" if unit else ""
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise error(f"{name}: expected a number{suffix}, got {_quote(value)}")
-    number = float(value)
+    try:
+        number = float(value)
+    except OverflowError:  # an integer of hundreds of digits
+        limits = _bounds_text(low, high, strict_low)
+        digits = f"of {_digits(value)} digits " if isinstance(value, int) else ""
+        raise error(
+            f"{name}: must be finite{limits}{suffix}, got an integer {digits}"
+            "(beyond the largest float)"
+        ) from None
     above = low is None or (number > low if strict_low else number >= low)
     if not (math.isfinite(number) and above and (high is None or number <= high)):
         limits = _bounds_text(low, high, strict_low)
@@ -76,14 +88,50 @@ def as_number(
 
 
 def as_integer(
-    value: Any, name: str, *, low: int | None = None, error: Error = InvalidInputError
+    value: Any,
+    name: str,
+    *,
+    low: int | None = None,
+    high: int | None = None,
+    error: Error = InvalidInputError,
 ) -> int:
-    """``value`` as an ``int`` (a bool is not one) ``>= low`` where given, or ``error``."""
+    """``value`` as an ``int`` (a bool is not one) ``>= low`` and ``<= high``
+    where given, or ``error``."""
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
         raise error(f"{name}: expected an integer, got {_quote(value)}")
-    if low is not None and value < low:
-        raise error(f"{name}: expected an integer >= {low}, got {value}")
-    return int(value)
+    number = int(value)
+    below, above = low is not None and number < low, high is not None and number > high
+    if below or above:
+        side = f">= {low}" if below else f"<= {high:_}"
+        both = f"; it works from {low} to {high:_}" if low is not None and high is not None else ""
+        raise error(f"{name}: expected an integer {side}, got {_quote(value)}{both}")
+    return number
+
+
+def _digits(value: int) -> int:
+    """The number of decimal digits of ``value`` (without converting it to text,
+    which Python refuses past 4300 digits)."""
+    return int(abs(value).bit_length() * math.log10(2)) + 1
+
+
+def check_magnitude(
+    value: Any,
+    name: str,
+    *,
+    bound: float = MAX_MAGNITUDE,
+    bound_name: str = "MAX_MAGNITUDE",
+    error: Error = InvalidInputError,
+) -> None:
+    """Raise ``error`` naming ``name`` unless every entry of the finite
+    ``value`` (a number or an array) is at most ``bound`` in magnitude (by
+    default :data:`~impedance.bounds.MAX_MAGNITUDE`, so that no product of two
+    accepted numbers overflows)."""
+    largest = float(np.max(np.abs(value))) if np.size(value) else 0.0
+    if largest > bound:
+        raise error(
+            f"{name}: must be at most {bound:g} in magnitude (impedance.bounds.{bound_name}), "
+            f"got {largest:g}"
+        )
 
 
 def as_choice(
@@ -127,6 +175,8 @@ def as_vector(
     _check_real(value, name, error)
     try:
         arr = np.array(value, dtype=float)
+    except OverflowError:
+        raise error(f"{name}: must be finite, got an integer beyond the largest float") from None
     except (TypeError, ValueError) as exc:
         raise error(f"{name}: expected {size} numbers, got {_quote(value)} ({exc})") from None
     if arr.ndim == 0 and size == 1:
@@ -144,14 +194,18 @@ def as_matrix(
     name: str,
     *,
     error: Error = InvalidInputError,
+    bound: float | None = None,
 ) -> FloatArray:
     """``value`` as a finite ``size x size`` float matrix. A scalar ``s`` becomes
-    ``s * I`` and a vector of length ``size`` becomes a diagonal matrix."""
+    ``s * I`` and a vector of length ``size`` becomes a diagonal matrix. With
+    ``bound``, every entry is at most that in magnitude (:func:`check_magnitude`)."""
     if isinstance(value, bool) or value is None:
         raise error(f"{name}: expected a scalar or a {size}x{size} matrix, got {_quote(value)}")
     _check_real(value, name, error)
     try:
         arr = np.array(value, dtype=float)
+    except OverflowError:
+        raise error(f"{name}: must be finite, got an integer beyond the largest float") from None
     except (TypeError, ValueError) as exc:
         raise error(
             f"{name}: expected a scalar or a {size}x{size} matrix, got {_quote(value)} ({exc})"
@@ -167,6 +221,8 @@ def as_matrix(
             f"{name}: expected a scalar, a length-{size} diagonal or a {size}x{size} "
             f"matrix, got shape {arr.shape}"
         )
+    if bound is not None:
+        check_magnitude(arr, name, bound=bound, error=error)
     return arr
 
 
@@ -225,7 +281,30 @@ MAX_QUOTE = 80
 """At most this many characters of a bad value are quoted in a message."""
 
 
-def _quote(value: Any) -> str:
-    """``repr(value)``, cut to :data:`MAX_QUOTE` characters."""
-    text = repr(value)
+class _ShortRepr(reprlib.Repr):
+    def repr_int(self, x: int, level: int) -> str:
+        if x.bit_length() > 1000:  # repr refuses past 4300 digits
+            return f"<an integer of {_digits(x)} digits>"
+        return super().repr_int(x, level)
+
+
+_SHORT = _ShortRepr()
+_SHORT.maxlevel = 4
+_SHORT.maxother = _SHORT.maxstring = MAX_QUOTE
+"""A ``repr`` that stops at a depth: a value nested thousands deep, or an
+integer too long for ``repr``, still quotes in a few characters."""
+
+
+def quote(value: Any) -> str:
+    """``repr(value)``, cut to :data:`MAX_QUOTE` characters; a value nested
+    deeper than a few levels, or an integer of more digits than ``repr``
+    allows, quoted by a depth-limited ``repr`` (no recursion)."""
+    try:
+        deep = nesting_depth(value, stop=_SHORT.maxlevel) >= _SHORT.maxlevel
+        text = _SHORT.repr(value) if deep else repr(value)
+    except ValueError:  # an integer too long for repr
+        text = _SHORT.repr(value)
     return text if len(text) <= MAX_QUOTE else text[: MAX_QUOTE - 3] + "..."
+
+
+_quote = quote

@@ -28,6 +28,7 @@ import numpy as np
 import pinocchio as pin
 
 from .._native import captured_stderr
+from .._validate import quote
 from ..errors import InvalidInputError, ModelLoadError, UnknownFrameError
 from ..resources import urdf_dir
 from . import example_robots
@@ -151,9 +152,14 @@ def nearest(name: str, names: Sequence[str]) -> str:
 
 
 def _names(value: Any, name: str) -> tuple[str, ...]:
-    if isinstance(value, str) or not all(isinstance(v, str) for v in value):
-        raise InvalidInputError(f"{name}: expected a list of joint names, got {value!r}")
-    return tuple(value)
+    """``value`` as a tuple of distinct joint names, or :class:`InvalidInputError`."""
+    names = tuple(value) if isinstance(value, list | tuple) else None
+    if names is None or not all(isinstance(v, str) for v in names):
+        raise InvalidInputError(f"{name}: expected a list of joint names, got {quote(value)}")
+    repeated = sorted({n for n in names if names.count(n) > 1})
+    if repeated:
+        raise InvalidInputError(f"{name}: names {repeated} more than once; name each joint once")
+    return names
 
 
 def _lock(model: pin.Model, locked: tuple[str, ...], q_ref: np.ndarray, where: str) -> pin.Model:

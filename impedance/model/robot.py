@@ -34,7 +34,8 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from .._validate import as_number, as_vector
+from .._validate import as_number, as_vector, check_magnitude
+from ..bounds import MAX_GRAVITY
 from ..errors import InvalidInputError, ModelLoadError
 from ..resources import PAPER_URDF, urdf_dir
 from . import example_robots
@@ -123,6 +124,7 @@ class RobotModel:
         self._axes = self._task.axes
         if gravity is not None:
             g = as_vector(gravity, 3, "gravity [m/s^2]")
+            check_magnitude(g, "gravity [m/s^2]", bound=MAX_GRAVITY, bound_name="MAX_GRAVITY")
             model.gravity = pin.Motion(g, np.zeros(3))
         self._max_condition = as_number(max_condition, "max_condition", low=1.0, strict_low=True)
         self._model = model
