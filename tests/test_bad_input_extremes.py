@@ -540,7 +540,6 @@ def test_the_normal_overflow_run_is_refused_before_it_starts(tmp_path, capsys):
     assert not out.exists()
 
 
-@pytest.mark.xfail(reason="needs cli ordering", strict=False)
 def test_a_command_failing_after_the_run_leaves_no_complete_result(tmp_path, capsys, monkeypatch):
     """A failure after the simulation (here: the metrics) must not leave a
     folder that SimulationResult.load reads as complete."""
@@ -552,8 +551,9 @@ def test_a_command_failing_after_the_run_leaves_no_complete_result(tmp_path, cap
     monkeypatch.setattr(SimulationResult, "metrics", broken)
     out = tmp_path / "out"
     _cli(["run", "paper", "--out", str(out), "--set", "simulation.horizon=0.05"], capsys)
-    if (out / "meta.json").exists():
-        assert not SimulationResult.load(out).complete
+    # the metrics come before the save: nothing was saved (test_cli.py covers a
+    # failure after the save, which marks the saved result incomplete)
+    assert not (out / "meta.json").exists()
 
 
 # ------------------------------------------------- the command line, in processes
@@ -633,7 +633,6 @@ def test_a_deep_sweep_plan_is_refused(tmp_path, paper):
         check_sweep_folder(plan, tmp_path)
 
 
-@pytest.mark.xfail(reason="needs storage.py: catch RecursionError from json.loads", strict=False)
 def test_a_deep_meta_json_is_invalid_input(tmp_path):
     from impedance.results.result import SimulationResult
 

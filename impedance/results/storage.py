@@ -270,6 +270,10 @@ def read_folder(directory: str | os.PathLike[str]) -> tuple[dict[str, np.ndarray
         raise OutputError(f"cannot read {meta_path}: {os_reason(exc)}") from exc
     except (UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise InvalidInputError(f"{meta_path} is not valid JSON: {_short(exc)}") from None
+    except RecursionError:
+        raise InvalidInputError(
+            f"{meta_path} nests its JSON too deeply to be a result's metadata"
+        ) from None
     if not isinstance(meta, dict):
         raise InvalidInputError(f"{meta_path}: expected a JSON object, got {type(meta).__name__}")
     version = meta.get("format_version")
