@@ -74,6 +74,10 @@ def animate(
     (a spatial task's tool would hide an arrow pushing into it)."""
     data, gdata = model.createData(), geometry.createData()
     ids = {name: geometry.getGeometryId(name) for name in arm_nodes}
+    scales = {  # the node carries the mesh's scale, as Pinocchio's display() sets it
+        name: np.diag(np.r_[np.asarray(geometry.geometryObjects[gid].meshScale, float), 1.0])
+        for name, gid in ids.items()
+    }
     animation = Animation(default_framerate=fps)
     direction = up.copy()
     for k, q in enumerate(frames.q):
@@ -89,7 +93,7 @@ def animate(
         shaft = max(length - head_length, 0.0)
         with animation.at_frame(vis, k) as frame:
             for name, gid in ids.items():
-                frame[viz_names[name]].set_transform(gdata.oMg[gid].homogeneous)
+                frame[viz_names[name]].set_transform(gdata.oMg[gid].homogeneous @ scales[name])
             frame["tip"].set_transform(translation(tip))
             frame["marker"].set_transform(translation(frames.desired[k]))
             frame["wall"].set_transform(pose(wall_rotation, frames.rest[k]))

@@ -4,7 +4,9 @@ geometry, the paths, the markers, the wall, the force arrow and the legend.
 Nodes (paths relative to the visualizer's root ``/meshcat``):
 
 ``arm/visuals/<geometry>``
-    the robot's visual geometry, through Pinocchio's ``MeshcatVisualizer``;
+    the robot's visual geometry, through Pinocchio's ``MeshcatVisualizer``
+    (:class:`CompactVisualizer`: a mesh file is drawn simplified and binary,
+    :mod:`._meshes`);
 ``tip``
     a small sphere on the end-effector frame (the task point ``r``);
 ``trace``
@@ -47,10 +49,12 @@ import pinocchio as pin
 
 from ._framing import CAMERA_FOV_DEG, Framing, legend_text
 from ._meshcat import MeshcatVisualizer, meshcat, mg
+from ._meshes import MeshObject, compact_mesh, mesh_file
 from ._primitives import Plane, hex_color, label_png, line, pose, unit
 
 __all__ = [
     "NODE_NAMES",
+    "CompactVisualizer",
     "OVERLAY_LIFT",
     "Palette",
     "choose_palette",
@@ -154,12 +158,34 @@ def set_up_view(vis: meshcat.Visualizer, framing: Framing) -> None:
     camera.set_property("position", [0.0, 0.0, view.distance])
 
 
+class CompactVisualizer(MeshcatVisualizer):  # type: ignore[misc]
+    """Pinocchio's meshcat visualizer, drawing each visual mesh file as a
+    :class:`~._meshes.MeshObject` (simplified, cached, binary) in its materials'
+    colours, or the geometry's own colour where it overrides them; primitives as
+    Pinocchio draws them. A mesh file that cannot be read raises
+    :class:`~impedance.errors.ModelLoadError` (Pinocchio would only warn)."""
+
+    def loadViewerGeometryObject(
+        self, geometry_object: pin.GeometryObject, geometry_type: Any, color: Any = None
+    ) -> None:
+        if geometry_type is not pin.GeometryType.VISUAL or mesh_file(geometry_object) is None:
+            super().loadViewerGeometryObject(geometry_object, geometry_type, color)
+            return
+        rgba = np.asarray(geometry_object.meshColor if color is None else color, dtype=float)
+        obj = MeshObject(
+            compact_mesh(geometry_object),
+            rgba,
+            override=color is not None or bool(geometry_object.overrideMaterial),
+        )
+        self.viewer[self.getViewerNodeName(geometry_object, geometry_type)].set_object(obj)
+
+
 def draw_arm(
     vis: meshcat.Visualizer, model: pin.Model, geometry: pin.GeometryModel, q0: np.ndarray
 ) -> tuple[Any, dict[str, str]]:
     """The robot's visual geometry at ``q0`` under ``arm``; the Pinocchio
     visualizer and each geometry's node path."""
-    viz = MeshcatVisualizer(model, None, geometry)
+    viz = CompactVisualizer(model, None, geometry)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)  # get_image checks, unsupported shapes
         viz.initViewer(viewer=vis)
