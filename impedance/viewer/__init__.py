@@ -16,7 +16,14 @@ animation at ``fps`` frames per second that lasts the run's horizon.
   ``duration`` passes or Ctrl-C; :func:`live_server` is that server as a context
   manager;
 * :func:`build_scene` draws into any meshcat window and returns the
-  :class:`Scene` (visualizer, node paths, animation).
+  :class:`Scene` (visualizer, node paths, animation);
+* :func:`player_size` (and :func:`player_stats` of a page) tells what a player
+  holds: its bytes, its mesh buffers, its animation.
+
+A robot's mesh files are drawn simplified (vertex clustering on a 1.5 mm grid),
+quantised and binary, each file embedded once however many links use it; the
+simplified meshes are cached under ``~/.cache/impedance/meshes`` (or
+``$XDG_CACHE_HOME``, or ``$IMPEDANCE_CACHE_DIR``; see :mod:`._mesh_cache`).
 
 Example::
 
@@ -45,11 +52,14 @@ from ._live import LiveWindow, live_server
 from ._nodes import NODE_NAMES
 from ._recorder import RecordingWindow, check_self_contained, player_html
 from ._scene import Scene, build_scene
+from ._stats import MeshBuffer, PlayerStats, player_stats
 
 __all__ = [
     "DEFAULT_FPS",
     "NODE_NAMES",
     "LiveWindow",
+    "MeshBuffer",
+    "PlayerStats",
     "RecordingWindow",
     "Scene",
     "ViewFrame",
@@ -58,6 +68,8 @@ __all__ = [
     "live_server",
     "play_live",
     "player_html",
+    "player_size",
+    "player_stats",
     "show",
     "view_frame",
     "wall_direction",
@@ -93,6 +105,17 @@ def write_html(
             f"{target} is a folder; give a file name such as {target / 'playback.html'}"
         )
     return atomic_write_text(target, _player(result_or_dir, fps, force_scale))
+
+
+def player_size(
+    result_or_dir: ResultLike,
+    fps: float = DEFAULT_FPS,
+    *,
+    force_scale: float | None = None,
+) -> PlayerStats:
+    """What :func:`write_html` would write for this run, without writing it: the
+    page's bytes (``n_bytes``), its mesh buffers, its animation's bytes."""
+    return player_stats(_player(result_or_dir, fps, force_scale))
 
 
 def show(

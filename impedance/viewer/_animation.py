@@ -7,6 +7,7 @@ interval (so a bounce shorter than a frame still shows)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -51,6 +52,19 @@ def frames_in_contact(times: np.ndarray, intervals: np.ndarray, fps: float) -> n
     return np.any((spans[:, 0] <= times + half) & (spans[:, 1] >= times - half), axis=1)
 
 
+def _set_pose(frame: Any, transform: np.ndarray) -> None:
+    """``frame.set_transform(transform)`` for a rigid ``transform``: the same position
+    and quaternion tracks (x, y, z, w with w >= 0), the quaternion from Pinocchio
+    instead of meshcat's eigen-decomposition (a third of the build's time). The
+    node keeps the scale its first transform gave it (a mesh's ``meshScale``)."""
+    xyzw = pin.Quaternion(transform[:3, :3]).coeffs()
+    if xyzw[3] < 0.0:
+        xyzw = -xyzw
+    clip = frame.get_clip()
+    clip.set_property(frame.current_frame, "position", "vector3", transform[:3, 3].tolist())
+    clip.set_property(frame.current_frame, "quaternion", "quaternion", xyzw.tolist())
+
+
 def animate(
     vis: meshcat.Visualizer,
     model: pin.Model,
@@ -74,10 +88,6 @@ def animate(
     (a spatial task's tool would hide an arrow pushing into it)."""
     data, gdata = model.createData(), geometry.createData()
     ids = {name: geometry.getGeometryId(name) for name in arm_nodes}
-    scales = {  # the node carries the mesh's scale, as Pinocchio's display() sets it
-        name: np.diag(np.r_[np.asarray(geometry.geometryObjects[gid].meshScale, float), 1.0])
-        for name, gid in ids.items()
-    }
     animation = Animation(default_framerate=fps)
     direction = up.copy()
     for k, q in enumerate(frames.q):
@@ -93,12 +103,12 @@ def animate(
         shaft = max(length - head_length, 0.0)
         with animation.at_frame(vis, k) as frame:
             for name, gid in ids.items():
-                frame[viz_names[name]].set_transform(gdata.oMg[gid].homogeneous @ scales[name])
-            frame["tip"].set_transform(translation(tip))
-            frame["marker"].set_transform(translation(frames.desired[k]))
-            frame["wall"].set_transform(pose(wall_rotation, frames.rest[k]))
+                _set_pose(frame[viz_names[name]], gdata.oMg[gid].homogeneous)
+            _set_pose(frame["tip"], translation(tip))
+            _set_pose(frame["marker"], translation(frames.desired[k]))
+            _set_pose(frame["wall"], pose(wall_rotation, frames.rest[k]))
             base = tip + lift - (length * direction if arrow_to_tip else 0.0)
-            frame["force_arrow"].set_transform(pose(frame_with_y(direction, normal), base))
+            _set_pose(frame["force_arrow"], pose(frame_with_y(direction, normal), base))
             frame["force_arrow/shaft"].set_property(
                 "scale", "vector3", [1.0, max(shaft, _TINY), 1.0]
             )

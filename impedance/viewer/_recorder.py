@@ -5,7 +5,9 @@ to a ZeroMQ server): ``meshcat.Visualizer(window=RecordingWindow())`` sends its
 commands here, where they are kept in the same scene tree the meshcat server
 keeps (``meshcat.servers.tree``), with the same rules. No process, socket or
 port is involved. ``Visualizer.static_html()`` asks the window for the scene
-(``get_scene``), which :func:`player_html` turns into one self-contained page.
+(``get_scene``), which :func:`player_html` turns into one self-contained page,
+each mesh geometry in it once and the animation's tracks as binary arrays
+(:mod:`._compact`).
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ from __future__ import annotations
 import base64
 import functools
 import html
+import json
 import math
 import re
 from pathlib import Path
@@ -21,6 +24,7 @@ from typing import Any
 import umsgpack
 
 from ..errors import ImpedanceError, OutputError
+from ._compact import compact_animation, share_meshes
 from ._meshcat import SceneTree, find_node, meshcat, walk
 
 __all__ = [
@@ -90,6 +94,8 @@ class RecordingWindow:
             raise ImpedanceError(f"the recorder cannot keep a {kind!r} command")
         if kind == "set_object":
             _name_collada_namespace(data)
+        elif kind == "set_animation":
+            compact_animation(data)
         path = _split_path(data.get("path", ""))
         packed = umsgpack.packb(data)
         self.n_commands += 1
@@ -113,8 +119,10 @@ class RecordingWindow:
 
     def get_scene(self) -> str:
         """The static HTML player of the recorded scene (``Visualizer.static_html``)."""
+        scene = share_meshes(self.scene_commands())
         return player_html(
-            self.scene_commands(),
+            scene.commands,
+            shared=scene.shared,
             title=self.title,
             caption=self.caption,
             time_origin=self.time_origin,
@@ -244,6 +252,15 @@ var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
     for (var j = 0; j < text.length; j++) bytes[j] = text.charCodeAt(j);
     viewer.handle_command_bytearray(bytes);
   }}
+  var shared = {shared};
+  function split(path) {{ return path.split("/").filter(function (s) {{ return s.length > 0; }}); }}
+  for (var k = 0; k < shared.length; k++) {{  // a mesh embedded once, drawn at several nodes
+    var to = viewer.scene_tree.find(split(shared[k][0]).concat(["<object>"])).object;
+    var from = viewer.scene_tree.find(split(shared[k][1]).concat(["<object>"])).object;
+    to.geometry.dispose();
+    to.geometry = from.geometry;
+  }}
+  viewer.set_dirty();
   window.meshcatPlayerReady = true;
 }})();
 </script>
@@ -274,6 +291,7 @@ _READOUT_SCRIPT = """<script>
 def player_html(
     commands: list[bytes],
     *,
+    shared: list[tuple[str, str]] | tuple[()] = (),
     title: str = "meshcat",
     caption: str = "",
     time_origin: float | None = None,
@@ -284,7 +302,9 @@ def player_html(
     ``MeshCat.Viewer`` (``viewer.animator.seek(t)`` shows time ``t``). With a
     ``time_origin`` [s] the page shows the time of the frame on screen,
     ``time_origin`` plus the animation's clock, in its lower-left corner
-    (``#time-readout``, two decimals).
+    (``#time-readout``, two decimals). Each ``(node, source)`` of ``shared``
+    gives the mesh at ``node`` the geometry of the mesh at ``source`` once the
+    commands are replayed (see :func:`~._compact.share_meshes`).
 
     Raises :class:`OutputError` if the page would still hold an absolute URL.
     """
@@ -308,6 +328,7 @@ def player_html(
         caption=html.escape(strip_urls(caption)),
         viewer=viewer_javascript(),
         commands=lines,
+        shared=json.dumps([[str(a), str(b)] for a, b in shared]).replace("<", "\\u003c"),
         readout=readout,
         readout_script=readout_script,
     )

@@ -10,7 +10,14 @@ import pytest
 import impedance.viewer as viewer
 from impedance import load_scenario, simulate
 from impedance.viewer._animation import CONTACT_COLOR, frames_in_contact
+from impedance.viewer._compact import TRACK_DTYPE, track_arrays
 from impedance.viewer._nodes import WALL_GREY
+
+F32 = 4.0 * float(np.finfo(TRACK_DTYPE).eps)
+"""The animation's tracks are stored as float32 (what three.js keeps): a value of
+size <= 1 read back, or a rotation made from a stored quaternion, is within a
+few of its roundings (4 eps32 = 4.8e-7)."""
+
 
 WALL = "/meshcat/wall/<object>"
 
@@ -30,8 +37,7 @@ def _colour_track(scene):
             (track,) = entry["clip"]["tracks"]
             assert track["name"] == ".material.color"
             assert track["type"] == "color"
-            frames = np.array([key["time"] for key in track["keys"]])
-            return frames, np.array([key["value"] for key in track["keys"]])
+            return track_arrays(track, every_frame=True)
     return None
 
 
@@ -63,9 +69,10 @@ def test_the_wall_lies_along_the_plane(press):
     scene = viewer.build_scene(press, fps=5.0)
     command = scene.window.decoded("/")["animation"]
     (wall,) = [e for e in command["animations"] if e["path"] == "/meshcat/wall"]
-    x, y, z, w = {t["name"]: t for t in wall["clip"]["tracks"]}[".quaternion"]["keys"][0]["value"]
+    _, values = track_arrays({t["name"]: t for t in wall["clip"]["tracks"]}[".quaternion"])
+    x, y, z, w = values[0]
     along = np.array([1 - 2 * (y * y + z * z), 2 * (x * y + z * w), 2 * (x * z - y * w)])
-    np.testing.assert_allclose(np.abs(along), [1.0, 0.0, 0.0], atol=1e-12)  # the box's long side
+    np.testing.assert_allclose(np.abs(along), [1.0, 0.0, 0.0], atol=F32)  # the box's long side
 
 
 def test_no_colour_track_without_contact_phases(scene):

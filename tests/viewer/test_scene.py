@@ -17,9 +17,16 @@ import pytest
 import impedance.viewer as viewer
 from impedance import RobotModel
 from impedance.results import SimulationResult
+from impedance.viewer._compact import TRACK_DTYPE, track_arrays
 from impedance.viewer._nodes import COLOURS, Palette, _clash, choose_palette
 from impedance.viewer._primitives import hex_color
 from tests.support.result_factory import make_result
+
+F32 = 4.0 * float(np.finfo(TRACK_DTYPE).eps)
+"""The animation's tracks are stored as float32 (what three.js keeps): a value of
+size <= 1 read back, or a rotation made from a stored quaternion, is within a
+few of its roundings (4 eps32 = 4.8e-7)."""
+
 
 FORMAT1 = Path(__file__).resolve().parents[1] / "fixtures" / "format1"
 
@@ -33,9 +40,7 @@ def _animation(scene: viewer.Scene) -> dict[str, dict]:
         clip = entry["clip"]
         tracks = {}
         for track in clip["tracks"]:
-            frames = np.array([key["time"] for key in track["keys"]], dtype=float)
-            values = np.array([key["value"] for key in track["keys"]], dtype=float)
-            tracks[track["name"]] = (frames, values)
+            tracks[track["name"]] = track_arrays(track, every_frame=True)
         out[entry["path"]] = {"fps": clip["fps"], "tracks": tracks}
     return out
 
@@ -115,11 +120,11 @@ def test_tip_follows_forward_kinematics(run, scene):
             assert frames[k] == k  # key k is frame k: time k / fps
             t = min(run.t[0] + k / scene.fps, run.t[-1])
             expected = robot.forward_kinematics(_q_at(run, t))
-            np.testing.assert_allclose(positions[k][:2], expected, rtol=0, atol=1e-9)
+            np.testing.assert_allclose(positions[k][:2], expected, rtol=0, atol=F32)
             assert abs(positions[k][2]) < 1e-12  # the arm's plane, z = 0
     # At the first frame the run's own tip position r is shown exactly.
     frames, positions = animation[scene.nodes["tip"]]["tracks"][".position"]
-    np.testing.assert_allclose(positions[0][:2], run.r[0], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(positions[0][:2], run.r[0], rtol=0, atol=F32)
 
 
 def test_link_orientation_follows_the_joints(run, scene):
@@ -131,7 +136,7 @@ def test_link_orientation_follows_the_joints(run, scene):
         along = R @ np.array([0.0, 0.0, 1.0])  # the URDF cylinder's axis is its local z
         angle = q[0] + q[1]
         np.testing.assert_allclose(
-            np.abs(along @ [np.cos(angle), np.sin(angle), 0.0]), 1.0, atol=1e-9
+            np.abs(along @ [np.cos(angle), np.sin(angle), 0.0]), 1.0, atol=F32
         )
 
 
@@ -178,16 +183,16 @@ def test_marker_wall_and_arrow_follow_the_run(run, scene):
         r_e = [np.interp(t, run.t, run.r_e[:, i]) for i in range(2)]
         f = np.array([np.interp(t, run.t, run.f[:, i]) for i in range(2)])
         tip = [np.interp(t, run.t, run.r[:, i]) for i in range(2)]
-        np.testing.assert_allclose(marker[k][:2], r_d, atol=1e-9)
-        np.testing.assert_allclose(wall[k][:2], r_e, atol=1e-9)
+        np.testing.assert_allclose(marker[k][:2], r_d, atol=F32)
+        np.testing.assert_allclose(wall[k][:2], r_e, atol=F32)
         # The paper's constraint line x - y + 0.25 = 0, drawn along its direction (1, 1).
-        assert wall[k][0] - wall[k][1] + 0.25 == pytest.approx(0.0, abs=1e-9)
+        assert wall[k][0] - wall[k][1] + 0.25 == pytest.approx(0.0, abs=F32)
         along = _rotation_from_js_quaternion(wall_q[k])[:, 0]
-        np.testing.assert_allclose(np.abs(along), [math.sqrt(0.5), math.sqrt(0.5), 0.0], atol=1e-9)
+        np.testing.assert_allclose(np.abs(along), [math.sqrt(0.5), math.sqrt(0.5), 0.0], atol=F32)
         # The force arrow starts at the tip, points along f and is force_scale |f| long.
         np.testing.assert_allclose(arrow[k][:2], tip, atol=1e-6)  # tip from interpolated r
         pointing = _rotation_from_js_quaternion(arrow_q[k])[:, 1]  # meshcat cylinders lie along y
-        np.testing.assert_allclose(pointing[:2], f / np.linalg.norm(f), atol=1e-9)
+        np.testing.assert_allclose(pointing[:2], f / np.linalg.norm(f), atol=F32)
         length = shaft[k][1] + head[k][1] * head_length
         assert length == pytest.approx(scene.force_scale * np.linalg.norm(f), rel=1e-6)
 
@@ -224,11 +229,11 @@ def test_a_format_1_result_is_drawn(folder):
     frames, positions = _animation(scene)[scene.nodes["tip"]]["tracks"][".position"]
     robot = RobotModel.paper_arm()
     k = len(frames) - 1
-    np.testing.assert_allclose(positions[k][:2], robot.forward_kinematics(old.q[-1]), atol=1e-9)
+    np.testing.assert_allclose(positions[k][:2], robot.forward_kinematics(old.q[-1]), atol=F32)
     # The wall comes from the migrated environment: along the paper's line x - y + 0.25 = 0.
     _, wall_q = _animation(scene)[scene.nodes["wall"]]["tracks"][".quaternion"]
     along = _rotation_from_js_quaternion(wall_q[0])[:, 0]
-    np.testing.assert_allclose(np.abs(along), [math.sqrt(0.5), math.sqrt(0.5), 0.0], atol=1e-9)
+    np.testing.assert_allclose(np.abs(along), [math.sqrt(0.5), math.sqrt(0.5), 0.0], atol=F32)
     assert "<!DOCTYPE html>" in scene.html()
 
 
@@ -242,7 +247,7 @@ def test_a_synthetic_result_on_a_real_robot_is_drawn():
     # the wall is drawn along screen right
     _, wall_q = _animation(scene)[scene.nodes["wall"]]["tracks"][".quaternion"]
     along = _rotation_from_js_quaternion(wall_q[0])[:, 0]
-    np.testing.assert_allclose(along, scene.view.right, atol=1e-9)
+    np.testing.assert_allclose(along, scene.view.right, atol=F32)
 
 
 def test_the_html_player_has_a_time_readout_from_the_runs_start(run, scene):

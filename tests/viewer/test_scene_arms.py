@@ -11,8 +11,19 @@ import umsgpack
 
 import impedance.viewer as viewer
 from impedance import RobotModel
+from impedance.viewer._collada import read_collada
+from impedance.viewer._compact import TRACK_DTYPE, track_arrays
 from impedance.viewer._framing import SPATIAL_ELEVATION_DEG
+from impedance.viewer._mesh_simplify import CELL
+from impedance.viewer._primitives import hex_color
 from impedance.viewer._scene import SLAB_THICKNESS
+from impedance.viewer._stats import mesh_buffers
+
+F32 = 4.0 * float(np.finfo(TRACK_DTYPE).eps)
+"""The animation's tracks are stored as float32 (what three.js keeps): a value of
+size <= 1 read back, or a rotation made from a stored quaternion, is within a
+few of its roundings (4 eps32 = 4.8e-7)."""
+
 
 PANDA_MESHES = (
     "panda_link0_0", "panda_link1_0", "panda_link2_0", "panda_link3_0", "panda_link4_0",
@@ -27,7 +38,7 @@ def _tracks(scene, path):
     for entry in command["animations"]:
         if entry["path"] == path:
             return {
-                track["name"]: np.array([key["value"] for key in track["keys"]], dtype=float)
+                track["name"]: track_arrays(track, every_frame=True)[1]
                 for track in entry["clip"]["tracks"]
             }
     raise KeyError(path)
@@ -38,22 +49,32 @@ def _rotation(xyzw):
     return pin.Quaternion(w, x, y, z).toRotationMatrix()
 
 
-def test_every_visual_mesh_is_drawn_from_its_collada_file(panda_scene):
+def test_every_visual_mesh_is_drawn_from_its_collada_file(panda_run, panda_scene):
+    """Each link's mesh is a binary mesh whose vertices span its COLLADA file's
+    bounding box (to the clustering grid) in the file's own colours (the Panda's
+    links are white with dark grey parts)."""
     assert set(panda_scene.arm_nodes) == set(PANDA_MESHES)
-    total = 0
+    robot = RobotModel.from_spec(panda_run.robot)
+    geometry = viewer._scene.visual_geometry(panda_run.robot, robot.pin_model)
     for name, path in panda_scene.arm_nodes.items():
-        obj = panda_scene.window.decoded(path)["object"]["object"]["object"]
-        assert (obj["type"], obj["format"]) == ("_meshfile_object", "dae"), name
-        assert "<COLLADA" in obj["data"], name
-        assert "collada.org" not in obj["data"], name
-        total += len(obj["data"])
-    assert total > 5e6  # the Panda's visual meshes are 10.6 MB of COLLADA text
+        command = {"path": path, "object": panda_scene.window.decoded(path)["object"]["object"]}
+        (mesh,) = mesh_buffers(command)
+        dae = read_collada(geometry.geometryObjects[geometry.getGeometryId(name)].meshPath)
+        np.testing.assert_allclose(mesh.vertices.min(axis=0), dae.vertices.min(axis=0), atol=CELL)
+        np.testing.assert_allclose(mesh.vertices.max(axis=0), dae.vertices.max(axis=0), atol=CELL)
+        assert 0 < mesh.n_vertices <= len(np.unique(dae.vertices, axis=0)), name
+        files = {hex_color(tuple(c[:3])) for c in dae.colours}
+        assert set(mesh.colours) == files, name
+    link0 = panda_scene.window.decoded(panda_scene.arm_nodes["panda_link0_0"])["object"]
+    colours = {m["color"] for m in link0["object"]["materials"]}
+    assert {0xFFFFFF, 0x404040} <= colours  # white and dark grey (0.25), as in link0.dae
 
 
 def test_the_player_is_self_contained(panda_scene):
     page = panda_scene.html()
     viewer.check_self_contained(page)
-    assert "urn:x-collada" in page or "dXJuOngtY29sbGFkYT" in page  # (base64 in the commands)
+    # no COLLADA text (the recorder names its namespace urn:x-collada...): binary meshes
+    assert "urn:x-collada" not in page and "dXJuOngtY29sbGFkYT" not in page
 
 
 def test_mesh_placements_follow_forward_kinematics(panda_run, panda_scene):
@@ -69,11 +90,11 @@ def test_mesh_placements_follow_forward_kinematics(panda_run, panda_scene):
         pin.forwardKinematics(model, data, q)
         pin.updateGeometryPlacements(model, data, geometry, gdata)
         placement = gdata.oMg[geometry.getGeometryId("panda_hand_0")]
-        np.testing.assert_allclose(tracks[".position"][k], placement.translation, atol=1e-9)
+        np.testing.assert_allclose(tracks[".position"][k], placement.translation, atol=F32)
         np.testing.assert_allclose(
-            _rotation(tracks[".quaternion"][k]), placement.rotation, atol=1e-9
+            _rotation(tracks[".quaternion"][k]), placement.rotation, atol=F32
         )
-        np.testing.assert_allclose(tip[k], robot.forward_kinematics(q), atol=1e-9)
+        np.testing.assert_allclose(tip[k], robot.forward_kinematics(q), atol=F32)
     assert np.linalg.norm(tip[-1] - tip[0]) > 0.02  # the tool travels along the circle
 
 
@@ -89,7 +110,7 @@ def test_the_surface_is_a_still_translucent_slab(panda_run, panda_scene):
     centre = panda_run.r_e.mean(axis=0)
     for k in (0, panda_scene.n_frames - 1):
         R = _rotation(tracks[".quaternion"][k])
-        np.testing.assert_allclose(np.abs(R[:, 2] @ NORMAL), 1.0, atol=1e-9)  # normal to the plane
+        np.testing.assert_allclose(np.abs(R[:, 2] @ NORMAL), 1.0, atol=F32)  # normal to the plane
         top = tracks[".position"][k] + 0.5 * SLAB_THICKNESS * R[:, 2]
         assert abs((top - centre) @ NORMAL) < 1e-3  # its top face is the surface (r_e's plane)
     np.testing.assert_allclose(tracks[".position"][0], tracks[".position"][-1], atol=1e-12)
