@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from ..errors import InvalidInputError
+from ..errors import InvalidInputError, ModelLoadError
 from ..model.geometry import visual_geometry
 from ..model.robot import RobotModel
 from ..results.result import SimulationResult
@@ -136,6 +136,10 @@ def build_scene(
     run's horizon); ``force_scale`` the force arrow's length per newton [m/N]
     (default: a 1-2-5 value that makes the largest force about a third of the
     scene's height).
+
+    Raises :class:`~impedance.errors.ModelLoadError` naming the file when a mesh
+    file of the robot's visual geometry is missing or unreadable (a robot drawn
+    with primitives only, like the paper's arm, needs none).
     """
     result = load_result(result)
     fps = check_fps(fps)
@@ -149,7 +153,13 @@ def build_scene(
         )
     robot = robot_of(result)
     model = robot.pin_model
-    geometry = visual_geometry(result.robot, model)  # type: ignore[arg-type]
+    try:
+        geometry = visual_geometry(result.robot, model)  # type: ignore[arg-type]
+    except ModelLoadError as exc:
+        raise ModelLoadError(
+            f"cannot draw {result.name!r}: {exc} (the robot's mesh files must be where its "
+            "description names them)"
+        ) from exc
     if isinstance(window, meshcat.Visualizer):
         vis = window
     else:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import pytest
 
 import impedance.viewer as viewer
@@ -12,6 +14,22 @@ HORIZON = 1.0
 """Length of the paper run the viewer tests draw [s]."""
 FPS = 30.0
 """Frame rate of the shared scene [1/s]."""
+
+
+@pytest.fixture(scope="session", autouse=True)
+def mesh_cache(tmp_path_factory):
+    """The viewer's mesh cache in a folder of this session, not the user's ~/.cache
+    (``$IMPEDANCE_CACHE_DIR``); the folder of the entries."""
+    folder = tmp_path_factory.mktemp("cache")
+    old = os.environ.get("IMPEDANCE_CACHE_DIR")
+    os.environ["IMPEDANCE_CACHE_DIR"] = str(folder)
+    try:
+        yield folder / "meshes"
+    finally:
+        if old is None:
+            os.environ.pop("IMPEDANCE_CACHE_DIR", None)
+        else:
+            os.environ["IMPEDANCE_CACHE_DIR"] = old
 
 
 @pytest.fixture(scope="session")
@@ -42,3 +60,13 @@ def panda_run() -> SimulationResult:
 def panda_scene(panda_run) -> viewer.Scene:
     """``panda_run`` drawn at 20 frames per second on the in-process recorder."""
     return viewer.build_scene(panda_run, fps=20.0)
+
+
+UR5_HORIZON = 0.5
+"""Length of the UR5 run the viewer tests draw [s]."""
+
+
+@pytest.fixture(scope="session")
+def ur5_run() -> SimulationResult:
+    """sims/ur5_plane.toml over UR5_HORIZON = 0.5 s."""
+    return simulate(load_scenario("ur5_plane").with_overrides({"simulation.horizon": UR5_HORIZON}))
