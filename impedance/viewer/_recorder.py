@@ -261,7 +261,18 @@ var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
     to.geometry = from.geometry;
   }}
   viewer.set_dirty();
-  window.meshcatPlayerReady = true;
+  // meshcat starts the animation's clock as it loads, before the first frame is
+  // drawn (parsing, shaders): the time spent there would be skipped, a short run
+  // over before it shows. Start it again once the first frame is on screen.
+  var started = false;
+  function start() {{
+    if (started) return;
+    started = true;
+    if (viewer.animator.actions.length > 0) {{ viewer.animator.reset(); viewer.animator.play(); }}
+    window.meshcatPlayerReady = true;
+  }}
+  window.requestAnimationFrame(function () {{ window.requestAnimationFrame(start); }});
+  window.setTimeout(start, 3000);  // a hidden page draws no frame
 }})();
 </script>
 {readout_script}</body>
@@ -298,7 +309,8 @@ def player_html(
 ) -> str:
     """One self-contained HTML page: meshcat's viewer inlined, then ``commands``
     (msgpack-encoded meshcat commands) replayed in order, synchronously, at load.
-    When done the page sets ``window.meshcatPlayerReady = true``; ``viewer`` is the
+    Once the first frame is drawn the animation starts from its beginning and
+    the page sets ``window.meshcatPlayerReady = true``; ``viewer`` is the
     ``MeshCat.Viewer`` (``viewer.animator.seek(t)`` shows time ``t``). With a
     ``time_origin`` [s] the page shows the time of the frame on screen,
     ``time_origin`` plus the animation's clock, in its lower-left corner

@@ -284,6 +284,96 @@ def test_the_player_shows_the_time_of_the_frame(page, run, tmp_path):
 
 
 # ------------------------------------------------------------ real arms
+def _mesh_vertex_counts(page) -> dict[str, int]:
+    """Each arm node's three.js mesh: its vertex count (0 without a position attribute)."""
+    return page.evaluate(
+        "(() => { const out = {}; viewer.scene_tree.find(['meshcat', 'arm', 'visuals']).object"
+        ".traverse(o => { if (o.isMesh) { const p = o.geometry.attributes.position;"
+        " out[o.parent.name] = p ? p.count : 0; } }); return out; })()"
+    )
+
+
+def _leaf(path: str) -> str:
+    return path.rsplit("/", 1)[-1]
+
+
+def _readout(page) -> float:
+    return float(page.evaluate("document.getElementById('time-readout').textContent")[4:-2])
+
+
+PLAYING_HORIZON = 20.0
+"""Length of the Panda run whose player is watched playing [s]: software rendering
+here takes up to ~3 s a frame on a loaded machine, so a short run ends within a frame
+or two, before the test can read the readout twice."""
+
+
+@pytest.fixture(scope="module")
+def panda_long_run() -> SimulationResult:
+    return simulate(
+        load_scenario("panda_plane").with_overrides({"simulation.horizon": PLAYING_HORIZON})
+    )
+
+
+def _open_player(page, path: Path) -> list[str]:
+    requests: list[str] = []
+    page.on("request", lambda request: requests.append(request.url))
+    page.goto(path.as_uri())
+    page.wait_for_function("window.meshcatPlayerReady === true", timeout=60_000)
+    return requests
+
+
+def _check_meshes_drawn(page, run) -> None:
+    """Every link's mesh has vertices in three.js, and the arm covers many pixels
+    (the screenshot with the arm shown against the one with it hidden)."""
+    counts = _mesh_vertex_counts(page)
+    assert set(counts) == set(viewer.build_scene(run, fps=5.0).arm_nodes)
+    assert all(n > 0 for n in counts.values()), counts
+    shown = _show_time(page, 0.25)
+    page.evaluate(
+        "viewer.scene_tree.find(['meshcat', 'arm']).object.visible = false;"
+        " viewer.needs_render = true"
+    )
+    _settle(page)
+    hidden = _pixels(page.screenshot())
+    robot_pixels = np.any(np.abs(shown - hidden) > 0.05, axis=2)
+    assert robot_pixels.sum() > 10_000, f"the arm is not drawn ({robot_pixels.sum()} px)"
+
+
+def test_the_small_panda_player_draws_its_meshes_and_plays_by_itself(
+    page, panda_long_run, tmp_path
+):
+    """The Panda's player at its new size (under 3 MB): the time readout advances
+    with no click (the animation starts when the first frame is drawn, not when
+    meshcat loads it: a long load no longer eats a short run), and the meshes are
+    drawn."""
+    run = panda_long_run
+    path = viewer.write_html(run, tmp_path / "playback.html")
+    assert path.stat().st_size <= 3_000_000
+    requests: list[str] = []
+    page.on("request", lambda request: requests.append(request.url))
+    page.goto(path.as_uri())
+    # No click, no play(): a frame while playing whose readout is past the start
+    # (polled every frame: rendering here is slow enough that a poll between two
+    # page calls could fall after the end, when meshcat rewinds the clock).
+    page.wait_for_function(
+        "window.meshcatPlayerReady === true && viewer.animator.playing && parseFloat("
+        f"document.getElementById('time-readout').textContent.slice(4)) > {run.t[0] + 0.01}",
+        timeout=60_000,
+    )
+    _check_meshes_drawn(page, run)
+    assert page.errors == []
+    assert [u for u in requests if not u.startswith(("file://", "data:"))] == []
+
+
+def test_the_small_ur5_player_draws_its_meshes(page, ur5_run, tmp_path):
+    path = viewer.write_html(ur5_run, tmp_path / "playback.html")
+    assert path.stat().st_size <= 3_000_000
+    requests = _open_player(page, path)
+    _check_meshes_drawn(page, ur5_run)
+    assert page.errors == []
+    assert [u for u in requests if not u.startswith(("file://", "data:"))] == []
+
+
 def _world_matrix(page, path: list[str]) -> np.ndarray:
     """The 4x4 world matrix (three.js, after the last render) of the node at ``path``."""
     elements = page.evaluate(
@@ -304,7 +394,7 @@ def _project(page, point: np.ndarray) -> np.ndarray:
 def test_panda_player_draws_the_robot_and_moves_the_tool_as_kinematics_says(
     page, panda_run, panda_scene, tmp_path
 ):
-    """The Panda's player (its COLLADA meshes embedded, 15 MB): every mesh is
+    """The Panda's player (its meshes simplified and binary, under 3 MB): every mesh is
     loaded; the robot is drawn (showing and hiding the arm changes many pixels,
     among them the pixel where the hand's origin projects); the hand mesh sits
     where forward kinematics puts it at two times 0.9 s apart, to float32
@@ -318,11 +408,11 @@ def test_panda_player_draws_the_robot_and_moves_the_tool_as_kinematics_says(
     page.wait_for_function("window.meshcatPlayerReady === true", timeout=60_000)
     assert page.errors == []
     assert [u for u in requests if not u.startswith(("file://", "data:"))] == []
-    vertices = page.evaluate(
-        "(() => { let n = 0; viewer.scene_tree.find(['meshcat', 'arm']).object.traverse("
-        "o => { if (o.isMesh) n += o.geometry.attributes.position.count; }); return n; })()"
-    )
-    assert vertices > 100_000  # every link's mesh (404 772 vertices when written)
+    counts = _mesh_vertex_counts(page)
+    stats = viewer.player_stats(path.read_text())
+    expected = {_leaf(m.path): m.n_vertices for m in stats.meshes}
+    expected.update({_leaf(a): expected[_leaf(b)] for a, b in stats.shared})
+    assert counts == expected  # every link's mesh, the shared finger too (56 829 vertices)
 
     robot = RobotModel.from_spec(panda_run.robot)
     model, geometry = (
