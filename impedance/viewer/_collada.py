@@ -113,7 +113,9 @@ def _triangulate(primitive: ET.Element, kind: str, offset: int, stride: int) -> 
             return corners.reshape(-1, 3)
         polygons = np.split(corners, np.cumsum(counts)[:-1]) if len(counts) else []
     fans = [
-        np.column_stack([np.full(len(p) - 2, p[0]), p[1:-1], p[2:]]) for p in polygons if len(p) >= 3
+        np.column_stack([np.full(len(p) - 2, p[0]), p[1:-1], p[2:]])
+        for p in polygons
+        if len(p) >= 3
     ]
     return np.vstack(fans) if fans else np.zeros((0, 3), dtype=np.int64)
 
@@ -139,19 +141,23 @@ class _Reader:
             technique = _child(_child(effect, "profile_COMMON"), "technique")
             for profile in _PROFILES:
                 shading = _child(technique, profile)
-                colour = _child(_child(shading, "diffuse" if profile != "constant" else "emission"), "color")
+                colour = _child(
+                    _child(shading, "diffuse" if profile != "constant" else "emission"), "color"
+                )
                 if colour is not None:
                     values = _floats(colour.text)
                     rgba = tuple(float(v) for v in np.r_[values, 1.0, 1.0, 1.0, 1.0][:4])  # type: ignore[assignment]
                     break
             self.colour_of[material_id] = len(self.colours)
-            self.colours.append(rgba)  # type: ignore[arg-type]
+            self.colours.append(rgba)
         return self.colour_of[material_id]
 
     def source(self, source_id: str) -> np.ndarray:
         source = self.by_id[source_id]
         if _local(source.tag) == "vertices":
-            position = next(i for i in _children(source, "input") if i.get("semantic") == "POSITION")
+            position = next(
+                i for i in _children(source, "input") if i.get("semantic") == "POSITION"
+            )
             return self.source(_ref(position.get("source")))
         values = _floats(_child(source, "float_array").text)  # type: ignore[union-attr]
         accessor = _child(_child(source, "technique_common"), "accessor")

@@ -118,9 +118,7 @@ def share_meshes(commands: list[bytes]) -> SharedScene:
     shared: list[tuple[str, str]] = []
     for packed in commands:
         command = umsgpack.unpackb(packed)
-        geometry = (
-            _single_mesh_geometry(command) if command.get("type") == "set_object" else None
-        )
+        geometry = _single_mesh_geometry(command) if command.get("type") == "set_object" else None
         if geometry is None:
             out.append(packed)
             continue

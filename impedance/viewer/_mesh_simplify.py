@@ -77,9 +77,12 @@ def simplify(
         cluster = np.arange(len(vertices))
     n = int(cluster.max()) + 1 if len(cluster) else 0
     count = np.bincount(cluster, minlength=n).astype(float)
-    merged = np.column_stack(
-        [np.bincount(cluster, weights=vertices[:, i], minlength=n) for i in range(3)]
-    ) / np.maximum(count, 1.0)[:, None]
+    merged = (
+        np.column_stack(
+            [np.bincount(cluster, weights=vertices[:, i], minlength=n) for i in range(3)]
+        )
+        / np.maximum(count, 1.0)[:, None]
+    )
     corners = cluster[triangles]
     keep = (
         (corners[:, 0] != corners[:, 1])

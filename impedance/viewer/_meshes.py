@@ -76,7 +76,9 @@ def make_compact(geometry: pin.GeometryObject, path: Path, cell: float) -> Compa
         except ModelLoadError:
             dae = None
         if dae is not None and (loaded is None or _agrees(dae.vertices, loaded[0])):
-            vertices, triangles, material = simplify(dae.vertices, dae.triangles, dae.material, cell)
+            vertices, triangles, material = simplify(
+                dae.vertices, dae.triangles, dae.material, cell
+            )
             return quantise(vertices, triangles, material, dae.colours)
     if loaded is None:
         raise ModelLoadError(
@@ -116,11 +118,11 @@ def compact_mesh(geometry: pin.GeometryObject, cell: float = CELL) -> CompactMes
 
 
 def _colour_int(rgba: np.ndarray) -> int:
-    r, g, b = (int(round(255 * float(np.clip(c, 0.0, 1.0)))) for c in rgba[:3])
+    r, g, b = (round(255 * float(np.clip(c, 0.0, 1.0))) for c in rgba[:3])
     return (r << 16) | (g << 8) | b
 
 
-class MeshObject(mg.Object):  # type: ignore[misc]
+class MeshObject(mg.Object):
     """A meshcat ``Mesh`` of a :class:`CompactMesh`: the materials' own colours, or
     ``rgba`` (0..1) where a material has none or ``override`` is set."""
 

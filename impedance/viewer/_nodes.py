@@ -54,8 +54,8 @@ from ._primitives import Plane, hex_color, label_png, line, pose, unit
 
 __all__ = [
     "NODE_NAMES",
-    "CompactVisualizer",
     "OVERLAY_LIFT",
+    "CompactVisualizer",
     "Palette",
     "choose_palette",
     "draw_arm",
@@ -158,7 +158,7 @@ def set_up_view(vis: meshcat.Visualizer, framing: Framing) -> None:
     camera.set_property("position", [0.0, 0.0, view.distance])
 
 
-class CompactVisualizer(MeshcatVisualizer):  # type: ignore[misc]
+class CompactVisualizer(MeshcatVisualizer):
     """Pinocchio's meshcat visualizer, drawing each visual mesh file as a
     :class:`~._meshes.MeshObject` (simplified, cached, binary) in its materials'
     colours, or the geometry's own colour where it overrides them; primitives as

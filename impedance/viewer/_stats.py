@@ -77,7 +77,7 @@ def mesh_buffers(command: dict[str, Any]) -> list[MeshBuffer]:
         position = data.get("attributes", {}).get("position")
         if not isinstance(position, dict) or not isinstance(position.get("array"), umsgpack.Ext):
             continue
-        dtype = _DTYPES.get(position.get("type"))
+        dtype = _DTYPES.get(str(position.get("type")))
         if dtype is None:
             continue
         local = _array(position, dtype).astype(float).reshape(-1, 3)

@@ -69,7 +69,8 @@ def test_the_player_is_small_and_embeds_each_mesh_once(arm, request):
 
 def test_the_paper_player_draws_primitives_and_is_not_larger(run):
     stats = viewer.player_size(run)
-    assert stats.meshes == [] and stats.shared == []
+    assert stats.meshes == []
+    assert stats.shared == []
     assert stats.n_bytes <= PAPER_PLAYER_BYTES
 
 
@@ -156,14 +157,17 @@ def test_clustering_merges_within_a_cell_and_keeps_the_shape():
     n = 41
     x, y = np.meshgrid(np.linspace(0.0, 0.1, n), np.linspace(0.0, 0.1, n))
     vertices = np.column_stack([x.ravel(), y.ravel(), np.zeros(n * n)])
-    quads = [(i * n + j, i * n + j + 1, (i + 1) * n + j + 1, (i + 1) * n + j) for i in range(n - 1) for j in range(n - 1)]  # fmt: skip
-    triangles = np.array([t for a, b, c, d in quads for t in ((a, b, c), (a, c, d))])
+    corner = np.arange(n * n).reshape(n, n)[:-1, :-1].ravel()  # each small square's corner
+    quads = np.column_stack([corner, corner + 1, corner + n + 1, corner + n])
+    triangles = np.vstack([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]])
     material = (triangles.mean(axis=1) % n < n / 2).astype(int)
     v, t, m = simplify(vertices, triangles, material, cell=0.01)
-    assert len(v) <= 11 * 11 + 11 and len(t) < len(triangles) / 4
+    assert len(v) <= 11 * 11 + 11
+    assert len(t) < len(triangles) / 4
     np.testing.assert_allclose(v.min(axis=0), [0, 0, 0], atol=0.01)
     np.testing.assert_allclose(v.max(axis=0), [0.1, 0.1, 0], atol=0.01)
-    assert np.all(t < len(v)) and set(m) == {0, 1}
+    assert np.all(t < len(v))
+    assert set(m) == {0, 1}
     area = 0.5 * np.linalg.norm(np.cross(v[t[:, 1]] - v[t[:, 0]], v[t[:, 2]] - v[t[:, 0]]), axis=1)
     assert np.all(area > 0)  # no degenerate triangle left
     assert area.sum() == pytest.approx(0.01, rel=0.25)  # the square's area, about

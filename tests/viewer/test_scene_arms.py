@@ -74,7 +74,8 @@ def test_the_player_is_self_contained(panda_scene):
     page = panda_scene.html()
     viewer.check_self_contained(page)
     # no COLLADA text (the recorder names its namespace urn:x-collada...): binary meshes
-    assert "urn:x-collada" not in page and "dXJuOngtY29sbGFkYT" not in page
+    assert "urn:x-collada" not in page
+    assert "dXJuOngtY29sbGFkYT" not in page
 
 
 def test_mesh_placements_follow_forward_kinematics(panda_run, panda_scene):
