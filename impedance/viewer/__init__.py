@@ -16,7 +16,14 @@ animation at ``fps`` frames per second that lasts the run's horizon.
   ``duration`` passes or Ctrl-C; :func:`live_server` is that server as a context
   manager;
 * :func:`build_scene` draws into any meshcat window and returns the
-  :class:`Scene` (visualizer, node paths, animation).
+  :class:`Scene` (visualizer, node paths, animation);
+* :func:`player_size` (and :func:`player_stats` of a page) tells what a player
+  holds: its bytes, its mesh buffers, its animation.
+
+A robot's mesh files are drawn simplified (vertex clustering on a 1.5 mm grid),
+quantised and binary, each file embedded once however many links use it; the
+simplified meshes are cached under ``~/.cache/impedance/meshes`` (or
+``$XDG_CACHE_HOME``, or ``$IMPEDANCE_CACHE_DIR``; see :mod:`._mesh_cache`).
 
 Example::
 
@@ -54,6 +61,9 @@ from ._recorder import check_self_contained as check_self_contained
 from ._recorder import player_html as player_html
 from ._scene import Scene as Scene
 from ._scene import build_scene as build_scene
+from ._stats import MeshBuffer as MeshBuffer
+from ._stats import PlayerStats as PlayerStats
+from ._stats import player_stats as player_stats
 
 ResultLike = SimulationResult | str | os.PathLike[str]
 
@@ -84,6 +94,17 @@ def write_html(
             f"{target} is a folder; give a file name such as {target / 'playback.html'}"
         )
     return atomic_write_text(target, _player(result_or_dir, fps, force_scale))
+
+
+def player_size(
+    result_or_dir: ResultLike,
+    fps: float = DEFAULT_FPS,
+    *,
+    force_scale: float | None = None,
+) -> PlayerStats:
+    """What :func:`write_html` would write for this run, without writing it: the
+    page's bytes (``n_bytes``), its mesh buffers, its animation's bytes."""
+    return player_stats(_player(result_or_dir, fps, force_scale))
 
 
 def show(
