@@ -23,8 +23,9 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from ..errors import InvalidInputError
+from .layout import finish, new_figure, single_axes
 from .protocol import RunLike, check_run
-from .style import ACTUAL, figure_title, new_figure
+from .style import ACTUAL, figure_title
 
 __all__ = ["CONTACT_SHADE", "contact_figure", "has_contact", "shade_contacts"]
 
@@ -78,7 +79,7 @@ def contact_figure(result: RunLike, title: str | None = None) -> Figure:
     f_n = result.f @ n
     depth = np.maximum((result.r_e - result.r) @ n, 0.0)
     fig = new_figure(1)
-    ax = fig.subplots()
+    ax = single_axes(fig)
     ax.plot(1e3 * depth, f_n, label=r"$f_n$ (run)", color="C0", **ACTUAL)
     law = _environment(result).get("law") or {}
     stiffness = law.get("stiffness")
@@ -89,7 +90,6 @@ def contact_figure(result: RunLike, title: str | None = None) -> Figure:
         ax.plot(1e3 * grid, stiffness * grid**exponent, "k--", linewidth=1.0, label=label)
     ax.set_xlabel(r"penetration $\delta$ [mm]")
     ax.set_ylabel(r"normal force $f_n$ [N]")
-    ax.grid(True, alpha=0.35)
-    ax.legend(loc="best", fontsize="small")
-    fig.suptitle(figure_title(result, "normal force against penetration", title))
-    return fig
+    return finish(
+        fig, [ax], figure_title(result, "normal force against penetration", title), xlabel=None
+    )

@@ -31,21 +31,12 @@ from matplotlib.figure import Figure
 
 from ..errors import InvalidInputError
 from .contact import contact_figure, has_contact, shade_contacts
+from .decimate import plot_series
+from .layout import column_axes, finish, new_figure
 from .path import path_figure
 from .protocol import RunLike, check_run
-from .style import (
-    ACTUAL,
-    DESIRED,
-    LOG_DECADES,
-    coincident,
-    column_axes,
-    figure_title,
-    finish,
-    floor_log_axis,
-    new_figure,
-    series_style,
-    task_symbol,
-)
+from .span import LOG_DECADES, floor_log_axis
+from .style import ACTUAL, DESIRED, coincident, figure_title, series_style, task_symbol
 
 __all__ = [
     "ADAPTED",
@@ -69,6 +60,9 @@ metrics (:data:`impedance.results.metrics.SETTLING_TOLERANCE`, tested equal)."""
 ADAPTED = ("A_hat", "B_hat", "c_hat")
 """The diagnostics the gains figure draws (the adaptive controller's)."""
 
+HATS = {"A": "\u00c2", "B": "B\u0302", "c": "\u0109"}
+"""The estimates' symbols in plain text: Â, B̂ (B and a combining circumflex), ĉ."""
+
 LYAPUNOV = "V"
 """The diagnostic the Lyapunov figure draws (the adaptive controller's)."""
 
@@ -79,18 +73,22 @@ def position_figure(
     """Position tracking (paper Figs. 2 and 5): one axes per task axis with the
     actual position ``r`` [m] solid and the desired ``r_d`` [m] dashed, against
     ``t`` [s]. With ``constraint``, the constraint's rest position ``r_e`` [m]
-    (eq. (5)) is drawn dotted too."""
+    (eq. (5)) is drawn dotted too. The legend (once, beside the first axes)
+    names the lines of every axes."""
     m = result.task_dim
     fig = new_figure(m)
     axes = column_axes(fig, m)
     for i, ax in enumerate(axes):
-        ax.plot(result.t, result.r[:, i], label=task_symbol(result, "r", i), **ACTUAL)
-        ax.plot(result.t, result.r_d[:, i], label=task_symbol(result, "r", i, "d"), **DESIRED)
+        plot_series(ax, result.t, result.r[:, i], label=r"tip $r$", color="C0", **ACTUAL)
+        plot_series(
+            ax, result.t, result.r_d[:, i], label=r"desired $r_d$", color="C1", **DESIRED
+        )
         if constraint:
-            ax.plot(
+            plot_series(
+                ax,
                 result.t,
                 result.r_e[:, i],
-                label=task_symbol(result, "r", i, "e"),
+                label=r"rest point $r_e$",
                 linestyle=":",
                 linewidth=1.2,
                 color="0.4",
@@ -108,8 +106,10 @@ def force_figure(result: RunLike, title: str | None = None) -> Figure:
     fig = new_figure(m)
     axes = column_axes(fig, m)
     for i, ax in enumerate(axes):
-        ax.plot(result.t, result.f[:, i], label=task_symbol(result, "f", i), **ACTUAL)
-        ax.plot(result.t, result.f_d[:, i], label=task_symbol(result, "f", i, "d"), **DESIRED)
+        plot_series(ax, result.t, result.f[:, i], label=r"contact $f$", color="C0", **ACTUAL)
+        plot_series(
+            ax, result.t, result.f_d[:, i], label=r"desired $f_d$", color="C1", **DESIRED
+        )
         ax.set_ylabel(f"{task_symbol(result, 'f', i)} [N]")
     shade_contacts(result, axes)
     return finish(fig, axes, figure_title(result, "contact force", title))
@@ -117,14 +117,14 @@ def force_figure(result: RunLike, title: str | None = None) -> Figure:
 
 def torque_figure(result: RunLike, title: str | None = None) -> Figure:
     """Joint torques (paper Figs. 4 and 7): one axes per joint with the
-    commanded torque ``τ_j`` [N m] against ``t`` [s]."""
+    commanded torque ``τ_j`` [N m] against ``t`` [s] (named by its y label;
+    no legend)."""
     n = result.n_joints
-    fig = new_figure(n)
+    fig = new_figure(n, legend=False)
     axes = column_axes(fig, n)
     for j, ax in enumerate(axes):
-        symbol = rf"$\tau_{{{j + 1}}}$"
-        ax.plot(result.t, result.tau[:, j], label=symbol, color=f"C{j}", **ACTUAL)
-        ax.set_ylabel(f"{symbol} [N m]")
+        plot_series(ax, result.t, result.tau[:, j], color=f"C{j % 10}", **ACTUAL)
+        ax.set_ylabel(rf"$\tau_{{{j + 1}}}$ [N m]")
     return finish(fig, axes, figure_title(result, "joint torques", title))
 
 
@@ -132,8 +132,10 @@ def gains_figure(result: RunLike, title: str | None = None) -> Figure:
     """How the adapted impedance parameters move, against ``t`` [s], three
     axes: every entry of ``Â - Â(t₀)`` [1/s] (eq. (22)), of ``B̂ - B̂(t₀)``
     [1/s²] (eq. (23)) and every component of ``ĉ - ĉ(t₀)`` [m/s²] (eq. (21)),
-    each from its value at the first sample (given in the legend): the changes
-    are small beside the values (the paper's ``Â`` moves by 0.003 from 45).
+    each from its value at the first sample (given in the legend, ``Â[x,y]
+    from 0``; plain text, which draws in half the time of mathtext): the changes
+    are small beside the values (the paper's ``Â`` moves by 0.003 from 45), so
+    each axis' span floor is relative to the parameters, not to their changes.
     Entries get distinct line styles; one that moves as an earlier entry says
     so in the legend (``(on ...)``)."""
     check_run(result, "gains_figure")
@@ -147,41 +149,42 @@ def gains_figure(result: RunLike, title: str | None = None) -> Figure:
     m = result.task_dim
     fig = new_figure(3)
     axes = column_axes(fig, 3)
-    named = result.named_axes
     names = result.task_axes
-
-    def sub(a: int, b: int) -> str:
-        return f"{names[a]}{names[b]}" if named else f"{names[a]},{names[b]}"
-
+    pairs = [(a, b) for a in range(m) for b in range(m)]
     panels = [
         (
             axes[0],
-            [A_hat[:, a, b] for a in range(m) for b in range(m)],
-            [rf"$\hat{{A}}_{{{sub(a, b)}}}$" for a in range(m) for b in range(m)],
+            [A_hat[:, a, b] for a, b in pairs],
+            [f"{HATS['A']}[{names[a]},{names[b]}]" for a, b in pairs],
             r"$\hat{A} - \hat{A}(t_0)$ [1/s]",
         ),
         (
             axes[1],
-            [B_hat[:, a, b] for a in range(m) for b in range(m)],
-            [rf"$\hat{{B}}_{{{sub(a, b)}}}$" for a in range(m) for b in range(m)],
+            [B_hat[:, a, b] for a, b in pairs],
+            [f"{HATS['B']}[{names[a]},{names[b]}]" for a, b in pairs],
             r"$\hat{B} - \hat{B}(t_0)$ [1/s$^2$]",
         ),
         (
             axes[2],
             [c_hat[:, i] for i in range(m)],
-            [rf"$\hat{{c}}_{{{names[i]}}}$" for i in range(m)],
+            [f"{HATS['c']}[{names[i]}]" for i in range(m)],
             r"$\hat{c} - \hat{c}(t_0)$ [m/s$^2$]",
         ),
     ]
+    scales = []
     for ax, series, symbols, ylabel in panels:
         changes = [s - s[0] for s in series]
         for i, (change, same) in enumerate(zip(changes, coincident(changes), strict=True)):
             label = f"{symbols[i]} from {series[i][0]:.4g}"
             if same is not None:
                 label += f" (on {symbols[same]})"
-            ax.plot(result.t, change, label=label, **series_style(i))
+            plot_series(ax, result.t, change, label=label, **series_style(i))
         ax.set_ylabel(ylabel)
-    return finish(fig, axes, figure_title(result, "adapted impedance parameters", title))
+        # the span floor is relative to the parameters, not to their changes
+        scales.append(max(float(np.nanmax(np.abs(s))) for s in series))
+    return finish(
+        fig, axes, figure_title(result, "adapted impedance parameters", title), scales=scales
+    )
 
 
 def _norms(arr: np.ndarray) -> np.ndarray:
@@ -215,7 +218,7 @@ def error_figure(
         drawn.append(norm)
         if np.all(np.isnan(norm)):
             label += ": zero throughout"  # nothing to draw on a log axis
-        ax.plot(result.t, norm, label=label, **style)
+        plot_series(ax, result.t, norm, label=label, **style)
     if tolerance is not None:
         ax.axhline(tolerance, color="0.4", linestyle=":", label=f"{1e3 * tolerance:g} mm")
         drawn.append(np.array([tolerance]))
@@ -241,7 +244,7 @@ def lyapunov_figure(result: RunLike, title: str | None = None) -> Figure:
     fig = new_figure(1)
     (ax,) = column_axes(fig, 1)
     shown = np.where(V > 0.0, V, np.nan)
-    ax.plot(result.t, shown, label=r"$V = x^T P x$, $x = (\xi, \dot\xi)$", **ACTUAL)
+    plot_series(ax, result.t, shown, label=r"$V = x^T P x$, $x = (\xi, \dot\xi)$", **ACTUAL)
     floor_log_axis(ax, [shown], decades=2 * LOG_DECADES)
     ax.set_ylabel(r"$x^T P x$ (unit of $P$ times m$^2$)")
     return finish(

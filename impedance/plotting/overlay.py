@@ -2,11 +2,12 @@
 figures (``impedance compare`` writes them).
 
 Runs often lie on each other (two controllers with the same torque at
-``t = 0``, a baseline that tracks like another): each run gets its own line
-style, each later one narrower and broken and drawn above the earlier ones
-(:data:`~impedance.plotting.style.SERIES`), so a line under another stays
-visible around it; a reference (the desired signal) is a wide light band
-beneath them all.
+``t = 0``, a baseline that tracks like another): each run gets its own colour
+and line style, each later one narrower and broken and drawn above the
+earlier ones (:data:`~impedance.plotting.style.SERIES`), so a line under
+another stays visible around it; a run named after a controller kind gets
+that kind's style in every figure (:func:`~impedance.plotting.style.run_styles`).
+A reference (the desired signal) is a wide light band beneath them all.
 """
 
 from __future__ import annotations
@@ -17,9 +18,12 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ..errors import InvalidInputError
+from .decimate import plot_series
 from .figures import BAND
+from .layout import column_axes, finish, new_figure
 from .protocol import RunLike, check_run
-from .style import REFERENCE, column_axes, finish, floor_log_axis, new_figure, series_style
+from .span import floor_log_axis
+from .style import REFERENCE, run_styles
 
 __all__ = ["OVERLAY_KINDS", "overlay", "overlay_figures"]
 
@@ -38,7 +42,7 @@ def overlay(
     levels: Mapping[str, float] | None = None,
 ) -> Figure:
     """One axes per ``(ylabel, signal, reference)``: ``signal(run)`` of every
-    run in its own style (:func:`~impedance.plotting.style.series_style`),
+    run in its own style (:func:`~impedance.plotting.style.run_styles`),
     labelled by its name in ``runs``, and ``reference(first run)`` as a light
     band beneath them (when given). ``levels`` ``{label: value}`` are drawn as
     dotted horizontal lines in every axes. ``log``: a log axis, floored
@@ -50,14 +54,15 @@ def overlay(
     fig = new_figure(len(panels))
     axes = column_axes(fig, len(panels))
     first = next(iter(runs.values()))
+    styles = run_styles(runs)
     for ax, (ylabel, signal, reference) in zip(axes, panels, strict=True):
         drawn = []
         if reference is not None:
-            ax.plot(first.t, reference(first), label="desired", **REFERENCE)
-        for i, (name, run) in enumerate(runs.items()):
+            plot_series(ax, first.t, reference(first), label="desired", **REFERENCE)
+        for name, run in runs.items():
             label = name if run.complete else f"{name} (incomplete)"
             drawn.append(signal(run))
-            ax.plot(run.t, drawn[-1], label=label, **series_style(i))
+            plot_series(ax, run.t, drawn[-1], label=label, **styles[name])
         for text, value in (levels or {}).items():
             ax.axhline(value, color="0.4", linestyle=":", label=text)
             drawn.append(np.array([value]))

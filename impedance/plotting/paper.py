@@ -18,7 +18,7 @@ from .figures import (
     torque_figure,
 )
 from .protocol import RunLike
-from .save import save_figure
+from .save import DEFAULT_FORMATS, check_formats, save_figure
 
 __all__ = ["paper_figures"]
 
@@ -30,7 +30,7 @@ def paper_figures(
     gains_name: str | None = None,
     *,
     name: str | None = None,
-    formats: Sequence[str] = ("png", "svg"),
+    formats: str | Sequence[str] = DEFAULT_FORMATS,
     dpi: float = 150,
 ) -> list[Path]:
     """Write the paper's three figures of one run, and the figures beside them,
@@ -43,9 +43,12 @@ def paper_figures(
     adapts (it records ``A_hat, B_hat, c_hat`` and ``V``), the
     :func:`gains_figure` as ``gains_<name>`` (or ``gains_name``) and the
     :func:`lyapunov_figure` as ``lyapunov_<name>``; ``name`` defaults to
-    ``fig{a}-{c}``. Each in every format (``dpi`` for raster ones). Returns the
-    paths written.
+    ``fig{a}-{c}``. Each in every one of ``formats`` (``"png"``, ``"svg"``,
+    ``"pdf"``; default PNG only; ``dpi`` for raster ones), checked before any
+    figure is drawn (:class:`InvalidInputError` naming the allowed ones).
+    Returns the paths written.
     """
+    formats = check_formats(formats, "paper_figures")
     try:
         a, b, c = (int(k) for k in numbers)
     except (TypeError, ValueError):

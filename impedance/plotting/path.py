@@ -8,8 +8,9 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ..errors import InvalidInputError
+from .layout import LEGEND_COLUMN, WIDTH, finish, single_axes
 from .protocol import RunLike, check_run
-from .style import ACTUAL, REFERENCE, WIDTH, figure_title
+from .style import ACTUAL, REFERENCE, figure_title
 
 __all__ = ["path_figure"]
 
@@ -45,8 +46,8 @@ def path_figure(result: RunLike, title: str | None = None) -> Figure:
             f"({', '.join(result.task_axes)})"
         )
     r, r_d, r_e = (np.asarray(a, dtype=float) for a in (result.r, result.r_d, result.r_e))
-    fig = Figure(figsize=(WIDTH, WIDTH * (0.8 if m == 2 else 0.9)), layout="constrained")
-    ax = fig.add_subplot(projection="3d" if m == 3 else None)
+    fig = Figure(figsize=(WIDTH + LEGEND_COLUMN, WIDTH * (0.8 if m == 2 else 0.9)))
+    ax = single_axes(fig, "3d" if m == 3 else None)
 
     def draw(points: np.ndarray, *args: Any, **kwargs: Any) -> None:
         ax.plot(*(points[:, i] for i in range(m)), *args, **kwargs)
@@ -77,7 +78,4 @@ def path_figure(result: RunLike, title: str | None = None) -> Figure:
         ax.set_aspect("equal")
         ax.set_xlim(low[0] - pad, high[0] + pad)
         ax.set_ylim(low[1] - pad, high[1] + pad)
-        ax.grid(True, alpha=0.35)
-    ax.legend(loc="best", fontsize="small")
-    fig.suptitle(figure_title(result, "tip path in the task space", title))
-    return fig
+    return finish(fig, [ax], figure_title(result, "tip path in the task space", title), xlabel=None)

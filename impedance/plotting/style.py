@@ -12,10 +12,10 @@ from collections.abc import Iterable, Sequence
 from typing import Any
 
 import numpy as np
-from matplotlib.axes import Axes
-from matplotlib.figure import Figure
 
+from .layout import ROW_HEIGHT, WIDTH, column_axes, finish, new_figure
 from .protocol import RunLike
+from .span import LOG_DECADES, floor_log_axis
 
 __all__ = [
     "ACTUAL",
@@ -25,20 +25,18 @@ __all__ = [
     "ROW_HEIGHT",
     "SERIES",
     "WIDTH",
+    "CONTROLLER_STYLES",
     "coincident",
     "column_axes",
     "figure_title",
     "finish",
     "floor_log_axis",
     "new_figure",
+    "run_styles",
     "series_style",
     "task_symbol",
 ]
 
-WIDTH = 7.0
-"""Figure width [in]."""
-ROW_HEIGHT = 2.4
-"""Height per axes [in]."""
 DESIRED: dict[str, Any] = {"linestyle": "--", "linewidth": 1.4}
 """Line style of a desired or reference signal."""
 ACTUAL: dict[str, Any] = {"linestyle": "-", "linewidth": 1.4}
@@ -63,15 +61,28 @@ SERIES: tuple[dict[str, Any], ...] = (
 """Styles of series that may lie on each other (runs overlaid, matrix entries):
 each later one narrower and broken, drawn above, so that a line under another
 stays visible around it."""
-LOG_DECADES = 6
-"""A log axis shows at most this many decades below its largest value: smaller
-values are round-off of the integration (``rtol`` 5e-8), not signal."""
+CONTROLLER_STYLES: dict[str, int] = {"adaptive": 0, "classical": 1, "force-tracking": 2}
+"""The series (:func:`series_style`) of a run named after a controller kind:
+the same colour and line style in every overlay and notebook."""
 
 
 def series_style(i: int, color: str | None = None) -> dict[str, Any]:
     """Keyword arguments of series ``i`` (:data:`SERIES`, cycled), in colour
     ``color`` (default the ``i``-th of the colour cycle), drawn above series ``i - 1``."""
     return {**SERIES[i % len(SERIES)], "color": color or f"C{i % 10}", "zorder": 2 + i}
+
+
+def run_styles(names: Iterable[str]) -> dict[str, dict[str, Any]]:
+    """The style of each run of an overlay by name: a run named after a
+    controller kind (:data:`CONTROLLER_STYLES`) gets that kind's series, every
+    other name the next series not taken by a controller present, in order;
+    so every run has its own colour and line style, and the wider lines are
+    drawn beneath the narrower ones."""
+    names = list(dict.fromkeys(names))
+    taken = {CONTROLLER_STYLES[n] for n in names if n in CONTROLLER_STYLES}
+    free = (i for i in range(len(names) + len(taken) + 1) if i not in taken)
+    slots = {n: CONTROLLER_STYLES[n] if n in CONTROLLER_STYLES else next(free) for n in names}
+    return {n: series_style(i) for n, i in slots.items()}
 
 
 def coincident(series: Sequence[np.ndarray]) -> list[int | None]:
@@ -95,38 +106,6 @@ def coincident(series: Sequence[np.ndarray]) -> list[int | None]:
     return same
 
 
-def floor_log_axis(
-    ax: Axes, values: Iterable[np.ndarray], unit: str = "", *, decades: int = LOG_DECADES
-) -> None:
-    """A log y axis from the largest positive value down ``decades`` decades
-    (:data:`LOG_DECADES`; twice that for a quadratic quantity), or to the
-    smallest positive value when higher; a note in the axes says when values
-    lie below the floor. Linear when nothing is positive."""
-    data = [np.asarray(v, dtype=float).ravel() for v in values]
-    positive = np.concatenate([d[np.isfinite(d) & (d > 0.0)] for d in data] or [np.zeros(0)])
-    if positive.size == 0:
-        return
-    top = float(positive.max())
-    floor = top * 10.0**-decades
-    bottom = max(float(positive.min()), floor)
-    if bottom >= top:
-        bottom, top = bottom / 10.0, top * 10.0
-    ax.set_yscale("log")
-    ax.set_ylim(bottom / 1.5, top * 1.5)
-    if float(positive.min()) < floor:
-        ax.text(
-            0.99,
-            0.02,
-            f"floored at {bottom:.0e}{' ' + unit if unit else ''} ({decades} decades "
-            "below the top): smaller values are round-off",
-            ha="right",
-            va="bottom",
-            fontsize="x-small",
-            color="0.35",
-            transform=ax.transAxes,
-        )
-
-
 def task_symbol(run: RunLike, base: str, i: int, extra: str = "") -> str:
     """Mathtext for component ``i`` of task vector ``base`` (``r`` gives ``x`` when
     the axes are named), with an optional extra subscript such as ``d``."""
@@ -148,24 +127,3 @@ def figure_title(run: RunLike, what: str, given: str | None) -> str:
     if not run.complete:
         text += " (incomplete run)"
     return text
-
-
-def new_figure(rows: int) -> Figure:
-    """A figure sized for ``rows`` stacked axes, constrained layout."""
-    return Figure(figsize=(WIDTH, 0.8 + ROW_HEIGHT * rows), layout="constrained")
-
-
-def column_axes(fig: Figure, rows: int) -> list[Axes]:
-    """``rows`` axes stacked in one column, sharing the time axis."""
-    return list(fig.subplots(rows, 1, sharex=True, squeeze=False)[:, 0])
-
-
-def finish(fig: Figure, axes: Sequence[Axes], text: str) -> Figure:
-    """Grid, legends where there are labels, the time label and the title."""
-    for ax in axes:
-        ax.grid(True, alpha=0.35)
-        if ax.get_legend_handles_labels()[0]:
-            ax.legend(loc="best", fontsize="small")
-    axes[-1].set_xlabel("t [s]")
-    fig.suptitle(text)
-    return fig
