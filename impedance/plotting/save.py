@@ -84,13 +84,8 @@ def save_figure(
 
         def write(fh: IO[bytes], fmt: str = fmt) -> None:
             with mpl.rc_context({"svg.hashsalt": "impedance"}):
-                fig.savefig(
-                    fh,
-                    format=fmt,
-                    dpi=dpi,
-                    metadata=_REPRODUCIBLE.get(fmt),
-                    pil_kwargs=_PIL.get(fmt),
-                )
+                options = {"pil_kwargs": _PIL[fmt]} if fmt in _PIL else {}
+                fig.savefig(fh, format=fmt, dpi=dpi, metadata=_REPRODUCIBLE.get(fmt), **options)
 
         paths.append(atomic_write(path, write))
     return paths

@@ -60,11 +60,13 @@ def test_position_figure(result):
     for i, (ax, name) in enumerate(zip(axes, ("x", "y"), strict=True)):
         assert ax.get_ylabel() == f"${name}$ [m]"
         lines = lines_by_label(ax)
-        assert set(lines) == {f"${name}$", f"${name}_{{d}}$"}
-        assert_line(lines[f"${name}$"], result.t, result.r[:, i], "-")
-        assert_line(lines[f"${name}_{{d}}$"], result.t, result.r_d[:, i], "--")
-        assert legend_texts(ax) == [f"${name}$", f"${name}_{{d}}$"]
+        assert set(lines) == {"tip $r$", "desired $r_d$"}
+        assert_line(lines["tip $r$"], result.t, result.r[:, i], "-")
+        assert_line(lines["desired $r_d$"], result.t, result.r_d[:, i], "--")
         assert all(gl.get_visible() for gl in ax.get_xgridlines() + ax.get_ygridlines())
+    # one legend, beside the first axes: every axes draws the same two lines
+    assert legend_texts(axes[0]) == ["tip $r$", "desired $r_d$"]
+    assert axes[1].get_legend() is None
     assert axes[-1].get_xlabel() == "t [s]"
     assert "synthetic" in fig.get_suptitle()
     assert "position" in fig.get_suptitle()
@@ -89,12 +91,11 @@ def test_numbered_axes_without_a_robot():
     res = make_result(n_samples=30, robot=None)
     fig = plotting.position_figure(res)
     assert [ax.get_ylabel() for ax in fig.axes] == ["$r_{1}$ [m]", "$r_{2}$ [m]"]
-    assert set(lines_by_label(fig.axes[0])) == {"$r_{1}$", "$r_{d,1}$"}
     fig = plotting.force_figure(res)
     assert [ax.get_ylabel() for ax in fig.axes] == ["$f_{1}$ [N]", "$f_{2}$ [N]"]
     fig.canvas.draw()  # the mathtext must render
     gains = plotting.gains_figure(res)
-    assert any(label.startswith(r"$\hat{A}_{1,2}$") for label in lines_by_label(gains.axes[0]))
+    assert any(label.startswith("Â[1,2] from") for label in lines_by_label(gains.axes[0]))
     gains.canvas.draw()
 
 
@@ -106,7 +107,7 @@ def test_force_figure(result):
         solid, dashed = ax.get_lines()
         assert_line(solid, result.t, result.f[:, i], "-")
         assert_line(dashed, result.t, result.f_d[:, i], "--")
-        assert dashed.get_label() == f"$f_{{{name}d}}$"
+        assert (solid.get_label(), dashed.get_label()) == ("contact $f$", "desired $f_d$")
     assert fig.axes[-1].get_xlabel() == "t [s]"
     assert "force" in fig.get_suptitle()
 
@@ -139,7 +140,7 @@ def test_gains_figure_draws_the_change_from_the_initial_value(result):
         for a, na in enumerate("xy"):
             for b, nb in enumerate("xy"):
                 label = lines[k].get_label()
-                assert label.startswith(rf"$\hat{{{sym}}}_{{{na}{nb}}}$ from {arr[0, a, b]:.4g}")
+                assert label.startswith(f"{plotting.figures.HATS[sym]}[{na},{nb}] from {arr[0, a, b]:.4g}")
                 assert_line(lines[k], result.t, arr[:, a, b] - arr[0, a, b])
                 k += 1
     lines = ax_c.get_lines()
@@ -161,8 +162,8 @@ def test_gains_figure_keeps_coinciding_entries_visible(result):
     labels = [line.get_label() for line in lines]
     assert "(on" not in labels[0]
     assert "(on" not in labels[1]  # Â_xy has the extra ramp
-    assert labels[2].endswith(r"(on $\hat{A}_{xx}$)")
-    assert labels[3].endswith(r"(on $\hat{A}_{xx}$)")
+    assert labels[2].endswith("(on Â[x,x])")
+    assert labels[3].endswith("(on Â[x,x])")
 
 
 def test_coincident_finds_the_first_equal_earlier_series():

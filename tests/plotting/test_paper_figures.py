@@ -21,8 +21,20 @@ PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 @pytest.fixture(scope="module")
 def paper_dir(tmp_path_factory):
     out = tmp_path_factory.mktemp("paper")
-    paths = plotting.paper_figures(make_result(n_samples=60), out, numbers=(5, 6, 7), dpi=60)
+    paths = plotting.paper_figures(
+        make_result(n_samples=60), out, numbers=(5, 6, 7), dpi=60, formats=("png", "svg")
+    )
     return out, paths
+
+
+def test_paper_figures_writes_png_by_default_and_svg_when_asked(paper_dir, tmp_path):
+    stems = ["fig2_position", "fig3_force", "fig4_torque", "path_fig2-4"]
+    paths = plotting.paper_figures(make_result(n_samples=30, controller="classical"), tmp_path)
+    assert paths == [tmp_path / f"{s}.png" for s in stems]
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(p.name for p in paths)
+    with pytest.raises(InvalidInputError, match=r"paper_figures: unsupported format\(s\) 'jpg'"):
+        plotting.paper_figures(make_result(n_samples=30), tmp_path / "bad", formats=("jpg",))
+    assert not (tmp_path / "bad").exists()  # refused before any figure is drawn
 
 
 def test_paper_figures_writes_png_and_svg(paper_dir):

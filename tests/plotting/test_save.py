@@ -24,8 +24,16 @@ def fig():
     return plotting.torque_figure(make_result(n_samples=60))
 
 
+def test_save_figure_writes_png_by_default(fig, tmp_path):
+    assert plotting.save.DEFAULT_FORMATS == ("png",)
+    paths = plotting.save_figure(fig, tmp_path / "torque")
+    assert paths == [tmp_path / "torque.png"]
+    assert paths[0].read_bytes().startswith(PNG_SIGNATURE)
+    assert [p.name for p in tmp_path.iterdir()] == ["torque.png"]
+
+
 def test_save_figure_writes_each_format_atomically(fig, tmp_path):
-    paths = plotting.save_figure(fig, tmp_path / "sub" / "torque")
+    paths = plotting.save_figure(fig, tmp_path / "sub" / "torque", formats=("png", "svg"))
     assert paths == [tmp_path / "sub" / "torque.png", tmp_path / "sub" / "torque.svg"]
     assert paths[0].read_bytes().startswith(PNG_SIGNATURE)
     assert ET.parse(paths[1]).getroot().tag.endswith("svg")
@@ -58,11 +66,31 @@ def test_save_figure_dpi_sets_the_raster_size(fig, tmp_path):
     assert (w_high, h_high) == pytest.approx((2 * w_low, 2 * h_low), abs=2)
 
 
+@pytest.mark.parametrize(
+    ("formats", "message"),
+    [
+        (("png", "docx"), r"unsupported format\(s\) 'docx'; formats must be among 'png', 'svg', 'pdf'"),
+        ("jpeg", r"unsupported format\(s\) 'jpeg'"),
+        ((), "formats is empty; give one or more of 'png', 'svg', 'pdf'"),
+        (("png", 3), r"unsupported format\(s\) 3"),
+        (("svg", "SVG"), r"format\\(s\\) svg given more than once"),
+        (None, r"unsupported format\(s\) None"),
+    ],
+)
+def test_save_figure_refuses_other_formats(fig, tmp_path, formats, message):
+    with pytest.raises(InvalidInputError, match=f"save_figure: {message}"):
+        plotting.save_figure(fig, tmp_path / "x", formats)
+    assert list(tmp_path.iterdir()) == []  # nothing written, not even the first format
+
+
+def test_save_figure_formats_are_case_blind_and_keyword(fig, tmp_path):
+    paths = plotting.save_figure(fig, tmp_path / "f", formats=["SVG"], dpi=20)
+    assert paths == [tmp_path / "f.svg"]
+
+
 def test_save_figure_errors(fig, tmp_path):
-    with pytest.raises(InvalidInputError, match="unsupported format"):
-        plotting.save_figure(fig, tmp_path / "x", ("png", "docx"))
-    with pytest.raises(InvalidInputError, match="unsupported format"):
-        plotting.save_figure(fig, tmp_path / "x", ())
+    with pytest.raises(InvalidInputError, match="fig must be a matplotlib Figure"):
+        plotting.save_figure("not a figure", tmp_path / "x")
     assert list(tmp_path.iterdir()) == []
     afile = tmp_path / "afile"
     afile.write_text("x")
