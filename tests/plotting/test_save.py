@@ -73,7 +73,7 @@ def test_save_figure_dpi_sets_the_raster_size(fig, tmp_path):
         ("jpeg", r"unsupported format\(s\) 'jpeg'"),
         ((), "formats is empty; give one or more of 'png', 'svg', 'pdf'"),
         (("png", 3), r"unsupported format\(s\) 3"),
-        (("svg", "SVG"), r"format\\(s\\) svg given more than once"),
+        (("svg", "SVG"), r"format\(s\) svg given more than once"),
         (None, r"unsupported format\(s\) None"),
     ],
 )
