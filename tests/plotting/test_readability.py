@@ -1,0 +1,222 @@
+"""What a reader sees in every figure: no axis spans round-off, no offset
+tick labels, no legend over the data or over a note, and each controller in
+its own colour and line style wherever runs are overlaid.
+
+Every Axes of every figure kind (FIGURE_KINDS), of the paper figures and of
+the overlays is walked for a few runs: two simulated stiff-wall impacts (the
+Panda's pose task on a unilateral table, and the paper's arm), a synthetic run
+whose signals are constant to round-off, and a smooth synthetic run.
+"""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import numpy as np
+import pytest
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.colors import to_rgba
+from matplotlib.ticker import ScalarFormatter
+
+import impedance.plotting.paper as paper
+from impedance import plotting, simulate
+from impedance.scenario.controllers import controller_kinds
+from impedance.scenario.scenario import load_scenario
+from tests.support.result_factory import make_arrays, make_result
+
+ABSOLUTE_FLOORS = {"m": 1e-6, "mm": 1e-3, "N": 1e-3, "N m": 1e-3}
+"""The smallest span [unit] an axis may show (a micrometre, a millinewton);
+1e-6 for any other unit (gains)."""
+RELATIVE_FLOOR = 1e-6
+"""... and at least this fraction of the largest magnitude it shows."""
+
+
+def constant_run():
+    """Every signal constant up to round-off (1e-13 relative wiggles): what a
+    run that holds still records."""
+    arrays = make_arrays(n_samples=400)
+    t = arrays["t"]
+    wiggle = 1e-13 * np.sin(50.0 * t)[:, None]
+    held = {
+        name: arrays[name][:1] * (1.0 + wiggle) if arrays[name].ndim == 2 else arrays[name]
+        for name in ("r", "r_d", "r_e", "f", "f_d", "tau", "c_hat")
+    }
+    held["r"] = np.full_like(arrays["r"], 0.45) + 1e-13 * np.sin(50.0 * t)[:, None]
+    held["r_d"] = held["r"] - 2e-13 * np.cos(20.0 * t)[:, None]
+    held["f"] = 1e-15 * np.cos(9.0 * t)[:, None] * np.ones(2)  # zero force, round-off
+    held["f_d"] = -held["f"]
+    gains = {
+        name: arrays[name][:1] + 1e-14 * np.sin(30.0 * t)[:, None, None]
+        for name in ("A_hat", "B_hat")
+    }
+    e = np.full_like(arrays["e"], 1e-15)
+    return make_result(n_samples=400, **held, **gains, e=e, e_m=e.copy())
+
+
+@pytest.fixture(scope="module")
+def runs():
+    panda = simulate(load_scenario("panda_stiff_wall_impact"))
+    arm = simulate(load_scenario("stiff_wall_impact"))
+    return {
+        "panda stiff wall": panda,
+        "arm stiff wall": arm,
+        "constant": constant_run(),
+        "smooth": make_result(n_samples=300),
+    }
+
+
+def all_figures(run, tmp_path, monkeypatch):
+    """Every figure kind that applies, the paper figures and the overlays of ``run``."""
+    figures = {kind: plotting.FIGURE_KINDS[kind](run) for kind in plotting.applicable_kinds(run)}
+    saved = []
+    monkeypatch.setattr(paper, "save_figure", lambda fig, *a, **k: saved.append(fig) or [])
+    plotting.paper_figures(run, tmp_path)
+    figures.update({f"paper {i}": fig for i, fig in enumerate(saved)})
+    normal = run.environment.get("normal") if run.task_dim == 2 else None
+    overlays = plotting.overlay_figures({"adaptive": run, "classical": run}, normal)
+    figures.update({f"overlay {kind}": fig for kind, fig in overlays.items()})
+    for fig in figures.values():
+        FigureCanvasAgg(fig).draw()
+    return figures
+
+
+@pytest.fixture(scope="module")
+def drawn(runs, tmp_path_factory):
+    monkeypatch = pytest.MonkeyPatch()
+    try:
+        return {
+            name: all_figures(run, tmp_path_factory.mktemp("paper"), monkeypatch)
+            for name, run in runs.items()
+        }
+    finally:
+        monkeypatch.undo()
+
+
+def every_axes(drawn):
+    for run, figures in drawn.items():
+        for kind, fig in figures.items():
+            for ax in fig.axes:
+                yield f"{run}: {kind}: {ax.get_ylabel() or ax.get_xlabel()}", fig, ax
+
+
+def axes_of(ax):
+    return [ax.xaxis, ax.yaxis] + ([ax.zaxis] if ax.name == "3d" else [])
+
+
+def test_no_axis_spans_less_than_its_floor(drawn):
+    """A linear axis over a signal constant to round-off (the constant run;
+    the wall's x before the impact) spans at least a micrometre, a millinewton,
+    1e-6 of a gain: never 1e-13."""
+    checked = 0
+    for where, _, ax in every_axes(drawn):
+        for axis in axes_of(ax):
+            if axis.get_scale() != "linear":
+                continue
+            low, high = sorted(axis.get_view_interval())
+            unit = plotting.span.unit_of(axis.get_label_text())
+            floor = max(ABSOLUTE_FLOORS.get(unit, 1e-6), RELATIVE_FLOOR * max(abs(low), abs(high)))
+            assert high - low >= floor * (1 - 1e-9), (where, axis.axis_name, low, high, floor)
+            checked += 1
+    assert checked > 200
+
+
+def test_flat_signals_are_centred_and_say_so(drawn):
+    fig = drawn["constant"]["position"]
+    for ax in fig.axes:
+        low, high = ax.get_ylim()
+        line = ax.get_lines()[0]
+        assert np.mean(line.get_ydata()) == pytest.approx(0.5 * (low + high), abs=1e-9)
+        assert any(text.get_text().startswith("flat: varies by less than") for text in ax.texts)
+    # the zero force: a span of the millinewton floor around zero
+    low, high = drawn["constant"]["force"].axes[0].get_ylim()
+    assert (low, high) == pytest.approx((-1e-3, 1e-3))
+
+
+def test_no_offset_notation(drawn):
+    """Tick labels are the values themselves: no ``1e-10+4.5e-1`` offset."""
+    for where, _, ax in every_axes(drawn):
+        for axis in axes_of(ax):
+            formatter = axis.get_major_formatter()
+            if isinstance(formatter, ScalarFormatter):
+                assert not formatter.get_useOffset(), where
+                assert "+" not in axis.get_offset_text().get_text(), where
+            for label in axis.get_ticklabels():
+                assert "$" not in label.get_text() or ax.name == "3d", where  # plain text
+
+
+def _extent(artist, fig):
+    return artist.get_window_extent(fig.canvas.get_renderer())
+
+
+def test_legends_sit_outside_the_data_or_are_short(drawn):
+    """Every legend lies outside every data axes of its figure (or has at most
+    four entries), inside the figure, and no note of an axes lies under one."""
+    legends = 0
+    for where, fig, ax in every_axes(drawn):
+        legend = ax.get_legend()
+        if legend is None:
+            continue
+        legends += 1
+        box = _extent(legend, fig)
+        if len(legend.get_texts()) > 4:
+            for other in fig.axes:
+                assert not box.overlaps(_extent(other, fig)), where
+        assert box.x0 >= 0 and box.y0 >= 0, where
+        assert box.x1 <= fig.bbox.x1 + 1 and box.y1 <= fig.bbox.y1 + 1, where
+        for other in fig.axes:
+            for text in other.texts:
+                assert not box.overlaps(_extent(text, fig)), (where, text.get_text())
+    assert legends > 30
+    # every legend of the package's figures is outside the data, however short
+    for where, fig, ax in every_axes(drawn):
+        if ax.get_legend() is not None:
+            box = _extent(ax.get_legend(), fig)
+            assert not any(box.overlaps(_extent(a, fig)) for a in fig.axes), where
+
+
+def test_nothing_is_cut_at_the_figure_edge(drawn):
+    """The fixed layout leaves room for the tick labels and axis labels."""
+    for where, fig, ax in every_axes(drawn):
+        box = ax.get_tightbbox(fig.canvas.get_renderer())
+        assert box.x0 >= -1 and box.y0 >= -1, where
+        assert box.x1 <= fig.bbox.x1 + 1 and box.y1 <= fig.bbox.y1 + 1, where
+
+
+def run_line_styles(figures, names):
+    """(colour, line style) of each named run's line, per axes of every figure."""
+    found = []
+    for fig in figures.values():
+        for ax in fig.axes:
+            lines = {line.get_label(): line for line in ax.get_lines()}
+            found.append(
+                {n: (to_rgba(lines[n].get_color()), lines[n].get_linestyle()) for n in names}
+            )
+    return found
+
+
+def test_overlays_draw_each_controller_in_its_own_colour_and_line_style():
+    """The registered controllers and two other runs: every run its own
+    (colour, line style) pair, and a controller the same pair in every figure,
+    whichever others are overlaid with it and in whatever order."""
+    names = [*controller_kinds(), "tuned", "other"]
+    res = make_result(n_samples=30)
+    everything = plotting.overlay_figures(dict.fromkeys(names, res), np.array([0.0, 1.0]))
+    styles = run_line_styles(everything, names)
+    for per_axes in styles:
+        assert len(set(per_axes.values())) == len(names), per_axes
+        assert per_axes == styles[0]
+    assert {style for _, style in styles[0].items()} >= {
+        (to_rgba("C0"), "-"),
+        (to_rgba("C1"), "--"),
+        (to_rgba("C2"), "-."),
+    }
+    reordered = list(reversed(controller_kinds()))
+    some = plotting.overlay_figures(dict.fromkeys(reordered, res))
+    for per_axes in run_line_styles(some, reordered):
+        assert per_axes == {n: styles[0][n] for n in reordered}
+    # runs named otherwise take the styles no controller of the overlay uses
+    plain = run_line_styles(plotting.overlay_figures({"a": res, "b": res}), ["a", "b"])[0]
+    assert plain["a"] == styles[0]["adaptive"]
+    assert len(set(plain.values())) == 2
