@@ -39,6 +39,7 @@ __all__ = [
     "FLAT_RELATIVE_HALF_SPAN",
     "LOG_DECADES",
     "NOTE",
+    "POWER_LIMITS",
     "RELATIVE_SPAN_FLOOR",
     "SPAN_FLOORS",
     "AxisFit",
@@ -60,6 +61,9 @@ FLAT_RELATIVE_HALF_SPAN = 1e-3
 LOG_DECADES = 6
 """A log axis shows at most this many decades below its largest value: smaller
 values are round-off of the integration (``rtol`` 5e-8), not signal."""
+POWER_LIMITS = (-3, 4)
+"""Ticks below 1e-3 or from 1e4 are labelled as multiples of a power of ten
+written above the axis (``1e-5``): short labels, the value read directly."""
 NOTE = {"fontsize": "x-small", "color": "0.35"}
 """Style of a note written inside an axes (flat signal, log floor)."""
 
@@ -106,6 +110,7 @@ def _plain_ticks(axis: Axis, log: bool) -> None:
     formatter = axis.get_major_formatter()
     if isinstance(formatter, ScalarFormatter):
         formatter.set_useOffset(False)
+        formatter.set_powerlimits(POWER_LIMITS)
 
 
 def fit_axis(
