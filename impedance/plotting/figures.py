@@ -36,7 +36,15 @@ from .layout import column_axes, finish, new_figure
 from .path import path_figure
 from .protocol import RunLike, check_run
 from .span import LOG_DECADES, floor_log_axis
-from .style import ACTUAL, DESIRED, coincident, figure_title, series_style, task_symbol
+from .style import (
+    ACTUAL,
+    DESIRED,
+    coincident,
+    figure_title,
+    series_style,
+    task_symbol,
+    torque_label,
+)
 
 __all__ = [
     "ADAPTED",
@@ -124,7 +132,7 @@ def torque_figure(result: RunLike, title: str | None = None) -> Figure:
     axes = column_axes(fig, n)
     for j, ax in enumerate(axes):
         plot_series(ax, result.t, result.tau[:, j], color=f"C{j % 10}", **ACTUAL)
-        ax.set_ylabel(rf"$\tau_{{{j + 1}}}$ [N m]")
+        ax.set_ylabel(torque_label(j))
     return finish(fig, axes, figure_title(result, "joint torques", title))
 
 

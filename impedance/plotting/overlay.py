@@ -23,7 +23,7 @@ from .figures import BAND
 from .layout import column_axes, finish, new_figure
 from .protocol import RunLike, check_run
 from .span import floor_log_axis
-from .style import REFERENCE, run_styles
+from .style import REFERENCE, run_styles, torque_label
 
 __all__ = ["OVERLAY_KINDS", "overlay", "overlay_figures"]
 
@@ -135,6 +135,6 @@ def overlay_figures(
     figures["torque"] = overlay(
         runs,
         f"{name}: joint torques",
-        [(rf"$\tau_{j + 1}$ [N m]", _axis("tau", j), None) for j in range(first.n_joints)],
+        [(torque_label(j), _axis("tau", j), None) for j in range(first.n_joints)],
     )
     return {kind: figures[kind] for kind in OVERLAY_KINDS}

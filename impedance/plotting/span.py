@@ -32,7 +32,13 @@ from typing import NamedTuple
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.axis import Axis
-from matplotlib.ticker import LogFormatter, LogLocator, NullFormatter, ScalarFormatter
+from matplotlib.ticker import (
+    LogFormatter,
+    LogLocator,
+    NullFormatter,
+    NullLocator,
+    ScalarFormatter,
+)
 
 __all__ = [
     "DEFAULT_SPAN_FLOOR",
@@ -61,6 +67,9 @@ FLAT_RELATIVE_HALF_SPAN = 1e-3
 LOG_DECADES = 6
 """A log axis shows at most this many decades below its largest value: smaller
 values are round-off of the integration (``rtol`` 5e-8), not signal."""
+MINOR_TICK_DECADES = 3
+"""A log axis over more decades has no minor ticks (they would be a dense
+comb, and each tick costs ~1 ms to draw)."""
 POWER_LIMITS = (-3, 4)
 """Ticks below 1e-3 or from 1e4 are labelled as multiples of a power of ten
 written above the axis (``1e-5``): short labels, the value read directly."""
@@ -104,7 +113,9 @@ def _plain_ticks(axis: Axis, log: bool) -> None:
     if log:
         axis.set_major_locator(LogLocator(numticks=8))
         axis.set_major_formatter(LogFormatter())
-        axis.set_minor_locator(LogLocator(subs=(2.0, 5.0), numticks=8))
+        low, high = axis.get_view_interval()
+        few = low > 0 and high / low <= 10.0**MINOR_TICK_DECADES
+        axis.set_minor_locator(LogLocator(subs=(2.0, 5.0)) if few else NullLocator())
         axis.set_minor_formatter(NullFormatter())
         return
     formatter = axis.get_major_formatter()

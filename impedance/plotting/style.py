@@ -35,6 +35,7 @@ __all__ = [
     "run_styles",
     "series_style",
     "task_symbol",
+    "torque_label",
 ]
 
 DESIRED: dict[str, Any] = {"linestyle": "--", "linewidth": 1.4}
@@ -117,6 +118,15 @@ def task_symbol(run: RunLike, base: str, i: int, extra: str = "") -> str:
         return f"$r_{{{extra},{axis}}}$" if extra else f"$r_{{{axis}}}$"
     sub = f"{axis}{extra}" if named else (f"{extra},{axis}" if extra else axis)
     return f"${base}_{{{sub}}}$"
+
+
+_SUBSCRIPT_DIGITS = str.maketrans("0123456789", "₀₁₂₃₄₅₆₇₈₉")
+
+
+def torque_label(j: int) -> str:
+    """The y label of joint ``j``'s torque (from 0), in plain text: ``"τ₁ [N m]"``
+    (no mathtext, which takes twice the time to draw)."""
+    return f"τ{str(j + 1).translate(_SUBSCRIPT_DIGITS)} [N m]"
 
 
 def figure_title(run: RunLike, what: str, given: str | None) -> str:

@@ -118,7 +118,7 @@ def test_torque_figure(n):
     fig = plotting.torque_figure(res)
     assert len(fig.axes) == n
     for j, ax in enumerate(fig.axes):
-        assert ax.get_ylabel() == rf"$\tau_{{{j + 1}}}$ [N m]"
+        assert ax.get_ylabel() == f"τ{'₀₁₂₃₄₅₆₇₈₉'[j + 1]} [N m]"
         (line,) = ax.get_lines()
         assert_line(line, res.t, res.tau[:, j], "-")
     assert fig.axes[-1].get_xlabel() == "t [s]"

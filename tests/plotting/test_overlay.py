@@ -93,7 +93,7 @@ def test_torque_panels(runs):
     fig = plotting.overlay_figures(runs)["torque"]
     assert len(fig.axes) == 2
     for j, ax in enumerate(fig.axes):
-        assert ax.get_ylabel() == rf"$\tau_{j + 1}$ [N m]"
+        assert ax.get_ylabel() == f"τ{'₀₁₂₃₄₅₆₇₈₉'[j + 1]} [N m]"
         assert [line.get_label() for line in ax.get_lines()] == ["adaptive", "classical"]
         for line, run in zip(ax.get_lines(), runs.values(), strict=True):
             np.testing.assert_array_equal(line.get_ydata(), run.tau[:, j])
