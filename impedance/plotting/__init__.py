@@ -13,6 +13,7 @@ model layer, so that :meth:`SimulationResult.plot
 <impedance.results.result.SimulationResult.plot>` calls down into it.
 """
 
+from .decimate import min_max_decimate, plot_series
 from .figures import (
     BAND,
     FIGURE_KINDS,
@@ -26,7 +27,6 @@ from .figures import (
     position_figure,
     torque_figure,
 )
-from .decimate import min_max_decimate, plot_series
 from .overlay import OVERLAY_KINDS, overlay, overlay_figures
 from .paper import paper_figures
 from .protocol import RunLike

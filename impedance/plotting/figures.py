@@ -88,9 +88,7 @@ def position_figure(
     axes = column_axes(fig, m)
     for i, ax in enumerate(axes):
         plot_series(ax, result.t, result.r[:, i], label=r"tip $r$", color="C0", **ACTUAL)
-        plot_series(
-            ax, result.t, result.r_d[:, i], label=r"desired $r_d$", color="C1", **DESIRED
-        )
+        plot_series(ax, result.t, result.r_d[:, i], label=r"desired $r_d$", color="C1", **DESIRED)
         if constraint:
             plot_series(
                 ax,
@@ -115,9 +113,7 @@ def force_figure(result: RunLike, title: str | None = None) -> Figure:
     axes = column_axes(fig, m)
     for i, ax in enumerate(axes):
         plot_series(ax, result.t, result.f[:, i], label=r"contact $f$", color="C0", **ACTUAL)
-        plot_series(
-            ax, result.t, result.f_d[:, i], label=r"desired $f_d$", color="C1", **DESIRED
-        )
+        plot_series(ax, result.t, result.f_d[:, i], label=r"desired $f_d$", color="C1", **DESIRED)
         ax.set_ylabel(f"{task_symbol(result, 'f', i)} [N]")
     shade_contacts(result, axes)
     return finish(fig, axes, figure_title(result, "contact force", title))

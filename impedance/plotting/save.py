@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 from collections.abc import Sequence
 from pathlib import Path
-from typing import IO
+from typing import IO, Any
 
 import matplotlib as mpl
 from matplotlib.figure import Figure
@@ -84,7 +84,7 @@ def save_figure(
 
         def write(fh: IO[bytes], fmt: str = fmt) -> None:
             with mpl.rc_context({"svg.hashsalt": "impedance"}):
-                options = {"pil_kwargs": _PIL[fmt]} if fmt in _PIL else {}
+                options: dict[str, Any] = {"pil_kwargs": _PIL[fmt]} if fmt in _PIL else {}
                 fig.savefig(fh, format=fmt, dpi=dpi, metadata=_REPRODUCIBLE.get(fmt), **options)
 
         paths.append(atomic_write(path, write))

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterable
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 from matplotlib.axes import Axes
@@ -73,7 +73,7 @@ comb, and each tick costs ~1 ms to draw)."""
 POWER_LIMITS = (-3, 4)
 """Ticks below 1e-3 or from 1e4 are labelled as multiples of a power of ten
 written above the axis (``1e-5``): short labels, the value read directly."""
-NOTE = {"fontsize": "x-small", "color": "0.35"}
+NOTE: dict[str, Any] = {"fontsize": "x-small", "color": "0.35"}
 """Style of a note written inside an axes (flat signal, log floor)."""
 
 _UNIT = re.compile(r"\[([^\[\]]*)\]\s*$")

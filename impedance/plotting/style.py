@@ -19,13 +19,13 @@ from .span import LOG_DECADES, floor_log_axis
 
 __all__ = [
     "ACTUAL",
+    "CONTROLLER_STYLES",
     "DESIRED",
     "LOG_DECADES",
     "REFERENCE",
     "ROW_HEIGHT",
     "SERIES",
     "WIDTH",
-    "CONTROLLER_STYLES",
     "coincident",
     "column_axes",
     "figure_title",

@@ -140,7 +140,9 @@ def test_gains_figure_draws_the_change_from_the_initial_value(result):
         for a, na in enumerate("xy"):
             for b, nb in enumerate("xy"):
                 label = lines[k].get_label()
-                assert label.startswith(f"{plotting.figures.HATS[sym]}[{na},{nb}] from {arr[0, a, b]:.4g}")
+                assert label.startswith(
+                    f"{plotting.figures.HATS[sym]}[{na},{nb}] from {arr[0, a, b]:.4g}"
+                )
                 assert_line(lines[k], result.t, arr[:, a, b] - arr[0, a, b])
                 k += 1
     lines = ax_c.get_lines()

@@ -146,6 +146,16 @@ def test_no_offset_notation(drawn):
                 assert "$" not in label.get_text() or ax.name == "3d", where  # plain text
 
 
+def inside_figure(box, fig, slack=1.0):
+    """True when display box ``box`` lies in ``fig`` (to ``slack`` pixels)."""
+    return bool(
+        box.x0 >= -slack
+        and box.y0 >= -slack
+        and box.x1 <= fig.bbox.x1 + slack
+        and box.y1 <= fig.bbox.y1 + slack
+    )
+
+
 def _extent(artist, fig):
     return artist.get_window_extent(fig.canvas.get_renderer())
 
@@ -163,8 +173,7 @@ def test_legends_sit_outside_the_data_or_are_short(drawn):
         if len(legend.get_texts()) > 4:
             for other in fig.axes:
                 assert not box.overlaps(_extent(other, fig)), where
-        assert box.x0 >= 0 and box.y0 >= 0, where
-        assert box.x1 <= fig.bbox.x1 + 1 and box.y1 <= fig.bbox.y1 + 1, where
+        assert inside_figure(box, fig), where
         for other in fig.axes:
             for text in other.texts:
                 assert not box.overlaps(_extent(text, fig)), (where, text.get_text())
@@ -180,8 +189,7 @@ def test_nothing_is_cut_at_the_figure_edge(drawn):
     """The fixed layout leaves room for the tick labels and axis labels."""
     for where, fig, ax in every_axes(drawn):
         box = ax.get_tightbbox(fig.canvas.get_renderer())
-        assert box.x0 >= -1 and box.y0 >= -1, where
-        assert box.x1 <= fig.bbox.x1 + 1 and box.y1 <= fig.bbox.y1 + 1, where
+        assert inside_figure(box, fig), where
 
 
 def run_line_styles(figures, names):

@@ -69,7 +69,10 @@ def test_save_figure_dpi_sets_the_raster_size(fig, tmp_path):
 @pytest.mark.parametrize(
     ("formats", "message"),
     [
-        (("png", "docx"), r"unsupported format\(s\) 'docx'; formats must be among 'png', 'svg', 'pdf'"),
+        (
+            ("png", "docx"),
+            r"unsupported format\(s\) 'docx'; formats must be among 'png', 'svg', 'pdf'",
+        ),
         ("jpeg", r"unsupported format\(s\) 'jpeg'"),
         ((), "formats is empty; give one or more of 'png', 'svg', 'pdf'"),
         (("png", 3), r"unsupported format\(s\) 3"),
