@@ -160,19 +160,19 @@ def gains_figure(result: RunLike, title: str | None = None) -> Figure:
             axes[0],
             [A_hat[:, a, b] for a, b in pairs],
             [f"{HATS['A']}[{names[a]},{names[b]}]" for a, b in pairs],
-            r"$\hat{A} - \hat{A}(t_0)$ [1/s]",
+            f"{HATS['A']} − {HATS['A']}(t₀) [1/s]",
         ),
         (
             axes[1],
             [B_hat[:, a, b] for a, b in pairs],
             [f"{HATS['B']}[{names[a]},{names[b]}]" for a, b in pairs],
-            r"$\hat{B} - \hat{B}(t_0)$ [1/s$^2$]",
+            f"{HATS['B']} − {HATS['B']}(t₀) [1/s²]",
         ),
         (
             axes[2],
             [c_hat[:, i] for i in range(m)],
             [f"{HATS['c']}[{names[i]}]" for i in range(m)],
-            r"$\hat{c} - \hat{c}(t_0)$ [m/s$^2$]",
+            f"{HATS['c']} − {HATS['c']}(t₀) [m/s²]",
         ),
     ]
     scales = []
@@ -213,9 +213,9 @@ def error_figure(
     the settling threshold of the metrics (``None``: no line)."""
     fig = new_figure(1)
     (ax,) = column_axes(fig, 1)
-    curves = [(result.e, r"$\|e\|$", ACTUAL)]
+    curves = [(result.e, "‖e‖", ACTUAL)]
     if "e_m" in result.diagnostics:
-        curves.append((result.diagnostics["e_m"], r"$\|e_m\|$ (reference model)", DESIRED))
+        curves.append((result.diagnostics["e_m"], "‖eₘ‖ (reference model)", DESIRED))
     drawn = []
     for arr, label, style in curves:
         norm = _norms(arr)
@@ -227,7 +227,7 @@ def error_figure(
         ax.axhline(tolerance, color="0.4", linestyle=":", label=f"{1e3 * tolerance:g} mm")
         drawn.append(np.array([tolerance]))
     floor_log_axis(ax, drawn, "m")
-    ax.set_ylabel(r"$\|e\|$ [m]")
+    ax.set_ylabel("‖e‖ [m]")
     return finish(fig, [ax], figure_title(result, "position error", title))
 
 
@@ -248,9 +248,9 @@ def lyapunov_figure(result: RunLike, title: str | None = None) -> Figure:
     fig = new_figure(1)
     (ax,) = column_axes(fig, 1)
     shown = np.where(V > 0.0, V, np.nan)
-    plot_series(ax, result.t, shown, label=r"$V = x^T P x$, $x = (\xi, \dot\xi)$", **ACTUAL)
+    plot_series(ax, result.t, shown, label="V = xᵀ P x, x = (ξ, ξ\u0307)", **ACTUAL)
     floor_log_axis(ax, [shown], decades=2 * LOG_DECADES)
-    ax.set_ylabel(r"$x^T P x$ (unit of $P$ times m$^2$)")
+    ax.set_ylabel("xᵀ P x (unit of P times m²)")
     return finish(
         fig, [ax], figure_title(result, "tracking Lyapunov function, eqs. (10)-(11)", title)
     )

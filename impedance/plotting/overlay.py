@@ -109,7 +109,7 @@ def overlay_figures(
         "error": overlay(
             runs,
             f"{name}: position error",
-            [(r"$\|e\|$ [m]", _error_norm, None)],
+            [("‖e‖ [m]", _error_norm, None)],
             log=True,
             levels={f"{1e3 * BAND:g} mm band": BAND},
         ),

@@ -13,14 +13,16 @@ package goes through :func:`fit_axes`, which applies two rules:
   draws the *changes* of ``Â``, so its scale is ``Â`` itself). The absolute
   floors are 1 µm for positions (a thousandth of the 1 mm error band),
   1 mN for forces and torques, 1e-6 for gains and anything else; the relative
-  one, 1e-6, is twenty times the integrator's ``rtol``. Data that vary by less
-  than the floor are *flat*: drawn as a flat line in the middle of a span of
-  ``±max(floor, FLAT_RELATIVE_HALF_SPAN * |value|)`` (so 0.45 m reads
-  0.4496 ... 0.4504, not 0.45 ± 1e-13) with a note saying so.
-* **No offset notation.** Tick labels are plain numbers (``useOffset`` off);
-  log axes label their ticks as plain text ``1e-03`` (no mathtext: it costs
-  ~10 ms a label to typeset) and show at least one decade
-  (:func:`floor_log_axis` keeps at most :data:`LOG_DECADES` below the top).
+  one, 1e-6, is twenty times the integrator's ``rtol``. An axis whose view
+  (the data with matplotlib's margins, or limits a figure set) spans less is
+  *flat*: its data, constant to round-off, are drawn as a flat line in the
+  middle of ``±max(floor, FLAT_RELATIVE_HALF_SPAN * |value|)`` (so 0.45 m
+  reads 0.4496 ... 0.4504, not 0.45 ± 1e-13), with a note saying so.
+* **No offset notation.** Tick labels are plain numbers (``useOffset`` off;
+  below 1e-3 as multiples of a power of ten written above the axis,
+  :data:`POWER_LIMITS`); log axes label their ticks as plain text ``1e-03``
+  (no mathtext: it takes twice as long to draw) and show at least one decade
+  and at most :data:`LOG_DECADES` below the top (:func:`floor_log_axis`).
 """
 
 from __future__ import annotations

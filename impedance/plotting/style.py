@@ -1,7 +1,9 @@
-"""The look shared by every figure of the package: sizes, line styles, labels.
+"""The look shared by every figure of the package: line styles, the
+controllers' styles, labels (and, re-exported, the layout of
+:mod:`.layout` and the log floor of :mod:`.span`).
 
 Public so that other layers' figures (the comparison overlays, the sweep
-summaries) are drawn the same way. Figures are built directly
+summaries) and the notebooks are drawn the same way. Figures are built directly
 (:class:`matplotlib.figure.Figure`, not :mod:`matplotlib.pyplot`): no global
 figure registry, no window, any backend.
 """

@@ -130,9 +130,9 @@ def test_gains_figure_draws_the_change_from_the_initial_value(result):
     fig = plotting.gains_figure(result)
     assert len(fig.axes) == 3
     ax_a, ax_b, ax_c = fig.axes
-    assert ax_a.get_ylabel() == r"$\hat{A} - \hat{A}(t_0)$ [1/s]"
-    assert ax_b.get_ylabel() == r"$\hat{B} - \hat{B}(t_0)$ [1/s$^2$]"
-    assert ax_c.get_ylabel() == r"$\hat{c} - \hat{c}(t_0)$ [m/s$^2$]"
+    assert ax_a.get_ylabel() == "Â − Â(t₀) [1/s]"
+    assert ax_b.get_ylabel() == "B\u0302 − B\u0302(t₀) [1/s²]"
+    assert ax_c.get_ylabel() == "ĉ − ĉ(t₀) [m/s²]"
     for ax, arr, sym in ((ax_a, result.A_hat, "A"), (ax_b, result.B_hat, "B")):
         lines = ax.get_lines()
         assert len(lines) == 4
@@ -351,7 +351,7 @@ def test_error_figure_is_floored_where_round_off_begins():
 def test_error_figure_says_when_the_reference_model_error_is_zero():
     res = make_result(n_samples=30, e_m=np.zeros((30, 2)))
     (ax,) = plotting.error_figure(res).axes
-    assert r"$\|e_m\|$ (reference model): zero throughout" in legend_texts(ax)
+    assert "‖eₘ‖ (reference model): zero throughout" in legend_texts(ax)
 
 
 def test_lyapunov_figure():
