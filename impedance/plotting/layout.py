@@ -63,6 +63,10 @@ Y_TICKS = 5
 """At most this many intervals between y ticks of a full-height axes (3 of a compact one)."""
 TICK_FONT = "small"
 LEGEND_FONT = "small"
+TITLE_SIZE = 12.0
+"""Font size of a figure's title [pt] (matplotlib's "large")."""
+_EM_PER_TITLE_CHAR = 0.56
+"""Mean width of a title character [em] (DejaVu Sans text: ~0.5)."""
 _EM_PER_CHAR = 0.64
 """Width of a tick label character [em] (DejaVu Sans digits 0.636, minus 0.838, point 0.318)."""
 
@@ -183,12 +187,21 @@ def finish(
     if xlabel is not None:
         axes[-1].set_xlabel(xlabel)
     place_legends(fig, axes)
-    fig.suptitle(text, y=1.0 - 0.08 / fig.get_figheight(), va="top")
+    fig.suptitle(
+        text, y=1.0 - 0.08 / fig.get_figheight(), va="top", fontsize=_title_size(fig, text)
+    )
     if all(ax.name != "3d" for ax in axes):
         left = max(LEFT, _left_margin(axes))
         if not math.isclose(left, LEFT):
             _shift_left(fig, axes, left)
     return fig
+
+
+def _title_size(fig: Figure, text: str) -> float:
+    """The title's font size [pt]: 12, smaller for a title too long for the
+    figure's width (a long scenario name), at least 7."""
+    room = (fig.get_figwidth() - 0.3) * 72.0 / (_EM_PER_TITLE_CHAR * max(len(text), 1))
+    return max(7.0, min(TITLE_SIZE, room))
 
 
 def _shift_left(fig: Figure, axes: Sequence[Axes], left: float) -> None:

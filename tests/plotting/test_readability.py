@@ -10,6 +10,8 @@ whose signals are constant to round-off, and a smooth synthetic run.
 
 from __future__ import annotations
 
+import dataclasses
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -24,7 +26,7 @@ import impedance.plotting.paper as paper
 from impedance import plotting, simulate
 from impedance.scenario.controllers import controller_kinds
 from impedance.scenario.scenario import load_scenario
-from tests.support.result_factory import make_arrays, make_result
+from tests.support.result_factory import make_arrays, make_result, truncated
 
 ABSOLUTE_FLOORS = {"m": 1e-6, "mm": 1e-3, "N": 1e-3, "N m": 1e-3}
 """The smallest span [unit] an axis may show (a micrometre, a millinewton);
@@ -156,6 +158,12 @@ def inside_figure(box, fig, slack=1.0):
     )
 
 
+def title_of(fig):
+    """The figure's title (suptitle) artist."""
+    (title,) = [text for text in fig.texts if text.get_text() == fig.get_suptitle()]
+    return title
+
+
 def _extent(artist, fig):
     return artist.get_window_extent(fig.canvas.get_renderer())
 
@@ -186,10 +194,17 @@ def test_legends_sit_outside_the_data_or_are_short(drawn):
 
 
 def test_nothing_is_cut_at_the_figure_edge(drawn):
-    """The fixed layout leaves room for the tick labels and axis labels."""
+    """The fixed layout leaves room for the tick labels, axis labels and the
+    title (a long one, of a paper figure of an incomplete run, is set smaller)."""
     for where, fig, ax in every_axes(drawn):
         box = ax.get_tightbbox(fig.canvas.get_renderer())
         assert inside_figure(box, fig), where
+        assert inside_figure(_extent(title_of(fig), fig), fig), where
+    long = truncated(make_result(n_samples=30), 20)
+    long = dataclasses.replace(long, scenario={**long.scenario, "name": "a_rather_long_name" * 3})
+    fig = plotting.torque_figure(long, title=f"Joint torques (cf. paper Fig. 4): {long.name}")
+    FigureCanvasAgg(fig).draw()
+    assert inside_figure(_extent(title_of(fig), fig), fig)
 
 
 def run_line_styles(figures, names):
