@@ -26,7 +26,7 @@ from .._validate import as_path
 from ..errors import ScenarioError, SimulationError
 from ..io import atomic_write_text, remove_stale_temps
 from ..plotting.overlay import overlay_figures
-from ..plotting.save import save_figure
+from ..plotting.save import check_formats, save_figure
 from ..results.metrics import Metrics
 from ..results.result import SimulationResult
 from ..results.storage import RESULT_FILE, check_save_target
@@ -109,6 +109,7 @@ def compare(
     both; ``()`` draws none, and :attr:`Comparison.figures` is empty).
     """
     names = check_controllers(controller_kinds() if controllers is None else controllers)
+    formats = check_formats(formats, "compare") if formats else ()
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
     # Every run's scenario and output folder is checked before the first run:
