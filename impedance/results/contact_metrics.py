@@ -13,23 +13,23 @@ the surface's outward unit normal (``environment.normal``):
 
 Windows (``t₁`` the first touch, the start of the first contact interval):
 
-=============================  =====================================================
-number                         over
-=============================  =====================================================
-``contact_count``              the contact intervals (events located by the simulator)
-``contact_losses``             interval ends before the run's end (after ``t₁``)
-``impact_force_peak``          max ``f_n``, ``[t₁, t₁ + impact_window]``
-``steady_contact_force``       median ``f_n``, ``[t₁ + impact_window, t₁ + impact_window
-                               + steady_window]`` (the steady window)
-``impact_overshoot``           peak minus steady [N]; ``_ratio``: over the steady force
-``force_settling_time``        from ``t₁`` to the last sample before the end of the steady
-                               window with ``|f_n - steady| > settling_band · steady``
-``normal_force_error_rms``,    every sample in contact (``contact_state``)
+==================================  =====================================================
+number                              over
+==================================  =====================================================
+``contact_count``                   the contact intervals (events located by the simulator)
+``contact_losses``                  interval ends before the run's end (after ``t₁``)
+``impact_force_peak``               max ``f_n``, ``[t₁, t₁ + impact_window]``
+``steady_contact_force``            median ``f_n``, ``[t₁ + impact_window, t₁ + impact_window
+                                    + steady_window]`` (the steady window)
+``impact_overshoot``                peak minus steady [N]; ``_ratio``: over the steady force
+``force_settling_time``             from ``t₁`` to the last sample before the end of the steady
+                                    window with ``|f_n - steady| > settling_band · steady``
+``normal_force_error_rms``,         every sample in contact (``contact_state``)
 ``normal_force_error_contact_max``
-``tangential_force_max``,      every sample in contact
+``tangential_force_max``,           every sample in contact
 ``tangential_force_rms``
-``penetration_max``            the whole run
-=============================  =====================================================
+``penetration_max``                 the whole run
+==================================  =====================================================
 
 Defaults: ``impact_window`` 0.5 s (:data:`IMPACT_WINDOW`), ``steady_window``
 0.5 s (:data:`STEADY_WINDOW`), ``settling_band`` 5 % (:data:`SETTLING_BAND`).

@@ -65,21 +65,21 @@ class Metrics:
     position_error_rms_window: float
     """RMS of ‖e‖ over the window [m] (time-weighted, trapezoidal rule)."""
     force_error_max_window: np.ndarray
-    """max |f_d - f| per task axis over the window [N], (m,)."""
+    """max ``|f_d - f|`` per task axis over the window [N], (m,)."""
     force_error_norm_max_window: float
     """max ‖f_d - f‖ over the window [N]."""
     normal_force_error_max_window: float
-    """max |nᵀ (f_d - f)| over the window [N] along the unit constraint normal
+    """max ``|nᵀ (f_d - f)|`` over the window [N] along the unit constraint normal
     ``n``; nan when no normal was given."""
     torque_max_window: np.ndarray
-    """max |τ| per joint over the window [N m], (n,)."""
+    """max ``|τ|`` per joint over the window [N m], (n,)."""
     position_error_max_run: float
     """max ‖e‖ over the whole run [m]."""
     force_error_norm_max_run: float
     """max ‖f_d - f‖ over the whole run [N]: the bound of eq. (24), usually set
     at t = 0 by the initial state."""
     torque_max_run: np.ndarray
-    """max |τ| per joint over the whole run [N m], (n,)."""
+    """max ``|τ|`` per joint over the whole run [N m], (n,)."""
     position_error_final: float
     """‖e‖ at the run's last sample [m]."""
     settling_time: float

@@ -16,17 +16,17 @@ Three integrators (``simulation.hold``):
   stage, gives the stiffness estimate below, and at the end of the hold its
   kinematics and contact force are the next control instant's (one
   kinematics pass serves plant and controller). Two plant derivatives per
-  step, against RK4's three plus the control instant's kinematics: a run
-  takes 20 % less time on the paper's scenario (0.56 s against 0.70 s), 10 %
-  on the Panda's, none under stiff friction (it divides more holds). Its
+  step, against RK4's three plus the control instant's kinematics, so a run
+  takes less time than with RK4, except under stiff friction (it divides more
+  holds; timings on the documentation's benchmark page). Its
   error is second order: the paper's tip moves by 3.4e-7 m from the adaptive hold's (tested
   to 1e-6 m), still 50 times under the hold's own 1.9e-5 m (against the
   continuous mode it is 1.86e-5 m); on the stiff contacts the force differs
   by 15 mN of 50-100 N (RK4: 0.1 mN). For sweeps; RK4 for reference numbers.
 * ``"adaptive"``: :func:`scipy.integrate.solve_ivp`'s ``simulation.method``
   (RK45 by default) at ``rtol``, ``atol`` on every hold, restarted at each
-  control instant: what the sampled mode did before (2.8 times RK4's time
-  and 3.5 times Heun's on the paper's run).
+  control instant: what the sampled mode did before, and several times
+  slower than either fixed step on the paper's run (the benchmark page).
 
 A fixed step must not step over what it cannot resolve; two guards hand a
 hold to a finer step or to the error-controlled solver:
@@ -58,7 +58,7 @@ hold to a finer step or to the error-controlled solver:
   (its largest ``h |λ|`` is 0.035); a regularised Coulomb friction (6000 N s/m
   on the tip while sliding on ``approach_press_slide``, ``h |λ| ≈ 2`` at 1 ms)
   does: RK4 divides 1 900 of its holds and hands 1 820 to the adaptive
-  solver, and the run takes 0.75 of the adaptive hold's time at its accuracy
+  solver, and the run stays cheaper than the adaptive hold at its accuracy
   (tip 1e-8 m, force 0.3 mN). ``stats["refined_holds"]`` counts the holds
   that took more steps.
 
@@ -95,10 +95,9 @@ MAX_FIXED_STEPS = 8
 """The most fixed steps per hold; a hold that would need more goes to the
 error-controlled solver, which is then the cheaper one: through a stiff
 stretch RK45 at the default tolerances takes about 14 derivatives a hold,
-RK4 with 8 steps 24 and its retries. Measured: with 64 as the limit the
-Panda's ``panda_approach_press_slide`` in sampled mode took 2.9 times the
-adaptive hold's time (8.2 s against 2.9 s over 4 s), with 8 it takes 0.95
-of it, and ``approach_press_slide`` 0.75 instead of 1.0."""
+RK4 with 8 steps 24 and its retries. With 64 as the limit the Panda's
+``panda_approach_press_slide`` in sampled mode took several times the
+adaptive hold's time; with 8 it takes about as long (the benchmark page)."""
 MAX_HOLD_STEPS = 10_000
 """The most steps the event-locating solver may take over one hold: beyond
 them the contact is too stiff to integrate (a run fails instead of hanging)."""

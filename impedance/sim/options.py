@@ -63,10 +63,11 @@ class SimulationOptions:
     """Absolute tolerance."""
     hold: str = "rk4"
     """Sampled mode: the plant over a hold by a fixed-step ``"rk4"`` or
-    ``"heun"`` (second order, about 20 % faster; the holds where a unilateral
+    ``"heun"`` (second order, faster; the holds where a unilateral
     contact may switch by the event-locating solver), or ``"adaptive"``:
     ``method`` at ``rtol``, ``atol`` on every hold (what the sampled mode did
-    before; accuracy and speed of each in :mod:`impedance.sim.hold`)."""
+    before; the accuracy of each in :mod:`impedance.sim.hold`, the speed on the
+    benchmark page)."""
     hold_steps: int = 1
     """Sampled mode, a fixed-step hold: steps per control period."""
     engine: str = "pinocchio"

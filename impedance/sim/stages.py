@@ -1,10 +1,9 @@
 """The fixed-step hold's vector arithmetic, compiled by numba.
 
 A hold of the sampled mode moves ``y = [q, dq]`` (a few entries) through a
-handful of stage updates; NumPy spends about 0.4 us dispatching each
-operation, which on vectors this short is the whole cost. These kernels do a
-stage update, or the step's stiffness estimate, in one call each (about
-0.3 us). ``NUMBA_DISABLE_JIT=1`` runs them as plain Python.
+handful of stage updates; NumPy's dispatch of each operation is, on vectors
+this short, the whole cost. These kernels do a stage update, or the step's
+stiffness estimate, in one call each. ``NUMBA_DISABLE_JIT=1`` runs them as plain Python.
 """
 
 from __future__ import annotations

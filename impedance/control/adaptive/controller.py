@@ -33,6 +33,10 @@ __all__ = ["AdaptiveImpedanceController"]
 class AdaptiveImpedanceController(TaskSpaceController):
     """Adaptive impedance control of a constrained robot (Huang, Ge & Lee, Section 4).
 
+    Its law's arithmetic is compiled by numba (:mod:`~impedance.control.adaptive.kernel`):
+    the constructor compiles it, or loads it from numba's cache, so that the
+    first :meth:`step` costs what every other one does.
+
     Parameters
     ----------
     model:
@@ -49,10 +53,6 @@ class AdaptiveImpedanceController(TaskSpaceController):
     posture, orientation, damping, limits, force_sensor, max_condition:
         The torque map's and the discrete-time API's options, as in
         :class:`~impedance.control.controller.TaskSpaceController`.
-
-    Its law's arithmetic is compiled by numba (:mod:`~impedance.control.adaptive.kernel`):
-    the constructor compiles it, or loads it from numba's cache, so that the
-    first :meth:`step` costs what every other one does.
     """
 
     name = "adaptive"

@@ -1,8 +1,8 @@
 """The adaptive law's arithmetic, compiled by numba and written index by index.
 
 On 2 x 2 arrays NumPy's per-call overhead would be most of a controller
-step's cost (it was 21 us of a 34 us step); the kernel does one sample in
-about 1 us. ``NUMBA_DISABLE_JIT=1`` runs the same code as plain Python for
+step's cost; the kernel does one sample in a fraction of it (timings on the
+documentation's benchmark page). ``NUMBA_DISABLE_JIT=1`` runs the same code as plain Python for
 debugging. The vectors' layouts come from :mod:`~impedance.control.adaptive.layout`.
 """
 
