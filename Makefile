@@ -51,5 +51,17 @@ bench-arms: $(STAMP)
 bench-sweep: $(STAMP)
 	$(BIN)/python benchmarks/bench_sweep.py
 
+# The documentation site (docs/conf.py) into out/docs: warnings are errors, the
+# environment is read afresh (-E) so that none is hidden by a cached page, and
+# the notebooks are executed (myst-nb).
+DOCS_STAMP := $(VENV)/.docs-installed
+$(DOCS_STAMP): $(STAMP) pyproject.toml
+	$(BIN)/python -m pip install --quiet -e '.[docs]'
+	touch $(DOCS_STAMP)
+
+.PHONY: docs
+docs: $(DOCS_STAMP)
+	$(BIN)/sphinx-build -E -W --keep-going -b html -c docs . out/docs
+
 clean:
 	rm -rf $(VENV) out dist build .pytest_cache .ruff_cache .hypothesis
