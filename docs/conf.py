@@ -24,7 +24,7 @@ from impedance import __version__  # noqa: E402  (after the path is set)
 
 project = "impedance"
 author = "impedance developers"
-copyright = "impedance developers, BSD 3-Clause"  # noqa: A001  (Sphinx's name)
+copyright = "impedance developers, BSD 3-Clause"
 version = release = __version__
 
 extensions = [
@@ -78,7 +78,7 @@ html_show_sourcelink = False
 html_extra_path = ["_root"]
 
 
-def setup(app):  # noqa: ANN001, ANN201  (Sphinx's hook)
+def setup(app):
     """``mermaid`` fences (GitHub draws them) shown as text: Pygments has no lexer."""
     from pygments.lexers.special import TextLexer
 

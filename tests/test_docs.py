@@ -39,7 +39,9 @@ def prose_lines(text: str, *, keep_code: bool = False) -> list[str]:
 
 def links(path: Path) -> list[str]:
     """Every link target of a Markdown file, outside code."""
-    return [m.group(1) for line in prose_lines(path.read_text("utf-8")) for m in LINK.finditer(line)]
+    return [
+        m.group(1) for line in prose_lines(path.read_text("utf-8")) for m in LINK.finditer(line)
+    ]
 
 
 def is_relative(target: str) -> bool:

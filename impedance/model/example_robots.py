@@ -4,11 +4,12 @@ inertial model, reference posture and visual geometry.
 ``example_robot_data.load(name)`` builds a ``RobotWrapper``: the model, and
 both geometry models with every mesh read (and the collision pairs set up
 from the SRDF), which for the Panda takes most of a second (the benchmark
-page). A controller needs only the model and the SRDF's reference posture, the viewer only the visual
-geometry; :func:`load_model` and :func:`load_visual_geometry` read just
-those, from the files the robot's loader names (its ``path``,
-``urdf_filename``, ``srdf_filename``, ``ref_posture`` class attributes), and
-fall back to ``example_robot_data.load`` for loaders of another kind (SDF
+page). A controller needs only the model and the SRDF's reference posture,
+the viewer only the visual geometry; :func:`load_model` and
+:func:`load_visual_geometry` read just those, from the files the robot's
+loader names (its ``path``, ``urdf_filename``, ``srdf_filename``,
+``ref_posture`` class attributes), and fall back to
+``example_robot_data.load`` for loaders of another kind (SDF
 descriptions). Models are cached per name (the cache hands out copies).
 """
 
