@@ -14,11 +14,17 @@ intersphinx is not used.
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))  # the package of this checkout, installed or not
+# The package of this checkout, installed or not, for autodoc and for the
+# kernels that execute the notebooks (they inherit the environment).
+sys.path.insert(0, str(ROOT))
+os.environ["PYTHONPATH"] = os.pathsep.join(
+    [str(ROOT), *filter(None, [os.environ.get("PYTHONPATH")])]
+)
 
 from impedance import __version__  # noqa: E402  (after the path is set)
 
@@ -37,8 +43,7 @@ extensions = [
 
 root_doc = "docs/index"
 include_patterns = ["docs/**", "notebooks/*.ipynb", "CHANGELOG.md"]
-exclude_patterns = ["docs/_templates/**", "docs/_static/**", "**/.ipynb_checkpoints"]
-templates_path = ["_templates"]  # relative to this folder
+exclude_patterns = ["docs/_root/**", "**/.ipynb_checkpoints"]
 
 # -- MyST ---------------------------------------------------------------------
 myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence", "deflist"]
