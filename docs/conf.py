@@ -68,6 +68,8 @@ autodoc_default_options = {
     # What a module defines, not what it re-exports (`impedance.RobotModel` is
     # documented once, as `impedance.model.robot.RobotModel`).
     "ignore-module-all": True,
+    # `tau = loop(t, q, dq, f)` is ControlLoop.__call__.
+    "special-members": "__call__",
 }
 autodoc_member_order = "bysource"
 autodoc_typehints = "description"
