@@ -17,7 +17,7 @@ RUN_ARGS ?=
 EXTRAS_test := test,mujoco,dask,parquet,pandas
 EXTRAS_dev  := dev,mujoco,dask,pandas
 EXTRAS_lab  := notebooks
-EXTRAS_docs := docs,test,mujoco
+EXTRAS_docs := docs
 EXTRAS_bench := mujoco
 
 .PHONY: all install test test-fast lint format paper run lab docs bench bench-arms bench-sweep clean
@@ -82,14 +82,8 @@ bench-sweep: $(VENV)/.installed-bench
 # The documentation site (docs/conf.py) into out/docs: warnings are errors, the
 # environment is read afresh (-E) so that none is hidden by a cached page, and
 # the notebooks are executed (myst-nb).
-DOCS_STAMP := $(VENV)/.docs-installed
-$(DOCS_STAMP): $(STAMP) pyproject.toml
-	$(BIN)/python -m pip install --quiet -e '.[docs]'
-	touch $(DOCS_STAMP)
-
-.PHONY: docs
-docs: $(DOCS_STAMP)
-	$(BIN)/sphinx-build -E -W --keep-going -b html -c docs . out/docs
+docs: $(VENV)/.installed-docs
+	$(BIN)/sphinx-build -E -W --keep-going -q -b html -c docs . out/docs
 
 clean:
 	rm -rf $(VENV) out dist build .pytest_cache .ruff_cache .hypothesis
