@@ -21,34 +21,35 @@ from impedance.sim.driver import run
 from impedance.sim.integration import ContactTrace
 from impedance.sim.outputs import intervals
 from tests.support.contact_cases import FLOOR, falling_problem, floor
+from tests.support.tolerance import EPS, evaluated
 
 
 def reference_crossings(problem, horizon: float, scan: float = 1e-4) -> np.ndarray:
     """Times [s] where the gap changes sign, from a dense DOP853 run without events
     (rtol 1e-12, atol 1e-14): scanned every ``scan`` s, then bisected to 1e-13 s."""
     loop = ClosedLoop(problem)
+    return bisected_crossings(loop.rhs, loop.gap, problem.initial_state(), horizon, scan)
+
+
+def bisected_crossings(rhs, gap, y0, horizon: float, scan: float = 1e-4) -> np.ndarray:
+    """:func:`reference_crossings` of any right-hand side ``rhs(t, y)`` (the
+    physical, clamped force) and signed gap ``gap(t, y)``."""
     sol = solve_ivp(
-        loop.rhs,
-        (0.0, horizon),
-        problem.initial_state(),
-        method="DOP853",
-        rtol=1e-12,
-        atol=1e-14,
-        dense_output=True,
+        rhs, (0.0, horizon), y0, method="DOP853", rtol=1e-12, atol=1e-14, dense_output=True
     )
     assert sol.status == 0
 
-    def gap(t: float) -> float:
-        return loop.gap(t, sol.sol(t))
+    def gap_at(t: float) -> float:
+        return gap(t, sol.sol(t))
 
     grid = np.arange(0.0, horizon, scan)
-    values = np.array([gap(t) for t in grid])
+    values = np.array([gap_at(t) for t in grid])
     out = []
     for k in np.flatnonzero(np.sign(values[1:]) != np.sign(values[:-1])):
         a, b = grid[k], grid[k + 1]
         while b - a > 1e-13:
             mid = 0.5 * (a + b)
-            if np.sign(gap(mid)) == np.sign(values[k]):
+            if np.sign(gap_at(mid)) == np.sign(values[k]):
                 a = mid
             else:
                 b = mid
@@ -224,3 +225,87 @@ def test_chattering_is_an_error_not_a_hang():
     )
     assert out.failure is not None
     assert "chatters" in out.failure
+
+
+ROOT_XTOL = 1e-14
+"""The locator's tolerance in time [s] (``brentq``'s ``xtol`` in impedance.sim.events;
+its ``rtol`` adds 4 eps |t|)."""
+
+
+def _root_tolerance(t: float) -> float:
+    return ROOT_XTOL + 4.0 * EPS * abs(t)
+
+
+def test_the_gap_at_a_located_switch_is_zero_to_the_root_finders_tolerance():
+    """The falling arm's touch-down and lift-off, located by events.integrate as
+    the continuous driver calls it: at each switch the gap is zero to the
+    locator's tolerance, |gap| <= |d gap/dt| (1e-14 s + 4 eps t) plus the gap's
+    own rounding (measured 1e-16 m; a locator loosened to 1e-8 s leaves 3e-11 m)."""
+    problem = falling_problem(horizon=1.2)
+    loop = ClosedLoop(problem)
+    at: dict[float, tuple[float, np.ndarray]] = {}  # every evaluation: t -> (gap, state)
+
+    def gap(t, y):
+        value = loop.gap(t, y)
+        at[t] = (value, np.array(y))
+        return value
+
+    opts = problem.options
+    run_ = events.integrate(
+        lambda touching: lambda t, y: loop.rhs(t, y, touching),
+        gap,
+        0.0,
+        problem.initial_state(),
+        1.2,
+        False,
+        method=opts.solver(),
+        rtol=opts.rtol,
+        atol=opts.atol,
+    )
+    assert [state for _, state in run_.switches] == [True, False]  # one bounce
+    for t_switch, _ in run_.switches:
+        # the integration restarts at the switch: its first gap evaluation is there
+        value, y = at[t_switch]
+        q, dq, _ = loop.split(y)
+        _, J = problem.plant.position_and_jacobian(q)
+        rate = abs(float((J @ dq)[1]))  # the floor's normal is +y
+        assert rate > 0.1  # a real crossing, not a graze
+        bound = rate * _root_tolerance(t_switch) + evaluated(1.0, 10)
+        assert abs(value) <= bound, (t_switch, value, bound)
+
+
+def _free_fall(height: float, v0: float):
+    """A point dropped from ``height`` [m] at ``v0`` [m/s] onto a 2e4 N/m floor at 0:
+    free flight is a quadratic, which RK45 and DOP853 integrate exactly, so the
+    locator and the bisection reference see the same trajectory to rounding."""
+    g = 9.81
+
+    def rhs(touching):
+        def f(t, y):
+            return np.array([y[1], -g + (2e4 * -y[0] if touching else 0.0)])
+
+        return f
+
+    def physical(t, y):
+        return np.array([y[1], -g + 2e4 * max(-y[0], 0.0)])
+
+    def gap(t, y):
+        return float(y[0])
+
+    exact = (v0 + np.sqrt(v0**2 + 2.0 * g * height)) / g
+    return rhs, physical, gap, np.array([height, v0]), exact
+
+
+@pytest.mark.parametrize(("height", "v0"), [(0.25, 0.0), (0.3, 0.7), (1.0, -0.2)])
+def test_a_located_touch_down_is_the_bisection_reference_to_1e_12_s(height, v0):
+    """The first touch-down of a free fall, located on RK45's dense output at a
+    loose tolerance, against the bisection reference (reference_crossings' scan
+    and bisection of a DOP853 run): the same time to 1e-12 s (measured 1e-15 s;
+    a locator loosened to 1e-8 s is 6e-10, 2e-12 and 4e-12 s off)."""
+    rhs, physical, gap, y0, exact = _free_fall(height, v0)
+    located = events.integrate(rhs, gap, 0.0, y0, 1.0, False, method="RK45", rtol=1e-3, atol=1e-6)
+    t_touch, state = located.switches[0]
+    assert state is True
+    reference = bisected_crossings(physical, gap, y0, 0.5, scan=1e-3)[0]
+    assert abs(reference - exact) <= 1e-13  # the reference is right
+    assert abs(t_touch - reference) <= 1e-12
