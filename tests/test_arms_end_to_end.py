@@ -5,11 +5,17 @@ NumPy and Pinocchio: the operational-space terms from explicit inverses
 (``inv(J M⁻¹ Jᵀ)``, ``J̄``, ``N``), the adaptive law, the orientation impedance,
 the posture task, the payload and the contact written out again by hand, its
 own initial posture (pseudo-inverse Newton steps). At the same one-step solver
-settings both integrate the same ODE, so their samples agree to round-off
-accumulated over the run (measured: 5e-15 rad in q, 2e-11 N m in tau), far below
-the 1e-7 integration tolerance: a frame, row, sign or ordering error anywhere in
-the package's task spaces, torque map, posture or orientation would show up as
-a difference of millimetres.
+settings both integrate the same ODE, in different arithmetic: their samples
+agree to the integrator's accuracy (tests/support/tolerance.py, case 3:
+``10 (rtol · scale + atol)``, 1e-5 rad in q; measured here 5e-15 rad, but a step
+accepted on one CPU and rejected on another moves them by a local error bound).
+A frame, row, sign or ordering error anywhere in the package's task spaces,
+torque map, posture or orientation shows up as millimetres, and a 0.1 % change
+of the payload is caught (``test_a_planted_error_is_caught``).
+
+The runs cover the first 4 s of the scenario's 12 s: one turn of the circle,
+the press on the plane and the payload's adaptation (what
+``test_plain_run_is_not_trivial`` checks); the rest repeats the turn.
 """
 
 from __future__ import annotations
@@ -22,13 +28,23 @@ from benchmarks import plain_arms
 from impedance.scenario import load_scenario
 from tests.support.oracle_compare import assert_field_matches
 
-SOLVER = {"simulation.method": "RK45", "simulation.rtol": 1e-6, "simulation.atol": 1e-9}
+pytestmark = [pytest.mark.numerics, pytest.mark.slow]  # another implementation; ~15 s
+
+RTOL, ATOL = 1e-6, 1e-9
+HORIZON = 4.0  # [s]: one turn of the circle (period 4 s)
+SOLVER = {
+    "simulation.method": "RK45",
+    "simulation.rtol": RTOL,
+    "simulation.atol": ATOL,
+    "simulation.horizon": HORIZON,
+}
+FIELDS = ("q", "r", "e", "f", "tau", "c_hat")
 
 
 @pytest.fixture(scope="module")
 def runs():
     package = impedance.simulate(load_scenario("panda_plane").with_overrides(SOLVER))
-    plain = plain_arms.run(rtol=1e-6, atol=1e-9, method="RK45")
+    plain = plain_arms.run(horizon=HORIZON, rtol=RTOL, atol=ATOL, method="RK45")
     return package, plain
 
 
@@ -38,19 +54,23 @@ def test_same_samples(runs):
     np.testing.assert_array_equal(package.t, plain.t)
 
 
-@pytest.mark.parametrize(
-    ("field", "tolerance"),
-    [
-        ("q", 1e-10),  # [rad]
-        ("r", 1e-10),  # [m]
-        ("e", 1e-10),  # [m]
-        ("f", 1e-7),  # [N] = K_e (3000 N/m) x position round-off
-        ("tau", 1e-8),  # [N m]
-        ("c_hat", 1e-8),  # [m/s^2]
-    ],
-)
-def test_package_matches_plain_implementation(runs, field, tolerance):
-    assert_field_matches(*runs, field, tolerance)
+@pytest.mark.parametrize("field", FIELDS)
+def test_package_matches_plain_implementation(runs, field):
+    assert_field_matches(*runs, field, RTOL, ATOL)
+
+
+def test_a_planted_error_is_caught(runs, monkeypatch):
+    """The tolerance means something: the plain run with a payload 0.1 % heavier
+    (1.001 kg), over the first 0.25 s, fails the comparison of the force
+    (measured 28 tolerances), the torque (18) and c_hat (99)."""
+    package, _ = runs
+    monkeypatch.setattr(plain_arms, "PAYLOAD", plain_arms.PAYLOAD * 1.001)
+    planted = plain_arms.run(horizon=0.25, rtol=RTOL, atol=ATOL, method="RK45")
+    samples = len(planted.t)
+    np.testing.assert_array_equal(package.t[:samples], planted.t)
+    for field in ("f", "tau", "c_hat"):
+        with pytest.raises(AssertionError, match="max difference"):
+            assert_field_matches(package, planted, field, RTOL, ATOL, samples=samples)
 
 
 def test_plain_run_is_not_trivial(runs):

@@ -54,9 +54,7 @@ def evaluated(scale: float, operations: float = 100.0) -> float:
     return float(operations) * EPS * float(scale)
 
 
-def integrated(
-    reference, rtol: float, atol: float, factor: float = INTEGRATION_FACTOR
-) -> float:
+def integrated(reference, rtol: float, atol: float, factor: float = INTEGRATION_FACTOR) -> float:
     """Absolute tolerance for an integrated signal (``reference``, any shape)
     against one integrated on another machine or by another implementation at
     the solver tolerances ``rtol``, ``atol``: ``factor · (rtol · scale + atol)``,
