@@ -36,11 +36,14 @@ def robots():
     return _robots()
 
 
+@pytest.mark.numerics
 @pytest.mark.parametrize("name", ["paper arm", "panda", "ur5"])
 def test_mujoco_has_pinocchios_mass_matrix_and_bias_forces(robots, name):
     """M (mj_fullM) and C dq + G (qfrc_bias) at 20 random states around the
     reference posture: equal to 1e-9 relative (measured 5e-15 on the paper's
-    arm, 2e-15 on the Panda, 1e-15 on the UR5)."""
+    arm, 2e-15 on the Panda, 1e-15 on the UR5). Case 2 of
+    tests/support/tolerance.py (one evaluation, two engines): 1e-9 is 4.5e6 eps,
+    far above any CPU's rounding."""
     robot = robots[name]
     mj = mujoco_model(robot)
     rng = np.random.default_rng(7)
@@ -54,12 +57,15 @@ def test_mujoco_has_pinocchios_mass_matrix_and_bias_forces(robots, name):
         assert np.abs(bias - expected).max() <= 1e-9 * max(np.abs(expected).max(), 1.0)
 
 
+@pytest.mark.numerics
 @pytest.mark.parametrize("name", ["paper arm", "panda", "ur5"])
 def test_free_motion_agrees(robots, name):
     """Released at rest from the reference posture (off by 0.3 rad per joint)
     under gravity and a constant torque, 0.5 s: MuJoCo's RK4 at 1 ms against
     the package's RK4 hold at 1 ms (the same method on the same equations):
-    joint positions within 1e-9 rad (measured ~1e-13)."""
+    joint positions within 1e-9 rad (measured ~1e-13). Fixed steps on both
+    sides, so no step sequence follows round-off: the engines' evaluations
+    differ by rounding (case 2), grown over 500 steps, 1e4 times below the bound."""
     robot = robots[name]
     mj = mujoco_model(robot, timestep=1e-3)
     data = mujoco.MjData(mj.model)
@@ -83,12 +89,14 @@ def test_free_motion_agrees(robots, name):
     np.testing.assert_allclose(data.qpos[mj.qpos], q, rtol=0, atol=1e-9)
 
 
+@pytest.mark.numerics
 @pytest.mark.parametrize("steps", [1, 10])
 def test_the_paper_run_on_mujoco_reproduces_the_pinocchio_run(paper_scenario, steps):
-    """The paper's scenario, sampled at 1 kHz, 2 s: MuJoCo stepping the plant
-    at plant.timestep = 1 ms / steps (RK4, the spring applied at every stage)
-    against the package's hold of as many RK4 steps: tips within 1e-6 m
-    (measured 1e-16 m), forces within 1e-6 N."""
+    """The paper's scenario, sampled at 1 kHz, 2 s: MuJoCo stepping the plant at plant.timestep =
+    1 ms / steps (RK4, the spring applied at every stage) against the package's
+    hold of as many RK4 steps: tips within 1e-6 m (measured 1e-16 m), forces
+    within 1e-6 N. Fixed steps on both sides: the engines differ by rounding
+    (case 2), grown over the run, ten orders below the bound."""
     scenario = paper_scenario.with_overrides(
         {"simulation.mode": "sampled", "simulation.horizon": 2.0, "simulation.hold_steps": steps}
     )
@@ -103,8 +111,9 @@ def test_the_paper_run_on_mujoco_reproduces_the_pinocchio_run(paper_scenario, st
     assert np.abs(on_mujoco.r - pinocchio.r).max() > 0.0 or steps == 1  # another computation
 
 
+@pytest.mark.numerics
 def test_the_disturbed_paper_run_on_mujoco(paper_scenario):
-    """The disturbance is applied at each stage too."""
+    """The disturbance is applied at each stage too (as above: case 2, fixed steps)."""
     scenario = impedance.load_scenario("paper_disturbed").with_overrides(
         {"simulation.mode": "sampled", "simulation.horizon": 1.0}
     )
@@ -115,6 +124,7 @@ def test_the_disturbed_paper_run_on_mujoco(paper_scenario):
     assert np.abs(on_mujoco.r - pinocchio.r).max() < 1e-6
 
 
+@pytest.mark.numerics
 def test_a_mujoco_plane_is_the_packages_kelvin_voigt_plane():
     """stiff_wall_impact (50 000 N/m, 10 N s/m, frictionless) in sampled mode on
     both plants: MuJoCo's soft contact with solref = (-K_e Â, -D_e Â) and
@@ -122,7 +132,9 @@ def test_a_mujoco_plane_is_the_packages_kelvin_voigt_plane():
     The contact force agrees to 0.1 % of its 49 N peak (measured 0.024 %, 12 mN:
     MuJoCo's ``imp a₀ / Â`` and ``imp (A/Â - 1)`` terms), the tip to 1e-6 m
     (measured 1.5e-7 m), the touch-down to a physics step (0.1 ms; MuJoCo sees
-    the contact at its steps, the package locates it to rounding)."""
+    the contact at its steps, the package locates it to rounding). The bounds
+    are the two contact models' difference, far above either engine's
+    integration accuracy (case 3 holds with room)."""
     scenario = impedance.load_scenario("stiff_wall_impact").with_overrides(
         {"simulation.mode": "sampled", "simulation.horizon": 1.5}
     )
