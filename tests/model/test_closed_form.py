@@ -16,6 +16,10 @@ import pytest
 import tests.support.closed_form as cf
 from tests.support.closed_form import PAPER, ArmParams
 
+pytestmark = (
+    pytest.mark.numerics
+)  # case 2 of tests/support/tolerance.py: Pinocchio against the closed form
+
 ATOL = 1e-12
 N_STATES = 25
 

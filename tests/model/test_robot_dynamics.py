@@ -23,6 +23,10 @@ from scipy.integrate import solve_ivp
 
 from impedance.model.robot import RobotModel
 
+pytestmark = (
+    pytest.mark.numerics
+)  # case 2 of tests/support/tolerance.py: each identity by another algorithm
+
 EPS = np.finfo(float).eps
 H = 1e-5
 """Central-difference step [rad] (near the optimum (eps)^(1/3) ~ 6e-6 for unit scales)."""

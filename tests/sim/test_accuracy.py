@@ -150,6 +150,7 @@ def test_diagnostics_are_also_attributes(offset_run):
 # ------------------------------------------------------- integration accuracy
 
 
+@pytest.mark.numerics  # case 3: two integrations at different tolerances
 def test_default_tolerances_are_accurate_to_1e7_m(paper_run, tight_run):
     assert tight_run.stats["rtol"] == pytest.approx(paper_run.stats["rtol"] / 100)
     np.testing.assert_array_equal(tight_run.t, paper_run.t)

@@ -134,6 +134,7 @@ def test_a_failing_surface_trajectory_stops_the_run():
         run(falling_problem(surface, horizon=2.5), check_path=False)
 
 
+@pytest.mark.numerics  # case 3: two integrations (with and without the table)
 def test_the_paper_law_does_not_see_the_contact(press):
     """With an ideal sensor the control law cancels the measured force (-Jᵀ f),
     so the closed loop is r̈ = u₀ in and out of contact: Â, B̂, ĉ are the same

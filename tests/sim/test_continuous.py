@@ -57,6 +57,7 @@ def test_the_implicit_methods_get_the_loops_jacobian(short_problem, monkeypatch,
         assert out.stats["njev"] == 0
 
 
+@pytest.mark.numerics  # case 3: two integrators
 def test_methods_agree_to_the_tolerances(short_problem):
     """An explicit and an implicit method integrate the same ODE: at the default
     tolerances their tip paths agree far below a millimetre."""

@@ -148,6 +148,7 @@ def _assert_partial(exc: SimulationError, t_bad: float, lag: float) -> Simulatio
     return res
 
 
+@pytest.mark.numerics  # case 3: the step sequences part before the failure
 def test_nan_mid_run_is_a_simulation_error(short_problem, short_run):
     problem = dataclasses.replace(short_problem, desired=_NaNAfter(0.5))
     with pytest.raises(SimulationError) as info:

@@ -57,6 +57,7 @@ def bisected_crossings(rhs, gap, y0, horizon: float, scan: float = 1e-4) -> np.n
     return np.array(out)
 
 
+@pytest.mark.numerics  # case 3: against the DOP853 reference
 @pytest.mark.parametrize("mode", ["continuous", "sampled"])
 def test_first_touch_of_a_falling_arm_to_a_microsecond(mode):
     """The passive arm released 0.25 m above the floor touches it after ~1.07 s;
@@ -71,6 +72,7 @@ def test_first_touch_of_a_falling_arm_to_a_microsecond(mode):
     assert result.contact_state[np.searchsorted(result.t, start) + 1]
 
 
+@pytest.mark.numerics  # case 3: against the DOP853 reference
 @pytest.mark.parametrize(
     ("mode", "extra"),
     [("continuous", {}), ("sampled", {"control_period": 0.02})],
@@ -168,6 +170,7 @@ def test_a_damped_floor_takes_energy():
     assert energy[before] - energy[after] > 1e4 * 1e-10
 
 
+@pytest.mark.numerics  # case 3: against the DOP853 reference
 def test_hunt_crossley_floor_and_sampled_mode_agree_on_the_contact():
     """The sampled driver (controller off, so the hold changes nothing) finds the
     same contact as the continuous one on a Hunt–Crossley floor."""
@@ -296,6 +299,7 @@ def _free_fall(height: float, v0: float):
     return rhs, physical, gap, np.array([height, v0]), exact
 
 
+@pytest.mark.numerics  # case 2: both integrators exact on the quadratic, so rounding only
 @pytest.mark.parametrize(("height", "v0"), [(0.25, 0.0), (0.3, 0.7), (1.0, -0.2)])
 def test_a_located_touch_down_is_the_bisection_reference_to_1e_12_s(height, v0):
     """The first touch-down of a free fall, located on RK45's dense output at a

@@ -29,6 +29,7 @@ def runs(paper_scenario):
     return out
 
 
+@pytest.mark.numerics  # case 3: the Heun hold against the adaptive solver's
 def test_the_heun_hold_is_within_its_documented_accuracy(paper_run, runs):
     """Heun against the adaptive hold on the paper's run: a second-order error,
     measured 3.4e-7 m, required 1e-6 m; against the continuous mode no worse
@@ -43,6 +44,7 @@ def test_the_heun_hold_is_within_its_documented_accuracy(paper_run, runs):
     assert heun.stats["refined_holds"] == 0  # the paper's h |λ| stays under HEUN_LIMIT
 
 
+@pytest.mark.numerics  # case 3: the Heun hold against the RK4 hold's run
 def test_the_heun_hold_converges_at_second_order(runs):
     """Halving the step divides Heun's error against RK4 (whose own is 1e-12 m)
     by 2^2 = 4: measured 4.0; required between 3 and 5.3 (a first- or
@@ -70,6 +72,7 @@ def test_the_end_stage_serves_the_next_control_instant(paper_scenario, runs, mon
     np.testing.assert_allclose(again.f, runs["heun"].f, rtol=0, atol=1e-9)
 
 
+@pytest.mark.numerics  # case 3: the Heun hold against the adaptive solver's
 def test_the_heun_hold_divides_its_step_on_a_stiff_wall():
     """stiff_wall_impact (50 000 N/m): the impacts push Heun's h |λ| over
     HEUN_LIMIT, so it divides those holds (measured 101) and hands the contact

@@ -38,6 +38,7 @@ def _assert_identical(a: SimulationResult, b: SimulationResult) -> None:
     np.testing.assert_array_equal(a.controller_state, b.controller_state)
 
 
+@pytest.mark.numerics  # case 3: two integrations of the loop
 def test_sampled_mode_agrees_with_continuous(paper_run, sampled_run):
     """A 1 kHz zero-order hold against the continuous law: the hold's error is
     O(T |tau_dot|), well under 1e-4 m over the whole 10 s (measured 1.9e-5 m,
@@ -52,6 +53,7 @@ def test_sampled_mode_agrees_with_continuous(paper_run, sampled_run):
     assert diff > 0.0  # it really is a different computation
 
 
+@pytest.mark.numerics  # case 3: two integrations of the loop
 def test_the_fixed_step_hold_is_as_accurate_as_the_adaptive_one(paper_scenario, sampled_run):
     """RK4 at h = T = 1 ms against RK45 at rtol 5e-8 on every hold, same control:
     RK4's global error is O(h^4) (h^4 = 1e-12 s^4, times the tip's ~1 m/s^4

@@ -58,6 +58,7 @@ def _user_loop(scenario, period: float, horizon: float) -> np.ndarray:
     return np.array(tips)
 
 
+@pytest.mark.numerics  # case 3: other integrations of the loop
 @pytest.mark.slow
 def test_a_user_loop_of_steps_reproduces_the_continuous_simulation():
     """step is the law with a zero-order hold and a forward-Euler state: its
@@ -195,6 +196,7 @@ def test_limits_need_the_sampled_mode(paper_scenario):
         paper_scenario.with_overrides({"limits.torque": 3.0})
 
 
+@pytest.mark.numerics  # case 2: the force through the sensor's rotation and back, then integrated
 def test_a_controller_with_a_wrist_sensor_runs_the_same(paper_scenario):
     """The sampled simulation hands a controller with a ForceSensor what that
     sensor reads (its frame, the tool's force on the environment); the step
@@ -213,6 +215,7 @@ def test_a_controller_with_a_wrist_sensor_runs_the_same(paper_scenario):
     np.testing.assert_allclose(sensed.q, plain.q, rtol=0, atol=1e-12)
 
 
+@pytest.mark.numerics  # case 3: other integrations of the loop
 def test_the_fixed_step_hold_keeps_the_contact_events():
     """approach_press_slide in sampled mode: the RK4 hold hands the holds where
     the contact may switch to the event-locating solver, and divides its step
