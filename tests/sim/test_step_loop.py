@@ -64,14 +64,15 @@ def test_a_user_loop_of_steps_reproduces_the_continuous_simulation():
     """step is the law with a zero-order hold and a forward-Euler state: its
     error against the continuous law is first order in the period. At 20 kHz
     the user's loop is within 1e-6 m of impedance.simulate over the paper's
-    first second (measured 7.7e-7 m), and halving the period halves the error
-    (measured ratio 1.99: first order, as forward Euler and a hold are)."""
+    first 0.25 s, its transient (measured 4.3e-7 m, the same over 0.5 s;
+    7.7e-7 m over 1 s), and halving the period halves the error (measured ratio 2.000: first order, as forward Euler and a hold are)."""
+    horizon = 0.25
     scenario = impedance.load_scenario("paper").with_overrides(
-        {"simulation.horizon": 1.0, "simulation.sample_period": 1e-3}
+        {"simulation.horizon": horizon, "simulation.sample_period": 1e-3}
     )
     continuous = impedance.simulate(scenario)
-    fine = np.max(np.abs(_user_loop(scenario, 5e-5, 1.0) - continuous.r))
-    coarse = np.max(np.abs(_user_loop(scenario, 1e-4, 1.0) - continuous.r))
+    fine = np.max(np.abs(_user_loop(scenario, 5e-5, horizon) - continuous.r))
+    coarse = np.max(np.abs(_user_loop(scenario, 1e-4, horizon) - continuous.r))
     assert fine < 1e-6
     assert 1.8 < coarse / fine < 2.2
 
@@ -217,17 +218,24 @@ def test_a_controller_with_a_wrist_sensor_runs_the_same(paper_scenario):
 
 @pytest.mark.numerics  # case 3: other integrations of the loop
 def test_the_fixed_step_hold_keeps_the_contact_events():
-    """approach_press_slide in sampled mode: the RK4 hold hands the holds where
-    the contact may switch to the event-locating solver, and divides its step
-    through the stiff slide (the friction's regularisation, 6000 N s/m on the
-    tip, makes h |λ| ~ 2 at 1 ms) or, where that would take more than
+    """approach_press_slide in sampled mode, its waypoints twice as fast (touch
+    at 1.25 s, a 1 s slide, off at 4.15 s, 5 s in all): the RK4 hold hands the
+    holds where the contact may switch to the event-locating solver, and divides
+    its step through the stiff slide (the friction's regularisation, 6000 N s/m
+    on the tip, makes h |λ| ~ 2 at 1 ms) or, where that would take more than
     MAX_FIXED_STEPS steps, hands the hold to the error-controlled solver
-    (measured 6 located, 1 900 divided, 1 820 handed over). The contact intervals agree with the
-    all-adaptive hold's to 1e-7 s (measured 1.2e-8 s: the adaptive solver's own
-    tolerance), the tip to 1e-7 m (measured 2.1e-8 m), the force to 5 mN
-    (measured 0.6 mN of 100 N)."""
+    (measured 6 located, 877 divided, 966 handed over). The contact intervals
+    agree with the all-adaptive hold's to 1e-7 s (measured 1.3e-8 s: the
+    adaptive solver's own tolerance), the tip to 1e-7 m (measured 9.9e-9 m), the
+    force to 5 mN (measured 0.3 mN of 205 N). The scenario's own timing (a 4 s
+    slide) gives the same picture at twice the cost (measured 1.2e-8 s, 2.1e-8 m,
+    0.6 mN; 1 900 divided, 1 820 handed over)."""
     scenario = impedance.load_scenario("approach_press_slide").with_overrides(
-        {"simulation.mode": "sampled"}
+        {
+            "simulation.mode": "sampled",
+            "simulation.horizon": 5.0,
+            "desired.times": [0.5, 2.0, 2.5, 3.5, 3.75, 4.5],
+        }
     )
     fixed = impedance.simulate(scenario)
     adaptive = impedance.simulate(scenario.with_overrides({"simulation.hold": "adaptive"}))
@@ -236,7 +244,7 @@ def test_the_fixed_step_hold_keeps_the_contact_events():
     assert np.max(np.abs(fixed.r - adaptive.r)) < 1e-7
     assert np.max(np.abs(fixed.f - adaptive.f)) < 5e-3
     assert 0 < fixed.stats["located_holds"] <= 10
-    assert fixed.stats["refined_holds"] > 1000  # the slide's 4 s
-    assert fixed.stats["stiff_holds"] > 1000
+    assert fixed.stats["refined_holds"] > 500  # the slide's 1 s
+    assert fixed.stats["stiff_holds"] > 500
     assert adaptive.stats["stiff_holds"] == 0
     np.testing.assert_array_equal(fixed.contact_state, adaptive.contact_state)
