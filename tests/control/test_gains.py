@@ -206,9 +206,10 @@ def test_gains_accept_P_from_design_from_Q_with_a_full_Q(rng):
     definite Q, M_x Hurwitz) are, by construction, the blocks of a positive definite
     P solving eq. (11) with a positive definite Q: exactly what the AdaptiveGains
     docstring says it validates. They must be accepted for any PD Q, not only a
-    block-diagonal one (40 seeded draws, m = 2 and 3, well-conditioned Q)."""
+    block-diagonal one (16 seeded draws, m = 2 and 3, well-conditioned Q; each
+    costs up to a second, the validation's search for a P_0)."""
     rejected = []
-    for k in range(40):
+    for k in range(16):
         m = 2 + k % 2
         A_m = random_spd(rng, m, floor=1.0, scale=2.0)
         B_m = random_spd(rng, m, floor=1.0, scale=5.0)
@@ -222,7 +223,7 @@ def test_gains_accept_P_from_design_from_Q_with_a_full_Q(rng):
             AdaptiveGains.create(m, **values)
         except GainsError as exc:
             rejected.append((k, m, str(exc)[:120]))
-    assert not rejected, f"{len(rejected)} of 40 valid designs rejected, e.g. {rejected[0]}"
+    assert not rejected, f"{len(rejected)} of 16 valid designs rejected, e.g. {rejected[0]}"
 
 
 @pytest.mark.parametrize("name", [*PAPER, "P_0"])

@@ -83,6 +83,7 @@ def test_rows_identical_with_two_worker_processes(serial, base, grid, tmp_path, 
     assert two.rows == one.rows
 
 
+@pytest.mark.slow  # a local cluster's two worker processes start in ~5 s
 def test_rows_identical_on_a_dask_cluster(serial, base, grid, tmp_path):
     distributed = pytest.importorskip("dask.distributed")
     _, one = serial
