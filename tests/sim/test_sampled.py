@@ -60,13 +60,18 @@ def test_the_fixed_step_hold_is_as_accurate_as_the_adaptive_one(paper_scenario, 
     scale of its fourth derivative, over 10 s of a loop whose controller damps
     errors), the adaptive solver's ~rtol times the state: both far below the
     1.9e-5 m the hold itself causes. Measured 9e-13 m; required 1e-9 m (2e4
-    times smaller than the sampled mode's own error)."""
+    times smaller than the sampled mode's own error). The adaptive hold runs
+    the first 2 s, where the difference peaks (the same 8.7e-13 m as over 10 s)."""
     adaptive = impedance.simulate(
-        paper_scenario.with_overrides({"simulation.mode": "sampled", "simulation.hold": "adaptive"})
+        paper_scenario.with_overrides(
+            {"simulation.mode": "sampled", "simulation.hold": "adaptive", "simulation.horizon": 2.0}
+        )
     )
     assert adaptive.stats["hold"] == "adaptive"
     assert adaptive.stats["method"] == "RK45"
-    assert np.max(np.abs(sampled_run.r - adaptive.r)) < 1e-9
+    samples = len(adaptive.t)
+    np.testing.assert_array_equal(adaptive.t, sampled_run.t[:samples])
+    assert np.max(np.abs(sampled_run.r[:samples] - adaptive.r)) < 1e-9
     assert sampled_run.stats["nfev"] == 3 * 10_000  # the first stage is the control instant's
 
 
