@@ -22,7 +22,7 @@ from benchmarks import plain_numpy
 from impedance.scenario import load_scenario
 from tests.support.oracle_compare import assert_field_matches
 
-pytestmark = pytest.mark.numerics  # the package against another implementation
+pytestmark = [pytest.mark.numerics, pytest.mark.slow]  # another implementation; 10 s runs
 RTOL, ATOL = 3e-6, 1e-9
 SOLVER = {"simulation.method": "RK45", "simulation.rtol": RTOL, "simulation.atol": ATOL}
 """A one-step method (LSODA's stiffness switching and finite-difference Jacobians

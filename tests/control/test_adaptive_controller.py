@@ -47,6 +47,7 @@ from tests.support.adaptive_cases import (
 # --------------------------------------------------- closed loop ddr = u0
 
 
+@pytest.mark.slow  # closed-loop runs on both robots
 def test_closed_loop_is_u0_with_exact_model(rng, any_robot, paper_gains):
     ctrl = controller_for(any_robot, paper_gains)
     for _ in range(N_STATES):

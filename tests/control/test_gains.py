@@ -201,6 +201,7 @@ def test_gains_lyapunov_is_the_paper_design():
     np.testing.assert_allclose(design.P_0, 2649.0 * np.eye(2), rtol=1e-14)
 
 
+@pytest.mark.slow  # 16 designs, each up to a second of P_0 search
 def test_gains_accept_P_from_design_from_Q_with_a_full_Q(rng):
     """Gains designed by the package's own design_from_Q (eq. 11 with a positive
     definite Q, M_x Hurwitz) are, by construction, the blocks of a positive definite

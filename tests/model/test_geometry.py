@@ -57,6 +57,7 @@ def test_locked_urdf_joint_geometry_stays_in_place(paper_arm, rng):
             np.testing.assert_allclose(got[name], want[name], rtol=0, atol=1e-14, err_msg=name)
 
 
+@pytest.mark.slow  # loads example-robot-data's meshes
 def test_locked_example_robot_geometry_stays_in_place(rng):
     import example_robot_data
 

@@ -107,6 +107,7 @@ def test_the_run_starts_where_the_posture_task_rests():
     np.testing.assert_allclose(null, 0.0, atol=1e-8)
 
 
+@pytest.mark.slow  # the Panda's run
 def test_results_reload_and_replay_on_the_same_robot(panda, tmp_path):
     folder = panda.save(tmp_path / "panda")
     again = impedance.SimulationResult.load(folder)

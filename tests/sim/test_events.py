@@ -57,6 +57,7 @@ def bisected_crossings(rhs, gap, y0, horizon: float, scan: float = 1e-4) -> np.n
     return np.array(out)
 
 
+@pytest.mark.slow  # the DOP853 reference at rtol 1e-12
 @pytest.mark.numerics  # case 3: against the DOP853 reference
 @pytest.mark.parametrize("mode", ["continuous", "sampled"])
 def test_first_touch_of_a_falling_arm_to_a_microsecond(mode):
@@ -72,6 +73,7 @@ def test_first_touch_of_a_falling_arm_to_a_microsecond(mode):
     assert result.contact_state[np.searchsorted(result.t, start) + 1]
 
 
+@pytest.mark.slow  # 5 s of bounces on a stiff floor
 @pytest.mark.numerics  # case 3: against the DOP853 reference
 @pytest.mark.parametrize(
     ("mode", "extra"),
@@ -131,6 +133,7 @@ def test_a_graze_inside_one_step_is_found():
     assert blind.switches == []
 
 
+@pytest.mark.slow  # 5 s at rtol 1e-10, three methods
 @pytest.mark.parametrize("method", ["LSODA", "DOP853", "Radau"])
 def test_energy_of_a_lossless_bounce_is_kept(method):
     """Controller off, a lossless Kelvin–Voigt floor (2e4 N/m, no damping, no

@@ -12,6 +12,8 @@ import impedance
 from impedance.sim.closed_loop import ClosedLoop
 from impedance.sim.hold import HOLD_METHODS
 
+pytestmark = pytest.mark.slow  # four 2 s sampled runs and a stiff wall's
+
 SAMPLED = {"simulation.mode": "sampled"}
 HORIZON = 2.0
 """[s] of the paper's runs here: its transient, where every error below peaks (the

@@ -89,6 +89,7 @@ def test_free_motion_agrees(robots, name):
     np.testing.assert_allclose(data.qpos[mj.qpos], q, rtol=0, atol=1e-9)
 
 
+@pytest.mark.slow  # two engines' runs
 @pytest.mark.numerics
 @pytest.mark.parametrize("steps", [1, 10])
 def test_the_paper_run_on_mujoco_reproduces_the_pinocchio_run(paper_scenario, steps):
@@ -111,6 +112,7 @@ def test_the_paper_run_on_mujoco_reproduces_the_pinocchio_run(paper_scenario, st
     assert np.abs(on_mujoco.r - pinocchio.r).max() > 0.0 or steps == 1  # another computation
 
 
+@pytest.mark.slow  # two engines' runs
 @pytest.mark.numerics
 def test_the_disturbed_paper_run_on_mujoco(paper_scenario):
     """The disturbance is applied at each stage too (as above: case 2, fixed steps)."""
@@ -124,6 +126,7 @@ def test_the_disturbed_paper_run_on_mujoco(paper_scenario):
     assert np.abs(on_mujoco.r - pinocchio.r).max() < 1e-6
 
 
+@pytest.mark.slow  # two engines' runs
 @pytest.mark.numerics
 def test_a_mujoco_plane_is_the_packages_kelvin_voigt_plane():
     """stiff_wall_impact (50 000 N/m, 10 N s/m, frictionless) in sampled mode on

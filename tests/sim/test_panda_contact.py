@@ -24,6 +24,8 @@ from impedance import RobotModel
 
 TABLE_Z = 0.25  # [m], both scenarios
 
+pytestmark = pytest.mark.slow  # the Panda's contact runs
+
 
 @pytest.fixture(scope="module")
 def slide():

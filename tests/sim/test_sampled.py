@@ -38,6 +38,7 @@ def _assert_identical(a: SimulationResult, b: SimulationResult) -> None:
     np.testing.assert_array_equal(a.controller_state, b.controller_state)
 
 
+@pytest.mark.slow  # the 10 s sampled run
 @pytest.mark.numerics  # case 3: two integrations of the loop
 def test_sampled_mode_agrees_with_continuous(paper_run, sampled_run):
     """A 1 kHz zero-order hold against the continuous law: the hold's error is
@@ -53,6 +54,7 @@ def test_sampled_mode_agrees_with_continuous(paper_run, sampled_run):
     assert diff > 0.0  # it really is a different computation
 
 
+@pytest.mark.slow  # the 10 s sampled run
 @pytest.mark.numerics  # case 3: two integrations of the loop
 def test_the_fixed_step_hold_is_as_accurate_as_the_adaptive_one(paper_scenario, sampled_run):
     """RK4 at h = T = 1 ms against RK45 at rtol 5e-8 on every hold, same control:
@@ -154,6 +156,7 @@ except SimulationError as exc:
 """
 
 
+@pytest.mark.slow  # sampled runs
 def test_nan_mid_run_is_a_simulation_error_sampled(tmp_path):
     """The sampled-data mode with a NaN torque from t > 0.5 on. Run in a subprocess
     with a timeout (the run itself takes ~1 s): a solver that never returns must
@@ -184,6 +187,7 @@ def test_nan_mid_run_is_a_simulation_error_sampled(tmp_path):
 # --------------------------------------------------------------------------- the sensor
 
 
+@pytest.mark.slow  # sampled runs
 def test_force_bias_enters_the_impedance_and_the_force_feedforward():
     """The controller sees ``f + b``. Its torque ``tau = ... - J^T (f + b)`` leaves
     ``-J^T b`` on the arm, so ``r_ddot = u_0 - M_r^-1 b``; and ``u_0`` balances

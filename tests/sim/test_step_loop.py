@@ -65,7 +65,8 @@ def test_a_user_loop_of_steps_reproduces_the_continuous_simulation():
     error against the continuous law is first order in the period. At 20 kHz
     the user's loop is within 1e-6 m of impedance.simulate over the paper's
     first 0.25 s, its transient (measured 4.3e-7 m, the same over 0.5 s;
-    7.7e-7 m over 1 s), and halving the period halves the error (measured ratio 2.000: first order, as forward Euler and a hold are)."""
+    7.7e-7 m over 1 s), and halving the period halves the error (measured
+    ratio 2.000: first order, as forward Euler and a hold are)."""
     horizon = 0.25
     scenario = impedance.load_scenario("paper").with_overrides(
         {"simulation.horizon": horizon, "simulation.sample_period": 1e-3}
@@ -162,6 +163,7 @@ def test_the_sampled_simulation_calls_step(paper_scenario, monkeypatch):
     assert np.max(np.abs(after.q - before.q)) > 1e-6
 
 
+@pytest.mark.slow  # a sampled run into the limits
 def test_the_limits_hold_at_every_sample_of_a_run_that_hits_them(paper_scenario):
     """The paper's torques reach 5.6 N m and change at up to ~20 N m/s; limits
     of 3 N m and 5 N m/s act on both. Every 1 ms sample's applied torque obeys
@@ -216,6 +218,7 @@ def test_a_controller_with_a_wrist_sensor_runs_the_same(paper_scenario):
     np.testing.assert_allclose(sensed.q, plain.q, rtol=0, atol=1e-12)
 
 
+@pytest.mark.slow  # two 5 s contact runs
 @pytest.mark.numerics  # case 3: other integrations of the loop
 def test_the_fixed_step_hold_keeps_the_contact_events():
     """approach_press_slide in sampled mode, its waypoints twice as fast (touch

@@ -52,6 +52,7 @@ def _independent_summary(result: SimulationResult) -> dict[str, object]:
     }
 
 
+@pytest.mark.slow  # three 6 s runs and their figures
 def test_compare_writes_every_run_the_tables_and_the_overlays(compared):
     out, comparison = compared
     assert isinstance(comparison, Comparison)
@@ -85,6 +86,7 @@ def test_compare_writes_every_run_the_tables_and_the_overlays(compared):
     assert all(p.exists() for p in comparison.paths)
 
 
+@pytest.mark.slow  # three 6 s runs and their figures
 def test_the_metrics_are_each_runs_with_the_constraint_normal(compared):
     """Comparison.metrics (which replaced the old summaries) are each result's
     Metrics with the normal-force error along the scenario's constraint normal."""
@@ -100,6 +102,7 @@ def test_the_metrics_are_each_runs_with_the_constraint_normal(compared):
     assert comparison.table == table
 
 
+@pytest.mark.slow  # three 6 s runs and their figures
 def test_compare_refuses_to_overwrite_without_force(compared):
     out, _ = compared
     before = (out / "classical" / "result.npz").stat().st_mtime_ns
@@ -142,6 +145,7 @@ def test_every_controllers_scenario_is_checked_before_the_first_run(tmp_path):
     assert not (tmp_path / "classical" / "result.npz").exists()
 
 
+@pytest.mark.slow  # runs and writes figures
 def test_overwrite_replaces_earlier_results(tmp_path):
     short = load_scenario("paper").with_overrides({"simulation.horizon": 0.1})
     compare(short, ["classical"], tmp_path)
@@ -152,6 +156,7 @@ def test_overwrite_replaces_earlier_results(tmp_path):
     assert SimulationResult.load(tmp_path / "classical").t[-1] == pytest.approx(0.2)
 
 
+@pytest.mark.slow  # runs and writes figures
 def test_the_force_tracking_row_reaches_the_normal_force_target():
     """On compare_normal_force.toml only the force-tracking law settles on 10 n N."""
     comparison = compare("compare_normal_force", ["classical", "force-tracking"])
@@ -237,6 +242,7 @@ def test_compare_table_scales_to_millimetres_and_marks_incomplete_runs():
 # ------------------------------------------------- runs that stop early
 
 
+@pytest.mark.slow  # runs and writes figures
 def test_a_run_that_stops_early_is_kept_and_reported(tmp_path, monkeypatch):
     module = sys.modules["impedance.studies.comparison"]
     real = module.simulate

@@ -68,6 +68,7 @@ def test_one_worker_runs_in_this_process(base, tmp_path, monkeypatch):
     assert result.ran == 2
 
 
+@pytest.mark.slow  # a pool of two processes starts
 def test_rows_identical_with_two_worker_processes(serial, base, grid, tmp_path, monkeypatch):
     _, one = serial
     pools = []

@@ -43,6 +43,7 @@ def _dead_pid() -> int:
     return proc.pid
 
 
+@pytest.mark.slow  # sweeps that run and write
 def test_the_same_sweep_resumes(tiny, tmp_path):
     plan = plan_sweep(tiny, {"gains.Q_a": [1.5, 2.0]})
     first = run_sweep(plan, tmp_path)
@@ -55,6 +56,7 @@ def test_the_same_sweep_resumes(tiny, tmp_path):
     assert json.loads((tmp_path / "sweep.json").read_text())["format"] == SWEEP_FORMAT
 
 
+@pytest.mark.slow  # sweeps that run and write
 @pytest.mark.parametrize(
     ("grid", "seeds", "what"),
     [
@@ -74,6 +76,7 @@ def test_a_different_sweep_is_refused_before_any_run(tiny, tmp_path, grid, seeds
     assert {p: (tmp_path / p).read_bytes() for p in _listing(tmp_path) if "." in p} == before
 
 
+@pytest.mark.slow  # sweeps that run and write
 def test_another_base_scenario_is_a_different_sweep(tiny, tmp_path):
     run_sweep(plan_sweep(tiny, {"gains.Q_a": [1.5]}), tmp_path)
     other = tiny.with_overrides({"force.desired": [4.0, 4.0]})
@@ -81,6 +84,7 @@ def test_another_base_scenario_is_a_different_sweep(tiny, tmp_path):
         run_sweep(plan_sweep(other, {"gains.Q_a": [1.5]}), tmp_path)
 
 
+@pytest.mark.slow  # sweeps that run and write
 def test_overwrite_starts_the_folder_clean(tiny, tmp_path):
     """The old records, tables and summary figures go; a file of the user's stays."""
     run_sweep(plan_sweep(tiny, {"gains.Q_a": [1.5, 2.0]}), tmp_path)
@@ -142,6 +146,7 @@ def test_a_sweep_of_another_version_or_unreadable_is_refused(tiny, tmp_path):
     assert check_sweep_folder(plan, tmp_path, overwrite=True) == tmp_path
 
 
+@pytest.mark.slow  # sweeps that run and write
 def test_stale_temporary_files_are_removed_by_the_next_sweep(tiny, tmp_path):
     """A save killed in a process that no longer runs leaves a hidden temp file;
     the next sweep into the folder removes it (and keeps one of a live process)."""
@@ -161,6 +166,7 @@ def test_stale_temporary_files_are_removed_by_the_next_sweep(tiny, tmp_path):
     assert lookalike.exists()
 
 
+@pytest.mark.slow  # sweeps that run and write
 def test_cli_sweep_into_a_different_sweep_names_force(tmp_path, capsys):
     out = tmp_path / "sweep"
     argv = ["sweep", "paper", "--set", "simulation.horizon=0.05", "--out", str(out)]

@@ -76,6 +76,7 @@ def test_a_finished_sweep_reruns_nothing(serial, base, grid, tmp_path):
     assert [(p.stat().st_mtime_ns, p.read_bytes()) for p in files] == stamps
 
 
+@pytest.mark.slow  # sweeps in subprocesses
 def test_a_partly_done_sweep_runs_only_the_rest(serial, base, grid, tmp_path):
     src, first = serial
     out = tmp_path / "partial"
@@ -90,6 +91,7 @@ def test_a_partly_done_sweep_runs_only_the_rest(serial, base, grid, tmp_path):
     assert again.throughput == pytest.approx(60.0 / again.wall_time_s)
 
 
+@pytest.mark.slow  # sweeps in subprocesses
 def test_progress_is_reported_after_every_run(base, tmp_path):
     seen: list[SweepProgress] = []
     plan = plan_sweep(base, {"gains.Q_a": [1.5, 2.0, 2.5]})
@@ -103,6 +105,7 @@ def test_progress_is_reported_after_every_run(base, tmp_path):
     assert result.ran == 3
 
 
+@pytest.mark.slow  # sweeps in subprocesses
 def test_an_incomplete_run_is_counted_and_marked(base, tmp_path):
     """A_hat(0) = -50 I: the run stops at a singularity (at about 1.06 s); the
     sweep goes on."""
@@ -138,6 +141,7 @@ def _sweep_command(out: Path) -> list[str]:
     ]
 
 
+@pytest.mark.slow  # sweeps in subprocesses
 def test_a_killed_sweep_resumes_without_recomputing(tmp_path):
     runs = tmp_path / "runs"
     first = subprocess.Popen(
