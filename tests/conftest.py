@@ -4,6 +4,13 @@ The robots are session-scoped (loading is cheap, but Hypothesis refuses
 function-scoped fixtures): a :class:`RobotModel` returns fresh arrays from every
 call and is never modified by evaluation, so sharing one is safe. Do not mutate
 them; build your own when a test needs a modified robot.
+
+Subsets (markers registered in pyproject.toml): the edit loop's is
+``pytest -n 2 -m "not slow and not browser and not notebook"``; ``-m numerics``
+selects the comparisons of numbers computed by other arithmetic (the cases 2
+and 3 of tests/support/tolerance.py), which CI reruns with
+``NPY_DISABLE_CPU_FEATURES="X86_V3" NUMBA_CPU_NAME=generic``. Tests write only
+under ``tmp_path`` (no fixed paths or ports), so they run under pytest-xdist.
 """
 
 from __future__ import annotations
