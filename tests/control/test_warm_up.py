@@ -59,12 +59,15 @@ def test_the_first_step_does_not_compile(tmp_path):
     about 7 times: the first call after construction still pays for memory the
     construction's churn left cold (page faults), which no warm-up removes; the
     best of three processes keeps that noise from failing the test, a compile
-    would be in all three."""
-    ratios = []
+    would be in all three. The processes run until one passes (the best of
+    three is then the same verdict; usually the first does, a third of the cost)."""
+    ratios: list[float] = []
     for i in range(3):
         env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / f"numba{i}")}
         out = _python(_FIRST_STEP, env, cwd=ROOT)
         ratios.append(out["first"] / out["median"])
+        if ratios[-1] <= 10:
+            break
     assert min(ratios) <= 10, ratios
 
 
