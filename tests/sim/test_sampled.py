@@ -38,6 +38,8 @@ def _assert_identical(a: SimulationResult, b: SimulationResult) -> None:
     np.testing.assert_array_equal(a.controller_state, b.controller_state)
 
 
+@pytest.mark.slow  # the 10 s sampled run
+@pytest.mark.numerics  # case 3: two integrations of the loop
 def test_sampled_mode_agrees_with_continuous(paper_run, sampled_run):
     """A 1 kHz zero-order hold against the continuous law: the hold's error is
     O(T |tau_dot|), well under 1e-4 m over the whole 10 s (measured 1.9e-5 m,
@@ -52,19 +54,26 @@ def test_sampled_mode_agrees_with_continuous(paper_run, sampled_run):
     assert diff > 0.0  # it really is a different computation
 
 
+@pytest.mark.slow  # the 10 s sampled run
+@pytest.mark.numerics  # case 3: two integrations of the loop
 def test_the_fixed_step_hold_is_as_accurate_as_the_adaptive_one(paper_scenario, sampled_run):
     """RK4 at h = T = 1 ms against RK45 at rtol 5e-8 on every hold, same control:
     RK4's global error is O(h^4) (h^4 = 1e-12 s^4, times the tip's ~1 m/s^4
     scale of its fourth derivative, over 10 s of a loop whose controller damps
     errors), the adaptive solver's ~rtol times the state: both far below the
     1.9e-5 m the hold itself causes. Measured 9e-13 m; required 1e-9 m (2e4
-    times smaller than the sampled mode's own error)."""
+    times smaller than the sampled mode's own error). The adaptive hold runs
+    the first 2 s, where the difference peaks (the same 8.7e-13 m as over 10 s)."""
     adaptive = impedance.simulate(
-        paper_scenario.with_overrides({"simulation.mode": "sampled", "simulation.hold": "adaptive"})
+        paper_scenario.with_overrides(
+            {"simulation.mode": "sampled", "simulation.hold": "adaptive", "simulation.horizon": 2.0}
+        )
     )
     assert adaptive.stats["hold"] == "adaptive"
     assert adaptive.stats["method"] == "RK45"
-    assert np.max(np.abs(sampled_run.r - adaptive.r)) < 1e-9
+    samples = len(adaptive.t)
+    np.testing.assert_array_equal(adaptive.t, sampled_run.t[:samples])
+    assert np.max(np.abs(sampled_run.r[:samples] - adaptive.r)) < 1e-9
     assert sampled_run.stats["nfev"] == 3 * 10_000  # the first stage is the control instant's
 
 
@@ -147,6 +156,7 @@ except SimulationError as exc:
 """
 
 
+@pytest.mark.slow  # sampled runs
 def test_nan_mid_run_is_a_simulation_error_sampled(tmp_path):
     """The sampled-data mode with a NaN torque from t > 0.5 on. Run in a subprocess
     with a timeout (the run itself takes ~1 s): a solver that never returns must
@@ -177,6 +187,7 @@ def test_nan_mid_run_is_a_simulation_error_sampled(tmp_path):
 # --------------------------------------------------------------------------- the sensor
 
 
+@pytest.mark.slow  # sampled runs
 def test_force_bias_enters_the_impedance_and_the_force_feedforward():
     """The controller sees ``f + b``. Its torque ``tau = ... - J^T (f + b)`` leaves
     ``-J^T b`` on the arm, so ``r_ddot = u_0 - M_r^-1 b``; and ``u_0`` balances

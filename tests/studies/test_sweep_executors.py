@@ -68,6 +68,7 @@ def test_one_worker_runs_in_this_process(base, tmp_path, monkeypatch):
     assert result.ran == 2
 
 
+@pytest.mark.slow  # a pool of two processes starts
 def test_rows_identical_with_two_worker_processes(serial, base, grid, tmp_path, monkeypatch):
     _, one = serial
     pools = []
@@ -83,6 +84,7 @@ def test_rows_identical_with_two_worker_processes(serial, base, grid, tmp_path, 
     assert two.rows == one.rows
 
 
+@pytest.mark.slow  # a local cluster's two worker processes start in ~5 s
 def test_rows_identical_on_a_dask_cluster(serial, base, grid, tmp_path):
     distributed = pytest.importorskip("dask.distributed")
     _, one = serial
