@@ -30,6 +30,9 @@ from impedance.results import FIELDS, SimulationResult
 from impedance.results.storage import migrate, read_folder
 from tests.support.tolerance import assert_integrated_close
 
+# Case 3 of tests/support/tolerance.py: fixtures integrated on another machine.
+pytestmark = pytest.mark.numerics
+
 FIXTURES = Path(__file__).resolve().parents[1] / "fixtures" / "format1"
 KINDS = {"adaptive": "paper_adaptive", "classical": "paper_classical"}
 KINDS["force-tracking"] = "paper_force_tracking"
