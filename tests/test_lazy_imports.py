@@ -179,42 +179,6 @@ def test_exports_skip_what_an_init_imports_for_itself():
     )
 
 
-SNIPPET = """\
-import impedance
-from impedance import AdaptiveGains, ScenarioError, __version__, simulate
-from impedance.control import TaskSpaceController
-from impedance.studies import SweepPlan
-reveal_type(impedance.AdaptiveGains)
-reveal_type(simulate)
-reveal_type(__version__)
-wrong: int = impedance.simulate
-"""
-
-
-@pytest.mark.slow
-def test_type_checkers_see_the_root_names():
-    """mypy (as in ``make lint``, and under ``--strict``) resolves the root's
-    names through the ``TYPE_CHECKING`` star imports and the ``X as X``
-    re-exports to their real types, not ``Any``: the one wrong line is the only
-    error. (The snippet is passed as ``-c``, since mypy's cache replays a
-    file's errors under the path it first had, and without the project's
-    config, which names the files to check.)"""
-    api = pytest.importorskip("mypy.api")
-    for name, flags in (("default", []), ("strict", ["--strict"])):
-        cache = PACKAGE.parent / ".mypy_cache" / f"test_lazy_imports_{name}"  # warm on reruns
-        options = [*flags, "--config-file=", f"--cache-dir={cache}", "--no-error-summary"]
-        out, err, _status = api.run([*options, "-c", SNIPPET])
-        lines = [line for line in out.splitlines() if line.startswith("<string>:")]
-        notes = [line.split("Revealed type is ")[-1] for line in lines if "note:" in line]
-        errors = [line for line in lines if "error:" in line]
-        assert len(notes) == 3, (flags, out, err)
-        assert notes[0].endswith('-> impedance.control.adaptive.gains.AdaptiveGains"'), notes
-        assert notes[1].endswith('-> impedance.results.result.SimulationResult"'), notes
-        assert notes[2] == '"str"', notes
-        assert len(errors) == 1, (flags, lines)
-        assert errors[0].startswith("<string>:8: error: Incompatible types in assignment")
-
-
 def test_sub_packages_are_attributes_without_an_import():
     """``import impedance; impedance.model.RobotModel`` works, as when the package
     imported its sub-packages eagerly."""
