@@ -8,8 +8,11 @@ PYTHON ?= $(shell command -v python3.11 2>/dev/null || command -v python3)
 VENV   := .venv
 BIN    := $(VENV)/bin
 PYTEST_ARGS ?=
-# Worker processes of the test suite (pytest-xdist): one per core.
+# Worker processes of the test suite (pytest-xdist): one per core; a worker
+# that runs out of tests takes some of another's (worksteal), so the long
+# ones (notebooks, browser) do not leave a core idle at the end.
 JOBS   ?= auto
+XDIST  := -n $(JOBS) --dist worksteal
 SCENARIO ?= paper
 RUN_ARGS ?=
 
@@ -40,11 +43,11 @@ $(VENV)/.installed-%: pyproject.toml $(VENV)/.installed-run
 install: $(VENV)/.installed-run
 
 test: $(VENV)/.installed-test
-	$(BIN)/python -m pytest -n $(JOBS) $(PYTEST_ARGS)
+	$(BIN)/python -m pytest $(XDIST) $(PYTEST_ARGS)
 
 # The edit loop: no browser, notebook or long-run tests.
 test-fast: $(VENV)/.installed-test
-	$(BIN)/python -m pytest -n $(JOBS) -m "not slow and not browser and not notebook" $(PYTEST_ARGS)
+	$(BIN)/python -m pytest $(XDIST) -m "not slow and not browser and not notebook" $(PYTEST_ARGS)
 
 lint: $(VENV)/.installed-dev
 	$(BIN)/ruff check .
