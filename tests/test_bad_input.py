@@ -1074,6 +1074,7 @@ def _snapshot(root: Path) -> dict[str, bytes]:
     return {str(p.relative_to(root)): p.read_bytes() for p in root.rglob("*") if p.is_file()}
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 @pytest.mark.parametrize("name", list(API))
 def test_the_api_refuses_bad_input(files, name):
     """The error class and its message; the message short, quoting no long value;
@@ -1277,6 +1278,7 @@ CLI: dict[str, CliCase] = {
 }
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 @pytest.mark.parametrize("name", list(CLI))
 def test_the_cli_refuses_bad_input(files, tmp_path, capsys, name):
     """Exit status 2, one line naming the command and the problem, no traceback,
@@ -1298,6 +1300,7 @@ def test_the_cli_refuses_bad_input(files, tmp_path, capsys, name):
     assert _snapshot(files.root) == before
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_native_parser_output_stays_out_of_the_cli(files, tmp_path):
     """Pinocchio's URDF parser prints its own report on stderr (C++): a run of
     a scenario with a binary URDF still says one line, in a fresh process."""

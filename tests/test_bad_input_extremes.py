@@ -575,6 +575,7 @@ def test_a_command_failing_after_the_run_leaves_no_complete_result(tmp_path, cap
     ],
     ids=["components", "control period", "horizon", "400 digits"],
 )
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_the_cli_in_a_process_refuses_at_once(tmp_path, args, match):
     out = tmp_path / "never"
     argv = [sys.executable, "-m", "impedance.cli", "run", "paper", "--out", str(out), *args]
@@ -586,6 +587,7 @@ def test_the_cli_in_a_process_refuses_at_once(tmp_path, args, match):
     assert not out.exists()
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_the_cli_in_a_process_refuses_a_deep_file(tmp_path):
     path = _toml(tmp_path, "deep", "Q_a = 1.5", "Q_a = " + "[" * DEEP + "]" * DEEP)
     argv = [sys.executable, "-m", "impedance.cli", "run", str(path), "--out", str(tmp_path / "x")]
@@ -648,6 +650,7 @@ def test_a_deep_meta_json_is_invalid_input(tmp_path):
 # ------------------------------------------------- a run that would crawl ends
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_a_hold_too_stiff_to_integrate_ends_the_run(paper):
     """Initial estimates of 1e9 make the sampled plant's holds stiff past any
     solver (once: minutes for each millisecond); the hold's budget of

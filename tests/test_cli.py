@@ -161,6 +161,7 @@ def cli_run(tmp_path_factory):
     return code, out
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_cli_run_writes_everything(cli_run):
     code, out = cli_run
     assert code == 0
@@ -184,6 +185,7 @@ def test_cli_run_writes_everything(cli_run):
     assert b"<svg" in (out / "position.svg").read_bytes()[:1000]
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_cli_run_prints_the_metrics_table(tmp_path, capsys):
     """A row per metric, in 100 columns; by default PNG figures, no SVG, no CSV."""
     out = tmp_path / "short"
@@ -282,6 +284,7 @@ def test_cli_run_whose_metrics_fail_saves_nothing(tmp_path, capsys, monkeypatch)
         SimulationResult.load(out)
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_cli_run_of_a_baseline_writes_no_gains_figure(tmp_path):
     out = tmp_path / "classical"
     argv = ["run", "paper", "--out", str(out), "--set", "simulation.horizon=0.2"]
@@ -292,6 +295,7 @@ def test_cli_run_of_a_baseline_writes_no_gains_figure(tmp_path):
     assert SimulationResult.load(out).controller == "classical"
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_cli_run_html_writes_the_player(tmp_path):
     out = tmp_path / "player"
     argv = ["run", "paper", "--out", str(out), "--set", "simulation.horizon=0.2", "--html"]
@@ -301,6 +305,7 @@ def test_cli_run_html_writes_the_player(tmp_path):
     assert len(page) > 10_000
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_cli_run_repeated_set_and_a_toml_path(tmp_path):
     out = tmp_path / "set"
     argv = ["run", str(PAPER_TOML), "--out", str(out)]
@@ -311,12 +316,14 @@ def test_cli_run_repeated_set_and_a_toml_path(tmp_path):
     assert res.t[-1] == pytest.approx(0.1)
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_cli_run_default_output_folder(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     assert main(["run", "paper", "--set", "simulation.horizon=0.05"]) == 0
     assert SimulationResult.load(tmp_path / "out" / "paper").t[-1] == pytest.approx(0.05)
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_cli_refuses_to_overwrite_without_force(cli_run, tmp_path, capsys):
     code, src = cli_run
     assert code == 0
@@ -437,6 +444,7 @@ def test_ctrl_c_is_exit_130(monkeypatch, capsys):
 # ------------------------------------------------------------ paper
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_cli_paper_writes_the_figures_players_and_metrics(tmp_path, monkeypatch, capsys):
     """`impedance paper` on both paper scenarios, shortened to 0.2 s (the full
     runs are tests/sim/test_paper_claims.py's)."""
@@ -530,6 +538,7 @@ def test_cli_view_of_a_folder_without_a_result(tmp_path, capsys):
 # ------------------------------------------------------------ compare
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_cli_compare_the_readme_command(tmp_path, capsys):
     """README: impedance compare sims/paper.toml --controllers adaptive,classical,
     force-tracking --out DIR (on a 1 s horizon here)."""
@@ -573,6 +582,7 @@ def test_cli_compare_defaults(tmp_path, monkeypatch):
     assert seen["formats"] == ("svg",)
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_compare_refuses_to_overwrite_without_force(tmp_path, capsys):
     out = tmp_path / "cmp"
     argv = ["compare", "paper", "--controllers", "classical", "--set", "simulation.horizon=0.1"]
@@ -590,6 +600,7 @@ def test_compare_refuses_to_overwrite_without_force(tmp_path, capsys):
     assert (out / "classical" / "result.npz").stat().st_mtime_ns != before
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_a_compare_run_that_stops_early_is_kept_and_reported(tmp_path, monkeypatch, capsys):
     from tests.support.result_factory import make_result
 
@@ -645,6 +656,7 @@ def test_cli_bad_controller_names(names, match, capsys, tmp_path):
 # ------------------------------------------------------------ sweep
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_cli_sweep_with_every_flag(tmp_path, capsys):
     out = tmp_path / "sweep"
     argv = ["sweep", "paper", "--grid", "mismatch.mass_scale=0.8,1.2", "--grid", "gains.Q_a=1.5"]
@@ -675,6 +687,7 @@ def test_cli_sweep_with_every_flag(tmp_path, capsys):
     assert "sweep: 0 ran, 4 skipped" in err
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_cli_sweep_default_output_folder(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     argv = ["sweep", "paper", "--seeds", "1", "--set", "simulation.horizon=0.05"]
@@ -734,6 +747,7 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_unreachable_scheduler_fails_fast_with_its_address(tmp_path, capsys):
     pytest.importorskip("dask.distributed")
     address = f"tcp://127.0.0.1:{_free_port()}"

@@ -48,16 +48,19 @@ def _modules_after(code: str) -> set[str]:
     ],
     ids=["import", "import-cli", "errors", "help", "list", "version"],
 )
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_light_paths_import_nothing_heavy(code):
     loaded = _modules_after(code)
     assert not loaded & set(HEAVY), sorted(loaded & set(HEAVY))
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_a_name_loads_its_sub_package_on_first_use():
     loaded = _modules_after("import impedance\nimpedance.RobotModel")
     assert {"numpy", "pinocchio"} <= loaded
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_light_lookups_skip_the_controllers():
     """A name is looked for bottom layer first: an environment name and a
     probe of a private name (IPython's, pickle's) do not load the controllers'
@@ -179,6 +182,7 @@ def test_exports_skip_what_an_init_imports_for_itself():
     )
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_sub_packages_are_attributes_without_an_import():
     """``import impedance; impedance.model.RobotModel`` works, as when the package
     imported its sub-packages eagerly."""

@@ -16,11 +16,9 @@ import ast
 import re
 import sys
 from pathlib import Path
+from typing import Any
 
-import nbclient
-import nbformat
 import pytest
-from nbclient.exceptions import CellExecutionError
 
 NOTEBOOKS_DIR = Path(__file__).resolve().parents[1] / "notebooks"
 NOTEBOOKS = sorted(NOTEBOOKS_DIR.glob("*.ipynb"))
@@ -41,7 +39,20 @@ FIGURE_CALLS = re.compile(r"(.+_figures?|subplots|figure|Image)")
 pyplot's ``subplots``/``figure``, and IPython's ``Image`` (of a saved figure)."""
 
 
-def _client(nb: nbformat.NotebookNode) -> nbclient.NotebookClient:
+def _nbformat() -> Any:
+    """nbformat, imported when a test needs it: through jsonschema's format
+    checkers it can cost seconds, and every worker imports this module to
+    collect it."""
+    import nbformat
+
+    return nbformat
+
+
+def _client(nb: Any) -> Any:
+    # nbclient (jupyter_client, zmq, tornado) is imported here, not at the top:
+    # every test worker imports this module to collect it, and most never run a kernel.
+    import nbclient
+
     return nbclient.NotebookClient(
         nb,
         timeout=CELL_TIMEOUT,
@@ -74,7 +85,13 @@ def _makes_figure(source: str) -> bool:
     return False
 
 
-def _unrendered_figures(nb: nbformat.NotebookNode) -> list[str]:
+def _cell_error() -> type[Exception]:
+    from nbclient.exceptions import CellExecutionError
+
+    return CellExecutionError
+
+
+def _unrendered_figures(nb: Any) -> list[str]:
     """Code cells of an executed notebook that show a figure as text only, or
     make a figure (:func:`_makes_figure`) and have no ``image/png`` output."""
     problems = []
@@ -98,11 +115,11 @@ def _unrendered_figures(nb: nbformat.NotebookNode) -> list[str]:
 
 def test_figure_checks_can_fail():
     """The checks of :func:`_unrendered_figures` on hand-made outputs."""
-    nb = nbformat.v4.new_notebook()
-    text_only = nbformat.v4.new_output(
+    nb = _nbformat().v4.new_notebook()
+    text_only = _nbformat().v4.new_output(
         "execute_result", {"text/plain": "<Figure size 700x560 with 2 Axes>"}, execution_count=1
     )
-    image = nbformat.v4.new_output(
+    image = _nbformat().v4.new_output(
         "display_data", {"text/plain": "<Figure size 700x560 with 2 Axes>", "image/png": "iVBO"}
     )
     cells = [
@@ -114,7 +131,7 @@ def test_figure_checks_can_fail():
         ("%matplotlib inline\nimport numpy as np", []),
     ]
     for source, outputs in cells:
-        cell = nbformat.v4.new_code_cell(source)
+        cell = _nbformat().v4.new_code_cell(source)
         cell.outputs = outputs
         nb.cells.append(cell)
     assert _unrendered_figures(nb) == [
@@ -133,8 +150,8 @@ def test_expected_notebooks_are_present():
 @pytest.mark.notebook
 def test_kernel_runs_this_interpreter():
     """The ``python3`` kernel is this environment's Python (so it imports this checkout)."""
-    nb = nbformat.v4.new_notebook()
-    nb.cells.append(nbformat.v4.new_code_cell("import sys\nprint(sys.prefix)"))
+    nb = _nbformat().v4.new_notebook()
+    nb.cells.append(_nbformat().v4.new_code_cell("import sys\nprint(sys.prefix)"))
     _client(nb).execute()
     (output,) = nb.cells[0].outputs
     assert Path(output["text"].strip()).resolve() == Path(sys.prefix).resolve(), (
@@ -147,10 +164,10 @@ def test_kernel_runs_this_interpreter():
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[path.name for path in NOTEBOOKS])
 def test_notebook_executes(path: Path):
     before = path.read_bytes()
-    nb = nbformat.read(path, as_version=4)
+    nb = _nbformat().read(path, as_version=4)
     try:
         _client(nb).execute()
-    except CellExecutionError as exc:
+    except _cell_error() as exc:
         pytest.fail(f"{path.name}: a cell raised\n{exc}", pytrace=False)
     assert path.read_bytes() == before, f"executing {path.name} modified the file on disk"
     unrendered = _unrendered_figures(nb)
@@ -163,8 +180,8 @@ def test_notebook_executes(path: Path):
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[path.name for path in NOTEBOOKS])
 def test_notebook_is_committed_clean(path: Path):
     """No outputs and no execution counts in the file (strip them before committing)."""
-    nb = nbformat.read(path, as_version=4)
-    nbformat.validate(nb)
+    nb = _nbformat().read(path, as_version=4)
+    _nbformat().validate(nb)
     dirty = [
         index
         for index, cell in enumerate(nb.cells)

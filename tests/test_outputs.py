@@ -6,6 +6,8 @@ from __future__ import annotations
 import subprocess
 import sys
 
+import pytest
+
 from impedance import cli
 from impedance.plotting.figures import FIGURE_KINDS
 
@@ -20,6 +22,7 @@ def _modules_after(code: str) -> set[str]:
     return set(proc.stdout.split())
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_simulate_draws_nothing():
     """A run from Python computes; drawing is the caller's choice: neither
     matplotlib nor the plotting layer is imported by simulate."""
@@ -32,6 +35,7 @@ def test_simulate_draws_nothing():
     assert not {m for m in loaded if m.startswith(("matplotlib", "impedance.plotting"))}
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_a_run_without_figures_imports_no_plotting(tmp_path):
     out = tmp_path / "bare"
     loaded = _modules_after(

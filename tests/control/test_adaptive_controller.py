@@ -69,6 +69,7 @@ def test_closed_loop_is_u0_with_random_full_gains(rng, paper_arm):
         np.testing.assert_allclose(ddr, u0, rtol=0.0, atol=ACC_TOL * max(1.0, np.abs(u0).max()))
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_closed_loop_with_disturbance(rng, any_robot, paper_gains):
     """An unmeasured f_tilde on the plant: ddr = u0 + M_r^{-1} f_tilde (docs/paper-reading.md)."""
     ctrl = controller_for(any_robot, paper_gains)

@@ -50,6 +50,7 @@ def tracking_normal():
     return _run("compare_normal_force", "force-tracking")
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_force_tracking_reaches_normal_force_target_classical_cannot(
     tracking_normal, classical_normal
 ):

@@ -60,6 +60,7 @@ def test_no_noise_draws_zeros():
     np.testing.assert_array_equal(SensorModel(3, seed=5).noise(4), np.zeros((4, 3)))
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_low_pass_filter_step_response_and_noise_variance():
     """One pole at exp(-2 pi f_c T): a unit step applied at k = 0 reads
     ``1 - exp(-2 pi f_c (k + 1) T)``; white noise of variance s^2 comes out with

@@ -303,6 +303,7 @@ def test_tip_acceleration_along_simulated_motion(any_robot, rng):
         assert drift_seen > 1e3 * tol
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_energy_conserved_without_torque(any_robot, rng):
     robot = any_robot
     n = robot.nq

@@ -234,6 +234,7 @@ def test_spec_survives_pickling_and_perturbation(paper_arm, pendulum):
 
 
 # --------------------------------------------------------------- locked joints
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_locking_a_panda_joint(panda, rng):
     """panda_joint4 is held at the robot's reference posture q0: the reduced
     robot has n = 8, and its tip is where the full robot's is with joint 4 at q0."""

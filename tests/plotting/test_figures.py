@@ -236,6 +236,7 @@ def test_figures_stay_out_of_pyplot(result):
 # --------------------------------------------------------------------------- dispatch
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_result_plot_dispatches(result):
     figs = result.plot()
     kinds = ("position", "force", "torque", "gains", "error", "path", "lyapunov")

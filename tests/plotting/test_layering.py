@@ -20,6 +20,8 @@ import sys
 import tomllib
 from pathlib import Path
 
+import pytest
+
 import impedance
 
 ROOT = Path(impedance.__file__).resolve().parent
@@ -43,6 +45,7 @@ def test_the_allowed_modules_come_from_the_contract():
     assert not {"model", "results", "sim", "scenario", "cli"} & allowed
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_plotting_loads_nothing_above_it():
     modules = sorted(p.stem for p in PLOTTING.glob("*.py") if p.stem != "__init__")
     assert {"figures", "overlay", "paper", "protocol", "save", "style"} <= set(modules)

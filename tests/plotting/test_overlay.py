@@ -77,6 +77,7 @@ def test_force_along_the_normal_and_the_tangent(runs):
         np.testing.assert_allclose(desired.get_ydata(), first.f_d @ direction, rtol=1e-15)
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_force_per_axis_without_a_normal(runs):
     fig = plotting.overlay_figures(runs)["force"]
     assert [ax.get_ylabel() for ax in fig.axes] == ["$f_{x}$ [N]", "$f_{y}$ [N]"]

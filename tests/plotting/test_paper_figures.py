@@ -27,6 +27,7 @@ def paper_dir(tmp_path_factory):
     return out, paths
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_paper_figures_writes_png_by_default_and_svg_when_asked(paper_dir, tmp_path):
     stems = ["fig2_position", "fig3_force", "fig4_torque", "path_fig2-4"]
     paths = plotting.paper_figures(make_result(n_samples=30, controller="classical"), tmp_path)
@@ -88,6 +89,7 @@ def test_paper_figures_of_an_incomplete_run_say_so(tmp_path, monkeypatch):
     assert all(fig.get_suptitle().endswith("synthetic (incomplete run)") for fig in saved)
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_paper_figures_default_numbers_and_gains_name(tmp_path):
     res = make_result(n_samples=20)
     paths = plotting.paper_figures(res, tmp_path, gains_name="gains", formats=("png",), dpi=40)
@@ -124,6 +126,7 @@ def test_paper_figures_rejects_bad_arguments(tmp_path, kwargs, match):
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_paper_figures_of_a_baseline_has_no_gains_figure(tmp_path):
     """A controller that adapts nothing gets the three paper figures and the
     path, and no gains or Lyapunov figure (which would refuse it), not a

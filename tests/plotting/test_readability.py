@@ -107,6 +107,7 @@ def axes_of(ax):
     return [ax.xaxis, ax.yaxis] + ([ax.zaxis] if ax.name == "3d" else [])
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_no_axis_spans_less_than_its_floor(drawn):
     """A linear axis over a signal constant to round-off (the constant run;
     the wall's x before the impact) spans at least a micrometre, a millinewton,
@@ -193,6 +194,7 @@ def test_legends_sit_outside_the_data_or_are_short(drawn):
             assert not any(box.overlaps(_extent(a, fig)) for a in fig.axes), where
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_nothing_is_cut_at_the_figure_edge(drawn):
     """The fixed layout leaves room for the tick labels, axis labels and the
     title (a long one, of a paper figure of an incomplete run, is set smaller)."""

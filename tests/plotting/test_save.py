@@ -47,6 +47,7 @@ def test_save_figure_keeps_dots_in_the_name_and_replaces(fig, tmp_path):
     assert path.read_bytes().startswith(PNG_SIGNATURE)
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 @pytest.mark.parametrize("fmt", ["svg", "pdf"])
 def test_save_figure_is_reproducible(fig, tmp_path, fmt):
     (a,) = plotting.save_figure(fig, tmp_path / "a", (fmt,))

@@ -72,6 +72,7 @@ def _assert_identical(a, b) -> None:
 @pytest.mark.parametrize(
     ("mode", "horizon"), [("continuous", 3.0), ("sampled", 0.4)], ids=["continuous", "sampled"]
 )
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_zero_mismatch_noise_and_delay_reproduce_the_paper_run_exactly(
     paper_scenario, mode, horizon
 ):

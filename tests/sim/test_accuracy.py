@@ -70,6 +70,7 @@ def _richardson(y: np.ndarray, t: np.ndarray) -> float:
     return float(np.max(np.abs(_cumtrapz(y, t)[::2] - _cumtrapz(y[::2], t[::2]))) / 3.0)
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 @pytest.mark.parametrize("run_name", ["offset_run", "tight_run"])
 def test_adaptation_laws_by_quadrature(request, run_name):
     """Recompute varpi from the result's e, de, e_m, de_m, then A_hat, B_hat, c_hat

@@ -38,6 +38,7 @@ def _error_after(result, t0):
     return np.linalg.norm(result.e[result.t >= t0], axis=1).max()
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_panda_tracks_the_circle_after_the_first_lap(panda):
     assert panda.complete
     assert panda.t[-1] == pytest.approx(12.0)
@@ -76,6 +77,7 @@ def test_panda_records_the_torque_maps_diagnostics(panda):
     assert panda.robot.name == "panda"
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_adaptation_is_what_removes_the_payloads_error(panda):
     classical = impedance.simulate(
         impedance.load_scenario("panda_plane").with_overrides({"controller.kind": "classical"})
@@ -84,6 +86,7 @@ def test_adaptation_is_what_removes_the_payloads_error(panda):
     assert _error_after(classical, FIRST_LAP) > 10e-3
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_ur5_six_dimensional_task(ur5):
     assert ur5.complete
     assert _error_after(ur5, FIRST_LAP) < 1.0e-3  # 0.70 mm measured

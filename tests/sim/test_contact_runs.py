@@ -43,6 +43,7 @@ def test_the_paper_runs_record_no_contact_phases(paper_run):
     assert paper_run.metrics().contact is None
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_approach_press_slide_touches_presses_and_leaves(press_run):
     r = press_run
     assert r.complete
@@ -62,6 +63,7 @@ def test_approach_press_slide_touches_presses_and_leaves(press_run):
     assert r.r[-1, 1] > 0.3  # off the table at the end
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_the_three_controllers_meet_the_table_differently(press):
     """Classical impedance settles where K_m e balances f_d - f; force tracking
     drives f_n to f_d and, with no stiffness along n, never leaves the table."""
@@ -79,6 +81,7 @@ def test_the_three_controllers_meet_the_table_differently(press):
     assert tracking.contact_state[-1]
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_stiff_wall_bounces_are_counted():
     """The stiff-wall scenario: the classical controller loses contact after its
     first touch (3 bounces measured), the adaptive one never does."""

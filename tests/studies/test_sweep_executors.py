@@ -57,6 +57,7 @@ def test_the_executors():
     assert EXECUTORS == ("process", "dask")
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_one_worker_runs_in_this_process(base, tmp_path, monkeypatch):
     """workers=1 never starts a pool (the runs' pids are this process's)."""
 

@@ -20,6 +20,7 @@ from impedance.results.tables import COLUMNS, COMPARE_COLUMNS, rows_table
 from impedance.studies.sweeps import SweepProgress, plan_sweep, run_sweep, sweep
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_the_folder_holds_every_table_and_the_plan(serial, base, grid):
     out, result = serial
     assert result.out == out
@@ -61,6 +62,7 @@ def test_parquet_table_matches(serial):
     assert pq.read_table(out / "table.parquet").to_pylist() == result.rows
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_a_finished_sweep_reruns_nothing(serial, base, grid, tmp_path):
     src, first = serial
     out = tmp_path / "copy"

@@ -49,6 +49,7 @@ def test_one_panel_per_compared_number(serial):
     assert rms.collections  # the min-max band over the seeds
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_a_number_with_no_value_says_so(serial):
     """The normal-force error is empty without a constraint normal: its panel
     says there is nothing to draw."""

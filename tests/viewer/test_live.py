@@ -13,6 +13,7 @@ from impedance.errors import OutputError
 from tests.support.processes import alive
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_live_server_stops_on_ctrl_c():
     with pytest.raises(KeyboardInterrupt), viewer.live_server() as (vis, url):  # noqa: PT012
         pid = vis.window.process.pid
@@ -23,6 +24,7 @@ def test_live_server_stops_on_ctrl_c():
     assert not alive(pid)
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_play_live_prints_the_url_and_leaves_nothing(run, capsys, monkeypatch):
     started = []
     real_popen = viewer._live.subprocess.Popen
@@ -55,6 +57,7 @@ def test_play_live_prints_the_url_and_leaves_nothing(run, capsys, monkeypatch):
     assert "stopped" in captured.err
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_busy_port_is_reported():
     with viewer.live_server() as (_, url):
         port = int(url.rsplit(":", 1)[1].split("/")[0])

@@ -46,6 +46,7 @@ def _node(path: str) -> str:
     return path.rsplit("/", 1)[-1]
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 @pytest.mark.parametrize("arm", ["panda_run", "ur5_run"])
 def test_the_player_is_small_and_embeds_each_mesh_once(arm, request):
     run = request.getfixturevalue(arm)
@@ -108,12 +109,14 @@ def fresh(ur5_run, tmp_path, monkeypatch):
     return reference, made
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_a_second_build_reuses_the_cache(ur5_run, fresh):
     reference, made = fresh
     assert _signature(ur5_run) == reference
     assert made == []  # nothing simplified again
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_a_corrupted_cache_is_made_again(ur5_run, fresh):
     reference, made = fresh
     entries = sorted(_mesh_cache.cache_dir().glob("*.npz"))
@@ -128,6 +131,7 @@ def test_a_corrupted_cache_is_made_again(ur5_run, fresh):
     assert all(_mesh_cache.load(e.stem) is not None for e in entries)  # written anew
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_an_unwritable_cache_still_draws(ur5_run, fresh, tmp_path, monkeypatch):
     reference, made = fresh
     blocker = tmp_path / "a_file"
@@ -252,6 +256,7 @@ def test_a_mesh_file_gone_after_loading_is_an_error_naming_it(stl_run, tmp_path,
     assert _nothing_written(out)
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_an_unreadable_collada_file_falls_back_to_pinocchios_triangles(ur5_run, tmp_path):
     """A .dae the reader cannot parse but Pinocchio loaded: drawn from Pinocchio's
     triangles in the geometry's own colour, at the same place."""

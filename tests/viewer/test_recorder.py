@@ -32,6 +32,7 @@ def test_html_player_is_self_contained(run, tmp_path):
     assert os.listdir(path.parent) == ["playback.html"]  # written atomically, no temp left
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_html_from_a_result_folder(run, tmp_path):
     folder = run.save(tmp_path / "run")
     first = viewer.write_html(folder, tmp_path / "a.html", fps=10)

@@ -49,6 +49,7 @@ def _rotation(xyzw):
     return pin.Quaternion(w, x, y, z).toRotationMatrix()
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_every_visual_mesh_is_drawn_from_its_collada_file(panda_run, panda_scene):
     """Each link's mesh is a binary mesh whose vertices span its COLLADA file's
     bounding box (to the clustering grid) in the file's own colours (the Panda's
@@ -70,6 +71,7 @@ def test_every_visual_mesh_is_drawn_from_its_collada_file(panda_run, panda_scene
     assert {0xFFFFFF, 0x404040} <= colours  # white and dark grey (0.25), as in link0.dae
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_the_player_is_self_contained(panda_scene):
     page = panda_scene.html()
     viewer.check_self_contained(page)
@@ -78,6 +80,7 @@ def test_the_player_is_self_contained(panda_scene):
     assert "dXJuOngtY29sbGFkYT" not in page
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_mesh_placements_follow_forward_kinematics(panda_run, panda_scene):
     robot = RobotModel.from_spec(panda_run.robot)
     geometry = viewer._scene.visual_geometry(panda_run.robot, robot.pin_model)
@@ -117,6 +120,7 @@ def test_the_surface_is_a_still_translucent_slab(panda_run, panda_scene):
     np.testing.assert_allclose(tracks[".position"][0], tracks[".position"][-1], atol=1e-12)
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_the_view_looks_down_on_the_surface(panda_scene):
     view = panda_scene.view
     elevation = np.degrees(np.arcsin(view.normal @ [0.0, 0.0, 1.0]))
