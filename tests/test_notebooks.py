@@ -13,6 +13,7 @@ only its text, ``<Figure size 700x560 with 2 Axes>``.
 from __future__ import annotations
 
 import ast
+import json
 import re
 import sys
 from pathlib import Path
@@ -113,6 +114,7 @@ def _unrendered_figures(nb: Any) -> list[str]:
     return problems
 
 
+@pytest.mark.slow  # runs a kernel: left out of make test-fast
 def test_figure_checks_can_fail():
     """The checks of :func:`_unrendered_figures` on hand-made outputs."""
     nb = _nbformat().v4.new_notebook()
@@ -165,6 +167,7 @@ def test_kernel_runs_this_interpreter():
 def test_notebook_executes(path: Path):
     before = path.read_bytes()
     nb = _nbformat().read(path, as_version=4)
+    _nbformat().validate(nb)
     try:
         _client(nb).execute()
     except _cell_error() as exc:
@@ -179,13 +182,14 @@ def test_notebook_executes(path: Path):
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[path.name for path in NOTEBOOKS])
 def test_notebook_is_committed_clean(path: Path):
-    """No outputs and no execution counts in the file (strip them before committing)."""
-    nb = _nbformat().read(path, as_version=4)
-    _nbformat().validate(nb)
+    """No outputs and no execution counts in the file (strip them before
+    committing); read as plain JSON (``test_notebook_executes`` reads it with
+    nbformat, whose schema validation costs seconds to import)."""
+    cells = json.loads(path.read_text(encoding="utf-8"))["cells"]
     dirty = [
         index
-        for index, cell in enumerate(nb.cells)
-        if cell.cell_type == "code" and (cell.outputs or cell.execution_count is not None)
+        for index, cell in enumerate(cells)
+        if cell["cell_type"] == "code" and (cell["outputs"] or cell["execution_count"] is not None)
     ]
     assert not dirty, (
         f"{path.name}: code cells {dirty} hold outputs or execution counts; clear them "

@@ -34,6 +34,10 @@ ABSOLUTE_FLOORS = {"m": 1e-6, "mm": 1e-3, "N": 1e-3, "N m": 1e-3}
 RELATIVE_FLOOR = 1e-6
 """... and at least this fraction of the largest magnitude it shows."""
 
+# Each test walks the figures the module fixture draws for four runs (~10 s):
+# left out of make test-fast.
+pytestmark = pytest.mark.slow
+
 
 def constant_run():
     """Every signal constant up to round-off (1e-13 relative wiggles): what a
