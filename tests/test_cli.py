@@ -436,7 +436,7 @@ def test_ctrl_c_is_exit_130(monkeypatch, capsys):
     def interrupted(args):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(cli, "_cmd_list", interrupted)
+    monkeypatch.setattr(importlib.import_module("impedance.cli.commands"), "cmd_list", interrupted)
     assert main(["list"]) == 130
     assert capsys.readouterr().err == "impedance list: interrupted\n"
 
