@@ -69,27 +69,13 @@ from impedance._validate import MAX_QUOTE
 from impedance.cli import main
 from impedance.errors import OutputExistsError
 from impedance.plotting import overlay_figures, paper_figures, save_figure
-from impedance.resources import scenario_dir, urdf_dir
 from impedance.studies import compare, plan_sweep, sweep
+from tests.support.paper_inputs import GAINS, PAPER_TOML, PAPER_URDF
 
 MAX_MESSAGE = 600
 """No message is longer: what a message quotes is capped (a 70 kB archive
 once went into one)."""
 
-PAPER_TOML = scenario_dir() / "paper.toml"
-PAPER_URDF = urdf_dir() / "planar_2link.urdf"
-GAINS = {
-    "Q_a": 1.5,
-    "Q_b": 1.5,
-    "Q_c": 1.5,
-    "A_m": 20.0,
-    "B_m": 400.0,
-    "P_1": 1.25,
-    "P_2": 6.56,
-    "A_hat0": 45.0,
-    "B_hat0": 30.0,
-    "c_hat0": [1.0, 1.0],
-}
 IMPEDANCE = {"M_m": 1.0, "D_m": 20.0, "K_m": 400.0, "f_d": [5.0, 5.0]}
 LONG = list(range(10_000))
 """A value whose repr is 60 kB: messages must not quote it whole."""

@@ -43,23 +43,9 @@ from impedance.environment.plane import UnilateralPlane, constant_normal
 from impedance.errors import GainsError, ImpedanceError
 from impedance.model.mismatch import perturbed_model
 from impedance.model.waypoints import WaypointTrajectory
-from impedance.resources import scenario_dir, urdf_dir
 from impedance.scenario import builder
+from tests.support.paper_inputs import GAINS, PAPER_TOML, PAPER_URDF
 
-PAPER_TOML = scenario_dir() / "paper.toml"
-PAPER_URDF = urdf_dir() / "planar_2link.urdf"
-GAINS = {
-    "Q_a": 1.5,
-    "Q_b": 1.5,
-    "Q_c": 1.5,
-    "A_m": 20.0,
-    "B_m": 400.0,
-    "P_1": 1.25,
-    "P_2": 6.56,
-    "A_hat0": 45.0,
-    "B_hat0": 30.0,
-    "c_hat0": [1.0, 1.0],
-}
 HUGE = 1e308
 
 
