@@ -100,7 +100,12 @@ def cmd_paper(args: argparse.Namespace) -> int:
     rows = {}
     for name, numbers in PAPER_RUNS:
         result, metrics = run_one(
-            load_scenario(name), out / name, force=args.force, html=True, command="paper"
+            load_scenario(name),
+            out / name,
+            force=args.force,
+            html=True,
+            figures=(),
+            command="paper",
         )
         if args.figures:
             try:

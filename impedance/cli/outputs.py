@@ -79,10 +79,11 @@ def run_one(
     figures: tuple[str, ...] = ("png",),
     command: str = "run",
 ) -> tuple[Any, Any]:
-    """Simulate, then write the result, its figures (``figures``: formats),
-    and with ``csv`` / ``html`` the CSV and the player. Returns the result and
-    its metrics (computed before anything is written: a run whose metrics
-    cannot be computed leaves no result that reads as complete)."""
+    """Simulate, then write the result, its figures (``figures``: formats;
+    ``()`` for none) and with ``csv`` / ``html`` the CSV and the player.
+    Returns the result and its metrics (computed before anything is written: a
+    run whose metrics cannot be computed leaves no result that reads as
+    complete). ``command`` names the command in a failure's message."""
     from ..results.storage import check_save_target
     from ..scenario.run import simulate
 
@@ -104,7 +105,7 @@ def run_one(
             from ..viewer import write_html
 
             write_html(result, out / "playback.html")
-        if figures and command == "run":
+        if figures:
             draw_figures(result, out, figures)
     except BaseException as exc:
         outputs_failed(result, out, exc, command)
