@@ -1,6 +1,6 @@
 """The look shared by every figure of the package: line styles, the
 controllers' styles, labels (and, re-exported, the layout of
-:mod:`.layout` and the log floor of :mod:`.span`).
+:mod:`impedance.plotting.layout` and the log floor of :mod:`impedance.plotting.span`).
 
 Public so that other layers' figures (the comparison overlays, the sweep
 summaries) and the notebooks are drawn the same way. Figures are built directly
