@@ -432,6 +432,21 @@ def test_cli_binary_scenario_file(cli_run, tmp_path, capsys):
     _one_line_error(err, "run")
 
 
+@pytest.mark.parametrize(
+    ("error", "what"), [(MemoryError, "out of memory"), (RecursionError, "nested too deeply")]
+)
+def test_resource_exhaustion_is_one_line_not_a_traceback(monkeypatch, capsys, error, what):
+    def exhausted(args):
+        raise error
+
+    monkeypatch.setattr(importlib.import_module("impedance.cli.commands"), "cmd_list", exhausted)
+    assert main(["list"]) == 2
+    err = capsys.readouterr().err
+    _one_line_error(err, "list")
+    assert what in err
+    assert "docs/errors.md" in err
+
+
 def test_ctrl_c_is_exit_130(monkeypatch, capsys):
     def interrupted(args):
         raise KeyboardInterrupt

@@ -154,6 +154,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ImpedanceError as exc:
         print(f"impedance {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except (MemoryError, RecursionError) as exc:
+        # The bounds (impedance/bounds.py) refuse what they can foresee; what
+        # they cannot is still one line, not a traceback.
+        what = "out of memory" if isinstance(exc, MemoryError) else "input nested too deeply"
+        print(
+            f"impedance {args.command}: error: {what} ({type(exc).__name__}); "
+            "see docs/errors.md for the bounds the package enforces",
+            file=sys.stderr,
+        )
+        return 2
     except KeyboardInterrupt:
         print(f"impedance {args.command}: interrupted", file=sys.stderr)
         return 130
