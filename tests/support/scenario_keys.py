@@ -44,14 +44,12 @@ def schema_keys(schema: Mapping[str, Any] = SCHEMA, prefix: str = "") -> Iterato
             yield from schema_keys(spec, f"{prefix}{name}.")
 
 
+_ABSENT = object()
+
+
 def given(data: Mapping[str, Any], dotted: str) -> bool:
     """True when the raw TOML ``data`` writes ``dotted``."""
-    node: Any = data
-    for part in dotted.split("."):
-        if not isinstance(node, Mapping) or part not in node:
-            return False
-        node = node[part]
-    return True
+    return _value(data, dotted, _ABSENT) is not _ABSENT
 
 
 def _value(data: Mapping[str, Any], dotted: str, default: Any) -> Any:
