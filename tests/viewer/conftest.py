@@ -19,8 +19,13 @@ FPS = 30.0
 @pytest.fixture(scope="session", autouse=True)
 def mesh_cache(tmp_path_factory):
     """The viewer's mesh cache in a folder of this session, not the user's ~/.cache
-    (``$IMPEDANCE_CACHE_DIR``); the folder of the entries."""
-    folder = tmp_path_factory.mktemp("cache")
+    (``$IMPEDANCE_CACHE_DIR``); the folder of the entries. The test processes of
+    one session (pytest-xdist workers) share it, as the processes of one user
+    share theirs: a mesh is simplified once per session, not once per worker
+    (entries are written atomically, so two workers may race for one safely)."""
+    base = tmp_path_factory.getbasetemp()
+    shared = os.environ.get("PYTEST_XDIST_WORKER") is not None  # basetemp's parent: the session's
+    folder = (base.parent if shared else base) / "mesh-cache"
     old = os.environ.get("IMPEDANCE_CACHE_DIR")
     os.environ["IMPEDANCE_CACHE_DIR"] = str(folder)
     try:

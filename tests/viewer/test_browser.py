@@ -301,6 +301,8 @@ def _readout(page) -> float:
     return float(page.evaluate("document.getElementById('time-readout').textContent")[4:-2])
 
 
+PANDA_FPS = 20.0
+"""Frame rate of the Panda player the browser watches [1/s]."""
 PLAYING_HORIZON = 20.0
 """Length of the Panda run whose player is watched playing [s]: software rendering
 here takes up to ~3 s a frame on a loaded machine, so a short run ends within a frame
@@ -339,32 +341,6 @@ def _check_meshes_drawn(page, run) -> None:
     assert robot_pixels.sum() > 10_000, f"the arm is not drawn ({robot_pixels.sum()} px)"
 
 
-def test_the_small_panda_player_draws_its_meshes_and_plays_by_itself(
-    page, panda_long_run, tmp_path
-):
-    """The Panda's player at its new size (under 3 MB): the time readout advances
-    with no click (the animation starts when the first frame is drawn, not when
-    meshcat loads it: a long load no longer eats a short run), and the meshes are
-    drawn."""
-    run = panda_long_run
-    path = viewer.write_html(run, tmp_path / "playback.html")
-    assert path.stat().st_size <= 3_000_000
-    requests: list[str] = []
-    page.on("request", lambda request: requests.append(request.url))
-    page.goto(path.as_uri())
-    # No click, no play(): a frame while playing whose readout is past the start
-    # (polled every frame: rendering here is slow enough that a poll between two
-    # page calls could fall after the end, when meshcat rewinds the clock).
-    page.wait_for_function(
-        "window.meshcatPlayerReady === true && viewer.animator.playing && parseFloat("
-        f"document.getElementById('time-readout').textContent.slice(4)) > {run.t[0] + 0.01}",
-        timeout=60_000,
-    )
-    _check_meshes_drawn(page, run)
-    assert page.errors == []
-    assert [u for u in requests if not u.startswith(("file://", "data:"))] == []
-
-
 def test_the_small_ur5_player_draws_its_meshes(page, ur5_run, tmp_path):
     path = viewer.write_html(ur5_run, tmp_path / "playback.html")
     assert path.stat().st_size <= 3_000_000
@@ -391,21 +367,39 @@ def _project(page, point: np.ndarray) -> np.ndarray:
     return np.array([(ndc[0] + 1) / 2 * VIEWPORT["width"], (1 - ndc[1]) / 2 * VIEWPORT["height"]])
 
 
-def test_panda_player_draws_the_robot_and_moves_the_tool_as_kinematics_says(
-    page, panda_run, panda_scene, tmp_path
+def test_the_panda_player_plays_by_itself_and_draws_the_robot_where_kinematics_says(
+    page, panda_long_run, tmp_path
 ):
-    """The Panda's player (its meshes simplified and binary, under 3 MB): every mesh is
-    loaded; the robot is drawn (showing and hiding the arm changes many pixels,
-    among them the pixel where the hand's origin projects); the hand mesh sits
-    where forward kinematics puts it at two times 0.9 s apart, to float32
-    precision, and the two places are 4 cm or more apart."""
+    """The Panda's player at its new size (meshes simplified and binary, under
+    3 MB), in one page load:
+
+    * the time readout advances with no click (the animation starts when the
+      first frame is drawn, not when meshcat loads it: a long load no longer
+      eats a short run);
+    * every link's mesh is loaded (its vertex count as the file says), nothing
+      but the file is requested;
+    * the robot is drawn (showing and hiding the arm changes many pixels, among
+      them the pixel where the hand's origin projects), and the hand mesh sits
+      where forward kinematics puts it at two times 0.9 s apart, to float32
+      precision, the two places 4 cm or more apart."""
     import pinocchio as pin
 
-    path = viewer.write_html(panda_run, tmp_path / "panda.html", fps=panda_scene.fps)
+    run = panda_long_run
+    scene = viewer.build_scene(run, fps=PANDA_FPS)  # what write_html writes, kept for its frames
+    path = tmp_path / "panda.html"
+    path.write_text(scene.html(), encoding="utf-8")
+    assert path.stat().st_size <= 3_000_000
     requests: list[str] = []
     page.on("request", lambda request: requests.append(request.url))
     page.goto(path.as_uri())
-    page.wait_for_function("window.meshcatPlayerReady === true", timeout=60_000)
+    # No click, no play(): a frame while playing whose readout is past the start
+    # (polled every frame: rendering here is slow enough that a poll between two
+    # page calls could fall after the end, when meshcat rewinds the clock).
+    page.wait_for_function(
+        "window.meshcatPlayerReady === true && viewer.animator.playing && parseFloat("
+        f"document.getElementById('time-readout').textContent.slice(4)) > {run.t[0] + 0.01}",
+        timeout=60_000,
+    )
     assert page.errors == []
     assert [u for u in requests if not u.startswith(("file://", "data:"))] == []
     counts = _mesh_vertex_counts(page)
@@ -414,16 +408,13 @@ def test_panda_player_draws_the_robot_and_moves_the_tool_as_kinematics_says(
     expected.update({_leaf(a): expected[_leaf(b)] for a, b in stats.shared})
     assert counts == expected  # every link's mesh, the shared finger too (56 829 vertices)
 
-    robot = RobotModel.from_spec(panda_run.robot)
-    model, geometry = (
-        robot.pin_model,
-        viewer._scene.visual_geometry(panda_run.robot, robot.pin_model),
-    )
+    robot = RobotModel.from_spec(run.robot)
+    model, geometry = robot.pin_model, viewer._scene.visual_geometry(run.robot, robot.pin_model)
     data, gdata = model.createData(), geometry.createData()
     hand_id = geometry.getGeometryId("panda_hand_0")
     # three.js is y-up: meshcat turns its z-up world by -90 deg about x into three.js's.
     y_up = np.array([[1.0, 0, 0, 0], [0, 0, 1, 0], [0, -1, 0, 0], [0, 0, 0, 1]])
-    root = y_up @ panda_scene.view.root_transform()
+    root = y_up @ scene.view.root_transform()
     hand_path = ["meshcat", "arm", "visuals", "panda_hand_0"]
     places = []
     for t in (0.05, 0.95):
@@ -441,8 +432,8 @@ def test_panda_player_draws_the_robot_and_moves_the_tool_as_kinematics_says(
         _settle(page)
         robot_pixels = np.any(np.abs(shown - hidden) > 0.05, axis=2)
         assert robot_pixels.sum() > 20_000, f"the arm is not drawn at t = {t} s"
-        k = round(t * panda_scene.fps)
-        pin.forwardKinematics(model, data, panda_scene.q_frames[k])
+        k = round(t * PANDA_FPS)
+        pin.forwardKinematics(model, data, scene.q_frames[k])
         pin.updateGeometryPlacements(model, data, geometry, gdata)
         expected = root @ gdata.oMg[hand_id].homogeneous  # the hand in three.js's world
         drawn = _world_matrix(page, hand_path)
