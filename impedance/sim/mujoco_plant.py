@@ -5,25 +5,9 @@ package's plant (:func:`impedance.sim.sampled.run_sampled`); between two
 control instants MuJoCo steps the arm at its own physics step
 (``plant.timestep``, default 0.1 ms: 10 steps per 1 ms hold, integrator
 ``plant.integrator``, default RK4) under the held torque (``qfrc_applied``).
-
-**The model** is the robot's own URDF (the bundled file, or the one
-example-robot-data loads) through MuJoCo's URDF importer
-(:func:`mujoco_model`), with what makes its dynamics the package's:
-
-* ``<compiler fusestatic="false" discardvisual="true" balanceinertia="false"/>``:
-  a massless fixed link (the paper's ``tip``, a tool frame) is kept as a body,
-  the inertias are the URDF's;
-* ``<visual>`` and ``<collision>`` elements removed (their meshes' ``package://``
-  URIs mean nothing to MuJoCo; the dynamics need none);
-* joints the robot locks (the Panda's fingers) become fixed joints at the
-  locked position, as Pinocchio's ``buildReducedModel`` holds them;
-* gravity set from the robot (MuJoCo's default is ``-z``; the paper's ``-y``);
-  joint limits, joint damping, armature and friction loss off (the package's
-  plant has none: a run that leaves the joint limits fails, named, instead).
-
-Then ``M`` (``mj_fullM``) and the bias forces ``C q̇ + G`` (``qfrc_bias``)
-equal Pinocchio's to round-off on the paper's arm, the Panda and the UR5
-(tested to 1e-9 relative).
+The arm is the robot's own URDF in MuJoCo, its dynamics the package's
+(:func:`~impedance.sim.mujoco_robot.mujoco_model`; how, and what is changed:
+:mod:`~impedance.sim.mujoco_robot`).
 
 **The paper's contact** (the bilateral spring, eq. 5) and the disturbance are
 external forces: at every stage of MuJoCo's integrator (its passive-force
@@ -35,55 +19,43 @@ plant.timestep``) the two plants integrate the same equations by the same
 method: their tips agree to 1e-9 m over the paper's run (tested to 1e-6 m).
 
 **A unilateral plane** (``environment.kind = "plane"``) is a real MuJoCo
-contact: a plane geom through the surface (shifted by the radius of a 1 mm
-sphere geom on the tip, so that the sphere touches where the tip point
-does), ``condim = 1`` (frictionless) and its soft-contact parameters set from
-the scenario's ``K_e``, ``D_e``. MuJoCo's contact force on one contact row is
-``f = (K imp δ + B δ̇ - a₀)/(A + R)`` with ``R = (1 - imp)/imp Â``, ``K =
-k/imp²``, ``B = b/imp`` for the direct form ``solref = (-k, -b)`` and a
-constant impedance ``imp`` (``solimp = (imp, imp, ...)``), ``δ`` the
-penetration, ``a₀`` the contact point's unconstrained acceleration, ``A = J
-M⁻¹ Jᵀ`` and ``Â`` MuJoCo's approximation of it at ``qpos0``
-(``body_invweight0``). So::
-
-    f = (k δ + b δ̇ - imp a₀) / ((1 - imp) Â + imp A)
-
-and with ``k = K_e Â``, ``b = D_e Â`` and ``imp`` at MuJoCo's floor 1e-4 it is
-the package's Kelvin–Voigt ``K_e δ + D_e δ̇`` to a relative ``imp (A/Â - 1)``
-plus ``imp a₀/Â`` (1e-4 and a few mN here; measured on
-``stiff_wall_impact``: README). It is unilateral like the package's law (the
-solver never pulls). Friction is MuJoCo's own cone, not the package's
-regularised Coulomb: a plane with ``mu > 0``, a Hunt–Crossley law or a moving
-plane are refused. Contact switches are seen at the physics step (0.1 ms),
-not located to rounding as the package's events are.
+contact, a plane geom touched by a sphere on the tip with its soft-contact
+parameters set from ``K_e``, ``D_e`` (:mod:`~impedance.sim.mujoco_robot`: it
+is the package's Kelvin–Voigt law to about 1e-4 relative and a few mN); the measured force is
+MuJoCo's contact force along the plane's normal. A plane with ``mu > 0``, a
+Hunt–Crossley law or a moving plane are refused
+(:func:`~impedance.sim.mujoco_robot.check_plane`). Contact switches are seen
+at the physics step (0.1 ms), not located to rounding as the package's events
+are.
 
 ``import mujoco`` happens when a MuJoCo plant is built (an optional extra:
 ``pip install 'impedance[mujoco]'``). MuJoCo's passive-force callback is one
 per process: a process runs one MuJoCo plant's hold at a time (the sweeps'
-workers are processes).
+workers are processes). The model's names (:class:`MujocoRobot`,
+:func:`mujoco_model`, :func:`mujoco_terms`, ...) are importable from here too.
 """
 
 from __future__ import annotations
 
-import re
-import xml.etree.ElementTree as ET
-from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
-import pinocchio as pin
 
 from ..environment.contact import LinearContact
 from ..environment.disturbance import NoDisturbance
-from ..environment.normal_law import KelvinVoigt
 from ..environment.plane import UnilateralPlane
-from ..errors import InvalidInputError, ModelLoadError, OptionalDependencyError
-from ..model import example_robots
-from ..model.robot import RobotModel
-from ..resources import urdf_dir
+from ..errors import InvalidInputError
 from .closed_loop import ClosedLoop
 from .hold import Hold
+from .mujoco_robot import (
+    CONTACT_IMPEDANCE,
+    TIP_RADIUS,
+    MujocoRobot,
+    check_plane,
+    import_mujoco,
+    mujoco_model,
+    mujoco_terms,
+)
 
 __all__ = [
     "CONTACT_IMPEDANCE",
@@ -94,225 +66,6 @@ __all__ = [
     "mujoco_model",
     "mujoco_terms",
 ]
-
-TIP_RADIUS = 1e-3
-"""Radius [m] of the sphere geom on the tip that touches a MuJoCo plane."""
-CONTACT_IMPEDANCE = 1e-4
-"""MuJoCo's constraint impedance ``imp`` for the plane (its floor, ``mjMINIMP``):
-the smaller, the closer MuJoCo's soft contact is to a Kelvin–Voigt spring (module docstring)."""
-
-_COMPILER = (
-    '<mujoco><compiler fusestatic="false" discardvisual="true" balanceinertia="false"/></mujoco>'
-)
-_INTEGRATORS = {"RK4": "mjINT_RK4", "Euler": "mjINT_EULER", "implicitfast": "mjINT_IMPLICITFAST"}
-
-
-def import_mujoco() -> Any:
-    """The ``mujoco`` module, or :class:`OptionalDependencyError` saying how to install it."""
-    try:
-        import mujoco
-    except ImportError as exc:
-        raise OptionalDependencyError(
-            f"the MuJoCo plant (plant.engine = 'mujoco') needs MuJoCo, which is not installed "
-            f"({exc}): pip install 'impedance[mujoco]'"
-        ) from None
-    return mujoco
-
-
-@dataclass(frozen=True, eq=False)
-class MujocoRobot:
-    """A robot in MuJoCo: its model, and how its joints map to the package's."""
-
-    model: Any
-    """The compiled ``mujoco.MjModel``."""
-    qpos: np.ndarray
-    """``qpos`` (and ``qvel``) index of each of the package's joints, in its order (n,)."""
-    tip: int
-    """The MuJoCo body of the task frame."""
-
-
-def _urdf_text(robot: RobotModel) -> str:
-    """The URDF the robot was loaded from."""
-    spec = robot.spec
-    if spec.source == "urdf":
-        bundled = urdf_dir() / spec.name
-        path = bundled if bundled.is_file() else spec.name
-        return Path(path).read_text(encoding="utf-8")
-    if spec.source == "example_robot_data":
-        return Path(example_robots.urdf_file(spec.name)).read_text(encoding="utf-8")
-    raise ModelLoadError(
-        f"robot {spec.name!r} was built from a Pinocchio model in Python: MuJoCo needs its "
-        "URDF (load it with RobotModel.from_urdf or from_example_robot_data)"
-    )
-
-
-def _locked_positions(robot: RobotModel) -> dict[str, float]:
-    """The position each locked joint is held at (Pinocchio's reduced model's)."""
-    spec = robot.spec
-    if not spec.locked_joints:
-        return {}
-    if spec.source == "example_robot_data":
-        loaded = example_robots.load_model(spec.name)
-        model = loaded.model
-        return {
-            name: float(loaded.q0[model.idx_qs[model.getJointId(name)]])
-            for name in spec.locked_joints
-        }
-    return dict.fromkeys(spec.locked_joints, 0.0)  # the neutral posture
-
-
-def _xyz_rpy(element: ET.Element | None) -> tuple[np.ndarray, np.ndarray]:
-    if element is None:
-        return np.zeros(3), np.zeros(3)
-    xyz = np.array([float(v) for v in element.get("xyz", "0 0 0").split()])
-    rpy = np.array([float(v) for v in element.get("rpy", "0 0 0").split()])
-    return xyz, rpy
-
-
-def _dynamics_urdf(robot: RobotModel) -> str:
-    """The URDF for MuJoCo's importer (module docstring): no geometry, locked
-    joints fixed at their positions, the compiler element inside ``<robot>``."""
-    root = ET.fromstring(_urdf_text(robot))
-    for link in root.iter("link"):
-        for tag in ("visual", "collision"):
-            for element in link.findall(tag):
-                link.remove(element)
-    locked = _locked_positions(robot)
-    for joint in root.iter("joint"):
-        name = joint.get("name")
-        if name not in locked:
-            continue
-        xyz, rpy = _xyz_rpy(joint.find("origin"))
-        axis_element = joint.find("axis")
-        axis_text = axis_element.get("xyz") if axis_element is not None else None
-        axis = np.array([float(v) for v in (axis_text or "1 0 0").split()])
-        placement = pin.SE3(pin.rpy.rpyToMatrix(*rpy), xyz)
-        value = locked[name]
-        if joint.get("type") == "prismatic":
-            motion = pin.SE3(np.eye(3), axis * value)
-        else:
-            motion = pin.SE3(
-                pin.AngleAxis(value, axis / np.linalg.norm(axis)).matrix(), np.zeros(3)
-            )
-        fixed = placement * motion
-        for tag in (
-            "origin",
-            "axis",
-            "limit",
-            "dynamics",
-            "mimic",
-            "calibration",
-            "safety_controller",
-        ):
-            for element in joint.findall(tag):
-                joint.remove(element)
-        origin = ET.SubElement(joint, "origin")
-        origin.set("xyz", " ".join(repr(float(v)) for v in fixed.translation))
-        origin.set("rpy", " ".join(repr(float(v)) for v in pin.rpy.matrixToRpy(fixed.rotation)))
-        joint.set("type", "fixed")
-    for joint in root.iter("joint"):  # a mimic of a joint that is now fixed would not compile
-        for element in joint.findall("mimic"):
-            joint.remove(element)
-    text = ET.tostring(root, encoding="unicode")
-    return re.sub(r"(<robot[^>]*>)", r"\1" + _COMPILER, text, count=1)
-
-
-def mujoco_model(
-    robot: RobotModel,
-    *,
-    timestep: float = 1e-4,
-    integrator: str = "RK4",
-    plane: UnilateralPlane | None = None,
-) -> MujocoRobot:
-    """``robot`` in MuJoCo (module docstring): the same URDF, gravity,
-    no limits, damping, armature or friction loss; with ``plane``, its plane
-    geom and the tip's sphere (contacts are off without one)."""
-    mujoco = import_mujoco()
-    xml = _dynamics_urdf(robot)
-    try:
-        spec = mujoco.MjSpec.from_string(xml)
-        frame = spec.body(robot.frame)
-        if frame is None:
-            raise ModelLoadError(
-                f"MuJoCo's model of {robot.name!r} has no body {robot.frame!r}: the task frame "
-                "must be a URDF link"
-            )
-        if plane is not None:
-            _add_plane(mujoco, spec, frame, robot, plane)
-        model = spec.compile()
-    except (ValueError, RuntimeError, TypeError) as exc:  # MuJoCo's compiler errors
-        raise ModelLoadError(f"MuJoCo could not load {robot.name!r} from its URDF: {exc}") from None
-    model.opt.gravity[:] = robot.gravity
-    model.opt.timestep = timestep
-    model.opt.integrator = getattr(mujoco.mjtIntegrator, _INTEGRATORS[integrator])
-    model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_LIMIT
-    if plane is None:
-        model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
-    model.dof_damping[:] = 0.0
-    model.dof_armature[:] = 0.0
-    model.dof_frictionloss[:] = 0.0
-    names = [model.joint(i).name for i in range(model.njnt)]
-    missing = [name for name in robot.joint_names if name not in names]
-    if missing or model.nq != robot.nq or model.nv != robot.nq:
-        raise ModelLoadError(
-            f"MuJoCo's model of {robot.name!r} has joints {names} (nq = {model.nq}), not the "
-            f"package's {list(robot.joint_names)}"
-        )
-    qpos = np.array([model.jnt_qposadr[names.index(name)] for name in robot.joint_names])
-    tip = int(model.body(robot.frame).id)
-    if plane is not None:
-        _set_contact(model, plane, tip)
-    return MujocoRobot(model, qpos, tip)
-
-
-def _add_plane(
-    mujoco: Any, spec: Any, frame: Any, robot: RobotModel, plane: UnilateralPlane
-) -> None:
-    """The plane geom (normal along its z axis) and the tip's sphere."""
-    sphere = frame.add_geom()
-    sphere.type = mujoco.mjtGeom.mjGEOM_SPHERE
-    sphere.size = [TIP_RADIUS, 0.0, 0.0]
-    sphere.density = 0.0  # no mass: the arm's inertia is the URDF's
-    sphere.condim = 1
-    sphere.name = "impedance_tip"
-    normal = robot.task.to_world(plane.normal)
-    point = robot.task.to_world(plane.rest_position(0.0)) - TIP_RADIUS * normal
-    quat = np.zeros(4)
-    mujoco.mju_quatZ2Vec(quat, normal)
-    geom = spec.worldbody.add_geom()
-    geom.type = mujoco.mjtGeom.mjGEOM_PLANE
-    geom.size = [0.0, 0.0, 1.0]
-    geom.pos = point
-    geom.quat = quat
-    geom.condim = 1
-    geom.name = "impedance_plane"
-
-
-def _set_contact(model: Any, plane: UnilateralPlane, tip: int) -> None:
-    """``solref = (-K_e Â, -D_e Â)`` and ``solimp = (imp, imp, ...)`` on both geoms."""
-    law = plane.law
-    assert isinstance(law, KelvinVoigt)  # _check_plane refused the others
-    approx = float(model.body_invweight0[tip, 0])  # Â: the world body adds nothing
-    for name in ("impedance_tip", "impedance_plane"):
-        geom = model.geom(name).id
-        model.geom_solref[geom] = (-law.stiffness * approx, -law.damping * approx)
-        model.geom_solimp[geom] = (CONTACT_IMPEDANCE, CONTACT_IMPEDANCE, 1e-3, 0.5, 2.0)
-
-
-def mujoco_terms(
-    robot: MujocoRobot, q: np.ndarray, dq: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """MuJoCo's ``M`` [kg m^2] (``mj_fullM``) and bias forces ``C q̇ + G`` [N m]
-    (``qfrc_bias``) at ``(q, dq)``, in the package's joint order."""
-    mujoco = import_mujoco()
-    model, index = robot.model, robot.qpos
-    data = mujoco.MjData(model)
-    data.qpos[index] = q
-    data.qvel[index] = dq
-    mujoco.mj_forward(model, data)
-    M = np.zeros((model.nv, model.nv))
-    mujoco.mj_fullM(model, data, M)
-    return M[np.ix_(index, index)], data.qfrc_bias[index].copy()
 
 
 class MujocoPlant:
@@ -327,7 +80,7 @@ class MujocoPlant:
         plane = None
         if isinstance(contact, UnilateralPlane):
             plane = contact
-            _check_plane(plane)
+            check_plane(plane)
         elif not isinstance(contact, LinearContact):
             raise InvalidInputError(
                 f"the MuJoCo plant models the paper's spring and a plane, not a "
@@ -442,24 +195,3 @@ class MujocoPlant:
         if failure is None and not np.isfinite(out).all():
             failure = "MuJoCo's state became non-finite"
         return Hold(out, touching, switches, self._steps, failure)
-
-
-def _check_plane(plane: UnilateralPlane) -> None:
-    """:class:`InvalidInputError` for a plane MuJoCo does not model as the package does."""
-    if not isinstance(plane.law, KelvinVoigt):
-        raise InvalidInputError(
-            "the MuJoCo plant's plane contact is Kelvin-Voigt (MuJoCo's soft contact with "
-            f"solref = (-K_e, -D_e)): environment.law = {type(plane.law).__name__} is not; "
-            "use law = 'kelvin_voigt' or the pinocchio engine"
-        )
-    if plane.friction is not None:
-        raise InvalidInputError(
-            "the MuJoCo plant's plane is frictionless: MuJoCo's friction cone is not the "
-            "package's regularised Coulomb law; set environment.friction.mu = 0 or use the "
-            "pinocchio engine"
-        )
-    if not plane.fixed:
-        raise InvalidInputError(
-            "the MuJoCo plant's plane is fixed in the world: a moving plane "
-            "(environment.rest with an amplitude) needs the pinocchio engine"
-        )
