@@ -315,7 +315,7 @@ class RobotModel(RobotDescription):
         """Condition number of ``J(q)``; :class:`SingularConfigurationError` above
         ``max_condition``."""
         q = self.check_q(q)
-        return check_invertible(self.jacobian(q), q, max_condition=self._max_condition)
+        return check_invertible(self._evaluator.jacobian(q), q, max_condition=self._max_condition)
 
     # ---------------------------------------------------------------------- IK
     def inverse_kinematics(
