@@ -30,6 +30,7 @@ __all__ = [
     "MAX_FIXED_STEPS_TOTAL",
     "MAX_GRAVITY",
     "MAX_JOINTS",
+    "MAX_LENGTH",
     "MAX_MAGNITUDE",
     "MAX_MEMORY_FRACTION",
     "MAX_NESTING",
@@ -71,6 +72,11 @@ a solver cannot meet a tighter relative tolerance and would crawl)."""
 
 MAX_GRAVITY = 1e3
 """Every component of ``robot.gravity`` is at most this [m/s^2] (about 100 g)."""
+
+MAX_LENGTH = 1e3
+"""A surface's sizes (radius, length, edges) and a mesh's vertices are at most
+this [m] (and a size is > 0): a workspace is metres across, and a kilometre
+leaves room for a surface modelled as a large solid."""
 
 MIN_SCALE = 1e-3
 MAX_SCALE = 1e3
