@@ -4,7 +4,8 @@ A :class:`RobotDescription` holds the validated, frozen description of a
 fixed-base robot seen through one task frame: its Pinocchio model (a private
 copy, gravity set on it, never modified afterwards), the task frame, the task
 (a :class:`~impedance.model.task.TaskSpace`), gravity, the joint limits
-(:mod:`~impedance.model.joint_limits`), the reference posture, the largest
+(:mod:`~impedance.model.joint_limits`), the actuators' effort and velocity
+limits (:mod:`~impedance.model.actuator_limits`), the reference posture, the largest
 condition number of ``J`` accepted, its name and where it was loaded from
 (:attr:`~RobotDescription.spec`). It answers what describes the robot (its
 properties, :meth:`~RobotDescription.same_robot`) and checks a joint vector or a
@@ -25,6 +26,7 @@ import pinocchio as pin
 from .._validate import as_number, as_vector, check_magnitude
 from ..bounds import MAX_GRAVITY
 from ..errors import InvalidInputError
+from .actuator_limits import ActuatorLimits
 from .joint_limits import JointLimits
 from .loading import Source, check_structure
 from .spec import RobotSpec
@@ -75,6 +77,7 @@ class RobotDescription:
         self._name = name or model.name
         self._source = source if source is not None else ("model", self._name, ())
         self._limits = JointLimits.of(model, self._name)
+        self._actuators = ActuatorLimits.of(model, self._name)
         if reference_posture is None:  # the neutral posture, moved into the limits where outside
             posture = np.clip(pin.neutral(model), self._limits.lower, self._limits.upper)
         else:
@@ -129,6 +132,23 @@ class RobotDescription:
     def upper_limits(self) -> np.ndarray:
         """Upper joint position limits [rad] (the URDF's), read-only, (n,)."""
         return self._limits.upper
+
+    @property
+    def effort_limit(self) -> np.ndarray | None:
+        """Joint effort limits [N m] (the URDF's), read-only (n,); ``None`` when
+        the model declares none (``inf`` for a joint without one)."""
+        return self._actuators.effort
+
+    @property
+    def velocity_limit(self) -> np.ndarray | None:
+        """Joint velocity limits [rad/s] (the URDF's), read-only (n,); ``None``
+        when the model declares none (``inf`` for a joint without one)."""
+        return self._actuators.velocity
+
+    @property
+    def actuator_limits(self) -> ActuatorLimits:
+        """The effort and velocity limits together."""
+        return self._actuators
 
     @property
     def reference_posture(self) -> np.ndarray:
