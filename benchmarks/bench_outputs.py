@@ -13,8 +13,11 @@ calls interleaved so that drifting machine load affects them alike, medians):
    (``panda_plane``) and the UR5 (``ur5_plane``); target: each player <= 3 MB
    with its meshes.
 
+Both tables go into ``docs/benchmark.md`` (section ``outputs``, :mod:`page`)
+unless ``--no-page``.
+
 Usage: ``make bench`` or ``.venv/bin/python benchmarks/bench_outputs.py
-[--repeats N] [--scenario NAME]``.
+[--repeats N] [--scenario NAME] [--no-page]``.
 """
 
 from __future__ import annotations
@@ -26,6 +29,10 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from page import publish, table
 
 BIN = Path(sys.executable).parent
 MB = 1e6
@@ -86,6 +93,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3, help="calls per timing (median)")
     parser.add_argument("--scenario", default="panda_plane", help="scenario of the timings")
+    parser.add_argument("--no-page", action="store_true", help="print only: leave docs/benchmark.md")
     args = parser.parse_args(argv)
 
     with tempfile.TemporaryDirectory(prefix="bench-outputs-") as tmp:
@@ -94,24 +102,35 @@ def main(argv: list[str] | None = None) -> int:
         sizes = {name: folder_sizes(name, folder) for name in ("panda_plane", "ur5_plane")}
 
     script = times["python script: impedance.simulate"]
-    print(f"## The command line against a script ({args.scenario}, median of {args.repeats})\n")
-    print("| call | wall [s] | ratio to the script |")
-    print("|---|---:|---:|")
-    for name, wall in times.items():
-        print(f"| {name} | {wall:.2f} | {wall / script:.2f} |")
     ratio = times["impedance run (PNG figures)"] / script
-    verdict = "met" if ratio <= RATIO_TARGET else "NOT met"
-    print(f"\nimpedance run / script: {ratio:.2f} (target <= {RATIO_TARGET:g}: {verdict})\n")
-
-    print("## What a run writes [MB]\n")
-    print("| file | " + " | ".join(sizes) + " |")
-    print("|---|" + "---:|" * len(sizes))
-    for row in next(iter(sizes.values())):
-        print(f"| {row} | " + " | ".join(f"{sizes[s][row]:.2f}" for s in sizes) + " |")
     players = {name: s["player (--html only)"] for name, s in sizes.items()}
     worst = max(players.values())
-    verdict = "met" if worst <= PLAYER_TARGET_MB else "NOT met"
-    print(f"\nlargest player: {worst:.2f} MB (target <= {PLAYER_TARGET_MB:g} MB: {verdict})")
+    lines = [
+        f"`{args.scenario}`, each call a new process, interleaved, median of {args.repeats}:",
+        "",
+        *table(
+            ["call", "wall [s]", "ratio to the script"],
+            [(name, f"{wall:.2f}", f"{wall / script:.2f}") for name, wall in times.items()],
+        ),
+        "",
+        f"`impedance run` / script: **{ratio:.2f}** (target <= {RATIO_TARGET:g}: "
+        f"{'met' if ratio <= RATIO_TARGET else 'NOT met'}).",
+        "",
+        "What a run writes [MB] (`impedance run NAME --html --csv`; the default writes the "
+        "archive and the PNGs):",
+        "",
+        *table(
+            ["file", *sizes],
+            [
+                (row, *(f"{sizes[name][row]:.2f}" for name in sizes))
+                for row in next(iter(sizes.values()))
+            ],
+        ),
+        "",
+        f"Largest player: **{worst:.2f} MB** (target <= {PLAYER_TARGET_MB:g} MB: "
+        f"{'met' if worst <= PLAYER_TARGET_MB else 'NOT met'}).",
+    ]
+    publish("outputs", lines, write=not args.no_page)
     return 0
 
 
