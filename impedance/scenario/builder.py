@@ -89,10 +89,14 @@ def build_robot(data: Mapping[str, Any], source: Path | None) -> RobotModel:
         raise ScenarioError(f"[robot] {exc}") from None
 
 
-def build_problem(data: Mapping[str, Any], source: Path | None = None) -> Problem:
+def build_problem(
+    data: Mapping[str, Any], source: Path | None = None, *, nominal: RobotModel | None = None
+) -> Problem:
     """The :class:`~impedance.sim.problem.Problem` that validated scenario
-    ``data`` describes (``source``: the file it came from, for relative paths)."""
-    nominal = build_robot(data, source)
+    ``data`` describes (``source``: the file it came from, for relative paths;
+    ``nominal``: its :func:`build_robot`, when the caller has loaded it)."""
+    if nominal is None:
+        nominal = build_robot(data, source)
     mismatch = data["mismatch"]
     plant = perturbed_model(nominal, payload=mismatch["payload"])
     belief = perturbed_model(

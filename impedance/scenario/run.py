@@ -33,7 +33,7 @@ def simulate(
     if isinstance(problem, str | Path | Mapping):
         problem = load_scenario(problem)
     if isinstance(problem, Scenario):
-        problem = problem.build()
+        problem = problem.problem  # the one it validated when loaded: not built again
     if not isinstance(problem, Problem):
         raise InvalidInputError(
             f"simulate: expected a Problem, a Scenario, a scenario name, a TOML path or a "

@@ -4,7 +4,10 @@
 :meth:`Scenario.with_overrides` applies ``{"gains.Q_a": 2.0}``-style changes
 (the command line's ``--set key=value``). The keys are those of
 :mod:`impedance.scenario.schema`; loading also builds every object of the run
-(:meth:`Scenario.build`) so that a bad value fails now, not mid-run.
+(:meth:`Scenario.build`) so that a bad value fails now, not mid-run, and keeps
+that :class:`~impedance.sim.problem.Problem` (:attr:`Scenario.problem`):
+:func:`~impedance.scenario.run.simulate` runs it, so a scenario is built once
+from loading to result (a run, each run of a comparison or a sweep).
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ from ..bounds import MAX_NESTING, MAX_SCENARIO_BYTES, nesting_depth
 from ..environment.sensor import SensorModel
 from ..errors import ImpedanceError, InvalidInputError, ScenarioError
 from ..resources import bundled_scenarios
+from ..model.robot import RobotModel
 from ..sim.problem import Problem
 from .builder import build_problem, build_robot, urdf_path
 from .schema import PER_AXIS, SCHEMA, TASK_VECTORS, ZERO, validate
@@ -35,10 +39,21 @@ __all__ = ["Scenario", "list_scenarios", "load_scenario", "parse_value"]
 @dataclass(frozen=True, eq=False)
 class Scenario:
     """A validated scenario. ``data`` is the full, defaults-filled nested dict
-    (JSON-serialisable); ``source`` the file it came from, if any."""
+    (JSON-serialisable); ``source`` the file it came from, if any. One made by
+    :meth:`from_dict` (:func:`load_scenario`, :meth:`with_overrides`) keeps the
+    :class:`~impedance.sim.problem.Problem` it validated (:attr:`problem`)."""
 
     data: dict[str, Any]
     source: Path | None = None
+
+    def __getstate__(self) -> dict[str, Any]:
+        # A pickled scenario (e.g. sent to a worker process) is its data: the
+        # kept Problem holds compiled robot models and is rebuilt where needed.
+        return {"data": self.data, "source": self.source}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        object.__setattr__(self, "data", state["data"])
+        object.__setattr__(self, "source", state["source"])
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], source: Path | None = None) -> Scenario:
@@ -48,7 +63,7 @@ class Scenario:
             )
         checked = validate(data)
         m = len(checked["robot"]["task_axes"])
-        build_robot(checked, source)  # the robot and its task first: a task it cannot hold
+        nominal = build_robot(checked, source)  # the robot and its task first: a task it cannot hold
         for path in PER_AXIS:
             value = checked[path[0]]
             for part in path[1:]:
@@ -76,8 +91,23 @@ class Scenario:
             checked["simulation"]["mode"], error=ScenarioError
         )
         scenario = cls(checked, source)
-        scenario.build()  # every object validates its own parameters now, not mid-run
+        # Every object validates its own parameters now, not mid-run; the
+        # Problem is kept for the run (simulate), not built again.
+        object.__setattr__(scenario, "_problem", scenario._build(nominal))
         return scenario
+
+    @property
+    def problem(self) -> Problem:
+        """The :class:`~impedance.sim.problem.Problem` this scenario describes:
+        the one built when it was validated (:meth:`from_dict`), or, for a
+        ``Scenario`` made directly from its data, built on first use and kept.
+        A Problem is not changed by a run, so every run of it starts alike;
+        :meth:`build` makes a new one."""
+        problem = self.__dict__.get("_problem")
+        if problem is None:
+            problem = self.build()
+            object.__setattr__(self, "_problem", problem)
+        return problem
 
     @property
     def name(self) -> str:
@@ -121,9 +151,14 @@ class Scenario:
         return Scenario.from_dict(data, self.source)
 
     def build(self) -> Problem:
-        """The objects this scenario describes (:func:`.builder.build_problem`)."""
+        """A new Problem of the objects this scenario describes
+        (:func:`.builder.build_problem`); :attr:`problem` is the kept one."""
+        return self._build(None)
+
+    def _build(self, nominal: RobotModel | None) -> Problem:
+        """:meth:`build`, from the ``nominal`` robot when it is already loaded."""
         try:
-            return build_problem(self.data, self.source)
+            return build_problem(self.data, self.source, nominal=nominal)
         except ScenarioError:
             raise
         except ImpedanceError as exc:

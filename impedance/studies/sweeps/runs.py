@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import json
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -31,6 +31,12 @@ class RunTask:
     """The run's grid values by dotted key (as validated, e.g. ``1`` becomes ``1.0``)."""
     seed: int | None
     """The seed applied to :data:`SEEDED_KEYS`, or ``None`` without ``seeds``."""
+    prepared: Scenario | None = field(default=None, compare=False, repr=False)
+    """The run's scenario as the plan validated it, with its Problem
+    (:attr:`Scenario.problem <impedance.scenario.scenario.Scenario.problem>`):
+    a run in the planning process uses it, built once. Pickled (to a worker
+    process or a Dask worker) it is its data only, and the worker builds the
+    Problem once; ``None``: :func:`execute` validates ``scenario`` itself."""
 
 
 @dataclass(frozen=True)
@@ -46,7 +52,8 @@ class RunRecord:
 
 
 def execute(task: RunTask) -> RunRecord:
-    """Run one task (in a worker): rebuild the scenario, simulate, take the metrics
+    """Run one task: simulate the scenario the plan validated (its Problem, or
+    in a worker process one built there from the data, once), take the metrics
     (the normal-force error along the scenario's constraint normal).
 
     A run that stops early is summarised up to where it stopped (``complete``
@@ -56,8 +63,10 @@ def execute(task: RunTask) -> RunRecord:
     start = time.perf_counter()
     summary: Metrics
     try:
-        source = Path(task.source) if task.source else None
-        scenario = Scenario.from_dict(task.scenario, source)
+        scenario = task.prepared
+        if scenario is None:
+            source = Path(task.source) if task.source else None
+            scenario = Scenario.from_dict(task.scenario, source)
         normal = scenario.constraint_normal()
         summary = simulate(scenario).metrics(normal=normal)
     except SimulationError as exc:
