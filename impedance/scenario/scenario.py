@@ -27,8 +27,8 @@ from .._validate import quote
 from ..bounds import MAX_NESTING, MAX_SCENARIO_BYTES, nesting_depth
 from ..environment.sensor import SensorModel
 from ..errors import ImpedanceError, InvalidInputError, ScenarioError
-from ..resources import bundled_scenarios
 from ..model.robot import RobotModel
+from ..resources import bundled_scenarios
 from ..sim.problem import Problem
 from .builder import build_problem, build_robot, urdf_path
 from .schema import PER_AXIS, SCHEMA, TASK_VECTORS, ZERO, validate
@@ -63,7 +63,8 @@ class Scenario:
             )
         checked = validate(data)
         m = len(checked["robot"]["task_axes"])
-        nominal = build_robot(checked, source)  # the robot and its task first: a task it cannot hold
+        # the robot and its task first: a task it cannot hold
+        nominal = build_robot(checked, source)
         for path in PER_AXIS:
             value = checked[path[0]]
             for part in path[1:]:

@@ -52,13 +52,15 @@ def test_a_scenario_made_from_its_data_builds_on_first_use_and_keeps_it(built):
     assert direct.problem is direct.problem
     assert len(built) == count + 1
     fresh = direct.build()  # build() still makes a new one
-    assert fresh is not direct.problem and len(built) == count + 2
+    assert fresh is not direct.problem
+    assert len(built) == count + 2
 
 
 def test_a_pickled_scenario_is_its_data():
     base = load_scenario("paper").with_overrides(SHORT)
     copy = pickle.loads(pickle.dumps(base))
-    assert copy.data == base.data and copy.source == base.source
+    assert copy.data == base.data
+    assert copy.source == base.source
     assert "_problem" not in copy.__dict__  # rebuilt where it is used
 
 
@@ -94,7 +96,8 @@ def test_a_task_sent_to_a_worker_is_built_there_once(built):
     Problem the worker builds once (not validated a second time)."""
     plan = plan_sweep(load_scenario("paper").with_overrides(SHORT), {"gains.Q_a": [1.0]})
     sent = pickle.loads(pickle.dumps(plan.tasks[0]))
-    assert sent == plan.tasks[0] and sent.prepared is not None
+    assert sent == plan.tasks[0]
+    assert sent.prepared is not None
     count = len(built)
     assert execute(sent).row["complete"]
     assert len(built) - count == 1
