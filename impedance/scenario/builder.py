@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from .._params import scenario_arguments
 from ..bounds import (
     BYTES_PER_SAMPLE_VALUE,
     MAX_MEMORY_FRACTION,
@@ -123,13 +124,7 @@ def build_problem(
 def options(data: Mapping[str, Any]) -> SimulationOptions:
     """The ``[simulation]`` and ``[plant]`` tables; finite ``[limits]`` need the
     sampled mode (the continuous mode has no control instants to limit)."""
-    plant = data["plant"]
-    opts = SimulationOptions(
-        **data["simulation"],
-        engine=plant["engine"],
-        physics_step=plant["timestep"],
-        physics_integrator=plant["integrator"],
-    )
+    opts = SimulationOptions(**scenario_arguments(SimulationOptions, data))
     limits = data["limits"]
     given = [key for key in ("torque", "torque_rate") if np.any(np.asarray(limits[key]) > 0.0)]
     if given and opts.mode != "sampled":

@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from .._params import scenario_arguments
 from ..control.adaptive.controller import AdaptiveImpedanceController
 from ..control.adaptive.free_space import OutOfContact
 from ..control.adaptive.gains import AdaptiveGains
@@ -143,12 +144,7 @@ def torque_limits(data: Mapping[str, Any], model: RobotModel) -> TorqueLimits | 
 
 def _adaptive(data: Mapping[str, Any], model: RobotModel) -> TaskSpaceController:
     gains = AdaptiveGains.create(model.task_dim, **data["gains"])
-    option = data["controller"].get("adaptation", {})
-    out_of_contact = OutOfContact(
-        option.get("out_of_contact", "adapt"),
-        option.get("force_threshold", 0.5),
-        option.get("leakage", 1.0),
-    )
+    out_of_contact = OutOfContact(**scenario_arguments(OutOfContact, data))
     return AdaptiveImpedanceController(model, gains, out_of_contact, **task_options(data, model))
 
 

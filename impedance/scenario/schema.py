@@ -14,7 +14,19 @@ for the baselines) needs its required keys only when the chosen controller
 reads it (:mod:`impedance.scenario.controllers`).
 
 Every check is one of the package's shared validators
-(:mod:`impedance._validate`), raising :class:`~impedance.errors.ScenarioError`.
+(:mod:`impedance._validate`, through :mod:`impedance.scenario.checks`),
+raising :class:`~impedance.errors.ScenarioError`.
+
+**One source per key.** A table whose keys a class of a lower layer owns is
+made from that class (:func:`_derived`): ``[simulation]`` and ``[plant]``
+from :class:`~impedance.sim.options.SimulationOptions`,
+``[controller.adaptation]`` from
+:class:`~impedance.control.adaptive.free_space.OutOfContact`. Each of their
+fields is a :func:`~impedance._params.param` holding its scenario key,
+default, check, meaning and unit; the class runs the same check on direct
+construction (with the unit in the message), the schema here on a scenario,
+and the builder takes the arguments back by the same keys
+(:func:`~impedance._params.scenario_arguments`).
 """
 
 from __future__ import annotations
@@ -25,23 +37,37 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from .._validate import as_choice, as_integer, as_number, as_string, quote
+from .._params import scenario_table
+from .._validate import as_choice, quote
 from ..bounds import (
     MAX_COMPONENTS,
     MAX_DELAY_SAMPLES,
     MAX_GRAVITY,
-    MAX_MAGNITUDE,
     MAX_SCALE,
     MAX_SEED,
-    MAX_STEPS_PER_HOLD,
     MIN_SCALE,
-    MIN_TOLERANCE,
 )
+from ..control.adaptive.free_space import OutOfContact
 from ..errors import ScenarioError
 from ..model.paper import PAPER_GRAVITY
 from ..model.task import AXES, TASK_KINDS
 from ..resources import PAPER_URDF
-from ..sim.options import ENGINES, HOLDS, METHODS, MODES, PHYSICS_INTEGRATORS
+from ..sim.options import SimulationOptions
+from .checks import axes as _axes
+from .checks import boolean as _boolean
+from .checks import choice as _choice
+from .checks import gain as _gain
+from .checks import integer as _integer
+from .checks import joint_gain as _joint_gain
+from .checks import limit as _limit
+from .checks import names as _names
+from .checks import number as _number
+from .checks import number_or_vector as _number_or_vector
+from .checks import points as _points
+from .checks import scenario_check as _scenario_check
+from .checks import string as _string
+from .checks import vector as _vector
+from .checks import vector_or_default as _vector_or_default
 from .controllers import CONTROLLERS, controller_kinds
 
 __all__ = [
@@ -69,142 +95,10 @@ REQUIRED = object()
 """The default of a key that must be given."""
 
 
-# ----------------------------------------------------------------- checkers
-def _number(lo: float | None = None, hi: float | None = None, *, strict_lo: bool = False):
-    """A finite number in the given range, and at most
-    :data:`~impedance.bounds.MAX_MAGNITUDE` in magnitude (so that no product
-    of two overflows)."""
-
-    def check(value: Any, where: str) -> float:
-        number = as_number(value, where, low=lo, high=hi, strict_low=strict_lo, error=ScenarioError)
-        if abs(number) > MAX_MAGNITUDE:
-            low = (
-                f"{'>' if strict_lo else '>='} {lo:g}"
-                if lo is not None
-                else f">= {-MAX_MAGNITUDE:g}"
-            )
-            raise ScenarioError(
-                f"{where}: must be {low} and <= {MAX_MAGNITUDE:g} "
-                f"(impedance.bounds.MAX_MAGNITUDE), got {number:g}"
-            )
-        return number
-
-    return check
-
-
-def _integer(lo: int, hi: int) -> Callable[[Any, str], int]:
-    def check(value: Any, where: str) -> int:
-        return as_integer(value, where, low=lo, high=hi, error=ScenarioError)
-
-    return check
-
-
-def _choice(*options: Any) -> Callable[[Any, str], Any]:
-    def check(value: Any, where: str) -> Any:
-        return as_choice(value, where, options, error=ScenarioError)
-
-    return check
-
-
 def _controller_kind(value: Any, where: str) -> str:
     """A kind of :data:`~impedance.scenario.controllers.CONTROLLERS`, read when
     checked (so a controller registered after import is accepted)."""
     return as_choice(value, where, controller_kinds(), error=ScenarioError)
-
-
-def _string(value: Any, where: str) -> str:
-    return as_string(value, where, error=ScenarioError)
-
-
-def _vector(
-    size: int | None = None, bound: float | None = None
-) -> Callable[[Any, str], list[float]]:
-    """A list of numbers (each within ``±bound`` where given); ``size=None``
-    means the task dimension (checked later)."""
-    entry = _number(None if bound is None else -bound, bound)
-
-    def check(value: Any, where: str) -> list[float]:
-        if not isinstance(value, list) or not value:
-            raise ScenarioError(f"{where}: expected a list of numbers, got {quote(value)}")
-        out = [entry(v, f"{where}[{i}]") for i, v in enumerate(value)]
-        if size is not None and len(out) != size:
-            raise ScenarioError(f"{where}: expected {size} numbers, got {len(out)}")
-        return out
-
-    return check
-
-
-def _gain(value: Any, where: str) -> float | list:
-    """A scalar (s I), a diagonal (list) or a matrix (list of rows)."""
-    if isinstance(value, list) and value and isinstance(value[0], list):
-        return [_vector()(row, f"{where}[{i}]") for i, row in enumerate(value)]
-    if isinstance(value, list):
-        return _vector()(value, where)
-    return _number()(value, where)
-
-
-def _axes(value: Any, where: str) -> list[str]:
-    if not isinstance(value, list) or not all(isinstance(a, str) for a in value):
-        raise ScenarioError(
-            f"{where}: expected a list of axis names like ['x', 'y'], got {quote(value)}"
-        )
-    return value
-
-
-def _names(value: Any, where: str) -> list[str]:
-    if not isinstance(value, list) or not all(isinstance(a, str) for a in value):
-        raise ScenarioError(f"{where}: expected a list of joint names, got {quote(value)}")
-    return value
-
-
-def _boolean(value: Any, where: str) -> bool:
-    if not isinstance(value, bool):
-        raise ScenarioError(f"{where}: expected true or false, got {quote(value)}")
-    return value
-
-
-def _limit(value: Any, where: str) -> float | list[float]:
-    """A torque limit: a number >= 0 for every joint, or one per joint (checked
-    against n later); 0 is no limit (a scenario is JSON, which has no inf)."""
-    values = value if isinstance(value, list) else [value]
-    if not values:
-        raise ScenarioError(f"{where}: expected a number or one number per joint, got []")
-    for i, v in enumerate(values):
-        label = f"{where}[{i}]" if isinstance(value, list) else where
-        if isinstance(v, bool) or not isinstance(v, int | float) or not 0.0 <= v <= MAX_MAGNITUDE:
-            raise ScenarioError(
-                f"{label}: expected a finite number >= 0 and <= {MAX_MAGNITUDE:g} (0: no limit), "
-                f"got {quote(v)}"
-            )
-    return [float(v) for v in values] if isinstance(value, list) else float(value)
-
-
-def _vector_or_default(value: Any, where: str) -> list[float]:
-    """A list of numbers, or ``[]`` for "the default" (documented per key)."""
-    if value == []:
-        return []
-    return _vector()(value, where)
-
-
-def _joint_gain(value: Any, where: str) -> float | list[float]:
-    """A scalar (every joint) or one number per joint (checked against n later)."""
-    if isinstance(value, list):
-        return _vector()(value, where)
-    return _number(0.0)(value, where)
-
-
-def _number_or_vector(value: Any, where: str) -> float | list[float]:
-    """A scalar (every axis), or one number per task axis (checked against m later)."""
-    return _vector()(value, where) if isinstance(value, list) else _number()(value, where)
-
-
-def _points(value: Any, where: str) -> list[list[float]]:
-    """A list of points, each a list of numbers (their length is the task's, checked later)."""
-    if not isinstance(value, list) or not value:
-        raise ScenarioError(
-            f"{where}: expected a list of points (lists of numbers), got {quote(value)}"
-        )
-    return [_vector()(point, f"{where}[{i}]") for i, point in enumerate(value)]
 
 
 TRAJECTORY_KINDS = ("cosine", "waypoints")
@@ -236,6 +130,16 @@ def _normal(value: Any, where: str) -> Any:
     if isinstance(value, Mapping):
         return _validate(value, _TRAJECTORY, where, set())
     return _vector()(value, where)
+
+
+def _derived(cls: Any, table: str) -> dict[str, Key]:
+    """The keys of scenario ``table`` that the dataclass ``cls`` owns: each
+    field's :func:`~impedance._params.param` (default, check, meaning and
+    unit, written once beside the field), its check raising :class:`ScenarioError`."""
+    return {
+        key: Key(_scenario_check(spec.check), spec.default, spec.description)
+        for key, spec in scenario_table(cls, table).items()
+    }
 
 
 ZERO: list[float] = []
@@ -326,18 +230,7 @@ SCHEMA: dict[str, Any] = {
             "K_I": Key(_number(0.0, strict_lo=True), 5.0, "force-error integral gain [1/s]"),
             "normal": Key(_vector(), REQUIRED, "constraint normal n (unit vector)"),
         },
-        "adaptation": {
-            "out_of_contact": Key(
-                _choice("adapt", "freeze", "leak"),
-                "adapt",
-                "adaptive: with |f| below force_threshold, adapt (the paper's law), freeze "
-                "the integrals of (21)-(23), or leak them back to zero",
-            ),
-            "force_threshold": Key(
-                _number(), 0.5, "adaptive: |f| [N] below which it is out of contact"
-            ),
-            "leakage": Key(_number(), 1.0, "adaptive, leak: decay rate of the integrals [1/s]"),
-        },
+        "adaptation": _derived(OutOfContact, "controller.adaptation"),
         "singularity": {
             "threshold": Key(
                 _number(0.0), 0.0, "damp below this smallest singular value of J [m/rad]; 0 = off"
@@ -390,35 +283,8 @@ SCHEMA: dict[str, Any] = {
             _limit, 0.0, "[N m/s] |tau_i(t_k) - tau_i(t_k-1)| <= rate_i T; 0 = no limit"
         ),
     },
-    "plant": {
-        "engine": Key(
-            _choice(*ENGINES), "pinocchio", "the plant: pinocchio, or mujoco (sampled mode)"
-        ),
-        "timestep": Key(
-            _number(0.0, strict_lo=True), 1e-4, "mujoco: physics step [s], divides control_period"
-        ),
-        "integrator": Key(_choice(*PHYSICS_INTEGRATORS), "RK4", "mujoco: its integrator"),
-    },
-    "simulation": {
-        "horizon": Key(_number(0.0, strict_lo=True), 10.0, "[s]"),
-        "sample_period": Key(_number(0.0, strict_lo=True), 5e-3, "result sampling [s]"),
-        "mode": Key(_choice(*MODES), "continuous", "controller timing"),
-        "control_period": Key(_number(0.0, strict_lo=True), 1e-3, "sampled mode [s]"),
-        "hold": Key(
-            _choice(*HOLDS),
-            "rk4",
-            "sampled mode: the plant over a hold, fixed-step rk4 or heun (2nd order, faster) "
-            "or adaptive (method, rtol, atol)",
-        ),
-        "hold_steps": Key(
-            _integer(1, MAX_STEPS_PER_HOLD),
-            1,
-            "sampled mode, hold = rk4 or heun: steps per control period",
-        ),
-        "method": Key(_choice(*METHODS), "auto", "solve_ivp method, or auto"),
-        "rtol": Key(_number(MIN_TOLERANCE), 5e-8, "relative tolerance"),
-        "atol": Key(_number(MIN_TOLERANCE), 1e-10, "absolute tolerance"),
-    },
+    "plant": _derived(SimulationOptions, "plant"),
+    "simulation": _derived(SimulationOptions, "simulation"),
 }
 
 PER_AXIS = (

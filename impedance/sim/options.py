@@ -1,4 +1,6 @@
-"""How a run is integrated: horizon, sampling, control timing and solver settings."""
+"""How a run is integrated: horizon, sampling, control timing and solver
+settings (:class:`SimulationOptions`, whose fields are the scenario's
+``[simulation]`` and ``[plant]`` keys)."""
 
 from __future__ import annotations
 
@@ -7,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import bounds
-from .._validate import as_choice, as_integer, as_number
+from .._params import Choice, Integer, Number, check_fields, param
 from ..errors import InvalidInputError
 
 __all__ = [
@@ -34,22 +36,58 @@ ENGINES = ("pinocchio", "mujoco")
 PHYSICS_INTEGRATORS = ("RK4", "Euler", "implicitfast")
 """``plant.integrator`` values: MuJoCo's integrator for its physics steps."""
 
+_SIM, _PLANT = "simulation.", "plant."
+"""The scenario tables of the options: ``[simulation]`` and ``[plant]``."""
+
 
 @dataclass(frozen=True)
 class SimulationOptions:
-    """How to integrate. Times in seconds."""
+    """How to integrate. Times in seconds.
 
-    horizon: float = 10.0
+    Every field is a :func:`~impedance._params.param`: its default, check,
+    unit and scenario key (``[simulation]``, and ``[plant]`` for the engine)
+    are written here once; the scenario schema's ``[simulation]`` and
+    ``[plant]`` tables are made from them."""
+
+    horizon: float = param(10.0, Number(0.0, strict_low=True), "", unit="[s]", key=_SIM + "horizon")
     """End time [s] (the run starts at 0)."""
-    sample_period: float = 5e-3
+    sample_period: float = param(
+        5e-3,
+        Number(0.0, strict_low=True),
+        "result sampling",
+        unit="[s]",
+        key=_SIM + "sample_period",
+    )
     """Spacing of the result's samples [s]. 200 Hz resolves the paper's signals
     (the fastest, the 5 rad/s disturbance, gets 250 samples a period); each
     sample costs one kinematics and one RNEA pass to reconstruct."""
-    mode: str = "continuous"
+    mode: str = param("continuous", Choice(MODES), "controller timing", key=_SIM + "mode")
     """``"continuous"`` or ``"sampled"`` (zero-order hold at ``control_period``)."""
-    control_period: float = 1e-3
+    control_period: float = param(
+        1e-3, Number(0.0, strict_low=True), "sampled mode", unit="[s]", key=_SIM + "control_period"
+    )
     """Controller period in sampled mode [s]."""
-    method: str = "auto"
+    hold: str = param(
+        "rk4",
+        Choice(HOLDS),
+        "sampled mode: the plant over a hold, fixed-step rk4 or heun (2nd order, faster) "
+        "or adaptive (method, rtol, atol)",
+        key=_SIM + "hold",
+    )
+    """Sampled mode: the plant over a hold by a fixed-step ``"rk4"`` or
+    ``"heun"`` (second order, faster; the holds where a unilateral
+    contact may switch by the event-locating solver), or ``"adaptive"``:
+    ``method`` at ``rtol``, ``atol`` on every hold (what the sampled mode did
+    before; the accuracy of each in :mod:`impedance.sim.hold`, the speed on the
+    benchmark page)."""
+    hold_steps: int = param(
+        1,
+        Integer(1, bounds.MAX_STEPS_PER_HOLD),
+        "sampled mode, hold = rk4 or heun: steps per control period",
+        key=_SIM + "hold_steps",
+    )
+    """Sampled mode, a fixed-step hold: steps per control period."""
+    method: str = param("auto", Choice(METHODS), "solve_ivp method, or auto", key=_SIM + "method")
     """A :func:`scipy.integrate.solve_ivp` method, or ``"auto"``: ``"LSODA"`` in
     continuous mode (it switches to a stiff method when large adaptation gains
     make the loop stiff, and took a third of RK45's evaluations on the
@@ -57,52 +95,38 @@ class SimulationOptions:
     takes (``hold = "adaptive"``, and the fixed-step hold's located ones),
     restarted at every hold interval, where a one-step method needs a single
     step. See :meth:`solver`."""
-    rtol: float = 5e-8
+    rtol: float = param(5e-8, Number(bounds.MIN_TOLERANCE), "relative tolerance", key=_SIM + "rtol")
     """Relative tolerance; with ``atol`` it keeps the paper runs' tip positions
     within 1e-7 m of a 100x tighter solution (tested)."""
-    atol: float = 1e-10
+    atol: float = param(
+        1e-10, Number(bounds.MIN_TOLERANCE), "absolute tolerance", key=_SIM + "atol"
+    )
     """Absolute tolerance."""
-    hold: str = "rk4"
-    """Sampled mode: the plant over a hold by a fixed-step ``"rk4"`` or
-    ``"heun"`` (second order, faster; the holds where a unilateral
-    contact may switch by the event-locating solver), or ``"adaptive"``:
-    ``method`` at ``rtol``, ``atol`` on every hold (what the sampled mode did
-    before; the accuracy of each in :mod:`impedance.sim.hold`, the speed on the
-    benchmark page)."""
-    hold_steps: int = 1
-    """Sampled mode, a fixed-step hold: steps per control period."""
-    engine: str = "pinocchio"
+    engine: str = param(
+        "pinocchio",
+        Choice(ENGINES),
+        "the plant: pinocchio, or mujoco (sampled mode)",
+        key=_PLANT + "engine",
+    )
     """Sampled mode: the plant, the package's own (``"pinocchio"``) or
     ``"mujoco"`` (:mod:`impedance.sim.mujoco_plant`, ``pip install 'impedance[mujoco]'``)."""
-    physics_step: float = 1e-4
+    physics_step: float = param(
+        1e-4,
+        Number(0.0, strict_low=True),
+        "mujoco: physics step, divides control_period",
+        unit="[s]",
+        key=_PLANT + "timestep",
+    )
     """``engine = "mujoco"``: MuJoCo's physics step [s] (a whole fraction of
     ``control_period``)."""
-    physics_integrator: str = "RK4"
+    physics_integrator: str = param(
+        "RK4", Choice(PHYSICS_INTEGRATORS), "mujoco: its integrator", key=_PLANT + "integrator"
+    )
     """``engine = "mujoco"``: MuJoCo's integrator (``PHYSICS_INTEGRATORS``)."""
 
     def __post_init__(self) -> None:
-        units = {"horizon": "[s]", "sample_period": "[s]", "control_period": "[s]"}
-        for name in ("horizon", "sample_period", "control_period", "rtol", "atol"):
-            value = as_number(
-                getattr(self, name),
-                f"simulation.{name}",
-                low=0.0,
-                strict_low=True,
-                unit=units.get(name, ""),
-            )
-            object.__setattr__(self, name, value)
-        as_choice(self.mode, "simulation.mode", MODES)
-        as_choice(self.method, "simulation.method", METHODS)
-        as_choice(self.hold, "simulation.hold", HOLDS)
-        as_integer(self.hold_steps, "simulation.hold_steps", low=1, high=bounds.MAX_STEPS_PER_HOLD)
-        for name in ("rtol", "atol"):
-            as_number(getattr(self, name), f"simulation.{name}", low=bounds.MIN_TOLERANCE)
-        as_choice(self.engine, "plant.engine", ENGINES)
-        as_choice(self.physics_integrator, "plant.integrator", PHYSICS_INTEGRATORS)
-        physics = as_number(
-            self.physics_step, "plant.timestep", low=0.0, strict_low=True, unit="[s]"
-        )
-        object.__setattr__(self, "physics_step", physics)
+        check_fields(self)  # each field's own check, naming its key and unit
+        physics = self.physics_step
         if self.engine != "pinocchio" and self.mode != "sampled":
             raise InvalidInputError(
                 f"plant.engine = {self.engine!r} steps its plant between control instants: "

@@ -37,7 +37,7 @@ def test_sample_times_span_the_horizon_on_the_sampling_grid():
     ("kwargs", "match"),
     [
         ({"horizon": 0.0}, r"simulation\.horizon: must be finite and > 0"),
-        ({"rtol": -1e-6}, r"simulation\.rtol: must be finite and > 0"),
+        ({"rtol": -1e-6}, r"simulation\.rtol: must be finite and >= 1e-14"),
         ({"atol": float("nan")}, r"simulation\.atol: must be finite"),
         ({"horizon": 1.0, "sample_period": 2.0}, "exceeds the horizon"),
         (

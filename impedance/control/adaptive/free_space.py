@@ -25,7 +25,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from ..._validate import as_choice, as_number
+from ..._params import Choice, Number, check_fields, param
 from ...errors import GainsError
 
 __all__ = ["OUT_OF_CONTACT_MODES", "OutOfContact"]
@@ -33,29 +33,42 @@ __all__ = ["OUT_OF_CONTACT_MODES", "OutOfContact"]
 OUT_OF_CONTACT_MODES = ("adapt", "freeze", "leak")
 """``controller.adaptation.out_of_contact`` values."""
 
+_KEY = "controller.adaptation."
+"""The scenario table of the option; its keys, defaults and checks are the
+fields' (:func:`~impedance._params.param`), which the scenario schema reads."""
+
 
 @dataclass(frozen=True)
 class OutOfContact:
     """The adaptation out of contact (see the module docstring)."""
 
-    mode: str = "adapt"
+    mode: str = param(
+        "adapt",
+        Choice(OUT_OF_CONTACT_MODES),
+        "adaptive: with |f| below force_threshold, adapt (the paper's law), freeze "
+        "the integrals of (21)-(23), or leak them back to zero",
+        key=_KEY + "out_of_contact",
+    )
     """``"adapt"`` (the paper's law), ``"freeze"`` or ``"leak"``."""
-    force_threshold: float = 0.5
+    force_threshold: float = param(
+        0.5,
+        Number(0.0),
+        "adaptive: |f| below which it is out of contact",
+        unit="[N]",
+        key=_KEY + "force_threshold",
+    )
     """‖f‖ [N] below which the measured force means "out of contact"."""
-    leakage: float = 1.0
+    leakage: float = param(
+        1.0,
+        Number(0.0, strict_low=True),
+        "adaptive, leak: decay rate of the integrals",
+        unit="[1/s]",
+        key=_KEY + "leakage",
+    )
     """σ [1/s]: decay rate of the integrals in ``"leak"`` mode."""
 
     def __post_init__(self) -> None:
-        key = "controller.adaptation"
-        as_choice(self.mode, f"{key}.out_of_contact", OUT_OF_CONTACT_MODES, error=GainsError)
-        threshold = as_number(
-            self.force_threshold, f"{key}.force_threshold", low=0.0, unit="[N]", error=GainsError
-        )
-        leakage = as_number(
-            self.leakage, f"{key}.leakage", low=0.0, strict_low=True, unit="[1/s]", error=GainsError
-        )
-        object.__setattr__(self, "force_threshold", threshold)
-        object.__setattr__(self, "leakage", leakage)
+        check_fields(self, error=GainsError)  # each field's check, naming its scenario key
 
     @property
     def active(self) -> bool:

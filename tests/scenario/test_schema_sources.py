@@ -1,0 +1,116 @@
+"""One source per scenario key: the tables a class owns are made from its
+fields (impedance._params.param), so the schema's default, check and meaning
+are the class's own."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+
+from impedance._params import Number, check_fields, param, params, scenario_table
+from impedance.control.adaptive.free_space import OutOfContact
+from impedance.errors import GainsError, InvalidInputError, ScenarioError
+from impedance.scenario import SCHEMA, load_scenario
+from impedance.scenario.builder import options
+from impedance.sim.options import SimulationOptions
+
+OWNED = [
+    (SimulationOptions, "simulation", SCHEMA["simulation"]),
+    (SimulationOptions, "plant", SCHEMA["plant"]),
+    (OutOfContact, "controller.adaptation", SCHEMA["controller"]["adaptation"]),
+]
+
+
+@pytest.mark.parametrize(("cls", "table", "keys"), OWNED)
+def test_an_owned_table_is_the_class_fields(cls, table, keys):
+    """Same keys, in field order, and each default is the class's default."""
+    owned = scenario_table(cls, table)
+    assert list(keys) == list(owned)
+    instance = cls()
+    by_key = {spec.key: name for name, spec in params(cls).items()}
+    for key, spec in keys.items():
+        assert spec.default == getattr(instance, by_key[f"{table}.{key}"]), key
+        assert spec.doc == owned[key].description, key
+
+
+def test_every_simulation_and_plant_field_has_a_key():
+    fields = [f.name for f in dataclasses.fields(SimulationOptions)]
+    assert list(params(SimulationOptions)) == fields
+    assert len(SCHEMA["simulation"]) + len(SCHEMA["plant"]) == len(fields) == 12
+
+
+@pytest.mark.parametrize(
+    ("dotted", "value", "schema_message", "class_message"),
+    [
+        (
+            "simulation.horizon",
+            0.0,
+            "simulation.horizon: must be finite and > 0, got 0.0",
+            "simulation.horizon: must be finite and > 0 [s], got 0.0",
+        ),
+        (
+            "plant.timestep",
+            -1.0,
+            "plant.timestep: must be finite and > 0, got -1.0",
+            "plant.timestep: must be finite and > 0 [s], got -1.0",
+        ),
+        (
+            "controller.adaptation.leakage",
+            0.0,
+            "controller.adaptation.leakage: must be finite and > 0, got 0.0",
+            "controller.adaptation.leakage: must be finite and > 0 [1/s], got 0.0",
+        ),
+    ],
+)
+def test_the_schema_and_the_class_run_one_check(dotted, value, schema_message, class_message):
+    """The scenario's message (a ScenarioError, as the schema always wrote it)
+    and the class's (its own error, with the unit) come from the same check."""
+    table, _, key = dotted.rpartition(".")
+    node = SCHEMA
+    for part in table.split("."):
+        node = node[part]
+    with pytest.raises(ScenarioError) as scenario_error:
+        node[key].check(value, dotted)
+    assert str(scenario_error.value) == schema_message
+    cls = OutOfContact if table == "controller.adaptation" else SimulationOptions
+    name = next(n for n, spec in params(cls).items() if spec.key == dotted)
+    with pytest.raises(InvalidInputError) as class_error:
+        cls(**{name: value})
+    assert str(class_error.value) == class_message
+    assert (cls is OutOfContact) == isinstance(class_error.value, GainsError)
+
+
+def test_the_builder_takes_the_options_back_by_the_keys():
+    scenario = load_scenario("paper").with_overrides(
+        {"simulation.mode": "sampled", "plant.timestep": 5e-4, "simulation.hold": "heun"}
+    )
+    opts = options(scenario.data)
+    assert (opts.mode, opts.physics_step, opts.hold) == ("sampled", 5e-4, "heun")
+    assert opts == scenario.problem.options
+    for name, spec in params(SimulationOptions).items():
+        assert getattr(opts, name) == scenario[spec.key], spec.key
+
+
+def test_a_bad_option_is_refused_when_the_scenario_is_read():
+    """[controller.adaptation] now checks its range in the schema: a
+    ScenarioError naming the key, before anything is built."""
+    with pytest.raises(ScenarioError, match=r"controller\.adaptation\.force_threshold: .*>= 0"):
+        load_scenario("paper").with_overrides({"controller.adaptation.force_threshold": -1.0})
+
+
+def test_a_param_field_checks_converts_and_describes():
+    @dataclasses.dataclass(frozen=True)
+    class Spring:
+        stiffness: float = param(2, Number(0.0), "K", unit="[N/m]", key="spring.stiffness")
+
+        def __post_init__(self) -> None:
+            check_fields(self)
+
+    assert Spring().stiffness == 2.0
+    assert isinstance(Spring().stiffness, float)
+    spec = scenario_table(Spring, "spring")["stiffness"]
+    assert spec.description == "K [N/m]"
+    refused = r"spring\.stiffness: must be finite and >= 0 \[N/m\]"
+    with pytest.raises(InvalidInputError, match=refused):
+        Spring(-1.0)
