@@ -14,14 +14,14 @@ Format 2 (written by this version)::
                  n_samples, n_joints, task_dim, fields {name: spec},
                  controller {kind, state_size, parameters, diagnostics {name: spec}},
                  robot (RobotSpec.as_dict, or null), environment, scenario, stats
+                 (a value the scenario holds: a reference to its key, references.py)
 
 Format 1 (package 0.1.0 before the layered layout) stored the adaptive law's
 ``u0, e_m, de_m, varpi, A_hat, B_hat, c_hat`` for every controller (zeros or
 constants for the baselines) and no controller state; :func:`migrate` turns
 it into format 2 on reading: the adaptive runs keep all seven, the baselines
 keep ``u0`` and their offset ``c`` (format 1's ``c_hat``), the controller
-state is empty, the robot is taken from the scenario's ``[robot]`` table
-(format 1 did not record the joint names, so they stay unknown).
+state is empty, the robot is the scenario's ``[robot]`` (without joint names).
 """
 
 from __future__ import annotations
@@ -44,6 +44,7 @@ from ..io import make_dir, os_reason, remove_stale_temps, write_temp
 from ..model.spec import RobotSpec
 from ..signals import SignalSpec
 from .fields import FIELDS
+from .references import from_references, to_references
 
 __all__ = [
     "DIAGNOSTIC_PREFIX",
@@ -166,7 +167,7 @@ def write_folder(
 def stored_form(result: Any) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
     """The arrays of ``result.npz`` and the metadata of ``meta.json`` of
     ``result`` (a :class:`~impedance.results.result.SimulationResult`), in
-    format :data:`FORMAT_VERSION`: every parameter as the run recorded it."""
+    format :data:`FORMAT_VERSION`: every parameter once (:func:`.references.to_references`)."""
     arrays = dict(result.arrays())
     arrays[STATE_ARRAY] = result.controller_state
     for name, arr in result.diagnostics.items():
@@ -185,14 +186,14 @@ def stored_form(result: Any) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
         "fields": {name: spec.as_dict() for name, spec in FIELDS.items()},
         "controller": {
             "kind": result.controller,
-            "parameters": result.controller_parameters,
+            "parameters": to_references(result.controller_parameters, result.scenario),
             "state_size": int(result.controller_state.shape[1]),
             "diagnostics": {
                 name: spec.as_dict() for name, spec in result.diagnostics.specs.items()
             },
         },
         "robot": None if result.robot is None else result.robot.as_dict(),
-        "environment": result.environment,
+        "environment": to_references(result.environment, result.scenario, "environment"),
         "scenario": result.scenario,
         "stats": result.stats,
     }
@@ -222,16 +223,16 @@ def constructor_arguments(
             diagnostics[name] = (arrays[key], SignalSpec(**spec))
         except TypeError:
             raise InvalidInputError(f"meta.json: bad spec of diagnostic {name!r}") from None
-    robot = meta["robot"]
+    robot, scenario = meta["robot"], meta["scenario"]
     return dict(
         **{name: arrays[name] for name in FIELDS},
         diagnostics=diagnostics,
         controller=controller.get("kind", ""),
-        controller_parameters=controller.get("parameters", {}),
+        controller_parameters=from_references(controller.get("parameters", {}), scenario),
         controller_state=arrays[STATE_ARRAY],
         robot=None if robot is None else RobotSpec.from_dict(robot),
-        environment=meta.get("environment", {}),
-        scenario=meta["scenario"],
+        environment=from_references(meta.get("environment", {}), scenario),
+        scenario=scenario,
         stats=meta["stats"],
         complete=meta["complete"],
         message=meta["message"],
@@ -396,5 +397,4 @@ MAX_DETAIL = 200
 
 
 def _short(exc: BaseException) -> str:
-    text = str(exc)
-    return text if len(text) <= MAX_DETAIL else text[:MAX_DETAIL] + " ..."
+    return str(exc) if len(str(exc)) <= MAX_DETAIL else str(exc)[:MAX_DETAIL] + " ..."
