@@ -9,7 +9,8 @@ produced them, where the same numbers stand in the scenario's form
 :func:`to_references` replaces every number or list of numbers that a
 scenario key reproduces exactly (as written, as ``s I`` or ``diag(s)`` of
 the matrix's size, or as one ``s`` per axis of the vector's) by a reference
-``{"$scenario": "gains.Q_a", "form": "matrix", "size": 2}``; on loading,
+``{"$scenario": "gains.Q_a", "shape": [2, 2]}`` (the recorded value's shape:
+``[m, m]`` a matrix, ``[m]`` a vector, ``[]`` as written); on loading,
 :func:`from_references` computes the values back. A value no key reproduces
 (``P_0`` completed from ``P_1, P_2``; a posture's default rest posture; a run
 of a hand-made Problem, whose scenario holds no parameters) is stored as it
@@ -51,27 +52,28 @@ def _numeric(value: Any) -> bool:
     return _is_number(value)
 
 
-def _expand(value: Any, form: str, size: int) -> Any:
-    """A scenario value in the recorded form: ``value`` (as written), ``matrix``
-    (a number ``s I``, a list ``diag``, or the matrix), ``vector`` (a number
-    once per axis, or the list)."""
-    if form == "matrix" and not (isinstance(value, list) and value and isinstance(value[0], list)):
+def _expand(value: Any, shape: list[int]) -> Any:
+    """A scenario value in the recorded ``shape``: ``[m, m]`` from a number
+    (``s I``), a list (``diag``) or the matrix; ``[m]`` from a number (once per
+    axis) or the list; ``[]`` as written."""
+    if len(shape) == 2 and not (isinstance(value, list) and value and isinstance(value[0], list)):
+        size = shape[0]
         diagonal = [value] * size if _is_number(value) else list(value)
         return [[diagonal[i] if i == j else 0.0 for j in range(size)] for i in range(size)]
-    if form == "vector" and _is_number(value):
-        return [value] * size
+    if len(shape) == 1 and _is_number(value):
+        return [value] * shape[0]
     return value
 
 
-def _form(recorded: Any) -> tuple[str, int]:
-    """How a recorded value is shaped: a square matrix, a vector, or other."""
+def _shape(recorded: Any) -> list[int]:
+    """The shape of a recorded value: ``[m, m]``, ``[m]``, or ``[]`` (other)."""
     if isinstance(recorded, list) and recorded and isinstance(recorded[0], list):
         size = len(recorded)
         square = all(isinstance(row, list) and len(row) == size for row in recorded)
-        return ("matrix", size) if square else ("value", 0)
+        return [size, size] if square else []
     if isinstance(recorded, list):
-        return "vector", len(recorded)
-    return "value", 0
+        return [len(recorded)]
+    return []
 
 
 def _candidates(path: str, keys: Mapping[str, Any], root: str) -> list[str]:
@@ -103,10 +105,10 @@ def to_references(
             out[name] = value
             if not _numeric(value):
                 continue
-            form, size = _form(value)
+            shape = _shape(value)
             for key in _candidates(path, keys, root):
-                if _numeric(keys[key]) and _expand(keys[key], form, size) == value:
-                    out[name] = {MARK: key, "form": form, "size": size}
+                if _numeric(keys[key]) and _expand(keys[key], shape) == value:
+                    out[name] = {MARK: key, "shape": shape} if shape else {MARK: key}
                     break
         return out
 
@@ -124,5 +126,6 @@ def from_references(description: Any, scenario: Mapping[str, Any]) -> Any:
             if not isinstance(node, Mapping) or part not in node:
                 return dict(description)
             node = node[part]
-        return _expand(node, str(description.get("form", "value")), int(description.get("size", 0)))
+        shape = description.get("shape", [])
+        return _expand(node, [int(n) for n in shape] if isinstance(shape, list) else [])
     return {name: from_references(value, scenario) for name, value in description.items()}

@@ -27,7 +27,7 @@ def _meta(result, folder) -> dict:
 def test_a_gain_and_the_stiffness_are_stored_once(paper_run, tmp_path):
     meta = _meta(paper_run, tmp_path / "run")
     assert meta["scenario"]["gains"]["Q_a"] == 1.5
-    reference = {MARK: "gains.Q_a", "form": "matrix", "size": 2}
+    reference = {MARK: "gains.Q_a", "shape": [2, 2]}
     assert meta["controller"]["parameters"]["Q_a"] == reference
     assert meta["scenario"]["environment"]["stiffness"] == 150.0
     assert meta["environment"]["stiffness"][MARK] == "environment.stiffness"
@@ -74,21 +74,21 @@ def test_a_folder_written_without_references_loads_unchanged(paper_run, tmp_path
 
 
 @pytest.mark.parametrize(
-    ("recorded", "written", "form"),
+    ("recorded", "written", "shape"),
     [
-        ([[2.0, 0.0], [0.0, 2.0]], 2.0, "matrix"),  # s I
-        ([[2.0, 0.0], [0.0, 3.0]], [2.0, 3.0], "matrix"),  # diag
-        ([[2.0, 1.0], [1.0, 3.0]], [[2.0, 1.0], [1.0, 3.0]], "matrix"),  # the matrix
-        ([4.0, 4.0, 4.0], 4.0, "vector"),  # one per axis
-        ([4.0, 5.0], [4.0, 5.0], "vector"),
-        (5.0, 5.0, "value"),
+        ([[2.0, 0.0], [0.0, 2.0]], 2.0, [2, 2]),  # s I
+        ([[2.0, 0.0], [0.0, 3.0]], [2.0, 3.0], [2, 2]),  # diag
+        ([[2.0, 1.0], [1.0, 3.0]], [[2.0, 1.0], [1.0, 3.0]], [2, 2]),  # the matrix
+        ([4.0, 4.0, 4.0], 4.0, [3]),  # one per axis
+        ([4.0, 5.0], [4.0, 5.0], [2]),
+        (5.0, 5.0, None),  # as written
     ],
 )
-def test_a_value_the_scenario_reproduces_becomes_a_reference(recorded, written, form):
+def test_a_value_the_scenario_reproduces_becomes_a_reference(recorded, written, shape):
     scenario = {"gains": {"K": written}}
     stored = to_references({"K": recorded}, scenario)
     assert stored["K"][MARK] == "gains.K"
-    assert stored["K"]["form"] == form
+    assert stored["K"].get("shape") == shape
     assert from_references(stored, scenario) == {"K": recorded}
 
 
@@ -110,5 +110,5 @@ def test_the_same_path_under_the_root_wins_and_a_missing_key_stays():
     scenario = {"environment": {"damping": 2.0}, "posture": {"damping": 2.0}}
     stored = to_references({"damping": 2.0}, scenario, "environment")
     assert stored["damping"][MARK] == "environment.damping"
-    dangling = {"damping": {MARK: "environment.nothing", "form": "value", "size": 0}}
+    dangling = {"damping": {MARK: "environment.nothing"}}
     assert from_references(dangling, scenario) == dangling
