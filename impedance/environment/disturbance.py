@@ -11,7 +11,8 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from .._validate import as_integer, as_number, check_magnitude, readonly
+from .._params import Integer, Number, check_fields, param
+from .._validate import as_integer, readonly
 from ..bounds import MAX_COMPONENTS, MAX_JOINTS, MAX_SEED
 
 __all__ = [
@@ -60,14 +61,13 @@ class RotatingDisturbance:
     (docs/paper-reading.md) is ``amplitude = 0.25`` N, ``omega = 5`` rad/s
     (planar tasks only)."""
 
-    amplitude: float = 0.25
-    omega: float = 5.0
+    amplitude: float = param(
+        0.25, Number(0.0), "rotating: |f_tilde|", unit="[N]", key="disturbance.amplitude"
+    )
+    omega: float = param(5.0, Number(), "rotating:", unit="[rad/s]", key="disturbance.omega")
 
     def __post_init__(self) -> None:
-        as_number(self.amplitude, "disturbance.amplitude", low=0.0, unit="[N]")
-        as_number(self.omega, "disturbance.omega", unit="[rad/s]")
-        check_magnitude(self.amplitude, "disturbance.amplitude [N]")
-        check_magnitude(self.omega, "disturbance.omega [rad/s]")
+        check_fields(self)  # each field's check (a param: the scenario's [disturbance] key)
 
     @property
     def dim(self) -> int:
@@ -94,20 +94,25 @@ class BandLimitedDisturbance:
     gives the same force.
     """
 
-    bound: float = 0.25
-    cutoff: float = 2.0
-    seed: int = 0
+    bound: float = param(
+        0.25, Number(0.0), "band_limited: bound on |f_tilde|", unit="[N]", key="disturbance.bound"
+    )
+    cutoff: float = param(
+        2.0,
+        Number(0.0, strict_low=True),
+        "band_limited:",
+        unit="[Hz]",
+        key="disturbance.cutoff",
+    )
+    seed: int = param(0, Integer(0, MAX_SEED), "band_limited: RNG seed", key="disturbance.seed")
     dim: int = 2
-    components: int = 8
+    components: int = param(
+        8, Integer(1, MAX_COMPONENTS), "band_limited: sinusoids", key="disturbance.components"
+    )
     _params: tuple[np.ndarray, ...] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        as_number(self.bound, "disturbance.bound", low=0.0, unit="[N]")
-        as_number(self.cutoff, "disturbance.cutoff", low=0.0, strict_low=True, unit="[Hz]")
-        check_magnitude(self.bound, "disturbance.bound [N]")
-        check_magnitude(self.cutoff, "disturbance.cutoff [Hz]")
-        as_integer(self.components, "disturbance.components", low=1, high=MAX_COMPONENTS)
-        as_integer(self.seed, "disturbance.seed", low=0, high=MAX_SEED)
+        check_fields(self)  # each field's check (a param: the scenario's [disturbance] key)
         as_integer(self.dim, "disturbance dim", low=1, high=MAX_JOINTS)
         rng = np.random.default_rng(self.seed)
         k = self.components

@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from .._validate import as_number
+from .._params import Number, check_fields, param
 
 __all__ = ["RegularisedCoulomb"]
 
@@ -30,16 +30,22 @@ class RegularisedCoulomb:
     """Coulomb friction with coefficient ``mu`` >= 0, regularised below the
     slip speed ``speed`` ``v_ε`` [m/s] > 0 (see the module docstring)."""
 
-    mu: float = 0.0
-    speed: float = 1e-3
+    mu: float = param(
+        0.0,
+        Number(0.0),
+        "plane: Coulomb friction coefficient mu >= 0",
+        key="environment.friction.mu",
+    )
+    speed: float = param(
+        1e-3,
+        Number(0.0, strict_low=True),
+        "plane: regularising slip speed v_eps > 0",
+        unit="[m/s]",
+        key="environment.friction.speed",
+    )
 
     def __post_init__(self) -> None:
-        mu = as_number(self.mu, "environment.friction.mu", low=0.0)
-        speed = as_number(
-            self.speed, "environment.friction.speed", low=0.0, strict_low=True, unit="[m/s]"
-        )
-        object.__setattr__(self, "mu", mu)
-        object.__setattr__(self, "speed", speed)
+        check_fields(self)  # each field's check (a param: the scenario's key)
 
     def force(self, f_n: Any, v_t: np.ndarray) -> np.ndarray:
         """The friction force [N] (shape of ``v_t``, (..., m)) for the normal force

@@ -31,7 +31,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .._validate import as_integer, as_number, as_vector, check_magnitude, readonly
+from .._params import Integer, Number, check_fields, param
+from .._validate import as_integer, as_vector, check_magnitude, readonly
 from ..bounds import MAX_DELAY_SAMPLES, MAX_JOINTS, MAX_SEED
 from ..errors import InvalidInputError
 
@@ -73,25 +74,37 @@ class SensorModel:
 
     dim: int
     """Task dimension m (length of ``f``)."""
-    noise_std: float = 0.0
+    noise_std: float = param(
+        0.0,
+        Number(0.0),
+        "white force noise per axis and sample",
+        unit="[N]",
+        key="sensor.noise_std",
+    )
     """Standard deviation of the white force noise per axis and control sample [N]."""
     bias: np.ndarray = None  # type: ignore[assignment]  # filled in below
     """Constant force offset [N], (m,); ``None`` means zero (stored as zeros)."""
-    filter_cutoff: float = 0.0
+    filter_cutoff: float = param(
+        0.0,
+        Number(0.0),
+        "first-order low-pass cutoff; 0 = off",
+        unit="[Hz]",
+        key="sensor.filter_cutoff",
+    )
     """Cutoff of the first-order low-pass filter [Hz]; 0 means no filter."""
-    delay_samples: int = 0
+    delay_samples: int = param(
+        0,
+        Integer(0, MAX_DELAY_SAMPLES),
+        "delay of q, dq, f in control periods",
+        key="sensor.delay_samples",
+    )
     """Delay of every measurement (q, dq, f) in whole control periods."""
-    seed: int = 0
+    seed: int = param(0, Integer(0, MAX_SEED), "noise RNG seed", key="sensor.seed")
     """Seed of the noise generator (``numpy.random.default_rng``)."""
 
     def __post_init__(self) -> None:
         as_integer(self.dim, "sensor dim", low=1, high=MAX_JOINTS)
-        for name, unit in (("noise_std", "[N]"), ("filter_cutoff", "[Hz]")):
-            value = as_number(getattr(self, name), f"sensor.{name}", low=0.0, unit=unit)
-            check_magnitude(value, f"sensor.{name} {unit}")
-            object.__setattr__(self, name, value)
-        as_integer(self.delay_samples, "sensor.delay_samples", low=0, high=MAX_DELAY_SAMPLES)
-        as_integer(self.seed, "sensor.seed", low=0, high=MAX_SEED)
+        check_fields(self)  # each field's check (a param: the scenario's [sensor] key)
         bias = np.zeros(self.dim) if self.bias is None else self.bias
         bias = as_vector(bias, self.dim, "sensor.bias [N]")
         check_magnitude(bias, "sensor.bias [N]")

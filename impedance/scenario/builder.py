@@ -227,7 +227,7 @@ def contact(spec: Mapping[str, Any]) -> Contact:
     normal = spec["normal"]
     if isinstance(normal, Mapping):
         normal = trajectory(normal, "environment.normal")
-    friction = RegularisedCoulomb(spec["friction"]["mu"], spec["friction"]["speed"])
+    friction = RegularisedCoulomb(**scenario_arguments(RegularisedCoulomb, {"environment": spec}))
     return UnilateralPlane(rest, normal, law, friction if friction.mu > 0.0 else None)
 
 
@@ -239,11 +239,6 @@ def disturbance(spec: Mapping[str, Any], dim: int) -> Disturbance:
     if kind == "rotating":
         if dim != 2:
             raise ScenarioError(f"disturbance.kind 'rotating' needs a planar task, got m={dim}")
-        return RotatingDisturbance(spec["amplitude"], spec["omega"])
-    return BandLimitedDisturbance(
-        bound=spec["bound"],
-        cutoff=spec["cutoff"],
-        seed=spec["seed"],
-        dim=dim,
-        components=spec["components"],
-    )
+        return RotatingDisturbance(**scenario_arguments(RotatingDisturbance, {"disturbance": spec}))
+    table = {"disturbance": spec}
+    return BandLimitedDisturbance(**scenario_arguments(BandLimitedDisturbance, table), dim=dim)

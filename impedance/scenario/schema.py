@@ -21,7 +21,11 @@ raising :class:`~impedance.errors.ScenarioError`.
 made from that class (:func:`_derived`): ``[simulation]`` and ``[plant]``
 from :class:`~impedance.sim.options.SimulationOptions`,
 ``[controller.adaptation]`` from
-:class:`~impedance.control.adaptive.free_space.OutOfContact`. Each of their
+:class:`~impedance.control.adaptive.free_space.OutOfContact`, the
+parameters of ``[disturbance]`` from the disturbances', ``[sensor]`` from
+:class:`~impedance.environment.sensor.SensorModel` (its ``bias``, a vector of
+the task's size, written here) and ``[environment.friction]`` from
+:class:`~impedance.environment.friction.RegularisedCoulomb`. Each of their
 fields is a :func:`~impedance._params.param` holding its scenario key,
 default, check, meaning and unit; the class runs the same check on direct
 construction (with the unit in the message), the schema here on a scenario,
@@ -34,20 +38,20 @@ from __future__ import annotations
 import copy
 import difflib
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Any
 
-from .._params import scenario_table
+from .._params import params, scenario_table
 from .._validate import as_choice, quote
 from ..bounds import (
-    MAX_COMPONENTS,
-    MAX_DELAY_SAMPLES,
     MAX_GRAVITY,
     MAX_SCALE,
-    MAX_SEED,
     MIN_SCALE,
 )
 from ..control.adaptive.free_space import OutOfContact
+from ..environment.disturbance import BandLimitedDisturbance, RotatingDisturbance
+from ..environment.friction import RegularisedCoulomb
+from ..environment.sensor import SensorModel
 from ..errors import ScenarioError
 from ..model.paper import PAPER_GRAVITY
 from ..model.task import AXES, TASK_KINDS
@@ -57,7 +61,6 @@ from .checks import axes as _axes
 from .checks import boolean as _boolean
 from .checks import choice as _choice
 from .checks import gain as _gain
-from .checks import integer as _integer
 from .checks import joint_gain as _joint_gain
 from .checks import limit as _limit
 from .checks import names as _names
@@ -132,14 +135,22 @@ def _normal(value: Any, where: str) -> Any:
     return _vector()(value, where)
 
 
-def _derived(cls: Any, table: str) -> dict[str, Key]:
+def _derived(cls: Any, table: str, **written: Key) -> dict[str, Key]:
     """The keys of scenario ``table`` that the dataclass ``cls`` owns: each
     field's :func:`~impedance._params.param` (default, check, meaning and
-    unit, written once beside the field), its check raising :class:`ScenarioError`."""
-    return {
-        key: Key(_scenario_check(spec.check), spec.default, spec.description)
-        for key, spec in scenario_table(cls, table).items()
-    }
+    unit, written once beside the field), its check raising :class:`ScenarioError`;
+    ``written``: keys of fields that are not params (a vector of the task's
+    size), placed in field order."""
+    field_of = {spec.key: name for name, spec in params(cls).items()}
+    owned = {field_of[spec.key]: (key, spec) for key, spec in scenario_table(cls, table).items()}
+    out: dict[str, Key] = {}
+    for field in fields(cls):
+        if field.name in owned:
+            key, spec = owned[field.name]
+            out[key] = Key(_scenario_check(spec.check), spec.default, spec.description)
+        elif field.name in written:
+            out[field.name] = written[field.name]
+    return out
 
 
 ZERO: list[float] = []
@@ -204,20 +215,13 @@ SCHEMA: dict[str, Any] = {
             _number(), 0.0, "plane: D_e [N s/m] (kelvin_voigt) or d [s/m] (hunt_crossley), >= 0"
         ),
         "exponent": Key(_number(), 1.5, "plane, hunt_crossley: nu > 0"),
-        "friction": {
-            "mu": Key(_number(), 0.0, "plane: Coulomb friction coefficient mu >= 0"),
-            "speed": Key(_number(), 1e-3, "plane: regularising slip speed v_eps > 0 [m/s]"),
-        },
+        "friction": _derived(RegularisedCoulomb, "environment.friction"),
     },
     "force": {"desired": Key(_vector(), REQUIRED, "f_d [N]")},
     "disturbance": {
         "kind": Key(_choice("none", "rotating", "band_limited"), "none", "f_tilde model"),
-        "amplitude": Key(_number(0.0), 0.25, "rotating: |f_tilde| [N]"),
-        "omega": Key(_number(), 5.0, "rotating: [rad/s]"),
-        "bound": Key(_number(0.0), 0.25, "band_limited: bound on |f_tilde| [N]"),
-        "cutoff": Key(_number(0.0, strict_lo=True), 2.0, "band_limited: [Hz]"),
-        "seed": Key(_integer(0, MAX_SEED), 0, "band_limited: RNG seed"),
-        "components": Key(_integer(1, MAX_COMPONENTS), 8, "band_limited: sinusoids"),
+        **_derived(RotatingDisturbance, "disturbance"),
+        **_derived(BandLimitedDisturbance, "disturbance"),
     },
     "controller": {
         "kind": Key(_controller_kind, "adaptive", "a registered kind: adaptive | classical | ..."),
@@ -248,15 +252,11 @@ SCHEMA: dict[str, Any] = {
         "inertia_scale": Key(_number(MIN_SCALE, MAX_SCALE), 1.0, "controller's inertias / plant's"),
         "payload": Key(_number(0.0, MAX_SCALE), 0.0, "unmodelled tip payload on the plant [kg]"),
     },
-    "sensor": {
-        "noise_std": Key(_number(0.0), 0.0, "white force noise per axis and sample [N]"),
-        "bias": Key(_vector(), ZERO, "constant force-sensor offset [N] (default zero)"),
-        "filter_cutoff": Key(_number(0.0), 0.0, "first-order low-pass cutoff [Hz]; 0 = off"),
-        "delay_samples": Key(
-            _integer(0, MAX_DELAY_SAMPLES), 0, "delay of q, dq, f in control periods"
-        ),
-        "seed": Key(_integer(0, MAX_SEED), 0, "noise RNG seed"),
-    },
+    "sensor": _derived(
+        SensorModel,
+        "sensor",
+        bias=Key(_vector(), ZERO, "constant force-sensor offset [N] (default zero)"),
+    ),
     "gains": {
         name: Key(_gain, REQUIRED, doc)
         for name, doc in [

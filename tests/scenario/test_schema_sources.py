@@ -10,6 +10,9 @@ import pytest
 
 from impedance._params import Number, check_fields, param, params, scenario_table
 from impedance.control.adaptive.free_space import OutOfContact
+from impedance.environment.disturbance import BandLimitedDisturbance, RotatingDisturbance
+from impedance.environment.friction import RegularisedCoulomb
+from impedance.environment.sensor import SensorModel
 from impedance.errors import GainsError, InvalidInputError, ScenarioError
 from impedance.scenario import SCHEMA, load_scenario
 from impedance.scenario.builder import options
@@ -19,19 +22,32 @@ OWNED = [
     (SimulationOptions, "simulation", SCHEMA["simulation"]),
     (SimulationOptions, "plant", SCHEMA["plant"]),
     (OutOfContact, "controller.adaptation", SCHEMA["controller"]["adaptation"]),
+    (RotatingDisturbance, "disturbance", SCHEMA["disturbance"]),
+    (BandLimitedDisturbance, "disturbance", SCHEMA["disturbance"]),
+    (SensorModel, "sensor", SCHEMA["sensor"]),
+    (RegularisedCoulomb, "environment.friction", SCHEMA["environment"]["friction"]),
 ]
 
 
 @pytest.mark.parametrize(("cls", "table", "keys"), OWNED)
 def test_an_owned_table_is_the_class_fields(cls, table, keys):
-    """Same keys, in field order, and each default is the class's default."""
+    """The class's keys, in field order, each with the field's default and meaning."""
     owned = scenario_table(cls, table)
-    assert list(keys) == list(owned)
-    instance = cls()
+    assert owned
+    assert [key for key in keys if key in owned] == list(owned)
+    defaults = {f.name: f.default for f in dataclasses.fields(cls)}
     by_key = {spec.key: name for name, spec in params(cls).items()}
-    for key, spec in keys.items():
-        assert spec.default == getattr(instance, by_key[f"{table}.{key}"]), key
-        assert spec.doc == owned[key].description, key
+    for key, spec in owned.items():
+        assert keys[key].default == defaults[by_key[f"{table}.{key}"]], key
+        assert keys[key].doc == spec.description, key
+
+
+def test_the_tables_hold_only_the_owned_keys_and_the_written_ones():
+    assert set(SCHEMA["disturbance"]) - {"kind"} == set(
+        scenario_table(RotatingDisturbance, "disturbance")
+    ) | set(scenario_table(BandLimitedDisturbance, "disturbance"))
+    assert set(SCHEMA["sensor"]) - {"bias"} == set(scenario_table(SensorModel, "sensor"))
+    assert list(SCHEMA["sensor"])[:2] == ["noise_std", "bias"]  # in field order
 
 
 def test_every_simulation_and_plant_field_has_a_key():
