@@ -43,11 +43,7 @@ from typing import Any
 
 from .._params import params, scenario_table
 from .._validate import as_choice, quote
-from ..bounds import (
-    MAX_GRAVITY,
-    MAX_SCALE,
-    MIN_SCALE,
-)
+from ..bounds import MAX_GRAVITY, MAX_SCALE, MIN_SCALE
 from ..control.adaptive.free_space import OutOfContact
 from ..environment.disturbance import BandLimitedDisturbance, RotatingDisturbance
 from ..environment.friction import RegularisedCoulomb
