@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from .._params import scenario_arguments
 from ..bounds import (
     BYTES_PER_SAMPLE_VALUE,
     MAX_MEMORY_FRACTION,
@@ -89,10 +90,14 @@ def build_robot(data: Mapping[str, Any], source: Path | None) -> RobotModel:
         raise ScenarioError(f"[robot] {exc}") from None
 
 
-def build_problem(data: Mapping[str, Any], source: Path | None = None) -> Problem:
+def build_problem(
+    data: Mapping[str, Any], source: Path | None = None, *, nominal: RobotModel | None = None
+) -> Problem:
     """The :class:`~impedance.sim.problem.Problem` that validated scenario
-    ``data`` describes (``source``: the file it came from, for relative paths)."""
-    nominal = build_robot(data, source)
+    ``data`` describes (``source``: the file it came from, for relative paths;
+    ``nominal``: its :func:`build_robot`, when the caller has loaded it)."""
+    if nominal is None:
+        nominal = build_robot(data, source)
     mismatch = data["mismatch"]
     plant = perturbed_model(nominal, payload=mismatch["payload"])
     belief = perturbed_model(
@@ -119,13 +124,7 @@ def build_problem(data: Mapping[str, Any], source: Path | None = None) -> Proble
 def options(data: Mapping[str, Any]) -> SimulationOptions:
     """The ``[simulation]`` and ``[plant]`` tables; finite ``[limits]`` need the
     sampled mode (the continuous mode has no control instants to limit)."""
-    plant = data["plant"]
-    opts = SimulationOptions(
-        **data["simulation"],
-        engine=plant["engine"],
-        physics_step=plant["timestep"],
-        physics_integrator=plant["integrator"],
-    )
+    opts = SimulationOptions(**scenario_arguments(SimulationOptions, data))
     limits = data["limits"]
     given = [key for key in ("torque", "torque_rate") if np.any(np.asarray(limits[key]) > 0.0)]
     if given and opts.mode != "sampled":
@@ -228,7 +227,7 @@ def contact(spec: Mapping[str, Any]) -> Contact:
     normal = spec["normal"]
     if isinstance(normal, Mapping):
         normal = trajectory(normal, "environment.normal")
-    friction = RegularisedCoulomb(spec["friction"]["mu"], spec["friction"]["speed"])
+    friction = RegularisedCoulomb(**scenario_arguments(RegularisedCoulomb, {"environment": spec}))
     return UnilateralPlane(rest, normal, law, friction if friction.mu > 0.0 else None)
 
 
@@ -240,11 +239,6 @@ def disturbance(spec: Mapping[str, Any], dim: int) -> Disturbance:
     if kind == "rotating":
         if dim != 2:
             raise ScenarioError(f"disturbance.kind 'rotating' needs a planar task, got m={dim}")
-        return RotatingDisturbance(spec["amplitude"], spec["omega"])
-    return BandLimitedDisturbance(
-        bound=spec["bound"],
-        cutoff=spec["cutoff"],
-        seed=spec["seed"],
-        dim=dim,
-        components=spec["components"],
-    )
+        return RotatingDisturbance(**scenario_arguments(RotatingDisturbance, {"disturbance": spec}))
+    table = {"disturbance": spec}
+    return BandLimitedDisturbance(**scenario_arguments(BandLimitedDisturbance, table), dim=dim)
