@@ -93,7 +93,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3, help="calls per timing (median)")
     parser.add_argument("--scenario", default="panda_plane", help="scenario of the timings")
-    parser.add_argument("--no-page", action="store_true", help="print only: leave docs/benchmark.md")
+    parser.add_argument("--no-page", action="store_true", help="print only (leave the page)")
     args = parser.parse_args(argv)
 
     with tempfile.TemporaryDirectory(prefix="bench-outputs-") as tmp:
