@@ -20,6 +20,9 @@ Prints, measured in one run on this machine:
    package's output grid; the ratio is taken to the faster of the two
    (target <= 0.5).
 
+The table goes into ``docs/benchmark.md`` (section ``arms``, :mod:`page`)
+unless ``--no-page``.
+
 Usage: ``make bench-arms`` (``make bench`` runs it after the paper's) or
 ``.venv/bin/python benchmarks/bench_arms.py [--repeats N] [--calls N]``.
 Timings on a shared machine are noisy: compare medians and ratios of one run.
@@ -39,6 +42,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import plain_arms
 from bench_paper import PLAIN_METHODS, as_accurate, median_walls
+from page import publish, table
 
 from impedance import RobotModel, simulate
 from impedance.control.adaptive.controller import AdaptiveImpedanceController
@@ -104,6 +108,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5, help="runs per timing (median)")
     parser.add_argument("--calls", type=int, default=20000, help="controller calls to time")
+    parser.add_argument("--no-page", action="store_true", help="print only (leave the page)")
     args = parser.parse_args(argv)
 
     panda, ur5 = load_scenario("panda_plane"), load_scenario("ur5_plane")
@@ -144,26 +149,43 @@ def main(argv: list[str] | None = None) -> int:
     )
     (wall, result), plain_timed = timed[0], dict(zip(PLAIN_METHODS, timed[1:], strict=True))
 
-    print(f"controller step latency (median of {args.calls} calls):")
-    for name, us in latency.items():
-        target = "" if "pose task (m = 6) +" in name else "   (target <= 40)"
-        print(f"  {name:52s} {us:6.1f} us{target}")
-    print(
-        f"Panda scenario, {horizon:g} s (3 laps), default accuracy, outputs included "
-        f"({len(result.t)} samples, every {dt * 1e3:g} ms):\n"
-        f"  impedance (Pinocchio):          {wall:7.3f} s  real-time factor {horizon / wall:5.1f}  "
-        f"{result.stats['method']} nfev {result.stats['nfev']} njev {result.stats['njev']}  "
-        f"tool error {error:.1e} m   (target <= 1.5 s)"
+    rows = [
+        (
+            f"controller step, {name}, median of {args.calls}",
+            f"{us:.1f} us",
+            "" if "pose task (m = 6) +" in name else "<= 40 us",
+        )
+        for name, us in latency.items()
+    ]
+    rows.append(
+        (
+            f"Panda scenario, {horizon:g} s (3 laps), default accuracy (tool error {error:.1e} m), "
+            f"outputs included ({result.stats['method']}, {result.stats['nfev']} evaluations)",
+            f"{wall:.3f} s",
+            "<= 1.5 s",
+        )
     )
-    for method, (plain_wall, run) in plain_timed.items():
+    for method, (plain_wall, _) in plain_timed.items():
         rtol, atol, plain_error = plain[method]
-        print(
-            f"  plain NumPy + Pinocchio ({method:5s}): {plain_wall:7.3f} s  real-time factor "
-            f"{horizon / plain_wall:5.1f}  nfev {run.nfev}  tool error {plain_error:.1e} m "
-            f"(rtol {rtol:g}, atol {atol:g})"
+        rows.append(
+            (
+                f"plain NumPy + Pinocchio loop (`benchmarks/plain_arms.py`), {method}, as accurate "
+                f"(tool error {plain_error:.1e} m at rtol {rtol:g}, atol {atol:g})",
+                f"{plain_wall:.3f} s",
+                "",
+            )
         )
     fastest = min(plain_wall for plain_wall, _ in plain_timed.values())
-    print(f"  ratio impedance / fastest plain: {wall / fastest:5.2f}   (target <= 0.5)")
+    rows.append(("ratio package / faster plain", f"**{wall / fastest:.2f}**", "<= 0.5"))
+    publish(
+        "arms",
+        [
+            f"Medians of {args.repeats}, timed interleaved:",
+            "",
+            *table(["what", "measured", "target"], rows),
+        ],
+        write=not args.no_page,
+    )
     return 0
 
 

@@ -23,7 +23,10 @@ Prints, measured in one run on this machine:
    installed console script, beside a bare ``python -c pass`` (the
    interpreter's own start-up), median of several calls.
 
-Usage: ``make bench`` or ``.venv/bin/python benchmarks/bench_paper.py [--repeats N]``.
+The tables go into ``docs/benchmark.md`` (sections ``paper``, ``contact`` and
+``cli``, :mod:`page`) unless ``--no-page``.
+
+Usage: ``make bench`` or ``.venv/bin/python benchmarks/bench_paper.py [--repeats N] [--no-page]``.
 Timings on a shared machine are noisy: compare medians and ratios of one run.
 """
 
@@ -41,6 +44,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import plain_numpy
+from page import publish, table
 
 from impedance import simulate
 from impedance.scenario import load_scenario
@@ -131,6 +135,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5, help="runs per timing (median)")
     parser.add_argument("--calls", type=int, default=20000, help="controller calls to time")
+    parser.add_argument("--no-page", action="store_true", help="print only (leave the page)")
     args = parser.parse_args(argv)
 
     scenario = load_scenario("paper")
@@ -164,35 +169,78 @@ def main(argv: list[str] | None = None) -> int:
     (wall, result), (contact_wall, contact_result) = timed[0], timed[1]
     plain_timed = dict(zip(PLAIN_METHODS, timed[2:], strict=True))
 
-    print(f"controller step latency (median of {args.calls}): {latency:8.1f} us   (target <= 20)")
-    print(
-        f"paper scenario, {horizon:g} s, default accuracy, outputs included "
-        f"({len(result.t)} samples, every {dt * 1e3:g} ms):\n"
-        f"  impedance (Pinocchio):   {wall:7.3f} s  real-time factor {horizon / wall:6.1f}  "
-        f"{result.stats['method']} nfev {result.stats['nfev']}  tip error {error:.1e} m   "
-        "(target <= 0.15 s)"
-    )
+    fastest = min(plain_wall for plain_wall, _ in plain_timed.values())
+    rows = [
+        (
+            "controller evaluation (`AdaptiveImpedanceController._compute`, unchecked: the "
+            f"simulator's), median of {args.calls}",
+            f"{latency:.1f} us",
+            "<= 20 us",
+        ),
+        (
+            f"paper scenario, {horizon:g} s, default accuracy (tip error {error:.1e} m), outputs "
+            f"included ({result.stats['method']}, {result.stats['nfev']} evaluations)",
+            f"{wall:.3f} s",
+            "<= 0.15 s",
+        ),
+    ]
     for method, (plain_wall, run) in plain_timed.items():
         rtol, atol, plain_error = plain[method]
-        print(
-            f"  plain closed-form NumPy: {plain_wall:7.3f} s  real-time factor "
-            f"{horizon / plain_wall:6.1f}  {method} nfev {run.nfev}  tip error "
-            f"{plain_error:.1e} m (rtol {rtol:g}, atol {atol:g})"
+        rows.append(
+            (
+                f"plain closed-form NumPy (`benchmarks/plain_numpy.py`), {method}, as accurate "
+                f"(tip error {plain_error:.1e} m at rtol {rtol:g}, atol {atol:g}; "
+                f"{run.nfev} evaluations)",
+                f"{plain_wall:.3f} s",
+                "",
+            )
         )
-    fastest = min(plain_wall for plain_wall, _ in plain_timed.values())
-    print(f"  ratio impedance / fastest plain: {wall / fastest:5.2f}   (target <= 0.5)")
-    print(
-        f"approach_press_slide, {contact['simulation.horizon']:g} s (unilateral table, friction, "
-        f"{contact_result.stats['contact_events']} contact events):\n"
-        f"  impedance (Pinocchio):   {contact_wall:7.3f} s  {contact_result.stats['method']} nfev "
-        f"{contact_result.stats['nfev']}\n"
-        f"  ratio to the paper run:  {contact_wall / wall:5.2f}   (target <= 2)"
+    rows.append(("ratio package / faster plain", f"**{wall / fastest:.2f}**", "<= 0.5"))
+    publish(
+        "paper",
+        [
+            f"Medians of {args.repeats}, timed interleaved:",
+            "",
+            *table(["what", "measured", "target"], rows),
+        ],
+        write=not args.no_page,
+    )
+    events = contact_result.stats["contact_events"]
+    publish(
+        "contact",
+        table(
+            ["run", "wall", "evaluations"],
+            [
+                ("paper (10 s)", f"{wall:.3f} s", result.stats["nfev"]),
+                (
+                    f"approach_press_slide ({contact['simulation.horizon']:g} s, {events} contact "
+                    "events, friction)",
+                    f"{contact_wall:.3f} s",
+                    contact_result.stats["nfev"],
+                ),
+                (
+                    "ratio approach_press_slide / paper (target <= 2)",
+                    f"**{contact_wall / wall:.2f}**",
+                    "",
+                ),
+            ],
+        ),
+        write=not args.no_page,
     )
     cli_repeats = max(args.repeats, 7)
-    print(f"command line, a new process each (median of {cli_repeats}):")
-    for name, cli_wall in cli_walls(cli_repeats).items():
-        target = "" if name.startswith("python") else "   (target <= 0.5 s)"
-        print(f"  {name:22s} {cli_wall:6.3f} s{target}")
+    rows = [
+        (f"`{name}`", f"{cli_wall:.3f} s", "" if name.startswith("python") else "<= 0.5 s")
+        for name, cli_wall in cli_walls(cli_repeats).items()
+    ]
+    publish(
+        "cli",
+        [
+            f"Each call a new process, median of {cli_repeats}:",
+            "",
+            *table(["call", "wall", "target"], rows),
+        ],
+        write=not args.no_page,
+    )
     return 0
 
 
