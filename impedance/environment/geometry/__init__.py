@@ -10,6 +10,7 @@ tool's signed distance, contact point and normal against it.
   ``r`` at the task frame) against a placed shape: :class:`SurfaceGeometry`.
 """
 
+from ... import _exports
 from .mesh_file import CONVEX_TOLERANCE as CONVEX_TOLERANCE
 from .mesh_file import convex_hull as convex_hull
 from .mesh_file import load_convex_mesh as load_convex_mesh
@@ -27,21 +28,4 @@ from .shapes import Sphere as Sphere
 from .surface import SurfaceGeometry as SurfaceGeometry
 from .surface import SurfacePoint as SurfacePoint
 
-__all__ = [
-    "CONVEX_TOLERANCE",
-    "GJK_TOLERANCE",
-    "SHAPE_KINDS",
-    "Box",
-    "Capsule",
-    "ConvexMesh",
-    "Cylinder",
-    "HalfSpace",
-    "Placement",
-    "PointQuery",
-    "Shape",
-    "Sphere",
-    "SurfaceGeometry",
-    "SurfacePoint",
-    "convex_hull",
-    "load_convex_mesh",
-]
+_exports.define_all(globals())
