@@ -21,6 +21,7 @@ from .operational import OperationalTerms as OperationalTerms
 from .operational import SingularityDamping as SingularityDamping
 from .operational import operational_terms as operational_terms
 from .operational import operational_torque as operational_torque
+from .operational import operational_torque_square as operational_torque_square
 from .operational import torque_bound as torque_bound
 from .orientation import OrientationImpedance as OrientationImpedance
 from .output import ControlOutput as ControlOutput
@@ -31,6 +32,5 @@ from .step import Command as Command
 from .step import Measurement as Measurement
 from .step import StepState as StepState
 from .step import TorqueLimits as TorqueLimits
-from .torque_map import joint_torque as joint_torque
 
 _exports.define_all(globals())

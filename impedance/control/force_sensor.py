@@ -31,7 +31,7 @@ from .._validate import all_finite, as_choice, as_matrix, as_vector, quote, read
 from ..errors import InvalidInputError
 from ..model.orientation import check_rotation
 
-__all__ = ["CONVENTIONS", "ForceSensor"]
+__all__ = ["CONVENTIONS", "ForceSensor", "as_force_sensor"]
 
 CONVENTIONS = ("tool_on_environment", "environment_on_tool")
 """What a sensor reports: the force the tool exerts on the environment (most
@@ -82,6 +82,13 @@ class ForceSensor:
 
     def as_dict(self) -> dict[str, object]:
         return {"rotation": self.rotation.tolist(), "measures": self.measures}
+
+
+def as_force_sensor(force_sensor: Any) -> ForceSensor | None:
+    """``force_sensor`` checked as a controller's option: a :class:`ForceSensor` or ``None``."""
+    if force_sensor is not None and not isinstance(force_sensor, ForceSensor):
+        raise InvalidInputError(f"force_sensor must be a ForceSensor or None, got {force_sensor!r}")
+    return force_sensor
 
 
 def _rotation(R: Any, name: str) -> np.ndarray:

@@ -18,7 +18,7 @@ with ``τ₀`` a posture torque (:mod:`impedance.control.posture`). ``J J̄ = I`
 and ``J M⁻¹ Nᵀ = 0``: ``Nᵀ τ₀`` adds no task acceleration, so with an exact
 model and a measured ``f`` the closed loop is ``r̈ = u₀`` whatever ``τ₀``.
 With m = n, ``Λ = J⁻ᵀ M J⁻¹``, ``N = 0`` and (*) is the paper's law
-(:mod:`impedance.control.torque_map`).
+``τ = Jᵀ (M_r u₀ + C_r ṙ + G_r - f)`` (Section 4; ``M_r = Λ``).
 
 Near a singularity ``J M⁻¹ Jᵀ`` loses rank and ``Λ`` blows up. The damped
 inverse ``Λ_λ = (J M⁻¹ Jᵀ + λ² I)⁻¹`` caps it; :class:`SingularityDamping`
@@ -41,15 +41,26 @@ so::
 band the damped law no longer gives ``r̈ = u₀`` exactly, and ``Nᵀ τ₀`` leaks
 into the task: that is the price of the bounded torque.
 
-Two forms of the same equations:
+Three evaluations of the same equations:
 
 * :func:`operational_terms` computes each term as written above (for tests,
   notebooks and inspection);
 * :func:`operational_torque` evaluates (*) on the hot path without forming
   ``J̄`` or ``N``: ``τ = Jᵀ (Λ a - f) + τ₀`` with ``a = u₀ - J̇ q̇ + J M⁻¹ (h - τ₀)``,
   since ``Λ J M⁻¹ h - Λ J̇ q̇ = μ + p`` and ``Jᵀ Λ J M⁻¹ τ₀ = Jᵀ J̄ᵀ τ₀``: one
-  ``M⁻¹`` from Pinocchio (``computeMinverse``) and one m x m Cholesky solve.
-  Tests show the two agree.
+  ``M⁻¹`` from Pinocchio (``computeMinverse``) and one m x m Cholesky solve;
+* :func:`operational_torque_square` evaluates (*) for a square, undamped task
+  (m = n, ``λ = 0``; the paper's arm, the UR5's pose). ``J`` is invertible,
+  so ``Jᵀ Λ = Jᵀ J⁻ᵀ M J⁻¹ = M J⁻¹``, ``Jᵀ Λ J M⁻¹ h = h`` and ``N = 0``::
+
+      τ = Jᵀ Λ (u₀ - J̇ q̇ + J M⁻¹ h) - Jᵀ f = M J⁻¹ (u₀ - J̇ q̇) + h - Jᵀ f    (*)
+
+  with no ``M⁻¹`` and no ``Λ``: ``M`` (CRBA), ``h`` and one LU solve with
+  ``J`` (compiled: :mod:`impedance.control.square_kernel`). It is still (*),
+  not a second law.
+
+Tests show the three agree, and agree with inverse dynamics (RNEA) at
+``q̈* = J⁻¹ (u₀ - J̇ q̇)`` minus ``Jᵀ f``, the paper's reading of (*) for m = n.
 """
 
 from __future__ import annotations
@@ -63,12 +74,14 @@ from scipy.linalg.lapack import dposv as _dposv
 
 from .._validate import as_number
 from ..errors import GainsError, SingularConfigurationError
+from .square_kernel import square_torque_rows
 
 __all__ = [
     "OperationalTerms",
     "SingularityDamping",
     "operational_terms",
     "operational_torque",
+    "operational_torque_square",
     "torque_bound",
 ]
 
@@ -209,6 +222,35 @@ def operational_torque(
     y[: f.shape[0]] -= f if y.ndim == 1 else f[:, None]
     tau = (J.T @ y).T
     return tau if tau0 is None else tau + tau0
+
+
+def operational_torque_square(
+    M: np.ndarray,
+    h: np.ndarray,
+    J: np.ndarray,
+    drift: np.ndarray,
+    u0: np.ndarray,
+    f: np.ndarray,
+) -> np.ndarray:
+    """(*) for a square, undamped task (m = n, ``λ = 0``), as
+    ``τ = M J⁻¹ (u₀ - J̇ q̇) + h - Jᵀ f`` (module docstring) [N m].
+
+    ``M`` (n, n) [kg m^2], ``h = C q̇ + G`` [N m], ``J`` (n, n), ``drift =
+    J̇ q̇`` (n,), ``u0`` the commanded task acceleration (n,), or k of them
+    (k, n) at the same state (they share the LU factorisation of ``J``),
+    ``f`` [N] the measured force on the translation rows (its first ``len(f)``
+    rows). No validation (hot path); raises :class:`SingularConfigurationError`
+    when ``J`` is exactly singular (near a singularity it returns an enormous
+    torque: the controller's cond(J) check, or damping, is the guard).
+    """
+    rows = u0.reshape(1, -1) if u0.ndim == 1 else u0
+    tau = np.empty((rows.shape[0], J.shape[1]))
+    if not square_torque_rows(M, h, J, drift, rows, f, tau):
+        raise SingularConfigurationError(
+            "the task Jacobian is singular: the control law cannot invert it; keep the "
+            "trajectory away from the workspace boundary, or damp the inverse (SingularityDamping)"
+        )
+    return tau[0] if u0.ndim == 1 else tau
 
 
 def torque_bound(

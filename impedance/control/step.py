@@ -37,6 +37,7 @@ __all__ = [
     "Measurement",
     "StepState",
     "TorqueLimits",
+    "as_limits",
     "as_measurement",
     "as_reference",
     "as_step_state",
@@ -157,6 +158,16 @@ class TorqueLimits:
             "torque": None if self.torque is None else self.torque.tolist(),
             "torque_rate": None if self.torque_rate is None else self.torque_rate.tolist(),
         }
+
+
+def as_limits(limits: Any, n: int) -> TorqueLimits | None:
+    """``limits`` checked as a controller's option: :class:`TorqueLimits` of ``n``
+    joints or ``None``; ``None`` too when no limit is set (nothing to apply)."""
+    if limits is not None and (not isinstance(limits, TorqueLimits) or limits.dim != n):
+        raise InvalidInputError(
+            f"limits must be TorqueLimits of {n} joints (or None), got {limits!r}"
+        )
+    return limits if limits is not None and limits.active else None
 
 
 def _real(value: Any, where: str) -> Any:

@@ -10,7 +10,7 @@
 * Purity, the initial state and bad input.
 
 The law itself is in test_adaptive_law.py, the state layout in
-test_state_layout.py, the torque map in test_torque_map.py, what every
+test_state_layout.py, the torque map in test_task_torque.py, what every
 controller shares (diagnostics, parameters, batches) in test_controller.py.
 
 Tolerances: every quantity here is a handful of flops on numbers of order

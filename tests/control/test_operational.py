@@ -13,7 +13,8 @@ postures (tests/arm_cases.py).
 * J̄ is a generalised inverse (J J̄ = I), dynamically consistent (J M⁻¹ Nᵀ = 0),
   N a projector (N² = N): to 1e-10 relative (round-off times cond(Λ⁻¹)).
 * The fast torque map equals the formula τ = Jᵀ(Λ u₀ + μ + p - f) + Nᵀ τ₀ of
-  the terms, and with m = n (the paper's arm) the paper's RNEA form to 1e-12.
+  the terms, and with m = n (the paper's arm) the paper's RNEA form
+  (tests/support/rnea_torque.py; the other tasks' in test_task_torque.py).
 * The closed loop with an exact model is r̈ = u₀ whatever τ₀, to 1e-8 m/s^2.
 """
 
@@ -27,7 +28,6 @@ from impedance.control.operational import (
     operational_terms,
     operational_torque,
 )
-from impedance.control.torque_map import joint_torque
 from impedance.errors import SingularConfigurationError
 from tests.support.arm_cases import (
     ROBOTS,
@@ -38,6 +38,8 @@ from tests.support.arm_cases import (
     mass_matrix,
     random_state,
 )
+from tests.support.rnea_torque import rnea_torque
+from tests.support.tolerance import evaluated
 
 N_STATES = 4
 FD_RTOL = 1e-6
@@ -133,21 +135,26 @@ def test_fast_torque_map_is_the_formula(arm, rng):
             _close(row, operational_torque(Minv, h, t.J, drift, u, f, tau0, 0.0), 1e-12, "batch")
 
 
+@pytest.mark.numerics
 def test_square_task_is_the_papers_torque_map(paper_arm, rng):
-    """m = n: the operational form equals today's RNEA form to 1e-12 [N m] (the
-    paper's torques are ~1 N m; both round to ~1e-15 relative)."""
+    """m = n: the operational form equals the paper's RNEA form (the oracle of
+    tests/support/rnea_torque.py), whatever τ₀ (N = 0): case 2 of the tolerance
+    rule, with the scale of the terms times cond(J M⁻¹ Jᵀ) cond(M) (the solves
+    of this form)."""
     for _ in range(20):
         q = rng.uniform(-2.0, 2.0, 2)
         q[1] = rng.choice([-1, 1]) * rng.uniform(0.5, 2.5)  # away from the stretched arm
         dq = rng.uniform(-2.0, 2.0, 2)
         _, _, J, drift, _ = paper_arm.kinematics(q, dq)
         u0, f = rng.normal(size=2), rng.normal(scale=5.0, size=2)
-        rnea = joint_torque(paper_arm.rnea, q, dq, J, drift, u0, f)
+        oracle = rnea_torque(paper_arm, q, dq, u0, f)
         h = paper_arm.nonlinear_effects(q, dq)
         Minv = paper_arm.inverse_mass_matrix(q)
+        cond = np.linalg.cond(J @ Minv @ J.T) * np.linalg.cond(Minv)
         for tau0 in (None, rng.normal(scale=100.0, size=2)):  # N = 0: τ₀ has no effect
             ops = operational_torque(Minv, h, J, drift, u0, f, tau0, 0.0)
-            np.testing.assert_allclose(ops, rnea, rtol=0, atol=1e-12 * max(1.0, np.abs(rnea).max()))
+            scale = cond * max(oracle.scale, 0.0 if tau0 is None else np.abs(tau0).max())
+            np.testing.assert_allclose(ops, oracle.tau, rtol=0, atol=evaluated(scale))
 
 
 def test_closed_loop_is_the_commanded_acceleration_whatever_tau0(arm, rng):

@@ -2,7 +2,8 @@
 
 The task-space law is :func:`~impedance.control.adaptive.law.adaptive_law`
 (eqs. 8, 21-23); the torque map is the one every controller shares
-(:mod:`impedance.control.torque_map`). The controller's evolving state is
+(:mod:`impedance.control.operational`, through the task strategy of
+:mod:`impedance.control.tasks`). The controller's evolving state is
 ``(e_m, de_m, ∫ϖ, ∫ϖ ėᵀ, ∫ϖ eᵀ)`` (docs/paper-reading.md): a flat vector of
 length ``3m + 2m^2`` that the simulator integrates with the plant.
 

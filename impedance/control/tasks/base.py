@@ -1,0 +1,142 @@
+"""What every task strategy shares: the interface, the damping and its diagnostics.
+
+A :class:`TaskStrategy` turns the law's task acceleration ``u₀`` (the
+translation rows) into joint torque with the operational-space map (*) of
+:mod:`impedance.control.operational`::
+
+    τ = Jᵀ (Λ u₀ + μ + p - f) + Nᵀ τ₀
+
+A controller chooses one strategy when it is built
+(:func:`~impedance.control.tasks.choice.choose_task`), from its task:
+
+* :class:`~impedance.control.tasks.square.SquareTask`: m = n (the paper's arm),
+  no null space;
+* :class:`~impedance.control.tasks.redundant.RedundantTask`: m < n, the
+  posture torque ``τ₀`` in the null space;
+* :class:`~impedance.control.tasks.pose.PoseTask`: a pose's three angular rows
+  from an orientation impedance, then one of the two above for all m rows.
+
+Each strategy owns what it adds: its torque for one sample (:meth:`TaskStrategy.torque`)
+and for k controller states at one plant state (:meth:`TaskStrategy.torques`), the
+diagnostics it records (:attr:`TaskStrategy.names`, :meth:`TaskStrategy.diagnostics`)
+and its parameters (:meth:`TaskStrategy.parameters`). The singularity damping
+(:class:`~impedance.control.operational.SingularityDamping`) is shared: every
+strategy damps the inverse when it is on, and then records ``cond_J`` and
+``damping``. The strategies hold constants only (like the controllers).
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from typing import Any
+
+import numpy as np
+
+from ...model.robot import RobotModel
+from ...model.terms import condition, singular_values
+from ...signals import SignalSpec
+from ..operational import SingularityDamping
+from ..output import Kinematics
+
+__all__ = ["TASK_DIAGNOSTICS", "TaskStrategy"]
+
+TASK_DIAGNOSTICS: dict[str, SignalSpec] = {
+    "cond_J": SignalSpec("", "condition number of J", "scalar"),
+    "damping": SignalSpec("1/kg", "singularity damping λ²", "scalar"),
+    "e_R": SignalSpec("rad", "orientation error log3(R_d Rᵀ)", "vector"),
+}
+"""What a task strategy may record besides the law (:attr:`TaskStrategy.names`):
+``cond_J`` and ``damping`` for a redundant or pose task, or with damping on,
+``e_R`` for a pose task. The paper's square, undamped task records none of them
+(its results keep their fields)."""
+
+
+class TaskStrategy(ABC):
+    """The torque map of one kind of task (module docstring), for ``model``'s
+    task, with the damped inverse's schedule ``damping``. No validation: the
+    controller checks its arguments before it chooses a strategy."""
+
+    names: tuple[str, ...]
+    """The diagnostics it records (keys of :data:`TASK_DIAGNOSTICS`), in order."""
+
+    def __init__(self, model: RobotModel, damping: SingularityDamping) -> None:
+        self._model = model
+        self._damping = damping
+        self._damped = damping.enabled
+
+    @abstractmethod
+    def task_torque(
+        self,
+        q: np.ndarray,
+        dq: np.ndarray,
+        J: np.ndarray,
+        drift: np.ndarray,
+        u0: np.ndarray,
+        f: np.ndarray,
+    ) -> np.ndarray:
+        """(*) [N m] for a task acceleration ``u0`` on **every** task row, (m,),
+        or k of them (k, m) at the same state (then (k, n) torques): ``q``
+        [rad], ``dq`` [rad/s], ``J`` (m, n), ``drift = J̇ q̇`` (m,), ``f`` [N]
+        on the translation rows."""
+
+    def torque(
+        self,
+        q: np.ndarray,
+        dq: np.ndarray,
+        J: np.ndarray,
+        drift: np.ndarray,
+        R: np.ndarray,
+        u0: np.ndarray,
+        f: np.ndarray,
+    ) -> np.ndarray:
+        """The joint torque (n,) [N m] of one sample for the law's ``u0`` (m_t,)
+        on the translation rows; ``R`` is the task frame's rotation (3, 3). A
+        position task's rows are all translation rows."""
+        return self.task_torque(q, dq, J, drift, u0, f)
+
+    def torques(
+        self,
+        q: np.ndarray,
+        dq: np.ndarray,
+        J: np.ndarray,
+        drift: np.ndarray,
+        R: np.ndarray,
+        u0: np.ndarray,
+        f: np.ndarray,
+    ) -> np.ndarray:
+        """:meth:`torque` for k controller states at one plant state: ``u0``
+        (k, m_t), the torques (k, n). The map is affine in ``u0``: the k torques
+        share its factorisation."""
+        return self.task_torque(q, dq, J, drift, u0, f)
+
+    def damping_at(self, J: np.ndarray) -> float:
+        """``λ²`` [1/kg] at ``J`` (0 with damping off: no SVD then)."""
+        return self._damping.at(singular_values(J)[-1]) if self._damped else 0.0
+
+    def diagnostics(self, kinematics: Kinematics) -> dict[str, np.ndarray]:
+        """:attr:`names` over a run, from the controller model's kinematics:
+        ``cond_J`` and ``damping`` from the singular values of each ``J``."""
+        if not self.names:
+            return {}
+        sigma = np.array([singular_values(J) for J in kinematics.J])
+        return {
+            "cond_J": np.array([condition(s) for s in sigma]),
+            "damping": np.array([self._damping.at(s[-1]) for s in sigma]),
+        }
+
+    def parameters(self) -> dict[str, Any]:
+        """Its parameters that apply, JSON-friendly: ``singularity`` with damping on."""
+        return {"singularity": self._damping.as_dict()} if self._damped else {}
+
+    def torque_batch(
+        self,
+        q: np.ndarray,
+        dq: np.ndarray,
+        kinematics: Kinematics,
+        u0: np.ndarray,
+        f: np.ndarray,
+    ) -> np.ndarray:
+        """:meth:`torque` at every sample of a run (N plant states): the torques (N, n)."""
+        samples = zip(q, dq, kinematics.J, kinematics.drift, kinematics.R, u0, f, strict=True)
+        torques = [self.torque(*sample) for sample in samples]
+        return np.array(torques).reshape(len(q), self._model.nq)
