@@ -74,7 +74,7 @@ from scipy.linalg.lapack import dposv as _dposv
 
 from .._validate import as_number
 from ..errors import GainsError, SingularConfigurationError
-from .square_kernel import square_torque_rows
+from .square_kernel import square_torque_rows, square_torque_run
 
 __all__ = [
     "OperationalTerms",
@@ -239,18 +239,29 @@ def operational_torque_square(
     J̇ q̇`` (n,), ``u0`` the commanded task acceleration (n,), or k of them
     (k, n) at the same state (they share the LU factorisation of ``J``),
     ``f`` [N] the measured force on the translation rows (its first ``len(f)``
-    rows). No validation (hot path); raises :class:`SingularConfigurationError`
-    when ``J`` is exactly singular (near a singularity it returns an enormous
-    torque: the controller's cond(J) check, or damping, is the guard).
+    rows). Over a run, every argument has a leading sample axis N (``M`` is
+    then (N, n, n)) and the torques are (N, n). No validation (hot path);
+    raises :class:`SingularConfigurationError` when ``J`` is exactly singular
+    (near a singularity it returns an enormous torque: the controller's cond(J)
+    check, or damping, is the guard).
     """
+    if M.ndim == 3:  # a run: one state per sample
+        tau = np.empty(drift.shape)
+        if square_torque_run(M, h, J, drift, u0, f, tau) >= 0:
+            raise _singular()
+        return tau
     rows = u0.reshape(1, -1) if u0.ndim == 1 else u0
     tau = np.empty((rows.shape[0], J.shape[1]))
     if not square_torque_rows(M, h, J, drift, rows, f, tau):
-        raise SingularConfigurationError(
-            "the task Jacobian is singular: the control law cannot invert it; keep the "
-            "trajectory away from the workspace boundary, or damp the inverse (SingularityDamping)"
-        )
+        raise _singular()
     return tau[0] if u0.ndim == 1 else tau
+
+
+def _singular() -> SingularConfigurationError:
+    return SingularConfigurationError(
+        "the task Jacobian is singular: the control law cannot invert it; keep the "
+        "trajectory away from the workspace boundary, or damp the inverse (SingularityDamping)"
+    )
 
 
 def torque_bound(

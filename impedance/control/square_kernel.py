@@ -4,7 +4,8 @@ With a square, invertible task Jacobian (m = n) the operational-space torque
 map (:mod:`impedance.control.operational`, its equation (*)) reads
 ``τ = M J⁻¹ (u₀ - J̇ q̇) + h - Jᵀ f``; :func:`square_torque_rows` evaluates it
 for k task accelerations at one state with one LU factorisation of ``J``
-(partial pivoting, as LAPACK's ``dgetrf``). On the paper's 2 x 2 arrays
+(partial pivoting, as LAPACK's ``dgetrf``), :func:`square_torque_run` at every
+state of a run. On the paper's 2 x 2 arrays
 NumPy's and SciPy's per-call overheads (a LAPACK solve through SciPy's wrapper
 alone costs 3 us) would be most of the cost; the kernel does the whole map
 in about 1 us. ``NUMBA_DISABLE_JIT=1`` runs the same code as plain Python.
@@ -15,7 +16,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-__all__ = ["square_torque_rows"]
+__all__ = ["square_torque_rows", "square_torque_run"]
 
 
 @numba.njit(cache=True, nogil=True)
@@ -75,3 +76,15 @@ def square_torque_rows(M, h, J, drift, u0, f, out):
                 t += M[i, j] * y[j]
             out[row, i] = t
     return True
+
+
+@numba.njit(cache=True, nogil=True)
+def square_torque_run(M, h, J, drift, u0, f, out):
+    """:func:`square_torque_rows` at each of N states of a run, one task
+    acceleration each: ``M`` (N, n, n), ``h`` (N, n), ``J`` (N, n, n), ``drift``
+    (N, n), ``u0`` (N, n), ``f`` (N, m_f), ``out`` (N, n). Returns the index of
+    the first state whose ``J`` is exactly singular, or -1."""
+    for k in range(M.shape[0]):
+        if not square_torque_rows(M[k], h[k], J[k], drift[k], u0[k : k + 1], f[k], out[k : k + 1]):
+            return k
+    return -1

@@ -32,6 +32,7 @@ from impedance.control.tasks import (
     task_options,
 )
 from impedance.errors import InvalidInputError
+from impedance.model.trajectory import TrajectoryPoint
 from tests.support.arm_cases import ROBOTS, UR5_HOME, random_state
 
 ARMS = {"paper": RobotModel.paper_arm, **ROBOTS}
@@ -128,3 +129,29 @@ def test_the_choice_is_made_from_the_options():
         choose_task(robot, options._replace(orientation=None))
     with pytest.raises(InvalidInputError, match="damping must be a SingularityDamping"):
         task_options(robot, None, options.orientation, 0.1)
+
+
+@pytest.mark.parametrize("damping", [None, SingularityDamping(0.05, 0.1)])
+def test_the_square_tasks_run_and_states_are_its_samples(rng, damping):
+    """The paper's task over a run (compute_batch: one compiled call for the
+    run) and for k states at one plant state (compute_states: one LU for the
+    k rows) is compute's arithmetic, sample by sample: equal bit for bit (case 1)."""
+    paper_arm = RobotModel.paper_arm()
+    controller = AdaptiveImpedanceController(paper_arm, AdaptiveGains.paper(), damping=damping)
+    q = np.array([random_state(rng, paper_arm)[0] for _ in range(5)])
+    dq = rng.uniform(-1.0, 1.0, q.shape)
+    f = rng.normal(size=(5, 2))
+    r = np.array([paper_arm.forward_kinematics(x) for x in q])
+    reference = TrajectoryPoint(r + 0.01, np.zeros_like(r), np.zeros_like(r))
+    states = rng.normal(scale=0.01, size=(5, controller.state_size))
+    tau, _ = controller.compute_batch(q, dq, f, reference, states)
+    for k in range(5):
+        point = TrajectoryPoint(*(a[k] for a in reference))
+        out = controller.compute(0.0, q[k], dq[k], f[k], point, states[k])
+        np.testing.assert_array_equal(tau[k], out.tau)
+    point = TrajectoryPoint(*(a[0] for a in reference))
+    kinematics = paper_arm.kinematics(q[0], dq[0])
+    rows, _ = controller.compute_states(q[0], dq[0], f[0], point, states, kinematics)
+    for k in range(5):
+        out = controller.compute(0.0, q[0], dq[0], f[0], point, states[k])
+        np.testing.assert_array_equal(rows[k], out.tau)

@@ -18,6 +18,7 @@ import numpy as np
 
 from ...model.robot import RobotModel
 from ..operational import SingularityDamping, operational_torque, operational_torque_square
+from ..output import Kinematics
 from .base import TaskStrategy
 
 __all__ = ["SquareTask"]
@@ -48,3 +49,20 @@ class SquareTask(TaskStrategy):
                 return operational_torque(Minv, h, J, drift, u0, f, None, damping)
         M = model.mass_matrix(q)
         return operational_torque_square(M, model.nonlinear_effects(q, dq), J, drift, u0, f)
+
+    def torque_batch(
+        self,
+        q: np.ndarray,
+        dq: np.ndarray,
+        kinematics: Kinematics,
+        u0: np.ndarray,
+        f: np.ndarray,
+    ) -> np.ndarray:
+        """:meth:`torque` at every sample of a run: undamped, the square form over
+        the run in one compiled call (the same arithmetic, sample by sample)."""
+        if self._damped or not len(q):  # λ² sample by sample
+            return super().torque_batch(q, dq, kinematics, u0, f)
+        model = self._model
+        M = np.array([model.mass_matrix(x) for x in q])
+        h = np.array([model.nonlinear_effects(x, v) for x, v in zip(q, dq, strict=True)])
+        return operational_torque_square(M, h, kinematics.J, kinematics.drift, u0, f)
