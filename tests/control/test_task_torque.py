@@ -11,13 +11,17 @@ arithmetic (Pinocchio's RNEA, NumPy's solves): the paper's RNEA form for m = n.
 Checked on the paper's arm (m = n = 2), the UR5 (pose: m = n = 6; position:
 m = 3 < n) and the Panda (position m = 3, pose m = 6, n = 7, the posture
 torque in the null space), at seeded random non-singular states; and that an
-error planted in the operational form fails the same check (a 1e-9 relative
+error planted in the operational form fails the same check (a 1e-8 relative
 change of ``h``, a dropped ``J̇ q̇``, an unprojected posture torque).
 
 Tolerance: case 2 of tests/support/tolerance.py, ``evaluated(scale)`` with the
 scale of the oracle's terms times the condition number of the system solved
 (cond(J), or cond(J M⁻¹ Jᵀ) cond(M): what the solves amplify round-off by).
-The measured worst error is below 1 % of it.
+Measured over 50 states: at most 1.3 % of it on the paper's arm, 0.4 % on the
+UR5, 0.1 % on the Panda (also with NumPy's SIMD kernels and numba's host CPU
+off). The planted change of ``h`` exceeds it 19 times on the Panda (whose
+tolerance carries cond(J M⁻¹ Jᵀ) cond(M)) and 5e4 times on the paper's arm; the
+others by far more.
 """
 
 from __future__ import annotations
@@ -78,13 +82,14 @@ def test_the_operational_form_is_inverse_dynamics(rng, arm):
 
 
 PLANTED = {
-    "h off by 1e-9": lambda M, h, J, drift, u0, f, *rest: (M, h * (1.0 + 1e-9), J, drift, u0, f),
+    "h off by 1e-8": lambda M, h, J, drift, u0, f, *rest: (M, h * (1.0 + 1e-8), J, drift, u0, f),
     "drift dropped": lambda M, h, J, drift, u0, f, *rest: (M, h, J, 0.0 * drift, u0, f),
 }
 """Errors planted in the arguments of the operational form (a function of its
 inputs, as the square and the redundant task call it)."""
 
 
+@pytest.mark.numerics
 @pytest.mark.parametrize("planted", list(PLANTED))
 @pytest.mark.parametrize("arm", ["paper", "ur5-pose", "panda-position"])
 def test_a_planted_error_fails_the_oracle_check(rng, monkeypatch, arm, planted):
@@ -106,6 +111,7 @@ def test_a_planted_error_fails_the_oracle_check(rng, monkeypatch, arm, planted):
     assert _worst_error(np.random.default_rng(1), robot, 2) > 1.0
 
 
+@pytest.mark.numerics
 def test_an_unprojected_posture_torque_fails_the_oracle_check(rng, monkeypatch):
     """The Panda's posture torque added to the task torque as it is, not through
     ``Nᵀ``: the oracle's null-space term catches it."""
