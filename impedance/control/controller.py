@@ -35,7 +35,6 @@ call; :mod:`impedance.control.step`). The public methods check their inputs
 
 from __future__ import annotations
 
-import contextlib
 from abc import ABC, abstractmethod
 from collections.abc import Mapping
 from typing import Any, ClassVar
@@ -43,7 +42,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from .._validate import as_number
-from ..errors import InvalidInputError, SingularConfigurationError
+from ..errors import InvalidInputError
 from ..model.robot import RobotModel
 from ..model.trajectory import TrajectoryPoint
 from ..signals import SignalSpec
@@ -330,23 +329,21 @@ class TaskSpaceController(ABC):
             check_conditioning(q, J, self._max_condition)
 
     def warm_up(self) -> None:
-        """Evaluate the law and the task's torque once, on one sample and on two,
-        at the model's reference posture: compiled (numba) code (a law's, a square
-        task's map) is compiled here, or loaded from numba's cache, instead of in
-        the first step. The controllers with a compiled law call it when built."""
+        """Evaluate the law once, on one sample and on a run of two, at the
+        model's reference posture: a law with compiled (numba) code compiles it
+        here, or loads it from numba's cache, instead of in the first step.
+        The controllers that have such code call it when constructed (a square
+        task's compiled torque map is loaded when the controller is built)."""
         q = np.array(self._model.reference_posture, dtype=float)
-        dq, m = np.zeros_like(q), self.dim
-        r, dr, J, drift, R = self._model.kinematics(q, dq)
+        r, dr = self._model.kinematics(q, np.zeros_like(q))[:2]
+        m = self.dim
         point = TrajectoryPoint(r.copy(), np.zeros(m), np.zeros(m))
         x = np.array(self.initial_state(np.zeros(m), np.zeros(m)), dtype=float)
-        u0 = self.law(point, r, dr, np.zeros(m), x).u0
+        self.law(point, r, dr, np.zeros(m), x)
         rows = TrajectoryPoint(*(np.tile(a, (2, 1)) for a in point))
         self.law(
             rows, np.tile(r, (2, 1)), np.tile(dr, (2, 1)), np.zeros((2, m)), np.tile(x, (2, 1))
         )
-        with contextlib.suppress(SingularConfigurationError):  # compiled all the same
-            self._task.torque(q, dq, J, drift, R, u0, np.zeros(m))
-            self._task.torques(q, dq, J, drift, R, np.tile(u0, (2, 1)), np.zeros(m))
 
     def compute_states(
         self,

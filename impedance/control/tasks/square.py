@@ -30,6 +30,10 @@ class SquareTask(TaskStrategy):
     def __init__(self, model: RobotModel, damping: SingularityDamping) -> None:
         super().__init__(model, damping)
         self.names = ("cond_J", "damping") if damping.enabled else ()
+        # The compiled kernel, compiled or loaded from numba's cache now (a few ms),
+        # not in the first step; C-contiguous float arrays, as on the hot path.
+        eye, zero = np.eye(model.nq), np.zeros(model.nq)
+        operational_torque_square(eye, zero, eye, zero, zero, zero[: model.task_dim])
 
     def task_torque(
         self,
