@@ -72,7 +72,7 @@ import numpy as np
 from scipy.linalg import cho_factor, cho_solve
 from scipy.linalg.lapack import dposv as _dposv
 
-from .._validate import as_number
+from .._params import Number, check_fields, param
 from ..errors import GainsError, SingularConfigurationError
 from .square_kernel import square_torque_rows, square_torque_run
 
@@ -86,6 +86,11 @@ __all__ = [
 ]
 
 
+_KEY = "controller.singularity."
+"""The scenario table of the damping; its keys, defaults and checks are the
+fields' (:func:`~impedance._params.param`), which the scenario schema reads."""
+
+
 @dataclass(frozen=True)
 class SingularityDamping:
     """The damped inverse's schedule (module docstring): ``λ²`` from the
@@ -97,15 +102,21 @@ class SingularityDamping:
     largest apparent mass [kg] commanded. Both 0 by default.
     """
 
-    threshold: float = 0.0
+    threshold: float = param(
+        0.0,
+        Number(0.0),
+        "damp below this smallest singular value of J; 0 = off",
+        unit="[m/rad]",
+        key=_KEY + "threshold",
+    )
     """``ε`` [m/rad]: the smallest singular value of ``J`` below which the inverse is damped."""
-    max_damping: float = 0.0
+    max_damping: float = param(
+        0.0, Number(0.0), "lambda^2 at a singularity", unit="[1/kg]", key=_KEY + "max_damping"
+    )
     """``λ²_max`` [1/kg]: the damping added to ``J M⁻¹ Jᵀ`` at a singularity."""
 
     def __post_init__(self) -> None:
-        for name, unit in (("threshold", "[m/rad]"), ("max_damping", "[1/kg]")):
-            value = as_number(getattr(self, name), name, low=0.0, unit=unit, error=GainsError)
-            object.__setattr__(self, name, value)
+        check_fields(self, error=GainsError)  # each field's check, naming its scenario key
         if (self.threshold > 0.0) != (self.max_damping > 0.0):
             raise GainsError(
                 f"singularity damping: threshold ({self.threshold:g} m/rad) and max_damping "

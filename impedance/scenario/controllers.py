@@ -114,7 +114,7 @@ def task_options(data: Mapping[str, Any], model: RobotModel) -> dict[str, Any]:
         )
     singularity = data["controller"]["singularity"]
     try:
-        damping = SingularityDamping(singularity["threshold"], singularity["max_damping"])
+        damping = SingularityDamping(**scenario_arguments(SingularityDamping, data))
     except InvalidInputError as exc:
         raise ScenarioError(f"[controller.singularity]: {exc}") from None
     return {

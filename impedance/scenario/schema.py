@@ -45,6 +45,8 @@ from .._params import params, scenario_table
 from .._validate import as_choice, quote
 from ..bounds import MAX_GRAVITY, MAX_SCALE, MIN_SCALE
 from ..control.adaptive.free_space import OutOfContact
+from ..control.checks import DEFAULT_MAX_CONDITION
+from ..control.operational import SingularityDamping
 from ..environment.disturbance import BandLimitedDisturbance, RotatingDisturbance
 from ..environment.friction import RegularisedCoulomb
 from ..environment.sensor import SensorModel
@@ -232,13 +234,10 @@ SCHEMA: dict[str, Any] = {
         },
         "adaptation": _derived(OutOfContact, "controller.adaptation"),
         "singularity": {
-            "threshold": Key(
-                _number(0.0), 0.0, "damp below this smallest singular value of J [m/rad]; 0 = off"
-            ),
-            "max_damping": Key(_number(0.0), 0.0, "lambda^2 at a singularity [1/kg]"),
-            "max_condition": Key(
+            **_derived(SingularityDamping, "controller.singularity"),
+            "max_condition": Key(  # the controller's argument, its default the controller's
                 _number(1.0, strict_lo=True),
-                1e3,
+                DEFAULT_MAX_CONDITION,
                 "step and compute refuse cond(J) above this when not damped",
             ),
         },
