@@ -47,6 +47,7 @@ from ..bounds import MAX_GRAVITY, MAX_SCALE, MIN_SCALE
 from ..control.adaptive.free_space import OutOfContact
 from ..control.checks import DEFAULT_MAX_CONDITION
 from ..control.operational import SingularityDamping
+from ..control.posture import DEFAULT_POSTURE_DAMPING, DEFAULT_POSTURE_STIFFNESS
 from ..environment.disturbance import BandLimitedDisturbance, RotatingDisturbance
 from ..environment.friction import RegularisedCoulomb
 from ..environment.sensor import SensorModel
@@ -180,8 +181,12 @@ SCHEMA: dict[str, Any] = {
         "rest": Key(
             _vector_or_default, [], "q_rest [rad], one per joint; [] = the robot's reference"
         ),
-        "stiffness": Key(_joint_gain, 10.0, "K_p [N m/rad] (inertia-weighted: [1/s^2])"),
-        "damping": Key(_joint_gain, 5.0, "K_d [N m s/rad] (inertia-weighted: [1/s])"),
+        "stiffness": Key(
+            _joint_gain, DEFAULT_POSTURE_STIFFNESS, "K_p [N m/rad] (inertia-weighted: [1/s^2])"
+        ),
+        "damping": Key(
+            _joint_gain, DEFAULT_POSTURE_DAMPING, "K_d [N m s/rad] (inertia-weighted: [1/s])"
+        ),
         "inertia_weighted": Key(_boolean, False, "tau_0 = x_0 (false) or M x_0 (true)"),
         "compensate": Key(_boolean, True, "add C dq + G to tau_0 (null-space gravity)"),
     },
