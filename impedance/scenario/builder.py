@@ -43,6 +43,7 @@ from ..resources import urdf_dir
 from ..sim.options import SimulationOptions
 from ..sim.problem import Problem
 from .controllers import CONTROLLERS
+from .surface import surface_contact
 
 __all__ = [
     "VALUES_PER_SAMPLE",
@@ -110,7 +111,7 @@ def build_problem(
         plant=plant,
         controller=CONTROLLERS[data["controller"]["kind"]].build(data, belief),
         desired=trajectory(data["desired"], "desired"),
-        contact=contact(data["environment"]),
+        contact=contact(data["environment"], source),
         f_d=np.array(data["force"]["desired"]),
         disturbance=disturbance(data["disturbance"], m),
         options=opts,
@@ -206,17 +207,19 @@ def check_extent(data: Mapping[str, Any], n: int, m: int) -> None:
         )
 
 
-def contact(spec: Mapping[str, Any]) -> Contact:
-    """The ``[environment]`` table: eq. (5)'s spring, or a unilateral plane."""
+def contact(spec: Mapping[str, Any], source: Path | None = None) -> Contact:
+    """The ``[environment]`` table: eq. (5)'s spring, a unilateral plane, or a
+    unilateral surface of any convex shape (:mod:`~impedance.scenario.surface`;
+    ``source``: the scenario file, for a mesh's relative path)."""
     rest = trajectory(spec["rest"], "environment.rest")
     if spec["kind"] == "linear_spring":
         return LinearContact(spec["stiffness"], rest)
-    if spec["normal"] is None:
+    if spec["kind"] == "plane" and spec["normal"] is None:
         raise ScenarioError("missing key 'environment.normal' (kind 'plane': its outward normal)")
     stiffness = spec["stiffness"]
     if not isinstance(stiffness, float | int):
         raise ScenarioError(
-            f"environment.stiffness: a plane's stiffness along its normal is one number, got "
+            f"environment.stiffness: a surface's stiffness along its normal is one number, got "
             f"{stiffness!r}"
         )
     law: NormalLaw
@@ -224,11 +227,14 @@ def contact(spec: Mapping[str, Any]) -> Contact:
         law = KelvinVoigt(stiffness, spec["damping"])
     else:
         law = HuntCrossley(stiffness, spec["exponent"], spec["damping"])
+    friction = RegularisedCoulomb(**scenario_arguments(RegularisedCoulomb, {"environment": spec}))
+    rough = friction if friction.mu > 0.0 else None
+    if spec["kind"] == "surface":
+        return surface_contact(spec, rest, law, rough, source)
     normal = spec["normal"]
     if isinstance(normal, Mapping):
         normal = trajectory(normal, "environment.normal")
-    friction = RegularisedCoulomb(**scenario_arguments(RegularisedCoulomb, {"environment": spec}))
-    return UnilateralPlane(rest, normal, law, friction if friction.mu > 0.0 else None)
+    return UnilateralPlane(rest, normal, law, rough)
 
 
 def disturbance(spec: Mapping[str, Any], dim: int) -> Disturbance:

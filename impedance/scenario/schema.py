@@ -71,6 +71,7 @@ from .checks import string as _string
 from .checks import vector as _vector
 from .checks import vector_or_default as _vector_or_default
 from .controllers import CONTROLLERS, controller_kinds
+from .surface import SURFACE_SHAPES
 
 __all__ = [
     "AUTO_AXES",
@@ -200,9 +201,10 @@ SCHEMA: dict[str, Any] = {
     "desired": dict(_TRAJECTORY),
     "environment": {
         "kind": Key(
-            _choice("linear_spring", "plane"),
+            _choice("linear_spring", "plane", "surface"),
             "linear_spring",
-            "linear_spring: eq. (5), bilateral; plane: a unilateral surface",
+            "linear_spring: eq. (5), bilateral; plane: a unilateral plane; surface: a unilateral "
+            "surface of any convex shape ([environment.shape])",
         ),
         "stiffness": Key(
             _gain, REQUIRED, "K_e [N/m]: scalar, diagonal or matrix (plane: a scalar > 0)"
@@ -219,6 +221,17 @@ SCHEMA: dict[str, Any] = {
         ),
         "exponent": Key(_number(), 1.5, "plane, hunt_crossley: nu > 0"),
         "friction": _derived(RegularisedCoulomb, "environment.friction"),
+        "shape": {
+            "kind": Key(_choice("", *SURFACE_SHAPES), "", "surface: " + " | ".join(SURFACE_SHAPES)),
+            "radius": Key(_number(), 0.0, "surface: sphere, cylinder, capsule radius [m]"),
+            "length": Key(_number(), 0.0, "surface: cylinder, capsule length along its axis [m]"),
+            "size": Key(_vector_or_default, [], "surface: box edges along its x, y, z [m]"),
+            "mesh": Key(
+                _string, "", "surface: convex mesh file (relative to the scenario's folder)"
+            ),
+            "axis": Key(_vector(3), [0.0, 0.0, 1.0], "surface: the shape's z axis in the world"),
+            "tool_radius": Key(_number(0.0), 0.0, "surface: the tool's ball at the task frame [m]"),
+        },
     },
     "force": {"desired": Key(_vector(), REQUIRED, "f_d [N]")},
     "disturbance": {

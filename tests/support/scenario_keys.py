@@ -76,6 +76,10 @@ def unused_keys(data: Mapping[str, Any], n_joints: int, task_dim: int) -> set[st
         unused |= {k for k in keys if k.startswith("environment.friction.")}
     elif _value(data, "environment.law", "kelvin_voigt") == "kelvin_voigt":
         unused.add("environment.exponent")
+    if _value(data, "environment.kind", "linear_spring") != "surface":
+        unused |= {k for k in keys if k.startswith("environment.shape.")}
+    else:  # a surface: its shape's keys, not the plane's normal
+        unused.add("environment.normal")
     unused.add(
         "robot.urdf" if _value(data, "robot.example_robot_data", "") else "robot.example_robot_data"
     )
