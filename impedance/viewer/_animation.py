@@ -41,6 +41,10 @@ class Frames:
     contact: np.ndarray | None = None
     """In contact during each frame (:func:`frames_in_contact`), (K,) bool; ``None``:
     a contact without events (the wall keeps its colour)."""
+    marks: tuple[np.ndarray, np.ndarray] | None = None
+    """On a curved surface, the contact point [m] and the outward normal at each
+    frame, two (K, 3) arrays: the contact mark shows them in the frames in
+    contact; ``None``: no mark."""
 
 
 def frames_in_contact(times: np.ndarray, intervals: np.ndarray, fps: float) -> np.ndarray:
@@ -121,5 +125,11 @@ def animate(
             if frames.contact is not None:
                 color = CONTACT_COLOR if frames.contact[k] else WALL_GREY
                 frame["wall/<object>"].set_property("material.color", "color", list(color))
+            if frames.marks is not None:
+                touching = frames.contact is None or bool(frames.contact[k])
+                point, outward = frames.marks[0][k], frames.marks[1][k]
+                _set_pose(frame["contact_mark"], pose(frame_with_y(outward, normal), point))
+                size = 1.0 if touching else _TINY
+                frame["contact_mark"].set_property("scale", "vector3", [size, size, size])
     vis.set_animation(animation, play=True, repetitions=1)
     return animation

@@ -54,6 +54,7 @@ from ._nodes import (
 )
 from ._primitives import interp
 from ._recorder import RecordingWindow
+from ._surface import contact_marks, draw_contact_mark, draw_surface, surface_geometry, wall_offset
 
 __all__ = ["MAX_FRAMES", "MAX_LINE_POINTS", "SLAB_THICKNESS", "Scene", "build_scene"]
 
@@ -210,8 +211,15 @@ def build_scene(
     viz, arm_nodes = draw_arm(vis, model, geometry, q_frames[0])
     palette = choose_palette(g.meshColor for g in geometry.geometryObjects)
     draw_paths(vis, trace, path, reach, lift, palette)
+    curved = surface_geometry(result.environment) if spatial else None
     surface = plane_normal(result.environment, len(rows)) if spatial else None
-    if surface is None:
+    marks = None
+    if curved is not None:  # a shape of coal geometry, in its pose, and the contact mark
+        wall_rotation = draw_surface(vis, curved)
+        wall_at = np.repeat(wall_offset(curved)[rows][None, :], len(frame_times), axis=0)
+        draw_contact_mark(vis, reach, palette.rgb("force"))
+        marks = contact_marks(curved, interp(frame_times, t, result.r))
+    elif surface is None:
         direction = wall_direction(result.environment, robot.task_axes, embed_vector, axes)
         wall_rotation = draw_wall(vis, direction, framing)
         wall_at = interp(frame_times, t, result.r_e)
@@ -233,6 +241,7 @@ def build_scene(
         contact=None
         if result.contact_intervals is None
         else frames_in_contact(frame_times, result.contact_intervals, fps),
+        marks=marks,
     )
     viz_names = {
         g.name: viz.getViewerNodeName(g, pin.GeometryType.VISUAL) for g in geometry.geometryObjects
@@ -278,7 +287,10 @@ def build_scene(
         animation=animation,
         view=view,
         force_scale=framing.force_scale,
-        nodes={name: f"{root}/{name}" for name in NODE_NAMES},
+        nodes={
+            name: f"{root}/{name}"
+            for name in NODE_NAMES + (("contact_mark",) if marks is not None else ())
+        },
         arm_nodes=arm_nodes,
         head_length=head_length,
     )
