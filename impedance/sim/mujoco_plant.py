@@ -44,6 +44,7 @@ import numpy as np
 from ..environment.contact import LinearContact
 from ..environment.disturbance import NoDisturbance
 from ..environment.plane import UnilateralPlane
+from ..environment.surface_contact import UnilateralSurface
 from ..errors import InvalidInputError
 from .closed_loop import ClosedLoop
 from .hold import Hold
@@ -56,6 +57,7 @@ from .mujoco_robot import (
     mujoco_model,
     mujoco_terms,
 )
+from .mujoco_surface import TOOL_GEOM, check_surface
 
 __all__ = [
     "CONTACT_IMPEDANCE",
@@ -77,13 +79,16 @@ class MujocoPlant:
         problem = loop.p
         opts = problem.options
         contact = problem.contact
-        plane = None
+        plane = surface = None
         if isinstance(contact, UnilateralPlane):
             plane = contact
             check_plane(plane)
+        elif isinstance(contact, UnilateralSurface):
+            surface = contact
+            check_surface(surface)
         elif not isinstance(contact, LinearContact):
             raise InvalidInputError(
-                f"the MuJoCo plant models the paper's spring and a plane, not a "
+                f"the MuJoCo plant models the paper's spring, a plane and a surface, not a "
                 f"{type(contact).__name__}"
             )
         self._mujoco = import_mujoco()
@@ -92,6 +97,7 @@ class MujocoPlant:
             timestep=opts.physics_step,
             integrator=opts.physics_integrator,
             plane=plane,
+            surface=surface,
         )
         self.loop = loop
         self._data = self._mujoco.MjData(self.robot.model)
@@ -102,10 +108,12 @@ class MujocoPlant:
             "integrator": opts.physics_integrator,
         }
         self._axes = problem.plant.task.translation_rows
-        self._external = plane is None or not isinstance(problem.disturbance, NoDisturbance)
+        unilateral = plane is not None or surface is not None
+        self._external = not unilateral or not isinstance(problem.disturbance, NoDisturbance)
         """Forces the package applies at each stage: the spring, and the disturbance."""
         self._jacobian = np.zeros((3, self.robot.model.nv))
-        self._plane = plane
+        self._plane = plane if plane is not None else surface
+        """The unilateral contact MuJoCo resolves (``None``: the package's spring)."""
         self._error: str | None = None
 
     def describe(self) -> dict[str, Any]:
@@ -151,14 +159,21 @@ class MujocoPlant:
         return self._plane_force()
 
     def _plane_force(self) -> np.ndarray:
+        """MuJoCo's contact force on the tip [N], task axes: each contact's normal
+        force along its frame's normal, turned to point from the surface to the tip."""
         mujoco, model, data = self._mujoco, self.robot.model, self._data
         assert self._plane is not None
         wrench = np.zeros(6)
-        normal_force = 0.0
+        force = np.zeros(3)
+        tip_geom = model.geom(TOOL_GEOM).id
         for i in range(data.ncon):
             mujoco.mj_contactForce(model, data, i, wrench)
-            normal_force += abs(wrench[0])
-        return normal_force * np.asarray(self._plane.normal, dtype=float)
+            contact = data.contact[i]
+            normal = np.array(contact.frame[:3])  # from geom1 to geom2
+            if contact.geom1 == tip_geom:
+                normal = -normal
+            force += abs(wrench[0]) * normal
+        return force[self._axes]
 
     def advance(
         self,

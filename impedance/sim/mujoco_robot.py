@@ -60,10 +60,12 @@ import pinocchio as pin
 
 from ..environment.normal_law import KelvinVoigt
 from ..environment.plane import UnilateralPlane
+from ..environment.surface_contact import UnilateralSurface
 from ..errors import InvalidInputError, ModelLoadError, OptionalDependencyError
 from ..model import example_robots
 from ..model.robot import RobotModel
 from ..resources import urdf_dir
+from .mujoco_surface import SURFACE_GEOM, TOOL_GEOM, add_surface
 
 __all__ = [
     "CONTACT_IMPEDANCE",
@@ -203,10 +205,13 @@ def mujoco_model(
     timestep: float = 1e-4,
     integrator: str = "RK4",
     plane: UnilateralPlane | None = None,
+    surface: UnilateralSurface | None = None,
 ) -> MujocoRobot:
     """``robot`` in MuJoCo (module docstring): the same URDF, gravity,
     no limits, damping, armature or friction loss; with ``plane``, its plane
-    geom and the tip's sphere (contacts are off without one)."""
+    geom and the tip's sphere; with ``surface``, its shape's geom and the
+    tool's sphere (:mod:`~impedance.sim.mujoco_surface`); contacts are off
+    without either."""
     mujoco = import_mujoco()
     xml = _dynamics_urdf(robot)
     try:
@@ -219,6 +224,8 @@ def mujoco_model(
             )
         if plane is not None:
             _add_plane(mujoco, spec, frame, robot, plane)
+        if surface is not None:
+            add_surface(mujoco, spec, frame, surface)
         model = spec.compile()
     except (ValueError, RuntimeError, TypeError) as exc:  # MuJoCo's compiler errors
         raise ModelLoadError(f"MuJoCo could not load {robot.name!r} from its URDF: {exc}") from None
@@ -226,7 +233,8 @@ def mujoco_model(
     model.opt.timestep = timestep
     model.opt.integrator = getattr(mujoco.mjtIntegrator, _INTEGRATORS[integrator])
     model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_LIMIT
-    if plane is None:
+    contact = plane if plane is not None else surface
+    if contact is None:
         model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
     model.dof_damping[:] = 0.0
     model.dof_armature[:] = 0.0
@@ -240,8 +248,9 @@ def mujoco_model(
         )
     qpos = np.array([model.jnt_qposadr[names.index(name)] for name in robot.joint_names])
     tip = int(model.body(robot.frame).id)
-    if plane is not None:
-        _set_contact(model, plane, tip)
+    if contact is not None:
+        geoms = (TOOL_GEOM, "impedance_plane" if plane is not None else SURFACE_GEOM)
+        _set_contact(model, contact.law, tip, geoms)
     return MujocoRobot(model, qpos, tip)
 
 
@@ -254,7 +263,7 @@ def _add_plane(
     sphere.size = [TIP_RADIUS, 0.0, 0.0]
     sphere.density = 0.0  # no mass: the arm's inertia is the URDF's
     sphere.condim = 1
-    sphere.name = "impedance_tip"
+    sphere.name = TOOL_GEOM
     normal = robot.task.to_world(plane.normal)
     point = robot.task.to_world(plane.rest_position(0.0)) - TIP_RADIUS * normal
     quat = np.zeros(4)
@@ -268,12 +277,11 @@ def _add_plane(
     geom.name = "impedance_plane"
 
 
-def _set_contact(model: Any, plane: UnilateralPlane, tip: int) -> None:
+def _set_contact(model: Any, law: Any, tip: int, names: tuple[str, str]) -> None:
     """``solref = (-K_e Â, -D_e Â)`` and ``solimp = (imp, imp, ...)`` on both geoms."""
-    law = plane.law
-    assert isinstance(law, KelvinVoigt)  # check_plane refused the others
+    assert isinstance(law, KelvinVoigt)  # check_plane and check_surface refused the others
     approx = float(model.body_invweight0[tip, 0])  # Â: the world body adds nothing
-    for name in ("impedance_tip", "impedance_plane"):
+    for name in names:
         geom = model.geom(name).id
         model.geom_solref[geom] = (-law.stiffness * approx, -law.damping * approx)
         model.geom_solimp[geom] = (CONTACT_IMPEDANCE, CONTACT_IMPEDANCE, 1e-3, 0.5, 2.0)
