@@ -248,10 +248,45 @@ def mujoco_model(
         )
     qpos = np.array([model.jnt_qposadr[names.index(name)] for name in robot.joint_names])
     tip = int(model.body(robot.frame).id)
+    _carry_inertias(mujoco, model, robot, names)
     if contact is not None:
         geoms = (TOOL_GEOM, "impedance_plane" if plane is not None else SURFACE_GEOM)
         _set_contact(model, contact.law, tip, geoms)
     return MujocoRobot(model, qpos, tip)
+
+
+def _carry_inertias(mujoco: Any, model: Any, robot: RobotModel, names: list[str]) -> None:
+    """Give MuJoCo's bodies the plant's inertias, not the URDF's: each joint's
+    body takes Pinocchio's inertia of that joint (its link and the links fixed
+    to it, a payload included: :func:`~impedance.model.mismatch.perturbed_model`),
+    and those fixed links none, so a plant-side mismatch is carried exactly as
+    the Pinocchio plant applies it. The body frames are the URDF's link frames
+    in both. MuJoCo's derived constants are computed again (``mj_setConst``)."""
+    pm = robot.pin_model
+    joint_body = {}
+    for j in range(1, pm.njoints):
+        body = int(model.jnt_bodyid[names.index(pm.names[j])])
+        joint_body[body] = j
+        inertia = pm.inertias[j]
+        moments, axes = np.linalg.eigh(0.5 * (inertia.inertia + inertia.inertia.T))
+        if np.linalg.det(axes) < 0.0:
+            axes[:, 0] = -axes[:, 0]
+        quat = np.zeros(4)
+        mujoco.mju_mat2Quat(quat, np.ascontiguousarray(axes).ravel())
+        model.body_mass[body] = inertia.mass
+        model.body_ipos[body] = inertia.lever
+        model.body_iquat[body] = quat
+        model.body_inertia[body] = np.maximum(moments, 0.0)
+    for body in range(1, model.nbody):  # links fixed to a moving one: in its inertia now
+        if model.body_jntnum[body] > 0:
+            continue
+        ancestor = int(model.body_parentid[body])
+        while ancestor > 0 and ancestor not in joint_body:
+            ancestor = int(model.body_parentid[ancestor])
+        if ancestor in joint_body:
+            model.body_mass[body] = 0.0
+            model.body_inertia[body] = 0.0
+    mujoco.mj_setConst(model, mujoco.MjData(model))
 
 
 def _add_plane(

@@ -16,6 +16,7 @@ from impedance.errors import OptionalDependencyError
 
 mujoco = pytest.importorskip("mujoco")  # the extra impedance[mujoco]; `make install` has it
 
+from impedance.model.mismatch import perturbed_model  # noqa: E402
 from impedance.sim.mujoco_plant import mujoco_model, mujoco_terms  # noqa: E402
 
 FINGERS = ["panda_finger_joint1", "panda_finger_joint2"]
@@ -38,13 +39,20 @@ def robots():
 
 @pytest.mark.numerics
 @pytest.mark.parametrize("name", ["paper arm", "panda", "ur5"])
-def test_mujoco_has_pinocchios_mass_matrix_and_bias_forces(robots, name):
+@pytest.mark.parametrize(
+    "mismatch",
+    [{}, {"payload": 1.0}, {"mass_scale": 1.3, "inertia_scale": 0.7, "payload": 0.5}],
+    ids=["nominal", "payload", "scaled and payload"],
+)
+def test_mujoco_has_pinocchios_mass_matrix_and_bias_forces(robots, name, mismatch):
     """M (mj_fullM) and C dq + G (qfrc_bias) at 20 random states around the
     reference posture: equal to 1e-9 relative (measured 5e-15 on the paper's
-    arm, 2e-15 on the Panda, 1e-15 on the UR5). Case 2 of
+    arm, 2e-15 on the Panda, 1e-15 on the UR5), for the nominal robot and for
+    plants with a tip payload and scaled links (MuJoCo's bodies take the
+    plant's inertias: what the Pinocchio plant simulates). Case 2 of
     tests/support/tolerance.py (one evaluation, two engines): 1e-9 is 4.5e6 eps,
     far above any CPU's rounding."""
-    robot = robots[name]
+    robot = perturbed_model(robots[name], **mismatch)
     mj = mujoco_model(robot)
     rng = np.random.default_rng(7)
     for _ in range(20):
@@ -97,7 +105,9 @@ def test_the_paper_run_on_mujoco_reproduces_the_pinocchio_run(paper_scenario, st
     1 ms / steps (RK4, the spring applied at every stage) against the package's
     hold of as many RK4 steps: tips within 1e-6 m (measured 1e-16 m), forces
     within 1e-6 N. Fixed steps on both sides: the engines differ by rounding
-    (case 2), grown over the run, ten orders below the bound."""
+    (case 2), grown over the run, ten orders below the bound (since MuJoCo's
+    bodies take the plant's inertias from Pinocchio, the paper arm's runs are
+    equal to the bit on this machine; the Panda's differ by 1.7e-16 rad)."""
     scenario = paper_scenario.with_overrides(
         {"simulation.mode": "sampled", "simulation.horizon": 2.0, "simulation.hold_steps": steps}
     )
@@ -109,7 +119,6 @@ def test_the_paper_run_on_mujoco_reproduces_the_pinocchio_run(paper_scenario, st
     assert on_mujoco.stats["physics_steps"] == steps
     assert np.abs(on_mujoco.r - pinocchio.r).max() < 1e-6
     assert np.abs(on_mujoco.f - pinocchio.f).max() < 1e-6
-    assert np.abs(on_mujoco.r - pinocchio.r).max() > 0.0 or steps == 1  # another computation
 
 
 @pytest.mark.slow  # two engines' runs

@@ -1,9 +1,9 @@
 """The MuJoCo plant on a curved surface: the same sphere as a geom, the tool
 as a sphere geom of the tool's radius, MuJoCo's soft contact tuned to the
-package's Kelvin–Voigt law. On a frictionless sphere the two engines agree
-(measured 2e-8 m in the tool's position and 1e-4 of the largest force, the
-MuJoCo impedance floor's share); what MuJoCo cannot carry is refused, naming
-the key."""
+package's Kelvin–Voigt law. On a frictionless sphere, the scenario's 1 kg
+payload carried by both plants, the two engines agree (measured 2e-8 m in the
+tool's position and 1e-4 of the largest force, the MuJoCo impedance floor's
+share); what MuJoCo cannot carry is refused, naming the key."""
 
 from __future__ import annotations
 
@@ -22,7 +22,6 @@ SPHERE = {
     "environment.shape.radius": 0.15,
     "environment.shape.tool_radius": 0.01,
     "environment.friction.mu": 0.0,
-    "mismatch.payload": 0.0,  # the MuJoCo plant carries no payload yet
     "simulation.mode": "sampled",
     "simulation.horizon": 2.5,
 }
