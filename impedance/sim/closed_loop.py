@@ -25,6 +25,7 @@ physical force, the only one a bilateral contact has.
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import NamedTuple
 
 import numpy as np
 
@@ -33,10 +34,27 @@ from ..errors import ImpedanceError, InvalidInputError
 from ..model.terms import singular_values
 from .problem import Problem
 
-__all__ = ["FD_STEP", "ClosedLoop"]
+__all__ = ["FD_STEP", "ClosedLoop", "PlantSample"]
 
 FD_STEP = float(np.sqrt(np.finfo(float).eps))
 """Relative forward-difference step of the Jacobian (about 1.5e-8)."""
+
+
+class PlantSample(NamedTuple):
+    """What the plant hands the controller at one instant (and the next hold's
+    first stage): the one record of the state's kinematics and contact force,
+    computed once (:meth:`ClosedLoop.sample`)."""
+
+    t: float
+    """The time [s] it was computed at (a hold's end: ``t_k + T``)."""
+    J: np.ndarray
+    """The plant's task Jacobian at ``q`` (m, n)."""
+    f: np.ndarray
+    """The contact force [N] on the tip, on the branch it was computed for."""
+    kinematics: tuple[np.ndarray, ...] | None
+    """The controller model's ``kinematics(q, dq)`` when plant and controller are
+    one robot (:attr:`ClosedLoop.shared_kinematics`), else ``None`` (the
+    controller computes its own)."""
 
 
 class ClosedLoop:
@@ -95,7 +113,7 @@ class ClosedLoop:
         self, t: float, q: np.ndarray, dq: np.ndarray, touching: bool | None = None
     ) -> tuple[np.ndarray, np.ndarray]:
         """Plant tip Jacobian and contact force ``f(t, r, dr)``, e.g. eq. (5)."""
-        r, J = self.p.plant.position_and_jacobian(q)
+        r, J = self._position_and_jacobian(q)
         return J, self._contact_force(t, r, self._translation(J) @ dq, touching)
 
     def _translation(self, J: np.ndarray) -> np.ndarray:
@@ -215,52 +233,60 @@ class ClosedLoop:
         jac[2 * n :, 2 * n :] = (law.dstate - f0[2 * n :]).T / steps
         return jac
 
+    def sample(self, t: float, y: np.ndarray, touching: bool | None = None) -> PlantSample:
+        """The plant's :class:`PlantSample` at ``(t, y = [q, dq])``: its Jacobian and
+        contact force on ``touching``'s branch, with the controller's kinematics
+        when plant and controller are one robot (one kinematics pass serves both).
+        Unchecked (the hot path): raises the contact model's
+        :class:`~impedance.errors.ImpedanceError`; a non-finite force propagates."""
+        n = self.n
+        q, dq = y[:n], y[n : 2 * n]
+        if self.shared_kinematics:
+            kinematics = self._kinematics(q, dq)
+            f = self._contact_force(t, kinematics[0], kinematics[1], touching)
+            return PlantSample(t, kinematics[2], f, kinematics)
+        return PlantSample(t, *self.contact(t, q, dq, touching), None)
+
+    def plant_derivative(
+        self,
+        t: float,
+        y: np.ndarray,
+        tau: np.ndarray,
+        touching: bool | None = None,
+        at: PlantSample | None = None,
+    ) -> np.ndarray:
+        """Sampled mode: d/dt [q, dq] under the held torque ``tau`` [N m] (eq. 1 with
+        the contact force on ``touching``'s branch), the one plant derivative: every
+        hold's stages and, checked, :meth:`plant_rhs`. ``at``: the
+        :class:`PlantSample` of ``(t, y)`` on that branch, when the caller has it
+        (its ``J`` and ``f``: no kinematics pass). No check: the fixed-step hold
+        checks the state it reaches instead (a non-finite force propagates as NaN)."""
+        n = self.n
+        q, dq = y[:n], y[n:]
+        if at is None:
+            J, f = self.contact(t, q, dq, touching)
+        else:
+            J, f = at.J, at.f
+        return np.concatenate((dq, self.plant_acceleration(t, q, dq, tau, J, f)))
+
     def plant_rhs(
         self, tau: np.ndarray, touching: bool | None = None
     ) -> Callable[[float, np.ndarray], np.ndarray]:
-        """Sampled mode: d/dt [q, dq] under a held torque (``touching``: the contact branch)."""
+        """:meth:`plant_derivative` checked, as a right-hand side ``rhs(t, y)`` for
+        a solver (the adaptive hold, the event-locating one): a contact model that
+        raises, or a force that is not finite, gives NaN and records why."""
+        derivative, n = self.plant_derivative, self.n
 
         def rhs(t: float, y: np.ndarray) -> np.ndarray:
-            q, dq = y[: self.n], y[self.n :]
             try:
-                J, f = self.contact(t, q, dq, touching)
+                J, f = self.contact(t, y[:n], y[n:], touching)
             except ImpedanceError as exc:
                 return self._contact_failed(t, exc, y)
             if self._bad_force(t, f):
                 return np.full_like(y, np.nan)
-            return np.concatenate((dq, self.plant_acceleration(t, q, dq, tau, J, f)))
+            return derivative(t, y, tau, touching, PlantSample(t, J, f, None))
 
         return rhs
-
-    def plant_derivative(
-        self, t: float, y: np.ndarray, tau: np.ndarray, touching: bool | None = None
-    ) -> np.ndarray:
-        """d/dt [q, dq] under the torque ``tau`` with no check at all: the
-        fixed-step hold's hot path (:mod:`impedance.sim.hold`), which checks the
-        state it reaches instead (a non-finite force propagates as NaN). The
-        same arithmetic as :meth:`plant_rhs`."""
-        n = self.n
-        q, dq = y[:n], y[n:]
-        r, J = self._position_and_jacobian(q)
-        f = self._contact_force(t, r, self._translation(J) @ dq, touching)
-        return np.concatenate((dq, self.plant_acceleration(t, q, dq, tau, J, f)))
-
-    def plant_end(
-        self, t: float, y: np.ndarray, tau: np.ndarray, touching: bool | None = None
-    ) -> tuple[np.ndarray, tuple[tuple[np.ndarray, ...], np.ndarray] | None]:
-        """:meth:`plant_derivative` at the end of a hold, keeping what the next
-        control instant needs: ``(d/dt [q, dq], end)`` with ``end = (kinematics,
-        f)``, the controller's ``kinematics(q, dq)`` and the contact force ``f``
-        [N] on ``touching``'s branch, when plant and controller are one robot
-        (else ``None``). No check (the hold's hot path)."""
-        if not self.shared_kinematics:
-            return self.plant_derivative(t, y, tau, touching), None
-        n = self.n
-        q, dq = y[:n], y[n:]
-        kinematics = self._kinematics(q, dq)
-        f = self._contact_force(t, kinematics[0], kinematics[1], touching)
-        ddq = self.plant_acceleration(t, q, dq, tau, kinematics[2], f)
-        return np.concatenate((dq, ddq)), (kinematics, f)
 
     def singularity_event(self, t: float, y: np.ndarray) -> float:
         """Crosses zero when cond(J) exceeds the plant's ``max_condition``."""

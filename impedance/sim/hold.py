@@ -63,22 +63,27 @@ hold to a finer step or to the error-controlled solver:
   that took more steps.
 
 The vector arithmetic of the stages is compiled (:mod:`impedance.sim.stages`).
+A fixed-step pass that a guard refuses says why with a :class:`Guard` (no
+:class:`Hold` is built for it); a hold that fails says why with a
+:class:`HoldFailure` beside the user's message.
 """
 
 from __future__ import annotations
 
+import enum
 import functools
+from collections.abc import Sequence
 from typing import Any, NamedTuple
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
 from .._validate import all_finite
-from .closed_loop import ClosedLoop
+from .closed_loop import ClosedLoop, PlantSample
 from .events import NonFiniteDerivativeError, finite_rhs, integrate
 from .stages import axpy, rk4_step, stiffness_estimate, trapezoid
 
-__all__ = ["HOLD_METHODS", "Hold", "PinocchioPlant", "hold_failure"]
+__all__ = ["HOLD_METHODS", "Guard", "Hold", "HoldFailure", "PinocchioPlant", "hold_failure"]
 
 HOLD_METHODS = ("heun", "rk4", "adaptive")
 """``simulation.hold`` values (module docstring)."""
@@ -110,6 +115,41 @@ them the plant is too stiff to integrate at the control period (huge gains or
 initial estimates), and the run fails instead of running for hours."""
 
 
+class Guard(enum.Enum):
+    """Why a fixed-step pass over a hold was refused (module docstring)."""
+
+    STIFF = enum.auto()
+    """A step's ``h |λ|`` exceeded the method's limit: more steps, or the adaptive solver."""
+    SWITCH = enum.auto()
+    """A unilateral contact's gap crossed or came near zero: the event-locating solver."""
+    NON_FINITE = enum.auto()
+    """A derivative or the state reached is not finite: the hold fails."""
+
+
+class HoldFailure(enum.Enum):
+    """Why a hold could not be integrated (:attr:`Hold.reason`, beside its message)."""
+
+    NON_FINITE = enum.auto()
+    """The state (or a derivative) became non-finite."""
+    SOLVER = enum.auto()
+    """The error-controlled (or event-locating) solver failed: its message says why."""
+    ENGINE = enum.auto()
+    """Another engine's plant (MuJoCo's) failed: its message says why."""
+
+
+class Rejected(NamedTuple):
+    """A fixed-step pass a guard refused."""
+
+    guard: Guard
+    stiffness: float
+    """The largest ``h |λ|`` the pass estimated (for :attr:`Guard.STIFF`, the refused one)."""
+    nfev: int
+
+
+_NONE: tuple[tuple[float, bool], ...] = ()
+"""A fixed-step hold's contact events: none (it refuses a hold with a switch)."""
+
+
 class HoldBudgetError(Exception):
     """A hold took more than :data:`MAX_HOLD_EVALUATIONS` derivatives."""
 
@@ -139,12 +179,12 @@ class Hold(NamedTuple):
     """``[q, dq]`` at the end of the hold."""
     touching: bool
     """The contact state at the end (a bilateral contact: always ``False``)."""
-    switches: list[tuple[float, bool]]
+    switches: Sequence[tuple[float, bool]]
     """The contact events inside the hold: their time [s] and the state after them."""
     nfev: int
     """Plant right-hand sides evaluated."""
     failure: str | None
-    """Why the hold could not be integrated, or ``None``."""
+    """Why the hold could not be integrated, for the user, or ``None``."""
     located: bool = False
     """A contact switch was near: the event-locating solver took the hold."""
     stiff: bool = False
@@ -153,11 +193,13 @@ class Hold(NamedTuple):
     """The fixed step was divided (a stiff stretch: :data:`STIFFNESS_LIMIT`)."""
     stiffness: float = 0.0
     """The largest ``h |λ|`` the fixed-step stages estimated over the hold."""
-    end: tuple[Any, np.ndarray] | None = None
-    """``(kinematics, f)`` at the end state when the hold computed them (the
-    Heun hold, plant and controller one robot): the controller model's
-    kinematics and the contact force [N] on the hold's branch, for the next
-    control instant."""
+    sample: PlantSample | None = None
+    """The plant's :class:`~impedance.sim.closed_loop.PlantSample` at the end
+    state when the hold computed it (Heun's last stage, on the hold's branch):
+    the next control instant's kinematics and force."""
+    reason: HoldFailure | None = None
+    """Why it failed, beside :attr:`failure` (``None`` with ``failure`` set: another
+    engine's plant, :attr:`HoldFailure.ENGINE`)."""
 
 
 class PinocchioPlant:
@@ -174,9 +216,10 @@ class PinocchioPlant:
         self._steps = opts.hold_steps
         self._solver = opts.solver()
         self._rtol, self._atol = opts.rtol, opts.atol
-        self._derivative = loop.plant_derivative
         self._current = self._steps
         """The fixed steps the next hold starts with (more through a stiff stretch)."""
+        self._unchecked = (loop.plant_derivative, loop.sample)
+        """The fixed-step passes' plant derivative and end-of-hold sample (:meth:`_stages`)."""
         self._fixed = (
             (self._heun, HEUN_LIMIT) if self._method == "heun" else (self._rk4, STIFFNESS_LIMIT)
         )
@@ -195,22 +238,24 @@ class PinocchioPlant:
         tau: np.ndarray,
         T: float,
         touching: bool,
-        start: tuple[np.ndarray, np.ndarray] | None = None,
+        start: PlantSample | None = None,
     ) -> Hold:
         """``[q, dq]`` from ``(t, y)`` over ``T`` [s] under ``tau`` [N m], in contact
-        state ``touching``. ``start`` is the plant's ``(J, f)`` at ``(t, y)`` when the
-        caller has them (the control instant's kinematics: a bilateral contact only)."""
-        loop = self.loop
+        state ``touching``. ``start`` is the plant's :class:`PlantSample` at ``(t,
+        y)`` when the caller has it, on the hold's branch (a bilateral contact's
+        physical force): the first stage's Jacobian and force."""
         if self._method == "adaptive":
             return self._adaptive(t, y, tau, T, touching)
-        branch = touching if loop.unilateral else None
+        branch = touching if self.loop.unilateral else None
         fixed, limit = self._fixed
         steps = self._current
         hold = fixed(t, y, tau, T, steps, branch, start)
-        if hold.failure is None and steps == self._steps and all_finite(hold.y):
+        if steps == self._steps and type(hold) is Hold:
             return hold  # the common case: one pass at the scenario's step
         nfev = hold.nfev
-        while hold.failure == "stiff":  # a finer step where it must
+        while (
+            isinstance(hold, Rejected) and hold.guard is Guard.STIFF
+        ):  # a finer step where it must
             ratio = hold.stiffness / limit  # > 1: the step's h |λ| over the limit
             needed = steps * 2 ** max(1, int(np.ceil(np.log2(ratio))))
             if needed > MAX_FIXED_STEPS:
@@ -218,73 +263,82 @@ class PinocchioPlant:
             steps = needed
             hold = fixed(t, y, tau, T, steps, branch, start)
             nfev += hold.nfev
-        if hold.failure is None and steps > self._steps and hold.stiffness < limit / 4:
+        if isinstance(hold, Hold) and steps > self._steps and hold.stiffness < limit / 4:
             steps //= 2  # the stiff stretch is over: try a longer step on the next hold
         self._current = steps
-        if hold.failure == "stiff":  # too stiff for a fixed step: the error-controlled solver
-            solved = self._adaptive(t, y, tau, T, touching)
-            return solved._replace(nfev=solved.nfev + nfev, stiff=True)
-        if not all_finite(hold.y):  # NaN or overflow: the checked right-hand side says why
+        if isinstance(hold, Hold):
+            return hold._replace(nfev=nfev, refined=steps > self._steps)
+        if hold.guard is Guard.NON_FINITE:  # NaN or overflow: the checked right-hand side says why
             fixed(t, y, tau, T, steps, branch, None, checked=True)
-            return hold._replace(failure="non-finite state", nfev=nfev, end=None)
-        if loop.unilateral and hold.failure is not None:  # a switch near: locate it
-            located = self._adaptive(t, y, tau, T, touching)
-            return located._replace(nfev=located.nfev + nfev, located=True)
-        return hold._replace(nfev=nfev, refined=steps > self._steps)
+            failed = np.full_like(y, np.nan)
+            reason = HoldFailure.NON_FINITE
+            return Hold(failed, bool(branch), [], nfev, "non-finite state", reason=reason)
+        # too stiff for a fixed step, or a contact switch near: the error-controlled solver
+        solved = self._adaptive(t, y, tau, T, touching, nfev)
+        return solved._replace(stiff=hold.guard is Guard.STIFF, located=hold.guard is Guard.SWITCH)
 
-    def _heun(self, t, y, tau, T, steps, branch, start, *, checked: bool = False) -> Hold:
+    def _heun(self, t, y, tau, T, steps, branch, start, *, checked=False) -> Hold | Rejected:
         """``steps`` Heun steps over the hold (the explicit trapezoidal rule),
         each closed by the derivative at its end state (first-same-as-last: the
         next step's first stage, and at the hold's end the next control
-        instant's kinematics and force). ``failure`` as in :meth:`_rk4`, with
+        instant's :class:`PlantSample`). Refused as in :meth:`_rk4`, with
         :data:`HEUN_LIMIT`; the stiffness estimate from the step's three
         derivatives."""
         loop = self.loop
-        derivative, end_stage = self._stages(tau, branch, checked)
+        derivative, sampler = self._stages(tau, branch, checked)
         h = T / steps
         half = 0.5 * h
         stiffness = 0.0
         g_old = loop.gap(t, y) if branch is not None else 0.0
-        k1, nfev = self._first_stage(derivative, t, y, tau, branch, start)
-        end = None
+        k1 = derivative(t, y, tau, branch, start)
+        nfev = 1 if start is None else 0
+        sample = None
         for i in range(steps):
             ts = t + (i + 1) * h
             k2 = derivative(ts, axpy(y, h, k1), tau, branch)
             y = trapezoid(y, half, k1, k2)
             if i == steps - 1:
-                k3, end = end_stage(ts, y, tau, branch)
+                sample = sampler(ts, y, branch)
+                k3 = derivative(ts, y, tau, branch, sample)
             else:
                 k3 = derivative(ts, y, tau, branch)
             nfev += 2
             # h |λ| from the step's derivatives: y_end - (y + h k1) = (h/2)(k2 - k1), so
             # k3 - k2 ≈ (h/2) Jf (k2 - k1), the estimate of the RK4 hold
             estimate = stiffness_estimate(k1, k2, k3, 2.0)
-            if estimate > stiffness:
+            if not estimate <= stiffness:  # larger, or NaN: a derivative is not finite
+                if estimate != estimate:
+                    return Rejected(Guard.NON_FINITE, stiffness, nfev)
                 stiffness = estimate
                 if stiffness > HEUN_LIMIT:
-                    return Hold(y, bool(branch), [], nfev, "stiff", stiffness=stiffness)
+                    return Rejected(Guard.STIFF, stiffness, nfev)
             if branch is not None:
                 g_new = loop.gap(ts, y)
                 if _switch_near(g_old, g_new, branch):
-                    return Hold(y, branch, [], nfev, "switch", stiffness=stiffness)
+                    return Rejected(_switch_guard(g_new, y), stiffness, nfev)
                 g_old = g_new
             k1 = k3
-        return Hold(y, bool(branch), [], nfev, None, stiffness=stiffness, end=end)
+        if not all_finite(y):
+            return Rejected(Guard.NON_FINITE, stiffness, nfev)
+        return Hold(y, bool(branch), _NONE, nfev, None, False, False, False, stiffness, sample)
 
-    def _rk4(self, t, y, tau, T, steps, branch, start, *, checked: bool = False) -> Hold:
-        """``steps`` classical RK4 steps over the hold. ``failure`` is
-        ``"stiff"`` where a step's stiffness estimate exceeds
-        :data:`STIFFNESS_LIMIT`, and for a unilateral contact ``"switch"`` where
-        the gap contradicts ``branch`` or comes near zero after a step (module
-        docstring). ``checked``: through :meth:`ClosedLoop.plant_rhs`, which
-        records why a force is not finite."""
+    def _rk4(self, t, y, tau, T, steps, branch, start, *, checked=False) -> Hold | Rejected:
+        """``steps`` classical RK4 steps over the hold. Refused
+        (:class:`Rejected`) with :attr:`Guard.STIFF` where a step's stiffness
+        estimate exceeds :data:`STIFFNESS_LIMIT`, for a unilateral contact with
+        :attr:`Guard.SWITCH` where the gap contradicts ``branch`` or comes near
+        zero after a step (module docstring), and with :attr:`Guard.NON_FINITE`
+        where a derivative or the state reached is not finite. ``checked``:
+        through :meth:`ClosedLoop.plant_rhs`, which records why a force is not
+        finite (the failure message)."""
         loop = self.loop
         derivative = self._stages(tau, branch, checked)[0]
         h = T / steps
         half = 0.5 * h
         stiffness = 0.0
         g_old = loop.gap(t, y) if branch is not None else 0.0
-        k1, nfev = self._first_stage(derivative, t, y, tau, branch, start)
+        k1 = derivative(t, y, tau, branch, start)
+        nfev = 1 if start is None else 0
         for i in range(steps):
             ts = t + i * h
             if i > 0:
@@ -294,49 +348,46 @@ class PinocchioPlant:
             k3 = derivative(ts + half, axpy(y, half, k2), tau, branch)
             # h |λ| along the stages: k3 - k2 = f(y + h/2 k2) - f(y + h/2 k1) ≈ (h/2) Jf (k2 - k1)
             estimate = stiffness_estimate(k1, k2, k3, 2.0)
-            if estimate > stiffness:
+            if not estimate <= stiffness:  # larger, or NaN: a derivative is not finite
+                if estimate != estimate:
+                    return Rejected(Guard.NON_FINITE, stiffness, nfev + 2)
                 stiffness = estimate
                 if stiffness > STIFFNESS_LIMIT:
-                    return Hold(y, bool(branch), [], nfev + 2, "stiff", stiffness=stiffness)
+                    return Rejected(Guard.STIFF, stiffness, nfev + 2)
             k4 = derivative(ts + h, axpy(y, h, k3), tau, branch)
             y = rk4_step(y, h, k1, k2, k3, k4)
             nfev += 3
             if branch is not None:
                 g_new = loop.gap(ts + h, y)
                 if _switch_near(g_old, g_new, branch):
-                    return Hold(y, branch, [], nfev, "switch", stiffness=stiffness)
+                    return Rejected(_switch_guard(g_new, y), stiffness, nfev)
                 g_old = g_new
-        return Hold(y, bool(branch), [], nfev, None, stiffness=stiffness)
+        if not all_finite(y):
+            return Rejected(Guard.NON_FINITE, stiffness, nfev)
+        return Hold(y, bool(branch), _NONE, nfev, None, False, False, False, stiffness)
 
     def _stages(self, tau: np.ndarray, branch: bool | None, checked: bool) -> tuple[Any, Any]:
-        """The fixed-step holds' plant derivative and end-of-hold stage
-        (:meth:`ClosedLoop.plant_end`): unchecked (the hot path), or with
-        ``checked`` through :meth:`ClosedLoop.plant_rhs`, which records why a
-        force is not finite (and gives no kinematics)."""
+        """The fixed-step passes' plant derivative and end-of-hold sample
+        (:meth:`ClosedLoop.plant_derivative`, :meth:`ClosedLoop.sample`):
+        unchecked (the hot path), or with ``checked`` through
+        :meth:`ClosedLoop.plant_rhs`, which records why a force is not finite
+        (and gives no sample)."""
         if not checked:
-            return self._derivative, self.loop.plant_end
+            return self._unchecked
         rhs = self.loop.plant_rhs(tau, branch)
 
-        def derivative(t, y, tau, branch):
+        def derivative(t, y, tau, branch, at=None):
             return rhs(t, y)
 
-        def end_stage(t, y, tau, branch):
-            return rhs(t, y), None
+        def sampler(t, y, branch):
+            return None
 
-        return derivative, end_stage
+        return derivative, sampler
 
-    def _first_stage(self, derivative, t, y, tau, branch, start) -> tuple[np.ndarray, int]:
-        """The derivative at the hold's start and the evaluations it took: from
-        the control instant's ``start = (J, f)`` when given (no evaluation)."""
-        if start is None:
-            return derivative(t, y, tau, branch), 1
-        n = self.loop.n
-        dq = y[n:]
-        return np.concatenate((dq, self.loop.plant_acceleration(t, y[:n], dq, tau, *start))), 0
-
-    def _adaptive(self, t, y, tau, T, touching) -> Hold:
+    def _adaptive(self, t, y, tau, T, touching, nfev: int = 0) -> Hold:
         """The hold by ``solve_ivp``'s method (the event-locating solver for a
-        unilateral contact), error-controlled at ``rtol``, ``atol``."""
+        unilateral contact), error-controlled at ``rtol``, ``atol``; ``nfev``
+        derivatives spent on it before (refused fixed-step passes)."""
         loop = self.loop
         if loop.unilateral:
             run = integrate(
@@ -353,10 +404,7 @@ class PinocchioPlant:
                 max_steps=MAX_HOLD_STEPS,
                 check_finite=True,
             )
-            failure = run.failure
-            if failure is None and not np.isfinite(run.y_end).all():
-                failure = "non-finite state"
-            return Hold(run.y_end, run.state, run.switches, run.nfev, failure)
+            return _solved(run.y_end, run.state, run.switches, nfev + run.nfev, run.failure)
         try:
             sol = solve_ivp(
                 _budgeted(finite_rhs(loop.plant_rhs(tau)), MAX_HOLD_EVALUATIONS),
@@ -368,18 +416,27 @@ class PinocchioPlant:
                 first_step=(t + T) - t,  # the hold: no initial-step search (error-controlled)
             )
         except (NonFiniteDerivativeError, HoldBudgetError) as exc:
-            return Hold(np.full_like(y, np.nan), False, [], 0, str(exc))
+            failed = np.full_like(y, np.nan)
+            return Hold(failed, False, [], nfev, str(exc), reason=HoldFailure.SOLVER)
         failure = None if sol.status == 0 else str(sol.message)
-        y_end = sol.y[:, -1]
-        if failure is None and not np.isfinite(y_end).all():
-            failure = "non-finite state"
-        return Hold(y_end, False, [], int(sol.nfev), failure)
+        return _solved(sol.y[:, -1], False, [], nfev + int(sol.nfev), failure)
 
     def measure(self, t: float, y: np.ndarray) -> np.ndarray:
         """The contact force [N] on the tip at ``(t, y)``: what an ideal sensor reads.
         Raises the contact model's :class:`~impedance.errors.ImpedanceError`."""
         n = self.loop.n
         return self.loop.contact(t, y[:n], y[n:])[1]
+
+
+def _solved(y_end, touching, switches, nfev, failure: str | None) -> Hold:
+    """The error-controlled solver's hold: its failure (the solver's message), or a
+    non-finite end state's."""
+    if failure is not None:
+        return Hold(y_end, touching, switches, nfev, failure, reason=HoldFailure.SOLVER)
+    if not np.isfinite(y_end).all():
+        reason = HoldFailure.NON_FINITE
+        return Hold(y_end, touching, switches, nfev, "non-finite state", reason=reason)
+    return Hold(y_end, touching, switches, nfev, None)
 
 
 def _switch_near(g_old: float, g_new: float, touching: bool) -> bool:
@@ -389,6 +446,11 @@ def _switch_near(g_old: float, g_new: float, touching: bool) -> bool:
     wrong = g_new > 0.0 if touching else g_new < 0.0
     near = min(abs(g_old), abs(g_new)) <= abs(g_new - g_old)
     return wrong or near or not np.isfinite(g_new)
+
+
+def _switch_guard(g_new: float, y: np.ndarray) -> Guard:
+    """A switch near, or (a gap or state that is not finite) a failing hold."""
+    return Guard.SWITCH if np.isfinite(g_new) and all_finite(y) else Guard.NON_FINITE
 
 
 def hold_failure(loop: ClosedLoop, t_k: float, message: str) -> str:

@@ -12,6 +12,17 @@ noise, bias, low-pass filter, measurement delay), advanced once per control
 instant. With a unilateral contact a hold whose contact state may change is
 integrated piecewise between contact events (:mod:`impedance.sim.hold`), so a
 contact shorter than one control period is located like any other.
+
+One record passes from plant to controller at each instant: the plant's
+:class:`~impedance.sim.closed_loop.PlantSample` (its Jacobian, contact force
+and, plant and controller being one robot, the controller's kinematics),
+from the hold that reached the instant (Heun's last stage) or computed there
+once, and handed on to the next hold's first stage. The outputs are written
+into arrays allocated before the loop; the reference is evaluated at every
+control instant at once where that gives its per-instant values
+(:func:`reference_block`). The loop checks one thing per hold for
+finiteness, the state the hold reached (through which a non-finite force or
+torque shows); only when that fails does it look for which.
 """
 
 from __future__ import annotations
@@ -24,11 +35,16 @@ from .._validate import all_finite
 from ..control.step import StepState
 from ..environment.sensor import Reading
 from ..errors import ImpedanceError
-from .closed_loop import ClosedLoop
+from ..model.trajectory import Trajectory, TrajectoryPoint
+from .closed_loop import ClosedLoop, PlantSample
 from .hold import Hold, PinocchioPlant, hold_failure
 from .integration import ContactTrace, Integration, TorqueRecord
 
-__all__ = ["SampledPlant", "run_sampled"]
+__all__ = ["SampledPlant", "reference_block", "run_sampled"]
+
+BLOCK_CHECK_STRIDE = 64
+""":func:`reference_block` compares the block with the trajectory's own
+per-instant evaluation at every this many instants (and the last)."""
 
 
 class SampledPlant(Protocol):
@@ -47,12 +63,41 @@ class SampledPlant(Protocol):
         tau: np.ndarray,
         T: float,
         touching: bool,
-        start: tuple[np.ndarray, np.ndarray] | None = None,
+        start: Any = None,
     ) -> Hold:
-        """``[q, dq]`` after ``T`` [s] under the held ``tau`` [N m]."""
+        """``[q, dq]`` after ``T`` [s] under the held ``tau`` [N m]; ``start``: the
+        plant's :class:`PlantSample` at ``(t, y)`` when the driver has it (a plant
+        may ignore it)."""
         ...
 
     def describe(self) -> dict[str, Any]: ...
+
+
+def reference_block(desired: Trajectory, times: np.ndarray) -> TrajectoryPoint | None:
+    """``desired`` at every time of ``times`` (N,) at once, as rows (N, m), when
+    that is what the per-instant evaluation ``desired.evaluate(t)`` gives: the
+    block is compared with it bit for bit at every :data:`BLOCK_CHECK_STRIDE`-th
+    time and the last (NaN equal to NaN). ``None`` when the trajectory refuses an
+    array of times, or its rows differ (another arithmetic: a vectorised cosine
+    that is not the C library's), so that the loop evaluates it per instant."""
+    try:
+        block = desired.evaluate(times)
+        rows = TrajectoryPoint(*(np.asarray(a, dtype=float) for a in block))
+    except Exception:  # any refusal means: evaluate per instant
+        return None
+    shape = (len(times), desired.dim)
+    if any(a.shape != shape for a in rows):
+        return None
+    checked = [*range(0, len(times), BLOCK_CHECK_STRIDE), len(times) - 1]
+    for k in checked:
+        try:
+            point = desired.evaluate(float(times[k]))
+        except Exception:
+            return None
+        for row, value in zip(rows, point, strict=True):
+            if not np.array_equal(row[k], np.asarray(value, dtype=float), equal_nan=True):
+                return None
+    return rows
 
 
 def run_sampled(loop: ClosedLoop, y0: np.ndarray, plant: SampledPlant | None = None) -> Integration:
@@ -68,93 +113,107 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray, plant: SampledPlant | None = N
     T = opts.control_period
     steps = round(opts.horizon / T)
     stride = round(opts.sample_period / T)
-    n = loop.n
+    n, m = loop.n, p.plant.task_dim
     controller = p.controller
+    step = controller._step
     limits, force_sensor = controller.limits, controller.force_sensor
     contact, desired = p.contact, p.desired
-    # The plant's kinematics serve the controller too (same robot, measuring its true state).
-    share = loop.shared_kinematics and plant.engine == "pinocchio"
+    unilateral = loop.unilateral
+    pinocchio = plant.engine == "pinocchio"
+    own_force = not pinocchio
+    """The plant computes its contact force (MuJoCo's): record it with the states."""
+    block = reference_block(desired, np.arange(steps + 1) * T)
     y = y0[: 2 * n].copy()
     state = StepState(y0[2 * n :].copy(), 0.0, None)
-    records: list[np.ndarray] = []
-    readings: list[Reading] = []
-    torques: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
-    forces: list[np.ndarray] = []
-    own_force = plant.engine != "pinocchio"
-    """The plant computes its contact force (MuJoCo's): record it with the states."""
+    records = steps // stride + 1
+    Y = np.empty((records, len(y0)))
+    measured = Reading(np.empty((records, n)), np.empty((records, n)), np.empty((records, m)))
+    touched = np.empty(records, dtype=bool)
+    forces = np.empty((records, m)) if own_force else None
+    torque = None
+    if limits is not None:
+        torque = TorqueRecord(
+            np.empty((records, n)), np.empty((records, n)), np.empty((records, n), bool)
+        )
+    recorded = 0
     nfev = located = refined = stiff = 0
     failure = None
     sensor = p.sensor if p.sensor is not None and not p.sensor.ideal else None
     if sensor is not None:
         noise = sensor.noise(steps + 1)
         sensed = sensor.initial_state(y0[:n], y0[n : 2 * n], plant.measure(0.0, y))
-    touching = bool(loop.unilateral and loop.gap(0.0, y0) < 0.0)
-    touching0, states, switches = touching, [], []
-    end: tuple[Any, np.ndarray] | None = None
-    """What the last hold computed at the state it reached (its kinematics and force)."""
+    touching = bool(unilateral and loop.gap(0.0, y0) < 0.0)
+    touching0 = touching
+    switches: list[tuple[float, bool]] = []
+    sample: PlantSample | None = None
+    """The plant's record at this instant's state: the hold's end (or ``None``)."""
     for k in range(steps + 1):
         t_k = k * T
         q, dq = y[:n], y[n:]
-        kinematics = None
-        if share:
-            kinematics = end[0] if end is not None else loop._kinematics(q, dq)
         try:
-            if end is not None and not loop.unilateral:
-                f = end[1]  # a bilateral contact: the hold's force is the physical one
-            elif kinematics is not None:
-                f = contact.force(t_k, kinematics[0], kinematics[1])
-            else:
-                f = plant.measure(t_k, y)
+            if pinocchio and (sample is None or unilateral):
+                if sample is not None and sample.kinematics is not None:  # the physical force
+                    kinematics = sample.kinematics
+                    f = contact.force(t_k, kinematics[0], kinematics[1])
+                    sample = PlantSample(t_k, sample.J, f, kinematics)
+                else:
+                    sample = loop.sample(t_k, y)
+            f = plant.measure(t_k, y) if sample is None else sample.f
         except ImpedanceError as exc:
             failure = f"at t = {t_k:.6g} s the contact model failed: {exc}"
             break
-        if not all_finite(f):
-            failure = f"at t = {t_k:.6g} s {loop.force_problem(t_k, f)}"
-            break
         if sensor is None:
-            reading = Reading(q, dq, f)
+            q_read, dq_read, f_read = q, dq, f
         else:
-            reading, sensed = sensor.step(sensed, T, q, dq, f, noise[k])
-        own = kinematics if reading.q is q and reading.dq is dq else None
-        measured_f = reading.f
+            (q_read, dq_read, f_read), sensed = sensor.step(sensed, T, q, dq, f, noise[k])
+        held = sample.kinematics if sample is not None else None
+        own = held if q_read is q and dq_read is dq else None
+        f_step = f_read
         if force_sensor is not None:  # what a wrist sensor would read (the step converts it back)
-            measured_f = force_sensor.from_world(
-                p.plant.task.to_world(reading.f), _rotation(p, q, kinematics)
-            )
+            f_step = force_sensor.from_world(p.plant.task.to_world(f_read), _rotation(p, q, held))
+        if block is None:
+            reference = desired.evaluate(t_k)
+        else:
+            reference = TrajectoryPoint(block.p[k], block.v[k], block.a[k])
         try:
-            command = controller._step(
-                state, reading.q, reading.dq, measured_f, desired.evaluate(t_k), T, own
-            )
+            command = step(state, q_read, dq_read, f_step, reference, T, own)
         except ImpedanceError as exc:
             failure = f"at t = {t_k:.6g} s: {exc}"
             break
-        if not (all_finite(command.tau) and all_finite(command.law.dstate)):
-            failure = f"the controller's output became non-finite at t = {t_k:.6g} s"
-            break  # integrating a NaN torque would not return
         if k % stride == 0:
-            records.append(np.concatenate((y, state.x)))
-            readings.append(reading)
-            states.append(touching)
-            if own_force:
-                forces.append(f)
-            if limits is not None:
-                torques.append((command.tau, command.tau_requested, command.limited))
+            i = recorded
+            Y[i, : 2 * n] = y
+            Y[i, 2 * n :] = state.x
+            measured.q[i], measured.dq[i], measured.f[i] = q_read, dq_read, f_read
+            touched[i] = touching
+            if forces is not None:
+                forces[i] = f
+            if torque is not None:
+                torque.tau[i], torque.requested[i] = command.tau, command.tau_requested
+                torque.limited[i] = command.limited
+            recorded += 1
         if k == steps:
+            failure = _not_finite(loop, t_k, f, command)  # the last output is not applied
+            if failure is not None and k % stride == 0:
+                recorded -= 1
             break
-        start = None if kinematics is None or loop.unilateral else (kinematics[2], f)
-        hold = plant.advance(t_k, y, command.tau, T, touching, start)
+        hold = plant.advance(t_k, y, command.tau, T, touching, None if unilateral else sample)
         nfev += hold.nfev
         located += hold.located
         stiff += hold.stiff
         refined += hold.refined
         switches.extend(hold.switches)
         touching = hold.touching
-        if hold.failure is not None:
-            failure = hold_failure(loop, t_k, hold.failure or "non-finite state")
+        if hold.failure is not None:  # the first of what the loop did not check, else the hold's
+            failure = _not_finite(loop, t_k, f, command, state, T)
+            if failure is not None and k % stride == 0:
+                recorded -= 1  # the instant whose force or output failed is not recorded
+            if failure is None:
+                failure = hold_failure(loop, t_k, hold.failure)
             break
-        y, end = hold.y, hold.end
+        y, sample = hold.y, hold.sample
         state = command.state
-    t = np.arange(len(records)) * opts.sample_period
+    t = np.arange(recorded) * opts.sample_period
     stats: dict[str, Any] = {
         "mode": "sampled",
         "engine": plant.engine,
@@ -167,30 +226,43 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray, plant: SampledPlant | None = N
         "solver_message": failure or "ok",
     }
     trace = None
-    if loop.unilateral:
+    if unilateral:
         stats["contact_events"] = len(switches)
         stats["located_holds"] = int(located)
         events = np.array([(ts, float(s)) for ts, s in switches]).reshape(-1, 2)
-        trace = ContactTrace(np.array(states, dtype=bool), events, touching0)
-    Y = np.array(records).reshape(-1, len(y0))
-    m = p.plant.task_dim
-    measured = Reading(
-        *(
-            np.array([getattr(reading, name) for reading in readings]).reshape(-1, size)
-            for name, size in (("q", n), ("dq", n), ("f", m))
-        )
+        trace = ContactTrace(touched[:recorded].copy(), events, touching0)
+    return Integration(
+        t,
+        Y[:recorded],
+        Reading(*(a[:recorded] for a in measured)),
+        stats,
+        failure,
+        trace,
+        None if torque is None else torque.until(recorded),
+        None if forces is None else forces[:recorded],
     )
-    torque = None
-    if limits is not None:
-        torque = (
-            TorqueRecord(
-                *(np.array(column).reshape(-1, n) for column in zip(*torques, strict=True))
-            )
-            if torques
-            else TorqueRecord(np.zeros((0, n)), np.zeros((0, n)), np.zeros((0, n), bool))
-        )
-    force = np.array(forces).reshape(-1, m) if own_force else None
-    return Integration(t, Y, measured, stats, failure, trace, torque, force)
+
+
+def _not_finite(
+    loop: ClosedLoop,
+    t_k: float,
+    f: np.ndarray,
+    command: Any,
+    state: StepState | None = None,
+    T: float = 0.0,
+) -> str | None:
+    """Why the control instant ``t_k`` [s] failed, when it did: the contact force
+    ``f`` there, the controller's ``state`` it started from (the previous
+    instant's output) or its ``command`` not finite; else ``None``. The loop
+    looks only when a hold failed (a non-finite force or torque makes the
+    state it reaches non-finite)."""
+    if not all_finite(f):
+        return f"at t = {t_k:.6g} s {loop.force_problem(t_k, f)}"
+    if state is not None and not all_finite(state.x):
+        return f"the controller's output became non-finite at t = {t_k - T:.6g} s"
+    if not (all_finite(command.tau) and all_finite(command.law.dstate)):
+        return f"the controller's output became non-finite at t = {t_k:.6g} s"
+    return None
 
 
 def _rotation(p: Any, q: np.ndarray, kinematics: Any) -> np.ndarray:

@@ -9,8 +9,7 @@ import numpy as np
 import pytest
 
 import impedance
-from impedance.sim.closed_loop import ClosedLoop
-from impedance.sim.hold import HOLD_METHODS
+from impedance.sim.hold import HOLD_METHODS, PinocchioPlant
 
 pytestmark = pytest.mark.slow  # four 2 s sampled runs and a stiff wall's
 
@@ -68,14 +67,19 @@ def test_the_heun_hold_converges_at_second_order(runs):
 
 def test_the_end_stage_serves_the_next_control_instant(paper_scenario, runs, monkeypatch):
     """Heun's last derivative of a hold is taken with the controller's
-    kinematics, which the next instant then uses instead of computing them
-    again: a run that recomputes them is the same run (to the rounding of
-    t_k + T against (k + 1) T in the contact's rest point, 1e-12 m)."""
+    kinematics, which the next instant then uses (the hold's PlantSample)
+    instead of computing them again: a run that recomputes them is the same run
+    (to the rounding of t_k + T against (k + 1) T in the contact's rest point,
+    1e-12 m)."""
+    advance = PinocchioPlant.advance
 
-    def without_kinematics(self, t, y, tau, touching=None):
-        return self.plant_derivative(t, y, tau, touching), None
+    def without_sample(self, *args, **kwargs):
+        hold = advance(self, *args, **kwargs)
+        assert hold.sample is not None
+        assert hold.sample.kinematics is not None
+        return hold._replace(sample=None)
 
-    monkeypatch.setattr(ClosedLoop, "plant_end", without_kinematics)
+    monkeypatch.setattr(PinocchioPlant, "advance", without_sample)
     again = impedance.simulate(paper_scenario.with_overrides({**SHORT, "simulation.hold": "heun"}))
     np.testing.assert_allclose(again.q, runs["heun"].q, rtol=0, atol=1e-12)
     np.testing.assert_allclose(again.f, runs["heun"].f, rtol=0, atol=1e-9)
