@@ -114,7 +114,8 @@ class ClosedLoop:
     ) -> tuple[np.ndarray, np.ndarray]:
         """Plant tip Jacobian and contact force ``f(t, r, dr)``, e.g. eq. (5)."""
         r, J = self._position_and_jacobian(q)
-        return J, self._contact_force(t, r, self._translation(J) @ dq, touching)
+        J_t = J if self._force_rows is None else J[self._force_rows]
+        return J, self._contact_force(t, r, J_t @ dq, touching)
 
     def _translation(self, J: np.ndarray) -> np.ndarray:
         """The rows of ``J`` the contact acts on (a pose task's translation rows)."""

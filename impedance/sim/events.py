@@ -21,6 +21,7 @@ the dense output, as ``solve_ivp`` takes its ``t_eval``.
 
 from __future__ import annotations
 
+import enum
 import itertools
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -51,6 +52,15 @@ _SAME_INSTANT = 1e-12
 """Switches closer than this [s] count as one instant."""
 
 Rhs = Callable[[float, np.ndarray], np.ndarray]
+
+
+class _Event(enum.Enum):
+    """What ended a segment of :func:`integrate` inside a step."""
+
+    SWITCH = enum.auto()
+    """The contact's gap crossed to the other state: restart in it."""
+    STOP = enum.auto()
+    """The terminal ``stop`` event fell through zero: the integration ends."""
 
 
 @dataclass
@@ -134,7 +144,7 @@ def integrate(
             break
         g_old = gap(t, y)
         s_old = stop(t, y) if stop is not None else None
-        event = None
+        event: _Event | None = None
         while solver.status == "running":
             try:
                 message = solver.step()
@@ -162,13 +172,13 @@ def integrate(
             cut = t_new
             t_switch = _switch(gap, dense, t_old, t_new, g_old, g_new, touching)
             if t_switch is not None:
-                cut, event = t_switch, "switch"
+                cut, event = t_switch, _Event.SWITCH
             if stop is not None:
                 s_new = stop(t_new, solver.y)
                 if s_old is not None and s_old > 0.0 >= s_new:
                     t_stop = _root(_along(stop, dense()), t_old, t_new)
                     if t_stop <= cut:
-                        cut, event = t_stop, "stop"
+                        cut, event = t_stop, _Event.STOP
                 s_old = s_new
             stop_at = int(np.searchsorted(grid, cut, side="right"))
             if stop_at > next_sample:
@@ -190,7 +200,7 @@ def integrate(
         out.t_end, out.y_end = t, np.array(y, dtype=float)
         if out.failure is not None or event is None:
             break
-        if event == "stop":
+        if event is _Event.STOP:
             out.stopped = t
             break
         touching = not touching
