@@ -149,9 +149,11 @@ def sampled_holds(name: str, repeats: int) -> None:
 
 
 def step_parts(scenario, steps: int) -> dict[str, float]:
-    """The time per control step [us] of one sampled run of ``scenario`` spent in
-    the controller's ``_step`` and the plant's hold (``PinocchioPlant.advance``),
-    timed by wrapping both (which adds a little to each)."""
+    """The time per control step [us] of one sampled run of ``scenario``: the
+    whole run, and in it the controller's ``_step`` and the plant's hold
+    (``PinocchioPlant.advance``), timed by wrapping both (which adds a little to
+    each); the rest is the loop's own (the instant's plant sample where the hold
+    gives none, the records, the reference) and the outputs computed after it."""
     spent = {"controller _step": 0.0, "plant hold": 0.0}
     step, advance = TaskSpaceController._step, PinocchioPlant.advance
     clock = time.perf_counter
@@ -170,7 +172,9 @@ def step_parts(scenario, steps: int) -> dict[str, float]:
 
     TaskSpaceController._step, PinocchioPlant.advance = timed_step, timed_advance
     try:
+        start = clock()
         simulate(scenario)
+        spent["run"] = clock() - start
     finally:
         TaskSpaceController._step, PinocchioPlant.advance = step, advance
     return {name: 1e6 * value / steps for name, value in spent.items()}
@@ -204,11 +208,13 @@ def opspace_peer(repeats: int) -> None:
     for (hold, run), (wall, _) in zip(runs.items(), timed, strict=False):
         per = 1e6 * wall / steps
         parts = step_parts(run, steps)
-        rest = per - sum(parts.values())
-        split = ", ".join(f"{name} {us:.1f} us" for name, us in parts.items())
+        total = parts.pop("run")
+        split = ", ".join(f"{name} {100 * us / total:.0f} %" for name, us in parts.items())
+        rest = 100 * (1 - sum(parts.values()) / total)
         print(
             f"  package, {hold:4s} hold {per:6.1f} us  ratio to the peer {per / peer:4.2f} "
-            f"(target <= 1.5); split (wrapped run): {split}, the rest {rest:.1f} us"
+            f"(target <= 1.5); split of a wrapped run ({total:.1f} us a step): {split}, "
+            f"the loop and the outputs {rest:.0f} %"
         )
 
 
