@@ -253,9 +253,8 @@ class PinocchioPlant:
         if steps == self._steps and type(hold) is Hold:
             return hold  # the common case: one pass at the scenario's step
         nfev = hold.nfev
-        while (
-            isinstance(hold, Rejected) and hold.guard is Guard.STIFF
-        ):  # a finer step where it must
+        # a finer step where it must
+        while isinstance(hold, Rejected) and hold.guard is Guard.STIFF:
             ratio = hold.stiffness / limit  # > 1: the step's h |λ| over the limit
             needed = steps * 2 ** max(1, int(np.ceil(np.log2(ratio))))
             if needed > MAX_FIXED_STEPS:
