@@ -19,8 +19,8 @@ with ``tau_0`` a joint-space PD to the rest posture in the null space
 cancelled as the package's law does, and the plant the scenario's: the
 Panda of example-robot-data with the 1 kg payload at the tool centre point
 (MuJoCo's model from the package's builder,
-:func:`impedance.sim.mujoco_plant.mujoco_model`, the payload added to the
-tool's body), the bilateral spring of eq. (5) to the moving rest point
+:func:`impedance.sim.mujoco_plant.mujoco_model`, whose bodies take the
+plant's inertias, the payload's included), the bilateral spring of eq. (5) to the moving rest point
 ``f = K_e (r_e(t) - r)`` applied at the tip, the scenario's circle as the
 reference (evaluated for the whole run at once, like the rest point), the
 impedance of the scenario's ``[controller.impedance]`` (``K_m = 100``, ``D_m =
@@ -51,16 +51,8 @@ null-space posture [N m/rad, N m s/rad]: ``sims/panda_plane.toml``'s."""
 def opspace_model(problem: Problem, timestep: float) -> tuple[object, np.ndarray, int]:
     """MuJoCo's model of ``problem``'s plant (the payload included) at ``timestep``
     [s], Euler: ``(model, qpos index of the package's joints, tip body id)``."""
-    robot = problem.plant
-    built = mujoco_model(robot, timestep=timestep, integrator="Euler")
-    model = built.model
-    payload = sum(inertia.mass for inertia in robot.pin_model.inertias) - float(
-        model.body_mass.sum()
-    )
-    if payload > 1e-9:  # a point mass at the tool centre point (the tip body's origin)
-        model.body_mass[built.tip] += payload
-        model.body_ipos[built.tip] = 0.0
-    return model, built.qpos, built.tip
+    built = mujoco_model(problem.plant, timestep=timestep, integrator="Euler")  # payload carried
+    return built.model, built.qpos, built.tip
 
 
 def plain_mujoco_opspace(

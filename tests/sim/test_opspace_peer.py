@@ -30,8 +30,11 @@ def test_the_peer_plant_carries_the_payload(panda):
     relative); without the payload it differs by 0.16."""
     _, problem = panda
     assert check_model(problem) < evaluated(1.0)
-    model, _, tip = opspace_model(problem, 1e-3)
-    assert model.body_mass[tip] == pytest.approx(1.0)
+    model, _, _ = opspace_model(problem, 1e-3)
+    plant_mass = sum(inertia.mass for inertia in problem.plant.pin_model.inertias)
+    assert float(model.body_mass.sum()) == pytest.approx(plant_mass, rel=1e-12)
+    nominal = sum(i.mass for i in problem.controller.model.pin_model.inertias)
+    assert plant_mass - nominal == pytest.approx(1.0)  # the payload is in it
 
 
 def test_the_peer_tracks_the_circle(panda):
