@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from impedance.control.baselines.classical import ClassicalImpedanceController
 from impedance.control.baselines.force_tracking import (
     ForceTrackingImpedanceController,
     ForceTrackingLawOutput,
@@ -116,6 +117,36 @@ def test_force_tracking_law_replaces_normal_stiffness_by_force_integral(paper_ar
     np.testing.assert_allclose(law.initial_state(e, de), 0.0)
 
 
+def test_force_tracking_applies_f_d_only_in_contact(paper_arm, rng):
+    """Where the measured ``‖f‖`` is at most ``contact_force`` the law is the
+    classical impedance with all of ``K_m`` and no ``f_d`` (``M_m dde + D_m de +
+    K_m e = -f``) and ``z`` is held (``dz = 0``); above it the force-tracking law,
+    bit for bit. Rows of a batch are decided one by one."""
+    M_m, D_m, K_m = random_spd(rng, 2, 2.0), random_spd(rng, 2, 2.0), random_spd(rng, 2, 2.0)
+    f_d, normal = rng.normal(size=2), rng.normal(size=2)
+    gated = ForceTrackingImpedanceController(
+        paper_arm, M_m, D_m, K_m, f_d=f_d, K_I=3.0, normal=normal, contact_force=0.5
+    )
+    free = ClassicalImpedanceController(paper_arm, M_m, D_m, K_m, f_d=np.zeros(2))
+    ref = normal_reference(rng, (3,))
+    r, dr, z = (rng.normal(size=(3, 2)) for _ in range(3))
+    f = np.array([[0.0, 0.0], [0.3, -0.3], [2.0, 1.0]])  # off, off (0.42 N), on
+    out = gated.law(ref, r, dr, f, z)
+    expected_free = free.law(ref, r, dr, f, z[:, :0])
+    np.testing.assert_allclose(out.u0[:2], expected_free.u0[:2], rtol=1e-13, atol=1e-13)
+    np.testing.assert_array_equal(out.dstate[:2], 0.0)
+    np.testing.assert_array_equal(out.z, z)
+    ungated = ForceTrackingImpedanceController(
+        paper_arm, M_m, D_m, K_m, f_d=f_d, K_I=3.0, normal=normal
+    ).law(ref, r, dr, f, z)
+    np.testing.assert_array_equal(out.u0[2], ungated.u0[2])
+    np.testing.assert_array_equal(out.dstate[2], f_d - f[2])
+    # the default threshold is 0 N: only an exactly zero force is out of contact
+    assert np.all(ungated.dstate[1] == f_d - f[1])
+    np.testing.assert_array_equal(ungated.dstate[0], 0.0)
+    np.testing.assert_allclose(ungated.u0[0], expected_free.u0[0], rtol=1e-13, atol=1e-13)
+
+
 def test_force_tracking_run_records_u0_c_and_z(tracking_paper):
     """A force-tracking run records u0, c and its state z (no adaptive diagnostics);
     z is the integral of f_d - f (against the trapezoidal rule of the samples) and
@@ -163,6 +194,7 @@ def test_force_tracking_parameters(paper_arm):
     assert params["K_I"] == 3.0
     np.testing.assert_allclose(params["normal"], [0.6, 0.8], rtol=1e-15)
     assert params["f_d"] == [1.0, 2.0]
+    assert params["contact_force"] == 0.0
 
 
 @pytest.mark.parametrize(
@@ -180,6 +212,8 @@ def test_force_tracking_parameters(paper_arm):
         ({"normal": None}, "normal"),
         ({"M_m": [[1.0, 2.0], [2.0, 1.0]]}, "M_m"),
         ({"K_m": -1.0}, "K_m"),
+        ({"contact_force": -0.1}, r"contact_force: must be finite and >= 0 \[N\]"),
+        ({"contact_force": float("inf")}, "contact_force"),
     ],
 )
 def test_bad_baseline_gains_are_rejected(paper_arm, kwargs, match):

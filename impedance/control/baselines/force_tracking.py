@@ -12,6 +12,17 @@ i.e. ``A = M_m^{-1} D_m``, ``B = M_m^{-1} K_m T``,
 ``m, d`` and a contact stiffness ``k_e``) the force loop has the characteristic
 polynomial ``m s^3 + d s^2 + k_e s + K_I k_e``: stable for ``0 < K_I < d / m``,
 and then the normal force error goes to zero.
+
+Out of contact (the measured ``‖f‖`` at or below ``contact_force``, default
+0 N: the exact zero a unilateral surface measures off it) the law is the
+classical position impedance without a force target, ``M_m ë + D_m ė + K_m e
+= -f``, and the integral ``z`` is held: along ``n`` there is nothing to track
+(``f_d`` in free space would push the tool along ``-n`` without bound, no
+stiffness along ``n`` holding it), so the tool rests at ``r_d`` until it
+touches. A bilateral spring (eq. 5, the paper's arm) measures a nonzero force
+everywhere: there the law is the one above throughout, bit for bit. Once in
+contact the normal axis is force-controlled and ignores ``r_d``'s normal
+component, so the tool stays on a surface when ``r_d`` leaves it.
 """
 
 from __future__ import annotations
@@ -53,7 +64,10 @@ class ForceTrackingImpedanceController(ClassicalImpedanceController):
     """Force-tracking impedance: classical impedance along the tangent, an
     integral of the force error along the unit ``normal`` with gain ``K_I``
     [1/s] (stable for ``0 < K_I < D_m / M_m`` along the normal). State:
-    ``z = ∫ (f_d - f) dt`` [N s], starting at zero."""
+    ``z = ∫ (f_d - f) dt`` [N s], starting at zero. In contact only: where
+    the measured ``‖f‖`` is at most ``contact_force`` [N] (default 0) the law is
+    the classical impedance with all of ``K_m`` and no ``f_d``, and ``z`` is
+    held (module docstring)."""
 
     name = "force-tracking"
 
@@ -73,6 +87,7 @@ class ForceTrackingImpedanceController(ClassicalImpedanceController):
         f_d,
         K_I=5.0,
         normal,
+        contact_force=0.0,
         **options: Any,
     ) -> None:
         TaskSpaceController.__init__(self, model, **options)  # the model's type, before reading it
@@ -81,11 +96,16 @@ class ForceTrackingImpedanceController(ClassicalImpedanceController):
         if not length > 0.0:
             raise GainsError("normal must be a nonzero vector")
         K_I = as_number(K_I, "K_I", low=0.0, strict_low=True, unit="[1/s]", error=GainsError)
+        contact_force = as_number(
+            contact_force, "contact_force", low=0.0, unit="[N]", error=GainsError
+        )
         n = n / length
         self.normal = readonly(n)
         self.K_I = K_I
+        self.contact_force = contact_force
         self._N = readonly(np.outer(n, n))
         super().__init__(model, M_m, D_m, K_m, f_d=f_d, **options)
+        self._B_free = readonly(self._M_inv @ self.K_m)  # out of contact: all of K_m
 
     def _stiffness(self) -> np.ndarray:
         return self.K_m @ (np.eye(self.dim) - self._N)
@@ -100,7 +120,19 @@ class ForceTrackingImpedanceController(ClassicalImpedanceController):
     def law(self, reference, r, dr, f, state) -> LawOutput:
         u0, e, de, c, force_error = self._terms(reference, r, dr, f, state)
         z = np.broadcast_to(state, e.shape)
+        touching = (np.linalg.norm(f, axis=-1) > self.contact_force)[..., None]
+        if not np.all(touching):  # free space: position impedance, no f_d, z held
+            c_free = -f @ self._M_inv.T
+            u0_free = reference.a + de @ self._A.T + e @ self._B_free.T - c_free
+            u0 = np.where(touching, u0, u0_free)
+            c = np.where(touching, c, c_free)
+            force_error = np.where(touching, force_error, 0.0)
         return ForceTrackingLawOutput(u0, e, de, c, z, force_error)
 
     def parameters(self) -> dict[str, Any]:
-        return {**super().parameters(), "K_I": self.K_I, "normal": self.normal.tolist()}
+        return {
+            **super().parameters(),
+            "K_I": self.K_I,
+            "normal": self.normal.tolist(),
+            "contact_force": self.contact_force,
+        }
