@@ -10,8 +10,9 @@ rest and slides with f_n 100-103 N and |f_t| / f_n 0.263-0.300 (mu = 0.3 with th
 regularising speed), tracking r_d within 0.89 mm over 5-10 s; its joints keep 0.57 rad
 from their limits. On the stiff table the adaptive law touches at 0.460 s and never
 loses contact (f_n settles at 50 N, the 1 mm at 50 000 N/m), where classical impedance,
-which falls onto the table (its free-space rest is f_d / K_m = 10 cm below r_d), bounces:
-4 contact losses.
+which arrives 4 mm ahead of r_d (its free-space rest f_d / K_m with K_m = 2500 N/m),
+bounces once (with the former K_m = 100 N/m it fell 10 cm onto the table at 0.11 s and
+bounced 4 times).
 """
 
 from __future__ import annotations
@@ -88,5 +89,7 @@ def test_the_stiff_table_bounces_the_classical_panda_not_the_adaptive_one(stiff)
     assert a.first_contact == pytest.approx(0.460, abs=5e-3)
     assert a.contact_losses == 0
     assert a.steady_contact_force == pytest.approx(50.0, rel=0.02)
-    assert c.first_contact < 0.2  # it fell onto the table before the approach
-    assert c.contact_losses >= 2  # 4 measured over 3 s
+    # it holds f_d / K_m = 4 mm below r_d in free space (K_m = 2500 N/m), so it touches
+    # 26 ms before r_d does (0.435 s), at the approach speed, and bounces once
+    assert c.first_contact == pytest.approx(0.435, abs=5e-3)
+    assert c.contact_losses >= 1  # 1 measured (0.455-0.458 s)
