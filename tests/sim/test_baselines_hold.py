@@ -12,9 +12,10 @@ With the former K_m = 100 N/m (D_m = 20 N s/m) both fell onto the table within
 0.15 s (48 mm below r_d at the touch on the slide, 28 mm on the stiff table; the
 classical law's free-space rest with the payload: 122 mm below r_d on the Panda).
 Measured (this machine, LSODA at the scenarios' tolerances), max ||e|| from 0.3 s to
-the first touch (the initial transient, a 0.02 s time constant, is over by then):
+the first touch (the initial transient, a 0.02 s time constant, is over by then), and the
+first touch (classical / force-tracking):
 
-| scenario | classical [mm] | force-tracking [mm] | first touch, classical / force-tracking [s] | r_d at the table [s] |
+| scenario | classical [mm] | force-tracking [mm] | first touch [s] | r_d at the table [s] |
 |---|---:|---:|---:|---:|
 | panda_approach_press_slide | 4.92 | 1.20 | 1.352 / 1.394 | 1.404 |
 | panda_stiff_wall_impact | 4.00 | 2e-6 (no payload) | 0.435 / 0.460 | 0.461 |
