@@ -30,8 +30,11 @@ Prints, measured in one run on this machine:
    peer), with the package's step split into the controller's ``_step``, the
    plant's hold and the rest (the loop, its records and the outputs).
 
+The tables go into ``docs/benchmark.md`` (sections ``step``, ``holds``,
+``mujoco`` and ``peer``, :mod:`page`) unless ``--no-page``.
+
 Usage: ``make bench`` or ``.venv/bin/python benchmarks/bench_step.py [--steps N] [--repeats N]
-[--only latency,holds,mujoco,peer]``.
+[--only latency,holds,mujoco,peer] [--no-page]``.
 Timings on a shared machine are noisy: compare medians and ratios of one run.
 """
 
@@ -48,6 +51,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from bench_paper import median_walls
+from page import publish, table
 from plain_sampled import plain_sampled
 
 from impedance import Measurement, simulate
@@ -100,7 +104,7 @@ def step_latencies(name: str, steps: int) -> tuple[np.ndarray, float]:
     return samples / 1e3, first
 
 
-def sampled_holds(name: str, repeats: int) -> None:
+def sampled_holds(name: str, repeats: int) -> list[str]:
     """Scenario ``name`` in sampled mode at 1 kHz with each hold (and, for the
     paper, the hand-inlined loop of ``plain_sampled.py``), interleaved: wall
     times, ratios to the adaptive hold, accuracy against the continuous mode."""
@@ -117,35 +121,53 @@ def sampled_holds(name: str, repeats: int) -> None:
     walls = {hold: wall for hold, (wall, _) in zip(runs, timed, strict=False)}
     results = {hold: out for hold, (_, out) in zip(runs, timed, strict=False)}
     adaptive = results["adaptive"]
-    print(
-        f"{name}, sampled at 1 kHz, {scenario['simulation.horizon']:g} s, outputs included "
-        f"(median of {repeats}); ratio: the adaptive hold's time over each's:"
-    )
+    rows = []
     for hold in HOLD_METHODS:
         run = results[hold]
-        extra = "" if hold == "adaptive" else f"  holds refined {run.stats['refined_holds']}"
-        against = (
-            ""
-            if hold == "adaptive"
-            else f"; vs adaptive: tip {np.abs(run.r - adaptive.r).max():.1e} m, "
-            f"force {np.abs(run.f - adaptive.f).max():.1e} N"
+        versus = hold != "adaptive"
+        rows.append(
+            (
+                hold,
+                f"{walls[hold]:.3f} s",
+                f"{walls['adaptive'] / walls[hold]:.2f}",
+                run.stats["nfev"],
+                f"{np.abs(run.r - continuous.r).max():.2e} m",
+                f"{np.abs(run.r - adaptive.r).max():.1e} m" if versus else "",
+                f"{np.abs(run.f - adaptive.f).max():.1e} N" if versus else "",
+                run.stats["refined_holds"] if versus else "",
+            )
         )
-        print(
-            f"  {hold:8s} {walls[hold]:6.3f} s  ratio {walls['adaptive'] / walls[hold]:4.2f}  "
-            f"nfev {run.stats['nfev']:6d}  tip vs continuous "
-            f"{np.abs(run.r - continuous.r).max():.2e} m{against}{extra}"
-        )
+    lines = [
+        f"`{name}`, sampled at 1 kHz, {scenario['simulation.horizon']:g} s, outputs included, "
+        f"median of {repeats}, interleaved (ratio: the adaptive hold's time over each's):",
+        "",
+        *table(
+            [
+                "hold",
+                "wall",
+                "ratio to adaptive",
+                "plant evaluations",
+                "tip vs continuous",
+                "tip vs adaptive",
+                "force vs adaptive",
+                "holds divided",
+            ],
+            rows,
+        ),
+    ]
     if plain:
         wall, tips = timed[-1]
-        print(
-            f"  plain loop (plain_sampled.py: Heun's arithmetic, no checks, no named "
-            f"results, tips only) {wall:6.3f} s  ratio {walls['adaptive'] / wall:4.2f}  "
-            f"tip vs the heun hold {np.abs(tips - results['heun'].r).max():.1e} m\n"
-            f"  the package's heun run over the plain loop: {walls['heun'] / wall:4.2f} "
-            f"(rk4: {walls['rk4'] / wall:4.2f}; target <= 1.2)\n"
-            f"  target: >= 5 x the adaptive hold (the sampled mode before), at no more "
-            f"than its {np.abs(adaptive.r - continuous.r).max():.2e} m from the continuous mode"
-        )
+        lines += [
+            "",
+            f"The same run as one hand-inlined loop (`benchmarks/plain_sampled.py`: Heun's "
+            f"arithmetic, tips only): {wall:.3f} s, {walls['adaptive'] / wall:.2f} times faster "
+            f"than the adaptive hold, tips {np.abs(tips - results['heun'].r).max():.1e} m from "
+            f"the Heun hold's. The package's Heun run over it: **{walls['heun'] / wall:.2f}** "
+            f"(RK4: {walls['rk4'] / wall:.2f}; target <= 1.2). Against the adaptive hold (the "
+            f"sampled mode before): Heun **{walls['adaptive'] / walls['heun']:.2f}** times "
+            f"faster, RK4 {walls['adaptive'] / walls['rk4']:.2f} (target >= 5).",
+        ]
+    return lines
 
 
 def step_parts(scenario, steps: int) -> dict[str, float]:
@@ -180,7 +202,7 @@ def step_parts(scenario, steps: int) -> dict[str, float]:
     return {name: 1e6 * value / steps for name, value in spent.items()}
 
 
-def opspace_peer(repeats: int) -> None:
+def opspace_peer(repeats: int) -> list[str]:
     """``panda_plane`` sampled (RK4, Heun) against the MuJoCo operational-space
     peer: time per control step, interleaved medians, and the package's split."""
     from plain_mujoco_opspace import check_model, plain_mujoco_opspace
@@ -197,25 +219,36 @@ def opspace_peer(repeats: int) -> None:
     peer_wall, tips = timed[-1]
     peer = 1e6 * peer_wall / steps
     reference = problem.desired.evaluate(np.arange(len(tips)) * problem.options.sample_period).p
-    print(
-        f"panda_plane sampled at 1 kHz, {scenario['simulation.horizon']:g} s (median of "
-        f"{repeats}, interleaved), per control step:\n"
-        f"  MuJoCo operational-space peer (plain_mujoco_opspace.py: mj_step1, mj_jacBody, "
-        f"mj_solveM, Λ, impedance + null-space posture, qfrc_bias, mj_step2) {peer:6.1f} us "
-        f"(its M vs Pinocchio's {check_model(problem):.0e} relative; tip within "
-        f"{np.abs(tips - reference)[200:].max():.1e} m of r_d after 1 s)"
-    )
+    rows = [
+        (
+            "MuJoCo operational-space peer (`plain_mujoco_opspace.py`)",
+            f"{peer:.1f} us",
+            "1.00",
+            f"its M vs Pinocchio's {check_model(problem):.0e} relative; tip within "
+            f"{np.abs(tips - reference)[200:].max():.1e} m of r_d after 1 s",
+        )
+    ]
     for (hold, run), (wall, _) in zip(runs.items(), timed, strict=False):
         per = 1e6 * wall / steps
         parts = step_parts(run, steps)
         total = parts.pop("run")
         split = ", ".join(f"{name} {100 * us / total:.0f} %" for name, us in parts.items())
         rest = 100 * (1 - sum(parts.values()) / total)
-        print(
-            f"  package, {hold:4s} hold {per:6.1f} us  ratio to the peer {per / peer:4.2f} "
-            f"(target <= 1.5); split of a wrapped run ({total:.1f} us a step): {split}, "
-            f"the loop and the outputs {rest:.0f} %"
+        rows.append(
+            (
+                f"package, {hold} hold",
+                f"{per:.1f} us",
+                f"**{per / peer:.2f}**",
+                f"split of a wrapped run ({total:.1f} us a step): {split}, the loop and the "
+                f"outputs {rest:.0f} %",
+            )
         )
+    return [
+        f"`panda_plane` sampled at 1 kHz, {scenario['simulation.horizon']:g} s, median of "
+        f"{repeats}, interleaved, per control step (target: the package <= 1.5 times the peer):",
+        "",
+        *table(["loop", "per step", "ratio to the peer", "notes"], rows, align="lrrl"),
+    ]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -225,55 +258,81 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--only", default=",".join(PARTS), help=f"comma-separated sections of {PARTS}"
     )
+    parser.add_argument("--no-page", action="store_true", help="print only (leave the page)")
     args = parser.parse_args(argv)
     only = set(args.only.split(","))
 
+    write = not args.no_page
     if "latency" in only:
-        latencies(args.steps)
+        publish("step", latencies(args.steps), write=write)
     if "holds" in only:
+        lines = []
         for name in ("paper", "approach_press_slide"):
-            sampled_holds(name, args.repeats)
+            lines += [*sampled_holds(name, args.repeats), ""]
+        publish("holds", lines, write=write)
     if importlib.util.find_spec("mujoco") is None:
         print("MuJoCo plant: not installed (pip install 'impedance[mujoco]')")
         return 0
     if "mujoco" in only:
-        mujoco_plant(args.repeats)
+        publish("mujoco", mujoco_plant(args.repeats), write=write)
     if "peer" in only:
-        opspace_peer(args.repeats)
+        publish("peer", opspace_peer(args.repeats), write=write)
     return 0
 
 
-def latencies(steps: int) -> None:
+def latencies(steps: int) -> list[str]:
     """Section 1: the controller's step latency on three arms."""
-    print(f"controller step latency over {steps} steps (budget {BUDGET_US:g} us at 1 kHz):")
+    rows = []
     for label, name in (
-        ("paper arm", "paper"),
-        ("Panda pose", "panda_plane"),
-        ("UR5", "ur5_plane"),
+        ("paper arm (m = n = 2)", "paper"),
+        ("Panda, pose task (m = 6, n = 7, posture)", "panda_plane"),
+        ("UR5 (m = n = 6)", "ur5_plane"),
     ):
         us, first = step_latencies(name, steps)
         p50, p99, worst = np.percentile(us, 50), np.percentile(us, 99), us.max()
-        print(
-            f"  {label:11s} p50 {p50:6.1f} us  p99 {p99:6.1f} us  max {worst:7.1f} us  "
-            f"({100 * p99 / BUDGET_US:4.1f} % of the budget at p99); first step after "
-            f"construction {first:6.1f} us ({first / p50:4.1f} x p50; target <= 10)"
+        rows.append(
+            (
+                label,
+                f"{p50:.0f} us",
+                f"{p99:.0f} us ({100 * p99 / BUDGET_US:.0f} %)",
+                f"{worst:.0f} us",
+                f"{first / p50:.1f}",
+            )
         )
+    return [
+        f"`step` over {steps} steps at states of a run (budget {BUDGET_US:g} us at 1 kHz):",
+        "",
+        *table(
+            ["arm", "p50", "p99 (of the budget)", "max", "first step / p50 (target <= 10)"], rows
+        ),
+    ]
 
 
-def mujoco_plant(repeats: int) -> None:
+def mujoco_plant(repeats: int) -> list[str]:
     """Section 4: the paper scenario on the MuJoCo plant."""
     scenario = load_scenario("paper").with_overrides({"simulation.mode": "sampled"})
+    rows = []
     for steps in (1, 10):
         pinocchio = scenario.with_overrides({"simulation.hold_steps": steps})
         mujoco = scenario.with_overrides({"plant.engine": "mujoco", "plant.timestep": 1e-3 / steps})
         (pin_wall, pin_run), (mj_wall, mj_run) = median_walls(
             [lambda s=pinocchio: simulate(s), lambda s=mujoco: simulate(s)], repeats
         )
-        print(
-            f"paper on MuJoCo, {steps} RK4 physics step(s) per 1 ms: {mj_wall:6.3f} s "
-            f"(Pinocchio hold of {steps}: {pin_wall:6.3f} s); tips apart by "
-            f"{np.abs(mj_run.r - pin_run.r).max():.1e} m"
+        rows.append(
+            (
+                steps,
+                f"{mj_wall:.3f} s",
+                f"{pin_wall:.3f} s",
+                f"{np.abs(mj_run.r - pin_run.r).max():.1e} m",
+            )
         )
+    return [
+        f"The paper's 10 s run, sampled at 1 kHz, median of {repeats}:",
+        "",
+        *table(
+            ["RK4 physics steps per 1 ms", "MuJoCo plant", "Pinocchio hold", "tips apart"], rows
+        ),
+    ]
 
 
 if __name__ == "__main__":
