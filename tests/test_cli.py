@@ -567,15 +567,15 @@ def test_cli_compare_the_readme_command(tmp_path, capsys):
     assert "results, metrics.md, metrics.csv and overlay figures written to" in stdout
     with (out / "metrics.csv").open(newline="") as fh:
         rows = list(csv.DictReader(fh))
-    assert [row["controller"] for row in rows] == list(CONTROLLERS)
-    for name in CONTROLLERS:
+    assert [row["controller"] for row in rows] == ["adaptive", "classical", "force-tracking"]
+    for name in ("adaptive", "classical", "force-tracking"):
         assert SimulationResult.load(out / name).t[-1] == pytest.approx(1.0)
     assert (out / "overlay_position.png").read_bytes()[:8] == PNG
 
 
 def test_cli_compare_defaults(tmp_path, monkeypatch):
-    """Without --controllers compare's default (every registered kind); without
-    --out out/compare/<name>."""
+    """Without --controllers compare's default (every registered kind but the
+    ablations); without --out out/compare/<name>."""
     seen = {}
 
     def fake_compare(scenario, controllers, out, *, overwrite, formats):
@@ -587,7 +587,7 @@ def test_cli_compare_defaults(tmp_path, monkeypatch):
         importlib.import_module("impedance.studies.comparison"), "compare", fake_compare
     )
     assert main(["compare", "paper"]) == 2
-    assert seen["controllers"] is None  # compare's default: every registered kind
+    assert seen["controllers"] is None  # compare's default: every kind but the ablations
     assert seen["out"] == Path("out") / "compare" / "paper"
     assert seen["overwrite"] is False
     assert main(["compare", "paper", "--controllers", "classical", "--force"]) == 2
@@ -595,6 +595,30 @@ def test_cli_compare_defaults(tmp_path, monkeypatch):
     assert seen["formats"] == ("png",)
     assert main(["compare", "paper", "--figures", "svg"]) == 2
     assert seen["formats"] == ("svg",)
+
+
+def test_cli_compare_help_lists_every_registered_kind():
+    """The help is written out (the parser loads no controller); it names every kind."""
+    sub = build_parser()._subparsers._group_actions[0].choices["compare"]
+    text = " ".join(sub.format_help().split())
+    for kind in CONTROLLERS:
+        assert kind in text, kind
+    assert "default: every registered kind but the ablations" in text
+
+
+@pytest.mark.slow  # three 0.3 s runs
+def test_cli_compare_runs_the_ablations_by_name(tmp_path, capsys):
+    out = tmp_path / "ablation"
+    kinds = "adaptive,adaptive-frozen,adaptive-c-only"
+    argv = ["compare", "paper", "--controllers", kinds, "--figures", "none"]
+    assert main([*argv, "--set", "simulation.horizon=0.3", "--out", str(out)]) == 0
+    with (out / "metrics.csv").open(newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert [row["controller"] for row in rows] == kinds.split(",")
+    frozen = SimulationResult.load(out / "adaptive-frozen")
+    assert frozen.scenario["controller"]["kind"] == "adaptive-frozen"
+    assert np.ptp(frozen.diagnostics["c_hat"], axis=0).max() == 0.0
+    assert np.ptp(SimulationResult.load(out / "adaptive").diagnostics["c_hat"], axis=0).max() > 0
 
 
 @pytest.mark.slow  # over 0.4 s: left out of make test-fast

@@ -91,8 +91,10 @@ def build_parser() -> argparse.ArgumentParser:
         "--controllers",
         default=None,
         metavar="KIND,KIND,...",
-        help="comma-separated controller kinds, e.g. adaptive,classical,force-tracking "
-        "(default: every registered kind)",
+        help="comma-separated controller kinds: adaptive, classical, force-tracking, and the "
+        "adaptive law's ablations adaptive-frozen (A_hat, B_hat, c_hat held at their initial "
+        "values) and adaptive-c-only (only c_hat adapts) (default: every registered kind but "
+        "the ablations)",
     )
     p.add_argument("--out", help="output folder (default out/compare/<scenario name>)")
     _add_set(

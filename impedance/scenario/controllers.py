@@ -3,11 +3,17 @@
 Each :class:`ControllerEntry` says which scenario tables the controller reads
 (only those are required when it is chosen) and builds it from the validated
 scenario data and the controller's robot model. :func:`register` adds one;
-the three of this package are registered below.
+the three of this package are registered below, and two ablations of the
+adaptive law (docs/baselines.md): ``adaptive-frozen`` (no estimate adapts:
+the reference model (8) with the constant gains ``A_hat0, B_hat0, c_hat0``)
+and ``adaptive-c-only`` (only ``c_hat`` adapts, eq. 21). An ablation runs
+only when named: :func:`controller_kinds` lists it unless asked not to,
+``impedance compare``'s default leaves it out.
 """
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -17,7 +23,7 @@ import numpy as np
 from .._params import scenario_arguments
 from ..control.adaptive.controller import AdaptiveImpedanceController
 from ..control.adaptive.free_space import OutOfContact
-from ..control.adaptive.gains import AdaptiveGains
+from ..control.adaptive.gains import ADAPTED_ESTIMATES, AdaptiveGains
 from ..control.baselines.classical import ClassicalImpedanceController
 from ..control.baselines.force_tracking import ForceTrackingImpedanceController
 from ..control.controller import TaskSpaceController
@@ -53,6 +59,9 @@ class ControllerEntry:
     """``build(data, model)``: the controller from the validated scenario data."""
     description: str
     """One line for listings and messages."""
+    ablation_of: str = ""
+    """The kind this one is an ablation of (a part of its law switched off),
+    or ``""``; an ablation is left out of ``impedance compare``'s default."""
 
 
 CONTROLLERS: dict[str, ControllerEntry] = {}
@@ -69,9 +78,10 @@ def register(entry: ControllerEntry) -> ControllerEntry:
     return entry
 
 
-def controller_kinds() -> tuple[str, ...]:
-    """The registered kinds, in registration order."""
-    return tuple(CONTROLLERS)
+def controller_kinds(ablations: bool = True) -> tuple[str, ...]:
+    """The registered kinds, in registration order; ``ablations=False`` leaves
+    out the ablations (:attr:`ControllerEntry.ablation_of`)."""
+    return tuple(k for k, entry in CONTROLLERS.items() if ablations or not entry.ablation_of)
 
 
 def task_options(data: Mapping[str, Any], model: RobotModel) -> dict[str, Any]:
@@ -142,8 +152,12 @@ def torque_limits(data: Mapping[str, Any], model: RobotModel) -> TorqueLimits | 
         raise ScenarioError(str(exc)) from None
 
 
-def _adaptive(data: Mapping[str, Any], model: RobotModel) -> TaskSpaceController:
-    gains = AdaptiveGains.create(model.task_dim, **data["gains"])
+def _adaptive(
+    data: Mapping[str, Any], model: RobotModel, adapting: tuple[str, ...] = ADAPTED_ESTIMATES
+) -> TaskSpaceController:
+    """The adaptive law of ``[gains]``, adapting the estimates ``adapting``
+    (:attr:`AdaptiveGains.adapting`; the others held at their initial values)."""
+    gains = AdaptiveGains.create(model.task_dim, **data["gains"], adapting=adapting)
     out_of_contact = OutOfContact(**scenario_arguments(OutOfContact, data))
     return AdaptiveImpedanceController(model, gains, out_of_contact, **task_options(data, model))
 
@@ -179,5 +193,23 @@ register(
         ("controller.impedance", "controller.force_tracking"),
         _force_tracking,
         "impedance with an integral of the normal force error",
+    )
+)
+register(
+    ControllerEntry(
+        "adaptive-frozen",
+        ("gains",),
+        functools.partial(_adaptive, adapting=()),
+        "ablation: the adaptive law with A_hat, B_hat, c_hat held at their initial values",
+        ablation_of="adaptive",
+    )
+)
+register(
+    ControllerEntry(
+        "adaptive-c-only",
+        ("gains",),
+        functools.partial(_adaptive, adapting=("c_hat",)),
+        "ablation: the adaptive law with only c_hat adapting (A_hat, B_hat held)",
+        ablation_of="adaptive",
     )
 )

@@ -99,7 +99,7 @@ def compare(
     formats: Sequence[str] = ("png",),
 ) -> Comparison:
     """Run ``scenario`` once per controller kind (default: every registered
-    kind) and compare the runs.
+    kind but the ablations, which run when named) and compare the runs.
 
     A run that stops early (:class:`SimulationError` with a partial result)
     is kept, marked incomplete, and the others still run. With ``out`` the
@@ -108,7 +108,8 @@ def compare(
     any run). The overlays are drawn in ``formats`` (``("png", "svg")`` for
     both; ``()`` draws none, and :attr:`Comparison.figures` is empty).
     """
-    names = check_controllers(controller_kinds() if controllers is None else controllers)
+    default = controller_kinds(ablations=False)
+    names = check_controllers(default if controllers is None else controllers)
     formats = check_formats(formats, "compare") if formats else ()
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)

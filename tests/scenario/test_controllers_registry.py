@@ -48,8 +48,15 @@ def clean_registry():
     CONTROLLERS.update(saved)
 
 
-def test_the_package_registers_its_three_controllers():
-    assert controller_kinds() == ("adaptive", "classical", "force-tracking")
+def test_the_package_registers_its_three_controllers_and_two_ablations():
+    assert controller_kinds(ablations=False) == ("adaptive", "classical", "force-tracking")
+    assert controller_kinds() == (
+        "adaptive",
+        "classical",
+        "force-tracking",
+        "adaptive-frozen",
+        "adaptive-c-only",
+    )
     assert tuple(CONTROLLERS) == controller_kinds()
     for kind, entry in CONTROLLERS.items():
         assert isinstance(entry, ControllerEntry)

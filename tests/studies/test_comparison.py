@@ -16,13 +16,15 @@ from impedance.resources import scenario_dir
 from impedance.results.metrics import Metrics
 from impedance.results.result import SimulationResult
 from impedance.results.tables import COLUMNS, COMPARE_COLUMNS, metrics_table
-from impedance.scenario import CONTROLLERS, load_scenario
+from impedance.scenario import CONTROLLERS, controller_kinds, load_scenario
 from impedance.studies.comparison import Comparison, check_controllers, compare
 from tests.support.metrics_csv import read_metrics_csv
 from tests.support.result_factory import E0, K_E, make_result
 
 HORIZON = 6.0  # [s]: the "last 5 s" window is then (1, 6) s
 N = np.array([1.0, -1.0]) / np.sqrt(2.0)
+MAIN = controller_kinds(ablations=False)
+"""The registered kinds but the ablations: compare's default, and the README's comparison."""
 
 
 @pytest.fixture(scope="module")
@@ -57,7 +59,7 @@ def test_compare_writes_every_run_the_tables_and_the_overlays(compared):
     assert isinstance(comparison, Comparison)
     assert comparison.failed == {}
     rows = read_metrics_csv(out / "metrics.csv")  # in SI units again
-    assert [row["controller"] for row in rows] == list(CONTROLLERS)
+    assert [row["controller"] for row in rows] == list(MAIN)
     for row in rows:
         result = SimulationResult.load(out / row["controller"])
         assert result.scenario["controller"]["kind"] == row["controller"]
@@ -72,7 +74,7 @@ def test_compare_writes_every_run_the_tables_and_the_overlays(compared):
     table = (out / "metrics.md").read_text()
     assert table == comparison.table + "\n"
     # turned on its side to fit 100 columns: a row per metric, a column per controller
-    assert table.splitlines()[0] == "| metric | " + " | ".join(CONTROLLERS) + " |"
+    assert table.splitlines()[0] == "| metric | " + " | ".join(MAIN) + " |"
     assert max(len(line) for line in table.splitlines()) <= 100
     for key in COMPARE_COLUMNS:
         assert COLUMNS[key].header in table
@@ -91,7 +93,7 @@ def test_the_metrics_are_each_runs_with_the_constraint_normal(compared):
     """Comparison.metrics (which replaced the old summaries) are each result's
     Metrics with the normal-force error along the scenario's constraint normal."""
     _, comparison = compared
-    assert list(comparison.metrics) == list(comparison.results) == list(CONTROLLERS)
+    assert list(comparison.metrics) == list(comparison.results) == list(MAIN)
     normal = load_scenario("paper").constraint_normal()
     for name, metrics in comparison.metrics.items():
         assert isinstance(metrics, Metrics)
@@ -169,7 +171,7 @@ def test_the_force_tracking_row_reaches_the_normal_force_target():
     np.testing.assert_array_equal(comparison.results["classical"].tau, direct.tau)
 
 
-def test_the_default_is_every_registered_controller(monkeypatch):
+def test_the_default_is_every_registered_controller_but_the_ablations(monkeypatch):
     seen = []
 
     def fake(scenario, **kwargs):
@@ -178,8 +180,9 @@ def test_the_default_is_every_registered_controller(monkeypatch):
 
     monkeypatch.setattr(sys.modules["impedance.studies.comparison"], "simulate", fake)
     comparison = compare("paper")
-    assert seen == list(CONTROLLERS)
-    assert list(comparison.results) == list(CONTROLLERS)
+    assert seen == list(MAIN) == ["adaptive", "classical", "force-tracking"]
+    assert list(comparison.results) == list(MAIN)
+    assert set(CONTROLLERS) - set(MAIN) == {"adaptive-frozen", "adaptive-c-only"}
 
 
 # ------------------------------------------------- the metrics and the table

@@ -22,7 +22,12 @@ from ...errors import GainsError, InvalidInputError
 from ...resources import scenario_dir
 from .lyapunov import LyapunovDesign, recover_Q
 
-__all__ = ["AdaptiveGains"]
+__all__ = ["ADAPTED_ESTIMATES", "AdaptiveGains"]
+
+ADAPTED_ESTIMATES = ("A_hat", "B_hat", "c_hat")
+"""The estimates the law adapts, eqs. (22), (23), (21), and the rate of each."""
+
+_RATE_OF = {"A_hat": "Q_a", "B_hat": "Q_b", "c_hat": "Q_c"}
 
 _LAW_STACK = ("P_1", "P_2", "Q_a", "Q_b", "Q_c", "A_m", "B_m", "A_hat0", "B_hat0")
 """The m x m matrix fields, in the order the compiled adaptive law reads them
@@ -69,9 +74,18 @@ class AdaptiveGains:
     :func:`~impedance.control.adaptive.lyapunov.recover_Q`). Give the ``P_0`` of a
     :func:`~impedance.control.adaptive.lyapunov.design_from_Q` design to accept any such design.
     Always a matrix after construction."""
+    adapting: tuple[str, ...] = ADAPTED_ESTIMATES
+    """Which estimates adapt, a subset of ``("A_hat", "B_hat", "c_hat")``; every
+    other one is held at its initial value ``A_hat0``, ``B_hat0``, ``c_hat0``
+    (an ablation, not the paper's law): its rate ``Q_a``, ``Q_b`` or ``Q_c`` is
+    replaced by zero in :attr:`law_parameters` (the fields keep the values
+    given), so ``0 · (∫ϖ ėᵀ + ϖ ėᵀ)`` leaves it exactly constant. ``()``: the
+    reference model (8) with the constant gains ``A_hat0, B_hat0, c_hat0``.
+    The default, all three, is the paper's law."""
     law_parameters: tuple[np.ndarray, np.ndarray] = field(init=False, repr=False)
     """Derived, for the compiled law: the stack ``(P_1, P_2, Q_a, Q_b, Q_c, A_m,
-    B_m, A_hat0, B_hat0)``, (9, m, m), and ``c_hat0``."""
+    B_m, A_hat0, B_hat0)``, (9, m, m), and ``c_hat0``; the rate of an estimate
+    not in :attr:`adapting` is zero there."""
 
     def __post_init__(self) -> None:
         if self.c_hat0 is None or np.ndim(self.c_hat0) != 1:
@@ -94,28 +108,33 @@ class AdaptiveGains:
             check_positive_definite(getattr(self, name), name, symmetric=False, error=GainsError)
         design = recover_Q(self.A_m, self.B_m, self.P_1, self.P_2, self.P_0)
         object.__setattr__(self, "P_0", readonly(design.P_0.copy()))
-        stack = np.stack([getattr(self, name) for name in _LAW_STACK])
+        object.__setattr__(self, "adapting", _check_adapting(self.adapting))
+        fixed = {_RATE_OF[name] for name in ADAPTED_ESTIMATES if name not in self.adapting}
+        stack = np.stack(
+            [np.zeros((dim, dim)) if name in fixed else getattr(self, name) for name in _LAW_STACK]
+        )
         object.__setattr__(self, "law_parameters", (readonly(stack), self.c_hat0))
 
     @classmethod
     def create(cls, dim: int, **values: Any) -> AdaptiveGains:
         """Gains of task dimension ``dim`` from scalars, diagonals or matrices.
 
-        Every field but ``P_0`` (optional, default completed) must be given:
-        ``Q_a, Q_b, Q_c, A_m, B_m, P_1, P_2, A_hat0, B_hat0`` (scalar,
-        length-dim vector or dim x dim) and ``c_hat0`` (scalar or length-dim
-        vector).
+        Every field but ``P_0`` (optional, default completed) and
+        ``adapting`` (optional, default all three) must be given: ``Q_a, Q_b,
+        Q_c, A_m, B_m, P_1, P_2, A_hat0, B_hat0`` (scalar, length-dim vector or
+        dim x dim) and ``c_hat0`` (scalar or length-dim vector).
         """
         dim = as_integer(dim, "AdaptiveGains.create: dim", low=1, high=MAX_JOINTS, error=GainsError)
         names = [f.name for f in fields(cls) if f.init]
         unknown = sorted(set(values) - set(names))
-        missing = [n for n in names if n not in values and n != "P_0"]
+        missing = [n for n in names if n not in values and n not in ("P_0", "adapting")]
         if unknown or missing:
             raise GainsError(
                 f"AdaptiveGains.create: unknown {unknown or 'none'}, missing {missing or 'none'}; "
                 f"the fields are {names}"
             )
         c_hat0 = values.pop("c_hat0")
+        adapting = values.pop("adapting", ADAPTED_ESTIMATES)
         if isinstance(c_hat0, bool) or c_hat0 is None:
             raise GainsError(f"c_hat0: expected a number or {dim} numbers [m/s^2], got {c_hat0!r}")
         if isinstance(c_hat0, numbers.Real):
@@ -128,7 +147,7 @@ class AdaptiveGains:
             for k, v in values.items()
             if not (k == "P_0" and v is None)
         }
-        return cls(c_hat0=c_hat0, **matrices)
+        return cls(c_hat0=c_hat0, adapting=adapting, **matrices)
 
     @classmethod
     def paper(cls) -> AdaptiveGains:
@@ -151,5 +170,29 @@ class AdaptiveGains:
         return recover_Q(self.A_m, self.B_m, self.P_1, self.P_2, self.P_0)
 
     def as_dict(self) -> dict[str, list]:
-        """JSON-friendly nested lists."""
-        return {f.name: getattr(self, f.name).tolist() for f in fields(self) if f.init}
+        """JSON-friendly nested lists; ``adapting`` only when it is not all three."""
+        data = {
+            f.name: getattr(self, f.name).tolist()
+            for f in fields(self)
+            if f.init and f.name != "adapting"
+        }
+        if self.adapting != ADAPTED_ESTIMATES:
+            data["adapting"] = list(self.adapting)
+        return data
+
+
+def _check_adapting(value: Any) -> tuple[str, ...]:
+    """``adapting`` as a tuple in the order of :data:`ADAPTED_ESTIMATES`, or
+    :class:`GainsError` for a name that is not an estimate or one given twice."""
+    if isinstance(value, str) or not isinstance(value, tuple | list | frozenset | set):
+        raise GainsError(
+            f"adapting: expected a list of estimates from {list(ADAPTED_ESTIMATES)} (an empty "
+            f"list holds all three at their initial values), got {value!r}"
+        )
+    names = list(value)
+    unknown = [n for n in names if n not in ADAPTED_ESTIMATES]
+    if unknown or len(set(names)) != len(names):
+        raise GainsError(
+            f"adapting: {unknown or names} - expected distinct names from {list(ADAPTED_ESTIMATES)}"
+        )
+    return tuple(n for n in ADAPTED_ESTIMATES if n in names)

@@ -12,7 +12,10 @@ adaptation laws, ``ξ = e - e_m``, ``ϖ = P₁ᵀ ξ + P₂ᵀ ξ̇``::
     B̂ = B̂(0) + Q_b (∫ϖ eᵀ + ϖ eᵀ)                                            (23)
 
 Optionally (:mod:`~impedance.control.adaptive.free_space`, not the paper's)
-the integrals freeze or leak while the measured force says "out of contact".
+the integrals freeze or leak while the measured force says "out of contact";
+an ablation (:attr:`AdaptiveGains.adapting`, not the paper's) zeroes the rate
+``Q`` of an estimate in the kernel's parameters, which holds it at its
+initial value.
 
 Substituted into the control law it gives the closed loop (7),
 ``ë + Â ė + B̂ e = ĉ``. :func:`adaptive_law` broadcasts over leading axes, so a
