@@ -64,7 +64,13 @@ SERIES: tuple[dict[str, Any], ...] = (
 """Styles of series that may lie on each other (runs overlaid, matrix entries):
 each later one narrower and broken, drawn above, so that a line under another
 stays visible around it."""
-CONTROLLER_STYLES: dict[str, int] = {"adaptive": 0, "classical": 1, "force-tracking": 2}
+CONTROLLER_STYLES: dict[str, int] = {
+    "adaptive": 0,
+    "classical": 1,
+    "force-tracking": 2,
+    "adaptive-frozen": 3,
+    "adaptive-c-only": 4,
+}
 """The series (:func:`series_style`) of a run named after a controller kind:
 the same colour and line style in every overlay and notebook."""
 

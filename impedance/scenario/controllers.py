@@ -5,9 +5,9 @@ Each :class:`ControllerEntry` says which scenario tables the controller reads
 scenario data and the controller's robot model. :func:`register` adds one;
 the three of this package are registered below, and two ablations of the
 adaptive law (docs/baselines.md): ``adaptive-frozen`` (no estimate adapts:
-the reference model (8) with the constant gains ``A_hat0, B_hat0, c_hat0``)
-and ``adaptive-c-only`` (only ``c_hat`` adapts, eq. 21). An ablation runs
-only when named: :func:`controller_kinds` lists it unless asked not to,
+the law with the constant gains ``A_hat0, B_hat0, c_hat0``) and
+``adaptive-c-only`` (only ``c_hat`` adapts, eq. 21). An ablation runs only
+when named: :func:`controller_kinds` lists it unless asked not to,
 ``impedance compare``'s default leaves it out.
 """
 

@@ -162,3 +162,21 @@ def test_the_full_kind_is_the_controller_built_by_hand_to_the_bit(paper_runs):
     again = impedance.simulate(scenario)
     np.testing.assert_array_equal(again.tau, paper_runs["adaptive"].tau)
     assert not np.array_equal(paper_runs["adaptive-frozen"].tau, paper_runs["adaptive"].tau)
+
+
+@pytest.mark.parametrize(
+    ("kind", "adapting"),
+    [("adaptive", ADAPTED_ESTIMATES), ("adaptive-frozen", ()), ("adaptive-c-only", ("c_hat",))],
+)
+def test_a_scenario_selects_an_ablation_by_controller_kind(kind, adapting):
+    """controller.kind in the scenario's data (as a TOML file gives it) builds the
+    adaptive controller with the kind's estimates adapting, and the same [gains]."""
+    data = load_scenario("paper").data
+    data = {**data, "controller": {**data["controller"], "kind": kind}}
+    controller = load_scenario(data).build().controller
+    assert type(controller) is AdaptiveImpedanceController
+    assert controller.gains.adapting == adapting
+    for name in ORDER:
+        np.testing.assert_array_equal(
+            getattr(controller.gains, name), getattr(AdaptiveGains.paper(), name)
+        )

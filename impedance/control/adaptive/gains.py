@@ -25,7 +25,7 @@ from .lyapunov import LyapunovDesign, recover_Q
 __all__ = ["ADAPTED_ESTIMATES", "AdaptiveGains"]
 
 ADAPTED_ESTIMATES = ("A_hat", "B_hat", "c_hat")
-"""The estimates the law adapts, eqs. (22), (23), (21), and the rate of each."""
+"""The estimates the law adapts: Â, B̂, ĉ of eqs. (22), (23), (21), at the rates Q_a, Q_b, Q_c."""
 
 _RATE_OF = {"A_hat": "Q_a", "B_hat": "Q_b", "c_hat": "Q_c"}
 
@@ -80,8 +80,9 @@ class AdaptiveGains:
     (an ablation, not the paper's law): its rate ``Q_a``, ``Q_b`` or ``Q_c`` is
     replaced by zero in :attr:`law_parameters` (the fields keep the values
     given), so ``0 · (∫ϖ ėᵀ + ϖ ėᵀ)`` leaves it exactly constant. ``()``: the
-    reference model (8) with the constant gains ``A_hat0, B_hat0, c_hat0``.
-    The default, all three, is the paper's law."""
+    law with the constant gains ``A_hat0, B_hat0, c_hat0`` (the reference model
+    (8) still runs, but it enters ``u_0`` only through the adaptation). The
+    default, all three, is the paper's law."""
     law_parameters: tuple[np.ndarray, np.ndarray] = field(init=False, repr=False)
     """Derived, for the compiled law: the stack ``(P_1, P_2, Q_a, Q_b, Q_c, A_m,
     B_m, A_hat0, B_hat0)``, (9, m, m), and ``c_hat0``; the rate of an estimate
