@@ -133,7 +133,7 @@ def test_parameters_are_json_and_rebuild_the_controller(rng, paper_arm, kind):
         assert set(params) == {"M_m", "D_m", "K_m", "f_d"}
         rebuilt = ClassicalImpedanceController(ctrl.model, **again)
     else:
-        assert set(params) == {"M_m", "D_m", "K_m", "f_d", "K_I", "normal"}
+        assert set(params) == {"M_m", "D_m", "K_m", "f_d", "K_I", "normal", "contact_force"}
         np.testing.assert_allclose(params["normal"], np.array([1.0, -1.0]) / np.sqrt(2.0))
         rebuilt = ForceTrackingImpedanceController(ctrl.model, **again)
     # Equal, up to the last ulp of the normal (normalising a unit vector again rounds).
