@@ -51,37 +51,19 @@ def _python(script: str, env: dict[str, str], prefix: tuple[str, ...] = (), **kw
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
-@pytest.mark.slow
-def test_the_first_step_does_not_compile(tmp_path):
-    """Fresh processes, each with an empty numba cache (so the kernel really
-    compiles): construction compiles it, and the first step then costs at most
-    10 times the median step (a compile in it would be 10^4 times). Measured
-    about 7 times: the first call after construction still pays for memory the
-    construction's churn left cold (page faults), which no warm-up removes; the
-    best of three processes keeps that noise from failing the test, a compile
-    would be in all three. The processes run until one passes (the best of
-    three is then the same verdict; usually the first does, a third of the cost)."""
-    ratios: list[float] = []
-    for i in range(3):
-        env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / f"numba{i}")}
-        out = _python(_FIRST_STEP, env, cwd=ROOT)
-        ratios.append(out["first"] / out["median"])
-        if ratios[-1] <= 10:
-            break
-    assert min(ratios) <= 10, ratios
-
-
-_CACHE = """
-import json, os
-import impedance
-from impedance.control.adaptive import kernel
-problem = impedance.load_scenario("paper").build()
+_CACHE = (
+    _FIRST_STEP.rsplit("print(", 1)[0]
+    + """from impedance.control.adaptive import kernel
 print(json.dumps({
+    "first": times[0],
+    "median": statistics.median(times[1:]),
     "hits": sum(kernel.law_kernel.stats.cache_hits.values()),
     "misses": sum(kernel.law_kernel.stats.cache_misses.values()),
     "module": kernel.__file__,
 }))
 """
+)
+"""The first-step script, reporting numba's cache statistics and where the kernel came from."""
 
 
 def _read_only(folder: Path) -> tuple[str, ...]:
@@ -103,11 +85,19 @@ def _read_only(folder: Path) -> tuple[str, ...]:
 
 
 @pytest.mark.slow
-def test_the_cache_goes_to_a_user_folder_when_the_package_is_read_only():
+def test_the_first_step_does_not_compile_and_the_cache_goes_to_a_user_folder():
     """An installed package in a folder its user cannot write (a system-wide
-    wheel): with NUMBA_CACHE_DIR unset, numba caches the kernel in the user's
-    cache folder ($XDG_CACHE_HOME/numba), the package folder stays as it was,
-    and a second process loads the kernel from that cache instead of compiling."""
+    wheel), NUMBA_CACHE_DIR unset, each process with an empty user cache:
+
+    * construction compiles the kernel, and the first step then costs at most
+      10 times the median step (a compile in it would be 10^4 times). Measured
+      about 7 times: the first call after construction still pays for memory
+      the construction's churn left cold (page faults), which no warm-up
+      removes; up to three processes (each with its own empty cache) keep that
+      noise from failing the test, a compile would be in all three;
+    * numba caches the kernel in the user's cache folder ($XDG_CACHE_HOME/numba),
+      the package folder stays as it was;
+    * a second process loads the kernel from that cache instead of compiling."""
     base = Path(tempfile.mkdtemp(prefix="impedance-ro-"))
     try:
         site = base / "site"
@@ -116,25 +106,32 @@ def test_the_cache_goes_to_a_user_folder_when_the_package_is_read_only():
         )
         for name in ("urdf", "sims"):  # the wheel's data, where resources looks for it
             shutil.copytree(ROOT / name, site / "impedance" / "_data" / name)
-        home = base / "home"
-        home.mkdir()
         for path in [base, *base.rglob("*")]:
             path.chmod(0o755 if path.is_dir() else 0o644)
         for path in [site, *site.rglob("*")]:
             path.chmod(0o555 if path.is_dir() else 0o444)  # read-only
         prefix = _read_only(site)
-        env = {
-            key: value
-            for key, value in os.environ.items()
-            if key not in ("NUMBA_CACHE_DIR", "PYTHONPATH")
-        }
-        env.update(
-            {"PYTHONPATH": str(site), "HOME": str(home), "XDG_CACHE_HOME": str(home / "cache")}
-        )
         before = sorted(p.relative_to(site) for p in site.rglob("*"))
-        first = _python(_CACHE, env, prefix, cwd=str(base))
-        assert first["module"].startswith(str(site))  # the read-only copy, not the work tree
-        assert first["misses"] >= 1  # compiled
+        ratios: list[float] = []
+        for attempt in range(3):
+            home = base / f"home{attempt}"
+            home.mkdir()
+            home.chmod(0o755)
+            env = {
+                key: value
+                for key, value in os.environ.items()
+                if key not in ("NUMBA_CACHE_DIR", "PYTHONPATH")
+            }
+            env.update(
+                {"PYTHONPATH": str(site), "HOME": str(home), "XDG_CACHE_HOME": str(home / "cache")}
+            )
+            first = _python(_CACHE, env, prefix, cwd=str(base))
+            assert first["module"].startswith(str(site))  # the read-only copy, not the work tree
+            assert first["misses"] >= 1  # compiled, at construction
+            ratios.append(first["first"] / first["median"])
+            if ratios[-1] <= 10:
+                break
+        assert min(ratios) <= 10, ratios
         cached = list((home / "cache" / "numba").rglob("*.nbi"))
         assert cached, "no numba index in the user cache folder"
         assert sorted(p.relative_to(site) for p in site.rglob("*")) == before
