@@ -657,9 +657,9 @@ def test_a_hold_too_stiff_to_integrate_ends_the_run(paper):
 
 
 def test_the_hold_budget_counts_calls():
-    from impedance.sim.hold import HoldBudgetError, _budgeted
+    from impedance.sim.hold_result import HoldBudgetError, budgeted
 
-    fun = _budgeted(lambda t, y: y, 3)
+    fun = budgeted(lambda t, y: y, 3)
     for _ in range(3):
         fun(0.0, np.zeros(1))
     with pytest.raises(HoldBudgetError, match="more than 3 derivative evaluations"):

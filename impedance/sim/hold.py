@@ -70,10 +70,8 @@ A fixed-step pass that a guard refuses says why with a :class:`Guard` (no
 
 from __future__ import annotations
 
-import enum
 import functools
-from collections.abc import Sequence
-from typing import Any, NamedTuple
+from typing import Any
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -81,6 +79,7 @@ from scipy.integrate import solve_ivp
 from .._validate import all_finite
 from .closed_loop import ClosedLoop, PlantSample
 from .events import NonFiniteDerivativeError, finite_rhs, integrate
+from .hold_result import Guard, Hold, HoldBudgetError, HoldFailure, Rejected, budgeted
 from .stages import axpy, rk4_step, stiffness_estimate, trapezoid
 
 __all__ = ["HOLD_METHODS", "Guard", "Hold", "HoldFailure", "PinocchioPlant", "hold_failure"]
@@ -115,91 +114,8 @@ them the plant is too stiff to integrate at the control period (huge gains or
 initial estimates), and the run fails instead of running for hours."""
 
 
-class Guard(enum.Enum):
-    """Why a fixed-step pass over a hold was refused (module docstring)."""
-
-    STIFF = enum.auto()
-    """A step's ``h |λ|`` exceeded the method's limit: more steps, or the adaptive solver."""
-    SWITCH = enum.auto()
-    """A unilateral contact's gap crossed or came near zero: the event-locating solver."""
-    NON_FINITE = enum.auto()
-    """A derivative or the state reached is not finite: the hold fails."""
-
-
-class HoldFailure(enum.Enum):
-    """Why a hold could not be integrated (:attr:`Hold.reason`, beside its message)."""
-
-    NON_FINITE = enum.auto()
-    """The state (or a derivative) became non-finite."""
-    SOLVER = enum.auto()
-    """The error-controlled (or event-locating) solver failed: its message says why."""
-    ENGINE = enum.auto()
-    """Another engine's plant (MuJoCo's) failed: its message says why."""
-
-
-class Rejected(NamedTuple):
-    """A fixed-step pass a guard refused."""
-
-    guard: Guard
-    stiffness: float
-    """The largest ``h |λ|`` the pass estimated (for :attr:`Guard.STIFF`, the refused one)."""
-    nfev: int
-
-
 _NONE: tuple[tuple[float, bool], ...] = ()
 """A fixed-step hold's contact events: none (it refuses a hold with a switch)."""
-
-
-class HoldBudgetError(Exception):
-    """A hold took more than :data:`MAX_HOLD_EVALUATIONS` derivatives."""
-
-
-def _budgeted(fun: Any, budget: int) -> Any:
-    """``fun`` raising :class:`HoldBudgetError` on its ``budget + 1``-th call."""
-    calls = 0
-
-    def counted(t: float, y: np.ndarray) -> np.ndarray:
-        nonlocal calls
-        calls += 1
-        if calls > budget:
-            raise HoldBudgetError(
-                f"the plant is too stiff to integrate over a hold at t = {t:.6g} s (more than "
-                f"{budget} derivative evaluations): lower the gains or the initial estimates, "
-                "or shorten simulation.control_period"
-            )
-        return fun(t, y)
-
-    return counted
-
-
-class Hold(NamedTuple):
-    """One hold of the plant, from ``t_k`` to ``t_k + T``."""
-
-    y: np.ndarray
-    """``[q, dq]`` at the end of the hold."""
-    touching: bool
-    """The contact state at the end (a bilateral contact: always ``False``)."""
-    switches: Sequence[tuple[float, bool]]
-    """The contact events inside the hold: their time [s] and the state after them."""
-    nfev: int
-    """Plant right-hand sides evaluated."""
-    failure: str | None
-    """Why the hold could not be integrated, for the user, or ``None``."""
-    located: bool = False
-    """A contact switch was near: the event-locating solver took the hold."""
-    stiff: bool = False
-    """Too stiff for :data:`MAX_FIXED_STEPS` fixed steps: the error-controlled solver took it."""
-    refined: bool = False
-    """The fixed step was divided (a stiff stretch: :data:`STIFFNESS_LIMIT`)."""
-    stiffness: float = 0.0
-    """The largest ``h |λ|`` the fixed-step stages estimated over the hold."""
-    sample: PlantSample | None = None
-    """The plant's :class:`~impedance.sim.closed_loop.PlantSample` at the end
-    state when the hold computed it (Heun's last stage, on the hold's branch):
-    the next control instant's kinematics and force."""
-    reason: HoldFailure | None = None
-    """Why it failed, beside :attr:`failure` (``None`` with ``failure`` set: another
-    engine's plant, :attr:`HoldFailure.ENGINE`)."""
 
 
 class PinocchioPlant:
@@ -406,7 +322,7 @@ class PinocchioPlant:
             return _solved(run.y_end, run.state, run.switches, nfev + run.nfev, run.failure)
         try:
             sol = solve_ivp(
-                _budgeted(finite_rhs(loop.plant_rhs(tau)), MAX_HOLD_EVALUATIONS),
+                budgeted(finite_rhs(loop.plant_rhs(tau)), MAX_HOLD_EVALUATIONS),
                 (t, t + T),
                 y,
                 method=self._solver,

@@ -47,7 +47,7 @@ from ..environment.plane import UnilateralPlane
 from ..environment.surface_contact import UnilateralSurface
 from ..errors import InvalidInputError
 from .closed_loop import ClosedLoop
-from .hold import Hold
+from .hold_result import Hold
 from .mujoco_robot import (
     CONTACT_IMPEDANCE,
     TIP_RADIUS,

@@ -37,7 +37,8 @@ from ..environment.sensor import Reading
 from ..errors import ImpedanceError
 from ..model.trajectory import Trajectory, TrajectoryPoint
 from .closed_loop import ClosedLoop, PlantSample
-from .hold import Hold, PinocchioPlant, hold_failure
+from .hold import PinocchioPlant, hold_failure
+from .hold_result import Hold
 from .integration import ContactTrace, Integration, TorqueRecord
 
 __all__ = ["SampledPlant", "reference_block", "run_sampled"]

@@ -10,7 +10,8 @@ import pytest
 from impedance.model.trajectory import TrajectoryPoint
 from impedance.sim import ClosedLoop
 from impedance.sim import sampled as sampled_module
-from impedance.sim.hold import Hold, HoldFailure, PinocchioPlant
+from impedance.sim.hold import PinocchioPlant
+from impedance.sim.hold_result import Hold, HoldFailure
 from impedance.sim.sampled import reference_block, run_sampled
 
 SHORT = {"simulation.mode": "sampled", "simulation.horizon": 0.3, "simulation.sample_period": 1e-3}
