@@ -40,9 +40,9 @@ class HoldFailure(enum.Enum):
     NON_FINITE = enum.auto()
     """The state (or a derivative) became non-finite."""
     SOLVER = enum.auto()
-    """The error-controlled (or event-locating) solver failed: its message says why."""
+    """The error-controlled (or event-locating) solver failed; its message says why."""
     ENGINE = enum.auto()
-    """Another engine's plant (MuJoCo's) failed: its message says why."""
+    """Another engine's plant (MuJoCo's) failed; its message says why."""
 
 
 class Rejected(NamedTuple):
