@@ -34,6 +34,7 @@ from ..environment.friction import RegularisedCoulomb
 from ..environment.normal_law import HuntCrossley, KelvinVoigt, NormalLaw
 from ..environment.plane import UnilateralPlane
 from ..environment.sensor import SensorModel
+from ..environment.surface_contact import UnilateralSurface
 from ..errors import InvalidInputError, ModelLoadError, ScenarioError
 from ..model.mismatch import perturbed_model
 from ..model.robot import RobotModel
@@ -107,7 +108,7 @@ def build_problem(
     m = plant.task_dim
     opts = options(data)  # its sample and step counts first
     check_extent(data, plant.nq, m)
-    return Problem(
+    problem = Problem(
         plant=plant,
         controller=CONTROLLERS[data["controller"]["kind"]].build(data, belief),
         desired=trajectory(data["desired"], "desired"),
@@ -120,6 +121,26 @@ def build_problem(
         scenario=dict(data),
         sensor=SensorModel(dim=m, **data["sensor"]),
     )
+    if isinstance(problem.contact, UnilateralSurface):
+        check_start_outside(problem)
+    return problem
+
+
+def check_start_outside(problem: Problem) -> None:
+    """A surface's tool starts apart from the surface (gap >= 0 at t = 0), or
+    :class:`ScenarioError` naming the keys that place them: a tool that starts
+    inside the material would be thrown out by the first step's force."""
+    n = problem.plant.nq
+    r0 = problem.plant.forward_kinematics(problem.initial_state()[:n])
+    contact = problem.contact
+    assert isinstance(contact, UnilateralSurface)
+    gap = contact.contact_point(r0).gap
+    if gap < 0.0:
+        raise ScenarioError(
+            f"environment.shape: the tool starts {-gap * 1e3:.3g} mm inside the surface (tool "
+            f"at r(0) = {np.round(r0, 4).tolist()} m); move the surface (environment.rest."
+            "offset, environment.shape) or the start (desired, initial.offset)"
+        )
 
 
 def options(data: Mapping[str, Any]) -> SimulationOptions:

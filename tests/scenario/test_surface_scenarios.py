@@ -100,3 +100,12 @@ def test_a_planar_task_cannot_have_a_surface():
         load_scenario("approach_press_slide").with_overrides(
             {**SPHERE, "environment.rest.offset": [0.5, 0.1]}
         )
+
+
+def test_a_tool_that_starts_inside_the_surface_is_refused():
+    """The tool starts at (0.45, -0.1, 0.3) m: a sphere of 0.15 m centred 0.1 m
+    below it holds it 5 cm deep."""
+    with pytest.raises(ScenarioError, match=r"environment\.shape: the tool starts 50 mm inside"):
+        load_scenario("panda_approach_press_slide").with_overrides(
+            {**SPHERE, "environment.rest.offset": [0.45, -0.1, 0.2]}
+        )
