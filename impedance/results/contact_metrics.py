@@ -136,27 +136,33 @@ def compute_contact_metrics(
     contact_state: np.ndarray,
     contact_intervals: np.ndarray,
     *,
+    penetration: np.ndarray | None = None,
     impact_window: float = IMPACT_WINDOW,
     steady_window: float = STEADY_WINDOW,
     settling_band: float = SETTLING_BAND,
 ) -> ContactMetrics:
     """:class:`ContactMetrics` of a run: time ``t`` [s] (N,), tip position ``r``
     and the surface's point ``r_e`` [m] (N, m), contact force ``f`` and its
-    target ``f_d`` [N] (N, m), the surface's outward ``normal`` (m,), the
-    contact state (N,) and intervals (K, 2) [s] the simulator recorded."""
+    target ``f_d`` [N] (N, m), the surface's outward ``normal`` (m,) or, on a
+    curved surface, the unit normal at each sample (N, m) with the tool's
+    ``penetration`` [m] (N,) (:func:`~impedance.results.contact_frame.contact_frame`),
+    the contact state (N,) and intervals (K, 2) [s] the simulator recorded."""
     m = r.shape[1]
-    n = as_vector(normal, m, "contact metrics: normal")
-    length = safe_norm(n)  # without overflow for entries near 1e308
-    if not length > 0.0:
-        raise InvalidInputError(f"contact metrics: normal must be nonzero, got {n.tolist()}")
-    n = n / length
+    if np.ndim(normal) == 2:  # a curved surface: unit normals per sample, given
+        n = np.asarray(normal, dtype=float)
+    else:
+        n = as_vector(normal, m, "contact metrics: normal")
+        length = safe_norm(n)  # without overflow for entries near 1e308
+        if not length > 0.0:
+            raise InvalidInputError(f"contact metrics: normal must be nonzero, got {n.tolist()}")
+        n = n / length
     impact = as_number(impact_window, "impact_window", low=0.0, strict_low=True, unit="[s]")
     steady = as_number(steady_window, "steady_window", low=0.0, strict_low=True, unit="[s]")
     band = as_number(settling_band, "settling_band", low=0.0, strict_low=True)
-    f_n = f @ n
+    f_n = np.einsum("ij,ij->i", f, np.broadcast_to(n, f.shape))
     tangential = np.linalg.norm(f - f_n[:, None] * n, axis=1)
-    error = (f_d - f) @ n
-    depth = np.maximum((r_e - r) @ n, 0.0)
+    error = np.einsum("ij,ij->i", f_d - f, np.broadcast_to(n, f.shape))
+    depth = np.maximum((r_e - r) @ n, 0.0) if penetration is None else penetration
     inside = np.asarray(contact_state, dtype=bool)
     spans = np.asarray(contact_intervals, dtype=float).reshape(-1, 2)
     nan = math.nan

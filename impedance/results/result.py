@@ -40,6 +40,7 @@ from ..io import json_copy
 from ..model.spec import RobotSpec
 from ..signals import SignalSpec
 from . import storage
+from .contact_frame import ContactFrame, contact_frame
 from .contact_metrics import compute_contact_metrics
 from .diagnostics import RESERVED, Diagnostics, as_diagnostics
 from .export import column_specs, csv_headers, to_dataframe, write_csv_table
@@ -358,20 +359,29 @@ class SimulationResult:
             complete=self.complete,
             message=self.message,
         )
-        surface_normal = self.environment.get("normal")
-        if self.contact_state is None or surface_normal is None:
+        frame = self.contact_frame()
+        if self.contact_state is None or frame is None:
             return base
+        curved = self.environment.get("kind") == "surface"
         contact = compute_contact_metrics(
             self.t,
             self.r,
             self.r_e,
             self.f,
             self.f_d,
-            surface_normal,
+            frame.normal if curved else self.environment["normal"],
             self.contact_state,
             self.contact_intervals,
+            penetration=frame.penetration if curved else None,
         )
         return dataclasses.replace(base, contact=contact)
+
+    def contact_frame(self) -> ContactFrame | None:
+        """The contact force in the surface's frame at every sample: normal
+        ``f_n`` and tangential ``f_t`` forces, the normal and the contact point
+        (:func:`~impedance.results.contact_frame.contact_frame`); ``None``
+        without a surface (the paper's spring)."""
+        return contact_frame(self.r, self.r_e, self.f, self.environment)
 
     def plot(self, kind: str = "all", **kwargs: Any) -> Figure | dict[str, Figure]:
         """Figures of the run (:func:`impedance.plotting.plot`): ``kind`` is one of

@@ -2,12 +2,9 @@
 normal while the tool touches it.
 
 A result of ``[environment] kind = "surface"`` records its shape, pose and
-tool radius (:meth:`UnilateralSurface.as_dict
-<impedance.environment.surface_contact.UnilateralSurface.as_dict>`);
-:func:`surface_geometry` rebuilds the
-:class:`~impedance.environment.geometry.surface.SurfaceGeometry` from that
-record (a convex mesh from its file, when the file is still there), and
-:func:`draw_surface` draws it translucent in the ``wall`` node, so that the
+tool radius; :func:`~impedance.results.contact_frame.surface_geometry`
+rebuilds the :class:`~impedance.environment.geometry.surface.SurfaceGeometry`
+from that record, and :func:`draw_surface` draws it translucent in the ``wall`` node, so that the
 wall's contact colour applies to it. :func:`contact_marks` gives, at each
 animation frame, the surface point nearest the tool and the outward normal
 there (the animation shows them in the frames in contact).
@@ -15,8 +12,6 @@ there (the animation shows them in the frames in contact).
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -27,14 +22,11 @@ from ..environment.geometry import (
     ConvexMesh,
     Cylinder,
     HalfSpace,
-    Placement,
-    Shape,
     Sphere,
     SurfaceGeometry,
     convex_hull,
-    load_convex_mesh,
 )
-from ..errors import InvalidInputError
+from ..results.contact_frame import surface_geometry
 from ._meshcat import meshcat
 from ._nodes import WALL_GREY
 from ._primitives import hex_color
@@ -49,37 +41,6 @@ HALF_SPACE_DEPTH = 0.02
 """Its thickness below the surface [m]."""
 _Y_TO_Z = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
 """meshcat's cylinder lies along its y axis; the shapes' along z: turn y onto z."""
-
-
-def surface_geometry(environment: Mapping[str, Any]) -> SurfaceGeometry | None:
-    """The surface a result's ``environment`` records, or ``None`` (not a
-    surface, or a mesh whose file is gone)."""
-    if environment.get("kind") != "surface":
-        return None
-    try:
-        shape = _shape(environment["shape"])
-        pose = environment["pose"]
-        placement = Placement(pose["position"], pose["rotation"])
-        return SurfaceGeometry(shape, placement, environment.get("tool_radius", 0.0))
-    except (InvalidInputError, KeyError, TypeError):
-        return None
-
-
-def _shape(spec: Mapping[str, Any]) -> Shape:
-    kind = spec["kind"]
-    if kind == "halfspace":
-        return HalfSpace()
-    if kind == "sphere":
-        return Sphere(spec["radius"])
-    if kind == "cylinder":
-        return Cylinder(spec["radius"], spec["length"])
-    if kind == "capsule":
-        return Capsule(spec["radius"], spec["length"])
-    if kind == "box":
-        return Box(spec["size"])
-    if not Path(spec.get("source", "")).is_file():
-        raise InvalidInputError(f"the mesh file {spec.get('source')!r} is not there to draw")
-    return load_convex_mesh(spec["source"])
 
 
 def draw_surface(vis: meshcat.Visualizer, surface: SurfaceGeometry) -> np.ndarray:

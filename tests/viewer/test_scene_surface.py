@@ -86,7 +86,11 @@ def test_the_sphere_and_the_contact_mark(sphere_run):
             {"environment.shape.length": 0.5, "environment.shape.axis": [0, 1, 0]},
             "CylinderGeometry",
         ),
-        ("capsule", {"environment.shape.length": 0.3}, "BufferGeometry"),
+        (
+            "capsule",
+            {"environment.shape.length": 0.2, "environment.shape.radius": 0.05},
+            "BufferGeometry",
+        ),
     ],
 )
 def test_cylinders_and_capsules_are_drawn(shape, extra, kind):
