@@ -21,8 +21,9 @@ from typing import Any
 import numpy as np
 
 from .._params import Number, check_fields, param
+from ..errors import InvalidInputError
 
-__all__ = ["RegularisedCoulomb"]
+__all__ = ["RegularisedCoulomb", "check_surface_laws"]
 
 
 @dataclass(frozen=True)
@@ -55,3 +56,20 @@ class RegularisedCoulomb:
 
     def as_dict(self) -> dict[str, Any]:
         return {"kind": "regularised_coulomb", "mu": self.mu, "speed": self.speed}
+
+
+def check_surface_laws(law: Any, friction: Any, law_type: type) -> None:
+    """A unilateral surface's normal ``law`` (an instance of ``law_type``, the
+    :class:`~impedance.environment.normal_law.NormalLaw` protocol) and its
+    ``friction`` (:class:`RegularisedCoulomb` or ``None``), or
+    :class:`~impedance.errors.InvalidInputError` naming the scenario key."""
+    if not isinstance(law, law_type):
+        raise InvalidInputError(
+            "environment.law: expected a normal law (KelvinVoigt, HuntCrossley), got "
+            f"{type(law).__name__}"
+        )
+    if friction is not None and not isinstance(friction, RegularisedCoulomb):
+        raise InvalidInputError(
+            "environment.friction: expected RegularisedCoulomb or None, got "
+            f"{type(friction).__name__}"
+        )

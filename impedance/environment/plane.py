@@ -35,7 +35,7 @@ from ..bounds import safe_norm
 from ..errors import InvalidInputError
 from ..model.trajectory import CosineTrajectory, Trajectory
 from .contact import describe_trajectory
-from .friction import RegularisedCoulomb
+from .friction import RegularisedCoulomb, check_surface_laws
 from .normal_law import NormalLaw
 
 __all__ = ["UnilateralPlane", "constant_normal"]
@@ -104,16 +104,7 @@ class UnilateralPlane:
             as_vector(point, rest.dim, "environment.rest (the plane's point) [m]")
         object.__setattr__(self, "rest", rest)
         object.__setattr__(self, "normal", constant_normal(self.normal, rest.dim))
-        if not isinstance(self.law, NormalLaw):
-            raise InvalidInputError(
-                f"environment.law: expected a normal law (KelvinVoigt, HuntCrossley), got "
-                f"{type(self.law).__name__}"
-            )
-        if self.friction is not None and not isinstance(self.friction, RegularisedCoulomb):
-            raise InvalidInputError(
-                f"environment.friction: expected RegularisedCoulomb or None, got "
-                f"{type(self.friction).__name__}"
-            )
+        check_surface_laws(self.law, self.friction, NormalLaw)
         if isinstance(rest, CosineTrajectory) and not np.any(rest.amplitude * rest.omega):
             object.__setattr__(self, "_fixed", float(rest.evaluate(0.0).p @ self.normal))
 

@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InvalidInputError
-from .friction import RegularisedCoulomb
+from .friction import RegularisedCoulomb, check_surface_laws
 from .geometry.surface import SurfaceGeometry, SurfacePoint
 from .normal_law import NormalLaw
 
@@ -56,16 +56,7 @@ class UnilateralSurface:
             raise InvalidInputError(
                 f"environment.shape: expected a SurfaceGeometry, got {type(self.geometry).__name__}"
             )
-        if not isinstance(self.law, NormalLaw):
-            raise InvalidInputError(
-                f"environment.law: expected a normal law (KelvinVoigt, HuntCrossley), got "
-                f"{type(self.law).__name__}"
-            )
-        if self.friction is not None and not isinstance(self.friction, RegularisedCoulomb):
-            raise InvalidInputError(
-                f"environment.friction: expected RegularisedCoulomb or None, got "
-                f"{type(self.friction).__name__}"
-            )
+        check_surface_laws(self.law, self.friction, NormalLaw)
 
     @property
     def dim(self) -> int:

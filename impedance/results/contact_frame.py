@@ -24,17 +24,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from ..environment.geometry import (
-    Box,
-    Capsule,
-    Cylinder,
-    HalfSpace,
-    Placement,
-    Shape,
-    Sphere,
-    SurfaceGeometry,
-    load_convex_mesh,
-)
+from ..environment.geometry import Placement, SurfaceGeometry, make_shape
 from ..errors import InvalidInputError
 
 __all__ = ["ContactFrame", "contact_frame", "surface_geometry"]
@@ -66,29 +56,21 @@ def surface_geometry(environment: Mapping[str, Any]) -> SurfaceGeometry | None:
     if environment.get("kind") != "surface":
         return None
     try:
-        shape = _shape(environment["shape"])
+        spec = environment["shape"]
+        if spec["kind"] == "mesh" and not Path(spec.get("source", "")).is_file():
+            return None  # the mesh file is not there any more
+        shape = make_shape(
+            spec["kind"],
+            radius=spec.get("radius", 0.0),
+            length=spec.get("length", 0.0),
+            size=spec.get("size", ()),
+            mesh=spec.get("source", ""),
+        )
         pose = environment["pose"]
         placement = Placement(pose["position"], pose["rotation"])
         return SurfaceGeometry(shape, placement, environment.get("tool_radius", 0.0))
     except (InvalidInputError, KeyError, TypeError):
         return None
-
-
-def _shape(spec: Mapping[str, Any]) -> Shape:
-    kind = spec["kind"]
-    if kind == "halfspace":
-        return HalfSpace()
-    if kind == "sphere":
-        return Sphere(spec["radius"])
-    if kind == "cylinder":
-        return Cylinder(spec["radius"], spec["length"])
-    if kind == "capsule":
-        return Capsule(spec["radius"], spec["length"])
-    if kind == "box":
-        return Box(spec["size"])
-    if not Path(spec.get("source", "")).is_file():
-        raise InvalidInputError(f"the mesh file {spec.get('source')!r} is not there")
-    return load_convex_mesh(spec["source"])
 
 
 def contact_frame(

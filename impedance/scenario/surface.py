@@ -33,18 +33,7 @@ from typing import Any
 import numpy as np
 
 from ..environment.friction import RegularisedCoulomb
-from ..environment.geometry import (
-    SHAPE_KINDS,
-    Box,
-    Capsule,
-    Cylinder,
-    HalfSpace,
-    Placement,
-    Shape,
-    Sphere,
-    SurfaceGeometry,
-    load_convex_mesh,
-)
+from ..environment.geometry import SHAPE_KINDS, Placement, Shape, SurfaceGeometry, make_shape
 from ..environment.normal_law import NormalLaw
 from ..environment.surface_contact import UnilateralSurface
 from ..errors import InvalidInputError, ScenarioError
@@ -91,18 +80,11 @@ def _shape(table: Mapping[str, Any], source: Path | None) -> Shape:
             "missing key 'environment.shape.kind' (kind 'surface': one of "
             f"{', '.join(SURFACE_SHAPES)})"
         )
-    if kind == "halfspace":
-        return HalfSpace()
-    if kind == "sphere":
-        return Sphere(table["radius"])
-    if kind in ("cylinder", "capsule"):
-        return (Cylinder if kind == "cylinder" else Capsule)(table["radius"], table["length"])
-    if kind == "box":
-        return Box(table["size"])
-    mesh = table["mesh"]
-    if not mesh:
-        raise ScenarioError("missing key 'environment.shape.mesh' (shape 'mesh': a mesh file)")
-    path = Path(mesh)
-    if not path.is_absolute() and source is not None:
-        path = source.parent / path
-    return load_convex_mesh(path)
+    mesh: Path | str = ""
+    if table["mesh"]:
+        mesh = Path(table["mesh"])
+        if not mesh.is_absolute() and source is not None:
+            mesh = source.parent / mesh
+    return make_shape(
+        kind, radius=table["radius"], length=table["length"], size=table["size"], mesh=mesh
+    )

@@ -11,6 +11,7 @@ tool's signed distance, contact point and normal against it.
 """
 
 from ... import _exports
+from .make import make_shape as make_shape
 from .mesh_file import CONVEX_TOLERANCE as CONVEX_TOLERANCE
 from .mesh_file import convex_hull as convex_hull
 from .mesh_file import load_convex_mesh as load_convex_mesh
