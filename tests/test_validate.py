@@ -71,6 +71,7 @@ def test_messages_quote_at_most_max_quote_characters(call):
     assert "..." in str(info.value)
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_a_long_non_finite_array_is_quoted_short():
     for call in (
         lambda: as_vector([math.nan] * 10_000, 10_000, "v"),

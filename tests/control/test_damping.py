@@ -112,6 +112,7 @@ def _wrist_pass(samples: int = 201):
     return q, dq
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_bounded_torque_through_the_wrist_singularity():
     model = ur5("pose")
     q_path, dq_path = _wrist_pass()

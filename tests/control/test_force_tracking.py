@@ -82,6 +82,7 @@ def test_force_tracking_reaches_normal_force_target_classical_cannot(
     ("fixture", "f_d"),
     [("tracking_paper", F_D_PAPER), ("tracking_normal", F_D_NORMAL)],
 )
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_force_tracking_steady_state_split_along_normal_and_tangent(request, fixture, f_d):
     """Along ``n`` the force reaches its target: ``K_e (delta_n + e_n) = f_dn``, so
     ``e_n = f_dn / K_e - delta_n``. Along ``t`` the position impedance stays:

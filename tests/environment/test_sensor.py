@@ -39,6 +39,7 @@ def test_ideal_sensor_passes_everything_through_exactly(rng):
         np.testing.assert_array_equal(got, sent)
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_noise_is_seeded_white_with_the_stated_std():
     sensor = SensorModel(2, noise_std=0.3, bias=[0.5, -1.0], seed=7)
     steps = 40_000

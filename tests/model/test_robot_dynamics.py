@@ -263,6 +263,7 @@ def _simulate(robot: RobotModel, q0, dq0, t_end: float, tau, **options):
     return sol
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_tip_acceleration_along_simulated_motion(any_robot, rng):
     """ddr = J ddq + dJ dq, against the second time derivative of fk(q(t))."""
     robot = any_robot

@@ -260,6 +260,7 @@ def test_plot_all_of_a_baseline_has_no_gains(controller):
         res.plot("lyapunov")
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_plot_all_of_a_classical_run_from_disk():
     """The paper's classical run (written by the old code, format 1)."""
     classical = SimulationResult.load(FORMAT1 / "paper_classical")

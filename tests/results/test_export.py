@@ -36,6 +36,7 @@ def read_csv(path):
     return header, lines, table
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_csv_headers_carry_units(tmp_path):
     """Each header is the column's name and its signal's unit, as to_pandas's
     attrs give it; a unitless column (V, the controller state) has none."""

@@ -49,6 +49,7 @@ def test_a_half_space_surface_is_todays_table():
     assert_integrated_close(b.f, a.f, rtol, atol, name="f [N]", factor=1e4)  # K_e 5e3 N/m on r
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_a_sphere_is_pressed_on():
     """The Panda's press on a sphere whose top is where the table was: in
     contact, the force points along the sphere's normal at the tool."""

@@ -201,6 +201,7 @@ def test_freezing_out_of_contact_holds_the_integrals_until_the_touch(press):
     assert result.controller_parameters["adaptation"]["out_of_contact"] == "freeze"
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_the_sampled_mode_stops_on_a_non_finite_force_too(press):
     sampled = press.with_overrides({"simulation.mode": "sampled", **SHORT})
     with pytest.raises(SimulationError, match="the contact force became non-finite") as caught:

@@ -83,6 +83,7 @@ def test_a_comparison_builds_each_run_once(built):
     assert len(built) - count == 2  # one per controller
 
 
+@pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_a_sweep_builds_each_run_once(built, tmp_path):
     base = load_scenario("paper").with_overrides(SHORT)
     count = len(built)
