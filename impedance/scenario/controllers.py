@@ -177,6 +177,7 @@ def _force_tracking(data: Mapping[str, Any], model: RobotModel) -> TaskSpaceCont
         f_d=data["force"]["desired"],
         K_I=tracking["K_I"],
         normal=tracking["normal"],
+        contact_force=tracking["contact_force"],
         **task_options(data, model),
     )
 

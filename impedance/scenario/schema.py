@@ -45,6 +45,7 @@ from .._params import params, scenario_table
 from .._validate import as_choice, quote
 from ..bounds import MAX_GRAVITY, MAX_SCALE, MIN_SCALE
 from ..control.adaptive.free_space import OutOfContact
+from ..control.baselines.force_tracking import DEFAULT_CONTACT_FORCE
 from ..control.checks import DEFAULT_MAX_CONDITION
 from ..control.operational import SingularityDamping
 from ..control.posture import DEFAULT_POSTURE_DAMPING, DEFAULT_POSTURE_STIFFNESS
@@ -249,6 +250,11 @@ SCHEMA: dict[str, Any] = {
         "force_tracking": {
             "K_I": Key(_number(0.0, strict_lo=True), 5.0, "force-error integral gain [1/s]"),
             "normal": Key(_vector(), REQUIRED, "constraint normal n (unit vector)"),
+            "contact_force": Key(
+                _number(0.0),
+                DEFAULT_CONTACT_FORCE,
+                "|f| above which it is in contact (f_d and the integral) [N]",
+            ),
         },
         "adaptation": _derived(OutOfContact, "controller.adaptation"),
         "singularity": {

@@ -221,3 +221,20 @@ def test_bad_baseline_gains_are_rejected(paper_arm, kwargs, match):
     args = {"f_d": [1.0, 1.0], "normal": [1.0, -1.0], **kwargs}
     with pytest.raises(GainsError, match=match):
         ForceTrackingImpedanceController(paper_arm, **args)
+
+
+def test_the_contact_threshold_is_a_scenario_key():
+    """``controller.force_tracking.contact_force`` reaches the controller (a
+    noisy sensor needs a threshold above its noise); a negative one is refused
+    naming the key."""
+    from impedance import load_scenario
+    from impedance.errors import ScenarioError
+
+    base = load_scenario("panda_approach_press_slide").with_overrides(
+        {"controller.kind": "force-tracking"}
+    )
+    assert base.problem.controller.contact_force == 0.0
+    raised = base.with_overrides({"controller.force_tracking.contact_force": 2.0})
+    assert raised.problem.controller.contact_force == 2.0
+    with pytest.raises(ScenarioError, match=r"controller\.force_tracking\.contact_force"):
+        base.with_overrides({"controller.force_tracking.contact_force": -1.0})

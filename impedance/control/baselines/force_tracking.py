@@ -40,7 +40,12 @@ from ..controller import TaskSpaceController
 from ..output import LawOutput
 from .classical import ClassicalImpedanceController
 
-__all__ = ["ForceTrackingImpedanceController", "ForceTrackingLawOutput"]
+__all__ = ["DEFAULT_CONTACT_FORCE", "ForceTrackingImpedanceController", "ForceTrackingLawOutput"]
+
+DEFAULT_CONTACT_FORCE = 0.0
+"""``contact_force`` [N] by default: in contact exactly where the measured
+force is nonzero (a unilateral surface measures an exact zero off it; a noisy
+sensor needs a threshold above its noise)."""
 
 
 class ForceTrackingLawOutput(NamedTuple):
@@ -87,7 +92,7 @@ class ForceTrackingImpedanceController(ClassicalImpedanceController):
         f_d,
         K_I=5.0,
         normal,
-        contact_force=0.0,
+        contact_force=DEFAULT_CONTACT_FORCE,
         **options: Any,
     ) -> None:
         TaskSpaceController.__init__(self, model, **options)  # the model's type, before reading it
