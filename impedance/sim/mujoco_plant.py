@@ -114,6 +114,7 @@ class MujocoPlant:
         self._jacobian = np.zeros((3, self.robot.model.nv))
         self._plane = plane if plane is not None else surface
         """The unilateral contact MuJoCo resolves (``None``: the package's spring)."""
+        self._tool_geom = self.robot.model.geom(TOOL_GEOM).id if self._plane is not None else -1
         self._error: str | None = None
 
     def describe(self) -> dict[str, Any]:
@@ -165,7 +166,7 @@ class MujocoPlant:
         assert self._plane is not None
         wrench = np.zeros(6)
         force = np.zeros(3)
-        tip_geom = model.geom(TOOL_GEOM).id
+        tip_geom = self._tool_geom
         for i in range(data.ncon):
             mujoco.mj_contactForce(model, data, i, wrench)
             contact = data.contact[i]

@@ -65,7 +65,7 @@ from ..errors import InvalidInputError, ModelLoadError, OptionalDependencyError
 from ..model import example_robots
 from ..model.robot import RobotModel
 from ..resources import urdf_dir
-from .mujoco_surface import SURFACE_GEOM, TOOL_GEOM, add_surface
+from .mujoco_surface import SURFACE_GEOM, TOOL_GEOM, add_surface, check_contact_laws
 
 __all__ = [
     "CONTACT_IMPEDANCE",
@@ -340,18 +340,7 @@ def mujoco_terms(
 
 def check_plane(plane: UnilateralPlane) -> None:
     """:class:`InvalidInputError` for a plane MuJoCo does not model as the package does."""
-    if not isinstance(plane.law, KelvinVoigt):
-        raise InvalidInputError(
-            "the MuJoCo plant's plane contact is Kelvin-Voigt (MuJoCo's soft contact with "
-            f"solref = (-K_e, -D_e)): environment.law = {type(plane.law).__name__} is not; "
-            "use law = 'kelvin_voigt' or the pinocchio engine"
-        )
-    if plane.friction is not None:
-        raise InvalidInputError(
-            "the MuJoCo plant's plane is frictionless: MuJoCo's friction cone is not the "
-            "package's regularised Coulomb law; set environment.friction.mu = 0 or use the "
-            "pinocchio engine"
-        )
+    check_contact_laws(plane.law, plane.friction, "plane")
     if not plane.fixed:
         raise InvalidInputError(
             "the MuJoCo plant's plane is fixed in the world: a moving plane "

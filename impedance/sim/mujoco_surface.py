@@ -32,7 +32,7 @@ from ..environment.normal_law import KelvinVoigt
 from ..environment.surface_contact import UnilateralSurface
 from ..errors import InvalidInputError
 
-__all__ = ["SURFACE_GEOM", "TOOL_GEOM", "add_surface", "check_surface"]
+__all__ = ["SURFACE_GEOM", "TOOL_GEOM", "add_surface", "check_contact_laws", "check_surface"]
 
 SURFACE_GEOM = "impedance_surface"
 """Name of the surface's geom."""
@@ -40,21 +40,28 @@ TOOL_GEOM = "impedance_tip"
 """Name of the tool's sphere geom (the plane's tip sphere has the same name)."""
 
 
-def check_surface(surface: UnilateralSurface) -> None:
-    """:class:`InvalidInputError` naming the key of what MuJoCo does not model
-    as the package does (module docstring)."""
-    if not isinstance(surface.law, KelvinVoigt):
+def check_contact_laws(law: Any, friction: Any, what: str) -> None:
+    """:class:`InvalidInputError` naming the key when a unilateral contact's
+    normal ``law`` or ``friction`` is not what MuJoCo models as the package
+    does (``what``: "plane" or "surface", for the message)."""
+    if not isinstance(law, KelvinVoigt):
         raise InvalidInputError(
-            "environment.law: the MuJoCo plant's contact is Kelvin-Voigt (MuJoCo's soft "
-            f"contact with solref = (-K_e, -D_e)), not {type(surface.law).__name__}; use "
+            f"environment.law: the MuJoCo plant's {what} contact is Kelvin-Voigt (MuJoCo's "
+            f"soft contact with solref = (-K_e, -D_e)), not {type(law).__name__}; use "
             "law = 'kelvin_voigt' or the pinocchio engine"
         )
-    if surface.friction is not None:
+    if friction is not None:
         raise InvalidInputError(
-            "environment.friction.mu: the MuJoCo plant's surface is frictionless (MuJoCo's "
+            f"environment.friction.mu: the MuJoCo plant's {what} is frictionless (MuJoCo's "
             "friction cone is not the package's regularised Coulomb law); set it to 0 or use "
             "the pinocchio engine"
         )
+
+
+def check_surface(surface: UnilateralSurface) -> None:
+    """:class:`InvalidInputError` naming the key of what MuJoCo does not model
+    as the package does (module docstring)."""
+    check_contact_laws(surface.law, surface.friction, "surface")
     if not surface.geometry.tool_radius > 0.0:
         raise InvalidInputError(
             "environment.shape.tool_radius: MuJoCo collides a sphere with the surface, not "

@@ -26,6 +26,7 @@ import pinocchio as pin
 from ..errors import InvalidInputError, ModelLoadError
 from ..model.geometry import visual_geometry
 from ..model.robot import RobotModel
+from ..results.contact_frame import surface_geometry
 from ..results.result import SimulationResult
 from ._animation import Frames, animate, frames_in_contact
 from ._framing import (
@@ -54,7 +55,7 @@ from ._nodes import (
 )
 from ._primitives import interp
 from ._recorder import RecordingWindow
-from ._surface import contact_marks, draw_contact_mark, draw_surface, surface_geometry, wall_offset
+from ._surface import contact_marks, draw_contact_mark, draw_surface, wall_offset
 
 __all__ = ["MAX_FRAMES", "MAX_LINE_POINTS", "SLAB_THICKNESS", "Scene", "build_scene"]
 

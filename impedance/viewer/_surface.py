@@ -26,12 +26,11 @@ from ..environment.geometry import (
     SurfaceGeometry,
     convex_hull,
 )
-from ..results.contact_frame import surface_geometry
 from ._meshcat import meshcat
 from ._nodes import WALL_GREY
 from ._primitives import hex_color
 
-__all__ = ["contact_marks", "draw_contact_mark", "draw_surface", "surface_geometry", "wall_offset"]
+__all__ = ["contact_marks", "draw_contact_mark", "draw_surface", "wall_offset"]
 
 mg = meshcat.geometry
 

@@ -89,10 +89,6 @@ class Placement:
         """Points ``x`` (..., 3) of the shape's frame in world axes [m]."""
         return np.asarray(x) @ self.rotation.T + self.position
 
-    def to_local(self, x: np.ndarray) -> np.ndarray:
-        """World points ``x`` (..., 3) in the shape's frame [m]."""
-        return (np.asarray(x) - self.position) @ self.rotation
-
     def as_dict(self) -> dict[str, Any]:
         return {"position": self.position.tolist(), "rotation": self.rotation.tolist()}
 
