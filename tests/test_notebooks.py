@@ -17,6 +17,7 @@ import json
 import re
 import sys
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Any
 
 import pytest
@@ -114,15 +115,21 @@ def _unrendered_figures(nb: Any) -> list[str]:
     return problems
 
 
-@pytest.mark.slow  # runs a kernel: left out of make test-fast
+def _node(**fields: Any) -> Any:
+    """A stand-in for nbformat's attribute dictionaries (importing nbformat
+    costs 2 s: the checks need only the attributes)."""
+    return SimpleNamespace(**fields)
+
+
 def test_figure_checks_can_fail():
     """The checks of :func:`_unrendered_figures` on hand-made outputs."""
-    nb = _nbformat().v4.new_notebook()
-    text_only = _nbformat().v4.new_output(
-        "execute_result", {"text/plain": "<Figure size 700x560 with 2 Axes>"}, execution_count=1
+    nb = _node(cells=[])
+    text_only = _node(
+        output_type="execute_result", data={"text/plain": "<Figure size 700x560 with 2 Axes>"}
     )
-    image = _nbformat().v4.new_output(
-        "display_data", {"text/plain": "<Figure size 700x560 with 2 Axes>", "image/png": "iVBO"}
+    image = _node(
+        output_type="display_data",
+        data={"text/plain": "<Figure size 700x560 with 2 Axes>", "image/png": "iVBO"},
     )
     cells = [
         ('comparison.figures["force"]', [text_only]),  # the known defect
@@ -133,9 +140,7 @@ def test_figure_checks_can_fail():
         ("%matplotlib inline\nimport numpy as np", []),
     ]
     for source, outputs in cells:
-        cell = _nbformat().v4.new_code_cell(source)
-        cell.outputs = outputs
-        nb.cells.append(cell)
+        nb.cells.append(_node(cell_type="code", source=source, outputs=outputs))
     assert _unrendered_figures(nb) == [
         "cell 0 shows <Figure size 700x560 with 2 Axes> as text, not as an image",
         "cell 1 makes a figure but has no image/png output",

@@ -64,14 +64,27 @@ def urdf_file(name: str) -> str:
 
 def load_visual_geometry(name: str, model: pin.Model) -> pin.GeometryModel:
     """The visual geometry of the robot ``name`` on ``model`` (the robot's full
-    model, before any joints are locked). Raises :class:`ModelLoadError`."""
+    model, before any joints are locked): a copy of the one read once per
+    process (reading the meshes costs 0.4 s for the UR5, 0.6 s for the Panda).
+    Raises :class:`ModelLoadError`, also when ``model`` is not that robot's."""
+    geometry = _cached_visual_geometry(name)
+    if model.njoints != _cached_model(name)[0].njoints:
+        raise ModelLoadError(
+            f"the visual geometry of {name!r} is placed on its full model "
+            f"({_cached_model(name)[0].njoints} joints), not on a model of {model.njoints}"
+        )
+    return geometry.copy()
+
+
+@functools.cache
+def _cached_visual_geometry(name: str) -> pin.GeometryModel:
     files = _files(name)
     try:
         if files is None:
             return _wrapper(name).visual_model
         urdf, package_dirs, _ = files
         return pin.buildGeomFromUrdf(
-            model, urdf, pin.GeometryType.VISUAL, package_dirs=package_dirs
+            _cached_model(name)[0], urdf, pin.GeometryType.VISUAL, package_dirs=package_dirs
         )
     except ModelLoadError:
         raise

@@ -97,16 +97,28 @@ def _signature(run) -> list[tuple]:
     ] + stats.shared
 
 
+@pytest.fixture(scope="module")
+def made_cache(ur5_run, tmp_path_factory) -> tuple[Path, list[tuple]]:
+    """The UR5 player's meshes made once into an empty cache folder, and the
+    player's signature (each test starts from a copy of that folder)."""
+    folder = tmp_path_factory.mktemp("made") / "cache"
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setenv("IMPEDANCE_CACHE_DIR", str(folder))
+        made = _counting(patch)
+        reference = _signature(ur5_run)
+        assert len(made) == 7  # the UR5's seven mesh files
+        assert len(list(_mesh_cache.cache_dir().glob("*.npz"))) == 7
+    return folder, reference
+
+
 @pytest.fixture
-def fresh(ur5_run, tmp_path, monkeypatch):
-    """The UR5 player's meshes made into an empty cache folder of this test."""
+def fresh(made_cache, tmp_path, monkeypatch):
+    """A copy of ``made_cache``'s folder as this test's cache, the signature,
+    and the list of meshes made (rather than loaded) from now on."""
+    folder, reference = made_cache
+    shutil.copytree(folder, tmp_path / "cache")
     monkeypatch.setenv("IMPEDANCE_CACHE_DIR", str(tmp_path / "cache"))
-    made = _counting(monkeypatch)
-    reference = _signature(ur5_run)
-    assert len(made) == 7  # the UR5's seven mesh files
-    assert len(list(_mesh_cache.cache_dir().glob("*.npz"))) == 7
-    made.clear()
-    return reference, made
+    return reference, _counting(monkeypatch)
 
 
 @pytest.mark.slow  # over 0.4 s: left out of make test-fast
@@ -137,9 +149,11 @@ def test_an_unwritable_cache_still_draws(ur5_run, fresh, tmp_path, monkeypatch):
     blocker = tmp_path / "a_file"
     blocker.write_text("the cache folder cannot be made under a file")
     monkeypatch.setenv("IMPEDANCE_CACHE_DIR", str(blocker))
-    for _ in range(2):
-        assert _signature(ur5_run) == reference
-    assert len(made) == 14  # made every time, written never
+    assert _signature(ur5_run) == reference
+    robot = RobotModel.from_spec(ur5_run.robot)
+    first = scene_module.visual_geometry(ur5_run.robot, robot.pin_model).geometryObjects[0]
+    assert len(_meshes.compact_mesh(first).positions) > 0
+    assert len(made) == 7 + 1  # asked again, made again: made every time, written never
     assert not (blocker.parent / "a_file" / "meshes").exists()
 
 
