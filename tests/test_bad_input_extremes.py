@@ -8,6 +8,7 @@ no traceback, no output folder.
 
 from __future__ import annotations
 
+import json
 import math
 import re
 import subprocess
@@ -542,46 +543,85 @@ def test_a_command_failing_after_the_run_leaves_no_complete_result(tmp_path, cap
     assert not (out / "meta.json").exists()
 
 
-# ------------------------------------------------- the command line, in processes
+# ------------------------------------------------- the command line, in a process
+
+IN_A_PROCESS = {
+    "components": (
+        ["--set", "disturbance.kind=band_limited", "--set", f"disturbance.components={10**15}"],
+        "disturbance.components",
+    ),
+    "control period": (
+        ["--set", "simulation.mode=sampled", "--set", "simulation.control_period=1e-300"],
+        "simulation.control_period",
+    ),
+    "horizon": (["--set", "simulation.horizon=1e308"], "simulation.horizon"),
+    "400 digits": (["--set", "gains.Q_a=" + "9" * 400], "gains.Q_a"),
+}
+"""Overrides that would allocate, loop or convert without end if they were not
+refused at once, and what the refusal names."""
+
+_DRIVER = """
+import contextlib, io, json, sys
+from impedance.cli import main
+answers = []
+for argv in json.loads(sys.stdin.read()):
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err):
+        try:
+            code = main(argv)
+        except SystemExit as exc:
+            code = exc.code
+    answers.append([code, err.getvalue()])
+print(json.dumps(answers))
+"""
+"""Runs ``impedance`` once per argv of its stdin, in one process, and prints
+each exit code and stderr (one interpreter for every case: each start costs 2 s)."""
 
 
-@pytest.mark.parametrize(
-    ("args", "match"),
-    [
-        (
-            ["--set", "disturbance.kind=band_limited", "--set", f"disturbance.components={10**15}"],
-            "disturbance.components",
-        ),
-        (
-            ["--set", "simulation.mode=sampled", "--set", "simulation.control_period=1e-300"],
-            "simulation.control_period",
-        ),
-        (["--set", "simulation.horizon=1e308"], "simulation.horizon"),
-        (["--set", "gains.Q_a=" + "9" * 400], "gains.Q_a"),
-    ],
-    ids=["components", "control period", "horizon", "400 digits"],
-)
-@pytest.mark.slow  # over 0.4 s: left out of make test-fast
-def test_the_cli_in_a_process_refuses_at_once(tmp_path, args, match):
-    out = tmp_path / "never"
-    argv = [sys.executable, "-m", "impedance.cli", "run", "paper", "--out", str(out), *args]
-    proc = subprocess.run(argv, capture_output=True, text=True, timeout=120)
-    assert proc.returncode == 2, proc.stderr[-500:]
-    assert proc.stderr.startswith("impedance run: error: "), proc.stderr[-500:]
-    assert proc.stderr.count("\n") == 1, proc.stderr[-500:]
-    assert match in proc.stderr
+@pytest.fixture(scope="module")
+def refusals(tmp_path_factory) -> dict[str, tuple[int, str, Path]]:
+    """The command line in a process of its own (a timeout guards the test
+    session against a hang, a crash or an allocation that never ends) given
+    every case of IN_A_PROCESS and a TOML file nested DEEP levels: per case,
+    the exit code, stderr and the output folder it was given."""
+    folder = tmp_path_factory.mktemp("refusals")
+    deep = _toml(folder, "deep", "Q_a = 1.5", "Q_a = " + "[" * DEEP + "]" * DEEP)
+    cases = {
+        name: (["run", "paper", "--out", str(folder / f"never-{k}"), *args], folder / f"never-{k}")
+        for k, (name, (args, _)) in enumerate(IN_A_PROCESS.items())
+    }
+    cases["deep"] = (["run", str(deep), "--out", str(folder / "x")], folder / "x")
+    proc = subprocess.run(
+        [sys.executable, "-c", _DRIVER],
+        input=json.dumps([argv for argv, _ in cases.values()]),
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    answers = json.loads(proc.stdout)
+    pairs = zip(cases.items(), answers, strict=True)
+    return {name: (code, err, out) for (name, (_, out)), (code, err) in pairs}
+
+
+@pytest.mark.parametrize("case", list(IN_A_PROCESS))
+@pytest.mark.slow  # a process of its own: left out of make test-fast
+def test_the_cli_in_a_process_refuses_at_once(refusals, case):
+    code, err, out = refusals[case]
+    assert code == 2, err[-500:]
+    assert err.startswith("impedance run: error: "), err[-500:]
+    assert err.count("\n") == 1, err[-500:]
+    assert IN_A_PROCESS[case][1] in err
     assert not out.exists()
 
 
-@pytest.mark.slow  # over 0.4 s: left out of make test-fast
-def test_the_cli_in_a_process_refuses_a_deep_file(tmp_path):
-    path = _toml(tmp_path, "deep", "Q_a = 1.5", "Q_a = " + "[" * DEEP + "]" * DEEP)
-    argv = [sys.executable, "-m", "impedance.cli", "run", str(path), "--out", str(tmp_path / "x")]
-    proc = subprocess.run(argv, capture_output=True, text=True, timeout=120)
-    assert proc.returncode == 2
-    assert proc.stderr.count("\n") == 1, proc.stderr[-500:]
-    assert "nested more than" in proc.stderr
-    assert not (tmp_path / "x").exists()
+@pytest.mark.slow  # a process of its own: left out of make test-fast
+def test_the_cli_in_a_process_refuses_a_deep_file(refusals):
+    code, err, out = refusals["deep"]
+    assert code == 2
+    assert err.count("\n") == 1, err[-500:]
+    assert "nested more than" in err
+    assert not out.exists()
 
 
 def test_every_bound_is_documented():

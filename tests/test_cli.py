@@ -308,7 +308,7 @@ def test_cli_run_html_writes_the_player(tmp_path):
 @pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_cli_run_repeated_set_and_a_toml_path(tmp_path):
     out = tmp_path / "set"
-    argv = ["run", str(PAPER_TOML), "--out", str(out)]
+    argv = ["run", str(PAPER_TOML), "--out", str(out), "--figures", "none"]
     argv += ["--set", "simulation.horizon=0.1", "--set", "gains.Q_a=2.0"]
     assert main(argv) == 0
     res = SimulationResult.load(out)
@@ -319,7 +319,7 @@ def test_cli_run_repeated_set_and_a_toml_path(tmp_path):
 @pytest.mark.slow  # over 0.4 s: left out of make test-fast
 def test_cli_run_default_output_folder(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    assert main(["run", "paper", "--set", "simulation.horizon=0.05"]) == 0
+    assert main(["run", "paper", "--set", "simulation.horizon=0.05", "--figures", "none"]) == 0
     assert SimulationResult.load(tmp_path / "out" / "paper").t[-1] == pytest.approx(0.05)
 
 
@@ -625,6 +625,7 @@ def test_cli_compare_runs_the_ablations_by_name(tmp_path, capsys):
 def test_compare_refuses_to_overwrite_without_force(tmp_path, capsys):
     out = tmp_path / "cmp"
     argv = ["compare", "paper", "--controllers", "classical", "--set", "simulation.horizon=0.1"]
+    argv += ["--figures", "none"]
     assert main([*argv, "--out", str(out)]) == 0
     before = (out / "classical" / "result.npz").stat().st_mtime_ns
     capsys.readouterr()
@@ -700,7 +701,7 @@ def test_cli_sweep_with_every_flag(tmp_path, capsys):
     out = tmp_path / "sweep"
     argv = ["sweep", "paper", "--grid", "mismatch.mass_scale=0.8,1.2", "--grid", "gains.Q_a=1.5"]
     argv += ["--seeds", "2", "--set", "simulation.horizon=0.2", "--workers", "2"]
-    argv += ["--executor", "process", "--out", str(out)]
+    argv += ["--executor", "process", "--figures", "none", "--out", str(out)]
     assert main(argv) == 0
     captured = capsys.readouterr()
     assert f"sweep: 4 runs (grid 2 x 1, seeds 0-1) into {out}; 0 already done" in captured.err
@@ -730,7 +731,7 @@ def test_cli_sweep_with_every_flag(tmp_path, capsys):
 def test_cli_sweep_default_output_folder(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     argv = ["sweep", "paper", "--seeds", "1", "--set", "simulation.horizon=0.05"]
-    assert main(argv) == 0
+    assert main([*argv, "--figures", "none"]) == 0
     assert (tmp_path / "out" / "sweep" / "paper" / "table.csv").exists()
 
 

@@ -184,6 +184,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         scheduler=args.scheduler,
         progress=progress_line(sys.stderr),
         overwrite=args.force,
+        formats=args.figures,
     )
     print(
         f"sweep: {result.ran} ran, {result.skipped} skipped, {result.failed} incomplete; "

@@ -141,6 +141,7 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="replace a different sweep in --out (its records, tables and figures are deleted)",
     )
+    _add_figures(p)
     p.set_defaults(func=commands.cmd_sweep)
     return parser
 

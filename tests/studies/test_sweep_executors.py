@@ -65,7 +65,7 @@ def test_one_worker_runs_in_this_process(base, tmp_path, monkeypatch):
         raise AssertionError("a process pool was started")
 
     monkeypatch.setattr(executors_module, "ProcessPoolExecutor", no_pool)
-    result = sweep(base, {"gains.Q_a": [1.5, 2.0]}, tmp_path, workers=1)
+    result = sweep(base, {"gains.Q_a": [1.5, 2.0]}, tmp_path, workers=1, formats=())
     assert result.ran == 2
 
 
@@ -79,7 +79,7 @@ def test_rows_identical_with_two_worker_processes(serial, base, grid, tmp_path, 
         "_processes",
         lambda tasks, workers: pools.append(workers) or real(tasks, workers),
     )
-    two = sweep(base, grid, tmp_path, seeds=2, workers=2)
+    two = sweep(base, grid, tmp_path, seeds=2, workers=2, formats=())
     assert pools == [2]  # the runs went to a pool of two worker processes
     assert two.ran == 4
     assert two.rows == one.rows
@@ -97,7 +97,13 @@ def test_rows_identical_on_a_dask_cluster(serial, base, grid, tmp_path):
         dashboard_address=None,
     ) as cluster:
         on_dask = sweep(
-            base, grid, tmp_path, seeds=2, executor="dask", scheduler=cluster.scheduler_address
+            base,
+            grid,
+            tmp_path,
+            seeds=2,
+            executor="dask",
+            scheduler=cluster.scheduler_address,
+            formats=(),
         )
     assert on_dask.ran == 4
     assert on_dask.rows == one.rows

@@ -26,6 +26,10 @@ from impedance.studies.sweeps import (
 
 TINY = {"simulation.horizon": 0.05}
 
+NO_FIGURES = ()
+"""What the sweeps of the folder tests draw: nothing (their summary figures cost
+0.3 s each; tests/studies/test_sweep_runner.py checks them)."""
+
 
 @pytest.fixture(scope="module")
 def tiny():
@@ -46,11 +50,11 @@ def _dead_pid() -> int:
 @pytest.mark.slow  # sweeps that run and write
 def test_the_same_sweep_resumes(tiny, tmp_path):
     plan = plan_sweep(tiny, {"gains.Q_a": [1.5, 2.0]})
-    first = run_sweep(plan, tmp_path)
+    first = run_sweep(plan, tmp_path, formats=NO_FIGURES)
     assert (first.ran, first.skipped) == (2, 0)
     before = {p: (tmp_path / p).read_bytes() for p in _listing(tmp_path) if "runs/" in p}
     assert check_sweep_folder(plan, tmp_path) == tmp_path
-    again = run_sweep(plan_sweep(tiny, {"gains.Q_a": [1.5, 2.0]}), tmp_path)
+    again = run_sweep(plan_sweep(tiny, {"gains.Q_a": [1.5, 2.0]}), tmp_path, formats=NO_FIGURES)
     assert (again.ran, again.skipped) == (0, 2)
     assert {p: (tmp_path / p).read_bytes() for p in before} == before
     assert json.loads((tmp_path / "sweep.json").read_text())["format"] == SWEEP_FORMAT
@@ -66,7 +70,7 @@ def test_the_same_sweep_resumes(tiny, tmp_path):
     ],
 )
 def test_a_different_sweep_is_refused_before_any_run(tiny, tmp_path, grid, seeds, what):
-    run_sweep(plan_sweep(tiny, {"gains.Q_a": [1.5, 2.0]}), tmp_path)
+    run_sweep(plan_sweep(tiny, {"gains.Q_a": [1.5, 2.0]}), tmp_path, formats=NO_FIGURES)
     before = {p: (tmp_path / p).read_bytes() for p in _listing(tmp_path) if "." in p}
     other = plan_sweep(tiny, grid, seeds)
     with pytest.raises(OutputExistsError, match="holds a different sweep") as info:
@@ -78,7 +82,7 @@ def test_a_different_sweep_is_refused_before_any_run(tiny, tmp_path, grid, seeds
 
 @pytest.mark.slow  # sweeps that run and write
 def test_another_base_scenario_is_a_different_sweep(tiny, tmp_path):
-    run_sweep(plan_sweep(tiny, {"gains.Q_a": [1.5]}), tmp_path)
+    run_sweep(plan_sweep(tiny, {"gains.Q_a": [1.5]}), tmp_path, formats=NO_FIGURES)
     other = tiny.with_overrides({"force.desired": [4.0, 4.0]})
     with pytest.raises(OutputExistsError, match="its runs differ: another base scenario"):
         run_sweep(plan_sweep(other, {"gains.Q_a": [1.5]}), tmp_path)
@@ -151,7 +155,7 @@ def test_stale_temporary_files_are_removed_by_the_next_sweep(tiny, tmp_path):
     """A save killed in a process that no longer runs leaves a hidden temp file;
     the next sweep into the folder removes it (and keeps one of a live process)."""
     plan = plan_sweep(tiny, {"gains.Q_a": [1.5]})
-    run_sweep(plan, tmp_path)
+    run_sweep(plan, tmp_path, formats=NO_FIGURES)
     dead, alive = _dead_pid(), os.getppid()
     stale = tmp_path / f".table.csv.{dead}.0123abcd{TEMP_SUFFIX}"
     stale_record = tmp_path / "runs" / f".x.json.{dead}.deadbeef{TEMP_SUFFIX}"
@@ -159,7 +163,7 @@ def test_stale_temporary_files_are_removed_by_the_next_sweep(tiny, tmp_path):
     lookalike = tmp_path / f".notes.{dead}.xyz{TEMP_SUFFIX}"  # not the package's pattern
     for path in (stale, stale_record, live, lookalike):
         path.write_text("partial")
-    run_sweep(plan, tmp_path)
+    run_sweep(plan, tmp_path, formats=NO_FIGURES)
     assert not stale.exists()
     assert not stale_record.exists()
     assert live.exists()
@@ -170,7 +174,9 @@ def test_stale_temporary_files_are_removed_by_the_next_sweep(tiny, tmp_path):
 def test_cli_sweep_into_a_different_sweep_names_force(tmp_path, capsys):
     out = tmp_path / "sweep"
     argv = ["sweep", "paper", "--set", "simulation.horizon=0.05", "--out", str(out)]
-    assert main([*argv, "--grid", "gains.Q_a=1.5,2"]) == 0
+    assert main([*argv, "--grid", "gains.Q_a=1.5,2", "--figures", "none"]) == 0
+    assert (out / "table.md").exists()
+    assert not list(out.glob("summary_*"))  # --figures none
     (out / "runs" / f".r.json.{_dead_pid()}.00000000{TEMP_SUFFIX}").write_text("partial")
     capsys.readouterr()
     assert main([*argv, "--grid", "gains.Q_b=1.5,2"]) == 2
@@ -185,5 +191,5 @@ def test_cli_sweep_into_a_different_sweep_names_force(tmp_path, capsys):
     assert len(list((out / "runs").iterdir())) == 2  # the stale temp file went too
     assert [p.name for p in out.glob("summary_*.png")] == ["summary_gains_Q_b.png"]
     # the same sweep again resumes without --force
-    assert main([*argv, "--grid", "gains.Q_b=1.5,2"]) == 0
+    assert main([*argv, "--grid", "gains.Q_b=1.5,2", "--figures", "none"]) == 0
     assert "2 already done (skipped), 0 to run" in capsys.readouterr().err

@@ -16,6 +16,7 @@ from pathlib import Path
 
 import pytest
 
+from impedance.cli import main
 from impedance.results.tables import COLUMNS, COMPARE_COLUMNS, rows_table
 from impedance.studies.sweeps import SweepProgress, plan_sweep, run_sweep, sweep
 
@@ -87,7 +88,7 @@ def test_a_partly_done_sweep_runs_only_the_rest(serial, base, grid, tmp_path):
     dropped = first.rows[2]["run_id"]
     (out / "runs" / f"{dropped}.json").unlink()
     seen: list[SweepProgress] = []
-    again = sweep(base, grid, out, seeds=2, progress=seen.append)
+    again = sweep(base, grid, out, seeds=2, progress=seen.append, formats=())
     assert (again.ran, again.skipped, again.failed) == (1, 3, 0)
     assert again.rows == first.rows
     assert seen == [SweepProgress(4, 4, 3, 1, 0, seen[0].elapsed_s)]
@@ -98,7 +99,7 @@ def test_a_partly_done_sweep_runs_only_the_rest(serial, base, grid, tmp_path):
 def test_progress_is_reported_after_every_run(base, tmp_path):
     seen: list[SweepProgress] = []
     plan = plan_sweep(base, {"gains.Q_a": [1.5, 2.0, 2.5]})
-    result = run_sweep(plan, tmp_path, progress=seen.append)
+    result = run_sweep(plan, tmp_path, progress=seen.append, formats=())
     assert [(p.done, p.total, p.skipped, p.ran, p.failed) for p in seen] == [
         (1, 3, 0, 1, 0),
         (2, 3, 0, 2, 0),
@@ -113,7 +114,7 @@ def test_an_incomplete_run_is_counted_and_marked(base, tmp_path):
     """A_hat(0) = -50 I: the run stops at a singularity (at about 1.06 s); the
     sweep goes on."""
     longer = base.with_overrides({"simulation.horizon": 1.5})
-    result = sweep(longer, {"gains.A_hat0": [45.0, -50.0]}, tmp_path)
+    result = sweep(longer, {"gains.A_hat0": [45.0, -50.0]}, tmp_path, formats=())
     assert (result.ran, result.failed) == (2, 1)
     assert [row["complete"] for row in result.rows] == [True, False]
     assert "| -50.0 (incomplete) |" in result.table
@@ -125,12 +126,9 @@ def test_an_incomplete_run_is_counted_and_marked(base, tmp_path):
 RUNS = 10
 
 
-def _sweep_command(out: Path) -> list[str]:
+def _sweep_args(out: Path, workers: int) -> list[str]:
     values = ",".join(f"{0.6 + 0.05 * k:.2f}" for k in range(RUNS))
     return [
-        sys.executable,
-        "-m",
-        "impedance.cli",
         "sweep",
         "paper",
         "--grid",
@@ -138,17 +136,21 @@ def _sweep_command(out: Path) -> list[str]:
         "--set",
         "simulation.horizon=0.5",
         "--workers",
-        "2",
+        str(workers),
+        "--figures",
+        "none",
         "--out",
         str(out),
     ]
 
 
 @pytest.mark.slow  # sweeps in subprocesses
-def test_a_killed_sweep_resumes_without_recomputing(tmp_path):
+def test_a_killed_sweep_resumes_without_recomputing(tmp_path, capsys):
+    """A sweep of two worker processes killed (SIGKILL, workers too) after three
+    runs; the same sweep again, here in this process, runs only the rest."""
     runs = tmp_path / "runs"
     first = subprocess.Popen(
-        _sweep_command(tmp_path),
+        [sys.executable, "-m", "impedance.cli", *_sweep_args(tmp_path, workers=2)],
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
         start_new_session=True,  # its own process group: the kill takes its workers too
@@ -165,12 +167,11 @@ def test_a_killed_sweep_resumes_without_recomputing(tmp_path):
     finished = {p.name: (p.stat().st_mtime_ns, p.read_bytes()) for p in runs.glob("*.json")}
     assert 3 <= len(finished) < RUNS
 
-    second = subprocess.run(
-        _sweep_command(tmp_path), capture_output=True, text=True, timeout=300, check=False
-    )
-    assert second.returncode == 0, second.stderr
-    assert f"{len(finished)} already done (skipped), {RUNS - len(finished)} to run" in second.stderr
-    assert f"sweep: {RUNS - len(finished)} ran, {len(finished)} skipped" in second.stderr
+    capsys.readouterr()
+    assert main(_sweep_args(tmp_path, workers=1)) == 0
+    err = capsys.readouterr().err
+    assert f"{len(finished)} already done (skipped), {RUNS - len(finished)} to run" in err
+    assert f"sweep: {RUNS - len(finished)} ran, {len(finished)} skipped" in err
     for name, stamp in finished.items():
         path = runs / name
         assert (path.stat().st_mtime_ns, path.read_bytes()) == stamp

@@ -30,7 +30,7 @@ from typing import Any
 from ..._validate import as_path
 from ...errors import OutputError, OutputExistsError
 from ...io import atomic_write, atomic_write_text, os_reason, remove_stale_temps, write_json
-from ...plotting.save import save_figure
+from ...plotting.save import check_formats, save_figure
 from ...results.tables import COMPARE_COLUMNS, rows_table, write_csv
 from ...scenario.scenario import Scenario
 from .executors import check_executor, records
@@ -180,11 +180,14 @@ def run_sweep(
     scheduler: str | None = None,
     progress: Callable[[SweepProgress], None] | None = None,
     overwrite: bool = False,
+    formats: Sequence[str] = ("png",),
 ) -> SweepResult:
     """Run the plan's pending runs into ``out`` (see the module docstring), then
     write the tables and summary figures. ``progress`` is called after every run.
     ``overwrite`` replaces a different sweep in ``out`` (else
-    :class:`~impedance.errors.OutputExistsError`, before any run)."""
+    :class:`~impedance.errors.OutputExistsError`, before any run). ``formats``:
+    the summary figures' formats (``("png", "svg")`` for both; ``()`` for none)."""
+    formats = check_formats(formats, "sweep") if formats else ()
     check_executor(workers, executor, scheduler)
     out = check_sweep_folder(plan, out, overwrite=overwrite)
     start = time.perf_counter()
@@ -218,8 +221,9 @@ def run_sweep(
     parquet = _write_parquet(out / "table.parquet", rows)
     if parquet is not None:
         paths.append(parquet)
-    for key, figure in summary_figures(rows, list(plan.grid)).items():
-        paths.extend(save_figure(figure, out / f"summary_{key}", ("png",)))
+    if formats:
+        for key, figure in summary_figures(rows, list(plan.grid)).items():
+            paths.extend(save_figure(figure, out / f"summary_{key}", formats))
     return SweepResult(
         out=out,
         rows=rows,
@@ -244,6 +248,7 @@ def sweep(
     scheduler: str | None = None,
     progress: Callable[[SweepProgress], None] | None = None,
     overwrite: bool = False,
+    formats: Sequence[str] = ("png",),
 ) -> SweepResult:
     """:func:`plan_sweep` then :func:`run_sweep`."""
     plan = plan_sweep(scenario, grid, seeds)
@@ -255,6 +260,7 @@ def sweep(
         scheduler=scheduler,
         progress=progress,
         overwrite=overwrite,
+        formats=formats,
     )
 
 
