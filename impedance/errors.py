@@ -19,6 +19,7 @@ __all__ = [
     "ScenarioError",
     "SimulationError",
     "SingularConfigurationError",
+    "SingularRunError",
     "UnknownFrameError",
     "WorkspaceError",
 ]
@@ -76,6 +77,13 @@ class SimulationError(ImpedanceError):
         super().__init__(message)
         self.t_fail = t_fail
         self.result = result
+
+
+class SingularRunError(SimulationError, SingularConfigurationError):
+    """A simulation stopped where its undamped law met a (nearly) singular ``J``:
+    a :class:`SimulationError` (``t_fail``, the partial ``result``) that is also a
+    :class:`SingularConfigurationError`. The message names the time; with the
+    damped inverse on (``[controller.singularity]``) the run passes through."""
 
 
 class OutputError(ImpedanceError):

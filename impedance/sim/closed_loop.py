@@ -94,6 +94,16 @@ class ClosedLoop:
         """Whether the plant feels an unmeasured ``f_tilde`` (the hot paths skip a zero one)."""
         self.unilateral = bool(problem.contact.unilateral)
         """The contact switches: the drivers locate its events (:mod:`.events`)."""
+        self.stops_at_singularity = not problem.controller.damping.enabled
+        """The law inverts ``J`` undamped, so a run stops where ``J`` becomes singular
+        (:meth:`singularity_event`; in sampled mode the controller's step refuses).
+        With the controller's damped inverse on (``[controller.singularity]``) the
+        law handles a singular ``J`` and nothing else needs it inverted (the plant's
+        rigid-body dynamics and contact do not): the run passes through."""
+        self._controller_jacobian = problem.controller.model.position_and_jacobian
+        self._max_condition = problem.controller.max_condition
+        self.singular_at: float | None = None
+        """The time [s] a run stopped at a singularity (set by the drivers), else ``None``."""
 
     def split(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         n = self.n
@@ -290,6 +300,11 @@ class ClosedLoop:
         return rhs
 
     def singularity_event(self, t: float, y: np.ndarray) -> float:
-        """Crosses zero when cond(J) exceeds the plant's ``max_condition``."""
-        sigma = singular_values(self.p.plant.position_and_jacobian(y[: self.n])[1])
-        return float(sigma[-1] / sigma[0] - 1.0 / self.p.plant.max_condition)
+        """Crosses zero (downwards) when cond(J) exceeds the controller's
+        ``max_condition``: the undamped law's own check (what its ``compute`` and
+        ``step`` refuse), on the controller model's ``J`` at the state's ``q``. The
+        terminal event of a continuous run whose law is undamped
+        (:attr:`stops_at_singularity`; the drivers add it only then)."""
+        J = self._controller_jacobian(y[: self.n])[1]
+        sigma = singular_values(J)
+        return float(sigma[-1] / sigma[0] - 1.0 / self._max_condition)

@@ -1,6 +1,9 @@
 """Continuous mode: the controller is part of the ODE right-hand side, which
 :func:`scipy.integrate.solve_ivp` integrates over the whole horizon, stopping
-at a singularity (a terminal event on cond(J)).
+at a singularity (a terminal event on cond(J)) when the law inverts ``J``
+undamped. With the controller's damped inverse on there is no such event: the
+damped law handles a singular ``J`` and the plant needs none inverted
+(:attr:`ClosedLoop.stops_at_singularity`).
 
 With a unilateral contact the run is integrated piecewise between contact
 events (:func:`impedance.sim.events.integrate`, same method and tolerances),
@@ -32,6 +35,7 @@ def run_continuous(loop: ClosedLoop, y0: np.ndarray) -> Integration:
 
     event.terminal = True  # type: ignore[attr-defined]
     event.direction = -1  # type: ignore[attr-defined]
+    events = event if loop.stops_at_singularity else None
     method = opts.solver()
     implicit = {"jac": loop.jacobian} if method in IMPLICIT_METHODS else {}
     sol = solve_ivp(
@@ -42,7 +46,7 @@ def run_continuous(loop: ClosedLoop, y0: np.ndarray) -> Integration:
         t_eval=grid,
         rtol=opts.rtol,
         atol=opts.atol,
-        events=event,
+        events=events,
         **implicit,
     )
     stats = {
@@ -58,8 +62,8 @@ def run_continuous(loop: ClosedLoop, y0: np.ndarray) -> Integration:
     }
     failure = None
     if sol.status == 1:
-        t_event = float(sol.t_events[0][0])
-        failure = _singular(loop, t_event)
+        loop.singular_at = float(sol.t_events[0][0])
+        failure = _singular(loop, loop.singular_at)
     elif sol.status != 0:
         failure = loop.failure_reason(str(sol.message))
     Y = sol.y.T
@@ -69,9 +73,13 @@ def run_continuous(loop: ClosedLoop, y0: np.ndarray) -> Integration:
 
 
 def _singular(loop: ClosedLoop, t: float) -> str:
+    """Why an undamped run stopped at ``t`` [s], and what to do."""
     return (
-        f"the arm reached a singularity at t = {t:.6g} s (cond(J) > "
-        f"{loop.p.plant.max_condition:.3g})"
+        f"the arm reached a singularity at t = {t:.6g} s (cond(J) > the controller's "
+        f"max_condition {loop.p.controller.max_condition:.3g}), where the undamped law "
+        "cannot invert J: "
+        "damp the inverse ([controller.singularity] threshold, max_damping) or keep "
+        "the reference away from the singularity"
     )
 
 
@@ -95,10 +103,11 @@ def _run_with_events(loop: ClosedLoop, y0: np.ndarray) -> Integration:
         jac=(lambda touching: lambda t, y: loop.jacobian(t, y, touching))
         if method in IMPLICIT_METHODS
         else None,
-        stop=loop.singularity_event,
+        stop=loop.singularity_event if loop.stops_at_singularity else None,
     )
     failure = None
     if run.stopped is not None:
+        loop.singular_at = float(run.stopped)
         failure = _singular(loop, run.stopped)
     elif run.failure is not None:
         failure = loop.failure_reason(run.failure)

@@ -6,7 +6,7 @@ import time
 
 import numpy as np
 
-from ..errors import InvalidInputError, SimulationError
+from ..errors import InvalidInputError, SimulationError, SingularRunError
 from ..results.result import SimulationResult
 from .closed_loop import ClosedLoop
 from .continuous import run_continuous
@@ -28,12 +28,16 @@ def run(problem: Problem, *, check_path: bool = True) -> SimulationResult:
     """Simulate ``problem`` (continuous or sampled mode, by its options).
 
     With ``check_path`` the desired trajectory is first checked for
-    reachability and singularities (:func:`check_trajectory`). Raises
-    :class:`SimulationError` when the solver fails, the state becomes
-    non-finite, the arm reaches a singularity mid-run or a joint leaves its
-    limits (checked at every sample, :mod:`impedance.sim.limits`); its
-    ``result`` is the run up to the last good sample, marked incomplete. (To
-    simulate a scenario by name or file, use :func:`impedance.simulate`.)
+    reachability and, when the controller's law is undamped, singularities
+    (:func:`check_trajectory`; with the damped inverse on a reference may pass
+    through one). Raises :class:`SimulationError` when the solver fails, the
+    state becomes non-finite, the undamped law meets a singularity mid-run
+    (then a :class:`SingularRunError`, also a
+    :class:`~impedance.errors.SingularConfigurationError`, naming the time) or
+    a joint leaves its limits (checked at every sample,
+    :mod:`impedance.sim.limits`); its ``result`` is the run up to the last
+    good sample, marked incomplete. (To simulate a scenario by name or file,
+    use :func:`impedance.simulate`.)
     """
     if not isinstance(problem, Problem):
         raise InvalidInputError(
@@ -48,7 +52,12 @@ def run(problem: Problem, *, check_path: bool = True) -> SimulationResult:
         if check_times[-1] < opts.horizon:  # the run ends between two check times
             check_times = np.append(check_times, opts.horizon)
         check_trajectory(
-            problem.plant, problem.desired, check_times, problem.elbow, **problem.ik_options()
+            problem.plant,
+            problem.desired,
+            check_times,
+            problem.elbow,
+            **problem.ik_options(),
+            conditioning=not problem.controller.damping.enabled,
         )
     loop = ClosedLoop(problem)
     y0 = problem.initial_state()
@@ -57,11 +66,13 @@ def run(problem: Problem, *, check_path: bool = True) -> SimulationResult:
     else:
         plant = MujocoPlant(loop) if opts.engine == "mujoco" else None
         out = run_sampled(loop, y0, plant)
+    stopped = out.failure
     out = _within_limits(problem, _truncated(out, loop.force_failure))
     result = assemble(loop, out, start)
     if out.failure is not None:
         t_fail = float(out.t[-1]) if len(out.t) else 0.0
-        raise SimulationError(
+        singular = loop.singular_at is not None and out.failure == stopped
+        raise (SingularRunError if singular else SimulationError)(
             f"simulation of {problem.name!r} stopped after t = {t_fail:.6g} s: {out.failure}",
             t_fail=t_fail,
             result=result,

@@ -34,7 +34,7 @@ import numpy as np
 from .._validate import all_finite
 from ..control.step import StepState
 from ..environment.sensor import Reading
-from ..errors import ImpedanceError
+from ..errors import ImpedanceError, SingularConfigurationError
 from ..model.trajectory import Trajectory, TrajectoryPoint
 from .closed_loop import ClosedLoop, PlantSample
 from .hold import PinocchioPlant, hold_failure
@@ -180,6 +180,8 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray, plant: SampledPlant | None = N
             command = step(state, q_read, dq_read, f_step, reference, T, own)
         except ImpedanceError as exc:
             failure = f"at t = {t_k:.6g} s: {exc}"
+            if isinstance(exc, SingularConfigurationError):  # the undamped law's cond(J) check
+                loop.singular_at = t_k
             break
         if k % stride == 0:
             i = recorded

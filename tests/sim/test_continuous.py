@@ -72,12 +72,13 @@ def test_methods_agree_to_the_tolerances(short_problem):
 
 def test_a_singularity_stops_the_integration(paper_scenario):
     """The terminal event on cond(J) ends the run with a failure naming the time
-    and the plant's max_condition (A_hat(0) = -50 I drives the arm stretched out)."""
+    and the undamped law's own limit, the controller's max_condition (A_hat(0) =
+    -50 I drives the arm stretched out)."""
     problem = paper_scenario.with_overrides(
         {"gains.A_hat0": -50.0, "simulation.horizon": 3.0}
     ).build()
     out = run_continuous(ClosedLoop(problem), problem.initial_state())
     assert out.stats["status"] == 1
     assert out.failure.startswith("the arm reached a singularity at t = ")
-    assert f"cond(J) > {problem.plant.max_condition:.3g}" in out.failure
+    assert f"max_condition {problem.controller.max_condition:.3g}" in out.failure
     assert 0.5 < out.t[-1] < 3.0
