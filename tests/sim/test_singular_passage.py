@@ -87,7 +87,8 @@ def test_the_reference_takes_the_wrist_through_its_singularity_at_speed(scenario
     q5 = path[:, 4]
     (t_cross,) = _crossing(coarse, q5)
     assert CROSSING[0] < t_cross < CROSSING[1]
-    assert q5[0] < -0.2 and q5[-1] > 0.2
+    assert q5[0] < -0.2
+    assert q5[-1] > 0.2
     fine = np.arange(t_cross - 0.005, t_cross + 0.005, 1e-4)
     near = _path(problem, fine)
     rate = np.gradient(near[:, 4], fine)
@@ -163,14 +164,16 @@ def test_without_damping_the_run_stops_at_the_passage_naming_the_time(scenario):
     with pytest.raises(SingularRunError) as info:
         impedance.simulate(undamped, check_path=False)
     exc = info.value
-    assert isinstance(exc, SimulationError) and isinstance(exc, SingularConfigurationError)
+    assert isinstance(exc, SimulationError)
+    assert isinstance(exc, SingularConfigurationError)
     message = str(exc)
     t_stop = float(re.search(r"singularity at t = ([0-9.e+-]+) s", message).group(1))
     assert CROSSING[0] - 0.01 < t_stop < CROSSING[1]
     assert f"max_condition {problem.controller.max_condition:.3g}" in message
     assert "damp the inverse" in message
     res = exc.result
-    assert not res.complete and res.t[-1] <= t_stop < res.t[-1] + problem.options.sample_period
+    assert not res.complete
+    assert res.t[-1] <= t_stop < res.t[-1] + problem.options.sample_period
     assert _effort_fraction(problem, res.tau).max() > 1.0
 
 
@@ -213,4 +216,5 @@ def test_sampled_mode_passes_damped_and_stops_undamped(scenario):
     message = str(info.value)
     t_stop = float(re.search(r"at t = ([0-9.e+-]+) s: the task Jacobian", message).group(1))
     assert CROSSING[0] - 0.01 < t_stop < CROSSING[1]
-    assert "cond(J) = " in message and "damp the inverse" in message
+    assert "cond(J) = " in message
+    assert "damp the inverse" in message
