@@ -62,9 +62,9 @@ def check_trajectory(
     Raises :class:`WorkspaceError` at the first time the point cannot be
     reached with the given elbow, and (with ``conditioning``)
     :class:`SingularConfigurationError` at the first time ``J`` is too
-    ill-conditioned to invert or has changed the sign of its determinant. Between the last
-    good sample and the first bad one the time is found by bisection to
-    ``resolution`` [s]; the message names it.
+    ill-conditioned to invert or has changed the sign of its determinant.
+    Between the last good sample and the first bad one the time is found by
+    bisection to ``resolution`` [s]; the message names it.
     """
     times = np.asarray(times, dtype=float)
     options: dict = {}
