@@ -1,7 +1,9 @@
 """Figures of one run, laid out like the paper's.
 
 * :func:`position_figure`: ``x, x_d, y, y_d`` against ``t`` (paper Figs. 2 and 5);
-* :func:`force_figure`: ``f`` and ``f_d`` per axis (Figs. 3 and 6);
+* :func:`force_figure`: ``f`` and ``f_d`` per axis (Figs. 3 and 6); on a
+  unilateral surface ``f_n`` and ``|f_t|`` in the surface's frame instead
+  (:func:`~impedance.plotting.contact.contact_force_figure`);
 * :func:`torque_figure`: ``τ_1, τ_2`` (Figs. 4 and 7);
 * :func:`gains_figure`: how the adapted ``Â, B̂`` entries and ``ĉ`` components
   move from their initial values, eqs. (21)-(23) (not in the paper; runs of
@@ -30,7 +32,13 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ..errors import InvalidInputError
-from .contact import contact_figure, has_contact, shade_contacts
+from .contact import (
+    contact_figure,
+    contact_force_figure,
+    contact_frame_of,
+    has_contact,
+    shade_contacts,
+)
 from .decimate import plot_series
 from .layout import column_axes, finish, new_figure
 from .path import path_figure
@@ -107,7 +115,13 @@ def position_figure(
 def force_figure(result: RunLike, title: str | None = None) -> Figure:
     """Force tracking (paper Figs. 3 and 6): one axes per task axis with the
     contact force ``f = K_e (r_e - r)`` [N] (eq. (5)) solid and the desired
-    force ``f_d`` [N] dashed, against ``t`` [s]."""
+    force ``f_d`` [N] dashed, against ``t`` [s]. A run on a unilateral
+    surface (it recorded contact intervals and a surface) gets its force in
+    the surface's frame instead, ``f_n`` and ``|f_t|`` with its controller's
+    target (:func:`~impedance.plotting.contact.contact_force_figure`); the
+    paper's bilateral spring keeps this figure."""
+    if contact_frame_of(result) is not None:
+        return contact_force_figure(result, title)
     m = result.task_dim
     fig = new_figure(m)
     axes = column_axes(fig, m)

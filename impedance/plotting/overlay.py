@@ -8,16 +8,22 @@ earlier ones (:data:`~impedance.plotting.style.SERIES`), so a line under
 another stays visible around it; a run named after a controller kind gets
 that kind's style in every figure (:func:`~impedance.plotting.style.run_styles`).
 A reference (the desired signal) is a wide light band beneath them all.
+Runs on a unilateral surface show their contact intervals as strips along
+the top of every time axes, one row per run in its colour, and their force
+in the surface's frame (``f_n``, ``|f_t|``).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
+from typing import Any
 
 import numpy as np
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from ..errors import InvalidInputError
+from .contact import CONTACT_SHADE, contact_frame_of, regulates_force
 from .decimate import plot_series
 from .figures import BAND
 from .layout import column_axes, finish, new_figure
@@ -25,9 +31,12 @@ from .protocol import RunLike, check_run
 from .span import floor_log_axis
 from .style import REFERENCE, run_styles, torque_label
 
-__all__ = ["OVERLAY_KINDS", "overlay", "overlay_figures"]
+__all__ = ["CONTACT_STRIP", "OVERLAY_KINDS", "overlay", "overlay_figures", "shade_run_contacts"]
 
 Signal = Callable[[RunLike], np.ndarray]
+
+CONTACT_STRIP = 0.04
+"""Height of one run's contact strip, as a fraction of the axes' height."""
 
 OVERLAY_KINDS = ("position", "error", "force", "torque")
 """The figures of :func:`overlay_figures`."""
@@ -40,11 +49,15 @@ def overlay(
     *,
     log: bool = False,
     levels: Mapping[str, float] | None = None,
+    reference_run: str | None = None,
+    reference_label: str = "desired",
 ) -> Figure:
     """One axes per ``(ylabel, signal, reference)``: ``signal(run)`` of every
     run in its own style (:func:`~impedance.plotting.style.run_styles`),
-    labelled by its name in ``runs``, and ``reference(first run)`` as a light
-    band beneath them (when given). ``levels`` ``{label: value}`` are drawn as
+    labelled by its name in ``runs``, and ``reference(run)`` of the first run
+    (or of ``runs[reference_run]``) as a light band beneath them (when given),
+    labelled ``reference_label``; each run's contact intervals as a strip
+    along the top (:func:`shade_run_contacts`). ``levels`` ``{label: value}`` are drawn as
     dotted horizontal lines in every axes. ``log``: a log axis, floored
     :data:`~impedance.plotting.style.LOG_DECADES` decades below its top."""
     if not runs:
@@ -55,10 +68,11 @@ def overlay(
     axes = column_axes(fig, len(panels))
     first = next(iter(runs.values()))
     styles = run_styles(runs)
+    source = first if reference_run is None else runs[reference_run]
     for ax, (ylabel, signal, reference) in zip(axes, panels, strict=True):
         drawn = []
         if reference is not None:
-            plot_series(ax, first.t, reference(first), label="desired", **REFERENCE)
+            plot_series(ax, source.t, reference(source), label=reference_label, **REFERENCE)
         for name, run in runs.items():
             label = name if run.complete else f"{name} (incomplete)"
             drawn.append(signal(run))
@@ -70,7 +84,47 @@ def overlay(
             unit = ylabel.rsplit("[", 1)[-1].rstrip("]") if ylabel.endswith("]") else ""
             floor_log_axis(ax, drawn, unit)
         ax.set_ylabel(ylabel)
-    return finish(fig, axes, title)
+    rows = shade_run_contacts(runs, axes, styles)
+    finish(fig, axes, title)
+    if rows:  # room above the data for the strips
+        for ax in axes:
+            _raise_top(ax, rows * CONTACT_STRIP)
+    return fig
+
+
+def _raise_top(ax: Axes, fraction: float) -> None:
+    """Raise the top of ``ax``'s y range so the data keep their span below
+    the top ``fraction`` of the axes (on a log axis, in decades)."""
+    low, high = ax.get_ylim()
+    if ax.get_yscale() == "log":
+        a, b = np.log10(low), np.log10(high)
+        ax.set_ylim(low, 10.0 ** (a + (b - a) / (1.0 - fraction)))
+    else:
+        ax.set_ylim(low, low + (high - low) / (1.0 - fraction))
+
+
+def shade_run_contacts(
+    runs: Mapping[str, RunLike], axes: Sequence[Axes], styles: Mapping[str, dict]
+) -> int:
+    """Each run's contact intervals (its ``contact_intervals``) on every one of
+    ``axes`` (time on x): a strip :data:`CONTACT_STRIP` high along the top, the
+    first run's uppermost, in the run's colour (``styles[name]``), labelled
+    "<name> in contact" once per axes; nothing for a run without intervals.
+    Returns the number of strip rows (the runs' count when any has intervals, else 0)."""
+    if all(getattr(run, "contact_intervals", None) is None for run in runs.values()):
+        return 0
+    for k, (name, run) in enumerate(runs.items()):
+        spans = getattr(run, "contact_intervals", None)
+        if spans is None:
+            continue
+        spans = np.asarray(spans, dtype=float).reshape(-1, 2)
+        top = 1.0 - k * CONTACT_STRIP
+        shade = {**CONTACT_SHADE, "color": styles[name]["color"], "alpha": 0.55}
+        for ax in axes:
+            for j, (start, end) in enumerate(spans):
+                label = f"{name} in contact" if j == 0 else None
+                ax.axvspan(start, end, ymin=top - CONTACT_STRIP, ymax=top, label=label, **shade)
+    return len(runs)
 
 
 def _component(field: str, direction: np.ndarray) -> Signal:
@@ -92,9 +146,12 @@ def overlay_figures(
 ) -> dict[str, Figure]:
     """The runs overlaid, by :data:`OVERLAY_KINDS` name: ``"position"`` (each
     task axis [m] with ``r_d`` dashed), ``"error"`` (‖e‖ [m], log, with the
-    1 mm band), ``"force"`` (for a 2-D task with a constraint ``normal``: the
-    force along the unit normal ``n`` and the tangent ``t`` [N]; else per task
-    axis; targets dashed) and ``"torque"`` (τ_j [N m])."""
+    1 mm band), ``"force"`` (runs on a unilateral surface: ``f_n`` and ``|f_t|``
+    [N] in the surface's frame, :func:`_contact_force_overlay`; else for a 2-D
+    task with a constraint ``normal``: the force along the unit normal ``n``
+    and the tangent ``t`` [N]; else per task axis; targets as the band) and
+    ``"torque"`` (τ_j [N m]). Every figure shows each run's contact intervals
+    (:func:`shade_run_contacts`)."""
     if not runs:
         raise InvalidInputError("overlay_figures: no runs")
     first = next(iter(runs.values()))
@@ -114,7 +171,10 @@ def overlay_figures(
             levels={f"{1e3 * BAND:g} mm band": BAND},
         ),
     }
-    if normal is not None and first.task_dim == 2:
+    frames = {name: contact_frame_of(run) for name, run in runs.items()}
+    if all(frame is not None for frame in frames.values()):
+        figures["force"] = _contact_force_overlay(runs, frames, name)
+    elif normal is not None and first.task_dim == 2:
         n = np.asarray(normal, dtype=float)
         n = n / np.linalg.norm(n)
         tangent = np.array([-n[1], n[0]])
@@ -138,3 +198,45 @@ def overlay_figures(
         [(torque_label(j), _axis("tau", j), None) for j in range(first.n_joints)],
     )
     return {kind: figures[kind] for kind in OVERLAY_KINDS}
+
+
+def _contact_force_overlay(
+    runs: Mapping[str, RunLike], frames: Mapping[str, Any], scenario: str
+) -> Figure:
+    """``f_n`` and ``|f_t|`` [N] of every run in its surface frame (the runs'
+    ``contact_frame()``), with the desired force of the first run whose
+    controller regulates one (:func:`~impedance.plotting.contact.regulates_force`;
+    split along that run's normals) as the band, named after it; no band when
+    none does (the adaptive law has no ``f_d`` input)."""
+    source = next((name for name, run in runs.items() if regulates_force(run)), None)
+
+    def desired(part: str) -> Signal:
+        def signal(run: RunLike) -> np.ndarray:
+            frame = frames[source]  # type: ignore[index]
+            along = np.einsum("ij,ij->i", np.asarray(run.f_d, dtype=float), frame.normal)
+            if part == "n":
+                return along
+            return np.linalg.norm(run.f_d - along[:, None] * frame.normal, axis=1)
+
+        return signal
+
+    ids = {id(run): name for name, run in runs.items()}
+
+    def measured(part: str) -> Signal:
+        def signal(run: RunLike) -> np.ndarray:
+            frame = frames[ids[id(run)]]
+            return frame.f_n if part == "n" else frame.f_t_norm
+
+        return signal
+
+    with_target = source is not None
+    return overlay(
+        runs,
+        f"{scenario}: contact force in the surface's frame",
+        [
+            ("normal $f_n$ [N]", measured("n"), desired("n") if with_target else None),
+            ("tangential $|f_t|$ [N]", measured("t"), desired("t") if with_target else None),
+        ],
+        reference_run=source,
+        reference_label=f"desired f_d ({source})",
+    )

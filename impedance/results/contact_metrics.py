@@ -9,7 +9,12 @@ the surface's outward unit normal (``environment.normal``):
 * ``f_n = nᵀ f`` [N], the normal force; ``f_t = f - f_n n`` [N], the
   tangential (friction) force; ``δ = max(0, -nᵀ (r - r_e))`` [m], the
   penetration (``r_e`` the surface's point);
-* normal force error ``nᵀ (f_d - f)`` [N].
+* normal force error ``nᵀ (f_d - f)`` [N], for a controller that regulates a
+  force (:func:`regulates_force`: its recorded parameters name an ``f_d``, the
+  classical and force-tracking baselines); the adaptive law has no ``f_d``
+  input (docs/paper-reading.md, eq. (6)), so its run has no ``f_n`` error
+  (nan, "n/a" in the tables): the force it converges to is the surface's
+  force on ``r_d`` (:mod:`~impedance.results.contact_equilibrium`).
 
 Windows (``t₁`` the first touch, the start of the first contact interval):
 
@@ -58,6 +63,7 @@ __all__ = [
     "STEADY_WINDOW",
     "ContactMetrics",
     "compute_contact_metrics",
+    "regulates_force",
     "with_contact_columns",
 ]
 
@@ -67,6 +73,14 @@ STEADY_WINDOW = 0.5
 """Length [s] of the steady window, after the impact window."""
 SETTLING_BAND = 0.05
 """Relative band around the steady force of ``force_settling_time`` (5 %)."""
+
+
+def regulates_force(controller_parameters: Any) -> bool:
+    """True when a run's controller takes a desired force ``f_d`` as input:
+    its recorded parameters name one (classical impedance, force tracking; not
+    the adaptive law). The figures apply the same rule
+    (:func:`impedance.plotting.contact.regulates_force`, tested equal)."""
+    return isinstance(controller_parameters, dict) and "f_d" in controller_parameters
 
 
 @dataclass(frozen=True, eq=False)
@@ -91,9 +105,10 @@ class ContactMetrics:
     """Time after ``t₁`` [s] from which ``f_n`` stays within the band around the
     steady force until the end of the steady window; nan if it never does."""
     normal_force_error_rms: float
-    """RMS of ``nᵀ (f_d - f)`` over the samples in contact [N]."""
+    """RMS of ``nᵀ (f_d - f)`` over the samples in contact [N]; nan without a
+    desired force (a controller that regulates none)."""
     normal_force_error_contact_max: float
-    """max ``|nᵀ (f_d - f)|`` over the samples in contact [N]."""
+    """max ``|nᵀ (f_d - f)|`` over the samples in contact [N]; nan without ``f_d``."""
     tangential_force_max: float
     """max ``‖f_t‖`` over the samples in contact [N]."""
     tangential_force_rms: float
@@ -131,7 +146,7 @@ def compute_contact_metrics(
     r: np.ndarray,
     r_e: np.ndarray,
     f: np.ndarray,
-    f_d: np.ndarray,
+    f_d: np.ndarray | None,
     normal: Any,
     contact_state: np.ndarray,
     contact_intervals: np.ndarray,
@@ -161,7 +176,10 @@ def compute_contact_metrics(
     band = as_number(settling_band, "settling_band", low=0.0, strict_low=True)
     f_n = np.einsum("ij,ij->i", f, np.broadcast_to(n, f.shape))
     tangential = np.linalg.norm(f - f_n[:, None] * n, axis=1)
-    error = np.einsum("ij,ij->i", f_d - f, np.broadcast_to(n, f.shape))
+    if f_d is None:
+        error = np.full(len(t), math.nan)
+    else:
+        error = np.einsum("ij,ij->i", f_d - f, np.broadcast_to(n, f.shape))
     depth = np.maximum((r_e - r) @ n, 0.0) if penetration is None else penetration
     inside = np.asarray(contact_state, dtype=bool)
     spans = np.asarray(contact_intervals, dtype=float).reshape(-1, 2)

@@ -40,8 +40,9 @@ from ..io import json_copy
 from ..model.spec import RobotSpec
 from ..signals import SignalSpec
 from . import storage
+from .contact_equilibrium import equilibrium_contact_frame
 from .contact_frame import ContactFrame, contact_frame
-from .contact_metrics import compute_contact_metrics
+from .contact_metrics import compute_contact_metrics, regulates_force
 from .diagnostics import RESERVED, Diagnostics, as_diagnostics
 from .export import column_specs, csv_headers, to_dataframe, write_csv_table
 from .fields import CONTROLLER_STATE, FIELDS
@@ -345,7 +346,8 @@ class SimulationResult:
         A run on a unilateral surface (it recorded contact intervals, and its
         ``environment`` names the surface's ``normal``) also gets the contact
         metrics, over their own windows (``Metrics.contact``,
-        :mod:`impedance.results.contact_metrics`).
+        :mod:`impedance.results.contact_metrics`); their ``f_n`` errors only
+        for a controller with a desired force (``regulates_force``).
         """
         base = compute_metrics(
             self.t,
@@ -368,7 +370,7 @@ class SimulationResult:
             self.r,
             self.r_e,
             self.f,
-            self.f_d,
+            self.f_d if regulates_force(self.controller_parameters) else None,
             frame.normal if curved else self.environment["normal"],
             self.contact_state,
             self.contact_intervals,
@@ -382,6 +384,13 @@ class SimulationResult:
         (:func:`~impedance.results.contact_frame.contact_frame`); ``None``
         without a surface (the paper's spring)."""
         return contact_frame(self.r, self.r_e, self.f, self.environment)
+
+    def equilibrium_contact_frame(self) -> ContactFrame | None:
+        """The surface's force on the desired motion (``e = 0``) in its frame at
+        ``r_d``: the contact force the adaptive law converges to
+        (:func:`~impedance.results.contact_equilibrium.equilibrium_contact_frame`);
+        ``None`` without a surface."""
+        return equilibrium_contact_frame(self.t, self.r_d, self.dr_d, self.r_e, self.environment)
 
     def plot(self, kind: str = "all", **kwargs: Any) -> Figure | dict[str, Figure]:
         """Figures of the run (:func:`impedance.plotting.plot`): ``kind`` is one of
