@@ -11,7 +11,17 @@ PAPER_RUNS = (("paper", (2, 3, 4)), ("paper_disturbed", (5, 6, 7)))
 FIGURE_FORMATS = ("png", "svg")
 """What ``--figures`` may name (comma-separated), besides ``none``."""
 
-FIGURE_NAMES = ("position", "force", "torque", "gains", "error", "path", "lyapunov", "contact")
+FIGURE_NAMES = (
+    "position",
+    "force",
+    "torque",
+    "gains",
+    "error",
+    "path",
+    "lyapunov",
+    "contact",
+    "surface_path",
+)
 """The figures ``impedance run`` may write (:data:`impedance.plotting.figures.FIGURE_KINDS`,
 written out so that a run without figures does not import matplotlib; a test
 checks they agree)."""

@@ -53,6 +53,7 @@ from .style import (
     task_symbol,
     torque_label,
 )
+from .surface_path import has_surface_path, surface_path_figure
 
 __all__ = [
     "ADAPTED",
@@ -66,6 +67,7 @@ __all__ = [
     "path_figure",
     "plot",
     "position_figure",
+    "surface_path_figure",
     "torque_figure",
 ]
 
@@ -279,6 +281,7 @@ FIGURE_KINDS: dict[str, Callable[..., Figure]] = {
     "path": path_figure,
     "lyapunov": lyapunov_figure,
     "contact": contact_figure,  # runs on a unilateral surface (plotting/contact.py)
+    "surface_path": surface_path_figure,  # the contact point on the surface (surface_path.py)
 }
 """The figure functions by the ``kind`` name used in :func:`plot`."""
 
@@ -287,12 +290,14 @@ def applicable_kinds(result: RunLike) -> tuple[str, ...]:
     """The figure kinds that apply to ``result``: ``"gains"`` only for a
     controller that adapts (it records ``A_hat, B_hat, c_hat``), ``"lyapunov"``
     only for one that records ``V``, ``"path"`` only for a task of 2 or 3 axes,
-    ``"contact"`` only on a unilateral surface."""
+    ``"contact"`` only on a unilateral surface, ``"surface_path"`` only on a
+    plane or a charted surface of a 3-D task."""
     applies = {
         "gains": all(name in result.diagnostics for name in ADAPTED),
         "lyapunov": LYAPUNOV in result.diagnostics,
         "path": result.task_dim in (2, 3),
         "contact": has_contact(result),
+        "surface_path": has_surface_path(result),
     }
     return tuple(kind for kind in FIGURE_KINDS if applies.get(kind, True))
 

@@ -240,8 +240,8 @@ def test_figures_stay_out_of_pyplot(result):
 def test_result_plot_dispatches(result):
     figs = result.plot()
     kinds = ("position", "force", "torque", "gains", "error", "path", "lyapunov")
-    assert tuple(figs) == kinds  # all but "contact": the synthetic run touches no surface
-    assert tuple(plotting.FIGURE_KINDS) == (*kinds, "contact")
+    assert tuple(figs) == kinds  # all but the contact figures: the synthetic run touches no surface
+    assert tuple(plotting.FIGURE_KINDS) == (*kinds, "contact", "surface_path")
     assert all(isinstance(f, Figure) for f in figs.values())
     assert [len(figs[k].axes) for k in kinds] == [2, 2, 2, 3, 1, 1, 1]
     fig = result.plot("force", title="F")
@@ -268,7 +268,7 @@ def test_plot_all_of_a_classical_run_from_disk():
     adaptive = SimulationResult.load(FORMAT1 / "paper_adaptive")
     # format 1 recorded no Lyapunov function, and the paper's spring has no contact phases
     assert list(adaptive.plot("all")) == [
-        k for k in plotting.FIGURE_KINDS if k not in ("lyapunov", "contact")
+        k for k in plotting.FIGURE_KINDS if k not in ("lyapunov", "contact", "surface_path")
     ]
 
 
