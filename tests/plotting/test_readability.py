@@ -4,8 +4,10 @@ its own colour and line style wherever runs are overlaid.
 
 Every Axes of every figure kind (FIGURE_KINDS), of the paper figures and of
 the overlays is walked for a few runs: two simulated stiff-wall impacts (the
-Panda's pose task on a unilateral table, and the paper's arm), a synthetic run
-whose signals are constant to round-off, and a smooth synthetic run.
+Panda's pose task on a unilateral table, and the paper's arm), the Panda's
+press and slide over a sphere (the contact-frame force and the surface path
+on a curved surface), a synthetic run whose signals are constant to
+round-off, and a smooth synthetic run.
 """
 
 from __future__ import annotations
@@ -31,10 +33,18 @@ from tests.support.result_factory import make_arrays, make_result, truncated
 ABSOLUTE_FLOORS = {"m": 1e-6, "mm": 1e-3, "N": 1e-3, "N m": 1e-3}
 """The smallest span [unit] an axis may show (a micrometre, a millinewton);
 1e-6 for any other unit (gains)."""
+SPHERE = {
+    "environment.kind": "surface",
+    "environment.rest.offset": [0.5, 0.0, 0.1],
+    "environment.shape.kind": "sphere",
+    "environment.shape.radius": 0.15,
+    "simulation.horizon": 6.0,
+}
+"""panda_approach_press_slide over a sphere: in contact from 4.45 to 5.55 s."""
 RELATIVE_FLOOR = 1e-6
 """... and at least this fraction of the largest magnitude it shows."""
 
-# Each test walks the figures the module fixture draws for four runs (~10 s):
+# Each test walks the figures the module fixture draws for five runs (~12 s):
 # left out of make test-fast.
 pytestmark = pytest.mark.slow
 
@@ -65,9 +75,11 @@ def constant_run():
 def runs():
     panda = simulate(load_scenario("panda_stiff_wall_impact"))
     arm = simulate(load_scenario("stiff_wall_impact"))
+    sphere = simulate(load_scenario("panda_approach_press_slide").with_overrides(SPHERE))
     return {
         "panda stiff wall": panda,
         "arm stiff wall": arm,
+        "panda sphere": sphere,
         "constant": constant_run(),
         "smooth": make_result(n_samples=300),
     }
@@ -249,3 +261,17 @@ def test_overlays_draw_each_controller_in_its_own_colour_and_line_style():
     plain = run_line_styles(plotting.overlay_figures({"a": res, "b": res}), ["a", "b"])[0]
     assert plain["a"] == styles[0]["adaptive"]
     assert len(set(plain.values())) == 2
+
+
+def test_the_contact_figures_are_among_those_walked(drawn):
+    """The surface path and the force in the contact frame (on the plane and on
+    the sphere) are in the figures the checks above walk."""
+    for run in ("panda stiff wall", "panda sphere"):
+        assert "surface_path" in drawn[run]
+        force = drawn[run]["force"]
+        assert [ax.get_ylabel() for ax in force.axes] == [
+            "normal $f_n$ [N]",
+            "tangential $|f_t|$ [N]",
+        ]
+        overlay = drawn[run]["overlay force"]
+        assert "surface's frame" in overlay.get_suptitle()

@@ -1,0 +1,140 @@
+"""The contact point's path on the surface (impedance.plotting.surface_path):
+its data against the contact points, in each chart, and when it applies."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import numpy as np
+import pytest
+
+from impedance import load_scenario, plotting, simulate
+from impedance.errors import InvalidInputError
+from impedance.plotting.surface_path import SurfaceChart, surface_chart, surface_path_figure
+from tests.support.result_factory import make_result
+from tests.support.tolerance import evaluated
+
+SPHERE = {
+    "environment.kind": "surface",
+    "environment.rest.offset": [0.5, 0.0, 0.1],
+    "environment.shape.kind": "sphere",
+    "environment.shape.radius": 0.15,
+    "simulation.horizon": 6.0,
+}
+"""panda_approach_press_slide on a sphere (centre 0.5, 0, 0.1 m, radius 0.15 m):
+the slide crosses it, in contact from 4.45 to 5.55 s."""
+
+
+@pytest.fixture(scope="module")
+def sphere_run():
+    return simulate(load_scenario("panda_approach_press_slide").with_overrides(SPHERE))
+
+
+def lines_by_label(ax):
+    return {line.get_label(): line for line in ax.get_lines()}
+
+
+@pytest.mark.slow  # a 6 s Panda run on a sphere
+@pytest.mark.numerics  # the chart against the closed form, two arithmetics
+def test_the_path_on_a_sphere_is_the_contact_point_in_polar_coordinates(sphere_run):
+    run = sphere_run
+    frame, limit = run.contact_frame(), run.equilibrium_contact_frame()
+    (ax,) = surface_path_figure(run).axes
+    lines = lines_by_label(ax)
+    centre = np.array([0.5, 0.0, 0.1])
+
+    def chart(points):  # the equidistant map about the pole, from θ = arccos(z / R)
+        p = points - centre
+        polar = np.arccos(np.clip(p[:, 2] / np.linalg.norm(p, axis=1), -1.0, 1.0))
+        azimuth = np.arctan2(p[:, 1], p[:, 0])
+        return 0.15 * polar[:, None] * np.column_stack([np.cos(azimuth), np.sin(azimuth)])
+
+    inside = run.contact_state
+    assert 10 < inside.sum() < len(inside)
+    drawn = np.column_stack(
+        [lines["contact point"].get_xdata(), lines["contact point"].get_ydata()]
+    )
+    assert np.array_equal(~np.isnan(drawn[:, 0]), inside)  # in contact only
+    tol = evaluated(0.15)
+    np.testing.assert_allclose(drawn[inside], chart(frame.point[inside]), atol=tol)
+    wanted = limit.penetration > 0.0
+    nominal = np.column_stack(
+        [
+            lines["desired $r_d$ on the surface"].get_xdata(),
+            lines["desired $r_d$ on the surface"].get_ydata(),
+        ]
+    )
+    np.testing.assert_allclose(nominal[wanted], chart(limit.point[wanted]), atol=tol)
+    assert np.all(np.isnan(nominal[~wanted]))
+    first, last = np.flatnonzero(inside)[[0, -1]]
+    np.testing.assert_array_equal(lines["first contact"].get_xydata()[0], drawn[first])
+    np.testing.assert_array_equal(lines["last contact"].get_xydata()[0], drawn[last])
+    # the slide is 20 cm along y over the sphere's top: a path that long on the chart
+    assert np.ptp(drawn[inside, 1]) > 0.1
+
+
+@pytest.mark.slow  # a 6 s Panda run on a sphere
+def test_the_force_on_a_sphere_is_along_its_normal_at_the_tool(sphere_run):
+    """On a curved surface f_n is no world component of f: the line is the
+    contact frame's."""
+    frame = sphere_run.contact_frame()
+    normal, tangential = plotting.force_figure(sphere_run).axes
+    for ax, values in ((normal, frame.f_n), (tangential, frame.f_t_norm)):
+        line = next(ln for ln in ax.get_lines() if ln.get_label().endswith("(run)"))
+        k = np.searchsorted(sphere_run.t, line.get_xdata())
+        np.testing.assert_array_equal(line.get_ydata(), values[k])
+    inside = sphere_run.contact_state
+    assert np.max(np.abs(frame.f_n[inside] - sphere_run.f[inside, 2])) > 0.1  # tilted normals
+
+
+def test_the_charts():
+    """Points placed by the chart's definition come back as their coordinates."""
+    rotation = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])  # axis along x
+    centre = np.array([0.3, -0.2, 0.5])
+    # a cylinder of radius 0.1 around the world x axis, a path once around it
+    cylinder = SurfaceChart("cylinder", ("", ""), "", rotation, centre, 0.1)
+    angle = np.linspace(0.0, 2.5 * np.pi, 50)  # crosses +-180 deg: unwrapped
+    along = np.linspace(-0.2, 0.2, 50)
+    local = np.column_stack([0.1 * np.cos(angle), 0.1 * np.sin(angle), along])
+    coordinates = cylinder.coordinates(local @ rotation.T + centre, None)
+    np.testing.assert_allclose(coordinates, np.column_stack([along, 0.1 * angle]), atol=1e-12)
+    # a sphere: the arc length from the pole
+    sphere = SurfaceChart("sphere", ("", ""), "", np.eye(3), centre, 0.2)
+    polar, azimuth = np.array([0.0, 0.3, 1.2]), np.array([0.0, 2.0, -1.0])
+    unit = np.column_stack(
+        [np.sin(polar) * np.cos(azimuth), np.sin(polar) * np.sin(azimuth), np.cos(polar)]
+    )
+    expected = 0.2 * polar[:, None] * np.column_stack([np.cos(azimuth), np.sin(azimuth)])
+    np.testing.assert_allclose(sphere.coordinates(centre + 0.2 * unit, None), expected, atol=1e-12)
+
+
+@pytest.mark.slow  # a 4 s Panda run on the table
+def test_the_path_on_a_plane_is_in_the_planes_coordinates():
+    run = simulate(
+        load_scenario("panda_approach_press_slide").with_overrides({"simulation.horizon": 4.0})
+    )
+    chart = surface_chart(run)
+    assert chart.kind == "plane"
+    # normal +z: u the world x (least aligned with n), v = n x u the world y
+    np.testing.assert_array_equal(chart.rotation, np.eye(3))
+    (ax,) = surface_path_figure(run).axes
+    line = lines_by_label(ax)["contact point"]
+    inside = run.contact_state
+    point = run.contact_frame().point
+    np.testing.assert_allclose(line.get_xdata()[inside], point[inside, 0] - run.r_e[inside, 0])
+    np.testing.assert_allclose(line.get_ydata()[inside], point[inside, 1] - run.r_e[inside, 1])
+    assert "surface_path" in plotting.applicable_kinds(run)
+
+
+def test_it_applies_to_charted_surfaces_of_3d_tasks_only():
+    plain = make_result(n_samples=30)
+    assert surface_chart(plain) is None
+    assert "surface_path" not in plotting.applicable_kinds(plain)
+    with pytest.raises(InvalidInputError, match="no chart for its surface"):
+        surface_path_figure(plain)
+    box = {"kind": "surface", "shape": {"kind": "box"}, "pose": {}}
+    assert surface_chart(dataclasses.replace(plain, environment=box)) is None
