@@ -71,7 +71,8 @@ class Metrics:
     """max ‖f_d - f‖ over the window [N]."""
     normal_force_error_max_window: float
     """max ``|nᵀ (f_d - f)|`` over the window [N] along the unit constraint normal
-    ``n``; nan when no normal was given."""
+    ``n`` (on a unilateral surface the surface's normal at each sample); nan
+    when no normal was given, or on a surface for a controller without ``f_d``."""
     torque_max_window: np.ndarray
     """max ``|τ|`` per joint over the window [N m], (n,)."""
     position_error_max_run: float
@@ -199,7 +200,8 @@ def compute_metrics(
     """:class:`Metrics` of a run's time ``t`` [s] (N,), position error ``e`` [m]
     (N, m), contact force ``f`` and its target ``f_d`` [N] (N, m), torques
     ``tau`` [N m] (N, n). ``normal`` is the constraint normal for the
-    normal-force error (normalised here; ``None``: that number is nan)."""
+    normal-force error (normalised here; ``None``: that number is nan), or a
+    surface's unit normal at every sample (N, m), its contact frame."""
     t0, t1 = resolve_window(t, window)
     tol = as_number(
         settling_tolerance, "metrics: settling_tolerance", low=0.0, strict_low=True, unit="[m]"
@@ -214,7 +216,11 @@ def compute_metrics(
     else:
         mean_sq = e_win[0] ** 2
     normal_error = math.nan
-    if normal is not None:
+    if normal is not None and np.ndim(normal) == 2 and np.shape(normal) == e.shape:
+        # a surface's unit normal at each sample (its contact frame)
+        along = np.einsum("ij,ij->i", force_err[inside], np.asarray(normal, dtype=float)[inside])
+        normal_error = float(np.max(np.abs(along)))
+    elif normal is not None:
         try:
             n = np.asarray(normal, dtype=float)
         except (TypeError, ValueError):

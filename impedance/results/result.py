@@ -341,7 +341,11 @@ class SimulationResult:
         ``*_rms`` and normal-force metrics (samples with ``t0 <= t <= t1``); by
         default the last 5 s of the run, or the whole run if it is shorter.
         ``settling_tolerance`` [m] is the ‖e‖ threshold of the settling time;
-        ``normal`` the constraint normal of the normal-force error.
+        ``normal`` the constraint normal of the normal-force error. On a
+        unilateral surface that error is taken along the surface's normal at
+        each sample (``contact_frame()``), ``normal`` unused, and only for a
+        controller with a desired force (``regulates_force``; the adaptive
+        law has none: nan).
 
         A run on a unilateral surface (it recorded contact intervals, and its
         ``environment`` names the surface's ``normal``) also gets the contact
@@ -349,6 +353,10 @@ class SimulationResult:
         :mod:`impedance.results.contact_metrics`); their ``f_n`` errors only
         for a controller with a desired force (``regulates_force``).
         """
+        frame = self.contact_frame() if self.contact_state is not None else None
+        regulates = regulates_force(self.controller_parameters)
+        if frame is not None:  # a surface: its normal-force error in its frame, or none
+            normal = frame.normal if regulates else None
         base = compute_metrics(
             self.t,
             self.e,
@@ -361,8 +369,7 @@ class SimulationResult:
             complete=self.complete,
             message=self.message,
         )
-        frame = self.contact_frame()
-        if self.contact_state is None or frame is None:
+        if frame is None:
             return base
         curved = self.environment.get("kind") == "surface"
         contact = compute_contact_metrics(
@@ -370,7 +377,7 @@ class SimulationResult:
             self.r,
             self.r_e,
             self.f,
-            self.f_d if regulates_force(self.controller_parameters) else None,
+            self.f_d if regulates else None,
             frame.normal if curved else self.environment["normal"],
             self.contact_state,
             self.contact_intervals,

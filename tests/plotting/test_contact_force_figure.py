@@ -119,7 +119,15 @@ def test_no_f_n_error_against_f_d_for_the_adaptive_law(runs):
         inside = runs[kind].contact_state
         error = (runs[kind].f_d - runs[kind].f)[inside] @ n
         assert contact.normal_force_error_rms == pytest.approx(np.sqrt(np.mean(error**2)))
+    # the window's normal-force error too: along the surface's normal, baselines only
+    assert np.isnan(metrics["adaptive"].normal_force_error_max_window)
+    classical = runs["classical"]
+    window = classical.t >= metrics["classical"].window[0]
+    frame = classical.contact_frame()
+    along = np.einsum("ij,ij->i", (classical.f_d - classical.f)[window], frame.normal[window])
+    assert metrics["classical"].normal_force_error_max_window == np.max(np.abs(along))
     row = metrics["adaptive"].row()
+    assert row["normal_force_error_max_window"] is None
     assert row["normal_force_error_rms"] is None
     assert row["normal_force_error_contact_max"] is None
     table = metrics_table(metrics, ("normal_force_error_rms",), label="controller")
