@@ -138,3 +138,14 @@ def test_it_applies_to_charted_surfaces_of_3d_tasks_only():
         surface_path_figure(plain)
     box = {"kind": "surface", "shape": {"kind": "box"}, "pose": {}}
     assert surface_chart(dataclasses.replace(plain, environment=box)) is None
+
+
+@pytest.mark.slow  # a 6 s Panda run on a sphere
+def test_impedance_run_writes_it_for_a_surface(sphere_run, tmp_path):
+    """The figures ``impedance run`` writes (cli.outputs.draw_figures) include
+    the surface path of a run on a sphere, and the force in its frame."""
+    from impedance.cli.outputs import draw_figures
+
+    draw_figures(sphere_run, tmp_path, ("png",))
+    assert (tmp_path / "surface_path.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert (tmp_path / "force.png").stat().st_size > 1000
