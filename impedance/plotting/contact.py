@@ -64,8 +64,13 @@ def _environment(run: Any) -> dict[str, Any]:
 
 
 def has_contact(run: Any) -> bool:
-    """True when ``run`` recorded contact intervals and the surface's normal."""
-    return _intervals(run) is not None and _environment(run).get("normal") is not None
+    """True when ``run`` recorded contact intervals and the surface: a plane's
+    normal, or a curved surface its contact frame can be computed on."""
+    if _intervals(run) is None:
+        return False
+    if _environment(run).get("normal") is not None:
+        return True
+    return _environment(run).get("kind") == "surface" and contact_frame_of(run) is not None
 
 
 def contact_frame_of(run: Any, which: str = "contact_frame") -> Any:
@@ -208,13 +213,18 @@ def _normal(run: RunLike) -> np.ndarray:
 
 
 def contact_figure(result: RunLike, title: str | None = None) -> Figure:
-    """The normal force ``f_n`` [N] against the penetration ``δ`` [mm], one curve
-    over the run's samples, and the normal law's
+    """The normal force ``f_n`` [N] against the penetration ``δ`` [mm] (in the
+    run's contact frame when it has one: on a curved surface the normal and the
+    depth at the point nearest the tool), one curve over the run's samples, and the normal law's
     elastic part ``K_e δ`` (Kelvin–Voigt) or ``K_e δ^ν`` (Hunt–Crossley) dashed."""
     check_run(result, "contact_figure")
-    n = _normal(result)
-    f_n = result.f @ n
-    depth = np.maximum((result.r_e - result.r) @ n, 0.0)
+    frame = contact_frame_of(result)
+    if frame is not None:  # a plane's or a curved surface's frame
+        f_n, depth = frame.f_n, frame.penetration
+    else:
+        n = _normal(result)
+        f_n = result.f @ n
+        depth = np.maximum((result.r_e - result.r) @ n, 0.0)
     fig = new_figure(1)
     ax = single_axes(fig)
     ax.plot(1e3 * depth, f_n, label=r"$f_n$ (run)", color="C0", **ACTUAL)

@@ -149,3 +149,15 @@ def test_impedance_run_writes_it_for_a_surface(sphere_run, tmp_path):
     draw_figures(sphere_run, tmp_path, ("png",))
     assert (tmp_path / "surface_path.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert (tmp_path / "force.png").stat().st_size > 1000
+
+
+@pytest.mark.slow  # a 6 s Panda run on a sphere
+def test_the_force_penetration_figure_of_a_sphere_is_in_its_frame(sphere_run):
+    """A curved surface records no constant normal: the loop is drawn from the
+    contact frame (the depth and the normal at the point nearest the tool)."""
+    assert "contact" in plotting.applicable_kinds(sphere_run)
+    frame = sphere_run.contact_frame()
+    (ax,) = plotting.FIGURE_KINDS["contact"](sphere_run).axes
+    run_line = ax.get_lines()[0]
+    np.testing.assert_array_equal(run_line.get_xdata(), 1e3 * frame.penetration)
+    np.testing.assert_array_equal(run_line.get_ydata(), frame.f_n)
