@@ -46,6 +46,7 @@ __all__ = [
     "has_contact",
     "regulates_force",
     "shade_contacts",
+    "split_force",
 ]
 
 CONTACT_SHADE: dict[str, Any] = {"color": "0.55", "alpha": 0.18, "linewidth": 0.0, "zorder": 0}
@@ -120,6 +121,15 @@ class ForceTarget(NamedTuple):
     """What the dashed lines are, for the figure's title."""
 
 
+def split_force(force: np.ndarray, frame: Any) -> tuple[np.ndarray, np.ndarray]:
+    """A force [N] (N, m) along the normals of ``frame`` (a
+    :class:`~impedance.results.contact_frame.ContactFrame`) and across them:
+    ``(nᵀ f, |f - (nᵀ f) n|)``, each (N,)."""
+    force = np.asarray(force, dtype=float)
+    along = np.einsum("ij,ij->i", force, frame.normal)
+    return along, np.linalg.norm(force - along[:, None] * frame.normal, axis=1)
+
+
 def force_target(run: Any, frame: Any) -> ForceTarget:
     """The target of a run's contact force in the surface's ``frame`` (the
     run's :class:`~impedance.results.contact_frame.ContactFrame`):
@@ -135,9 +145,7 @@ def force_target(run: Any, frame: Any) -> ForceTarget:
     * any other run: nothing."""
     parameters = _parameters(run)
     if regulates_force(run):
-        f_d = np.asarray(run.f_d, dtype=float)
-        along = np.einsum("ij,ij->i", f_d, frame.normal)
-        across = np.linalg.norm(f_d - along[:, None] * frame.normal, axis=1)
+        along, across = split_force(run.f_d, frame)
         caption = "dashed: the desired force f_d"
         if "contact_force" in parameters:  # force tracking: f_d in contact only
             threshold = float(parameters["contact_force"])

@@ -23,7 +23,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from ..errors import InvalidInputError
-from .contact import CONTACT_SHADE, contact_frame_of, regulates_force
+from .contact import CONTACT_SHADE, contact_frame_of, regulates_force, split_force
 from .decimate import plot_series
 from .figures import BAND
 from .layout import column_axes, finish, new_figure
@@ -209,23 +209,14 @@ def _contact_force_overlay(
     split along that run's normals) as the band, named after it; no band when
     none does (the adaptive law has no ``f_d`` input)."""
     source = next((name for name, run in runs.items() if regulates_force(run)), None)
+    by_run = {id(run): frame for run, frame in zip(runs.values(), frames.values(), strict=True)}
 
-    def desired(part: str) -> Signal:
+    def component(*, normal: bool, desired: bool) -> Signal:
         def signal(run: RunLike) -> np.ndarray:
-            frame = frames[source]  # type: ignore[index]
-            along = np.einsum("ij,ij->i", np.asarray(run.f_d, dtype=float), frame.normal)
-            if part == "n":
-                return along
-            return np.linalg.norm(run.f_d - along[:, None] * frame.normal, axis=1)
-
-        return signal
-
-    ids = {id(run): name for name, run in runs.items()}
-
-    def measured(part: str) -> Signal:
-        def signal(run: RunLike) -> np.ndarray:
-            frame = frames[ids[id(run)]]
-            return frame.f_n if part == "n" else frame.f_t_norm
+            frame = by_run[id(run)]  # the same run under two names: the same frame
+            if desired:
+                return split_force(run.f_d, frame)[0 if normal else 1]
+            return frame.f_n if normal else frame.f_t_norm
 
         return signal
 
@@ -234,8 +225,16 @@ def _contact_force_overlay(
         runs,
         f"{scenario}: contact force in the surface's frame",
         [
-            ("normal $f_n$ [N]", measured("n"), desired("n") if with_target else None),
-            ("tangential $|f_t|$ [N]", measured("t"), desired("t") if with_target else None),
+            (
+                "normal $f_n$ [N]",
+                component(normal=True, desired=False),
+                component(normal=True, desired=True) if with_target else None,
+            ),
+            (
+                "tangential $|f_t|$ [N]",
+                component(normal=False, desired=False),
+                component(normal=False, desired=True) if with_target else None,
+            ),
         ],
         reference_run=source,
         reference_label=f"desired f_d ({source})",
