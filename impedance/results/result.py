@@ -40,8 +40,9 @@ from ..io import json_copy
 from ..model.spec import RobotSpec
 from ..signals import SignalSpec
 from . import storage
+from .contact_equilibrium import equilibrium_contact_frame
 from .contact_frame import ContactFrame, contact_frame
-from .contact_metrics import compute_contact_metrics
+from .contact_metrics import compute_contact_metrics, regulates_force
 from .diagnostics import RESERVED, Diagnostics, as_diagnostics
 from .export import column_specs, csv_headers, to_dataframe, write_csv_table
 from .fields import CONTROLLER_STATE, FIELDS
@@ -340,13 +341,22 @@ class SimulationResult:
         ``*_rms`` and normal-force metrics (samples with ``t0 <= t <= t1``); by
         default the last 5 s of the run, or the whole run if it is shorter.
         ``settling_tolerance`` [m] is the ‖e‖ threshold of the settling time;
-        ``normal`` the constraint normal of the normal-force error.
+        ``normal`` the constraint normal of the normal-force error. On a
+        unilateral surface that error is taken along the surface's normal at
+        each sample (``contact_frame()``), ``normal`` unused, and only for a
+        controller with a desired force (``regulates_force``; the adaptive
+        law has none: nan).
 
         A run on a unilateral surface (it recorded contact intervals, and its
         ``environment`` names the surface's ``normal``) also gets the contact
         metrics, over their own windows (``Metrics.contact``,
-        :mod:`impedance.results.contact_metrics`).
+        :mod:`impedance.results.contact_metrics`); their ``f_n`` errors only
+        for a controller with a desired force (``regulates_force``).
         """
+        frame = self.contact_frame() if self.contact_state is not None else None
+        regulates = regulates_force(self.controller_parameters)
+        if frame is not None:  # a surface: its normal-force error in its frame, or none
+            normal = frame.normal if regulates else None
         base = compute_metrics(
             self.t,
             self.e,
@@ -359,8 +369,7 @@ class SimulationResult:
             complete=self.complete,
             message=self.message,
         )
-        frame = self.contact_frame()
-        if self.contact_state is None or frame is None:
+        if frame is None:
             return base
         curved = self.environment.get("kind") == "surface"
         contact = compute_contact_metrics(
@@ -368,7 +377,7 @@ class SimulationResult:
             self.r,
             self.r_e,
             self.f,
-            self.f_d,
+            self.f_d if regulates else None,
             frame.normal if curved else self.environment["normal"],
             self.contact_state,
             self.contact_intervals,
@@ -382,6 +391,13 @@ class SimulationResult:
         (:func:`~impedance.results.contact_frame.contact_frame`); ``None``
         without a surface (the paper's spring)."""
         return contact_frame(self.r, self.r_e, self.f, self.environment)
+
+    def equilibrium_contact_frame(self) -> ContactFrame | None:
+        """The surface's force on the desired motion (``e = 0``) in its frame at
+        ``r_d``: the contact force the adaptive law converges to
+        (:func:`~impedance.results.contact_equilibrium.equilibrium_contact_frame`);
+        ``None`` without a surface."""
+        return equilibrium_contact_frame(self.t, self.r_d, self.dr_d, self.r_e, self.environment)
 
     def plot(self, kind: str = "all", **kwargs: Any) -> Figure | dict[str, Figure]:
         """Figures of the run (:func:`impedance.plotting.plot`): ``kind`` is one of
