@@ -24,6 +24,23 @@ from impedance import RobotModel
 
 RNG_SEED = 20240601
 
+LONG_FIRST = ("notebook", "browser")
+"""Markers of the suite's longest tests (a notebook's kernel 5-35 s, a page
+load 4-20 s): their modules run first."""
+
+
+def pytest_collection_modifyitems(config, items):
+    """The modules that hold LONG_FIRST tests go to the front, whole (their
+    module fixtures are made once), the rest keep their order: under
+    pytest-xdist the long tests start first and the short ones fill the other
+    worker, rather than a 35 s notebook starting last while a core idles."""
+    long_modules = {
+        item.module.__name__
+        for item in items
+        if any(item.get_closest_marker(m) for m in LONG_FIRST)
+    }
+    items.sort(key=lambda item: item.module.__name__ not in long_modules)
+
 
 @pytest.fixture(scope="session")
 def paper_arm() -> RobotModel:

@@ -64,10 +64,10 @@ def test_a_user_loop_of_steps_reproduces_the_continuous_simulation():
     """step is the law with a zero-order hold and a forward-Euler state: its
     error against the continuous law is first order in the period. At 20 kHz
     the user's loop is within 1e-6 m of impedance.simulate over the paper's
-    first 0.25 s, its transient (measured 4.3e-7 m, the same over 0.5 s;
-    7.7e-7 m over 1 s), and halving the period halves the error (measured
-    ratio 2.000: first order, as forward Euler and a hold are)."""
-    horizon = 0.25
+    first 0.1 s, its transient (measured 4.3e-7 m, the same over 0.25 s and
+    0.5 s; 7.7e-7 m over 1 s), and halving the period halves the error
+    (measured ratio 2.000: first order, as forward Euler and a hold are)."""
+    horizon = 0.1
     scenario = impedance.load_scenario("paper").with_overrides(
         {"simulation.horizon": horizon, "simulation.sample_period": 1e-3}
     )

@@ -147,21 +147,21 @@ def test_every_controllers_scenario_is_checked_before_the_first_run(tmp_path):
     assert not (tmp_path / "classical" / "result.npz").exists()
 
 
-@pytest.mark.slow  # runs and writes figures
+@pytest.mark.slow  # runs and writes
 def test_overwrite_replaces_earlier_results(tmp_path):
     short = load_scenario("paper").with_overrides({"simulation.horizon": 0.1})
-    compare(short, ["classical"], tmp_path)
+    compare(short, ["classical"], tmp_path, formats=())
     longer = short.with_overrides({"simulation.horizon": 0.2})
     with pytest.raises(OutputError):
-        compare(longer, ["classical"], tmp_path)
-    compare(longer, ["classical"], tmp_path, overwrite=True)
+        compare(longer, ["classical"], tmp_path, formats=())
+    compare(longer, ["classical"], tmp_path, overwrite=True, formats=())
     assert SimulationResult.load(tmp_path / "classical").t[-1] == pytest.approx(0.2)
 
 
-@pytest.mark.slow  # runs and writes figures
+@pytest.mark.slow  # two 10 s runs
 def test_the_force_tracking_row_reaches_the_normal_force_target():
     """On compare_normal_force.toml only the force-tracking law settles on 10 n N."""
-    comparison = compare("compare_normal_force", ["classical", "force-tracking"])
+    comparison = compare("compare_normal_force", ["classical", "force-tracking"], formats=())
     assert comparison.metrics["force-tracking"].normal_force_error_max_window < 0.1
     assert comparison.metrics["classical"].normal_force_error_max_window > 0.1
     assert comparison.paths == ()
@@ -260,7 +260,7 @@ def test_a_run_that_stops_early_is_kept_and_reported(tmp_path, monkeypatch):
 
     monkeypatch.setattr(module, "simulate", failing)
     short = load_scenario("paper").with_overrides({"simulation.horizon": 0.5})
-    comparison = compare(short, ["classical", "force-tracking"], tmp_path)
+    comparison = compare(short, ["classical", "force-tracking"], tmp_path, formats=())
     assert comparison.failed == {"classical": "the solver failed"}
     assert comparison.results["classical"] is partial
     assert "| classical (incomplete) |" in comparison.table
