@@ -468,9 +468,9 @@ _STEP_CASES: dict[str, Case] = {
         'needs simulation.mode = "sampled"',
     ),
     "limits in continuous mode": Case(
-        lambda f: load_scenario("paper").with_overrides({"limits.torque": 2.0}),
+        lambda f: load_scenario("paper").with_overrides({"limits.controller_torque": 2.0}),
         ScenarioError,
-        "limits.torque is set",
+        "limits.controller_torque is set",
     ),
     "limits negative in a scenario": Case(
         lambda f: load_scenario("paper").with_overrides({"limits.torque_rate": -2.0}),
@@ -1133,7 +1133,9 @@ CLI: dict[str, CliCase] = {
     "run --set a string": _run_set("gains.Q_a=fast", "gains.Q_a: expected a number, got 'fast'"),
     "run --set a table": _run_set("gains=1", "'gains' is a table"),
     "run --set no value": _run_set("gains.Q_a", "--set expects key=value"),
-    "run --set limits in continuous mode": _run_set("limits.torque=2", "limits.torque is set"),
+    "run --set limits in continuous mode": _run_set(
+        "limits.controller_torque=2", "limits.controller_torque is set"
+    ),
     "run --set engine unknown": _run_set("plant.engine=bullet", "plant.engine: must be one of"),
     "run --set hold unknown": _run_set("simulation.hold=euler", "simulation.hold: must be one of"),
     "run under a file": CliCase(

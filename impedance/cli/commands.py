@@ -13,7 +13,7 @@ from typing import Any
 from ..errors import ScenarioError, SimulationError
 from ..resources import bundled_scenarios
 from .options import PAPER_RUNS
-from .outputs import draw_offscreen, outputs_failed, run_one
+from .outputs import draw_offscreen, outputs_failed, run_one, warn_saturated
 
 __all__ = [
     "cmd_compare",
@@ -77,9 +77,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     scenario = _scenario(args)
     out = Path(args.out) if args.out else Path("out") / scenario.name
     check_save_target(out, overwrite=args.force)
-    _, metrics = run_one(
+    result, metrics = run_one(
         scenario, out, force=args.force, html=args.html, csv=args.csv, figures=args.figures
     )
+    warn_saturated({scenario.name: result})
     print(metrics_table({scenario.name: metrics}))
     print(f"\nwritten to {out}")
     return 0
@@ -143,6 +144,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
     out = Path(args.out) if args.out else Path("out") / "compare" / scenario.name
     controllers = args.controllers.split(",") if args.controllers is not None else None
     comparison = compare(scenario, controllers, out, overwrite=args.force, formats=args.figures)
+    warn_saturated(comparison.results)
     print(comparison.table)
     figures = " and overlay figures" if args.figures else ""
     print(f"\nresults, metrics.md, metrics.csv{figures} written to {out}")

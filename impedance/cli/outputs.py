@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -111,3 +112,16 @@ def run_one(
         outputs_failed(result, out, exc, command)
         raise
     return result, metrics
+
+
+def warn_saturated(results: Mapping[str, Any]) -> None:
+    """One warning line on standard error per run that saturated an actuator or
+    exceeded a velocity limit (:meth:`SaturationRecord.warning
+    <impedance.results.saturation.SaturationRecord.warning>`)."""
+    from ..results.saturation import saturation_of
+
+    for name, result in results.items():
+        record = saturation_of(result)
+        line = None if record is None else record.warning(name)
+        if line is not None:
+            print(line, file=sys.stderr)

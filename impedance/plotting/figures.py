@@ -120,16 +120,52 @@ def force_figure(result: RunLike, title: str | None = None) -> Figure:
 
 
 def torque_figure(result: RunLike, title: str | None = None) -> Figure:
-    """Joint torques (paper Figs. 4 and 7): one axes per joint with the
-    commanded torque ``τ_j`` [N m] against ``t`` [s] (named by its y label;
-    no legend)."""
+    """Joint torques (paper Figs. 4 and 7): one axes per joint with the torque
+    ``τ_j`` [N m] the joint got against ``t`` [s] (named by its y label; no
+    legend). A joint whose torque comes within :data:`LIMIT_SHOWN` of its
+    actuator's effort limit (the run's saturation record,
+    :mod:`impedance.results.saturation`) has the limits ``±τ_max`` drawn dashed,
+    and the intervals where it saturated shaded."""
     n = result.n_joints
     fig = new_figure(n, legend=False)
     axes = column_axes(fig, n)
+    limits = effort_limits(result)
+    saturated = result.diagnostics.get("saturated")
     for j, ax in enumerate(axes):
         plot_series(ax, result.t, result.tau[:, j], color=f"C{j % 10}", **ACTUAL)
+        limit = limits[j]
+        if (
+            limit is not None
+            and np.max(np.abs(result.tau[:, j]), initial=0.0) >= LIMIT_SHOWN * limit
+        ):
+            for sign in (1.0, -1.0):
+                ax.axhline(sign * limit, color="0.3", linestyle="--", linewidth=1.0)
+        if saturated is not None:
+            for start, end in _spans(result.t, saturated[:, j] > 0.0):
+                ax.axvspan(start, end, color="C3", alpha=0.15, linewidth=0)
         ax.set_ylabel(torque_label(j))
     return finish(fig, axes, figure_title(result, "joint torques", title))
+
+
+LIMIT_SHOWN = 0.5
+"""The torque figure draws a joint's effort limits when its torque reaches this
+fraction of them (below, the limits would only flatten the curve)."""
+
+
+def effort_limits(run: RunLike) -> list[float | None]:
+    """The actuators' effort limits [N m] per joint the run's saturation record
+    holds (``stats["saturation"]``), ``None`` for a joint without one."""
+    record = getattr(run, "stats", {}).get("saturation") or {}
+    limits = record.get("effort_limit") or [None] * run.n_joints
+    return [None if x is None else float(x) for x in limits]
+
+
+def _spans(t: np.ndarray, mask: np.ndarray) -> list[tuple[float, float]]:
+    """The stretches ``[t_start, t_end]`` [s] where ``mask`` holds, each ending at
+    the next sample (a stretch of one sample is one sample period wide)."""
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], mask.astype(np.int8), [0]))))
+    last = len(t) - 1
+    return [(float(t[a]), float(t[min(b, last)])) for a, b in zip(edges[::2], edges[1::2])]
 
 
 def gains_figure(result: RunLike, title: str | None = None) -> Figure:

@@ -95,6 +95,10 @@ class Metrics:
     contact: Any = None
     """The contact metrics of a run on a unilateral surface
     (:class:`~impedance.results.contact_metrics.ContactMetrics`), else ``None``."""
+    saturated: str = ""
+    """Which actuators saturated (:meth:`SaturationRecord.cell
+    <impedance.results.saturation.SaturationRecord.cell>`: ``"no"``, or e.g.
+    ``"j2 12 %"``); ``""`` for a run without effort limits."""
 
     def __getattr__(self, name: str) -> Any:
         """The names of earlier versions, with a :class:`DeprecationWarning`."""

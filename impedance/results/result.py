@@ -16,7 +16,7 @@ along axis 0), for a robot with ``n`` joints and ``m`` task axes, in SI units:
 * :attr:`~SimulationResult.robot`: the :class:`~impedance.model.spec.RobotSpec`
   it ran on, so that it replays on that robot; ``environment``: the contact
   model's description; ``scenario``: the scenario it came from; ``stats``: the
-  solver's statistics.
+  solver's statistics and the saturation record (:mod:`~impedance.results.saturation`).
 
 On disk a result is a folder (:mod:`impedance.results.storage`); older formats
 are read through a migration.
@@ -46,6 +46,7 @@ from .diagnostics import RESERVED, Diagnostics, as_diagnostics
 from .export import column_specs, csv_headers, to_dataframe, write_csv_table
 from .fields import CONTROLLER_STATE, FIELDS
 from .metrics import SETTLING_TOLERANCE, Metrics, compute_metrics
+from .saturation import saturation_cell
 from .validation import check_arrays, contact_record
 
 if TYPE_CHECKING:  # pragma: no cover - matplotlib is imported only to draw
@@ -342,10 +343,9 @@ class SimulationResult:
         ``settling_tolerance`` [m] is the ‖e‖ threshold of the settling time;
         ``normal`` the constraint normal of the normal-force error.
 
-        A run on a unilateral surface (it recorded contact intervals, and its
-        ``environment`` names the surface's ``normal``) also gets the contact
-        metrics, over their own windows (``Metrics.contact``,
-        :mod:`impedance.results.contact_metrics`).
+        A run on a unilateral surface (its contact intervals, and the surface's
+        ``normal`` in ``environment``) also gets the contact metrics, over their own
+        windows (``Metrics.contact``, :mod:`impedance.results.contact_metrics`).
         """
         base = compute_metrics(
             self.t,
@@ -359,6 +359,7 @@ class SimulationResult:
             complete=self.complete,
             message=self.message,
         )
+        base = dataclasses.replace(base, saturated=saturation_cell(self))  # the tables' column
         frame = self.contact_frame()
         if self.contact_state is None or frame is None:
             return base

@@ -98,6 +98,8 @@ class Column:
         """``value`` (a number, a list of numbers or ``None``) as table text."""
         if isinstance(value, list):
             return ", ".join(self.cell(v) for v in value) or self.empty
+        if isinstance(value, str):
+            return value or self.empty
         if value is None or (isinstance(value, float) and math.isnan(value)):
             return self.empty
         return f"{self.scale * value:.4g}"
@@ -126,6 +128,7 @@ COLUMNS: dict[str, Column] = {
         Column("torque_max_run", "τ max per joint", "N m", "run", per="joint"),
         Column("position_error_final", "‖e‖", "mm", "end", 1e3),
         Column("settling_time", "settling time", "s", "run", empty="never"),
+        Column("saturated", "saturated", "", "run"),  # results/saturation.py
     )
 }
 """Every column, by :class:`Metrics` field."""
@@ -141,6 +144,7 @@ RUN_COLUMNS = (
     "torque_max_run",
     "position_error_final",
     "settling_time",
+    "saturated",
 )
 """The columns of a run's table (``impedance run``, ``make paper``)."""
 
@@ -153,6 +157,7 @@ COMPARE_COLUMNS = (
     "position_error_max_run",
     "torque_max_run",
     "settling_time",
+    "saturated",
 )
 """The columns of a comparison's and a sweep's table. The whole-run force
 error is left out: it is set at t = 0 by the initial state, the same for every

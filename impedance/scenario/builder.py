@@ -10,6 +10,7 @@ sensor and options come from their tables.
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -41,6 +42,7 @@ from ..model.robot import RobotModel
 from ..model.trajectory import CosineTrajectory, Trajectory
 from ..model.waypoints import WaypointTrajectory
 from ..resources import urdf_dir
+from ..sim.actuators import Actuators
 from ..sim.options import SimulationOptions
 from ..sim.problem import Problem
 from .controllers import CONTROLLERS
@@ -120,6 +122,7 @@ def build_problem(
         elbow=data["initial"]["elbow"],
         scenario=dict(data),
         sensor=SensorModel(dim=m, **data["sensor"]),
+        actuators=actuators(data["limits"], plant),
     )
     if isinstance(problem.contact, UnilateralSurface):
         check_start_outside(problem)
@@ -148,13 +151,44 @@ def options(data: Mapping[str, Any]) -> SimulationOptions:
     sampled mode (the continuous mode has no control instants to limit)."""
     opts = SimulationOptions(**scenario_arguments(SimulationOptions, data))
     limits = data["limits"]
-    given = [key for key in ("torque", "torque_rate") if np.any(np.asarray(limits[key]) > 0.0)]
+    keys = ("controller_torque", "torque_rate")
+    given = [key for key in keys if np.any(np.asarray(limits[key]) > 0.0)]
     if given and opts.mode != "sampled":
         raise ScenarioError(
-            f"limits.{given[0]} is set: torque limits act at the control instants of the "
-            'sampled mode; set simulation.mode = "sampled" (or the limits to 0: none)'
+            f"limits.{given[0]} is set: the controller's limits act at the control instants of "
+            'the sampled mode; set simulation.mode = "sampled" (or the limits to 0: none; '
+            "limits.torque, the actuators' saturation, acts in both modes)"
         )
     return opts
+
+
+def actuators(limits: Mapping[str, Any], plant: RobotModel) -> Actuators:
+    """The plant's actuators of the ``[limits]`` table: ``torque = "model"`` the
+    robot's effort limits (a robot that declares none: none, with a warning),
+    ``"none"``, or numbers (0: that joint unlimited), checked against its joints."""
+    spec, on = limits["torque"], limits["on_saturation"]
+    if spec == "model":
+        if plant.effort_limit is None:
+            warnings.warn(
+                f'limits.torque = "model": the robot {plant.spec.name!r} declares no effort '
+                'limits, so its actuators do not saturate (set limits.torque = "none" to say '
+                "so, or give the limits [N m])",
+                UserWarning,
+                stacklevel=2,
+            )
+        return Actuators.of(plant, on)
+    if spec == "none":
+        return Actuators(None, on, "none")
+    values = np.asarray(spec, dtype=float)
+    if values.ndim == 0:  # one number for every joint
+        values = np.full(plant.nq, float(values))
+    if len(values) != plant.nq:
+        raise ScenarioError(
+            f"limits.torque: {len(values)} limits [N m] for a robot of {plant.nq} joints; give "
+            "one number for every joint or one per joint"
+        )
+    effort = np.where(values > 0.0, values, np.inf)
+    return Actuators(None if np.all(values == 0.0) else effort, on, "scenario")
 
 
 def trajectory(spec: Mapping[str, Any], where: str = "trajectory") -> Trajectory:

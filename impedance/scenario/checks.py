@@ -17,6 +17,7 @@ from ..bounds import MAX_MAGNITUDE
 from ..errors import ScenarioError
 
 __all__ = [
+    "actuator_limit",
     "axes",
     "boolean",
     "choice",
@@ -127,6 +128,19 @@ def limit(value: Any, where: str) -> float | list[float]:
                 f"got {quote(v)}"
             )
     return [float(v) for v in values] if isinstance(value, list) else float(value)
+
+
+def actuator_limit(value: Any, where: str) -> str | float | list[float]:
+    """The plant's effort limit (``limits.torque``): ``"model"`` (the URDF's),
+    ``"none"``, or a :func:`limit` (0: that joint unlimited, all 0: none)."""
+    if isinstance(value, str):
+        if value not in ("model", "none"):
+            raise ScenarioError(
+                f'{where}: expected "model", "none", a number or one number per joint [N m], '
+                f"got {quote(value)}"
+            )
+        return value
+    return limit(value, where)
 
 
 def vector_or_default(value: Any, where: str) -> list[float]:

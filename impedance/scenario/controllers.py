@@ -141,15 +141,17 @@ def torque_limits(data: Mapping[str, Any], model: RobotModel) -> TorqueLimits | 
     when neither limit is set."""
     limits = data.get("limits", {})
     values = []
-    for key in ("torque", "torque_rate"):
+    for key in ("controller_torque", "torque_rate"):
         value = np.asarray(limits.get(key, 0.0), dtype=float)
         values.append(None if not np.any(value > 0.0) else np.where(value > 0.0, value, np.inf))
     if all(value is None for value in values):
         return None
     try:
         return TorqueLimits(model.nq, *values)
-    except InvalidInputError as exc:
-        raise ScenarioError(str(exc)) from None
+    except InvalidInputError as exc:  # TorqueLimits names its torque limits.torque
+        raise ScenarioError(
+            str(exc).replace("limits.torque ", "limits.controller_torque ")
+        ) from None
 
 
 def _adaptive(

@@ -57,6 +57,7 @@ from ..model.paper import PAPER_GRAVITY
 from ..model.task import AXES, TASK_KINDS
 from ..resources import PAPER_URDF
 from ..sim.options import SimulationOptions
+from .checks import actuator_limit as _actuator_limit
 from .checks import axes as _axes
 from .checks import boolean as _boolean
 from .checks import choice as _choice
@@ -296,8 +297,12 @@ SCHEMA: dict[str, Any] = {
         "offset": Key(_vector(), ZERO, "r(0) - r_d(0) [m] (default zero); the arm starts at rest"),
         "elbow": Key(_choice(1, -1), 1, "IK solution by the sign of the last joint"),
     },
-    "limits": {
-        "torque": Key(_limit, 0.0, "[N m] |tau_i| <= torque_i (sampled mode); 0 = no limit"),
+    "limits": {  # docs/scenarios.md, "Limits": the plant's actuators, then the controller's clip
+        "torque": Key(_actuator_limit, "model", "[N m] actuator saturation: model | none | N m"),
+        "on_saturation": Key(_choice("warn", "error"), "warn", "a saturation warns or stops"),
+        "controller_torque": Key(
+            _limit, 0.0, "[N m] the controller's clip (sampled mode); 0 = no limit"
+        ),
         "torque_rate": Key(
             _limit, 0.0, "[N m/s] |tau_i(t_k) - tau_i(t_k-1)| <= rate_i T; 0 = no limit"
         ),

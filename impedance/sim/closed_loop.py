@@ -32,6 +32,7 @@ import numpy as np
 from ..environment.disturbance import NoDisturbance
 from ..errors import ImpedanceError, InvalidInputError
 from ..model.terms import singular_values
+from .actuators import exceeds, saturate
 from .problem import Problem
 
 __all__ = ["FD_STEP", "ClosedLoop", "PlantSample"]
@@ -94,6 +95,16 @@ class ClosedLoop:
         """Whether the plant feels an unmeasured ``f_tilde`` (the hot paths skip a zero one)."""
         self.unilateral = bool(problem.contact.unilateral)
         """The contact switches: the drivers locate its events (:mod:`.events`)."""
+        self.effort = problem.actuators.effort
+        """The plant's effort limits [N m] (:mod:`.actuators`), or ``None``."""
+
+    def applied(self, tau: np.ndarray) -> np.ndarray:
+        """The torque [N m] the joints get for the command ``tau``: saturated at
+        the effort limits (``tau`` itself when within them)."""
+        effort = self.effort
+        if effort is not None and exceeds(tau, effort):
+            return saturate(tau, effort)
+        return tau
 
     def split(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         n = self.n
@@ -189,7 +200,10 @@ class ClosedLoop:
             if not self.errors:
                 self.errors.append(f"at t = {t:.6g} s: {exc}")
             return np.full_like(y, np.nan)
-        ddq = self.plant_acceleration(t, q, dq, out.tau, J, f)
+        tau, effort = out.tau, self.effort
+        if effort is not None and exceeds(tau, effort):  # the actuators saturate
+            tau = saturate(tau, effort)
+        ddq = self.plant_acceleration(t, q, dq, tau, J, f)
         return np.concatenate((dq, ddq, out.dstate))
 
     def jacobian(self, t: float, y: np.ndarray, touching: bool | None = None) -> np.ndarray:
@@ -228,7 +242,9 @@ class ClosedLoop:
             )
         except ImpedanceError:
             return np.full((size, size), np.nan)
-        ddq = np.array([self.plant_acceleration(t, q, dq, tau_i, J, f) for tau_i in tau])
+        ddq = np.array(
+            [self.plant_acceleration(t, q, dq, self.applied(tau_i), J, f) for tau_i in tau]
+        )
         jac[:n, 2 * n :] = 0.0  # dq/dt = dq
         jac[n : 2 * n, 2 * n :] = (ddq - f0[n : 2 * n]).T / steps
         jac[2 * n :, 2 * n :] = (law.dstate - f0[2 * n :]).T / steps

@@ -8,6 +8,7 @@ import numpy as np
 
 from ..errors import InvalidInputError, SimulationError
 from ..results.result import SimulationResult
+from .actuators import saturation_failure
 from .closed_loop import ClosedLoop
 from .continuous import run_continuous
 from .integration import Integration
@@ -59,6 +60,10 @@ def run(problem: Problem, *, check_path: bool = True) -> SimulationResult:
         out = run_sampled(loop, y0, plant)
     out = _within_limits(problem, _truncated(out, loop.force_failure))
     result = assemble(loop, out, start)
+    cut = _first_saturation(problem, result) if opts.mode == "continuous" else None
+    if cut is not None:  # on_saturation = "error": the run up to that sample
+        out = out.until(cut[0] + 1, cut[1])
+        result = assemble(loop, out, start)
     if out.failure is not None:
         t_fail = float(out.t[-1]) if len(out.t) else 0.0
         raise SimulationError(
@@ -67,6 +72,20 @@ def run(problem: Problem, *, check_path: bool = True) -> SimulationResult:
             result=result,
         )
     return result
+
+
+def _first_saturation(problem: Problem, result: SimulationResult) -> tuple[int, str] | None:
+    """With ``limits.on_saturation = "error"`` in continuous mode: the first sample
+    whose command exceeds an effort limit, and the failure to stop with there
+    (the sampled loop stops at the control instant itself)."""
+    saturated = result.diagnostics.get("saturated")
+    if problem.actuators.on_saturation != "error" or saturated is None:
+        return None
+    k = int(np.argmax(np.any(saturated > 0.0, axis=1)))
+    tau = result.diagnostics["tau_commanded"][k]
+    effort = problem.actuators.effort
+    assert effort is not None
+    return k, saturation_failure(problem.plant.joint_names, float(result.t[k]), tau, effort)
 
 
 def _truncated(run: Integration, cause: str | None = None) -> Integration:

@@ -8,7 +8,7 @@ import numpy as np
 
 from ..environment.sensor import Reading
 
-__all__ = ["ContactTrace", "Integration", "TorqueRecord"]
+__all__ = ["ContactTrace", "Integration", "SaturationCount", "TorqueRecord"]
 
 
 class ContactTrace(NamedTuple):
@@ -43,6 +43,18 @@ class TorqueRecord(NamedTuple):
         return TorqueRecord(*(a[:count] for a in self))
 
 
+class SaturationCount(NamedTuple):
+    """What the actuators' saturation did at the control instants of a sampled
+    run (every instant, not only the record's)."""
+
+    instants: int
+    """Control instants whose torque went to the plant."""
+    count: np.ndarray
+    """Instants at which joint i's command exceeded its effort limit, (n,) int."""
+    first: np.ndarray
+    """The first such instant's time [s] per joint, NaN if none, (n,)."""
+
+
 class Integration(NamedTuple):
     """The states at the record times, before the outputs are reconstructed."""
 
@@ -65,6 +77,9 @@ class Integration(NamedTuple):
     force: np.ndarray | None = None
     """The contact force on the plant at ``t`` [N], (N, m), when the plant
     engine computes it (a MuJoCo contact), else ``None`` (the contact model's)."""
+    saturation: SaturationCount | None = None
+    """The saturation at every control instant (sampled mode with effort
+    limits), else ``None`` (counted on the record's samples)."""
 
     def until(self, count: int, failure: str | None) -> Integration:
         """The first ``count`` records, with ``failure``."""
@@ -78,4 +93,5 @@ class Integration(NamedTuple):
             None if self.contact is None else self.contact.until(count, t_last),
             None if self.torque is None else self.torque.until(count),
             None if self.force is None else self.force[:count],
+            self.saturation,
         )

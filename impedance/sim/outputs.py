@@ -11,6 +11,7 @@ import numpy as np
 from ..control.output import Kinematics
 from ..environment.sensor import Reading
 from ..results.result import SimulationResult
+from ..results.saturation import SATURATION_DIAGNOSTICS, saturation_record
 from ..signals import SignalSpec
 from .closed_loop import ClosedLoop
 from .integration import ContactTrace, Integration
@@ -58,8 +59,26 @@ def assemble(loop: ClosedLoop, run: Integration, start: float) -> SimulationResu
         specs.update(LIMIT_DIAGNOSTICS)
     # the torque map's own (cond(J), damping, orientation error), where they apply
     recorded.update(p.controller.task_diagnostics(kinematics))
+    stats = dict(run.stats)
+    effort, velocity = loop.effort, p.plant.velocity_limit
+    if effort is not None or velocity is not None:
+        if effort is not None and np.any(over := np.abs(tau) > effort):  # what the joints got
+            recorded["tau_commanded"], recorded["saturated"] = tau, over.astype(float)
+            specs.update(SATURATION_DIAGNOSTICS)
+            tau = np.clip(tau, -effort, effort)
+        count = run.saturation
+        stats["saturation"] = saturation_record(
+            t,
+            recorded.get("tau_commanded", tau),
+            effort,
+            dq,
+            velocity,
+            p.plant.joint_names,
+            counts=None if count is None else (count.instants, count.count, count.first),
+            on_saturation=p.actuators.on_saturation,
+        ).as_dict()
     diagnostics = {name: (values, specs[name]) for name, values in recorded.items()}
-    stats = {**run.stats, "wall_time_s": time.perf_counter() - start}
+    stats["wall_time_s"] = time.perf_counter() - start
     return SimulationResult(
         t=t,
         q=q,

@@ -18,6 +18,7 @@ from ..environment.sensor import SensorModel
 from ..errors import InvalidInputError, WorkspaceError
 from ..model.robot import RobotModel
 from ..model.trajectory import Trajectory
+from .actuators import Actuators
 from .options import SimulationOptions
 
 __all__ = ["Problem"]
@@ -53,6 +54,9 @@ class Problem:
     """What the controller measures in sampled mode (noise, bias, filter, delay);
     ``None``: the plant's ``q``, ``dq`` and ``f`` exactly. Continuous mode
     takes only an ideal sensor."""
+    actuators: Actuators = None  # type: ignore[assignment]  # filled in below
+    """The plant's effort limits and what a saturation does; ``None`` gives the
+    plant model's own (:meth:`Actuators.of`: its URDF's, or none)."""
 
     def __post_init__(self) -> None:
         for name, kind in (
@@ -93,6 +97,12 @@ class Problem:
             if not isinstance(self.sensor, SensorModel) or self.sensor.dim != m:
                 raise InvalidInputError(f"sensor must be a SensorModel of dimension {m}")
             self.sensor.require_sampled(self.options.mode)
+        if self.actuators is None:
+            object.__setattr__(self, "actuators", Actuators.of(self.plant))
+        if not isinstance(self.actuators, Actuators):
+            kind = type(self.actuators).__name__
+            raise InvalidInputError(f"Problem.actuators: expected an Actuators, got {kind}")
+        self.actuators.check(self.plant.nq)
 
     @property
     def name(self) -> str:

@@ -36,10 +36,11 @@ from ..control.step import StepState
 from ..environment.sensor import Reading
 from ..errors import ImpedanceError
 from ..model.trajectory import Trajectory, TrajectoryPoint
+from .actuators import exceeds, saturate, saturation_failure
 from .closed_loop import ClosedLoop, PlantSample
 from .hold import PinocchioPlant, hold_failure
 from .hold_result import Hold
-from .integration import ContactTrace, Integration, TorqueRecord
+from .integration import ContactTrace, Integration, SaturationCount, TorqueRecord
 
 __all__ = ["SampledPlant", "reference_block", "run_sampled"]
 
@@ -148,6 +149,11 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray, plant: SampledPlant | None = N
     switches: list[tuple[float, bool]] = []
     sample: PlantSample | None = None
     """The plant's record at this instant's state: the hold's end (or ``None``)."""
+    effort = loop.effort
+    stop = p.actuators.on_saturation == "error"
+    saturated = np.zeros(n, dtype=np.int64)
+    first = np.full(n, np.nan)
+    applied = 0
     for k in range(steps + 1):
         t_k = k * T
         q, dq = y[:n], y[n:]
@@ -198,7 +204,18 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray, plant: SampledPlant | None = N
             if failure is not None and k % stride == 0:
                 recorded -= 1
             break
-        hold = plant.advance(t_k, y, command.tau, T, touching, None if unilateral else sample)
+        tau = command.tau
+        if effort is not None and exceeds(tau, effort):  # the actuators saturate
+            tau = saturate(tau, effort)
+            over = tau != command.tau
+            saturated += over
+            first[over & np.isnan(first)] = t_k
+            if stop:
+                failure = saturation_failure(p.plant.joint_names, t_k, command.tau, effort)
+                applied += 1
+                break  # the instant that asked for too much is the last (when recorded)
+        applied += 1
+        hold = plant.advance(t_k, y, tau, T, touching, None if unilateral else sample)
         nfev += hold.nfev
         located += hold.located
         stiff += hold.stiff
@@ -241,6 +258,7 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray, plant: SampledPlant | None = N
         trace,
         None if torque is None else torque.until(recorded),
         None if forces is None else forces[:recorded],
+        None if effort is None else SaturationCount(applied, saturated, first),
     )
 
 

@@ -174,7 +174,7 @@ def test_the_limits_hold_at_every_sample_of_a_run_that_hits_them(paper_scenario)
             "simulation.mode": "sampled",
             "simulation.horizon": 4.0,
             "simulation.sample_period": 1e-3,
-            "limits.torque": 3.0,
+            "limits.controller_torque": 3.0,
             "limits.torque_rate": [5.0, 5.0],
         }
     )
@@ -195,8 +195,8 @@ def test_the_limits_hold_at_every_sample_of_a_run_that_hits_them(paper_scenario)
 
 
 def test_limits_need_the_sampled_mode(paper_scenario):
-    with pytest.raises(impedance.ScenarioError, match=r"limits.torque is set.*sampled"):
-        paper_scenario.with_overrides({"limits.torque": 3.0})
+    with pytest.raises(impedance.ScenarioError, match=r"limits.controller_torque is set.*sampled"):
+        paper_scenario.with_overrides({"limits.controller_torque": 3.0})
 
 
 @pytest.mark.numerics  # case 2: the force through the sensor's rotation and back, then integrated
