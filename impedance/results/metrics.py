@@ -95,7 +95,7 @@ class Metrics:
     contact: Any = None
     """The contact metrics of a run on a unilateral surface
     (:class:`~impedance.results.contact_metrics.ContactMetrics`), else ``None``."""
-    saturated: str = ""
+    saturated_run: str = ""
     """Which actuators saturated (:meth:`SaturationRecord.cell
     <impedance.results.saturation.SaturationRecord.cell>`: ``"no"``, or e.g.
     ``"j2 12 %"``); ``""`` for a run without effort limits."""

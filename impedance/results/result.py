@@ -359,7 +359,7 @@ class SimulationResult:
             complete=self.complete,
             message=self.message,
         )
-        base = dataclasses.replace(base, saturated=saturation_cell(self))  # the tables' column
+        base = dataclasses.replace(base, saturated_run=saturation_cell(self))  # the tables' column
         frame = self.contact_frame()
         if self.contact_state is None or frame is None:
             return base

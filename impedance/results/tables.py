@@ -128,7 +128,7 @@ COLUMNS: dict[str, Column] = {
         Column("torque_max_run", "τ max per joint", "N m", "run", per="joint"),
         Column("position_error_final", "‖e‖", "mm", "end", 1e3),
         Column("settling_time", "settling time", "s", "run", empty="never"),
-        Column("saturated", "saturated", "", "run"),  # results/saturation.py
+        Column("saturated_run", "saturated", "", "run"),  # results/saturation.py
     )
 }
 """Every column, by :class:`Metrics` field."""
@@ -144,7 +144,7 @@ RUN_COLUMNS = (
     "torque_max_run",
     "position_error_final",
     "settling_time",
-    "saturated",
+    "saturated_run",
 )
 """The columns of a run's table (``impedance run``, ``make paper``)."""
 
@@ -157,7 +157,7 @@ COMPARE_COLUMNS = (
     "position_error_max_run",
     "torque_max_run",
     "settling_time",
-    "saturated",
+    "saturated_run",
 )
 """The columns of a comparison's and a sweep's table. The whole-run force
 error is left out: it is set at t = 0 by the initial state, the same for every

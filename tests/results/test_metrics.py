@@ -210,7 +210,7 @@ def test_metrics_as_dict_is_json_friendly():
     assert d["normal_force_error_max_window"] is None  # nan without a normal
     assert set(d) == {f.name for f in dataclasses.fields(Metrics)}
     assert d["contact"] is None  # no unilateral contact
-    skip = ("complete", "message", "normal_force_error_max_window", "contact")
+    skip = ("complete", "message", "normal_force_error_max_window", "contact", "saturated_run")
     numbers = {k: v for k, v in d.items() if k not in skip}
     assert all(isinstance(v, float | list) for v in numbers.values())
     assert d["complete"] is True

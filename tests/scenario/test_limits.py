@@ -74,7 +74,11 @@ def test_explicit_limits_override_the_model(paper, value, effort, source):
         ({"limits.torque": -1.0}, ScenarioError, r"limits\.torque: expected a finite number >= 0"),
         ({"limits.torque": math.nan}, ScenarioError, r"limits\.torque: expected a finite number"),
         ({"limits.torque": [1.0, -2.0]}, ScenarioError, r"limits\.torque\[1\]: expected a finite"),
-        ({"limits.torque": [1.0, 2.0, 3.0]}, ScenarioError, r"limits\.torque: 3 limits .* 2 joints"),
+        (
+            {"limits.torque": [1.0, 2.0, 3.0]},
+            ScenarioError,
+            r"limits\.torque: 3 limits .* 2 joints",
+        ),
         ({"limits.torque": "urdf"}, ScenarioError, r'limits\.torque: expected "model", "none"'),
         ({"limits.on_saturation": "stop"}, ScenarioError, r"limits\.on_saturation"),
         ({"limits.controller_torque": 2.0}, ScenarioError, r"limits\.controller_torque is set"),

@@ -151,13 +151,13 @@ def test_a_saturated_run_records_what_its_joints_got_and_when(saturated_run):
     warning = record.warning("paper")
     assert warning is not None and "joint 2 (joint2) saturated at 2 N m" in warning
     assert "joint 1" not in warning
-    assert result.metrics().saturated == record.cell() == f"j2 {100 * record.fraction[1]:.3g} %"
+    assert result.metrics().saturated_run == record.cell() == f"j2 {100 * record.fraction[1]:.3g} %"
 
 
 def test_a_run_within_its_limits_says_so(paper_run):
     record = saturation_of(paper_run)
     assert record is not None and not record.saturated and record.warning("paper") is None
-    assert paper_run.metrics().saturated == "no"
+    assert paper_run.metrics().saturated_run == "no"
     assert "tau_commanded" not in paper_run.diagnostics
 
 
