@@ -58,7 +58,8 @@ def measure() -> list[dict[str, Any]]:
                     raise
                 result = exc.result
             record = saturation_of(result)
-            assert record is not None and record.effort_limit is not None
+            assert record is not None
+            assert record.effort_limit is not None
             rows.append(
                 {
                     "scenario": name,

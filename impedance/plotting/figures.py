@@ -165,7 +165,9 @@ def _spans(t: np.ndarray, mask: np.ndarray) -> list[tuple[float, float]]:
     the next sample (a stretch of one sample is one sample period wide)."""
     edges = np.flatnonzero(np.diff(np.concatenate(([0], mask.astype(np.int8), [0]))))
     last = len(t) - 1
-    return [(float(t[a]), float(t[min(b, last)])) for a, b in zip(edges[::2], edges[1::2])]
+    return [
+        (float(t[a]), float(t[min(b, last)])) for a, b in zip(edges[::2], edges[1::2], strict=True)
+    ]
 
 
 def gains_figure(result: RunLike, title: str | None = None) -> Figure:

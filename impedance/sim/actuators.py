@@ -101,7 +101,7 @@ def _finite(x: float) -> float | None:
 def exceeds(tau: np.ndarray, effort: np.ndarray) -> bool:
     """Whether any ``|tau_i| > effort_i`` (one compiled call: the hot loops ask
     this of every torque and clip only when it says so)."""
-    for i in range(tau.shape[0]):
+    for i in range(tau.shape[0]):  # noqa: SIM110 (a loop numba compiles, no generator)
         if abs(tau[i]) > effort[i]:
             return True
     return False

@@ -49,7 +49,7 @@ class SaturationCount(NamedTuple):
 
     instants: int
     """Control instants whose torque went to the plant."""
-    count: np.ndarray
+    saturated: np.ndarray
     """Instants at which joint i's command exceeded its effort limit, (n,) int."""
     first: np.ndarray
     """The first such instant's time [s] per joint, NaN if none, (n,)."""

@@ -74,7 +74,7 @@ def assemble(loop: ClosedLoop, run: Integration, start: float) -> SimulationResu
             dq,
             velocity,
             p.plant.joint_names,
-            counts=None if count is None else (count.instants, count.count, count.first),
+            counts=None if count is None else (count.instants, count.saturated, count.first),
             on_saturation=p.actuators.on_saturation,
         ).as_dict()
     diagnostics = {name: (values, specs[name]) for name, values in recorded.items()}

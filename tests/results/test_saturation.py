@@ -42,10 +42,12 @@ def test_the_record_counts_the_samples_beyond_each_limit():
     assert record.effort_limit == [2.0, 5.0, None]
     assert record.velocity_peak == [0.0, 1.25, 0.0]
     assert record.velocity_first_time == [None, 0.4, None]
-    assert record.saturated and record.velocity_exceeded
+    assert record.saturated
+    assert record.velocity_exceeded
     assert record.cell() == "j1 40 %, j2 v"
     line = record.warning("run")
-    assert line is not None and line.count("\n") == 0
+    assert line is not None
+    assert line.count("\n") == 0
     assert "joint 1 (a) saturated at 2 N m for 40 % of the samples from t = 0.2 s" in line
     assert "joint 2 (b) exceeded its velocity limit from t = 0.4 s (peak 1.25" in line
     assert SaturationRecord.from_dict(record.as_dict()) == record
@@ -62,9 +64,12 @@ def test_the_sampled_modes_counts_are_of_its_control_instants():
 
 def test_a_record_without_limits_says_nothing():
     record = _record(effort=None, velocity=None)
-    assert not record.saturated and not record.velocity_exceeded
-    assert record.warning("run") is None and record.cell() == "no"
-    assert record.effort_limit is None and record.peak == [None] * 3
+    assert not record.saturated
+    assert not record.velocity_exceeded
+    assert record.warning("run") is None
+    assert record.cell() == "no"
+    assert record.effort_limit is None
+    assert record.peak == [None] * 3
 
 
 SATURATING = {"limits.torque": [30.0, 2.0], "simulation.horizon": 1.0}
@@ -85,7 +90,8 @@ def test_the_torque_figure_draws_the_limits_and_shades_the_saturated_intervals(r
     assert len(first.lines) == 1  # joint 1's 3 N m are 10 % of its 30 N m: not drawn
     mask = saturated.diagnostics["saturated"][:, 1] > 0
     stretches = int(np.sum(np.diff(np.concatenate(([0], mask.astype(int), [0]))) == 1))
-    assert len(second.patches) == stretches > 0 and not first.patches
+    assert len(second.patches) == stretches > 0
+    assert not first.patches
     x0 = min(p.get_x() for p in second.patches)
     assert x0 == saturated.t[np.argmax(mask)]
     plain = torque_figure(within)  # the paper arm's 1000 N m: nothing drawn
@@ -107,7 +113,8 @@ def test_impedance_run_prints_one_warning_line_for_a_saturated_run(tmp_path, cap
     sets = ["--set", "limits.torque=[30.0, 2.0]", "--set", "simulation.horizon=0.5"]
     assert main([*args, *sets]) == 0
     lines = [line for line in capsys.readouterr().err.splitlines() if "warning" in line]
-    assert len(lines) == 1 and lines[0].startswith("warning: run 'paper' asked for more")
+    assert len(lines) == 1
+    assert lines[0].startswith("warning: run 'paper' asked for more")
     assert main(["run", "paper", "--out", str(tmp_path / "free"), "--figures", "none",
                  "--set", "simulation.horizon=0.5"]) == 0  # fmt: skip
     assert "warning" not in capsys.readouterr().err

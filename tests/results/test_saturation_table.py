@@ -22,7 +22,8 @@ def _script():
     spec = importlib.util.spec_from_file_location(
         "saturation_table", ROOT / "benchmarks" / "saturation_table.py"
     )
-    assert spec is not None and spec.loader is not None
+    assert spec is not None
+    assert spec.loader is not None
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
@@ -57,7 +58,8 @@ def test_the_record_covers_every_real_arm_scenario_and_controller(rows):
 def test_a_run_reproduces_its_row(rows):
     row = next(r for r in rows if (r["scenario"], r["controller"]) == ("panda_plane", "adaptive"))
     record = saturation_of(impedance.simulate("panda_plane"))
-    assert record is not None and record.effort_limit == row["effort_limit"]
+    assert record is not None
+    assert record.effort_limit == row["effort_limit"]
     for now, then, limit in zip(record.peak, row["peak"], row["effort_limit"], strict=True):
         # a peak torque of an integrated run: the integrator's tolerance, in N m
         assert now * limit == pytest.approx(then * limit, abs=integrated(then * limit, 1e-6, 1e-6))

@@ -47,7 +47,8 @@ def test_an_old_files_limits_table_loads(paper, tmp_path):
     path = tmp_path / "old.toml"
     path.write_text(text[:start] + old + text[end:])
     problem = load_scenario(path).build()
-    assert problem.actuators.effort is None and problem.controller.limits is None
+    assert problem.actuators.effort is None
+    assert problem.controller.limits is None
 
 
 @pytest.mark.parametrize(

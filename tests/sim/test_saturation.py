@@ -53,7 +53,8 @@ def test_the_continuous_plant_applies_the_torque_clipped_at_the_urdf_limits(arm)
     loop._compute = lambda *a: real(*a)._replace(tau=command)
     _, J, f = loop._tip(0.0, q, dq)
     clipped = np.clip(command, -np.asarray(effort), effort)
-    assert clipped[-1] == command[-1] and np.all(np.abs(clipped[:-1]) == effort[:-1])
+    assert clipped[-1] == command[-1]
+    assert np.all(np.abs(clipped[:-1]) == effort[:-1])
     ddq = loop.rhs(0.0, y)[n : 2 * n]
     np.testing.assert_array_equal(ddq, loop.plant_acceleration(0.0, q, dq, clipped, J, f))
     assert not np.allclose(ddq, loop.plant_acceleration(0.0, q, dq, command, J, f))
@@ -68,7 +69,9 @@ def test_the_sampled_plant_gets_the_torque_clipped_at_the_urdf_limits(arm, engin
     is ``clip(command, ±limit)`` of the controller's command, bit for bit."""
     if engine == "mujoco":
         pytest.importorskip("mujoco")
-        from impedance.sim.mujoco_plant import MujocoPlant as plant_class
+        from impedance.sim.mujoco_plant import MujocoPlant
+
+        plant_class: type = MujocoPlant
     else:
         plant_class = PinocchioPlant
     name, effort = ARMS[arm]
@@ -97,7 +100,8 @@ def test_the_sampled_plant_gets_the_torque_clipped_at_the_urdf_limits(arm, engin
     for tau in applied:
         np.testing.assert_array_equal(tau, clipped)
     record = saturation_of(result)
-    assert record is not None and record.counted_over == "control instants"
+    assert record is not None
+    assert record.counted_over == "control instants"
     assert record.fraction == [1.0] * (len(effort) - 1) + [0.0]  # every instant but the last's
     assert record.first_time[:-1] == [0.0] * (len(effort) - 1)
 
@@ -137,26 +141,31 @@ def saturated_run() -> SimulationResult:
 def test_a_saturated_run_records_what_its_joints_got_and_when(saturated_run):
     result = saturated_run
     record = saturation_of(result)
-    assert record is not None and record.saturated
+    assert record is not None
+    assert record.saturated
     commanded = result.diagnostics["tau_commanded"]
     np.testing.assert_array_equal(result.tau, np.clip(commanded, [-30.0, -2.0], [30.0, 2.0]))
     over = np.abs(commanded) > [30.0, 2.0]
     np.testing.assert_array_equal(result.diagnostics["saturated"], over.astype(float))
-    assert record.fraction[0] == 0.0 and record.first_time[0] is None
+    assert record.fraction[0] == 0.0
+    assert record.first_time[0] is None
     assert record.fraction[1] == pytest.approx(over[:, 1].mean(), abs=0.0)
     assert 0.0 < record.fraction[1] < 1.0
     assert record.first_time[1] == pytest.approx(result.t[np.argmax(over[:, 1])], abs=0.0)
     assert record.peak[1] == pytest.approx(np.abs(commanded[:, 1]).max() / 2.0, rel=1e-12)
     assert record.peak[1] > 1.0 > record.peak[0]
     warning = record.warning("paper")
-    assert warning is not None and "joint 2 (joint2) saturated at 2 N m" in warning
+    assert warning is not None
+    assert "joint 2 (joint2) saturated at 2 N m" in warning
     assert "joint 1" not in warning
     assert result.metrics().saturated_run == record.cell() == f"j2 {100 * record.fraction[1]:.3g} %"
 
 
 def test_a_run_within_its_limits_says_so(paper_run):
     record = saturation_of(paper_run)
-    assert record is not None and not record.saturated and record.warning("paper") is None
+    assert record is not None
+    assert not record.saturated
+    assert record.warning("paper") is None
     assert paper_run.metrics().saturated_run == "no"
     assert "tau_commanded" not in paper_run.diagnostics
 
@@ -188,8 +197,10 @@ def test_on_saturation_error_stops_the_run_naming_joint_time_and_torque(mode, tm
     assert abs(torque) > 2.0
     assert 0.0 < when < 0.05  # 15 ms (continuous: the first sample), 12 ms (sampled: the instant)
     partial = caught.value.result
-    assert partial is not None and not partial.complete
+    assert partial is not None
+    assert not partial.complete
     assert partial.t[-1] <= when + 1e-12
     assert np.all(np.abs(partial.tau[:, 1]) <= 2.0)
     loaded = SimulationResult.load(partial.save(tmp_path / "partial"))
-    assert not loaded.complete and MESSAGE.search(loaded.message)
+    assert not loaded.complete
+    assert MESSAGE.search(loaded.message)
