@@ -144,7 +144,6 @@ RUN_COLUMNS = (
     "torque_max_run",
     "position_error_final",
     "settling_time",
-    "saturated_run",
 )
 """The columns of a run's table (``impedance run``, ``make paper``)."""
 
@@ -157,11 +156,15 @@ COMPARE_COLUMNS = (
     "position_error_max_run",
     "torque_max_run",
     "settling_time",
-    "saturated_run",
 )
 """The columns of a comparison's and a sweep's table. The whole-run force
 error is left out: it is set at t = 0 by the initial state, the same for every
 controller (it is in the CSV and :class:`Metrics`)."""
+
+
+SATURATED = "saturated_run"
+"""The column every table of runs with effort limits ends with (:meth:`Metrics.row`'s
+``saturated_run``, :mod:`impedance.results.saturation`): ``no``, or the saturated joints."""
 
 
 def render_markdown(headers: Sequence[str], rows: Sequence[Sequence[str]], labels: int = 1) -> str:
@@ -239,6 +242,8 @@ def rows_table(
     unknown = [key for key in columns if key not in COLUMNS]
     if unknown:
         raise InvalidInputError(f"unknown table column(s) {unknown}; known: {list(COLUMNS)}")
+    if SATURATED not in columns and any(row.get(SATURATED) for row in rows):
+        columns = (*columns, SATURATED)  # runs with effort limits: did they saturate?
     headers = [*labels, "window [s]", *(COLUMNS[key].header for key in columns)]
     table = []
     for row in rows:

@@ -221,6 +221,7 @@ def test_comparison_metrics_have_their_closed_forms():
         "settling_tolerance",
         "complete",
         "message",
+        "saturated_run",
         "window_start",
         "window_end",
     ]
