@@ -9,6 +9,8 @@ from .metrics import SETTLING_TOLERANCE as SETTLING_TOLERANCE
 from .metrics import Metrics as Metrics
 from .metrics import compute_metrics as compute_metrics
 from .result import SimulationResult as SimulationResult
+from .saturation import SaturationRecord as SaturationRecord
+from .saturation import saturation_of as saturation_of
 from .storage import FORMAT_VERSION as FORMAT_VERSION
 from .storage import check_save_target as check_save_target
 from .tables import COLUMNS as COLUMNS

@@ -4,6 +4,7 @@ the continuous and sampled drivers, the sampled mode's plants (the package's,
 :func:`run`, which returns a :class:`~impedance.results.result.SimulationResult`."""
 
 from .. import _exports
+from .actuators import Actuators as Actuators
 from .closed_loop import ClosedLoop as ClosedLoop
 from .driver import run as run
 from .hold import PinocchioPlant as PinocchioPlant

@@ -2,7 +2,9 @@
 its discrete-time API (:meth:`TaskSpaceController.step
 <impedance.control.controller.TaskSpaceController.step>`: the torque, held
 over the period, and a forward-Euler step of its state, with the optional
-torque limits), and the plant is integrated over each hold.
+torque limits), and the plant is integrated over each hold under that torque
+saturated at the actuators' effort limits (:mod:`impedance.sim.actuators`: every
+instant's saturation counted, or with ``on_saturation = "error"`` the run stopped).
 
 This is the loop a user writes around a real robot, with the package's
 plant in the robot's place (:class:`~impedance.sim.hold.PinocchioPlant`, a

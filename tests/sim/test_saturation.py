@@ -204,3 +204,30 @@ def test_on_saturation_error_stops_the_run_naming_joint_time_and_torque(mode, tm
     loaded = SimulationResult.load(partial.save(tmp_path / "partial"))
     assert not loaded.complete
     assert MESSAGE.search(loaded.message)
+
+
+def test_a_joint_beyond_its_velocity_limit_is_reported_not_stopped(tmp_path):
+    """The paper's arm with a 0.01 rad/s velocity limit (its joints move at up to
+    ~0.8 rad/s): the run completes, its record names the first sample above it."""
+    from impedance.resources import PAPER_URDF, urdf_dir
+
+    text = (urdf_dir() / PAPER_URDF).read_text().replace('velocity="1000"', 'velocity="0.01"')
+    urdf = tmp_path / "slow.urdf"
+    urdf.write_text(text)
+    scenario = load_scenario("paper").with_overrides(
+        {"robot.urdf": str(urdf), "simulation.horizon": 0.5}
+    )
+    result = impedance.simulate(scenario)
+    assert result.complete
+    record = saturation_of(result)
+    assert record is not None
+    assert record.velocity_limit == [0.01, 0.01]
+    fast = np.abs(result.dq) > 0.01
+    for j in range(2):
+        assert record.velocity_first_time[j] == result.t[np.argmax(fast[:, j])]
+        assert record.velocity_peak[j] == np.abs(result.dq[:, j]).max() / 0.01
+    assert not record.saturated
+    warning = record.warning("paper")
+    assert warning is not None
+    assert "joint 1 (joint1) exceeded its velocity limit from t = " in warning
+    assert result.metrics().saturated_run == "j1 v, j2 v"
