@@ -16,7 +16,7 @@ along axis 0), for a robot with ``n`` joints and ``m`` task axes, in SI units:
 * :attr:`~SimulationResult.robot`: the :class:`~impedance.model.spec.RobotSpec`
   it ran on, so that it replays on that robot; ``environment``: the contact
   model's description; ``scenario``: the scenario it came from; ``stats``: the
-  solver's statistics and the saturation record (:mod:`~impedance.results.saturation`).
+  solver's statistics (and ``"saturation"``, the actuators' record).
 
 On disk a result is a folder (:mod:`impedance.results.storage`); older formats
 are read through a migration.
@@ -343,9 +343,8 @@ class SimulationResult:
         ``settling_tolerance`` [m] is the ‖e‖ threshold of the settling time;
         ``normal`` the constraint normal of the normal-force error.
 
-        A run on a unilateral surface (its contact intervals, and the surface's
-        ``normal`` in ``environment``) also gets the contact metrics, over their own
-        windows (``Metrics.contact``, :mod:`impedance.results.contact_metrics`).
+        A run on a unilateral surface (contact intervals, a ``normal``) also gets the
+        contact metrics, over their own windows (``Metrics.contact``, :mod:`.contact_metrics`).
         """
         base = compute_metrics(
             self.t,
@@ -359,7 +358,7 @@ class SimulationResult:
             complete=self.complete,
             message=self.message,
         )
-        base = dataclasses.replace(base, saturated_run=saturation_cell(self))  # the tables' column
+        base = dataclasses.replace(base, saturated_run=saturation_cell(self))
         frame = self.contact_frame()
         if self.contact_state is None or frame is None:
             return base

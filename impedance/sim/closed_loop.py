@@ -12,8 +12,8 @@ carry no contact force: the environment pushes on the tool's point.)
 
 evaluated by Pinocchio's ABA on the plant's own :class:`RobotModel` (the
 controller may hold a different one), ``tau`` the controller's torque saturated
-at the actuators' effort limits (:mod:`impedance.sim.actuators`). The controller sees ``(q, dq)``, the
-measured ``f`` and the reference, never ``f_tilde``.
+at the actuators' effort limits (:mod:`impedance.sim.actuators`). The controller
+sees ``(q, dq)``, the measured ``f`` and the reference, never ``f_tilde``.
 
 The right-hand side never mutates anything the next call reads: adaptive
 solvers evaluate it at trial points that they may reject. For a contact that

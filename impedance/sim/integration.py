@@ -48,7 +48,8 @@ class SaturationCount(NamedTuple):
     run (every instant, not only the record's)."""
 
     instants: int
-    """Control instants whose torque went to the plant."""
+    """Control instants whose command went to the actuators (with ``on_saturation =
+    "error"``, the last one stopped the run instead)."""
     saturated: np.ndarray
     """Instants at which joint i's command exceeded its effort limit, (n,) int."""
     first: np.ndarray

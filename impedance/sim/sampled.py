@@ -155,7 +155,8 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray, plant: SampledPlant | None = N
     stop = p.actuators.on_saturation == "error"
     saturated = np.zeros(n, dtype=np.int64)
     first = np.full(n, np.nan)
-    applied = 0
+    instants = 0
+    """Control instants whose command went to the actuators (the saturation's count)."""
     for k in range(steps + 1):
         t_k = k * T
         q, dq = y[:n], y[n:]
@@ -214,9 +215,9 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray, plant: SampledPlant | None = N
             first[over & np.isnan(first)] = t_k
             if stop:
                 failure = saturation_failure(p.plant.joint_names, t_k, command.tau, effort)
-                applied += 1
+                instants += 1
                 break  # the instant that asked for too much is the last (when recorded)
-        applied += 1
+        instants += 1
         hold = plant.advance(t_k, y, tau, T, touching, None if unilateral else sample)
         nfev += hold.nfev
         located += hold.located
@@ -260,7 +261,7 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray, plant: SampledPlant | None = N
         trace,
         None if torque is None else torque.until(recorded),
         None if forces is None else forces[:recorded],
-        None if effort is None else SaturationCount(applied, saturated, first),
+        None if effort is None else SaturationCount(instants, saturated, first),
     )
 
 
