@@ -118,3 +118,13 @@ def test_impedance_run_prints_one_warning_line_for_a_saturated_run(tmp_path, cap
     assert main(["run", "paper", "--out", str(tmp_path / "free"), "--figures", "none",
                  "--set", "simulation.horizon=0.5"]) == 0  # fmt: skip
     assert "warning" not in capsys.readouterr().err
+
+
+def test_impedance_compare_prints_one_warning_line_per_saturated_run(tmp_path, capsys):
+    args = ["compare", "paper", "--out", str(tmp_path / "cmp"), "--figures", "none"]
+    sets = ["--set", "limits.torque=[30.0, 2.0]", "--set", "simulation.horizon=0.5"]
+    assert main([*args, "--controllers", "adaptive,classical", *sets]) == 0
+    out = capsys.readouterr()
+    lines = [line for line in out.err.splitlines() if line.startswith("warning: run")]
+    assert [line.split("'")[1] for line in lines] == ["adaptive", "classical"]
+    assert "saturated" in out.out  # the table's column
