@@ -87,15 +87,6 @@ class Actuators:
             )
         return self
 
-    def as_dict(self) -> dict[str, object]:
-        """JSON-friendly (``None`` for an unlimited joint)."""
-        effort = None if self.effort is None else [_finite(x) for x in self.effort]
-        return {"effort": effort, "on_saturation": self.on_saturation, "source": self.source}
-
-
-def _finite(x: float) -> float | None:
-    return float(x) if np.isfinite(x) else None
-
 
 @numba.njit(cache=True, nogil=True)
 def exceeds(tau: np.ndarray, effort: np.ndarray) -> bool:

@@ -104,8 +104,8 @@ def test_model_limits_on_a_urdf_without_them_warn_and_saturate_nothing(paper, tm
     text = (urdf_dir() / PAPER_URDF).read_text().replace('effort="1000"', 'effort="0"')
     urdf = tmp_path / "free.urdf"
     urdf.write_text(text)
-    scenario = paper.with_overrides({"robot.urdf": str(urdf)})
     with pytest.warns(UserWarning, match=r'limits\.torque = "model": the robot .* declares no'):
+        scenario = paper.with_overrides({"robot.urdf": str(urdf)})  # checked: built once
         problem = scenario.build()
     assert problem.actuators.effort is None
     for value, effort in (("none", None), (5.0, [5.0, 5.0])):  # said: no warning
