@@ -105,7 +105,8 @@ def test_model_limits_on_a_urdf_without_them_warn_and_saturate_nothing(paper, tm
     urdf = tmp_path / "free.urdf"
     urdf.write_text(text)
     with pytest.warns(UserWarning, match=r'limits\.torque = "model": the robot .* declares no'):
-        scenario = paper.with_overrides({"robot.urdf": str(urdf)})  # checked: built once
+        scenario = paper.with_overrides({"robot.urdf": str(urdf)})  # checked by building it
+    with pytest.warns(UserWarning, match=r"declares no effort limits"):
         problem = scenario.build()
     assert problem.actuators.effort is None
     for value, effort in (("none", None), (5.0, [5.0, 5.0])):  # said: no warning
