@@ -16,7 +16,7 @@ along axis 0), for a robot with ``n`` joints and ``m`` task axes, in SI units:
 * :attr:`~SimulationResult.robot`: the :class:`~impedance.model.spec.RobotSpec`
   it ran on, so that it replays on that robot; ``environment``: the contact
   model's description; ``scenario``: the scenario it came from; ``stats``: the
-  solver's statistics.
+  solver's statistics (and ``"saturation"``, the actuators' record).
 
 On disk a result is a folder (:mod:`impedance.results.storage`); older formats
 are read through a migration.
@@ -47,6 +47,7 @@ from .diagnostics import RESERVED, Diagnostics, as_diagnostics
 from .export import column_specs, csv_headers, to_dataframe, write_csv_table
 from .fields import CONTROLLER_STATE, FIELDS
 from .metrics import SETTLING_TOLERANCE, Metrics, compute_metrics
+from .saturation import saturation_cell
 from .validation import check_arrays, contact_record
 
 if TYPE_CHECKING:  # pragma: no cover - matplotlib is imported only to draw
@@ -369,6 +370,7 @@ class SimulationResult:
             complete=self.complete,
             message=self.message,
         )
+        base = dataclasses.replace(base, saturated_run=saturation_cell(self))
         if frame is None:
             return base
         curved = self.environment.get("kind") == "surface"

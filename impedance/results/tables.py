@@ -98,6 +98,8 @@ class Column:
         """``value`` (a number, a list of numbers or ``None``) as table text."""
         if isinstance(value, list):
             return ", ".join(self.cell(v) for v in value) or self.empty
+        if isinstance(value, str):
+            return value or self.empty
         if value is None or (isinstance(value, float) and math.isnan(value)):
             return self.empty
         return f"{self.scale * value:.4g}"
@@ -126,6 +128,7 @@ COLUMNS: dict[str, Column] = {
         Column("torque_max_run", "τ max per joint", "N m", "run", per="joint"),
         Column("position_error_final", "‖e‖", "mm", "end", 1e3),
         Column("settling_time", "settling time", "s", "run", empty="never"),
+        Column("saturated_run", "saturated", "", "run"),  # results/saturation.py
     )
 }
 """Every column, by :class:`Metrics` field."""
@@ -157,6 +160,11 @@ COMPARE_COLUMNS = (
 """The columns of a comparison's and a sweep's table. The whole-run force
 error is left out: it is set at t = 0 by the initial state, the same for every
 controller (it is in the CSV and :class:`Metrics`)."""
+
+
+SATURATED = "saturated_run"
+"""The column every table of runs with effort limits ends with (:meth:`Metrics.row`'s
+``saturated_run``, :mod:`impedance.results.saturation`): ``no``, or the saturated joints."""
 
 
 def render_markdown(headers: Sequence[str], rows: Sequence[Sequence[str]], labels: int = 1) -> str:
@@ -234,6 +242,8 @@ def rows_table(
     unknown = [key for key in columns if key not in COLUMNS]
     if unknown:
         raise InvalidInputError(f"unknown table column(s) {unknown}; known: {list(COLUMNS)}")
+    if SATURATED not in columns and any(row.get(SATURATED) for row in rows):
+        columns = (*columns, SATURATED)  # runs with effort limits: did they saturate?
     headers = [*labels, "window [s]", *(COLUMNS[key].header for key in columns)]
     table = []
     for row in rows:

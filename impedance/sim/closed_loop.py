@@ -11,8 +11,9 @@ The plant is eq. (1) with the contact force and the unmeasured disturbance::
 carry no contact force: the environment pushes on the tool's point.)
 
 evaluated by Pinocchio's ABA on the plant's own :class:`RobotModel` (the
-controller may hold a different one). The controller sees ``(q, dq)``, the
-measured ``f`` and the reference, never ``f_tilde``.
+controller may hold a different one), ``tau`` the controller's torque saturated
+at the actuators' effort limits (:mod:`impedance.sim.actuators`). The controller
+sees ``(q, dq)``, the measured ``f`` and the reference, never ``f_tilde``.
 
 The right-hand side never mutates anything the next call reads: adaptive
 solvers evaluate it at trial points that they may reject. For a contact that
@@ -32,6 +33,7 @@ import numpy as np
 from ..environment.disturbance import NoDisturbance
 from ..errors import ImpedanceError, InvalidInputError
 from ..model.terms import singular_values
+from .actuators import exceeds, saturate
 from .problem import Problem
 
 __all__ = ["FD_STEP", "ClosedLoop", "PlantSample"]
@@ -104,6 +106,16 @@ class ClosedLoop:
         self._max_condition = problem.controller.max_condition
         self.singular_at: float | None = None
         """The time [s] a run stopped at a singularity (set by the drivers), else ``None``."""
+        self.effort = problem.actuators.effort
+        """The plant's effort limits [N m] (:mod:`.actuators`), or ``None``."""
+
+    def applied(self, tau: np.ndarray) -> np.ndarray:
+        """The torque [N m] the joints get for the command ``tau``: saturated at
+        the effort limits (``tau`` itself when within them)."""
+        effort = self.effort
+        if effort is not None and exceeds(tau, effort):
+            return saturate(tau, effort)
+        return tau
 
     def split(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         n = self.n
@@ -199,7 +211,10 @@ class ClosedLoop:
             if not self.errors:
                 self.errors.append(f"at t = {t:.6g} s: {exc}")
             return np.full_like(y, np.nan)
-        ddq = self.plant_acceleration(t, q, dq, out.tau, J, f)
+        tau, effort = out.tau, self.effort
+        if effort is not None and exceeds(tau, effort):  # the actuators saturate
+            tau = saturate(tau, effort)
+        ddq = self.plant_acceleration(t, q, dq, tau, J, f)
         return np.concatenate((dq, ddq, out.dstate))
 
     def jacobian(self, t: float, y: np.ndarray, touching: bool | None = None) -> np.ndarray:
@@ -238,7 +253,9 @@ class ClosedLoop:
             )
         except ImpedanceError:
             return np.full((size, size), np.nan)
-        ddq = np.array([self.plant_acceleration(t, q, dq, tau_i, J, f) for tau_i in tau])
+        ddq = np.array(
+            [self.plant_acceleration(t, q, dq, self.applied(tau_i), J, f) for tau_i in tau]
+        )
         jac[:n, 2 * n :] = 0.0  # dq/dt = dq
         jac[n : 2 * n, 2 * n :] = (ddq - f0[n : 2 * n]).T / steps
         jac[2 * n :, 2 * n :] = (law.dstate - f0[2 * n :]).T / steps

@@ -2,7 +2,9 @@
 its discrete-time API (:meth:`TaskSpaceController.step
 <impedance.control.controller.TaskSpaceController.step>`: the torque, held
 over the period, and a forward-Euler step of its state, with the optional
-torque limits), and the plant is integrated over each hold.
+torque limits), and the plant is integrated over each hold under that torque
+saturated at the actuators' effort limits (:mod:`impedance.sim.actuators`: every
+instant's saturation counted, or with ``on_saturation = "error"`` the run stopped).
 
 This is the loop a user writes around a real robot, with the package's
 plant in the robot's place (:class:`~impedance.sim.hold.PinocchioPlant`, a
@@ -36,10 +38,11 @@ from ..control.step import StepState
 from ..environment.sensor import Reading
 from ..errors import ImpedanceError, SingularConfigurationError
 from ..model.trajectory import Trajectory, TrajectoryPoint
+from .actuators import exceeds, saturate, saturation_failure
 from .closed_loop import ClosedLoop, PlantSample
 from .hold import PinocchioPlant, hold_failure
 from .hold_result import Hold
-from .integration import ContactTrace, Integration, TorqueRecord
+from .integration import ContactTrace, Integration, SaturationCount, TorqueRecord
 
 __all__ = ["SampledPlant", "reference_block", "run_sampled"]
 
@@ -148,6 +151,12 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray, plant: SampledPlant | None = N
     switches: list[tuple[float, bool]] = []
     sample: PlantSample | None = None
     """The plant's record at this instant's state: the hold's end (or ``None``)."""
+    effort = loop.effort
+    stop = p.actuators.on_saturation == "error"
+    saturated = np.zeros(n, dtype=np.int64)
+    first = np.full(n, np.nan)
+    instants = 0
+    """Control instants whose command went to the actuators (the saturation's count)."""
     for k in range(steps + 1):
         t_k = k * T
         q, dq = y[:n], y[n:]
@@ -200,7 +209,18 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray, plant: SampledPlant | None = N
             if failure is not None and k % stride == 0:
                 recorded -= 1
             break
-        hold = plant.advance(t_k, y, command.tau, T, touching, None if unilateral else sample)
+        tau = command.tau
+        if effort is not None and exceeds(tau, effort):  # the actuators saturate
+            tau = saturate(tau, effort)
+            over = tau != command.tau
+            saturated += over
+            first[over & np.isnan(first)] = t_k
+            if stop:
+                failure = saturation_failure(p.plant.joint_names, t_k, command.tau, effort)
+                instants += 1
+                break  # the instant that asked for too much is the last (when recorded)
+        instants += 1
+        hold = plant.advance(t_k, y, tau, T, touching, None if unilateral else sample)
         nfev += hold.nfev
         located += hold.located
         stiff += hold.stiff
@@ -243,6 +263,7 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray, plant: SampledPlant | None = N
         trace,
         None if torque is None else torque.until(recorded),
         None if forces is None else forces[:recorded],
+        None if effort is None else SaturationCount(instants, saturated, first),
     )
 
 
