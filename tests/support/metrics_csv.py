@@ -15,7 +15,10 @@ from impedance.results.tables import COLUMNS
 def _si(key: str, text: str) -> Any:
     if key not in COLUMNS or text == "":
         return text
-    value = json.loads(text)
+    try:
+        value = json.loads(text)
+    except json.JSONDecodeError:  # a column of words (``saturated``: "no", "j2 12 %")
+        return text
     scale = COLUMNS[key].scale
     return [v / scale for v in value] if isinstance(value, list) else value / scale
 
