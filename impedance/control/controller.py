@@ -369,10 +369,13 @@ class TaskSpaceController(ABC):
         law = self.law(reference_rows, rows(r), rows(dr), rows(f), states)
         return self._task.torques(q, dq, J, drift, R, law.u0, f), law
 
-    def task_diagnostics(self, kinematics: Kinematics) -> dict[str, np.ndarray]:
+    def task_diagnostics(
+        self, kinematics: Kinematics, f: np.ndarray | None = None
+    ) -> dict[str, np.ndarray]:
         """The torque map's diagnostics over a run (:data:`TASK_DIAGNOSTICS`,
-        those of :attr:`diagnostic_specs`) from the controller model's kinematics."""
-        return self._task.diagnostics(kinematics)
+        those of :attr:`diagnostic_specs`) from the controller model's kinematics
+        and the measured force ``f`` [N] (N, m) (read by a task that follows a surface)."""
+        return self._task.diagnostics(kinematics, f)
 
     def kinematics_batch(self, q: np.ndarray, dq: np.ndarray) -> Kinematics:
         """The controller model's kinematics at every sample of a run (N, n)."""

@@ -15,6 +15,13 @@ quaternion sign flip). With an exact model the angular rows obey
 ``ω̇ = u_ω``: for small errors ``ë_R + D_R ė_R + K_R e_R = 0``, e.g.
 ``K_R = ω_R²``, ``D_R = 2 ω_R`` for a critically damped rotation at ``ω_R``
 [rad/s]. The target is constant (``ω_d = ω̇_d = 0``).
+
+**Following a surface** (``follow``, a
+:class:`~impedance.control.surface_following.SurfaceFollowing`; scenario key
+``[orientation] follow_surface = true``): the target is then ``R_d(f, ṙ)``,
+``R_d`` turned so that the tool axis points against the normal the measured
+contact force gives, and ``R_d`` itself out of contact (``f = 0``); still
+``ω_d = 0``. The controller still only measures ``f`` (and ``q, q̇``).
 """
 
 from __future__ import annotations
@@ -27,6 +34,7 @@ import numpy as np
 from .._validate import as_matrix, check_positive_definite, readonly
 from ..errors import GainsError
 from ..model.orientation import check_rotation, orientation_error, rpy_from_rotation
+from .surface_following import SurfaceFollowing
 
 __all__ = ["OrientationImpedance"]
 
@@ -41,6 +49,8 @@ class OrientationImpedance:
     """``K_R`` [1/s^2]: a scalar, 3 per-axis values (world axes) or a 3 x 3 matrix."""
     damping: Any
     """``D_R`` [1/s]: likewise."""
+    follow: SurfaceFollowing | None = None
+    """Follow the surface the measured force gives (``None``: the constant ``R_d``)."""
 
     def __post_init__(self) -> None:
         object.__setattr__(
@@ -52,12 +62,37 @@ class OrientationImpedance:
             )
             check_positive_definite(matrix, f"orientation {name} {unit}", error=GainsError)
             object.__setattr__(self, name, readonly(matrix))
+        if self.follow is not None and not isinstance(self.follow, SurfaceFollowing):
+            raise GainsError(
+                f"orientation follow: expected a SurfaceFollowing or None, got {self.follow!r}"
+            )
 
-    def acceleration(self, R: np.ndarray, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def acceleration(
+        self,
+        R: np.ndarray,
+        omega: np.ndarray,
+        f: np.ndarray | None = None,
+        dr: np.ndarray | None = None,
+    ) -> tuple[np.ndarray, np.ndarray]:
         """``(u_ω [rad/s^2], e_R [rad])`` at frame rotation ``R`` and angular
-        velocity ``omega`` [rad/s]. No validation (hot path)."""
-        e_R = orientation_error(self.target, R)
+        velocity ``omega`` [rad/s]; with :attr:`follow`, toward the target at the
+        measured force ``f`` [N] and tip velocity ``dr`` [m/s] (x, y, z). No
+        validation (hot path)."""
+        e_R = orientation_error(self.target_at(f, dr), R)
         return self.stiffness @ e_R - self.damping @ omega, e_R
+
+    def target_at(self, f: np.ndarray | None, dr: np.ndarray | None) -> np.ndarray:
+        """The target ``R_d`` (3, 3) at the measured force ``f`` [N] and tip
+        velocity ``dr`` [m/s]: :attr:`target`, or the followed one."""
+        if self.follow is None or f is None or dr is None:
+            return self.target
+        return self.follow.target(self.target, f, dr)
+
+    def targets(self, f: np.ndarray, dr: np.ndarray) -> np.ndarray:
+        """:meth:`target_at` at every sample of a run (``f``, ``dr``: (N, 3)): (N, 3, 3)."""
+        if self.follow is None:
+            return np.broadcast_to(self.target, (len(f), 3, 3))
+        return self.follow.targets(self.target, f, dr)
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-friendly parameters (stored with results); ``target_rpy`` [rad] too."""
@@ -66,4 +101,5 @@ class OrientationImpedance:
             "target_rpy": rpy_from_rotation(self.target).tolist(),
             "stiffness": self.stiffness.tolist(),
             "damping": self.damping.tolist(),
+            **({} if self.follow is None else {"follow_surface": self.follow.as_dict()}),
         }

@@ -36,6 +36,7 @@ from ..environment.plane import UnilateralPlane
 from ..environment.sensor import SensorModel
 from ..environment.surface_contact import UnilateralSurface
 from ..errors import InvalidInputError, ModelLoadError, ScenarioError
+from ..model.circle import CircleTrajectory
 from ..model.mismatch import perturbed_model
 from ..model.robot import RobotModel
 from ..model.trajectory import CosineTrajectory, Trajectory
@@ -158,9 +159,15 @@ def options(data: Mapping[str, Any]) -> SimulationOptions:
 
 
 def trajectory(spec: Mapping[str, Any], where: str = "trajectory") -> Trajectory:
-    """A trajectory table (``kind = "cosine"`` or ``"waypoints"``) at ``where``;
-    a value the trajectory refuses is a :class:`ScenarioError` naming ``where``."""
+    """A trajectory table (``kind = "cosine"``, ``"waypoints"`` or ``"circle"``) at
+    ``where``; a value the trajectory refuses is a :class:`ScenarioError` naming ``where``."""
     try:
+        if spec["kind"] == "circle":
+            keys = ("times", "points", "centre", "radius", "axis", "start_direction", "laps")
+            missing = [key for key in (*keys, "ramp") if spec.get(key) is None]
+            if missing:
+                raise ScenarioError(f"missing key {where}.{missing[0]!r} (kind 'circle')")
+            return CircleTrajectory(*(spec[key] for key in (*keys, "ramp", "pitch")))
         if spec["kind"] == "waypoints":
             missing = [key for key in ("times", "points") if spec.get(key) is None]
             if missing:

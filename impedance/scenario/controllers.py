@@ -29,6 +29,7 @@ from ..control.baselines.force_tracking import ForceTrackingImpedanceController
 from ..control.controller import TaskSpaceController
 from ..control.operational import SingularityDamping
 from ..control.orientation import OrientationImpedance
+from ..control.surface_following import SurfaceFollowing
 from ..control.posture import PostureTask
 from ..control.step import TorqueLimits
 from ..errors import InvalidInputError, ScenarioError
@@ -103,6 +104,7 @@ def task_options(data: Mapping[str, Any], model: RobotModel) -> dict[str, Any]:
         raise ScenarioError(f"[posture]: {exc}") from None
     impedance = None
     rpy = orientation["target_rpy"]
+    follow = surface_following(orientation, model)
     if model.task.is_pose:
         if not rpy:
             raise ScenarioError(
@@ -114,6 +116,7 @@ def task_options(data: Mapping[str, Any], model: RobotModel) -> dict[str, Any]:
                 rotation_from_rpy(rpy, "orientation.target_rpy [rad]"),
                 orientation["stiffness"],
                 orientation["damping"],
+                follow,
             )
         except InvalidInputError as exc:
             raise ScenarioError(f"[orientation]: {exc}") from None
@@ -134,6 +137,24 @@ def task_options(data: Mapping[str, Any], model: RobotModel) -> dict[str, Any]:
         "limits": torque_limits(data, model),
         "max_condition": singularity["max_condition"],
     }
+
+
+def surface_following(orientation: Mapping[str, Any], model: RobotModel) -> Any:
+    """The ``[orientation]`` table's :class:`SurfaceFollowing` (``follow_surface =
+    true``; a pose task with the axes x, y, z), else ``None``; :class:`ScenarioError`
+    naming the key."""
+    if not orientation["follow_surface"]:
+        return None
+    if not model.task.is_pose or tuple(model.task.axes) != ("x", "y", "z"):
+        raise ScenarioError(
+            "orientation.follow_surface = true needs robot.task = 'pose' with task_axes x, y, z "
+            f"(it turns the tool's orientation), got {model.task.describe()}; set robot.task = "
+            "'pose' or follow_surface = false"
+        )
+    try:
+        return SurfaceFollowing(**scenario_arguments(SurfaceFollowing, {"orientation": orientation}))
+    except InvalidInputError as exc:
+        raise ScenarioError(f"[orientation]: {exc}") from None
 
 
 def torque_limits(data: Mapping[str, Any], model: RobotModel) -> TorqueLimits | None:

@@ -49,6 +49,7 @@ from ..control.baselines.force_tracking import DEFAULT_CONTACT_FORCE
 from ..control.checks import DEFAULT_MAX_CONDITION
 from ..control.operational import SingularityDamping
 from ..control.posture import DEFAULT_POSTURE_DAMPING, DEFAULT_POSTURE_STIFFNESS
+from ..control.surface_following import SurfaceFollowing
 from ..environment.disturbance import BandLimitedDisturbance, RotatingDisturbance
 from ..environment.friction import RegularisedCoulomb
 from ..environment.sensor import SensorModel
@@ -105,9 +106,10 @@ def _controller_kind(value: Any, where: str) -> str:
     return as_choice(value, where, controller_kinds(), error=ScenarioError)
 
 
-TRAJECTORY_KINDS = ("cosine", "waypoints")
+TRAJECTORY_KINDS = ("cosine", "waypoints", "circle")
 """``kind`` of a trajectory table: ``cosine`` needs ``offset`` and ``amplitude``,
-``waypoints`` needs ``times`` and ``points`` (checked by the builder)."""
+``waypoints`` needs ``times`` and ``points``, ``circle`` those and ``centre``,
+``radius``, ``axis``, ``start_direction``, ``laps``, ``ramp`` (checked by the builder)."""
 
 _TRAJECTORY = {
     "kind": Key(
@@ -120,12 +122,22 @@ _TRAJECTORY = {
     "amplitude": Key(_vector(), REQUIRED, "cosine: [m]"),
     "omega": Key(_number_or_vector, 0.0, "cosine: [rad/s], one for every axis or one per axis"),
     "phase": Key(_number_or_vector, 0.0, "cosine: [rad], one for every axis or one per axis"),
-    "times": Key(_vector(), None, "waypoints: strictly increasing times [s]"),
-    "points": Key(_points, None, "waypoints: one point [m] per time"),
+    "times": Key(
+        _vector(), None, "waypoints: strictly increasing times [s]; circle: the four phases' [s]"
+    ),
+    "points": Key(_points, None, "waypoints: one point [m] per time; circle: [from, to] [m]"),
+    "centre": Key(_vector(3), None, "circle: its centre [m]"),
+    "radius": Key(_number(0.0, strict_lo=True), None, "circle: its radius [m]"),
+    "axis": Key(_vector(3), None, "circle: its plane's normal (rotation right-handed about it)"),
+    "start_direction": Key(_vector(3), None, "circle: from the centre to angle 0"),
+    "laps": Key(_number(0.0, strict_lo=True), None, "circle: turns, 2 pi laps rad"),
+    "ramp": Key(_number(0.0, strict_lo=True), None, "circle: spin-up and spin-down time [s]"),
+    "pitch": Key(_number(), 0.0, "circle: advance along the axis [m/rad] (a helix)"),
 }
 
 TRAJECTORY_TABLES = ("desired", "environment.rest")
-"""The trajectory tables; one of kind ``waypoints`` needs no ``offset``/``amplitude``."""
+"""The trajectory tables; one of kind ``waypoints`` or ``circle`` needs no
+``offset``/``amplitude``."""
 
 
 def _normal(value: Any, where: str) -> Any:
@@ -198,6 +210,10 @@ SCHEMA: dict[str, Any] = {
         ),
         "stiffness": Key(_gain, 100.0, "K_R [1/s^2]: scalar, per world axis, or matrix"),
         "damping": Key(_gain, 20.0, "D_R [1/s]: scalar, per world axis, or matrix"),
+        "follow_surface": Key(
+            _boolean, False, "pose task: turn the tool z axis against the measured force's normal"
+        ),
+        **_derived(SurfaceFollowing, "orientation"),
     },
     "desired": dict(_TRAJECTORY),
     "environment": {
@@ -340,7 +356,7 @@ def validate(data: Mapping[str, Any]) -> dict[str, Any]:
         table: Any = data if isinstance(data, Mapping) else {}
         for part in dotted.split("."):
             table = table.get(part, {}) if isinstance(table, Mapping) else {}
-        if isinstance(table, Mapping) and table.get("kind") == "waypoints":
+        if isinstance(table, Mapping) and table.get("kind") in ("waypoints", "circle"):
             optional.add(dotted)
     robot = data.get("robot") if isinstance(data, Mapping) else None
     if isinstance(robot, Mapping) and robot.get("urdf") and robot.get("example_robot_data"):

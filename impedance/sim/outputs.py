@@ -57,7 +57,7 @@ def assemble(loop: ClosedLoop, run: Integration, start: float) -> SimulationResu
         recorded["limited"] = run.torque.limited.astype(float)
         specs.update(LIMIT_DIAGNOSTICS)
     # the torque map's own (cond(J), damping, orientation error), where they apply
-    recorded.update(p.controller.task_diagnostics(kinematics))
+    recorded.update(p.controller.task_diagnostics(kinematics, measured.f))
     diagnostics = {name: (values, specs[name]) for name, values in recorded.items()}
     stats = {**run.stats, "wall_time_s": time.perf_counter() - start}
     return SimulationResult(

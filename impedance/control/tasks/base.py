@@ -44,10 +44,13 @@ TASK_DIAGNOSTICS: dict[str, SignalSpec] = {
     "cond_J": SignalSpec("", "condition number of J", "scalar"),
     "damping": SignalSpec("1/kg", "singularity damping λ²", "scalar"),
     "e_R": SignalSpec("rad", "orientation error log3(R_d Rᵀ)", "vector"),
+    "tool_axis": SignalSpec("", "tool axis R ê (world)", "vector"),
+    "tool_axis_d": SignalSpec("", "tool axis target R_d ê (world)", "vector"),
 }
 """What a task strategy may record besides the law (:attr:`TaskStrategy.names`):
 ``cond_J`` and ``damping`` for a redundant or pose task, or with damping on,
-``e_R`` for a pose task. The paper's square, undamped task records none of them
+``e_R`` for a pose task, ``tool_axis`` and ``tool_axis_d`` for one that follows
+a surface. The paper's square, undamped task records none of them
 (its results keep their fields)."""
 
 
@@ -113,9 +116,13 @@ class TaskStrategy(ABC):
         """``λ²`` [1/kg] at ``J`` (0 with damping off: no SVD then)."""
         return self._damping.at(singular_values(J)[-1]) if self._damped else 0.0
 
-    def diagnostics(self, kinematics: Kinematics) -> dict[str, np.ndarray]:
-        """:attr:`names` over a run, from the controller model's kinematics:
-        ``cond_J`` and ``damping`` from the singular values of each ``J``."""
+    def diagnostics(
+        self, kinematics: Kinematics, f: np.ndarray | None = None
+    ) -> dict[str, np.ndarray]:
+        """:attr:`names` over a run, from the controller model's kinematics (and
+        the measured force ``f`` [N] (N, m), which a pose task that follows a
+        surface reads): ``cond_J`` and ``damping`` from the singular values of
+        each ``J``."""
         if not self.names:
             return {}
         sigma = np.array([singular_values(J) for J in kinematics.J])

@@ -7,7 +7,10 @@ The six rows then go through the map of the arm's shape, chosen once: a
 :class:`~impedance.control.tasks.square.SquareTask` (n = 6, the UR5) or a
 :class:`~impedance.control.tasks.redundant.RedundantTask` (n > 6, the Panda:
 the posture torque in the null space). The contact force acts on the
-translation rows only. Records ``cond_J``, ``damping`` and ``e_R``.
+translation rows only. Records ``cond_J``, ``damping`` and ``e_R``; a task
+that follows the surface (the impedance's ``follow``) aims at the target the
+measured force and the tip velocity ``J_v q̇`` give, and records the tool axis
+and its target too (``tool_axis``, ``tool_axis_d``, world axes).
 """
 
 from __future__ import annotations
@@ -15,6 +18,7 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+import pinocchio as pin
 
 from ...model.orientation import orientation_error_batch
 from ...model.robot import RobotModel
@@ -30,7 +34,7 @@ class PoseTask(TaskStrategy):
     """The angular rows from ``orientation``, all six rows through ``rows``
     (a square or a redundant task of the same model; module docstring)."""
 
-    names = ("cond_J", "damping", "e_R")
+    names: tuple[str, ...] = ("cond_J", "damping", "e_R")
 
     def __init__(
         self,
@@ -42,6 +46,9 @@ class PoseTask(TaskStrategy):
         super().__init__(model, damping)
         self._orientation = orientation
         self._rows = rows
+        self._follow = orientation.follow is not None
+        if self._follow:
+            self.names = (*PoseTask.names, "tool_axis", "tool_axis_d")
 
     def task_torque(
         self,
@@ -64,7 +71,7 @@ class PoseTask(TaskStrategy):
         u0: np.ndarray,
         f: np.ndarray,
     ) -> np.ndarray:
-        u_omega, _ = self._orientation.acceleration(R, J[3:] @ dq)
+        u_omega, _ = self._angular(R, J, dq, f)
         return self._rows.task_torque(q, dq, J, drift, np.concatenate((u0, u_omega)), f)
 
     def torques(
@@ -77,13 +84,32 @@ class PoseTask(TaskStrategy):
         u0: np.ndarray,
         f: np.ndarray,
     ) -> np.ndarray:
-        u_omega, _ = self._orientation.acceleration(R, J[3:] @ dq)
+        u_omega, _ = self._angular(R, J, dq, f)
         angular = np.broadcast_to(u_omega, (len(u0), 3))  # the same rows for every state
         return self._rows.task_torque(q, dq, J, drift, np.concatenate((u0, angular), axis=1), f)
 
-    def diagnostics(self, kinematics: Kinematics) -> dict[str, np.ndarray]:
-        out = super().diagnostics(kinematics)
-        out["e_R"] = orientation_error_batch(self._orientation.target, kinematics.R)
+    def _angular(
+        self, R: np.ndarray, J: np.ndarray, dq: np.ndarray, f: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The angular rows' ``u_ω`` and ``e_R`` (following: at ``f`` and ``J_v q̇``)."""
+        if self._follow:
+            return self._orientation.acceleration(R, J[3:] @ dq, f, J[:3] @ dq)
+        return self._orientation.acceleration(R, J[3:] @ dq)
+
+    def diagnostics(
+        self, kinematics: Kinematics, f: np.ndarray | None = None
+    ) -> dict[str, np.ndarray]:
+        out = super().diagnostics(kinematics, f)
+        orientation, follow = self._orientation, self._orientation.follow
+        if follow is None or f is None:
+            out["e_R"] = orientation_error_batch(orientation.target, kinematics.R)
+            return out
+        targets = orientation.targets(f, kinematics.dr)
+        out["e_R"] = np.array(
+            [pin.log3(T @ R.T) for T, R in zip(targets, kinematics.R, strict=True)]
+        ).reshape(-1, 3)
+        out["tool_axis"] = kinematics.R @ follow.tool_axis
+        out["tool_axis_d"] = targets @ follow.tool_axis
         return out
 
     def parameters(self) -> dict[str, Any]:

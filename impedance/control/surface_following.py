@@ -1,0 +1,198 @@
+"""Following a surface: the orientation target from the measured contact force.
+
+A pose task's orientation impedance (:mod:`impedance.control.orientation`)
+holds the tool at a constant target ``R_0`` (``[orientation] target_rpy``).
+With :class:`SurfaceFollowing` the target turns the tool axis ``a_0 = R_0 ê``
+(``ê`` the tool axis in the tool frame, its z axis by default) onto ``-n̂``,
+the opposite of the surface normal the controller estimates, by the
+shortest rotation, blended in with the measured force::
+
+    f_c = f - g (fᵀ ṙ) ṙ / (‖ṙ‖² + v_s²)   friction removed (slip_speed v_s > 0; else f_c = f)
+    n̂   = f_c / ‖f_c‖                        the estimated outward normal
+    b   = -n̂,   θ = atan2(‖a_0 × b‖, a_0ᵀ b),   k = (a_0 × b) / ‖a_0 × b‖
+    w   = s(min(‖f‖ / f_s, 1)),   s(x) = 35 x⁴ - 84 x⁵ + 70 x⁶ - 20 x⁷
+    R_d = exp(w θ k) R_0
+
+**What the controller knows.** Only what it measures: the contact force
+``f`` (world axes, on the tip by the environment) and the tip velocity
+``ṙ = J q̇``. It never reads the surface's shape or placement: the normal
+is the measured force's direction, which is what a real controller with a
+wrist sensor has.
+
+**Friction.** The force is not along ``n``: sliding against Coulomb friction
+``f = f_n n + f_t`` with ``‖f_t‖ = μ f_n`` tilts ``f/‖f‖`` from ``n`` by
+``atan(μ)`` (16.7° at ``μ = 0.3``), away from the direction of motion. With
+``slip_speed`` ``v_s > 0`` the component of ``f`` along the tool's velocity
+is removed first: friction on a fixed surface is along ``-ṙ`` and ``ṙ`` is
+tangent while the tool slides, so ``f_c = f_n n`` up to the fraction
+``v_s² / (‖ṙ‖² + v_s²)`` of ``f_t`` that is left (the regularisation, which
+keeps ``f_c`` smooth at rest). While the tool moves into or out of the
+surface ``ṙ`` has a normal part, and removing ``f`` along it would remove the
+normal force itself; ``f`` and ``ṙ`` alone cannot tell the two apart (``n``,
+``μ`` and the normal speed are three unknowns in the plane of ``f`` and
+``ṙ``), so the gate ``g`` (:func:`tangent_gate`) takes ``ṙ`` as tangent while
+it makes more than 53° with ``f`` (``|cos| <= 0.6``: sliding with ``μ <=
+0.75``) and removes nothing once it is within 32° of it (``|cos| >= 0.85``:
+pressing in, lifting off), where the estimate is ``f/‖f‖``, tilted by the
+friction of whatever slip there is. The assumption is a surface at rest (a
+moving one drags the friction off ``-ṙ``). ``slip_speed = 0`` uses
+``f/‖f‖`` itself.
+
+**Smoothness, and no state.** The target is a function of the measurement at
+the same instant: no filter state, so the continuous mode (ODE) and the
+sampled mode (each control step) evaluate the same function and a result
+recomputes it sample by sample. It is as smooth as ``f`` and ``ṙ``: the blend
+``s`` is the septic of :mod:`impedance.model.waypoints` (C³, flat at 0 and 1),
+so the target leaves ``R_0`` smoothly as the force grows from 0 to ``f_s``
+and comes back to it as the force vanishes (out of contact ``f = 0`` and
+``R_d = R_0`` exactly: the fallback). Where ``f`` jumps (a Kelvin–Voigt law
+at impact jumps to ``D_e δ̇``) the target jumps by at most the blend of that
+force. The tool then turns toward the target through the orientation
+impedance, a critically damped rotation (``K_R = ω_R²``, ``D_R = 2 ω_R``): a
+time constant ``1 / ω_R`` between the target and the tool. A noisy sensor's
+force is low-passed by the sensor model (``[sensor] filter_cutoff``, sampled
+mode) before the law and this target see it. A first-order filter of the
+normal with its own time constant would need a state in every controller's
+state vector; this design needs none.
+
+**Error it makes.** The target assumes ``ω_d = 0`` (the orientation damping
+acts on ``ω``): while the normal turns at a rate ``ω_n`` the tool lags it by
+about ``(D_R / K_R) ω_n``. With ``v_s`` set the friction tilt left is
+``atan(μ v_s² / (‖ṙ‖² + v_s²))``-sized at the slip speed ``‖ṙ‖``.
+
+A tool axis opposite to ``-n̂`` (``θ = π``: the tool upside down on the
+surface) has no shortest rotation; the target is then ``R_0``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from .._params import Number, check_fields, param
+from .._validate import as_vector, readonly
+from ..errors import GainsError
+
+__all__ = [
+    "NORMAL_COSINE",
+    "TANGENT_COSINE",
+    "SurfaceFollowing",
+    "blend_weight",
+    "tangent_gate",
+]
+
+_TINY = 1e-12
+"""Below this ``‖a_0 × b‖`` (or ``‖f_c‖`` [N]) the rotation is taken as none."""
+
+
+def blend_weight(force: Any, force_scale: float) -> Any:
+    """``w = s(min(‖f‖ / f_s, 1))``, the septic ``35 x⁴ - 84 x⁵ + 70 x⁶ - 20 x⁷``
+    of ``x = force / force_scale`` (``force`` [N] >= 0, scalar or array): 0 at
+    no force, 1 from ``f_s`` on, C³ (module docstring)."""
+    x = np.minimum(np.asarray(force, dtype=float) / force_scale, 1.0)
+    return x**4 * (35.0 + x * (-84.0 + x * (70.0 - 20.0 * x)))
+
+
+TANGENT_COSINE = 0.6
+"""At most this ``|cos|`` between ``f`` and ``ṙ``, the velocity is taken as tangent
+(friction removed fully): sliding against ``μ`` gives ``μ / √(1 + μ²)``, 0.29 at 0.3."""
+NORMAL_COSINE = 0.85
+"""From this ``|cos|`` on (``ṙ`` within 32° of ``f``: the tool moving into or out of
+the surface), nothing is removed."""
+
+
+def tangent_gate(cosine: float) -> float:
+    """1 for ``|cos(f, ṙ)| <= TANGENT_COSINE``, 0 from ``NORMAL_COSINE`` on, the
+    septic between (C³): how much of ``f`` along ``ṙ`` is taken as friction."""
+    x = min(max((NORMAL_COSINE - cosine) / (NORMAL_COSINE - TANGENT_COSINE), 0.0), 1.0)
+    return float(blend_weight(x, 1.0))
+
+
+@dataclass(frozen=True, eq=False)
+class SurfaceFollowing:
+    """The orientation target that aligns the tool axis with ``-n̂``, the
+    measured force's direction (module docstring). ``force_scale`` ``f_s``
+    [N] > 0: the force from which the estimate takes over fully;
+    ``slip_speed`` ``v_s`` [m/s] >= 0: the friction removal's regularisation
+    (0: none); ``tool_axis``: the axis in the tool frame, a nonzero 3-vector
+    (normalised)."""
+
+    force_scale: float = param(
+        2.0,
+        Number(0.0, strict_low=True),
+        "follow_surface: |f| from which the measured normal sets the target",
+        unit="[N]",
+        key="orientation.force_scale",
+    )
+    slip_speed: float = param(
+        0.01,
+        Number(0.0),
+        "follow_surface: remove f along the tool velocity, weighted |v|^2/(|v|^2+v_s^2); 0 = no",
+        unit="[m/s]",
+        key="orientation.slip_speed",
+    )
+    tool_axis: Any = (0.0, 0.0, 1.0)
+    """The tool axis ``ê`` in the tool (task) frame; it is aligned with ``-n̂``."""
+
+    def __post_init__(self) -> None:
+        check_fields(self, error=GainsError)
+        axis = as_vector(self.tool_axis, 3, "orientation.tool_axis", error=GainsError)
+        length = float(np.linalg.norm(axis))
+        if not length > 0.0:
+            raise GainsError(f"orientation.tool_axis: must be nonzero, got {axis.tolist()}")
+        object.__setattr__(self, "tool_axis", readonly(axis / length))
+
+    def normal(self, f: np.ndarray, dr: np.ndarray) -> np.ndarray:
+        """``f_c`` [N] (3,): the measured force ``f`` with its component along the
+        tip velocity ``dr`` [m/s] removed (``slip_speed > 0``, while ``dr`` is
+        tangent enough: :func:`tangent_gate`), unnormalised."""
+        v_s = self.slip_speed
+        v2 = float(dr @ dr)
+        if v_s > 0.0 and v2 > 0.0:
+            fv = float(f @ dr)
+            gate = tangent_gate(abs(fv) / math.sqrt(float(f @ f) * v2))
+            return f - (gate * fv / (v2 + v_s * v_s)) * dr
+        return f
+
+    def rotation_vector(self, R_0: np.ndarray, f: np.ndarray, dr: np.ndarray) -> np.ndarray:
+        """``w θ k`` [rad] (3,), world axes: the rotation that takes the target
+        ``R_0`` to the followed one at the measured ``f`` [N], ``dr`` [m/s]."""
+        size = math.sqrt(float(f @ f))
+        if size == 0.0:
+            return np.zeros(3)
+        f_c = self.normal(f, dr)
+        length = math.sqrt(float(f_c @ f_c))
+        if length < _TINY:
+            return np.zeros(3)
+        a = R_0 @ self.tool_axis
+        b = -f_c / length
+        cross = np.cross(a, b)
+        sin = math.sqrt(float(cross @ cross))
+        cos = float(a @ b)
+        if sin < _TINY:
+            return np.zeros(3)
+        w = float(blend_weight(size, self.force_scale))
+        return (w * math.atan2(sin, cos) / sin) * cross
+
+    def target(self, R_0: np.ndarray, f: np.ndarray, dr: np.ndarray) -> np.ndarray:
+        """``R_d = exp(w θ k) R_0`` (3, 3) at the measured force ``f`` [N] and tip
+        velocity ``dr`` [m/s] (world axes, the task's x, y, z). No validation."""
+        phi = self.rotation_vector(R_0, f, dr)
+        if not phi.any():
+            return R_0
+        return pin.exp3(phi) @ R_0
+
+    def targets(self, R_0: np.ndarray, f: np.ndarray, dr: np.ndarray) -> np.ndarray:
+        """:meth:`target` at every sample of a run (``f``, ``dr``: (N, 3)): (N, 3, 3)."""
+        return np.array([self.target(R_0, f_k, v_k) for f_k, v_k in zip(f, dr, strict=True)])
+
+    def as_dict(self) -> dict[str, Any]:
+        return {
+            "force_scale": self.force_scale,
+            "slip_speed": self.slip_speed,
+            "tool_axis": self.tool_axis.tolist(),
+        }
