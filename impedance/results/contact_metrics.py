@@ -29,6 +29,11 @@ number                              over
 ``tangential_force_max``,           every sample in contact
 ``tangential_force_rms``
 ``penetration_max``                 the whole run
+``path_error_rms``,                 every sample in contact: ``‖(I - n nᵀ)(r_d - r)‖``, the
+``path_error_max``                  error along the surface (its part along ``n`` is the press)
+``tool_misalignment_rms``,          every sample in contact: the angle [deg] between the tool
+``tool_misalignment_max``           axis and ``-n`` (a pose task that follows the surface
+                                    records its ``tool_axis``; nan without it)
 ==================================  =====================================================
 
 Defaults: ``impact_window`` 0.5 s (:data:`IMPACT_WINDOW`), ``steady_window``
@@ -56,6 +61,7 @@ __all__ = [
     "IMPACT_WINDOW",
     "SETTLING_BAND",
     "STEADY_WINDOW",
+    "SURFACE_COLUMNS",
     "ContactMetrics",
     "compute_contact_metrics",
     "with_contact_columns",
@@ -100,6 +106,14 @@ class ContactMetrics:
     """RMS of ``‖f_t‖`` over the samples in contact [N]."""
     penetration_max: float
     """max penetration ``δ`` over the run [m]."""
+    path_error_rms: float = math.nan
+    """RMS of the error along the surface ``‖(I - n nᵀ)(r_d - r)‖`` in contact [m]."""
+    path_error_max: float = math.nan
+    """max of the error along the surface in contact [m]."""
+    tool_misalignment_rms: float = math.nan
+    """RMS angle between the tool axis and ``-n`` in contact [deg] (nan: not recorded)."""
+    tool_misalignment_max: float = math.nan
+    """max angle between the tool axis and ``-n`` in contact [deg] (nan: not recorded)."""
     impact_window: float = IMPACT_WINDOW
     """[s]."""
     steady_window: float = STEADY_WINDOW
@@ -137,6 +151,8 @@ def compute_contact_metrics(
     contact_intervals: np.ndarray,
     *,
     penetration: np.ndarray | None = None,
+    r_d: np.ndarray | None = None,
+    tool_axis: np.ndarray | None = None,
     impact_window: float = IMPACT_WINDOW,
     steady_window: float = STEADY_WINDOW,
     settling_band: float = SETTLING_BAND,
@@ -146,7 +162,9 @@ def compute_contact_metrics(
     target ``f_d`` [N] (N, m), the surface's outward ``normal`` (m,) or, on a
     curved surface, the unit normal at each sample (N, m) with the tool's
     ``penetration`` [m] (N,) (:func:`~impedance.results.contact_frame.contact_frame`),
-    the contact state (N,) and intervals (K, 2) [s] the simulator recorded."""
+    the contact state (N,) and intervals (K, 2) [s] the simulator recorded;
+    ``r_d`` [m] (N, m), the desired position (the path error; ``None``: nan) and
+    ``tool_axis`` (N, 3), the tool's unit axis (the misalignment; ``None``: nan)."""
     m = r.shape[1]
     if np.ndim(normal) == 2:  # a curved surface: unit normals per sample, given
         n = np.asarray(normal, dtype=float)
@@ -193,10 +211,34 @@ def compute_contact_metrics(
         tangential_force_max=_max(tangential[inside]),
         tangential_force_rms=_rms(tangential[inside]),
         penetration_max=float(np.max(depth)),
+        **_surface_numbers(r, r_d, tool_axis, np.broadcast_to(n, f.shape), inside),
         impact_window=impact,
         steady_window=steady,
         settling_band=band,
     )
+
+
+def _surface_numbers(
+    r: np.ndarray,
+    r_d: np.ndarray | None,
+    tool_axis: np.ndarray | None,
+    n: np.ndarray,
+    inside: np.ndarray,
+) -> dict[str, float]:
+    """The path error along the surface [m] and the tool's misalignment with
+    ``-n`` [deg] over the samples in contact (nan for what is not given)."""
+    out: dict[str, float] = {}
+    if r_d is not None:
+        e = np.asarray(r_d, dtype=float) - r
+        along = e - np.einsum("ij,ij->i", e, n)[:, None] * n
+        size = np.linalg.norm(along, axis=1)[inside]
+        out |= {"path_error_rms": _rms(size), "path_error_max": _max(size)}
+    if tool_axis is not None and np.shape(tool_axis) == n.shape:
+        axis = np.asarray(tool_axis, dtype=float)
+        cos = -np.einsum("ij,ij->i", axis, n) / np.linalg.norm(axis, axis=1)
+        angle = np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))[inside]
+        out |= {"tool_misalignment_rms": _rms(angle), "tool_misalignment_max": _max(angle)}
+    return out
 
 
 def _max(values: np.ndarray) -> float:
@@ -235,6 +277,10 @@ CONTACT_COLUMN_SPECS: tuple[tuple[str, str, str, str, float, str], ...] = (
     ("normal_force_error_contact_max", "f_n error max", "N", "contact", 1.0, "n/a"),
     ("tangential_force_max", "‖f_t‖ max", "N", "contact", 1.0, "n/a"),
     ("penetration_max", "penetration max", "mm", "run", 1e3, "n/a"),
+    ("path_error_rms", "path error rms", "mm", "contact", 1e3, "n/a"),
+    ("path_error_max", "path error max", "mm", "contact", 1e3, "n/a"),
+    ("tool_misalignment_rms", "tool ∠ −n rms", "deg", "contact", 1.0, "n/a"),
+    ("tool_misalignment_max", "tool ∠ −n max", "deg", "contact", 1.0, "n/a"),
 )
 """The contact columns of the tables (:class:`~impedance.results.tables.Column`'s
 fields): key, quantity, unit, span (the windows of the module docstring),
@@ -243,13 +289,27 @@ scale, text of an empty cell."""
 CONTACT_COLUMNS = tuple(spec[0] for spec in CONTACT_COLUMN_SPECS)
 """Keys of the contact columns, in table order."""
 
+SURFACE_COLUMNS = (
+    "path_error_rms",
+    "path_error_max",
+    "tool_misalignment_rms",
+    "tool_misalignment_max",
+)
+"""The contact columns shown only when a row has them (a curved surface, a
+pose task that follows it)."""
+
 
 def with_contact_columns(columns: tuple[str, ...], rows: list[dict[str, Any]]) -> tuple[str, ...]:
     """``columns`` followed by the contact columns when a row has contact
     metrics (rows without them get empty cells: their keys set to ``None``)."""
     if not any("contact_losses" in row for row in rows):
         return columns
+    shown = [
+        key
+        for key in CONTACT_COLUMNS
+        if key not in SURFACE_COLUMNS or any(row.get(key) is not None for row in rows)
+    ]
     for row in rows:
-        for key in CONTACT_COLUMNS:
+        for key in shown:
             row.setdefault(key, None)
-    return (*columns, *(key for key in CONTACT_COLUMNS if key not in columns))
+    return (*columns, *(key for key in shown if key not in columns))

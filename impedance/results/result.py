@@ -373,6 +373,8 @@ class SimulationResult:
             self.contact_state,
             self.contact_intervals,
             penetration=frame.penetration if curved else None,
+            r_d=self.r_d if curved else None,
+            tool_axis=self.diagnostics["tool_axis"] if "tool_axis" in self.diagnostics else None,
         )
         return dataclasses.replace(base, contact=contact)
 
