@@ -1,0 +1,99 @@
+"""The surface-following scenarios: panda_sphere_wipe and ur5_cylinder_polish
+load, run and complete; on the sphere the tool axis stays within a measured
+bound of -n in steady contact and returns to the nominal orientation out of
+contact; the option is refused, naming its key, where it cannot apply."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from impedance import load_scenario, simulate
+from impedance.errors import ScenarioError
+
+
+def _angles(result, axis_name: str) -> np.ndarray:
+    """The angle [deg] between a recorded tool axis and -n at every sample."""
+    normal = result.contact_frame().normal
+    axis = result.diagnostics[axis_name]
+    return np.degrees(np.arccos(np.clip(-np.einsum("ij,ij->i", axis, normal), -1.0, 1.0)))
+
+
+@pytest.fixture(scope="module")
+def sphere_run():
+    """The adaptive sphere wipe over its approach and first lap (4.5 s)."""
+    return simulate(load_scenario("panda_sphere_wipe").with_overrides({"simulation.horizon": 4.5}))
+
+
+@pytest.mark.slow  # a 4.5 s Panda run on the sphere (about 4 s)
+def test_the_tool_follows_the_sphere_in_steady_contact(sphere_run):
+    """Steady contact, from 0.5 s after the touch: the tool axis within 12 deg of
+    -n (measured 3.5-11.0 deg, rms 8.4: the lag of the orientation impedance
+    behind a normal turning at 1 rad/s). Its target, once the circling cruises
+    (2.5 s on), within 4.5 deg (measured 0.01-3.55: the friction the removal
+    leaves, and the 1 cm offset's normal speed); in the spin-up the velocity
+    turns from normal to tangent and the target errs by up to 15 deg (the gate
+    removes friction only from a tangent velocity). Without following the tool
+    stays vertical: 30 deg from -n at the 30 deg polar angle."""
+    run = sphere_run
+    assert run.complete and len(run.contact_intervals) == 1
+    steady = (run.t > run.contact_intervals[0, 0] + 0.5) & run.contact_state
+    assert np.count_nonzero(steady) > 400
+    assert np.max(_angles(run, "tool_axis")[steady]) < 12.0
+    cruise = (run.t > 2.5) & run.contact_state
+    assert np.max(_angles(run, "tool_axis_d")[cruise]) < 4.5
+    metrics = run.metrics().contact
+    assert metrics.tool_misalignment_rms < 12.0
+    assert metrics.path_error_max < 0.015
+
+
+@pytest.mark.slow
+def test_out_of_contact_the_target_is_the_nominal_one(sphere_run):
+    """Before the touch the target's tool axis is the nominal one, straight down."""
+    run = sphere_run
+    before = run.t < run.contact_intervals[0, 0]
+    assert np.allclose(run.diagnostics["tool_axis_d"][before], [0.0, 0.0, -1.0], atol=1e-15)
+
+
+@pytest.mark.slow
+def test_without_following_the_tool_stays_vertical():
+    run = simulate(
+        load_scenario("panda_sphere_wipe").with_overrides(
+            {"simulation.horizon": 2.5, "orientation.follow_surface": False}
+        )
+    )
+    assert "tool_axis" not in run.diagnostics
+    assert math.isnan(run.metrics().contact.tool_misalignment_rms)
+
+
+@pytest.mark.slow  # three 2.5 s runs, one per controller
+@pytest.mark.parametrize("name", ["panda_sphere_wipe", "ur5_cylinder_polish"])
+@pytest.mark.parametrize("kind", ["adaptive", "classical", "force-tracking"])
+def test_the_scenarios_run_and_complete(name, kind):
+    run = simulate(
+        load_scenario(name).with_overrides({"simulation.horizon": 2.5, "controller.kind": kind})
+    )
+    assert run.complete
+    assert len(run.contact_intervals) >= 1
+    assert "tool_axis" in run.diagnostics
+
+
+def test_following_on_a_position_task_is_refused_naming_the_key():
+    scenario = load_scenario("approach_press_slide")
+    with pytest.raises(ScenarioError, match=r"orientation\.follow_surface"):
+        scenario.with_overrides({"orientation.follow_surface": True}).problem()
+
+
+@pytest.mark.parametrize("value", [0.0, -2.0, float("nan")])
+def test_a_bad_force_scale_is_refused_naming_the_key(value):
+    with pytest.raises(ScenarioError, match=r"orientation\.force_scale"):
+        load_scenario("panda_sphere_wipe").with_overrides({"orientation.force_scale": value})
+
+
+def test_a_circle_missing_a_key_is_refused_naming_it():
+    data = load_scenario("panda_sphere_wipe").data
+    desired = {k: v for k, v in data["desired"].items() if k != "start_direction"}
+    with pytest.raises(ScenarioError, match=r"desired\.'?start_direction"):
+        load_scenario({**data, "desired": desired}).problem()
