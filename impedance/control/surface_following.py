@@ -109,7 +109,7 @@ def tangent_gate(cosine: float) -> float:
     """1 for ``|cos(f, ṙ)| <= TANGENT_COSINE``, 0 from ``NORMAL_COSINE`` on, the
     septic between (C³): how much of ``f`` along ``ṙ`` is taken as friction."""
     x = min(max((NORMAL_COSINE - cosine) / (NORMAL_COSINE - TANGENT_COSINE), 0.0), 1.0)
-    return float(blend_weight(x, 1.0))
+    return x**4 * (35.0 + x * (-84.0 + x * (70.0 - 20.0 * x)))
 
 
 @dataclass(frozen=True, eq=False)
@@ -150,33 +150,41 @@ class SurfaceFollowing:
         """``f_c`` [N] (3,): the measured force ``f`` with its component along the
         tip velocity ``dr`` [m/s] removed (``slip_speed > 0``, while ``dr`` is
         tangent enough: :func:`tangent_gate`), unnormalised."""
+        return np.array(self._removed(f.tolist(), dr.tolist()))
+
+    def _removed(self, f: list[float], dr: list[float]) -> list[float]:
+        """:meth:`normal` in Python floats (the hot path: 3-vectors)."""
         v_s = self.slip_speed
-        v2 = float(dr @ dr)
+        v2 = dr[0] * dr[0] + dr[1] * dr[1] + dr[2] * dr[2]
         if v_s > 0.0 and v2 > 0.0:
-            fv = float(f @ dr)
-            gate = tangent_gate(abs(fv) / math.sqrt(float(f @ f) * v2))
-            return f - (gate * fv / (v2 + v_s * v_s)) * dr
-        return f
+            fv = f[0] * dr[0] + f[1] * dr[1] + f[2] * dr[2]
+            f2 = f[0] * f[0] + f[1] * f[1] + f[2] * f[2]
+            gate = tangent_gate(abs(fv) / math.sqrt(f2 * v2)) if f2 > 0.0 else 0.0
+            k = gate * fv / (v2 + v_s * v_s)
+            return [f[0] - k * dr[0], f[1] - k * dr[1], f[2] - k * dr[2]]
+        return list(f)
 
     def rotation_vector(self, R_0: np.ndarray, f: np.ndarray, dr: np.ndarray) -> np.ndarray:
         """``w θ k`` [rad] (3,), world axes: the rotation that takes the target
         ``R_0`` to the followed one at the measured ``f`` [N], ``dr`` [m/s]."""
-        size = math.sqrt(float(f @ f))
+        forces = f.tolist()
+        size = math.sqrt(forces[0] ** 2 + forces[1] ** 2 + forces[2] ** 2)
         if size == 0.0:
             return np.zeros(3)
-        f_c = self.normal(f, dr)
-        length = math.sqrt(float(f_c @ f_c))
+        cx, cy, cz = self._removed(forces, dr.tolist())
+        length = math.sqrt(cx * cx + cy * cy + cz * cz)
         if length < _TINY:
             return np.zeros(3)
-        a = R_0 @ self.tool_axis
-        b = -f_c / length
-        cross = np.cross(a, b)
-        sin = math.sqrt(float(cross @ cross))
-        cos = float(a @ b)
+        bx, by, bz = -cx / length, -cy / length, -cz / length
+        ax, ay, az = (R_0 @ self.tool_axis).tolist()
+        kx, ky, kz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+        sin = math.sqrt(kx * kx + ky * ky + kz * kz)
         if sin < _TINY:
             return np.zeros(3)
-        w = float(blend_weight(size, self.force_scale))
-        return (w * math.atan2(sin, cos) / sin) * cross
+        x = min(size / self.force_scale, 1.0)
+        w = x**4 * (35.0 + x * (-84.0 + x * (70.0 - 20.0 * x)))  # blend_weight, in floats
+        scale = w * math.atan2(sin, ax * bx + ay * by + az * bz) / sin
+        return np.array([scale * kx, scale * ky, scale * kz])
 
     def target(self, R_0: np.ndarray, f: np.ndarray, dr: np.ndarray) -> np.ndarray:
         """``R_d = exp(w θ k) R_0`` (3, 3) at the measured force ``f`` [N] and tip

@@ -71,6 +71,7 @@ class CircleTrajectory:
     pitch: float = 0.0
     _frame: tuple[np.ndarray, np.ndarray, np.ndarray] = field(init=False, repr=False)
     _rate: float = field(init=False, repr=False)
+    _span: tuple[float, float] = field(init=False, repr=False)
     _moves: tuple[WaypointTrajectory, WaypointTrajectory] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -91,7 +92,7 @@ class CircleTrajectory:
         axis = _unit(self.axis, "circle axis")
         start = as_vector(self.start_direction, 3, "circle start_direction")
         u = start - (start @ axis) * axis
-        if not np.linalg.norm(u) > 1e-9 * max(np.linalg.norm(start), 1e-300):
+        if not float(np.linalg.norm(u)) > 1e-9 * max(float(np.linalg.norm(start)), 1e-300):
             raise InvalidInputError(
                 f"circle start_direction: {start.tolist()} is along the axis {axis.tolist()}; "
                 "give a direction in the circle's plane (where the angle is 0)"
@@ -120,9 +121,11 @@ class CircleTrajectory:
             object.__setattr__(self, name, number)
         object.__setattr__(self, "_frame", (u, np.cross(axis, u), axis))
         object.__setattr__(self, "_rate", rate)
+        object.__setattr__(self, "_span", (float(times[1]), float(times[2])))
         end = self._on_circle(2.0 * math.pi * laps, 0.0, 0.0).p
-        approach = WaypointTrajectory(times[:2], [points[0], self._on_circle(0.0, 0.0, 0.0).p])
-        leave = WaypointTrajectory(times[2:], [end, points[1]])
+        begin = self._on_circle(0.0, 0.0, 0.0).p
+        approach = WaypointTrajectory(times[:2], np.array([points[0], begin]))
+        leave = WaypointTrajectory(times[2:], np.array([end, points[1]]))
         object.__setattr__(self, "_moves", (approach, leave))
 
     @property
@@ -163,14 +166,14 @@ class CircleTrajectory:
         )
 
     def evaluate(self, t: float | np.ndarray) -> TrajectoryPoint:
-        t0, t1, t2, t3 = self.times.tolist()
+        t1, t2 = self._span
         approach, leave = self._moves
         if isinstance(t, float):  # the simulator's hot path: one phase
             if t <= t1:
                 return approach.evaluate(t)
             if t >= t2:
                 return leave.evaluate(t)
-            return self._on_circle(*self.angle(t))
+            return self._point(t)
         when = np.asarray(t, dtype=float)
         first, circling, last = (
             approach.evaluate(when),
@@ -184,6 +187,33 @@ class CircleTrajectory:
                 np.where(before, a, np.where(after, c, b))
                 for a, b, c in zip(first, circling, last, strict=True)
             )
+        )
+
+    def _point(self, t: float) -> TrajectoryPoint:
+        """The point at ``t`` [s] strictly inside the circling, in Python floats
+        (the simulator's hot path; the same arithmetic as :meth:`angle`)."""
+        t1, t2 = self._span
+        rate, ramp = self._rate, self.ramp
+        tau, duration = t - t1, t2 - t1
+        if tau < ramp:
+            x = tau / ramp
+            S, s, ds = _spin(x)
+            phi, dphi, ddphi = rate * ramp * S, rate * s, rate / ramp * ds
+        elif tau > duration - ramp:
+            x = (duration - tau) / ramp
+            S, s, ds = _spin(x)
+            phi = rate * (ramp * 0.5 + duration - 2.0 * ramp) + rate * ramp * (0.5 - S)
+            dphi, ddphi = rate * s, -rate / ramp * ds
+        else:
+            phi, dphi, ddphi = rate * (ramp * 0.5 + tau - ramp), rate, 0.0
+        u, v, a = self._frame
+        cos, sin = math.cos(phi), math.sin(phi)
+        radial = cos * u + sin * v
+        tangent = self.radius * (-sin * u + cos * v) + self.pitch * a
+        return TrajectoryPoint(
+            self.centre + self.radius * radial + (self.pitch * phi) * a,
+            dphi * tangent,
+            ddphi * tangent - (dphi * dphi * self.radius) * radial,
         )
 
     def as_dict(self) -> dict[str, Any]:

@@ -374,7 +374,7 @@ class SimulationResult:
             self.contact_intervals,
             penetration=frame.penetration if curved else None,
             r_d=self.r_d if curved else None,
-            tool_axis=self.diagnostics["tool_axis"] if "tool_axis" in self.diagnostics else None,
+            tool_axis=self.diagnostics.get("tool_axis"),
         )
         return dataclasses.replace(base, contact=contact)
 

@@ -29,9 +29,9 @@ from ..control.baselines.force_tracking import ForceTrackingImpedanceController
 from ..control.controller import TaskSpaceController
 from ..control.operational import SingularityDamping
 from ..control.orientation import OrientationImpedance
-from ..control.surface_following import SurfaceFollowing
 from ..control.posture import PostureTask
 from ..control.step import TorqueLimits
+from ..control.surface_following import SurfaceFollowing
 from ..errors import InvalidInputError, ScenarioError
 from ..model.orientation import rotation_from_rpy
 from ..model.robot import RobotModel
@@ -152,7 +152,9 @@ def surface_following(orientation: Mapping[str, Any], model: RobotModel) -> Any:
             "'pose' or follow_surface = false"
         )
     try:
-        return SurfaceFollowing(**scenario_arguments(SurfaceFollowing, {"orientation": orientation}))
+        return SurfaceFollowing(
+            **scenario_arguments(SurfaceFollowing, {"orientation": orientation})
+        )
     except InvalidInputError as exc:
         raise ScenarioError(f"[orientation]: {exc}") from None
 

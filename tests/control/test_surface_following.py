@@ -26,7 +26,9 @@ def _normal(polar_deg: float, azimuth_deg: float = 0.0) -> np.ndarray:
 
 
 def _angle_deg(a: np.ndarray, b: np.ndarray) -> float:
-    return float(np.degrees(np.arccos(np.clip(a @ b / np.linalg.norm(a) / np.linalg.norm(b), -1, 1))))
+    return float(
+        np.degrees(np.arccos(np.clip(a @ b / np.linalg.norm(a) / np.linalg.norm(b), -1, 1)))
+    )
 
 
 def test_without_force_the_target_is_the_nominal_one():
@@ -48,7 +50,8 @@ def test_a_frictionless_press_turns_the_tool_axis_onto_minus_n(polar):
     assert np.allclose(axis, -n, atol=1e-12)
     assert np.allclose(R.T @ R, np.eye(3), atol=1e-12)
     rotation = pin.log3(R @ DOWN.T)
-    assert abs(rotation @ n) < 1e-12 and abs(rotation @ DOWN[:, 2]) < 1e-12  # shortest
+    assert abs(rotation @ n) < 1e-12
+    assert abs(rotation @ DOWN[:, 2]) < 1e-12  # shortest
 
 
 def test_the_blend_is_smooth_and_flat_at_both_ends():
@@ -58,15 +61,19 @@ def test_the_blend_is_smooth_and_flat_at_both_ends():
     f_s = 2.0
     f = np.linspace(0.0, 3.0, 30001)
     w = blend_weight(f, f_s)
-    assert w[0] == 0.0 and np.all(w[f >= f_s] == 1.0)
+    assert w[0] == 0.0
+    assert np.all(w[f >= f_s] == 1.0)
     slope = np.diff(w) / np.diff(f)
     assert np.all(slope >= -1e-9)  # monotone up to round-off near w = 1
     assert slope.max() <= 35.0 / 16.0 / f_s * (1 + 1e-6)
-    assert slope[0] < 1e-9 and abs(slope[np.searchsorted(f, f_s) - 1]) < 1e-6
+    assert slope[0] < 1e-9
+    assert abs(slope[np.searchsorted(f, f_s) - 1]) < 1e-6
     # the target's tilt follows w: half-way at the septic's midpoint
     n = _normal(30.0)
     follow = SurfaceFollowing(force_scale=f_s)
-    tilt = [_angle_deg(follow.target(DOWN, x * n, np.zeros(3))[:, 2], DOWN[:, 2]) for x in f[::1000]]
+    tilt = [
+        _angle_deg(follow.target(DOWN, x * n, np.zeros(3))[:, 2], DOWN[:, 2]) for x in f[::1000]
+    ]
     assert np.allclose(tilt, 30.0 * w[::1000], atol=1e-9)
 
 
@@ -111,7 +118,8 @@ def test_a_velocity_along_the_force_is_not_taken_as_friction():
     v = -0.1 * n
     follow = SurfaceFollowing(slip_speed=0.01)
     assert np.array_equal(follow.normal(f, v), f)
-    assert tangent_gate(0.85) == 0.0 and tangent_gate(0.6) == 1.0
+    assert tangent_gate(0.85) == 0.0
+    assert tangent_gate(0.6) == 1.0
     gates = [tangent_gate(c) for c in np.linspace(0.0, 1.0, 101)]
     assert np.all(np.diff(gates) <= 0.0)
 

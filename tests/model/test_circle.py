@@ -23,8 +23,13 @@ WIPE = {
     "laps": 2.0,
     "ramp": 0.5,
 }
-HELIX = {**WIPE, "axis": [0.0, 1.0, 0.0], "start_direction": [-0.5, 0.0, 0.866], "laps": 1 / 6,
-         "pitch": 0.19}
+HELIX = {
+    **WIPE,
+    "axis": [0.0, 1.0, 0.0],
+    "start_direction": [-0.5, 0.0, 0.866],
+    "laps": 1 / 6,
+    "pitch": 0.19,
+}
 
 
 @pytest.mark.parametrize("spec", [WIPE, HELIX], ids=["circle", "helix"])
@@ -51,7 +56,8 @@ def test_it_turns_its_laps_on_its_circle_and_rests_at_its_points():
     assert np.allclose(np.linalg.norm(p - WIPE["centre"], axis=1), 0.07, atol=1e-12)
     for when, where in ((0.0, 0), (0.5, 0), (9.5, 1), (12.0, 1)):
         point = c.evaluate(when)
-        assert np.allclose(point.p, WIPE["points"][where]) and not point.v.any()
+        assert np.allclose(point.p, WIPE["points"][where])
+        assert not point.v.any()
     # continuous acceleration through every phase change (C2; the septics are C3)
     for when in (2.0, 2.5, 8.0, 8.5):
         jump = c.evaluate(when + 1e-9).a - c.evaluate(when - 1e-9).a

@@ -15,6 +15,7 @@ from impedance.errors import InvalidInputError
 from impedance.results import SimulationResult
 from impedance.results.contact_metrics import (
     CONTACT_COLUMNS,
+    SURFACE_COLUMNS,
     ContactMetrics,
     compute_contact_metrics,
 )
@@ -145,7 +146,10 @@ def test_tables_show_the_contact_columns_when_a_row_has_them():
     assert "penetration max, whole run [mm]" in header
     assert "| 30 |" in contact_row  # the impact peak [N]
     assert "| 6 |" in contact_row  # the penetration [mm]
-    assert plain_row.count("n/a") >= len(CONTACT_COLUMNS) - 1  # empty contact cells
+    # empty contact cells; a plane's row has no surface columns (shown only with values)
+    assert plain_row.count("n/a") >= len(CONTACT_COLUMNS) - len(SURFACE_COLUMNS) - 1
+    assert "path error" not in header
+    assert "tool ∠" not in header
     only_plain = metrics_table({"spring": plain}, COMPARE_COLUMNS)
     assert "contact losses" not in only_plain
 

@@ -38,7 +38,8 @@ def test_the_tool_follows_the_sphere_in_steady_contact(sphere_run):
     removes friction only from a tangent velocity). Without following the tool
     stays vertical: 30 deg from -n at the 30 deg polar angle."""
     run = sphere_run
-    assert run.complete and len(run.contact_intervals) == 1
+    assert run.complete
+    assert len(run.contact_intervals) == 1
     steady = (run.t > run.contact_intervals[0, 0] + 0.5) & run.contact_state
     assert np.count_nonzero(steady) > 400
     assert np.max(_angles(run, "tool_axis")[steady]) < 12.0
