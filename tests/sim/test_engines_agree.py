@@ -28,6 +28,8 @@ REFUSED = {
     "approach_press_slide": r"environment\.friction\.mu",
     "panda_approach_press_slide": r"environment\.friction\.mu",
     "ur5_approach_press_slide": r"environment\.friction\.mu",
+    "panda_sphere_wipe": r"environment\.friction\.mu",
+    "ur5_cylinder_polish": r"environment\.friction\.mu",
 }
 """The scenarios MuJoCo cannot carry, and the key it names (friction: MuJoCo's
 cone is not the package's regularised Coulomb law)."""

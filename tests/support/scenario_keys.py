@@ -5,15 +5,18 @@ Not a test module: ``from scenario_keys import missing_keys`` in tests.
 Every key of :data:`~impedance.scenario.schema.SCHEMA` must be written in a
 bundled scenario, except the keys of a variant the scenario does not use:
 
-* a trajectory table's cosine keys when its ``kind`` is ``"waypoints"``, and
-  its waypoint keys when it is ``"cosine"``;
+* a trajectory table's cosine keys when its ``kind`` is ``"waypoints"`` or
+  ``"circle"``, its waypoint keys (``times``, ``points``) when it is
+  ``"cosine"``, and the circle's own keys unless it is ``"circle"``;
 * the plane's keys (``normal``, ``law``, ``damping``, ``exponent``,
   ``friction``) on the paper's spring (``environment.kind = "linear_spring"``),
   and a Kelvin-Voigt law's ``exponent``;
 * ``robot.urdf`` when the robot comes from example-robot-data, and
   ``robot.example_robot_data`` when it comes from a URDF;
 * the posture task's keys on a square task (m = n: its null space is empty)
-  and the orientation's on a position task;
+  and the orientation's on a position task; the surface-following keys
+  (``orientation.follow_surface``, ``force_scale``, ``slip_speed``) unless
+  the file turns following on (its default, off, is the fixed orientation);
 * the parameters of the other disturbance kinds (all of them for ``"none"``);
 * ``gains.P_0``, completed from ``P_1, P_2`` (optional in the paper too).
 """
@@ -27,6 +30,8 @@ from impedance.scenario.schema import SCHEMA, Key
 
 COSINE_ONLY = {"offset", "amplitude", "omega", "phase"}
 WAYPOINTS_ONLY = {"times", "points"}
+CIRCLE_ONLY = {"centre", "radius", "axis", "start_direction", "laps", "ramp", "pitch"}
+FOLLOW_KEYS = {"orientation.follow_surface", "orientation.force_scale", "orientation.slip_speed"}
 PLANE_ONLY = {"normal", "law", "damping", "exponent"}
 DISTURBANCE_KEYS = {
     "rotating": {"amplitude", "omega"},
@@ -67,9 +72,14 @@ def unused_keys(data: Mapping[str, Any], n_joints: int, task_dim: int) -> set[st
     unused = {"gains.P_0"}
     for key in keys:
         table, _, leaf = key.rpartition(".")
-        if leaf in COSINE_ONLY | WAYPOINTS_ONLY and table in ("desired", "environment.rest"):
+        if table in ("desired", "environment.rest"):
             kind = _value(data, f"{table}.kind", "cosine")
-            if (kind == "waypoints") == (leaf in COSINE_ONLY):
+            used = {
+                "cosine": COSINE_ONLY,
+                "waypoints": WAYPOINTS_ONLY,
+                "circle": WAYPOINTS_ONLY | CIRCLE_ONLY,
+            }.get(kind, set())
+            if leaf in (COSINE_ONLY | WAYPOINTS_ONLY | CIRCLE_ONLY) - used:
                 unused.add(key)
     if _value(data, "environment.kind", "linear_spring") == "linear_spring":
         unused |= {f"environment.{leaf}" for leaf in PLANE_ONLY}
@@ -85,6 +95,8 @@ def unused_keys(data: Mapping[str, Any], n_joints: int, task_dim: int) -> set[st
     )
     if task_dim == n_joints:
         unused |= {k for k in keys if k.startswith("posture.")}
+    if _value(data, "orientation.follow_surface", False) is not True:
+        unused |= FOLLOW_KEYS
     if _value(data, "robot.task", "position") != "pose":
         unused |= {k for k in keys if k.startswith("orientation.")}
     disturbance = _value(data, "disturbance.kind", "none")
