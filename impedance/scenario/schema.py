@@ -116,15 +116,13 @@ _TRAJECTORY = {
         _choice(*TRAJECTORY_KINDS),
         "cosine",
         "cosine: p(t) = offset + amplitude cos(omega t + phase); waypoints: rest-to-rest "
-        "septic (C3) moves through points at times",
+        "septic (C3) moves through points at times; circle: approach, circle or helix, leave",
     ),
     "offset": Key(_vector(), REQUIRED, "cosine: [m]"),
     "amplitude": Key(_vector(), REQUIRED, "cosine: [m]"),
     "omega": Key(_number_or_vector, 0.0, "cosine: [rad/s], one for every axis or one per axis"),
     "phase": Key(_number_or_vector, 0.0, "cosine: [rad], one for every axis or one per axis"),
-    "times": Key(
-        _vector(), None, "waypoints: strictly increasing times [s]; circle: the four phases' [s]"
-    ),
+    "times": Key(_vector(), None, "waypoints: increasing times [s]; circle: its 4 phases' [s]"),
     "points": Key(_points, None, "waypoints: one point [m] per time; circle: [from, to] [m]"),
     "centre": Key(_vector(3), None, "circle: its centre [m]"),
     "radius": Key(_number(0.0, strict_lo=True), None, "circle: its radius [m]"),
@@ -211,7 +209,7 @@ SCHEMA: dict[str, Any] = {
         "stiffness": Key(_gain, 100.0, "K_R [1/s^2]: scalar, per world axis, or matrix"),
         "damping": Key(_gain, 20.0, "D_R [1/s]: scalar, per world axis, or matrix"),
         "follow_surface": Key(
-            _boolean, False, "pose task: turn the tool z axis against the measured force's normal"
+            _boolean, False, "pose task: tool z axis against the measured normal"
         ),
         **_derived(SurfaceFollowing, "orientation"),
     },

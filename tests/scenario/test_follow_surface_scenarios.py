@@ -98,3 +98,27 @@ def test_a_circle_missing_a_key_is_refused_naming_it():
     desired = {k: v for k, v in data["desired"].items() if k != "start_direction"}
     with pytest.raises(ScenarioError, match=r"desired\.'?start_direction"):
         load_scenario({**data, "desired": desired}).problem()
+
+
+@pytest.mark.slow  # a 3 s UR5 run in each mode (about 3 s)
+def test_the_continuous_and_sampled_modes_follow_alike(tmp_path):
+    """The target is a function of the measurement, so the two modes evaluate
+    the same law: on the cylinder, after the touch settles (2-3 s), the sampled
+    mode's (1 kHz, zero-order hold) tool axis and target are within 0.5 deg of
+    the continuous mode's (measured 0.18 and 0.29 deg; the hold's own
+    difference, 0.024 mm in the tool's position), and a saved run reloads with
+    its axes and the same misalignment."""
+    scenario = load_scenario("ur5_cylinder_polish").with_overrides({"simulation.horizon": 3.0})
+    continuous = simulate(scenario)
+    sampled = simulate(scenario.with_overrides({"simulation.mode": "sampled"}))
+    late = continuous.t > 2.0
+    for name in ("tool_axis", "tool_axis_d"):
+        a, b = continuous.diagnostics[name], sampled.diagnostics[name]
+        angle = np.degrees(np.arccos(np.clip(np.einsum("ij,ij->i", a, b), -1.0, 1.0)))
+        assert np.max(angle[late]) < 0.5
+    loaded = type(sampled).load(sampled.save(tmp_path / "run"))
+    np.testing.assert_array_equal(loaded.diagnostics["tool_axis"], sampled.diagnostics["tool_axis"])
+    assert (
+        loaded.metrics().contact.tool_misalignment_rms
+        == sampled.metrics().contact.tool_misalignment_rms
+    )
