@@ -23,7 +23,7 @@ EXTRAS_lab  := notebooks
 EXTRAS_docs := docs
 EXTRAS_bench := mujoco
 
-.PHONY: all install test test-fast lint format paper run lab docs bench bench-arms bench-sweep clean
+.PHONY: all install test test-fast lint format paper run lab docs bench bench-arms bench-follow bench-sweep clean
 
 all: test
 
@@ -75,9 +75,13 @@ bench: $(VENV)/.installed-bench
 	$(BIN)/python benchmarks/bench_arms.py
 	$(BIN)/python benchmarks/bench_step.py
 	$(BIN)/python benchmarks/bench_outputs.py
+	$(BIN)/python benchmarks/bench_follow.py
 
 bench-arms: $(VENV)/.installed-bench
 	$(BIN)/python benchmarks/bench_arms.py
+
+bench-follow: $(VENV)/.installed-bench
+	$(BIN)/python benchmarks/bench_follow.py
 
 bench-sweep: $(VENV)/.installed-bench
 	$(BIN)/python benchmarks/bench_sweep.py

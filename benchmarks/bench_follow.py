@@ -5,7 +5,8 @@ the 10 s Panda press-and-slide on a plane (``sims/panda_approach_press_slide.tom
 median of several runs of each, interleaved, in the same process (target:
 ratio <= 2).
 
-Usage: ``.venv/bin/python benchmarks/bench_follow.py [--repeats N]``.
+Usage: ``make bench-follow`` (``make bench`` runs it last) or
+``.venv/bin/python benchmarks/bench_follow.py [--repeats N]``.
 Timings on a shared machine are noisy: compare the ratio of one run.
 """
 
