@@ -28,10 +28,10 @@ from .output import ControlOutput as ControlOutput
 from .output import Kinematics as Kinematics
 from .output import LawOutput as LawOutput
 from .posture import PostureTask as PostureTask
-from .surface_following import SurfaceFollowing as SurfaceFollowing
 from .step import Command as Command
 from .step import Measurement as Measurement
 from .step import StepState as StepState
 from .step import TorqueLimits as TorqueLimits
+from .surface_following import SurfaceFollowing as SurfaceFollowing
 
 _exports.define_all(globals())

@@ -69,7 +69,7 @@ def test_without_following_the_tool_stays_vertical():
     assert math.isnan(run.metrics().contact.tool_misalignment_rms)
 
 
-@pytest.mark.slow  # three 2.5 s runs, one per controller
+@pytest.mark.slow  # a 2.5 s run per scenario and controller (about 1-2 s each)
 @pytest.mark.parametrize("name", ["panda_sphere_wipe", "ur5_cylinder_polish"])
 @pytest.mark.parametrize("kind", ["adaptive", "classical", "force-tracking"])
 def test_the_scenarios_run_and_complete(name, kind):
