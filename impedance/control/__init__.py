@@ -32,5 +32,6 @@ from .step import Command as Command
 from .step import Measurement as Measurement
 from .step import StepState as StepState
 from .step import TorqueLimits as TorqueLimits
+from .surface_following import SurfaceFollowing as SurfaceFollowing
 
 _exports.define_all(globals())

@@ -384,6 +384,8 @@ class SimulationResult:
             self.contact_state,
             self.contact_intervals,
             penetration=frame.penetration if curved else None,
+            r_d=self.r_d if curved else None,
+            tool_axis=self.diagnostics.get("tool_axis"),
         )
         return dataclasses.replace(base, contact=contact)
 
