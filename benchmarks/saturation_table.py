@@ -31,14 +31,17 @@ ROOT = Path(__file__).resolve().parent.parent
 RECORD = ROOT / "benchmarks" / "saturation_peaks.json"
 PAGE = ROOT / "docs" / "real-arms.md"
 CONTROLLERS = ("adaptive", "classical", "force-tracking")
-SCENARIOS = (
-    "panda_plane",
-    "panda_approach_press_slide",
-    "panda_stiff_wall_impact",
-    "ur5_plane",
-    "ur5_approach_press_slide",
-)
-"""Every bundled scenario of the Panda and the UR5."""
+ARMS = ("panda_", "ur5_")
+"""The prefixes of the bundled scenarios of the Panda and the UR5."""
+
+
+def scenarios() -> list[str]:
+    """Every bundled scenario of the Panda and the UR5, sorted."""
+    from impedance.resources import bundled_scenarios
+
+    return sorted(name for name in bundled_scenarios() if name.startswith(ARMS))
+
+
 MARKERS = ("<!-- saturation-table -->", "<!-- /saturation-table -->")
 
 
@@ -48,7 +51,7 @@ def measure() -> list[dict[str, Any]]:
     from impedance.results.saturation import saturation_of
 
     rows = []
-    for name in SCENARIOS:
+    for name in scenarios():
         for kind in CONTROLLERS:
             scenario = impedance.load_scenario(name).with_overrides({"controller.kind": kind})
             try:

@@ -44,7 +44,7 @@ def test_the_page_shows_the_record(rows):
 
 def test_the_record_covers_every_real_arm_scenario_and_controller(rows):
     arms = {name for name in bundled_scenarios() if name.startswith(("panda_", "ur5_"))}
-    assert set(_script().SCENARIOS) == arms
+    assert set(_script().scenarios()) == arms
     assert {(r["scenario"], r["controller"]) for r in rows} == {
         (s, c) for s in arms for c in ("adaptive", "classical", "force-tracking")
     }
