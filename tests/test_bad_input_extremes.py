@@ -680,7 +680,9 @@ def test_a_deep_meta_json_is_invalid_input(tmp_path):
 def test_a_hold_too_stiff_to_integrate_ends_the_run(paper):
     """Initial estimates of 1e9 make the sampled plant's holds stiff past any
     solver (once: minutes for each millisecond); the hold's budget of
-    derivative evaluations ends the run with a SimulationError instead."""
+    derivative evaluations ends the run with a SimulationError instead. (The
+    arm's actuators, 1000 N m, would saturate the torque that makes them
+    stiff: without them here.)"""
     import time
 
     from impedance import simulate
@@ -688,7 +690,12 @@ def test_a_hold_too_stiff_to_integrate_ends_the_run(paper):
     from impedance.sim.hold import MAX_HOLD_EVALUATIONS
 
     stiff = paper.with_overrides(
-        {"simulation.horizon": 0.01, "simulation.mode": "sampled", "gains.A_hat0": 1e9}
+        {
+            "simulation.horizon": 0.01,
+            "simulation.mode": "sampled",
+            "gains.A_hat0": 1e9,
+            "limits.torque": "none",
+        }
     )
     start = time.perf_counter()
     with pytest.raises(SimulationError, match=f"more than {MAX_HOLD_EVALUATIONS} derivative"):

@@ -174,7 +174,9 @@ def test_without_damping_the_run_stops_at_the_passage_naming_the_time(scenario):
     res = exc.result
     assert not res.complete
     assert res.t[-1] <= t_stop < res.t[-1] + problem.options.sample_period
-    assert _effort_fraction(problem, res.tau).max() > 1.0
+    commanded = res.diagnostics["tau_commanded"]  # the actuators saturate: what it asked
+    assert _effort_fraction(problem, commanded).max() > 1.0
+    assert _effort_fraction(problem, res.tau).max() == pytest.approx(1.0, abs=1e-12)
 
 
 @pytest.mark.slow  # over 0.4 s
