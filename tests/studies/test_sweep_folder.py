@@ -13,7 +13,7 @@ import sys
 import pytest
 
 from impedance.cli import main
-from impedance.errors import OutputError, OutputExistsError
+from impedance.errors import InvalidInputError, OutputError, OutputExistsError
 from impedance.io import TEMP_SUFFIX
 from impedance.scenario import load_scenario
 from impedance.studies.sweeps import (
@@ -193,3 +193,9 @@ def test_cli_sweep_into_a_different_sweep_names_force(tmp_path, capsys):
     # the same sweep again resumes without --force
     assert main([*argv, "--grid", "gains.Q_b=1.5,2", "--figures", "none"]) == 0
     assert "2 already done (skipped), 0 to run" in capsys.readouterr().err
+
+
+def test_a_bad_figure_format_is_refused_before_any_run(tiny, tmp_path):
+    with pytest.raises(InvalidInputError, match=r"sweep: unsupported format\(s\) 'jpg'"):
+        run_sweep(plan_sweep(tiny, {"gains.Q_a": [1.5]}), tmp_path, formats=("jpg",))
+    assert not any(tmp_path.iterdir())
