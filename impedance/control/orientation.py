@@ -36,7 +36,22 @@ from ..errors import GainsError
 from ..model.orientation import check_rotation, orientation_error, rpy_from_rotation
 from .surface_following import SurfaceFollowing
 
-__all__ = ["OrientationImpedance"]
+__all__ = [
+    "DEFAULT_FOLLOW_SURFACE",
+    "DEFAULT_ORIENTATION_DAMPING",
+    "DEFAULT_ORIENTATION_STIFFNESS",
+    "OrientationImpedance",
+]
+
+DEFAULT_ORIENTATION_STIFFNESS = 100.0
+"""``K_R`` [1/s^2] when none is given (``[orientation] stiffness``): ``ω_R² I`` at
+``ω_R = 10`` rad/s."""
+DEFAULT_ORIENTATION_DAMPING = 20.0
+"""``D_R`` [1/s] when none is given (``[orientation] damping``): ``2 ω_R I``,
+critically damped with :data:`DEFAULT_ORIENTATION_STIFFNESS`."""
+DEFAULT_FOLLOW_SURFACE = False
+"""``[orientation] follow_surface`` when not given: the constant target ``R_d``
+(:attr:`OrientationImpedance.follow` ``None``)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -45,9 +60,9 @@ class OrientationImpedance:
 
     target: np.ndarray
     """``R_d``: the target rotation, frame axes in world axes, (3, 3)."""
-    stiffness: Any
+    stiffness: Any = DEFAULT_ORIENTATION_STIFFNESS
     """``K_R`` [1/s^2]: a scalar, 3 per-axis values (world axes) or a 3 x 3 matrix."""
-    damping: Any
+    damping: Any = DEFAULT_ORIENTATION_DAMPING
     """``D_R`` [1/s]: likewise."""
     follow: SurfaceFollowing | None = None
     """Follow the surface the measured force gives (``None``: the constant ``R_d``)."""

@@ -38,7 +38,7 @@ from ..environment.sensor import SensorModel
 from ..environment.surface_contact import UnilateralSurface
 from ..errors import InvalidInputError, ModelLoadError, ScenarioError
 from ..model.circle import CircleTrajectory
-from ..model.mismatch import perturbed_model
+from ..model.mismatch import Mismatch
 from ..model.robot import RobotModel
 from ..model.trajectory import CosineTrajectory, Trajectory
 from ..model.waypoints import WaypointTrajectory
@@ -103,11 +103,8 @@ def build_problem(
     ``nominal``: its :func:`build_robot`, when the caller has loaded it)."""
     if nominal is None:
         nominal = build_robot(data, source)
-    mismatch = data["mismatch"]
-    plant = perturbed_model(nominal, payload=mismatch["payload"])
-    belief = perturbed_model(
-        nominal, mass_scale=mismatch["mass_scale"], inertia_scale=mismatch["inertia_scale"]
-    )
+    mismatch = Mismatch(**scenario_arguments(Mismatch, data))
+    plant, belief = mismatch.plant_model(nominal), mismatch.controller_model(nominal)
     m = plant.task_dim
     opts = options(data)  # its sample and step counts first
     check_extent(data, plant.nq, m)

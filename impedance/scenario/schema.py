@@ -18,46 +18,71 @@ Every check is one of the package's shared validators
 raising :class:`~impedance.errors.ScenarioError`.
 
 **One source per key.** A table whose keys a class of a lower layer owns is
-made from that class (:func:`_derived`): ``[simulation]`` and ``[plant]``
-from :class:`~impedance.sim.options.SimulationOptions`,
-``[controller.adaptation]`` from
-:class:`~impedance.control.adaptive.free_space.OutOfContact`, the
-parameters of ``[disturbance]`` from the disturbances', ``[sensor]`` from
+made from that class (:func:`~impedance.scenario.keys.derived`):
+``[simulation]`` and ``[plant]`` from
+:class:`~impedance.sim.options.SimulationOptions`, ``[controller.adaptation]``
+from :class:`~impedance.control.adaptive.free_space.OutOfContact`,
+``[controller.singularity]`` from
+:class:`~impedance.control.operational.SingularityDamping`, the parameters of
+``[disturbance]`` from the disturbances', ``[sensor]`` from
 :class:`~impedance.environment.sensor.SensorModel` (its ``bias``, a vector of
-the task's size, written here) and ``[environment.friction]`` from
-:class:`~impedance.environment.friction.RegularisedCoulomb`. Each of their
+the task's size, written here), ``[environment.friction]`` from
+:class:`~impedance.environment.friction.RegularisedCoulomb`, ``[mismatch]``
+from :class:`~impedance.model.mismatch.Mismatch` and the surface following of
+``[orientation]`` from
+:class:`~impedance.control.surface_following.SurfaceFollowing`. Each of their
 fields is a :func:`~impedance._params.param` holding its scenario key,
 default, check, meaning and unit; the class runs the same check on direct
 construction (with the unit in the message), the schema here on a scenario,
 and the builder takes the arguments back by the same keys
-(:func:`~impedance._params.scenario_arguments`).
+(:func:`~impedance._params.scenario_arguments`). Where a class takes a matrix
+or a vector and the scenario a scalar, the default is a named constant of the
+class's module that both use: ``[posture]``'s of
+:mod:`~impedance.control.posture`, ``[orientation]``'s of
+:mod:`~impedance.control.orientation`, ``[controller.impedance]``'s of
+:mod:`~impedance.control.baselines.classical`, ``[controller.force_tracking]``'s
+of :mod:`~impedance.control.baselines.force_tracking`, ``max_condition``'s of
+:mod:`~impedance.control.checks` and ``[initial] elbow``'s of
+:mod:`~impedance.sim.problem` (tests/scenario/test_schema_sources.py holds
+each to its class). The other defaults are written here: the keys that choose
+what the builder makes (``kind``, ``law``...), the robot's, the trajectories'
+and the normal laws' of ``[environment]`` (the last still the same numbers as
+:mod:`~impedance.environment.normal_law`'s fields, a test holding them equal).
 """
 
 from __future__ import annotations
 
-import copy
-import difflib
-from collections.abc import Callable, Mapping
-from dataclasses import dataclass, fields
+from collections.abc import Mapping
 from typing import Any
 
-from .._params import params, scenario_table
 from .._validate import as_choice, quote
-from ..bounds import MAX_GRAVITY, MAX_SCALE, MIN_SCALE
+from ..bounds import MAX_GRAVITY
 from ..control.adaptive.free_space import OutOfContact
-from ..control.baselines.force_tracking import DEFAULT_CONTACT_FORCE
+from ..control.baselines.classical import (
+    DEFAULT_TARGET_DAMPING,
+    DEFAULT_TARGET_MASS,
+    DEFAULT_TARGET_STIFFNESS,
+)
+from ..control.baselines.force_tracking import DEFAULT_CONTACT_FORCE, DEFAULT_FORCE_GAIN
 from ..control.checks import DEFAULT_MAX_CONDITION
 from ..control.operational import SingularityDamping
+from ..control.orientation import (
+    DEFAULT_FOLLOW_SURFACE,
+    DEFAULT_ORIENTATION_DAMPING,
+    DEFAULT_ORIENTATION_STIFFNESS,
+)
 from ..control.posture import DEFAULT_POSTURE_DAMPING, DEFAULT_POSTURE_STIFFNESS
 from ..control.surface_following import SurfaceFollowing
 from ..environment.disturbance import BandLimitedDisturbance, RotatingDisturbance
 from ..environment.friction import RegularisedCoulomb
 from ..environment.sensor import SensorModel
 from ..errors import ScenarioError
+from ..model.mismatch import Mismatch
 from ..model.paper import PAPER_GRAVITY
 from ..model.task import AXES, TASK_KINDS
 from ..resources import PAPER_URDF
 from ..sim.options import SimulationOptions
+from ..sim.problem import DEFAULT_ELBOW
 from .checks import actuator_limit as _actuator_limit
 from .checks import axes as _axes
 from .checks import boolean as _boolean
@@ -69,11 +94,11 @@ from .checks import names as _names
 from .checks import number as _number
 from .checks import number_or_vector as _number_or_vector
 from .checks import points as _points
-from .checks import scenario_check as _scenario_check
 from .checks import string as _string
 from .checks import vector as _vector
 from .checks import vector_or_default as _vector_or_default
 from .controllers import CONTROLLERS, controller_kinds
+from .keys import REQUIRED, Key, check_table, derived
 from .surface import SURFACE_SHAPES
 
 __all__ = [
@@ -86,19 +111,6 @@ __all__ = [
     "Key",
     "validate",
 ]
-
-
-@dataclass(frozen=True)
-class Key:
-    """One scenario key: its checker, default (``REQUIRED`` if none) and meaning."""
-
-    check: Callable[[Any, str], Any]
-    default: Any
-    doc: str
-
-
-REQUIRED = object()
-"""The default of a key that must be given."""
 
 
 def _controller_kind(value: Any, where: str) -> str:
@@ -143,26 +155,8 @@ def _normal(value: Any, where: str) -> Any:
     """A plane's outward normal: a list of numbers, or a trajectory table (which
     the plane accepts only if it does not change)."""
     if isinstance(value, Mapping):
-        return _validate(value, _TRAJECTORY, where, set())
+        return check_table(value, _TRAJECTORY, where, set())
     return _vector()(value, where)
-
-
-def _derived(cls: Any, table: str, **written: Key) -> dict[str, Key]:
-    """The keys of scenario ``table`` that the dataclass ``cls`` owns: each
-    field's :func:`~impedance._params.param` (default, check, meaning and
-    unit, written once beside the field), its check raising :class:`ScenarioError`;
-    ``written``: keys of fields that are not params (a vector of the task's
-    size), placed in field order."""
-    field_of = {spec.key: name for name, spec in params(cls).items()}
-    owned = {field_of[spec.key]: (key, spec) for key, spec in scenario_table(cls, table).items()}
-    out: dict[str, Key] = {}
-    for field in fields(cls):
-        if field.name in owned:
-            key, spec = owned[field.name]
-            out[key] = Key(_scenario_check(spec.check), spec.default, spec.description)
-        elif field.name in written:
-            out[field.name] = written[field.name]
-    return out
 
 
 ZERO: list[float] = []
@@ -207,12 +201,16 @@ SCHEMA: dict[str, Any] = {
         "target_rpy": Key(
             _vector_or_default, [], "pose task: R_d as roll, pitch, yaw [rad] (world x, y, z)"
         ),
-        "stiffness": Key(_gain, 100.0, "K_R [1/s^2]: scalar, per world axis, or matrix"),
-        "damping": Key(_gain, 20.0, "D_R [1/s]: scalar, per world axis, or matrix"),
-        "follow_surface": Key(
-            _boolean, False, "pose task: tool z axis against the measured normal"
+        "stiffness": Key(
+            _gain, DEFAULT_ORIENTATION_STIFFNESS, "K_R [1/s^2]: scalar, per world axis, or matrix"
         ),
-        **_derived(SurfaceFollowing, "orientation"),
+        "damping": Key(
+            _gain, DEFAULT_ORIENTATION_DAMPING, "D_R [1/s]: scalar, per world axis, or matrix"
+        ),
+        "follow_surface": Key(
+            _boolean, DEFAULT_FOLLOW_SURFACE, "pose task: tool z axis against the measured normal"
+        ),
+        **derived(SurfaceFollowing, "orientation"),
     },
     "desired": dict(_TRAJECTORY),
     "environment": {
@@ -236,7 +234,7 @@ SCHEMA: dict[str, Any] = {
             _number(), 0.0, "plane: D_e [N s/m] (kelvin_voigt) or d [s/m] (hunt_crossley), >= 0"
         ),
         "exponent": Key(_number(), 1.5, "plane, hunt_crossley: nu > 0"),
-        "friction": _derived(RegularisedCoulomb, "environment.friction"),
+        "friction": derived(RegularisedCoulomb, "environment.friction"),
         "shape": {
             "kind": Key(_choice("", *SURFACE_SHAPES), "", "surface: " + " | ".join(SURFACE_SHAPES)),
             "radius": Key(_number(), 0.0, "surface: sphere, cylinder, capsule radius [m]"),
@@ -252,18 +250,22 @@ SCHEMA: dict[str, Any] = {
     "force": {"desired": Key(_vector(), REQUIRED, "f_d [N]")},
     "disturbance": {
         "kind": Key(_choice("none", "rotating", "band_limited"), "none", "f_tilde model"),
-        **_derived(RotatingDisturbance, "disturbance"),
-        **_derived(BandLimitedDisturbance, "disturbance"),
+        **derived(RotatingDisturbance, "disturbance"),
+        **derived(BandLimitedDisturbance, "disturbance"),
     },
     "controller": {
         "kind": Key(_controller_kind, "adaptive", "a registered kind: adaptive | classical | ..."),
         "impedance": {
-            "M_m": Key(_gain, 1.0, "classical and force-tracking: M_m of eq. (4) [kg]"),
-            "D_m": Key(_gain, 20.0, "D_m of eq. (4) [N s/m]"),
-            "K_m": Key(_gain, 400.0, "K_m of eq. (4) [N/m]"),
+            "M_m": Key(
+                _gain, DEFAULT_TARGET_MASS, "classical and force-tracking: M_m of eq. (4) [kg]"
+            ),
+            "D_m": Key(_gain, DEFAULT_TARGET_DAMPING, "D_m of eq. (4) [N s/m]"),
+            "K_m": Key(_gain, DEFAULT_TARGET_STIFFNESS, "K_m of eq. (4) [N/m]"),
         },
         "force_tracking": {
-            "K_I": Key(_number(0.0, strict_lo=True), 5.0, "force-error integral gain [1/s]"),
+            "K_I": Key(
+                _number(0.0, strict_lo=True), DEFAULT_FORCE_GAIN, "force-error integral gain [1/s]"
+            ),
             "normal": Key(_vector(), REQUIRED, "constraint normal n (unit vector)"),
             "contact_force": Key(
                 _number(0.0),
@@ -271,9 +273,9 @@ SCHEMA: dict[str, Any] = {
                 "|f| above which it is in contact (f_d and the integral) [N]",
             ),
         },
-        "adaptation": _derived(OutOfContact, "controller.adaptation"),
+        "adaptation": derived(OutOfContact, "controller.adaptation"),
         "singularity": {
-            **_derived(SingularityDamping, "controller.singularity"),
+            **derived(SingularityDamping, "controller.singularity"),
             "max_condition": Key(  # the controller's argument, its default the controller's
                 _number(1.0, strict_lo=True),
                 DEFAULT_MAX_CONDITION,
@@ -281,12 +283,8 @@ SCHEMA: dict[str, Any] = {
             ),
         },
     },
-    "mismatch": {
-        "mass_scale": Key(_number(MIN_SCALE, MAX_SCALE), 1.0, "controller's link masses / plant's"),
-        "inertia_scale": Key(_number(MIN_SCALE, MAX_SCALE), 1.0, "controller's inertias / plant's"),
-        "payload": Key(_number(0.0, MAX_SCALE), 0.0, "unmodelled tip payload on the plant [kg]"),
-    },
-    "sensor": _derived(
+    "mismatch": derived(Mismatch, "mismatch"),
+    "sensor": derived(
         SensorModel,
         "sensor",
         bias=Key(_vector(), ZERO, "constant force-sensor offset [N] (default zero)"),
@@ -309,7 +307,7 @@ SCHEMA: dict[str, Any] = {
     | {"P_0": Key(_gain, None, "eq. (11) [1/s^2], optional: completed from P_1, P_2 when absent")},
     "initial": {
         "offset": Key(_vector(), ZERO, "r(0) - r_d(0) [m] (default zero); the arm starts at rest"),
-        "elbow": Key(_choice(1, -1), 1, "IK solution by the sign of the last joint"),
+        "elbow": Key(_choice(1, -1), DEFAULT_ELBOW, "IK solution by the sign of the last joint"),
     },
     "limits": {  # docs/scenarios.md, "Limits": the plant's actuators, then the controller's clip
         "torque": Key(_actuator_limit, "model", "[N m] actuator saturation: model | none | N m"),
@@ -321,8 +319,8 @@ SCHEMA: dict[str, Any] = {
             _limit, 0.0, "[N m/s] |tau_i(t_k) - tau_i(t_k-1)| <= rate_i T; 0 = no limit"
         ),
     },
-    "plant": _derived(SimulationOptions, "plant"),
-    "simulation": _derived(SimulationOptions, "simulation"),
+    "plant": derived(SimulationOptions, "plant"),
+    "simulation": derived(SimulationOptions, "simulation"),
 }
 
 PER_AXIS = (
@@ -368,40 +366,9 @@ def validate(data: Mapping[str, Any]) -> dict[str, Any]:
             f"(urdf = {quote(robot['urdf'])}, "
             f"example_robot_data = {quote(robot['example_robot_data'])})"
         )
-    out = _validate(data, SCHEMA, "", optional)
+    out = check_table(data, SCHEMA, "", optional)
     if out["robot"]["example_robot_data"]:
         out["robot"]["urdf"] = ""  # not used: the robot comes from example-robot-data
     if out["robot"]["task_axes"] is AUTO_AXES:
         out["robot"]["task_axes"] = list(AXES if out["robot"]["task"] == "pose" else ("x", "y"))
     return out
-
-
-def _validate(
-    data: Mapping[str, Any], schema: dict[str, Any], where: str, optional: set[str]
-) -> dict[str, Any]:
-    if not isinstance(data, Mapping):
-        raise ScenarioError(f"{where or 'scenario'}: expected a table, got {quote(data)}")
-    unknown = [k for k in data if k not in schema]
-    if unknown:
-        key = unknown[0]
-        near = difflib.get_close_matches(key, list(schema), n=1, cutoff=0.5)
-        hint = f"; did you mean {near[0]!r}?" if near else f"; valid keys: {sorted(schema)}"
-        raise ScenarioError(f"unknown key {_join(where, key)!r}{hint}")
-    out: dict[str, Any] = {}
-    lenient = where in optional
-    for key, spec in schema.items():
-        path = _join(where, key)
-        if isinstance(spec, dict):
-            out[key] = _validate(data.get(key, {}), spec, path, optional)
-        elif key in data and not (data[key] is None and spec.default is None):
-            out[key] = spec.check(data[key], path)
-        elif spec.default is REQUIRED:
-            if not lenient:
-                raise ScenarioError(f"missing key {path!r} ({spec.doc})")
-        else:
-            out[key] = copy.deepcopy(spec.default)
-    return out
-
-
-def _join(where: str, key: str) -> str:
-    return f"{where}.{key}" if where else key

@@ -21,7 +21,10 @@ from ..model.trajectory import Trajectory
 from .actuators import Actuators
 from .options import SimulationOptions
 
-__all__ = ["Problem"]
+__all__ = ["DEFAULT_ELBOW", "Problem"]
+
+DEFAULT_ELBOW = 1
+""":attr:`Problem.elbow` (``[initial] elbow``) when none is given."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -45,7 +48,7 @@ class Problem:
     options: SimulationOptions = field(default_factory=SimulationOptions)
     initial_offset: np.ndarray | None = None
     """r(0) - r_d(0) [m]; the arm starts at rest. Default zero."""
-    elbow: int = 1
+    elbow: int = DEFAULT_ELBOW
     """Initial inverse-kinematics solution by the sign of the last joint (a square
     position task only; other tasks start from the posture task's rest posture)."""
     scenario: dict[str, Any] = field(default_factory=lambda: {"name": "custom"})

@@ -28,7 +28,21 @@ from ...signals import SignalSpec
 from ..controller import TaskSpaceController
 from ..output import LawOutput
 
-__all__ = ["ClassicalImpedanceController", "ImpedanceLawOutput"]
+__all__ = [
+    "DEFAULT_TARGET_DAMPING",
+    "DEFAULT_TARGET_MASS",
+    "DEFAULT_TARGET_STIFFNESS",
+    "ClassicalImpedanceController",
+    "ImpedanceLawOutput",
+]
+
+DEFAULT_TARGET_MASS = 1.0
+"""``M_m`` [kg] of eq. (4) when none is given (``[controller.impedance] M_m``)."""
+DEFAULT_TARGET_DAMPING = 20.0
+"""``D_m`` [N s/m] when none is given: with the default mass and stiffness, in free
+space ``ω = √(K_m / M_m) = 20`` rad/s at the damping ratio ``D_m / (2 √(K_m M_m)) = 0.5``."""
+DEFAULT_TARGET_STIFFNESS = 400.0
+"""``K_m`` [N/m] when none is given."""
 
 
 class ImpedanceLawOutput(NamedTuple):
@@ -61,7 +75,14 @@ class ClassicalImpedanceController(TaskSpaceController):
     }
 
     def __init__(
-        self, model: RobotModel, M_m=1.0, D_m=20.0, K_m=400.0, *, f_d, **options: Any
+        self,
+        model: RobotModel,
+        M_m=DEFAULT_TARGET_MASS,
+        D_m=DEFAULT_TARGET_DAMPING,
+        K_m=DEFAULT_TARGET_STIFFNESS,
+        *,
+        f_d,
+        **options: Any,
     ) -> None:
         super().__init__(model, **options)
         m = self.dim

@@ -38,9 +38,23 @@ from ...model.robot import RobotModel
 from ...signals import SignalSpec
 from ..controller import TaskSpaceController
 from ..output import LawOutput
-from .classical import ClassicalImpedanceController
+from .classical import (
+    DEFAULT_TARGET_DAMPING,
+    DEFAULT_TARGET_MASS,
+    DEFAULT_TARGET_STIFFNESS,
+    ClassicalImpedanceController,
+)
 
-__all__ = ["DEFAULT_CONTACT_FORCE", "ForceTrackingImpedanceController", "ForceTrackingLawOutput"]
+__all__ = [
+    "DEFAULT_CONTACT_FORCE",
+    "DEFAULT_FORCE_GAIN",
+    "ForceTrackingImpedanceController",
+    "ForceTrackingLawOutput",
+]
+
+DEFAULT_FORCE_GAIN = 5.0
+"""``K_I`` [1/s] when none is given (``[controller.force_tracking] K_I``): within
+``0 < K_I < D_m / M_m`` (20 /s) for the default target impedance."""
 
 DEFAULT_CONTACT_FORCE = 0.0
 """``contact_force`` [N] by default: in contact exactly where the measured
@@ -85,12 +99,12 @@ class ForceTrackingImpedanceController(ClassicalImpedanceController):
     def __init__(
         self,
         model: RobotModel,
-        M_m=1.0,
-        D_m=20.0,
-        K_m=400.0,
+        M_m=DEFAULT_TARGET_MASS,
+        D_m=DEFAULT_TARGET_DAMPING,
+        K_m=DEFAULT_TARGET_STIFFNESS,
         *,
         f_d,
-        K_I=5.0,
+        K_I=DEFAULT_FORCE_GAIN,
         normal,
         contact_force=DEFAULT_CONTACT_FORCE,
         **options: Any,
