@@ -42,12 +42,11 @@ from ..signals import SignalSpec
 from . import storage
 from .contact_equilibrium import equilibrium_contact_frame
 from .contact_frame import ContactFrame, contact_frame
-from .contact_metrics import compute_contact_metrics, regulates_force
 from .diagnostics import RESERVED, Diagnostics, as_diagnostics
 from .export import column_specs, csv_headers, to_dataframe, write_csv_table
 from .fields import CONTROLLER_STATE, FIELDS
-from .metrics import SETTLING_TOLERANCE, Metrics, compute_metrics
-from .saturation import saturation_cell
+from .metrics import SETTLING_TOLERANCE, Metrics
+from .run_metrics import run_metrics
 from .validation import check_arrays, contact_record
 
 if TYPE_CHECKING:  # pragma: no cover - matplotlib is imported only to draw
@@ -336,7 +335,8 @@ class SimulationResult:
         settling_tolerance: float = SETTLING_TOLERANCE,
         normal: Any = None,
     ) -> Metrics:
-        """The run's :class:`~impedance.results.metrics.Metrics`.
+        """The run's :class:`~impedance.results.metrics.Metrics`
+        (:func:`~impedance.results.run_metrics.run_metrics`).
 
         ``window = (t0, t1)`` [s] is the evaluation window of the ``*_max``,
         ``*_rms`` and normal-force metrics (samples with ``t0 <= t <= t1``); by
@@ -354,40 +354,7 @@ class SimulationResult:
         :mod:`impedance.results.contact_metrics`); their ``f_n`` errors only
         for a controller with a desired force (``regulates_force``).
         """
-        frame = self.contact_frame() if self.contact_state is not None else None
-        regulates = regulates_force(self.controller_parameters)
-        if frame is not None:  # a surface: its normal-force error in its frame, or none
-            normal = frame.normal if regulates else None
-        base = compute_metrics(
-            self.t,
-            self.e,
-            self.f,
-            self.f_d,
-            self.tau,
-            window=window,
-            settling_tolerance=settling_tolerance,
-            normal=normal,
-            complete=self.complete,
-            message=self.message,
-        )
-        base = dataclasses.replace(base, saturated_run=saturation_cell(self))
-        if frame is None:
-            return base
-        curved = self.environment.get("kind") == "surface"
-        contact = compute_contact_metrics(
-            self.t,
-            self.r,
-            self.r_e,
-            self.f,
-            self.f_d if regulates else None,
-            frame.normal if curved else self.environment["normal"],
-            self.contact_state,
-            self.contact_intervals,
-            penetration=frame.penetration if curved else None,
-            r_d=self.r_d if curved else None,
-            tool_axis=self.diagnostics.get("tool_axis"),
-        )
-        return dataclasses.replace(base, contact=contact)
+        return run_metrics(self, window, settling_tolerance=settling_tolerance, normal=normal)
 
     def contact_frame(self) -> ContactFrame | None:
         """The contact force in the surface's frame at every sample: normal

@@ -1,6 +1,7 @@
-"""Model mismatch: impedance.model.mismatch.perturbed_model. (How a scenario's
-[mismatch] table wires it to the plant and the controller:
-tests/scenario/test_builder.py.)"""
+"""Model mismatch: impedance.model.mismatch.perturbed_model and Mismatch, the
+[mismatch] table. (How a scenario's [mismatch] table wires it to the plant and
+the controller: tests/scenario/test_builder.py; its keys are Mismatch's
+fields: tests/scenario/test_schema_sources.py.)"""
 
 from __future__ import annotations
 
@@ -11,7 +12,7 @@ import pytest
 
 from impedance import RobotModel
 from impedance.errors import InvalidInputError
-from impedance.model.mismatch import perturbed_model
+from impedance.model.mismatch import Mismatch, perturbed_model
 
 
 @pytest.fixture(scope="module")
@@ -98,3 +99,38 @@ def test_the_original_model_is_not_changed(arm):
 def test_bad_perturbations_are_rejected(kwargs, match):
     with pytest.raises(InvalidInputError, match=match):
         perturbed_model(RobotModel.paper_arm(), **kwargs)
+
+
+def test_no_mismatch_gives_the_same_robot_twice(arm):
+    none = Mismatch()
+    assert none.plant_model(arm).same_robot(arm)
+    assert none.controller_model(arm).same_robot(arm)
+
+
+def test_the_plant_carries_the_payload_and_the_controller_the_scales(arm):
+    """Each model gets its part of the mismatch only: the payload is unmodelled
+    (the plant's), the scales are the controller's belief."""
+    mismatch = Mismatch(mass_scale=1.5, inertia_scale=0.5, payload=0.2)
+    plant, belief = mismatch.plant_model(arm), mismatch.controller_model(arm)
+    assert plant.same_robot(perturbed_model(arm, payload=0.2))
+    assert belief.same_robot(perturbed_model(arm, mass_scale=1.5, inertia_scale=0.5))
+    assert not plant.same_robot(belief)
+    assert "mass x1, inertia x1, payload 0.2 kg" in plant.name
+    assert "mass x1.5, inertia x0.5, payload 0 kg" in belief.name
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"mass_scale": 1e-4}, r"mismatch\.mass_scale: must be finite and >= 0\.001 and <= 1000"),
+        ({"inertia_scale": math.inf}, r"mismatch\.inertia_scale: must be finite"),
+        ({"payload": -0.1}, r"mismatch\.payload: must be finite and >= 0 and <= 1000 \[kg\]"),
+    ],
+)
+def test_a_bad_mismatch_names_its_key_and_unit(kwargs, match):
+    with pytest.raises(InvalidInputError, match=match):
+        Mismatch(**kwargs)
+
+
+def test_a_mismatch_converts_an_integer_to_a_float():
+    assert isinstance(Mismatch(mass_scale=2).mass_scale, float)

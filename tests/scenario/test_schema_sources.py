@@ -1,22 +1,37 @@
 """One source per scenario key: the tables a class owns are made from its
 fields (impedance._params.param), so the schema's default, check and meaning
-are the class's own."""
+are the class's own; a default a class takes in another form (a gain matrix
+from the scenario's scalar) is a constant of the class's module that the
+schema references, and each is held here to what the class does without it."""
 
 from __future__ import annotations
 
 import dataclasses
+import inspect
 
+import numpy as np
 import pytest
 
 from impedance._params import Number, check_fields, param, params, scenario_table
 from impedance.control.adaptive.free_space import OutOfContact
+from impedance.control.baselines.classical import ClassicalImpedanceController
+from impedance.control.baselines.force_tracking import ForceTrackingImpedanceController
+from impedance.control.controller import TaskSpaceController
+from impedance.control.operational import SingularityDamping
+from impedance.control.orientation import OrientationImpedance
+from impedance.control.posture import PostureTask
+from impedance.control.surface_following import SurfaceFollowing
 from impedance.environment.disturbance import BandLimitedDisturbance, RotatingDisturbance
 from impedance.environment.friction import RegularisedCoulomb
+from impedance.environment.normal_law import HuntCrossley, KelvinVoigt
 from impedance.environment.sensor import SensorModel
 from impedance.errors import GainsError, InvalidInputError, ScenarioError
+from impedance.model.mismatch import Mismatch, perturbed_model
 from impedance.scenario import SCHEMA, load_scenario
 from impedance.scenario.builder import options
+from impedance.scenario.schema import ZERO
 from impedance.sim.options import SimulationOptions
+from impedance.sim.problem import Problem
 
 OWNED = [
     (SimulationOptions, "simulation", SCHEMA["simulation"]),
@@ -26,6 +41,9 @@ OWNED = [
     (BandLimitedDisturbance, "disturbance", SCHEMA["disturbance"]),
     (SensorModel, "sensor", SCHEMA["sensor"]),
     (RegularisedCoulomb, "environment.friction", SCHEMA["environment"]["friction"]),
+    (SingularityDamping, "controller.singularity", SCHEMA["controller"]["singularity"]),
+    (SurfaceFollowing, "orientation", SCHEMA["orientation"]),
+    (Mismatch, "mismatch", SCHEMA["mismatch"]),
 ]
 
 
@@ -47,6 +65,10 @@ def test_the_tables_hold_only_the_owned_keys_and_the_written_ones():
         scenario_table(RotatingDisturbance, "disturbance")
     ) | set(scenario_table(BandLimitedDisturbance, "disturbance"))
     assert set(SCHEMA["sensor"]) - {"bias"} == set(scenario_table(SensorModel, "sensor"))
+    assert list(SCHEMA["mismatch"]) == list(scenario_table(Mismatch, "mismatch"))
+    assert set(SCHEMA["controller"]["singularity"]) - {"max_condition"} == set(
+        scenario_table(SingularityDamping, "controller.singularity")
+    )
     assert list(SCHEMA["sensor"])[:2] == ["noise_std", "bias"]  # in field order
 
 
@@ -130,3 +152,89 @@ def test_a_param_field_checks_converts_and_describes():
     refused = r"spring\.stiffness: must be finite and >= 0 \[N/m\]"
     with pytest.raises(InvalidInputError, match=refused):
         Spring(-1.0)
+
+
+def _argument_default(function, name):
+    return inspect.signature(function).parameters[name].default
+
+
+def _field_default(cls, name):
+    return next(f.default for f in dataclasses.fields(cls) if f.name == name)
+
+
+CONSTANTS = [  # (the schema's key, its class, what the class takes when not given it)
+    ("posture.stiffness", PostureTask, _argument_default(PostureTask.create, "stiffness")),
+    ("posture.damping", PostureTask, _argument_default(PostureTask.create, "damping")),
+    *(
+        (f"orientation.{name}", OrientationImpedance, _field_default(OrientationImpedance, name))
+        for name in ("stiffness", "damping")
+    ),
+    (
+        "orientation.follow_surface",
+        OrientationImpedance,
+        _field_default(OrientationImpedance, "follow") is not None,
+    ),
+    *(
+        (f"controller.impedance.{name}", cls, _argument_default(cls.__init__, name))
+        for cls in (ClassicalImpedanceController, ForceTrackingImpedanceController)
+        for name in ("M_m", "D_m", "K_m")
+    ),
+    *(
+        (f"controller.force_tracking.{name}", ForceTrackingImpedanceController, default)
+        for name in ("K_I", "contact_force")
+        for default in [_argument_default(ForceTrackingImpedanceController.__init__, name)]
+    ),
+    (
+        "controller.singularity.max_condition",
+        TaskSpaceController,
+        _argument_default(TaskSpaceController.__init__, "max_condition"),
+    ),
+    ("initial.elbow", Problem, _field_default(Problem, "elbow")),
+    ("environment.exponent", HuntCrossley, _field_default(HuntCrossley, "exponent")),
+    *(
+        ("environment.damping", law, _field_default(law, "damping"))
+        for law in (KelvinVoigt, HuntCrossley)
+    ),
+]
+
+
+def _schema_key(dotted):
+    node = SCHEMA
+    for part in dotted.split("."):
+        node = node[part]
+    return node
+
+
+@pytest.mark.parametrize(
+    ("dotted", "cls", "class_default"),
+    CONSTANTS,
+    ids=[f"{dotted}-{cls.__name__}" for dotted, cls, _ in CONSTANTS],
+)
+def test_a_schema_default_is_its_class_default(dotted, cls, class_default):
+    """The keys whose class takes another form (a matrix from a scalar) or is
+    not a param dataclass: the schema's default is what the class does when
+    not given the value, in value and type (an int 1 is not a float 1.0)."""
+    default = _schema_key(dotted).default
+    assert default == class_default, (dotted, cls)
+    assert type(default) is type(class_default), (dotted, cls)
+
+
+def test_the_schema_default_offset_is_the_problem_default():
+    """``initial.offset``: a zero of the task's size (ZERO, filled in when a
+    scenario is read), which a Problem given none takes (None: zeros)."""
+    assert _schema_key("initial.offset").default is ZERO
+    assert _field_default(Problem, "initial_offset") is None
+    scenario = load_scenario("paper")
+    data = {key: value for key, value in scenario.data.items() if key != "initial"}
+    built = load_scenario(data)
+    assert built.data["initial"]["offset"] == [0.0, 0.0]
+    np.testing.assert_array_equal(built.problem.initial_offset, np.zeros(2))
+    assert built.problem.elbow == _field_default(Problem, "elbow")
+
+
+def test_perturbed_model_defaults_are_no_mismatch():
+    """perturbed_model's keyword defaults are Mismatch's fields (the identity)."""
+    defaults = {name: _field_default(Mismatch, name) for name in params(Mismatch)}
+    assert defaults == {"mass_scale": 1.0, "inertia_scale": 1.0, "payload": 0.0}
+    for name, value in defaults.items():
+        assert _argument_default(perturbed_model, name) == value, name
