@@ -28,7 +28,7 @@ def run_metrics(
     settling_tolerance: float = SETTLING_TOLERANCE,
     normal: Any = None,
 ) -> Metrics:
-    """The :class:`Metrics` of ``run``, a
+    """The :class:`~impedance.results.metrics.Metrics` of ``run``, a
     :class:`~impedance.results.result.SimulationResult` (its signals, contact
     record, ``environment`` and controller parameters); ``window``,
     ``settling_tolerance`` [m] and ``normal`` as

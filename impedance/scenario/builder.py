@@ -2,7 +2,8 @@
 
 The plant is the nominal robot with the ``[mismatch]`` payload added; the
 controller gets its own model of the robot (the ``[mismatch]`` mass and
-inertia scales) and is built by the registry of
+inertia scales; both models from :class:`~impedance.model.mismatch.Mismatch`)
+and is built by the registry of
 :mod:`impedance.scenario.controllers`; the trajectories, contact, disturbance,
 sensor and options come from their tables.
 """
