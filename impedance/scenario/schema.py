@@ -45,9 +45,11 @@ of :mod:`~impedance.control.baselines.force_tracking`, ``max_condition``'s of
 :mod:`~impedance.control.checks` and ``[initial] elbow``'s of
 :mod:`~impedance.sim.problem` (tests/scenario/test_schema_sources.py holds
 each to its class). The other defaults are written here: the keys that choose
-what the builder makes (``kind``, ``law``...), the robot's, the trajectories'
-and the normal laws' of ``[environment]`` (the last still the same numbers as
-:mod:`~impedance.environment.normal_law`'s fields, a test holding them equal).
+what the builder makes (``kind``, ``law``...), the robot's, the trajectories',
+``[limits]`` and ``[environment]``'s. A few of them still repeat a class's
+default (the normal laws' ``damping`` and ``exponent``, the trajectories'
+``omega``, ``phase`` and ``pitch``, ``[posture]``'s two flags); the same test
+holds those equal.
 """
 
 from __future__ import annotations

@@ -26,7 +26,9 @@ from impedance.environment.friction import RegularisedCoulomb
 from impedance.environment.normal_law import HuntCrossley, KelvinVoigt
 from impedance.environment.sensor import SensorModel
 from impedance.errors import GainsError, InvalidInputError, ScenarioError
+from impedance.model.circle import CircleTrajectory
 from impedance.model.mismatch import Mismatch, perturbed_model
+from impedance.model.trajectory import CosineTrajectory
 from impedance.scenario import SCHEMA, load_scenario
 from impedance.scenario.builder import options
 from impedance.scenario.schema import ZERO
@@ -190,10 +192,24 @@ CONSTANTS = [  # (the schema's key, its class, what the class takes when not giv
         _argument_default(TaskSpaceController.__init__, "max_condition"),
     ),
     ("initial.elbow", Problem, _field_default(Problem, "elbow")),
+    # Written in the schema and in the class (not yet one source): held equal.
+    *(
+        (f"posture.{name}", PostureTask, _argument_default(PostureTask.create, name))
+        for name in ("inertia_weighted", "compensate")
+    ),
     ("environment.exponent", HuntCrossley, _field_default(HuntCrossley, "exponent")),
     *(
         ("environment.damping", law, _field_default(law, "damping"))
         for law in (KelvinVoigt, HuntCrossley)
+    ),
+    *(
+        (f"{table}.{name}", CosineTrajectory, _field_default(CosineTrajectory, name))
+        for table in ("desired", "environment.rest")
+        for name in ("omega", "phase")
+    ),
+    *(
+        (f"{table}.pitch", CircleTrajectory, _field_default(CircleTrajectory, "pitch"))
+        for table in ("desired", "environment.rest")
     ),
 ]
 
