@@ -39,7 +39,7 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
 import coal
@@ -48,6 +48,7 @@ import numpy as np
 from ..._validate import as_number, as_vector, readonly
 from ...bounds import MAX_LENGTH
 from ...errors import InvalidInputError
+from .convex_mesh import GJK_TOLERANCE, PointQuery, Polytope
 
 __all__ = [
     "GJK_TOLERANCE",
@@ -250,6 +251,8 @@ class ConvexMesh(Shape):
     triangles: np.ndarray
     source: str = "vertices"
     kind: ClassVar[str] = "mesh"
+    polytope: Polytope = field(init=False, repr=False)
+    """Its faces, edges and corners, for :class:`PointQuery` (built once)."""
 
     def __post_init__(self) -> None:
         vertices = np.asarray(self.vertices, dtype=float)
@@ -288,6 +291,14 @@ class ConvexMesh(Shape):
         normals = normals / areas
         object.__setattr__(self, "_face_normals", readonly(normals))
         object.__setattr__(self, "_face_offsets", readonly(np.einsum("ij,ij->i", normals, a)))
+        polytope = Polytope(
+            self.vertices,
+            self.triangles,
+            self._face_normals,  # type: ignore[attr-defined]
+            self._face_offsets,  # type: ignore[attr-defined]
+            f"{KEY}.mesh ({self.source})",
+        )
+        object.__setattr__(self, "polytope", polytope)
 
     def coal(self) -> coal.CollisionGeometry:
         points = coal.StdVec_Vec3s()
@@ -315,38 +326,6 @@ class ConvexMesh(Shape):
             "triangles": len(self.triangles),
         }
 
-
-class PointQuery:
-    """A point against a :class:`ConvexMesh` in the mesh's frame, with coal
-    objects of its own (scratch: one per thread): outside, coal's GJK distance
-    to the hull (to :data:`GJK_TOLERANCE`); inside (GJK finds no separation),
-    the deepest face plane, exact for a convex solid."""
-
-    def __init__(self, mesh: ConvexMesh) -> None:
-        self._mesh = mesh
-        self._geometry = mesh.coal()
-        self._identity = coal.Transform3s()
-        self._point = coal.Sphere(0.0)
-        self._at = coal.Transform3s()
-        self._request = coal.DistanceRequest()
-        self._request.gjk_tolerance = GJK_TOLERANCE
-        self._result = coal.DistanceResult()
-
-    def signed_distance(self, x: Vec3) -> tuple[float, Vec3]:
-        result = self._result
-        result.clear()
-        self._at.setTranslation(np.array(x))
-        d = coal.distance(
-            self._geometry, self._identity, self._point, self._at, self._request, result
-        )
-        if d > 0.0:  # outside: GJK's distance is exact (to its tolerance)
-            return d, tuple(result.normal.tolist())
-        height, normal = self._mesh.face_distance(x)  # inside: the deepest face plane
-        return height, tuple(normal.tolist())
-
-
-GJK_TOLERANCE = 1e-12
-"""coal's GJK tolerance [m] for a point outside a convex mesh."""
 
 SHAPE_KINDS: dict[str, type[Shape]] = {
     cls.kind: cls for cls in (HalfSpace, Sphere, Cylinder, Box, Capsule, ConvexMesh)

@@ -1,0 +1,359 @@
+"""A point against a convex polytope, exactly, in a few microseconds.
+
+:class:`Polytope` is a closed convex triangle mesh's structure, computed once:
+its faces (adjacent coplanar triangles merged into one convex polygon), its
+edges (between two faces) and its vertices (where three faces or more meet),
+each with the constants of its Voronoi region. :class:`PointQuery` answers
+``(d, n)`` for a point ``x`` of the mesh's frame [m]:
+
+* inside (every face plane's height ``h_i = n_i·x - o_i <= 0``): the deepest
+  face plane, ``d = max_i h_i`` and its normal (exact for a convex solid);
+* outside: the nearest point ``y`` of the surface, ``d = |x - y|``, and
+  ``n = (x - y)/d``: the face's normal when ``y`` is inside a face.
+
+The nearest feature outside is certified by its Voronoi region (exact
+conditions, a few dot products): a face ``f`` when ``h_f > 0`` and ``x``'s
+projection is within every edge of the polygon (``m_e·x <= c_e``, ``m_e`` the
+edge's outward normal in the face's plane); an edge ``ab`` when the projection
+``t = (x - a)·u/|u|²`` onto it is in ``[0, 1]`` and ``x`` lies beyond it for
+both its faces (``m_1·x >= c_1``, ``m_2·x >= c_2``: ``x - y`` in the cone of
+their normals); a vertex ``v`` when ``(x - v)·u_k <= 0`` along each of its
+edges ``u_k``. Inside, the deepest plane ``f`` stays the deepest while ``x``
+is within half the margin ``h_f - max_{i≠f} h_i`` of where it was computed
+(each height is 1-Lipschitz in ``x``, a difference of two 2-Lipschitz).
+
+A query first checks the feature the previous one found (consecutive queries
+along a trajectory are close: a certificate in Python floats, under a
+microsecond); only when that fails does it search: one matrix-vector product
+over the triangle planes (inside: the deepest; outside: the deepest plane's
+polygon), then, when the nearest point is on an edge or a vertex, every edge
+at once in NumPy. The answers are coal's GJK distance outside and the deepest
+face plane inside, to round-off (``tests/environment/test_convex_mesh_query.py``).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, Any
+
+import coal
+import numpy as np
+
+from ...errors import InvalidInputError
+
+if TYPE_CHECKING:
+    from .shapes import ConvexMesh, Vec3
+
+__all__ = ["COPLANAR", "GJK_TOLERANCE", "CoalPointQuery", "PointQuery", "Polytope"]
+
+COPLANAR = 1e-14
+"""Largest difference of two adjacent triangles' unit normals (each component)
+for which they are one face: exactly coplanar triangles differ by round-off
+(~1e-16); a face answers with its first triangle's plane, so this bounds the
+difference from the triangle's own answer to 1e-14 per metre from the face."""
+
+_INSIDE, _FACE, _EDGE, _VERTEX = 1, 2, 3, 4
+"""The kinds of a query's cached feature (0: none)."""
+WALK, SEARCH_WALK = 6, 24
+"""Most steps from feature to neighbour before a search (from the cached
+feature), and before the exhaustive search (from the deepest plane's face)."""
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / np.linalg.norm(v)
+
+
+class Polytope:
+    """The faces, edges and corners of the closed convex mesh ``vertices``
+    (k, 3) [m], ``triangles`` (t, 3) (counter-clockwise from outside), with
+    its triangles' unit ``normals`` (t, 3) and ``offsets`` (t,) [m], as the
+    tuples of Python floats :class:`PointQuery` reads. Raises
+    :class:`InvalidInputError` (naming ``where``) for triangles that do not
+    close a surface (each edge in two triangles, in opposite orders)."""
+
+    def __init__(
+        self,
+        vertices: np.ndarray,
+        triangles: np.ndarray,
+        normals: np.ndarray,
+        offsets: np.ndarray,
+        where: str,
+    ) -> None:
+        owner: dict[tuple[int, int], int] = {}  # a directed edge's triangle
+        for i, (a, b, c) in enumerate(triangles.tolist()):
+            for edge in ((a, b), (b, c), (c, a)):
+                if edge in owner:
+                    raise InvalidInputError(
+                        f"{where}: the edge {edge} is in two triangles ordered alike; the "
+                        "triangles must close a convex surface (make them with convex_hull)"
+                    )
+                owner[edge] = i
+        if any((b, a) not in owner for a, b in owner):
+            raise InvalidInputError(
+                f"{where}: the triangles leave a hole (an edge in one triangle only); they "
+                "must close a convex surface (make them with convex_hull)"
+            )
+        # Faces: adjacent coplanar triangles merged (union-find), each named
+        # by its first triangle, whose plane it answers with.
+        parent = list(range(len(triangles)))
+
+        def root(i: int) -> int:
+            while parent[i] != i:
+                i = parent[i]
+            return i
+
+        for (a, b), i in owner.items():
+            j = owner[(b, a)]
+            if np.max(np.abs(normals[i] - normals[j])) <= COPLANAR:
+                ri, rj = root(i), root(j)
+                parent[max(ri, rj)] = min(ri, rj)
+        first = [root(i) for i in range(len(triangles))]
+        firsts = sorted(set(first))
+        number = {f: k for k, f in enumerate(firsts)}
+        self.face = [number[f] for f in first]
+        """Each triangle's face."""
+        self.planes = [(*normals[f].tolist(), float(offsets[f])) for f in firsts]
+        """Each face's plane ``(nx, ny, nz, o)``: ``h = n·x - o`` [m]."""
+        # Edges: between two faces (a face's diagonals are none), with the
+        # outward normal m of each face's rim there (in its plane) and m·a.
+        edge_of: dict[tuple[int, int], int] = {}
+        self.edges: list[tuple[float, ...]] = []
+        """Each edge's ``(a, u, 1/|u|², m1, m1·a, m2, m2·a, i_a, i_b, f1, f2)``."""
+        rims: list[list[tuple[float, ...]]] = [[] for _ in firsts]
+        star: dict[int, list[tuple[float, ...]]] = {}
+        faces_at: dict[int, set[int]] = {}
+        for (a, b), i in owner.items():
+            f1, f2 = self.face[i], self.face[owner[(b, a)]]
+            if f1 == f2 or a > b:
+                continue
+            e = edge_of[(a, b)] = edge_of[(b, a)] = len(self.edges)
+            pa, u = vertices[a], vertices[b] - vertices[a]
+            m1 = _unit(np.cross(u, normals[firsts[f1]]))
+            m2 = _unit(np.cross(-u, normals[firsts[f2]]))
+            c1, c2 = float(m1 @ pa), float(m2 @ pa)
+            self.edges.append(
+                (*pa.tolist(), *u.tolist(), 1.0 / float(u @ u), *m1.tolist(), c1, *m2.tolist())
+            )
+            self.edges[-1] += (c2, a, b, f1, f2)
+            rims[f1].append((*m1.tolist(), c1, e))
+            rims[f2].append((*m2.tolist(), c2, e))
+            k = _unit(u).tolist()
+            star.setdefault(a, []).append((*k, e))
+            star.setdefault(b, []).append((-k[0], -k[1], -k[2], e))
+            faces_at.setdefault(a, set()).update((f1, f2))
+            faces_at.setdefault(b, set()).update((f1, f2))
+        self.rims = [tuple(r) for r in rims]
+        """Each face's polygon: ``(mx, my, mz, c, edge)`` a side, inside where ``m·x <= c``."""
+        self.corners: dict[int, tuple[tuple[float, ...], tuple[tuple[float, ...], ...]]] = {
+            v: (tuple(vertices[v].tolist()), tuple(us))
+            for v, us in star.items()
+            if len(faces_at[v]) >= 3  # where fewer meet, a point of an edge or a face
+        }
+        """Each corner's position and its edges' unit directions ``(ux, uy, uz, edge)``."""
+        # Inside: a face, its neighbours' planes, and the triangles of neither.
+        near = [{f} | {_other(self.edges[r[4]], f) for r in rim} for f, rim in enumerate(self.rims)]
+        self.neighbours = [
+            tuple((*self.planes[g], g) for g in [f, *sorted(n - {f})]) for f, n in enumerate(near)
+        ]
+        """Each face's plane and number ``(nx, ny, nz, o, f)``, then its neighbours'."""
+        self.near = [np.flatnonzero(np.isin(self.face, sorted(n))) for n in near]
+        """Each face's and its neighbours' triangles."""
+        # The search: the triangles' planes as columns (n, -o) against (x, 1);
+        # each triangle's three rims alike; every mesh edge as a segment.
+        self.columns = np.ascontiguousarray(np.c_[normals, -offsets].T)
+        self.normals = [tuple(n) for n in normals.tolist()]
+        p = vertices[triangles]  # (t, 3 corners, 3)
+        rim = np.cross(np.roll(p, -1, axis=1) - p, normals[:, None, :])
+        rim /= np.linalg.norm(rim, axis=2, keepdims=True)
+        offset = -np.einsum("tkj,tkj->tk", rim, p)[..., None]
+        self.rim_rows = np.ascontiguousarray(np.concatenate([rim, offset], axis=2).reshape(-1, 4))
+        pairs = sorted({(a, b) for a, b in owner if a < b})
+        self.segment = np.array(pairs)
+        """Every mesh edge ``(i_a, i_b)``, diagonals included."""
+        self.start = vertices[self.segment[:, 0]]
+        self.along = vertices[self.segment[:, 1]] - self.start
+        self.inverse_square = 1.0 / np.einsum("ij,ij->i", self.along, self.along)
+
+
+def _other(edge: tuple[float, ...], face: int) -> int:
+    """The face across ``edge`` from ``face``."""
+    f1, f2 = int(edge[17]), int(edge[18])
+    return f2 if f1 == face else f1
+
+
+class PointQuery:
+    """A point against a :class:`~impedance.environment.geometry.shapes.ConvexMesh`
+    in the mesh's frame: :meth:`signed_distance`. It remembers the last
+    query's nearest feature (scratch: one per thread, as a Pinocchio ``Data``)."""
+
+    def __init__(self, mesh: ConvexMesh) -> None:
+        self._poly: Polytope = mesh.polytope
+        self._kind = 0
+        self._data: tuple[Any, ...] = ()
+        self._point = np.ones(4)  # (x, 1), for the search's products
+
+    def signed_distance(self, x: Vec3) -> tuple[float, Vec3]:
+        """``(d, n)``: the signed distance of ``x`` [m] to the surface (< 0 inside)
+        and the outward unit normal at the nearest surface point ``x - d n``."""
+        x0, y0, z0 = x
+        kind, data = self._kind, self._data
+        poly = self._poly
+        searched = False
+        steps, limit = 0, WALK
+        while True:
+            steps += 1
+            if steps > limit:
+                pass  # walked too far: search
+            elif kind == _INSIDE:  # the deepest plane is one of these while x is near
+                cx, cy, cz, far, planes = data
+                best = -math.inf
+                for plane in planes:
+                    h = plane[0] * x0 + plane[1] * y0 + plane[2] * z0 - plane[3]
+                    if h > best:
+                        best, nearest = h, plane
+                dx, dy, dz = x0 - cx, y0 - cy, z0 - cz
+                lead = best - far  # the others are no higher than far + |x - c|
+                if lead > 0.0 and dx * dx + dy * dy + dz * dz < lead * lead:
+                    if best <= 0.0:
+                        return best, (nearest[0], nearest[1], nearest[2])
+                    f = nearest[4]  # outside now, over the deepest plane: walk from its face
+                    kind, data = _FACE, (*poly.planes[f], poly.rims[f])
+                    continue
+            elif kind == _FACE:
+                nx, ny, nz, o, rims = data
+                h = nx * x0 + ny * y0 + nz * z0 - o
+                if h > 0.0:
+                    worst, side = 0.0, -1
+                    for mx, my, mz, c, e in rims:
+                        s = mx * x0 + my * y0 + mz * z0 - c
+                        if s > worst:
+                            worst, side = s, e
+                    if side < 0:
+                        self._kind, self._data = kind, data
+                        return h, (nx, ny, nz)
+                    kind, data = _EDGE, poly.edges[side]
+                    continue
+            elif kind == _EDGE:
+                ax, ay, az, ux, uy, uz, w, m1x, m1y, m1z, c1, m2x, m2y, m2z, c2, a, b, f1, f2 = data
+                dx, dy, dz = x0 - ax, y0 - ay, z0 - az
+                t = (dx * ux + dy * uy + dz * uz) * w
+                s1 = c1 - (m1x * x0 + m1y * y0 + m1z * z0)  # > 0: over face 1
+                s2 = c2 - (m2x * x0 + m2y * y0 + m2z * z0)
+                if 0.0 <= t <= 1.0 and s1 <= 0.0 and s2 <= 0.0:
+                    rx, ry, rz = dx - t * ux, dy - t * uy, dz - t * uz
+                    d = math.sqrt(rx * rx + ry * ry + rz * rz)
+                    if d > 0.0:
+                        self._kind, self._data = kind, data
+                        return d, (rx / d, ry / d, rz / d)
+                elif s1 > 0.0 or s2 > 0.0:
+                    f = f1 if s1 >= s2 else f2
+                    kind, data = _FACE, (*poly.planes[f], poly.rims[f])
+                    continue
+                elif (a if t < 0.0 else b) in poly.corners:
+                    kind, data = _VERTEX, poly.corners[a if t < 0.0 else b]
+                    continue
+            elif kind == _VERTEX:
+                (vx, vy, vz), directions = data
+                rx, ry, rz = x0 - vx, y0 - vy, z0 - vz
+                worst, side = 0.0, -1
+                for ux, uy, uz, e in directions:
+                    s = rx * ux + ry * uy + rz * uz
+                    if s > worst:
+                        worst, side = s, e
+                d = math.sqrt(rx * rx + ry * ry + rz * rz)
+                if side < 0 and d > 0.0:
+                    self._kind, self._data = kind, data
+                    return d, (rx / d, ry / d, rz / d)
+                if side >= 0:
+                    kind, data = _EDGE, poly.edges[side]
+                    continue
+            # The feature's certificate failed, and the walk from it: search.
+            if searched:
+                return self._nearest_on_all(x0, y0, z0)
+            searched, steps, limit = True, 0, SEARCH_WALK
+            answer = self._start(x0, y0, z0)
+            if answer is not None:  # inside
+                return answer
+            kind, data = self._kind, self._data
+
+    def _start(self, x0: float, y0: float, z0: float) -> tuple[float, Vec3] | None:
+        """Inside, the answer (and the cache of the deepest plane's neighbours);
+        outside, None, with the deepest plane's face cached to walk from."""
+        poly, point = self._poly, self._point
+        point[0], point[1], point[2] = x0, y0, z0
+        heights = point.dot(poly.columns)
+        i = int(heights.argmax())
+        height = heights.item(i)
+        face = poly.face[i]
+        if height > 0.0:
+            self._kind, self._data = _FACE, (*poly.planes[face], poly.rims[face])
+            return None
+        # Inside: near x, the deepest plane is among its face's and their
+        # neighbours' while higher than the others' highest here (1-Lipschitz).
+        heights[poly.near[face]] = -math.inf
+        far = heights.item(heights.argmax()) + 1e-15 * (1.0 + abs(height))
+        self._kind, self._data = _INSIDE, (x0, y0, z0, far, poly.neighbours[face])
+        return height, poly.normals[i]
+
+    def _nearest_on_all(self, x0: float, y0: float, z0: float) -> tuple[float, Vec3]:
+        """Outside, the nearest of every triangle holding x's projection and of
+        every edge (each is a point of the surface: no walk, no certificate)."""
+        poly, point = self._poly, self._point
+        point[0], point[1], point[2] = x0, y0, z0
+        heights = point.dot(poly.columns)
+        rims = (poly.rim_rows @ point).reshape(-1, 3).max(axis=1)
+        over = np.where((rims <= 0.0) & (heights > 0.0), heights, np.inf)
+        i = int(over.argmin())
+        best_face = float(over[i])
+        offset = point[:3] - poly.start
+        t = np.einsum("ij,ij->i", offset, poly.along) * poly.inverse_square
+        np.clip(t, 0.0, 1.0, out=t)
+        offset -= t[:, None] * poly.along
+        squares = np.einsum("ij,ij->i", offset, offset)
+        k = int(squares.argmin())
+        d = math.sqrt(float(squares[k]))
+        self._kind = 0
+        if best_face <= d:  # in a triangle: its face
+            return best_face, poly.normals[i]
+        if d == 0.0:  # on the surface: the deepest plane, as inside
+            j = int(heights.argmax())
+            return float(heights[j]), poly.normals[j]
+        rx, ry, rz = offset[k].tolist()
+        return d, (rx / d, ry / d, rz / d)
+
+
+GJK_TOLERANCE = 1e-12
+"""coal's GJK tolerance [m] for a point outside a convex mesh (:class:`CoalPointQuery`)."""
+
+
+class CoalPointQuery:
+    """The query as coal answers it, the second opinion :class:`PointQuery` is
+    tested and timed against (``make bench``): outside, coal's GJK distance to
+    the hull (to :data:`GJK_TOLERANCE`; measured: to round-off); inside (GJK
+    finds no separation), the deepest face plane
+    (:meth:`~impedance.environment.geometry.shapes.ConvexMesh.face_distance`).
+    It owns coal objects (scratch: one per thread). 12-36 us a query inside,
+    3 us outside, against :class:`PointQuery`'s 1-3 us."""
+
+    def __init__(self, mesh: ConvexMesh) -> None:
+        self._mesh = mesh
+        self._geometry = mesh.coal()
+        self._identity = coal.Transform3s()
+        self._point = coal.Sphere(0.0)
+        self._at = coal.Transform3s()
+        self._request = coal.DistanceRequest()
+        self._request.gjk_tolerance = GJK_TOLERANCE
+        self._result = coal.DistanceResult()
+
+    def signed_distance(self, x: Vec3) -> tuple[float, Vec3]:
+        """:meth:`PointQuery.signed_distance`, by coal."""
+        result = self._result
+        result.clear()
+        self._at.setTranslation(np.array(x, dtype=float))
+        d = coal.distance(
+            self._geometry, self._identity, self._point, self._at, self._request, result
+        )
+        if d > 0.0:  # outside: GJK's distance
+            return d, tuple(result.normal.tolist())
+        height, normal = self._mesh.face_distance(x)  # inside: the deepest face plane
+        return height, tuple(normal.tolist())
