@@ -75,6 +75,7 @@ bench: $(VENV)/.installed-bench
 	$(BIN)/python benchmarks/bench_arms.py
 	$(BIN)/python benchmarks/bench_step.py
 	$(BIN)/python benchmarks/bench_outputs.py
+	$(BIN)/python benchmarks/bench_contact_query.py
 
 bench-arms: $(VENV)/.installed-bench
 	$(BIN)/python benchmarks/bench_arms.py

@@ -10,8 +10,9 @@ is neither the identity nor axis-aligned):
   0.1 mm between consecutive queries (a tool sliding at 0.1 m/s at 1 kHz),
   along directions from the shape's centre turning over its faces, edges and
   corners;
-* ``scattered in`` / ``scattered out``: random points within 0.1 m of the
-  shape, inside and outside (each query far from the last one).
+* ``scattered in`` / ``scattered out``: on random rays from the shape's
+  centre, between the centre and the surface / up to 0.1 m beyond it (each
+  query far from the last one: nothing to reuse).
 
 The convex meshes are the hulls of points on a sphere of 0.15 m (80, 320 and
 1280 triangles: icosphere-like) and of a box's 8 corners (12 triangles); each
@@ -57,7 +58,8 @@ from impedance.environment.geometry.convex_mesh import CoalPointQuery
 PLACEMENT = Placement.from_axis([0.4, -0.2, 0.3], [1.0, 2.0, 2.0])
 STEP = 1e-4  # [m] between consecutive queries on a path
 DEPTH = 1e-3  # [m] of a path inside or outside the surface
-POINTS = 2000  # per set
+POINTS = 1000  # per set
+CHUNKS = 5  # timed apart, interleaved with the other cases
 
 
 def sphere_points(count: int) -> np.ndarray:
@@ -113,14 +115,18 @@ def point_sets(shape: Shape, rng: np.random.Generator) -> dict[str, np.ndarray]:
     at = np.arange(POINTS) * STEP % length[-1]
     path = np.stack([np.interp(at, length, on[:, k]) for k in range(3)], axis=1)
     normals = np.array([shape.signed_distance(tuple(p))[1] for p in path])
-    box = rng.uniform(-0.45, 0.45, size=(20 * POINTS, 3))
-    gaps = np.array([shape.signed_distance(tuple(p))[0] for p in box])
-    near = np.abs(gaps) < 0.1
+    # Scattered: on random rays from the centre, inside (between the centre and
+    # the surface) and outside (up to 0.1 m beyond the surface, along its normal).
+    rays = rng.normal(size=(POINTS, 3))
+    hits = surface_along(shape, rays / np.linalg.norm(rays, axis=1, keepdims=True))
+    outward = np.array([shape.signed_distance(tuple(p))[1] for p in hits])
+    depth = rng.uniform(0.0, 0.1, size=(POINTS, 1))
+    inside = hits - depth * outward if isinstance(shape, HalfSpace) else hits * depth / 0.1
     sets = {
         "slide in": path - DEPTH * normals,
         "slide out": path + DEPTH * normals,
-        "scattered in": box[near & (gaps < 0)][:POINTS],
-        "scattered out": box[near & (gaps > 0)][:POINTS],
+        "scattered in": inside,
+        "scattered out": hits + rng.uniform(0.0, 0.1, size=(POINTS, 1)) * outward,
     }
     return {name: np.array([PLACEMENT.to_world(p) for p in x]) for name, x in sets.items()}
 
@@ -142,7 +148,7 @@ def coal_geometry(shape: Shape) -> SurfaceGeometry:
 
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeats", type=int, default=7)
+    parser.add_argument("--repeats", type=int, default=11)
     parser.add_argument("--no-page", action="store_true", help="print only")
     args = parser.parse_args(argv)
     rng = np.random.default_rng(23)
@@ -155,21 +161,32 @@ def main(argv: list[str] | None = None) -> None:
             cases.append((name, "coal", coal_geometry(shape)._query))
     kinds = list(next(iter(sets.values())))
     times: dict[tuple[str, str, str], list[float]] = {}
-    for _ in range(args.repeats):  # interleaved: every case once a round
-        for name, how, query in cases:
+    ratios: dict[tuple[str, str, str], list[float]] = {}
+    for _ in range(args.repeats):  # interleaved: every case, a chunk of each set at a time
+        for chunk in np.array_split(np.arange(POINTS), CHUNKS):
             for kind in kinds:
-                times.setdefault((name, how, kind), []).append(per_call(query, sets[name][kind]))
+                for name, how, query in cases:
+                    t = per_call(query, sets[name][kind][chunk])
+                    times.setdefault((name, how, kind), []).append(t)
+                    base = times["halfspace", "now", kind][-1]
+                    ratios.setdefault((name, how, kind), []).append(t / base)
     rows = []
     for name, how, _ in cases:
         label = name if how == "now" else f"{name}, before: coal's GJK"
-        cells = [f"{1e6 * statistics.median(times[name, how, kind]):.1f}" for kind in kinds]
+        cells = [
+            f"{1e6 * statistics.median(times[name, how, kind]):.1f} "
+            f"({statistics.median(ratios[name, how, kind]):.1f})"
+            for kind in kinds
+        ]
         rows.append([label, *cells])
-    lines = table(["shape", *(f"{kind} [us]" for kind in kinds)], rows)
+    lines = table(["shape", *(f"{kind} [us] (/ half-space)" for kind in kinds)], rows)
     lines += [
         "",
         f"*Median time per `SurfaceGeometry._query` over {args.repeats} interleaved "
-        f"repeats of {POINTS} points a set; a slide moves {STEP * 1e3:g} mm a query, "
-        f"{DEPTH * 1e3:g} mm from the surface.*",
+        f"repeats of {POINTS} points a set (in {CHUNKS} chunks), and in brackets the "
+        "median ratio to the half-space's time on the same chunk's kind of points in "
+        f"the same round (the stable figure on a loaded machine); a slide moves "
+        f"{STEP * 1e3:g} mm a query, {DEPTH * 1e3:g} mm from the surface.*",
     ]
     publish("contact-query", lines, write=not args.no_page)
 

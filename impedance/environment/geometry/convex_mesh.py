@@ -18,33 +18,48 @@ edge's outward normal in the face's plane); an edge ``ab`` when the projection
 ``t = (x - a)·u/|u|²`` onto it is in ``[0, 1]`` and ``x`` lies beyond it for
 both its faces (``m_1·x >= c_1``, ``m_2·x >= c_2``: ``x - y`` in the cone of
 their normals); a vertex ``v`` when ``(x - v)·u_k <= 0`` along each of its
-edges ``u_k``. Inside, the deepest plane ``f`` stays the deepest while ``x``
-is within half the margin ``h_f - max_{i≠f} h_i`` of where it was computed
-(each height is 1-Lipschitz in ``x``, a difference of two 2-Lipschitz).
+edges ``u_k``. A failed certificate names the neighbour to try (the edge
+crossed, the face or corner beyond it). Inside, near a point ``c`` where the
+deepest plane was found, the deepest plane at ``x`` is that face's or one of
+its neighbours' while the highest of these is above ``H + |x - c|``, ``H``
+the highest of all the other planes at ``c`` (each height is 1-Lipschitz).
 
-A query first checks the feature the previous one found (consecutive queries
-along a trajectory are close: a certificate in Python floats, under a
-microsecond); only when that fails does it search: one matrix-vector product
-over the triangle planes (inside: the deepest; outside: the deepest plane's
-polygon), then, when the nearest point is on an edge or a vertex, every edge
-at once in NumPy. The answers are coal's GJK distance outside and the deepest
-face plane inside, to round-off (``tests/environment/test_convex_mesh_query.py``).
+A query first checks the feature the previous one found, and walks at most
+:data:`WALK` steps from it (consecutive queries along a trajectory are close:
+Python floats, about a microsecond); only then does it search: one
+matrix-vector product over the triangles' planes gives the deepest (inside:
+the answer) and, outside, the face to walk from. After :data:`SEARCH_WALK`
+steps more (not seen in the tests) the nearest of every triangle and edge is
+taken, in NumPy. The answers are coal's GJK distance outside and the deepest
+face plane inside, to round-off (``tests/environment/test_convex_mesh_query.py``;
+:class:`CoalPointQuery` asks coal; ``make bench`` times both).
 """
 
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 import coal
 import numpy as np
 
 from ...errors import InvalidInputError
 
-if TYPE_CHECKING:
-    from .shapes import ConvexMesh, Vec3
+__all__ = [
+    "COPLANAR",
+    "GJK_TOLERANCE",
+    "SEARCH_WALK",
+    "WALK",
+    "CoalPointQuery",
+    "Hull",
+    "PointQuery",
+    "Polytope",
+    "Vec3",
+]
 
-__all__ = ["COPLANAR", "GJK_TOLERANCE", "CoalPointQuery", "PointQuery", "Polytope"]
+Vec3 = tuple[float, float, float]
+"""A point or a direction as three Python floats (NumPy's per-call overhead
+on 3-vectors would be most of a query's cost)."""
 
 COPLANAR = 1e-14
 """Largest difference of two adjacent triangles' unit normals (each component)
@@ -54,7 +69,7 @@ difference from the triangle's own answer to 1e-14 per metre from the face."""
 
 _INSIDE, _FACE, _EDGE, _VERTEX = 1, 2, 3, 4
 """The kinds of a query's cached feature (0: none)."""
-WALK, SEARCH_WALK = 6, 24
+WALK, SEARCH_WALK = 3, 24
 """Most steps from feature to neighbour before a search (from the cached
 feature), and before the exhaustive search (from the deepest plane's face)."""
 
@@ -151,7 +166,7 @@ class Polytope:
         }
         """Each corner's position and its edges' unit directions ``(ux, uy, uz, edge)``."""
         # Inside: a face, its neighbours' planes, and the triangles of neither.
-        near = [{f} | {_other(self.edges[r[4]], f) for r in rim} for f, rim in enumerate(self.rims)]
+        near = [{f, *(_other(self.edges[int(r[4])], f) for r in rim)} for f, rim in enumerate(rims)]
         self.neighbours = [
             tuple((*self.planes[g], g) for g in [f, *sorted(n - {f})]) for f, n in enumerate(near)
         ]
@@ -181,12 +196,23 @@ def _other(edge: tuple[float, ...], face: int) -> int:
     return f2 if f1 == face else f1
 
 
+class Hull(Protocol):
+    """What the queries read of a :class:`~impedance.environment.geometry.shapes.ConvexMesh`."""
+
+    @property
+    def polytope(self) -> Polytope: ...
+
+    def coal(self) -> coal.CollisionGeometry: ...
+
+    def face_distance(self, x: Vec3) -> tuple[float, np.ndarray]: ...
+
+
 class PointQuery:
     """A point against a :class:`~impedance.environment.geometry.shapes.ConvexMesh`
     in the mesh's frame: :meth:`signed_distance`. It remembers the last
     query's nearest feature (scratch: one per thread, as a Pinocchio ``Data``)."""
 
-    def __init__(self, mesh: ConvexMesh) -> None:
+    def __init__(self, mesh: Hull) -> None:
         self._poly: Polytope = mesh.polytope
         self._kind = 0
         self._data: tuple[Any, ...] = ()
@@ -291,7 +317,7 @@ class PointQuery:
         # Inside: near x, the deepest plane is among its face's and their
         # neighbours' while higher than the others' highest here (1-Lipschitz).
         heights[poly.near[face]] = -math.inf
-        far = heights.item(heights.argmax()) + 1e-15 * (1.0 + abs(height))
+        far = heights.item(heights.argmax()) + 1e-15 * (1.0 + abs(x0) + abs(y0) + abs(z0))
         self._kind, self._data = _INSIDE, (x0, y0, z0, far, poly.neighbours[face])
         return height, poly.normals[i]
 
@@ -332,10 +358,9 @@ class CoalPointQuery:
     the hull (to :data:`GJK_TOLERANCE`; measured: to round-off); inside (GJK
     finds no separation), the deepest face plane
     (:meth:`~impedance.environment.geometry.shapes.ConvexMesh.face_distance`).
-    It owns coal objects (scratch: one per thread). 12-36 us a query inside,
-    3 us outside, against :class:`PointQuery`'s 1-3 us."""
+    It owns coal objects (scratch: one per thread)."""
 
-    def __init__(self, mesh: ConvexMesh) -> None:
+    def __init__(self, mesh: Hull) -> None:
         self._mesh = mesh
         self._geometry = mesh.coal()
         self._identity = coal.Transform3s()

@@ -16,8 +16,10 @@ All lengths are in metres.
 its signed distance to the surface (negative inside the material) and the
 outward unit normal at the nearest surface point, so that the nearest point
 is ``x - d n``. The primitives answer in closed form, exact inside the
-material as well as outside; a :class:`ConvexMesh` asks coal (Pinocchio's
-collision library, GJK) outside and takes its deepest face plane inside.
+material as well as outside; a :class:`ConvexMesh` answers exactly too, with
+its deepest face plane inside and its nearest face, edge or corner outside
+(:mod:`~impedance.environment.geometry.convex_mesh`: the answers of coal's
+GJK, to round-off, in 1-3 us instead of 3-25 us a query).
 
 Why not coal for every shape: coal's ball-against-primitive answers are
 exact while the ball's centre is outside the solid, but with the centre
@@ -27,8 +29,8 @@ radius; a point 5 mm under a box's top face is given the normal of a side
 face; on a cylinder's axis the normal is zero), and its generic GJK/EPA path
 is 1e-8 m accurate at 20 us a query. A point tool (radius 0) in contact is
 always inside. :meth:`Shape.coal` builds the coal geometry all the same: the
-convex mesh's queries, the MuJoCo and viewer geometry, and the tests' second
-opinion where coal is exact.
+MuJoCo and viewer geometry, and the tests' second opinion where coal is
+exact (a convex mesh's GJK distance outside: ``CoalPointQuery``).
 
 A shape is immutable and validated: a size that is not a finite number > 0
 raises :class:`~impedance.errors.InvalidInputError` naming the scenario key
@@ -48,7 +50,7 @@ import numpy as np
 from ..._validate import as_number, as_vector, readonly
 from ...bounds import MAX_LENGTH
 from ...errors import InvalidInputError
-from .convex_mesh import GJK_TOLERANCE, PointQuery, Polytope
+from .convex_mesh import GJK_TOLERANCE, PointQuery, Polytope, Vec3
 
 __all__ = [
     "GJK_TOLERANCE",
@@ -95,7 +97,6 @@ class Shape(ABC):
         ``x - d n``."""
 
 
-Vec3 = tuple[float, float, float]
 _EZ: Vec3 = (0.0, 0.0, 1.0)
 
 

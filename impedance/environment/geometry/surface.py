@@ -3,7 +3,7 @@
 The tool is a ball of radius ``r`` >= 0 [m] centred at the task frame's
 origin ``p`` (world axes; ``r = 0``: a point). For a :class:`Shape` placed by
 a :class:`Placement`, :meth:`SurfaceGeometry.query` answers (the shape's
-closed form, or coal's GJK for a convex mesh:
+closed form, or a convex mesh's nearest face, edge or corner:
 :meth:`~impedance.environment.geometry.shapes.Shape.signed_distance`)::
 
     g = dist(p, S) - r          signed: negative when the ball penetrates [m]
@@ -17,9 +17,9 @@ tested by finite differences). These are the inputs of a normal law
 normal is not defined (the centre on the shape's medial axis: a ball's
 centre, a cylinder's axis), one of the candidates is returned.
 
-A :class:`SurfaceGeometry` owns its scratch (a convex mesh's coal objects),
-as a Pinocchio ``Data``: one per thread, never shared. A query costs a few
-microseconds (``make bench``).
+A :class:`SurfaceGeometry` owns its scratch (a convex mesh's last nearest
+feature), as a Pinocchio ``Data``: one per thread, never shared. A query
+costs a few microseconds (``make bench``: ``benchmarks/bench_contact_query.py``).
 """
 
 from __future__ import annotations
