@@ -42,6 +42,8 @@ from typing import Any, Protocol
 
 import coal
 import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
 
 from ...errors import InvalidInputError
 
@@ -74,10 +76,6 @@ WALK, SEARCH_WALK = 3, 24
 feature), and before the exhaustive search (from the deepest plane's face)."""
 
 
-def _unit(v: np.ndarray) -> np.ndarray:
-    return v / np.linalg.norm(v)
-
-
 class Polytope:
     """The faces, edges and corners of the closed convex mesh ``vertices``
     (k, 3) [m], ``triangles`` (t, 3) (counter-clockwise from outside), with
@@ -94,69 +92,68 @@ class Polytope:
         offsets: np.ndarray,
         where: str,
     ) -> None:
-        owner: dict[tuple[int, int], int] = {}  # a directed edge's triangle
-        for i, (a, b, c) in enumerate(triangles.tolist()):
-            for edge in ((a, b), (b, c), (c, a)):
-                if edge in owner:
-                    raise InvalidInputError(
-                        f"{where}: the edge {edge} is in two triangles ordered alike; the "
-                        "triangles must close a convex surface (make them with convex_hull)"
-                    )
-                owner[edge] = i
-        if any((b, a) not in owner for a, b in owner):
+        count = len(triangles)
+        # Directed edges a -> b (three a triangle) and each one's twin b -> a.
+        a, b = triangles.ravel(), np.roll(triangles, -1, axis=1).ravel()
+        owner = np.repeat(np.arange(count), 3)
+        key, twin_key = a * len(vertices) + b, b * len(vertices) + a
+        order = np.argsort(key)
+        if np.any(np.diff(key[order]) == 0):
+            raise InvalidInputError(
+                f"{where}: an edge is in two triangles ordered alike; the triangles must "
+                "close a convex surface (make them with convex_hull)"
+            )
+        at = np.minimum(np.searchsorted(key[order], twin_key), len(key) - 1)
+        if np.any(key[order][at] != twin_key):
             raise InvalidInputError(
                 f"{where}: the triangles leave a hole (an edge in one triangle only); they "
                 "must close a convex surface (make them with convex_hull)"
             )
-        # Faces: adjacent coplanar triangles merged (union-find), each named
-        # by its first triangle, whose plane it answers with.
-        parent = list(range(len(triangles)))
-
-        def root(i: int) -> int:
-            while parent[i] != i:
-                i = parent[i]
-            return i
-
-        for (a, b), i in owner.items():
-            j = owner[(b, a)]
-            if np.max(np.abs(normals[i] - normals[j])) <= COPLANAR:
-                ri, rj = root(i), root(j)
-                parent[max(ri, rj)] = min(ri, rj)
-        first = [root(i) for i in range(len(triangles))]
-        firsts = sorted(set(first))
-        number = {f: k for k, f in enumerate(firsts)}
-        self.face = [number[f] for f in first]
+        other = owner[order[at]]  # the triangle across each directed edge
+        # Faces: adjacent coplanar triangles merged, each named by its first
+        # triangle, whose plane it answers with.
+        flat = np.max(np.abs(normals[owner] - normals[other]), axis=1) <= COPLANAR
+        graph = coo_matrix((np.ones(int(flat.sum())), (owner[flat], other[flat])), (count, count))
+        _, label = connected_components(graph, directed=False)
+        first = np.full(label.max() + 1, count)
+        np.minimum.at(first, label, np.arange(count))
+        firsts = np.sort(first)
+        number = np.empty(len(first), dtype=int)
+        number[np.argsort(first)] = np.arange(len(first))
+        face = number[label]
+        self.face: list[int] = face.tolist()
         """Each triangle's face."""
-        self.planes = [(*normals[f].tolist(), float(offsets[f])) for f in firsts]
+        self.planes = [
+            (*n, o) for n, o in zip(normals[firsts].tolist(), offsets[firsts].tolist(), strict=True)
+        ]
         """Each face's plane ``(nx, ny, nz, o)``: ``h = n·x - o`` [m]."""
-        # Edges: between two faces (a face's diagonals are none), with the
+        # Edges between two faces (a face's diagonals are none), with the
         # outward normal m of each face's rim there (in its plane) and m·a.
-        edge_of: dict[tuple[int, int], int] = {}
-        self.edges: list[tuple[float, ...]] = []
+        f1, f2 = face[owner], face[other]
+        keep = (f1 != f2) & (a < b)
+        ia, ib, f1, f2 = a[keep], b[keep], f1[keep], f2[keep]
+        pa, u = vertices[ia], vertices[ib] - vertices[ia]
+        m1 = _units(np.cross(u, normals[firsts[f1]]))
+        m2 = _units(np.cross(-u, normals[firsts[f2]]))
+        c1, c2 = np.einsum("ij,ij->i", m1, pa), np.einsum("ij,ij->i", m2, pa)
+        table = np.c_[pa, u, 1.0 / np.einsum("ij,ij->i", u, u), m1, c1, m2, c2]
+        ids = np.c_[ia, ib, f1, f2].tolist()
+        self.edges = [(*row, *i) for row, i in zip(table.tolist(), ids, strict=True)]
         """Each edge's ``(a, u, 1/|u|², m1, m1·a, m2, m2·a, i_a, i_b, f1, f2)``."""
         rims: list[list[tuple[float, ...]]] = [[] for _ in firsts]
+        near: list[set[int]] = [{f} for f in range(len(firsts))]
         star: dict[int, list[tuple[float, ...]]] = {}
         faces_at: dict[int, set[int]] = {}
-        for (a, b), i in owner.items():
-            f1, f2 = self.face[i], self.face[owner[(b, a)]]
-            if f1 == f2 or a > b:
-                continue
-            e = edge_of[(a, b)] = edge_of[(b, a)] = len(self.edges)
-            pa, u = vertices[a], vertices[b] - vertices[a]
-            m1 = _unit(np.cross(u, normals[firsts[f1]]))
-            m2 = _unit(np.cross(-u, normals[firsts[f2]]))
-            c1, c2 = float(m1 @ pa), float(m2 @ pa)
-            self.edges.append(
-                (*pa.tolist(), *u.tolist(), 1.0 / float(u @ u), *m1.tolist(), c1, *m2.tolist())
-            )
-            self.edges[-1] += (c2, a, b, f1, f2)
-            rims[f1].append((*m1.tolist(), c1, e))
-            rims[f2].append((*m2.tolist(), c2, e))
-            k = _unit(u).tolist()
-            star.setdefault(a, []).append((*k, e))
-            star.setdefault(b, []).append((-k[0], -k[1], -k[2], e))
-            faces_at.setdefault(a, set()).update((f1, f2))
-            faces_at.setdefault(b, set()).update((f1, f2))
+        along = _units(u).tolist()
+        for e, (row, (i, j, g1, g2), k) in enumerate(zip(table.tolist(), ids, along, strict=True)):
+            rims[g1].append((*row[7:11], e))
+            rims[g2].append((*row[11:15], e))
+            near[g1].add(g2)
+            near[g2].add(g1)
+            star.setdefault(i, []).append((*k, e))
+            star.setdefault(j, []).append((-k[0], -k[1], -k[2], e))
+            faces_at.setdefault(i, set()).update((g1, g2))
+            faces_at.setdefault(j, set()).update((g1, g2))
         self.rims = [tuple(r) for r in rims]
         """Each face's polygon: ``(mx, my, mz, c, edge)`` a side, inside where ``m·x <= c``."""
         self.corners: dict[int, tuple[tuple[float, ...], tuple[tuple[float, ...], ...]]] = {
@@ -165,35 +162,35 @@ class Polytope:
             if len(faces_at[v]) >= 3  # where fewer meet, a point of an edge or a face
         }
         """Each corner's position and its edges' unit directions ``(ux, uy, uz, edge)``."""
-        # Inside: a face, its neighbours' planes, and the triangles of neither.
-        near = [{f, *(_other(self.edges[int(r[4])], f) for r in rim)} for f, rim in enumerate(rims)]
+        # Inside: a face, its neighbours' planes, and the triangles of either.
         self.neighbours = [
             tuple((*self.planes[g], g) for g in [f, *sorted(n - {f})]) for f, n in enumerate(near)
         ]
         """Each face's plane and number ``(nx, ny, nz, o, f)``, then its neighbours'."""
-        self.near = [np.flatnonzero(np.isin(self.face, sorted(n))) for n in near]
+        members: list[list[int]] = [[] for _ in firsts]
+        for i, f in enumerate(self.face):
+            members[f].append(i)
+        self.near = [np.array(sorted(i for g in n for i in members[g])) for n in near]
         """Each face's and its neighbours' triangles."""
         # The search: the triangles' planes as columns (n, -o) against (x, 1);
         # each triangle's three rims alike; every mesh edge as a segment.
         self.columns = np.ascontiguousarray(np.c_[normals, -offsets].T)
-        self.normals = [tuple(n) for n in normals.tolist()]
+        self.normals = [(x, y, z) for x, y, z in normals.tolist()]
         p = vertices[triangles]  # (t, 3 corners, 3)
         rim = np.cross(np.roll(p, -1, axis=1) - p, normals[:, None, :])
         rim /= np.linalg.norm(rim, axis=2, keepdims=True)
         offset = -np.einsum("tkj,tkj->tk", rim, p)[..., None]
         self.rim_rows = np.ascontiguousarray(np.concatenate([rim, offset], axis=2).reshape(-1, 4))
-        pairs = sorted({(a, b) for a, b in owner if a < b})
-        self.segment = np.array(pairs)
+        self.segment = np.c_[a, b][a < b]
         """Every mesh edge ``(i_a, i_b)``, diagonals included."""
         self.start = vertices[self.segment[:, 0]]
         self.along = vertices[self.segment[:, 1]] - self.start
         self.inverse_square = 1.0 / np.einsum("ij,ij->i", self.along, self.along)
 
 
-def _other(edge: tuple[float, ...], face: int) -> int:
-    """The face across ``edge`` from ``face``."""
-    f1, f2 = int(edge[17]), int(edge[18])
-    return f2 if f1 == face else f1
+def _units(v: np.ndarray) -> np.ndarray:
+    """Each row of ``v`` over its length."""
+    return v / np.linalg.norm(v, axis=1, keepdims=True)
 
 
 class Hull(Protocol):
