@@ -71,7 +71,7 @@ difference from the triangle's own answer to 1e-14 per metre from the face."""
 
 _INSIDE, _FACE, _EDGE, _VERTEX = 1, 2, 3, 4
 """The kinds of a query's cached feature (0: none)."""
-WALK, SEARCH_WALK = 3, 24
+WALK, SEARCH_WALK = 2, 24
 """Most steps from feature to neighbour before a search (from the cached
 feature), and before the exhaustive search (from the deepest plane's face)."""
 
@@ -229,19 +229,21 @@ class PointQuery:
                 pass  # walked too far: search
             elif kind == _INSIDE:  # the deepest plane is one of these while x is near
                 cx, cy, cz, far, planes = data
-                best = -math.inf
-                for plane in planes:
-                    h = plane[0] * x0 + plane[1] * y0 + plane[2] * z0 - plane[3]
-                    if h > best:
-                        best, nearest = h, plane
                 dx, dy, dz = x0 - cx, y0 - cy, z0 - cz
-                lead = best - far  # the others are no higher than far + |x - c|
-                if lead > 0.0 and dx * dx + dy * dy + dz * dz < lead * lead:
-                    if best <= 0.0:
-                        return best, (nearest[0], nearest[1], nearest[2])
-                    f = nearest[4]  # outside now, over the deepest plane: walk from its face
-                    kind, data = _FACE, (*poly.planes[f], poly.rims[f])
-                    continue
+                r2 = dx * dx + dy * dy + dz * dz
+                if r2 < far * far:  # else the lead below can be no more than -far <= |x - c|
+                    best = -math.inf
+                    for plane in planes:
+                        h = plane[0] * x0 + plane[1] * y0 + plane[2] * z0 - plane[3]
+                        if h > best:
+                            best, nearest = h, plane
+                    lead = best - far  # the others are no higher than far + |x - c|
+                    if lead > 0.0 and r2 < lead * lead:
+                        if best <= 0.0:
+                            return best, (nearest[0], nearest[1], nearest[2])
+                        f = nearest[4]  # outside now, over the deepest plane: walk from its face
+                        kind, data = _FACE, (*poly.planes[f], poly.rims[f])
+                        continue
             elif kind == _FACE:
                 nx, ny, nz, o, rims = data
                 h = nx * x0 + ny * y0 + nz * z0 - o
