@@ -3,6 +3,8 @@ tool's signed distance, contact point and normal against it.
 
 * :mod:`~impedance.environment.geometry.shapes`: the shapes (half-space, sphere,
   cylinder, box, capsule, convex mesh), validated, built as coal geometries;
+* :mod:`~impedance.environment.geometry.convex_mesh`: a point against a convex
+  mesh, exactly (its nearest face, edge or corner; the deepest face plane inside);
 * :mod:`~impedance.environment.geometry.placement`: a shape's pose in the world;
 * :mod:`~impedance.environment.geometry.mesh_file`: a convex mesh from a file
   or from points, checked convex;
