@@ -12,6 +12,7 @@ import pytest
 from impedance.environment.geometry import ConvexMesh, convex_hull
 from impedance.environment.geometry.convex_mesh import CoalPointQuery, PointQuery
 from impedance.errors import InvalidInputError
+from tests.support.meshes import icosphere
 from tests.support.tolerance import EPS
 
 pytestmark = pytest.mark.numerics
@@ -39,7 +40,7 @@ MESHES = {
     "box": lambda: box_mesh(0.1, 0.2, 0.3),
     "slab": lambda: box_mesh(0.5, 0.4, 0.005),  # inside, the nearest plane may be the far side
     "sphere80": lambda: sphere_mesh(42),
-    "sphere320": lambda: sphere_mesh(162),
+    "icosphere320": lambda: convex_hull(icosphere(0.15, 2)),  # ties: equal edges and faces
     "random": lambda: convex_hull(np.random.default_rng(3).normal(size=(40, 3)) * [0.2, 0.1, 0.05]),
 }
 

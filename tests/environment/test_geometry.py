@@ -22,6 +22,7 @@ from impedance.environment.geometry import (
     load_convex_mesh,
 )
 from impedance.errors import InvalidInputError
+from tests.support.meshes import icosphere
 
 CLOSED_FORM = 1e-12
 """[m] The queries of a ball against a primitive are coal's closed forms: they
@@ -169,22 +170,6 @@ def test_the_gradient_of_the_gap_is_the_normal(shape):
         p = PLACEMENT.to_world(np.asarray(x))
         grad = [(g.gap(p + h * e) - g.gap(p - h * e)) / (2 * h) for e in np.eye(3)]
         np.testing.assert_allclose(grad, g.query(p).normal, rtol=0, atol=1e-8)
-
-
-def icosphere(radius: float, subdivisions: int) -> np.ndarray:
-    """Vertices of a subdivided icosahedron on a sphere of ``radius``."""
-    t = (1 + 5**0.5) / 2
-    v = [[-1, t, 0], [1, t, 0], [-1, -t, 0], [1, -t, 0], [0, -1, t], [0, 1, t]]
-    v += [[0, -1, -t], [0, 1, -t], [t, 0, -1], [t, 0, 1], [-t, 0, -1], [-t, 0, 1]]
-    points = np.array(v, dtype=float)
-    for _ in range(subdivisions):
-        hull = convex_hull(points)
-        tri = hull.vertices[hull.triangles]
-        mids = np.concatenate([(tri[:, i] + tri[:, (i + 1) % 3]) / 2 for i in range(3)])
-        points = np.unique(np.round(np.concatenate([hull.vertices, mids]), 12), axis=0)
-        points /= np.linalg.norm(points, axis=1, keepdims=True)
-    points /= np.linalg.norm(points, axis=1, keepdims=True)
-    return radius * points
 
 
 def test_a_convex_mesh_of_a_sphere_agrees_with_the_sphere_within_its_resolution():
