@@ -62,6 +62,8 @@ def points_around(mesh: ConvexMesh, rng: np.random.Generator) -> np.ndarray:
             middles[some] + rng.normal(scale=0.02 * size, size=(len(some), 3)),
             centres[some] * rng.uniform(0.9, 1.1, size=(len(some), 1)),
             on[some],
+            v,  # exactly on the corners and the edges' middles: on the surface
+            middles[some],
             10.0 * rng.normal(scale=size, size=(30, 3)),  # far away
         ]
     )
@@ -88,7 +90,7 @@ def check_same(answers, references, points) -> None:
     off = np.abs(d_ref) > 1e-9
     tolerance = np.maximum(ANSWER, 100 * EPS / np.abs(d_ref[off]))
     assert np.all(np.abs(n[off] - n_ref[off]).max(axis=1) <= tolerance)
-    assert np.count_nonzero(off) > 0.8 * len(points)
+    assert np.count_nonzero(off) > 0.6 * len(points)  # most off the surface: normals compared
 
 
 @pytest.mark.parametrize("name", list(MESHES))
