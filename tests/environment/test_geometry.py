@@ -300,7 +300,7 @@ def test_coal_agrees_where_the_ball_centre_is_outside(shape):
 
 def test_a_convex_mesh_inside_and_outside():
     """A cube as a mesh against the box: inside (the deepest face plane) and
-    outside (coal's GJK, to its tolerance) both give the box's closed form."""
+    outside (the nearest face, edge or corner) both give the box's closed form."""
     corners = np.array([[x, y, z] for x in (-0.1, 0.1) for y in (-0.2, 0.2) for z in (-0.3, 0.3)])
     mesh = SurfaceGeometry(convex_hull(corners), PLACEMENT, TOOL)
     box = SurfaceGeometry(Box((0.2, 0.4, 0.6)), PLACEMENT, TOOL)

@@ -18,8 +18,8 @@ outward unit normal at the nearest surface point, so that the nearest point
 is ``x - d n``. The primitives answer in closed form, exact inside the
 material as well as outside; a :class:`ConvexMesh` answers exactly too, with
 its deepest face plane inside and its nearest face, edge or corner outside
-(:mod:`~impedance.environment.geometry.convex_mesh`: the answers of coal's
-GJK, to round-off, in 1-3 us instead of 3-25 us a query).
+(:mod:`~impedance.environment.geometry.convex_mesh`: coal's GJK answers to
+round-off, at a fraction of its cost along a path; docs/benchmark.md).
 
 Why not coal for every shape: coal's ball-against-primitive answers are
 exact while the ball's centre is outside the solid, but with the centre
