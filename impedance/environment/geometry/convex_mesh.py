@@ -156,6 +156,8 @@ class Polytope:
             faces_at.setdefault(j, set()).update((g1, g2))
         self.rims = [tuple(r) for r in rims]
         """Each face's polygon: ``(mx, my, mz, c, edge)`` a side, inside where ``m·x <= c``."""
+        self.faces = [(*plane, rim) for plane, rim in zip(self.planes, self.rims, strict=True)]
+        """Each face as a query walks to it: its plane and its polygon."""
         self.corners: dict[int, tuple[tuple[float, ...], tuple[tuple[float, ...], ...]]] = {
             v: (tuple(vertices[v].tolist()), tuple(us))
             for v, us in star.items()
@@ -242,7 +244,7 @@ class PointQuery:
                         if best <= 0.0:
                             return best, (nearest[0], nearest[1], nearest[2])
                         f = nearest[4]  # outside now, over the deepest plane: walk from its face
-                        kind, data = _FACE, (*poly.planes[f], poly.rims[f])
+                        kind, data = _FACE, poly.faces[f]
                         continue
             elif kind == _FACE:
                 nx, ny, nz, o, rims = data
@@ -272,7 +274,7 @@ class PointQuery:
                         return d, (rx / d, ry / d, rz / d)
                 elif s1 > 0.0 or s2 > 0.0:
                     f = f1 if s1 >= s2 else f2
-                    kind, data = _FACE, (*poly.planes[f], poly.rims[f])
+                    kind, data = _FACE, poly.faces[f]
                     continue
                 elif (a if t < 0.0 else b) in poly.corners:
                     kind, data = _VERTEX, poly.corners[a if t < 0.0 else b]
@@ -311,7 +313,7 @@ class PointQuery:
         height = heights.item(i)
         face = poly.face[i]
         if height > 0.0:
-            self._kind, self._data = _FACE, (*poly.planes[face], poly.rims[face])
+            self._kind, self._data = _FACE, poly.faces[face]
             return None
         # Inside: near x, the deepest plane is among its face's and their
         # neighbours' while higher than the others' highest here (1-Lipschitz).
