@@ -37,6 +37,7 @@ def box_mesh(a: float, b: float, c: float) -> ConvexMesh:
 
 
 MESHES = {
+    "tetrahedron": lambda: convex_hull(np.r_[np.zeros((1, 3)), 0.2 * np.eye(3)]),  # all near
     "box": lambda: box_mesh(0.1, 0.2, 0.3),
     "slab": lambda: box_mesh(0.5, 0.4, 0.005),  # inside, the nearest plane may be the far side
     "sphere80": lambda: sphere_mesh(42),
