@@ -29,10 +29,11 @@ A query first checks the feature the previous one found, and walks at most
 Python floats, about a microsecond); only then does it search: one
 matrix-vector product over the triangles' planes gives the deepest (inside:
 the answer) and, outside, the face to walk from. After :data:`SEARCH_WALK`
-steps more (not seen in the tests) the nearest of every triangle and edge is
-taken, in NumPy. The answers are coal's GJK distance outside and the deepest
-face plane inside, to round-off (``tests/environment/test_convex_mesh_query.py``;
-:class:`CoalPointQuery` asks coal; ``make bench`` times both).
+steps more (never reached on the tests' meshes; tested on its own) the
+nearest of every triangle and edge is taken, in NumPy. The answers are
+coal's GJK distance outside and the deepest face plane inside, to round-off
+(``tests/environment/test_convex_mesh_query.py``; :class:`CoalPointQuery`
+asks coal; ``make bench`` times both).
 """
 
 from __future__ import annotations
