@@ -22,6 +22,7 @@ from impedance.environment.geometry import (
     load_convex_mesh,
 )
 from impedance.errors import InvalidInputError
+from tests.support.meshes import icosphere
 
 CLOSED_FORM = 1e-12
 """[m] The queries of a ball against a primitive are coal's closed forms: they
@@ -171,22 +172,6 @@ def test_the_gradient_of_the_gap_is_the_normal(shape):
         np.testing.assert_allclose(grad, g.query(p).normal, rtol=0, atol=1e-8)
 
 
-def icosphere(radius: float, subdivisions: int) -> np.ndarray:
-    """Vertices of a subdivided icosahedron on a sphere of ``radius``."""
-    t = (1 + 5**0.5) / 2
-    v = [[-1, t, 0], [1, t, 0], [-1, -t, 0], [1, -t, 0], [0, -1, t], [0, 1, t]]
-    v += [[0, -1, -t], [0, 1, -t], [t, 0, -1], [t, 0, 1], [-t, 0, -1], [-t, 0, 1]]
-    points = np.array(v, dtype=float)
-    for _ in range(subdivisions):
-        hull = convex_hull(points)
-        tri = hull.vertices[hull.triangles]
-        mids = np.concatenate([(tri[:, i] + tri[:, (i + 1) % 3]) / 2 for i in range(3)])
-        points = np.unique(np.round(np.concatenate([hull.vertices, mids]), 12), axis=0)
-        points /= np.linalg.norm(points, axis=1, keepdims=True)
-    points /= np.linalg.norm(points, axis=1, keepdims=True)
-    return radius * points
-
-
 def test_a_convex_mesh_of_a_sphere_agrees_with_the_sphere_within_its_resolution():
     """A mesh inscribed in the sphere lies inside it by at most its sagitta
     ``R (1 - cos θ)``, θ the largest angle from a face's centre to its corners:
@@ -315,7 +300,7 @@ def test_coal_agrees_where_the_ball_centre_is_outside(shape):
 
 def test_a_convex_mesh_inside_and_outside():
     """A cube as a mesh against the box: inside (the deepest face plane) and
-    outside (coal's GJK, to its tolerance) both give the box's closed form."""
+    outside (the nearest face, edge or corner) both give the box's closed form."""
     corners = np.array([[x, y, z] for x in (-0.1, 0.1) for y in (-0.2, 0.2) for z in (-0.3, 0.3)])
     mesh = SurfaceGeometry(convex_hull(corners), PLACEMENT, TOOL)
     box = SurfaceGeometry(Box((0.2, 0.4, 0.6)), PLACEMENT, TOOL)

@@ -16,8 +16,10 @@ All lengths are in metres.
 its signed distance to the surface (negative inside the material) and the
 outward unit normal at the nearest surface point, so that the nearest point
 is ``x - d n``. The primitives answer in closed form, exact inside the
-material as well as outside; a :class:`ConvexMesh` asks coal (Pinocchio's
-collision library, GJK) outside and takes its deepest face plane inside.
+material as well as outside; a :class:`ConvexMesh` answers exactly too, with
+its deepest face plane inside and its nearest face, edge or corner outside
+(:mod:`~impedance.environment.geometry.convex_mesh`: coal's GJK answers to
+round-off, at a fraction of its cost along a path; docs/benchmark.md).
 
 Why not coal for every shape: coal's ball-against-primitive answers are
 exact while the ball's centre is outside the solid, but with the centre
@@ -27,8 +29,8 @@ radius; a point 5 mm under a box's top face is given the normal of a side
 face; on a cylinder's axis the normal is zero), and its generic GJK/EPA path
 is 1e-8 m accurate at 20 us a query. A point tool (radius 0) in contact is
 always inside. :meth:`Shape.coal` builds the coal geometry all the same: the
-convex mesh's queries, the MuJoCo and viewer geometry, and the tests' second
-opinion where coal is exact.
+MuJoCo and viewer geometry, and the tests' second opinion where coal is
+exact (a convex mesh's GJK distance outside: ``CoalPointQuery``).
 
 A shape is immutable and validated: a size that is not a finite number > 0
 raises :class:`~impedance.errors.InvalidInputError` naming the scenario key
@@ -39,7 +41,7 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
 import coal
@@ -48,6 +50,7 @@ import numpy as np
 from ..._validate import as_number, as_vector, readonly
 from ...bounds import MAX_LENGTH
 from ...errors import InvalidInputError
+from .convex_mesh import GJK_TOLERANCE, PointQuery, Polytope, Vec3
 
 __all__ = [
     "GJK_TOLERANCE",
@@ -94,7 +97,6 @@ class Shape(ABC):
         ``x - d n``."""
 
 
-Vec3 = tuple[float, float, float]
 _EZ: Vec3 = (0.0, 0.0, 1.0)
 
 
@@ -250,6 +252,8 @@ class ConvexMesh(Shape):
     triangles: np.ndarray
     source: str = "vertices"
     kind: ClassVar[str] = "mesh"
+    polytope: Polytope = field(init=False, repr=False)
+    """Its faces, edges and corners, for :class:`PointQuery` (built once)."""
 
     def __post_init__(self) -> None:
         vertices = np.asarray(self.vertices, dtype=float)
@@ -288,6 +292,14 @@ class ConvexMesh(Shape):
         normals = normals / areas
         object.__setattr__(self, "_face_normals", readonly(normals))
         object.__setattr__(self, "_face_offsets", readonly(np.einsum("ij,ij->i", normals, a)))
+        polytope = Polytope(
+            self.vertices,
+            self.triangles,
+            self._face_normals,  # type: ignore[attr-defined]
+            self._face_offsets,  # type: ignore[attr-defined]
+            f"{KEY}.mesh ({self.source})",
+        )
+        object.__setattr__(self, "polytope", polytope)
 
     def coal(self) -> coal.CollisionGeometry:
         points = coal.StdVec_Vec3s()
@@ -315,38 +327,6 @@ class ConvexMesh(Shape):
             "triangles": len(self.triangles),
         }
 
-
-class PointQuery:
-    """A point against a :class:`ConvexMesh` in the mesh's frame, with coal
-    objects of its own (scratch: one per thread): outside, coal's GJK distance
-    to the hull (to :data:`GJK_TOLERANCE`); inside (GJK finds no separation),
-    the deepest face plane, exact for a convex solid."""
-
-    def __init__(self, mesh: ConvexMesh) -> None:
-        self._mesh = mesh
-        self._geometry = mesh.coal()
-        self._identity = coal.Transform3s()
-        self._point = coal.Sphere(0.0)
-        self._at = coal.Transform3s()
-        self._request = coal.DistanceRequest()
-        self._request.gjk_tolerance = GJK_TOLERANCE
-        self._result = coal.DistanceResult()
-
-    def signed_distance(self, x: Vec3) -> tuple[float, Vec3]:
-        result = self._result
-        result.clear()
-        self._at.setTranslation(np.array(x))
-        d = coal.distance(
-            self._geometry, self._identity, self._point, self._at, self._request, result
-        )
-        if d > 0.0:  # outside: GJK's distance is exact (to its tolerance)
-            return d, tuple(result.normal.tolist())
-        height, normal = self._mesh.face_distance(x)  # inside: the deepest face plane
-        return height, tuple(normal.tolist())
-
-
-GJK_TOLERANCE = 1e-12
-"""coal's GJK tolerance [m] for a point outside a convex mesh."""
 
 SHAPE_KINDS: dict[str, type[Shape]] = {
     cls.kind: cls for cls in (HalfSpace, Sphere, Cylinder, Box, Capsule, ConvexMesh)
