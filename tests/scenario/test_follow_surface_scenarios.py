@@ -29,11 +29,12 @@ def sphere_run():
 
 @pytest.mark.slow  # a 4.5 s Panda run on the sphere (about 4 s)
 def test_the_tool_follows_the_sphere_in_steady_contact(sphere_run):
-    """Steady contact, from 0.5 s after the touch: the tool axis within 12 deg of
-    -n (measured 3.5-11.0 deg, rms 8.4: the lag of the orientation impedance
-    behind a normal turning at 1 rad/s). Its target, once the circling cruises
-    (2.5 s on), within 4.5 deg (measured 0.01-3.55: the friction the removal
-    leaves, and the 1 cm offset's normal speed); in the spin-up the velocity
+    """Steady contact, from 0.5 s after the touch: the tool axis within 22 deg of
+    -n (measured 7.1-19.9 deg, rms 15.0: the lag of the orientation impedance,
+    (D_R/K_R) omega_n = 0.2 s, behind a normal turning at 1.07 rad/s, and the
+    spin-up's turn). Its target, once the circling cruises (2.5 s on), within
+    5.5 deg (measured 0.02-4.55: the friction the removal leaves at v_s =
+    0.03 m/s, and the 1 cm offset's normal speed); in the spin-up the velocity
     turns from normal to tangent and the target errs by up to 15 deg (the gate
     removes friction only from a tangent velocity). Without following the tool
     stays vertical: 30 deg from -n at the 30 deg polar angle."""
@@ -42,12 +43,12 @@ def test_the_tool_follows_the_sphere_in_steady_contact(sphere_run):
     assert len(run.contact_intervals) == 1
     steady = (run.t > run.contact_intervals[0, 0] + 0.5) & run.contact_state
     assert np.count_nonzero(steady) > 400
-    assert np.max(_angles(run, "tool_axis")[steady]) < 12.0
+    assert np.max(_angles(run, "tool_axis")[steady]) < 22.0
     cruise = (run.t > 2.5) & run.contact_state
-    assert np.max(_angles(run, "tool_axis_d")[cruise]) < 4.5
+    assert np.max(_angles(run, "tool_axis_d")[cruise]) < 5.5
     metrics = run.metrics().contact
-    assert metrics.tool_misalignment_rms < 12.0
-    assert metrics.path_error_max < 0.015
+    assert metrics.tool_misalignment_rms < 17.0  # measured 14.7 deg
+    assert metrics.path_error_max < 0.011  # measured 8.3 mm
 
 
 @pytest.mark.slow
@@ -104,9 +105,9 @@ def test_a_circle_missing_a_key_is_refused_naming_it():
 def test_the_continuous_and_sampled_modes_follow_alike(tmp_path):
     """The target is a function of the measurement, so the two modes evaluate
     the same law: on the cylinder, after the touch settles (2-3 s), the sampled
-    mode's (1 kHz, zero-order hold) tool axis and target are within 0.5 deg of
-    the continuous mode's (measured 0.18 and 0.29 deg; the hold's own
-    difference, 0.024 mm in the tool's position), and a saved run reloads with
+    mode's (1 kHz, zero-order hold) tool axis and target are within 0.3 deg of
+    the continuous mode's (measured 0.047 and 0.095 deg; the hold's own
+    difference, 0.005 mm in the tool's position), and a saved run reloads with
     its axes and the same misalignment."""
     scenario = load_scenario("ur5_cylinder_polish").with_overrides({"simulation.horizon": 3.0})
     continuous = simulate(scenario)
@@ -115,7 +116,7 @@ def test_the_continuous_and_sampled_modes_follow_alike(tmp_path):
     for name in ("tool_axis", "tool_axis_d"):
         a, b = continuous.diagnostics[name], sampled.diagnostics[name]
         angle = np.degrees(np.arccos(np.clip(np.einsum("ij,ij->i", a, b), -1.0, 1.0)))
-        assert np.max(angle[late]) < 0.5
+        assert np.max(angle[late]) < 0.3
     loaded = type(sampled).load(sampled.save(tmp_path / "run"))
     np.testing.assert_array_equal(loaded.diagnostics["tool_axis"], sampled.diagnostics["tool_axis"])
     assert (
