@@ -12,6 +12,7 @@ import pytest
 
 from impedance import load_scenario, simulate
 from impedance.errors import ScenarioError
+from impedance.results.saturation import saturation_of
 
 
 def _angles(result, axis_name: str) -> np.ndarray:
@@ -123,3 +124,34 @@ def test_the_continuous_and_sampled_modes_follow_alike(tmp_path):
         loaded.metrics().contact.tool_misalignment_rms
         == sampled.metrics().contact.tool_misalignment_rms
     )
+
+
+# Measured peak |tau_commanded| / effort limit over the run (the worst joint;
+# docs/contact.md, "The curved-surface scenarios"): the first versions of the
+# scenarios asked 1.45-2.12 times a limit.
+_PEAKS = {
+    ("panda_sphere_wipe", "adaptive"): 0.80,
+    ("panda_sphere_wipe", "classical"): 0.66,
+    ("panda_sphere_wipe", "force-tracking"): 0.61,
+    ("ur5_cylinder_polish", "adaptive"): 0.35,
+    ("ur5_cylinder_polish", "classical"): 0.32,
+    ("ur5_cylinder_polish", "force-tracking"): 0.31,
+}
+
+
+@pytest.mark.slow  # a whole run per scenario and controller (about 2-4 s each)
+@pytest.mark.parametrize(("name", "kind"), list(_PEAKS))
+def test_the_scenarios_stay_within_the_effort_limits(name, kind):
+    """The whole run, as shipped (actuators at the URDF's limits): nothing
+    saturates and the peak ratio is within 10 % of its measurement (plus 0.02)
+    and below 0.9 — the margin the scenarios' parameters were chosen for (a
+    stiffer orientation impedance, K_R = 144, already brings the adaptive
+    sphere wipe to 0.94)."""
+    run = simulate(load_scenario(name).with_overrides({"controller.kind": kind}))
+    record = saturation_of(run)
+    assert run.complete
+    assert record is not None
+    assert not record.saturated
+    peak = max(p for p in record.peak if p is not None)
+    assert peak < 0.9
+    assert peak == pytest.approx(_PEAKS[name, kind], rel=0.1, abs=0.02)
