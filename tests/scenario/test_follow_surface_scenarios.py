@@ -128,18 +128,17 @@ def test_the_continuous_and_sampled_modes_follow_alike(tmp_path):
 
 # Measured peak |tau_commanded| / effort limit over the run (the worst joint;
 # docs/contact.md, "The curved-surface scenarios"): the first versions of the
-# scenarios asked 1.45-2.12 times a limit.
+# scenarios asked 1.45-2.12 times a limit. The adaptive law's runs ask the most
+# of each scenario (0.80 and 0.35); the baselines' (0.61-0.66, 0.31-0.32) are
+# in the saturation table (benchmarks/saturation_peaks.json, checked against
+# docs/real-arms.md by tests/results/test_saturation_table.py).
 _PEAKS = {
     ("panda_sphere_wipe", "adaptive"): 0.80,
-    ("panda_sphere_wipe", "classical"): 0.66,
-    ("panda_sphere_wipe", "force-tracking"): 0.61,
     ("ur5_cylinder_polish", "adaptive"): 0.35,
-    ("ur5_cylinder_polish", "classical"): 0.32,
-    ("ur5_cylinder_polish", "force-tracking"): 0.31,
 }
 
 
-@pytest.mark.slow  # a whole run per scenario and controller (about 2-4 s each)
+@pytest.mark.slow  # a whole run per scenario (about 2-4 s each)
 @pytest.mark.parametrize(("name", "kind"), list(_PEAKS))
 def test_the_scenarios_stay_within_the_effort_limits(name, kind):
     """The whole run, as shipped (actuators at the URDF's limits): nothing
