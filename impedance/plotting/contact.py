@@ -34,16 +34,20 @@ from ..errors import InvalidInputError
 from .decimate import plot_series
 from .layout import column_axes, finish, new_figure, single_axes
 from .protocol import RunLike, check_run
+from .span import NOTE
 from .style import ACTUAL, DESIRED, figure_title
 
 __all__ = [
     "CONTACT_SHADE",
+    "NO_CONTACT",
     "ForceTarget",
     "contact_figure",
     "contact_force_figure",
     "contact_frame_of",
     "force_target",
     "has_contact",
+    "never_touched",
+    "note_no_contact",
     "regulates_force",
     "shade_contacts",
     "split_force",
@@ -51,6 +55,10 @@ __all__ = [
 
 CONTACT_SHADE: dict[str, Any] = {"color": "0.55", "alpha": 0.18, "linewidth": 0.0, "zorder": 0}
 """How a contact interval is shaded."""
+
+
+NO_CONTACT = "no contact: the tool never touched the surface in this run"
+"""The note of a contact figure of a run that recorded no contact interval."""
 
 
 def _intervals(run: Any) -> np.ndarray | None:
@@ -72,6 +80,31 @@ def has_contact(run: Any) -> bool:
     if _environment(run).get("normal") is not None:
         return True
     return _environment(run).get("kind") == "surface" and contact_frame_of(run) is not None
+
+
+def never_touched(run: Any) -> bool:
+    """True when ``run`` recorded contact intervals and there are none: the
+    surface was there, the tool never touched it."""
+    spans = _intervals(run)
+    return spans is not None and len(spans) == 0
+
+
+def note_no_contact(run: Any, axes: Sequence[Axes], y: float = 0.5) -> None:
+    """Write :data:`NO_CONTACT` across each of ``axes`` (at height ``y`` of the
+    axes) when ``run`` :func:`never_touched` its surface: the figure is empty
+    (or its force zero) because nothing happened, not because it failed."""
+    if not never_touched(run):
+        return
+    for ax in axes:
+        ax.text(
+            0.5,
+            y,
+            NO_CONTACT,
+            ha="center",
+            va="center",
+            transform=ax.transAxes,
+            **{**NOTE, "fontsize": "small"},
+        )
 
 
 def contact_frame_of(run: Any, which: str = "contact_frame") -> Any:
@@ -195,6 +228,7 @@ def contact_force_figure(result: RunLike, title: str | None = None) -> Figure:
     axes[0].set_ylabel("normal $f_n$ [N]")
     axes[1].set_ylabel("tangential $|f_t|$ [N]")
     shade_contacts(result, axes)
+    note_no_contact(result, axes, y=0.75)  # above the zero force
     what = f"contact force in the surface's frame; {target.caption}"
     return finish(fig, axes, figure_title(result, what, title))
 
@@ -245,6 +279,7 @@ def contact_figure(result: RunLike, title: str | None = None) -> Figure:
         ax.plot(1e3 * grid, stiffness * grid**exponent, "k--", linewidth=1.0, label=label)
     ax.set_xlabel(r"penetration $\delta$ [mm]")
     ax.set_ylabel(r"normal force $f_n$ [N]")
+    note_no_contact(result, [ax], y=0.75)
     return finish(
         fig, [ax], figure_title(result, "normal force against penetration", title), xlabel=None
     )

@@ -43,7 +43,7 @@ from .decimate import plot_series
 from .layout import column_axes, finish, new_figure
 from .path import path_figure
 from .protocol import RunLike, check_run
-from .span import LOG_DECADES, floor_log_axis
+from .span import LOG_DECADES, NOTE, floor_log_axis
 from .style import (
     ACTUAL,
     DESIRED,
@@ -141,24 +141,35 @@ def torque_figure(result: RunLike, title: str | None = None) -> Figure:
     legend). A joint whose torque comes within :data:`LIMIT_SHOWN` of its
     actuator's effort limit (the run's saturation record,
     :mod:`impedance.results.saturation`) has the limits ``±τ_max`` drawn dashed,
-    and the intervals where it saturated shaded."""
+    and the intervals where it saturated shaded (each at least
+    :data:`SATURATION_MIN_WIDTH` of the run wide, so that one of a few samples
+    is seen); a note above the axes' right end says what the dashed lines are
+    and, for a joint that saturated, for how much of the run, from when and how
+    far beyond the limit the law asked (:func:`saturation_note`)."""
     n = result.n_joints
     fig = new_figure(n, legend=False)
     axes = column_axes(fig, n)
     limits = effort_limits(result)
     saturated = result.diagnostics.get("saturated")
+    record = getattr(result, "stats", {}).get("saturation") or {}
+    duration = float(result.t[-1] - result.t[0]) if len(result.t) else 0.0
     for j, ax in enumerate(axes):
         plot_series(ax, result.t, result.tau[:, j], color=f"C{j % 10}", **ACTUAL)
         limit = limits[j]
-        if (
+        shown = (
             limit is not None
             and np.max(np.abs(result.tau[:, j]), initial=0.0) >= LIMIT_SHOWN * limit
-        ):
+        )
+        if shown:
             for sign in (1.0, -1.0):
                 ax.axhline(sign * limit, color="0.3", linestyle="--", linewidth=1.0)
-        if saturated is not None:
-            for start, end in _spans(result.t, saturated[:, j] > 0.0):
-                ax.axvspan(start, end, color="C3", alpha=0.15, linewidth=0)
+        spans = [] if saturated is None else _spans(result.t, saturated[:, j] > 0.0)
+        for start, end in spans:
+            end = max(end, start + SATURATION_MIN_WIDTH * duration)
+            ax.axvspan(start, end, **SATURATION_SHADE)
+        note = saturation_note(record, j, limit if shown else None, bool(spans))
+        if note:
+            ax.set_title(note, loc="right", **NOTE)
         ax.set_ylabel(torque_label(j))
     return finish(fig, axes, figure_title(result, "joint torques", title))
 
@@ -166,6 +177,33 @@ def torque_figure(result: RunLike, title: str | None = None) -> Figure:
 LIMIT_SHOWN = 0.5
 """The torque figure draws a joint's effort limits when its torque reaches this
 fraction of them (below, the limits would only flatten the curve)."""
+
+SATURATION_SHADE: dict[str, Any] = {"color": "C3", "alpha": 0.3, "linewidth": 0, "zorder": 0}
+"""How the torque figure shades a saturated interval."""
+
+SATURATION_MIN_WIDTH = 0.01
+"""A saturated interval is shaded at least this fraction of the run wide (one of
+two samples of a 3 s run is 0.3 % of it: 3 pixels, not seen)."""
+
+
+def saturation_note(record: dict[str, Any], j: int, limit: float | None, saturated: bool) -> str:
+    """The note above joint ``j``'s torque axes: ``"dashed: ±87 N m effort limit"``
+    when its ``limit`` [N m] is drawn, and when it ``saturated``, from the run's
+    saturation ``record`` (``stats["saturation"]``), ``"shaded: saturated 0.333 %
+    of the samples from t = 0.44 s, asked 1.5 x"``; ``""`` when neither."""
+    parts = [] if limit is None else [f"dashed: ±{limit:.4g} N m effort limit"]
+    if saturated:
+        fraction = (record.get("fraction") or [0.0] * (j + 1))[j]
+        first = (record.get("first_time") or [None] * (j + 1))[j]
+        peak = (record.get("peak") or [None] * (j + 1))[j]
+        counted = record.get("counted_over", "samples")
+        text = f"shaded: saturated {100 * fraction:.3g} % of the {counted}"
+        if first is not None:
+            text += f" from t = {first:.3g} s"
+        if peak is not None:
+            text += f", asked {peak:.3g} x the limit"
+        parts.append(text)
+    return "; ".join(parts)
 
 
 def effort_limits(run: RunLike) -> list[float | None]:
@@ -270,17 +308,22 @@ def error_figure(
     curves = [(result.e, "‖e‖", ACTUAL)]
     if "e_m" in result.diagnostics:
         curves.append((result.diagnostics["e_m"], "‖eₘ‖ (reference model)", DESIRED))
-    drawn = []
+    drawn, lines = [], []
     for arr, label, style in curves:
         norm = _norms(arr)
         drawn.append(norm)
         if np.all(np.isnan(norm)):
             label += ": zero throughout"  # nothing to draw on a log axis
-        plot_series(ax, result.t, norm, label=label, **style)
+        lines.append(plot_series(ax, result.t, norm, label=label, **style))
     if tolerance is not None:
         ax.axhline(tolerance, color="0.4", linestyle=":", label=f"{1e3 * tolerance:g} mm")
         drawn.append(np.array([tolerance]))
     floor_log_axis(ax, drawn, "m")
+    bottom = ax.get_ylim()[0] if ax.get_yscale() == "log" else -np.inf
+    for line, norm in zip(lines, drawn, strict=False):
+        if np.any(np.isfinite(norm)) and np.nanmax(norm) < bottom:
+            # under the floor throughout: round-off, not drawn; the legend says so
+            line.set_label(f"{line.get_label()}:\nbelow {bottom:.0e} m throughout")
     ax.set_ylabel("‖e‖ [m]")
     return finish(fig, [ax], figure_title(result, "position error", title))
 

@@ -61,6 +61,10 @@ X_TICKS = 7
 count, from the font size, makes twice as many ticks: each costs ~1 ms to draw)."""
 Y_TICKS = 5
 """At most this many intervals between y ticks of a full-height axes (3 of a compact one)."""
+MIN_TICKS = 3
+"""At least this many labelled ticks within a linear axis' view (matplotlib's
+default, 2, left a compact torque axis over -190 ... 150 N m with ``-200`` and
+``0`` only, the top third unlabelled)."""
 TICK_FONT = "small"
 LEGEND_FONT = "small"
 TITLE_SIZE = 12.0
@@ -114,9 +118,10 @@ def _ticks(ax: Axes, rows: int) -> None:
     """Tick label size and count of a 2-D axes in a column of ``rows``."""
     ax.tick_params(labelsize=TICK_FONT)
     if ax.name != "3d":
-        ax.xaxis.set_major_locator(MaxNLocator(nbins=X_TICKS, steps=[1, 2, 2.5, 5, 10]))
+        steps = [1, 2, 2.5, 5, 10]
+        ax.xaxis.set_major_locator(MaxNLocator(nbins=X_TICKS, steps=steps, min_n_ticks=MIN_TICKS))
         nbins = Y_TICKS if rows <= COMPACT_ROWS else 3
-        ax.yaxis.set_major_locator(MaxNLocator(nbins=nbins, steps=[1, 2, 2.5, 5, 10]))
+        ax.yaxis.set_major_locator(MaxNLocator(nbins=nbins, steps=steps, min_n_ticks=MIN_TICKS))
 
 
 def single_axes(fig: Figure, projection: str | None = None) -> Axes:

@@ -103,6 +103,12 @@ def _raise_top(ax: Axes, fraction: float) -> None:
         ax.set_ylim(low, low + (high - low) / (1.0 - fraction))
 
 
+def _spans_of(run: RunLike) -> np.ndarray:
+    """The run's contact intervals [s] (k, 2); (0, 2) for a run without any."""
+    spans = getattr(run, "contact_intervals", None)
+    return np.zeros((0, 2)) if spans is None else np.asarray(spans, dtype=float).reshape(-1, 2)
+
+
 def shade_run_contacts(
     runs: Mapping[str, RunLike], axes: Sequence[Axes], styles: Mapping[str, dict]
 ) -> int:
@@ -110,14 +116,12 @@ def shade_run_contacts(
     ``axes`` (time on x): a strip :data:`CONTACT_STRIP` high along the top, the
     first run's uppermost, in the run's colour (``styles[name]``), labelled
     "<name> in contact" once per axes; nothing for a run without intervals.
-    Returns the number of strip rows (the runs' count when any has intervals, else 0)."""
-    if all(getattr(run, "contact_intervals", None) is None for run in runs.values()):
-        return 0
+    Returns the number of strip rows (the runs' count when any run has a
+    contact interval, else 0)."""
+    if not any(np.size(_spans_of(run)) for run in runs.values()):
+        return 0  # no run recorded, or had, a contact: no strips, no room kept for them
     for k, (name, run) in enumerate(runs.items()):
-        spans = getattr(run, "contact_intervals", None)
-        if spans is None:
-            continue
-        spans = np.asarray(spans, dtype=float).reshape(-1, 2)
+        spans = _spans_of(run)
         top = 1.0 - k * CONTACT_STRIP
         shade = {**CONTACT_SHADE, "color": styles[name]["color"], "alpha": 0.55}
         for ax in axes:

@@ -16,6 +16,8 @@ __all__ = ["path_figure"]
 
 _STILL = 1e-9
 """A rest point that moves less than this [m] over the run is a fixed point."""
+FIXED_REST = {"color": "0.45", "markersize": 8, "markeredgewidth": 1.8, "linestyle": "none"}
+"""A fixed rest point's marker (a wide line through one point draws nothing)."""
 
 
 def _constraint_line(r_e: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
@@ -34,10 +36,12 @@ def _constraint_line(r_e: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
 def path_figure(result: RunLike, title: str | None = None) -> Figure:
     """The tip's path ``r`` [m] (solid, start ``o`` and end ``s`` marked) over
     the desired path ``r_d`` [m] (wide, light) and the constraint: the path of its rest
-    point ``r_e`` [m] (wide grey, eq. (5)) and, when that is a segment of a line,
-    the line through it (dotted), in the task plane with equal axes, or in 3-D
-    for three task axes. Raises :class:`InvalidInputError` for other task
-    dimensions."""
+    point ``r_e`` [m] (wide grey, eq. (5); a fixed one marked ``x``) and, when that
+    is a segment of a line, the line through it (dotted), in the task plane with
+    equal axes, or in 3-D for three task axes. The limits hold ``r``, ``r_d`` and
+    ``r_e``, but for the fixed ``r_e`` of a unilateral surface (a point of its
+    frame: the plane's point, the sphere's centre), marked only when inside them.
+    Raises :class:`InvalidInputError` for other task dimensions."""
     check_run(result, "path_figure")
     m = result.task_dim
     if m not in (2, 3):
@@ -52,8 +56,17 @@ def path_figure(result: RunLike, title: str | None = None) -> Figure:
     def draw(points: np.ndarray, *args: Any, **kwargs: Any) -> None:
         ax.plot(*(points[:, i] for i in range(m)), *args, **kwargs)
 
-    everything = np.vstack([r, r_d, r_e])
-    draw(r_e, label=r"constraint: rest point $r_e(t)$", **REFERENCE)
+    still = bool(np.max(np.linalg.norm(r_e - r_e[:1], axis=1), initial=0.0) < _STILL)
+    # a unilateral surface's fixed r_e is a point of its frame (a plane's point, a
+    # sphere's centre), not where the tip goes: it does not set the limits
+    apart = still and getattr(result, "contact_intervals", None) is not None
+    everything = np.vstack([r, r_d] if apart else [r, r_d, r_e])
+    low, high = everything.min(axis=0), everything.max(axis=0)
+    pad = 0.08 * max(float(np.max(high - low)), 1e-3)
+    if not still:
+        draw(r_e, label=r"constraint: rest point $r_e(t)$", **REFERENCE)
+    elif not apart or bool(np.all((r_e[0] >= low - pad) & (r_e[0] <= high + pad))):
+        draw(r_e[:1], "x", **FIXED_REST, label=r"constraint: rest point $r_e$ (fixed)")
     line = _constraint_line(r_e)
     if line is not None:
         centre, direction = line
@@ -67,8 +80,6 @@ def path_figure(result: RunLike, title: str | None = None) -> Figure:
     names = result.task_axes if result.named_axes else [f"r_{a}" for a in result.task_axes]
     ax.set_xlabel(f"${names[0]}$ [m]")
     ax.set_ylabel(f"${names[1]}$ [m]")
-    low, high = everything.min(axis=0), everything.max(axis=0)
-    pad = 0.08 * max(float(np.max(high - low)), 1e-3)
     if m == 3:
         ax.set_zlabel(f"${names[2]}$ [m]")  # type: ignore[attr-defined]  # Axes3D
         centre, half = (low + high) / 2, np.max(high - low) / 2 + pad

@@ -32,7 +32,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ..errors import InvalidInputError
-from .contact import contact_frame_of
+from .contact import contact_frame_of, note_no_contact
 from .layout import LEGEND_COLUMN, WIDTH, finish, single_axes
 from .protocol import RunLike, check_run
 from .style import ACTUAL, REFERENCE, figure_title
@@ -167,6 +167,7 @@ def surface_path_figure(result: RunLike, title: str | None = None) -> Figure:
     everything = everything[~np.isnan(everything[:, 0])]
     if everything.size:
         _equal_limits(ax, everything.min(axis=0), everything.max(axis=0))
+    note_no_contact(result, [ax])
     what = f"contact point on the surface ({chart.description})"
     return finish(fig, [ax], figure_title(result, what, title), xlabel=None)
 
