@@ -25,10 +25,10 @@ from matplotlib.figure import Figure
 from ..errors import InvalidInputError
 from .contact import CONTACT_SHADE, contact_frame_of, regulates_force, split_force
 from .decimate import plot_series
-from .figures import BAND
+from .figures import BAND, LIMIT_SHOWN, effort_limits
 from .layout import column_axes, finish, new_figure
 from .protocol import RunLike, check_run
-from .span import floor_log_axis
+from .span import NOTE, floor_log_axis
 from .style import REFERENCE, run_styles, torque_label
 
 __all__ = ["CONTACT_STRIP", "OVERLAY_KINDS", "overlay", "overlay_figures", "shade_run_contacts"]
@@ -51,6 +51,7 @@ def overlay(
     levels: Mapping[str, float] | None = None,
     reference_run: str | None = None,
     reference_label: str = "desired",
+    bounds: Sequence[float | None] | None = None,
 ) -> Figure:
     """One axes per ``(ylabel, signal, reference)``: ``signal(run)`` of every
     run in its own style (:func:`~impedance.plotting.style.run_styles`),
@@ -58,7 +59,9 @@ def overlay(
     (or of ``runs[reference_run]``) as a light band beneath them (when given),
     labelled ``reference_label``; each run's contact intervals as a strip
     along the top (:func:`shade_run_contacts`). ``levels`` ``{label: value}`` are drawn as
-    dotted horizontal lines in every axes. ``log``: a log axis, floored
+    dotted horizontal lines in every axes; ``bounds[i]`` (when not ``None``)
+    as ``±bounds[i]`` dashed in axes ``i`` (an actuator's effort limit [N m]),
+    said in a note above the axes' right end. ``log``: a log axis, floored
     :data:`~impedance.plotting.style.LOG_DECADES` decades below its top."""
     if not runs:
         raise InvalidInputError("overlay: no runs")
@@ -69,7 +72,7 @@ def overlay(
     first = next(iter(runs.values()))
     styles = run_styles(runs)
     source = first if reference_run is None else runs[reference_run]
-    for ax, (ylabel, signal, reference) in zip(axes, panels, strict=True):
+    for i, (ax, (ylabel, signal, reference)) in enumerate(zip(axes, panels, strict=True)):
         drawn = []
         if reference is not None:
             plot_series(ax, source.t, reference(source), label=reference_label, **REFERENCE)
@@ -80,6 +83,11 @@ def overlay(
         for text, value in (levels or {}).items():
             ax.axhline(value, color="0.4", linestyle=":", label=text)
             drawn.append(np.array([value]))
+        bound = None if bounds is None else bounds[i]
+        if bound is not None:
+            for sign in (1.0, -1.0):
+                ax.axhline(sign * bound, color="0.3", linestyle="--", linewidth=1.0)
+            ax.set_title(f"dashed: ±{bound:.4g} N m effort limit", loc="right", **NOTE)
         if log:
             unit = ylabel.rsplit("[", 1)[-1].rstrip("]") if ylabel.endswith("]") else ""
             floor_log_axis(ax, drawn, unit)
@@ -200,8 +208,21 @@ def overlay_figures(
         runs,
         f"{name}: joint torques",
         [(torque_label(j), _axis("tau", j), None) for j in range(first.n_joints)],
+        bounds=_shown_limits(runs),
     )
     return {kind: figures[kind] for kind in OVERLAY_KINDS}
+
+
+def _shown_limits(runs: Mapping[str, RunLike]) -> list[float | None]:
+    """Per joint, the effort limit [N m] of the first run's actuators when a
+    run's torque reaches :data:`~impedance.plotting.figures.LIMIT_SHOWN` of it
+    (the torque figure's rule), else ``None``."""
+    limits = effort_limits(next(iter(runs.values())))
+    peaks = np.max([np.max(np.abs(run.tau), axis=0, initial=0.0) for run in runs.values()], axis=0)
+    return [
+        None if limit is None or peak < LIMIT_SHOWN * limit else limit
+        for limit, peak in zip(limits, peaks, strict=True)
+    ]
 
 
 def _contact_force_overlay(

@@ -37,10 +37,28 @@ from .layout import LEGEND_COLUMN, WIDTH, finish, single_axes
 from .protocol import RunLike, check_run
 from .style import ACTUAL, REFERENCE, figure_title
 
-__all__ = ["SurfaceChart", "has_surface_path", "surface_chart", "surface_path_figure"]
+__all__ = [
+    "HELD",
+    "STILL",
+    "SurfaceChart",
+    "has_surface_path",
+    "surface_chart",
+    "surface_path_figure",
+]
 
 CHARTED = ("halfspace", "sphere", "cylinder")
 """The shapes of ``environment.kind = "surface"`` with a chart (and every plane)."""
+
+
+STILL = 1e-9
+"""A desired path on the surface that spans less than this [m] is a point held."""
+HELD: dict[str, Any] = {
+    "color": REFERENCE["color"],
+    "alpha": REFERENCE["alpha"],
+    "markersize": 16,
+    "zorder": REFERENCE["zorder"],
+}
+"""A held desired point: a wide light disc beneath the contact point's path."""
 
 
 class SurfaceChart(NamedTuple):
@@ -132,8 +150,9 @@ def surface_path_figure(result: RunLike, title: str | None = None) -> Figure:
     ``contact_frame()``) over the samples in contact, solid (first and last
     marked ``o``, ``s``), against the desired path projected on the surface
     (the surface point nearest ``r_d``, ``equilibrium_contact_frame()``) over
-    the samples where ``r_d`` lies in the material (wide, light): where a
-    controller that tracks ``r_d`` touches, the adaptive law's equilibrium.
+    the samples where ``r_d`` lies in the material (wide, light; a wide disc
+    when it is held at one point): where a controller that tracks ``r_d``
+    touches, the adaptive law's equilibrium. A run that never touched says so.
     In the surface's chart (:func:`surface_chart`), equal axes. Raises
     :class:`InvalidInputError` for a run without a charted surface."""
     check_run(result, "surface_path_figure")
@@ -154,7 +173,12 @@ def surface_path_figure(result: RunLike, title: str | None = None) -> Figure:
     nominal = chart.coordinates(wanted_points, r_e)
     fig = Figure(figsize=(WIDTH + LEGEND_COLUMN, WIDTH * 0.8))
     ax = single_axes(fig)
-    ax.plot(nominal[:, 0], nominal[:, 1], label="desired $r_d$ on the surface", **REFERENCE)
+    wanted = nominal[~np.isnan(nominal[:, 0])]
+    if wanted.size and float(np.max(np.ptp(wanted, axis=0))) < STILL:
+        # a desired point held still: a wide line through one point draws nothing
+        ax.plot(*wanted[0], "o", label="desired $r_d$ (held)", **HELD)
+    else:
+        ax.plot(nominal[:, 0], nominal[:, 1], label="desired $r_d$ on the surface", **REFERENCE)
     ax.plot(path[:, 0], path[:, 1], color="C0", label="contact point", **ACTUAL)
     shown = np.flatnonzero(~np.isnan(path[:, 0]))
     if shown.size:
