@@ -17,7 +17,13 @@ from matplotlib.patches import Polygon, Rectangle
 
 from impedance import plotting
 from impedance.errors import InvalidInputError
-from impedance.plotting.contact import contact_figure, has_contact, shade_contacts
+from impedance.plotting.contact import (
+    NO_CONTACT,
+    contact_figure,
+    has_contact,
+    never_touched,
+    shade_contacts,
+)
 from tests.support.result_factory import make_result
 
 SPANS = np.array([[1.0, 1.5], [2.0, 6.0]])
@@ -111,3 +117,53 @@ def test_the_contact_figure_applies_to_contact_runs_only(contact_run):
     assert "contact" not in plotting.applicable_kinds(plain)
     with pytest.raises(InvalidInputError, match="no unilateral contact"):
         contact_figure(plain)
+
+
+@pytest.fixture
+def untouched_run(contact_run):
+    """The plane run held 5 cm off the floor: intervals recorded, none of them."""
+    t = contact_run.t
+    r = contact_run.r.copy()
+    r[:, 1] = 0.35
+    return dataclasses.replace(
+        contact_run,
+        r=r,
+        f=np.zeros_like(contact_run.f),
+        contact_state=np.zeros(len(t), dtype=bool),
+        contact_intervals=np.zeros((0, 2)),
+    )
+
+
+def _notes(fig):
+    return [text.get_text() for ax in fig.axes for text in ax.texts]
+
+
+def test_a_run_that_never_touched_says_so(untouched_run, contact_run):
+    """Its force (zero) and force-penetration figures would be empty or flat
+    for no visible reason: each axes carries the note, within the axes; a run
+    that touched carries none, nor does a run without a surface."""
+    assert never_touched(untouched_run)
+    assert not never_touched(contact_run)
+    assert not never_touched(make_result(n_samples=20))
+    for kind in ("force", "contact"):
+        fig = plotting.FIGURE_KINDS[kind](untouched_run)
+        assert _notes(fig) == [NO_CONTACT] * len(fig.axes)
+        for ax in fig.axes:
+            (note,) = ax.texts
+            x, y = note.get_position()
+            assert 0.0 < x < 1.0
+            assert 0.5 < y < 1.0  # above the zero force, inside
+        assert NO_CONTACT not in _notes(plotting.FIGURE_KINDS[kind](contact_run))
+
+
+def test_overlays_of_runs_that_never_touched_keep_no_room_for_strips(untouched_run):
+    """No contact strip to draw: the y range is the data's, as for runs
+    without a surface (no empty band along the top of every axes)."""
+    from impedance.plotting.overlay import overlay_figures
+
+    free = dataclasses.replace(untouched_run, contact_state=None, contact_intervals=None)
+    never = overlay_figures({"a": untouched_run, "b": untouched_run})["position"]
+    plain = overlay_figures({"a": free, "b": free})["position"]
+    for ax, other in zip(never.axes, plain.axes, strict=True):
+        assert not ax.patches
+        assert ax.get_ylim() == other.get_ylim()

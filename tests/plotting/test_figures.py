@@ -371,3 +371,67 @@ def test_lyapunov_figure():
     (ax,) = plotting.lyapunov_figure(make_result(n_samples=50, V=tiny)).axes
     assert ax.get_ylim()[0] == pytest.approx(np.max(tiny) * 1e-12 / 1.5, rel=1e-12)
     fig.canvas.draw()
+
+
+def test_error_figure_says_when_the_reference_model_error_is_below_its_floor():
+    """A reference model error of round-off (1e-15 m beside an ‖e‖ of mm, as
+    the Panda's and the UR5's runs record) lies under the log floor: not drawn,
+    and the legend says so, rather than naming a line nobody sees."""
+    res = make_result(n_samples=30, e_m=np.full((30, 2), 1e-15))
+    fig = plotting.error_figure(res)
+    (ax,) = fig.axes
+    bottom = ax.get_ylim()[0]
+    assert f"‖eₘ‖ (reference model):\nbelow {bottom:.0e} m throughout" in legend_texts(ax)
+    assert "‖e‖" in legend_texts(ax)  # the error itself is drawn: no such words
+    plain = plotting.error_figure(make_result(n_samples=30)).axes[0]
+    assert "‖eₘ‖ (reference model)" in legend_texts(plain)
+
+
+def _saturated(res, joint, samples, limit):
+    """``res`` with joint ``joint`` saturated at ``samples`` (its limit ``limit`` [N m])."""
+    from impedance.results.saturation import SATURATION_DIAGNOSTICS
+
+    mask = np.zeros_like(res.tau)
+    mask[samples, joint] = 1.0
+    diagnostics = {n: (a, res.diagnostics.spec(n)) for n, a in res.diagnostics.items()}
+    diagnostics["saturated"] = (mask, SATURATION_DIAGNOSTICS["saturated"])
+    limits = [None] * res.n_joints
+    limits[joint] = limit
+    record = {
+        "effort_limit": limits,
+        "fraction": list(mask.mean(axis=0)),
+        "first_time": [
+            float(res.t[samples[0]]) if j == joint else None for j in range(res.n_joints)
+        ],
+        "peak": [1.25 if j == joint else None for j in range(res.n_joints)],
+        "counted_over": "samples",
+    }
+    return dataclasses.replace(
+        res, diagnostics=diagnostics, stats={**res.stats, "saturation": record}
+    )
+
+
+def test_a_saturation_of_one_sample_is_shaded_wide_enough_to_see():
+    """One saturated sample of 1000 over 10 s is 0.1 % of the run (a pixel):
+    shaded from its start SATURATION_MIN_WIDTH of the run wide, and the note
+    above the axes gives its share, start and how far beyond the limit."""
+    res = make_result(n_samples=1000)
+    limit = float(np.max(np.abs(res.tau[:, 1])))
+    run = _saturated(res, 1, [500], limit)
+    fig = plotting.torque_figure(run)
+    first, second = fig.axes
+    (shade,) = second.patches
+    assert shade.get_x() == run.t[500]
+    duration = run.t[-1] - run.t[0]
+    assert shade.get_width() == pytest.approx(plotting.figures.SATURATION_MIN_WIDTH * duration)
+    assert shade.get_width() > 5 * (run.t[501] - run.t[500])
+    assert second.get_title(loc="right") == (
+        f"dashed: ±{limit:.4g} N m effort limit; shaded: saturated 0.1 % of the samples "
+        f"from t = {run.t[500]:.3g} s, asked 1.25 x the limit"
+    )
+    assert not first.patches
+    assert first.get_title(loc="right") == ""
+    # a long saturation keeps its own width
+    long = plotting.torque_figure(_saturated(res, 1, list(range(100, 400)), limit))
+    (shade,) = long.axes[1].patches
+    assert shade.get_width() == pytest.approx(run.t[400] - run.t[100])

@@ -7,6 +7,8 @@ import matplotlib
 
 matplotlib.use("Agg")
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -83,3 +85,41 @@ def test_path_needs_two_or_three_axes(m):
         plotting.path_figure(res)
     with pytest.raises(InvalidInputError, match="path_figure: expected a SimulationResult"):
         plotting.path_figure(None)
+
+
+def _limits(ax):
+    return np.array([ax.get_xlim(), ax.get_ylim(), ax.get_zlim()])
+
+
+def test_a_fixed_rest_point_is_marked_and_a_surfaces_sets_no_limits():
+    """A rest point that never moves is a marker (a wide line through one
+    point draws nothing, yet had a legend entry). A unilateral surface's fixed
+    r_e is a point of its frame (the UR5 singular passage's plane point at the
+    origin, 0.4 m from the tip's path): it does not stretch the limits, which
+    hold r and r_d only, and is not marked when outside them."""
+    far = np.zeros((40, 3))
+    spring = make_result(n_samples=40, n=3, m=3, r_e=far)
+    (ax,) = plotting.path_figure(spring).axes
+    lines = lines_by_label(ax)
+    assert "constraint: rest point $r_e(t)$" not in lines
+    marker = lines["constraint: rest point $r_e$ (fixed)"]
+    assert marker.get_marker() == "x"
+    np.testing.assert_array_equal(np.ravel(marker.get_data_3d()), far[0])
+    assert np.all(_limits(ax)[:, 0] <= 0.0)  # a spring's rest point: in the view
+    plane = {"kind": "plane", "normal": [0.0, 0.0, 1.0]}
+    surface = dataclasses.replace(
+        spring,
+        environment=plane,
+        contact_state=np.zeros(40, bool),
+        contact_intervals=np.zeros((0, 2)),
+    )
+    (ax,) = plotting.path_figure(surface).axes
+    assert "constraint: rest point $r_e$ (fixed)" not in lines_by_label(ax)
+    together = np.vstack([surface.r, surface.r_d])
+    low, high = _limits(ax)[:, 0], _limits(ax)[:, 1]
+    assert np.all(low <= together.min(axis=0))
+    assert np.all(high >= together.max(axis=0))
+    half = 0.5 * (high - low)
+    span = float(np.max(np.ptp(together, axis=0)))
+    assert np.allclose(half, span / 2 + 0.08 * max(span, 1e-3))  # r and r_d only, padded
+    assert np.any(low > 0.0)  # the origin is out of the view

@@ -4,10 +4,11 @@ its own colour and line style wherever runs are overlaid.
 
 Every Axes of every figure kind (FIGURE_KINDS), of the paper figures and of
 the overlays is walked for a few runs: two simulated stiff-wall impacts (the
-Panda's pose task on a unilateral table, and the paper's arm), the Panda's
-press and slide over a sphere (the contact-frame force and the surface path
-on a curved surface), a synthetic run whose signals are constant to
-round-off, and a smooth synthetic run.
+Panda's pose task on a unilateral table under the classical law, whose joint 2
+saturates at the impact: the torque figure's limits and shading; and the
+paper's arm), the Panda's press and slide over a sphere (the contact-frame
+force and the surface path on a curved surface), a synthetic run whose
+signals are constant to round-off, and a smooth synthetic run.
 """
 
 from __future__ import annotations
@@ -41,10 +42,13 @@ SPHERE = {
     "simulation.horizon": 6.0,
 }
 """panda_approach_press_slide over a sphere: in contact from 4.45 to 5.55 s."""
+SATURATING = {"controller.kind": "classical", "simulation.horizon": 0.6}
+"""panda_stiff_wall_impact under the classical law: joint 2 saturates at its
+87 N m for two samples at the impact (0.44 s)."""
 RELATIVE_FLOOR = 1e-6
 """... and at least this fraction of the largest magnitude it shows."""
 
-# Each test walks the figures the module fixture draws for five runs (~12 s):
+# Each test walks the figures the module fixture draws for five runs (~11 s):
 # left out of make test-fast.
 pytestmark = pytest.mark.slow
 
@@ -73,7 +77,7 @@ def constant_run():
 
 @pytest.fixture(scope="module")
 def runs():
-    panda = simulate(load_scenario("panda_stiff_wall_impact"))
+    panda = simulate(load_scenario("panda_stiff_wall_impact").with_overrides(SATURATING))
     arm = simulate(load_scenario("stiff_wall_impact"))
     sphere = simulate(load_scenario("panda_approach_press_slide").with_overrides(SPHERE))
     return {
@@ -275,3 +279,53 @@ def test_the_contact_figures_are_among_those_walked(drawn):
         ]
         overlay = drawn[run]["overlay force"]
         assert "surface's frame" in overlay.get_suptitle()
+
+
+def test_every_linear_axis_labels_at_least_three_ticks(drawn):
+    """A compact torque axis over -190 ... 150 N m labels -100, 0 and 100, not
+    only -200 and 0 (plotting.layout.MIN_TICKS): a reader can read a value
+    off every axis."""
+    for where, _, ax in every_axes(drawn):
+        if ax.name == "3d":
+            continue
+        for axis in (ax.xaxis, ax.yaxis):
+            if axis.get_scale() != "linear" or not axis.get_visible():
+                continue
+            low, high = sorted(axis.get_view_interval())
+            shown = [v for v in axis.get_majorticklocs() if low - 1e-12 <= v <= high + 1e-12]
+            assert len(shown) >= 3, (where, axis.axis_name, shown)
+
+
+def levels(ax):
+    """The values of the dashed horizontal lines across ``ax`` (axhline)."""
+    return sorted(
+        float(line.get_ydata()[0])
+        for line in ax.lines
+        if line.get_linestyle() == "--" and list(line.get_xdata()) == [0, 1]
+    )
+
+
+def test_the_saturated_torque_figure_shows_limits_shading_and_says_so(drawn, runs):
+    """Joint 2 of the classical impact saturates for two samples (0.3 % of a
+    0.6 s run): its axes draws ±87 N m dashed, shades the saturation at least
+    1 % of the run wide (a visible band, not a 1-pixel sliver) and notes both
+    above the axes; a joint that reaches no half of its limit draws neither."""
+    run = runs["panda stiff wall"]
+    assert run.stats["saturation"]["fraction"][1] > 0.0
+    for fig in (drawn["panda stiff wall"]["torque"], drawn["panda stiff wall"]["overlay torque"]):
+        second = fig.axes[1]
+        assert levels(second) == [-87.0, 87.0]
+        assert "±87 N m effort limit" in second.get_title(loc="right")
+        first = fig.axes[0]
+        assert first.get_title(loc="right") == ""
+        assert levels(first) == []
+    torque = drawn["panda stiff wall"]["torque"]
+    second = torque.axes[1]
+    (shade,) = second.patches  # one stretch of two samples
+    assert shade.get_x() == run.t[np.argmax(run.diagnostics["saturated"][:, 1] > 0)]
+    assert shade.get_width() >= 0.01 * (run.t[-1] - run.t[0]) * (1 - 1e-9)
+    note = second.get_title(loc="right")
+    assert "shaded: saturated" in note
+    assert "from t = 0.44 s" in note
+    assert "x the limit" in note
+    assert not torque.axes[0].patches

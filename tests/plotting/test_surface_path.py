@@ -14,6 +14,7 @@ import pytest
 
 from impedance import load_scenario, plotting, simulate
 from impedance.errors import InvalidInputError
+from impedance.plotting.contact import NO_CONTACT
 from impedance.plotting.surface_path import SurfaceChart, surface_chart, surface_path_figure
 from tests.support.result_factory import make_result
 from tests.support.tolerance import evaluated
@@ -161,3 +162,53 @@ def test_the_force_penetration_figure_of_a_sphere_is_in_its_frame(sphere_run):
     run_line = ax.get_lines()[0]
     np.testing.assert_array_equal(run_line.get_xdata(), 1e3 * frame.penetration)
     np.testing.assert_array_equal(run_line.get_ydata(), frame.f_n)
+
+
+def _plane_run(r_d):
+    """A synthetic 3-D run pressing 1 mm into the floor z = 0, sliding 10 mm along x."""
+    res = make_result(n_samples=40, n=3, m=3)
+    t, n = res.t, len(res.t)
+    r = np.column_stack([0.45 + 1e-3 * t, np.zeros(n), np.full(n, -1e-3)])
+    law = {"kind": "kelvin_voigt", "stiffness": 1000.0, "damping": 0.0}
+    return dataclasses.replace(
+        res,
+        r=r,
+        r_d=r_d,
+        r_e=np.zeros((n, 3)),
+        f=np.tile([0.0, 0.0, 1.0], (n, 1)),
+        environment={"kind": "plane", "normal": [0.0, 0.0, 1.0], "law": law},
+        contact_state=np.ones(n, dtype=bool),
+        contact_intervals=np.array([[t[0], t[-1]]]),
+    )
+
+
+def test_a_held_desired_point_is_a_disc_a_moving_one_a_band():
+    """The Panda's stiff-wall impact holds r_d at one point in the table: a wide
+    line through one point draws nothing (the legend named an invisible line);
+    it is a wide light disc under the contact point's path, at that point."""
+    n = 40
+    held = _plane_run(np.tile([0.45, 0.0, -1e-3], (n, 1)))
+    (ax,) = surface_path_figure(held).axes
+    disc = lines_by_label(ax)["desired $r_d$ (held)"]
+    assert disc.get_marker() == "o"
+    np.testing.assert_allclose(disc.get_xydata(), [[0.45, 0.0]], atol=1e-15)
+    assert disc.get_markersize() >= 3 * lines_by_label(ax)["first contact"].get_markersize() / 2
+    assert disc.get_zorder() < lines_by_label(ax)["contact point"].get_zorder()
+    moving = _plane_run(held.r.copy())
+    (ax,) = surface_path_figure(moving).axes
+    band = lines_by_label(ax)["desired $r_d$ on the surface"]
+    assert band.get_marker() == "None"
+    assert "desired $r_d$ (held)" not in lines_by_label(ax)
+
+
+def test_a_run_that_never_touched_says_so_on_its_empty_chart():
+    n = 40
+    held = _plane_run(np.tile([0.45, 0.0, 0.05], (n, 1)))  # r_d 5 cm above the floor
+    never = dataclasses.replace(
+        held, contact_state=np.zeros(n, dtype=bool), contact_intervals=np.zeros((0, 2))
+    )
+    (ax,) = surface_path_figure(never).axes
+    assert [text.get_text() for text in ax.texts] == [NO_CONTACT]
+    assert not any(np.isfinite(line.get_xdata()).any() for line in ax.lines)
+    (ax,) = surface_path_figure(held).axes
+    assert not ax.texts
