@@ -300,8 +300,10 @@ def error_figure(
     log axis floored :data:`~impedance.plotting.style.LOG_DECADES` decades
     below its largest value (the rest is round-off: the reference model's
     error decays to 1e-60). Zero values are left out (a log axis cannot show
-    them; a curve that is zero throughout says so in the legend); the axis is
-    linear if nothing is positive. ``tolerance`` [m] draws
+    them; a curve that is zero throughout says so in the legend, as does one
+    that lies below the floor throughout: the reference model's ‖e_m‖ of
+    round-off beside an ‖e‖ of millimetres); the axis is linear if nothing is
+    positive. ``tolerance`` [m] draws
     the settling threshold of the metrics (``None``: no line)."""
     fig = new_figure(1)
     (ax,) = column_axes(fig, 1)
@@ -323,7 +325,7 @@ def error_figure(
     for line, norm in zip(lines, drawn, strict=False):
         if np.any(np.isfinite(norm)) and np.nanmax(norm) < bottom:
             # under the floor throughout: round-off, not drawn; the legend says so
-            line.set_label(f"{line.get_label()}:\nbelow {bottom:.0e} m throughout")
+            line.set_label(f"{line.get_label()}:\nround-off, below the axis")
     ax.set_ylabel("‖e‖ [m]")
     return finish(fig, [ax], figure_title(result, "position error", title))
 

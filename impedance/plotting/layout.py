@@ -11,7 +11,7 @@ note. A legend repeating the previous axes' entries is drawn once.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
@@ -147,15 +147,19 @@ def _left_margin(axes: Sequence[Axes]) -> float:
     return 0.1 + 0.2 + 0.07 + ticks + 0.1  # edge, label, label pad, ticks, tick pad
 
 
-def place_legends(fig: Figure, axes: Sequence[Axes]) -> None:
+def place_legends(
+    fig: Figure, axes: Sequence[Axes], relabel: Mapping[str, str] | None = None
+) -> None:
     """A legend for each of ``axes`` with labelled artists, in the column right
     of it (upper left corner at the axes' top), unless it repeats the entries
     of the legend above. A figure without a legend column gets legends of at
-    most four entries inside the axes."""
+    most four entries inside the axes. ``relabel`` gives the legend's text of
+    an artist's label (the artists keep theirs)."""
     column = legend_column(fig)
     previous: list[str] | None = None
     for ax in axes:
         handles, labels = ax.get_legend_handles_labels()
+        labels = [(relabel or {}).get(label, label) for label in labels]
         if not handles or labels == previous:
             continue
         previous = labels
@@ -179,11 +183,13 @@ def finish(
     *,
     scales: Sequence[float | None] | None = None,
     xlabel: str | None = "t [s]",
+    relabel: Mapping[str, str] | None = None,
 ) -> Figure:
     """Grid, span floors and plain ticks (:func:`~impedance.plotting.span.fit_axes`,
     ``scales[i]`` the magnitude of axes ``i``'s quantity when it is not the
     largest drawn), the legends (:func:`place_legends`), the x label of the
-    last axes, the title, and the left margin sized to the tick labels."""
+    last axes, the title, and the left margin sized to the tick labels;
+    ``relabel``: legend texts by label (:func:`place_legends`)."""
     if scales is None:
         scales = [None] * len(axes)
     for ax, scale in zip(axes, scales, strict=True):
@@ -191,7 +197,7 @@ def finish(
         fit_axes(ax, scale=scale)
     if xlabel is not None:
         axes[-1].set_xlabel(xlabel)
-    place_legends(fig, axes)
+    place_legends(fig, axes, relabel)
     fig.suptitle(
         text, y=1.0 - 0.08 / fig.get_figheight(), va="top", fontsize=_title_size(fig, text)
     )

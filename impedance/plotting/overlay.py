@@ -29,7 +29,7 @@ from .figures import BAND, LIMIT_SHOWN, effort_limits
 from .layout import column_axes, finish, new_figure
 from .protocol import RunLike, check_run
 from .span import NOTE, floor_log_axis
-from .style import REFERENCE, run_styles, torque_label
+from .style import REFERENCE, coincident, run_styles, torque_label
 
 __all__ = ["CONTACT_STRIP", "OVERLAY_KINDS", "overlay", "overlay_figures", "shade_run_contacts"]
 
@@ -72,6 +72,7 @@ def overlay(
     first = next(iter(runs.values()))
     styles = run_styles(runs)
     source = first if reference_run is None else runs[reference_run]
+    same: list[list[int | None]] = []  # per panel, the earlier run each run lies on
     for i, (ax, (ylabel, signal, reference)) in enumerate(zip(axes, panels, strict=True)):
         drawn = []
         if reference is not None:
@@ -80,6 +81,7 @@ def overlay(
             label = name if run.complete else f"{name} (incomplete)"
             drawn.append(signal(run))
             plot_series(ax, run.t, drawn[-1], label=label, **styles[name])
+        same.append(coincident(drawn))
         for text, value in (levels or {}).items():
             ax.axhline(value, color="0.4", linestyle=":", label=text)
             drawn.append(np.array([value]))
@@ -93,11 +95,29 @@ def overlay(
             floor_log_axis(ax, drawn, unit)
         ax.set_ylabel(ylabel)
     rows = shade_run_contacts(runs, axes, styles)
-    finish(fig, axes, title)
+    finish(fig, axes, title, relabel=_on_earlier(runs, same))
     if rows:  # room above the data for the strips
         for ax in axes:
             _raise_top(ax, rows * CONTACT_STRIP)
     return fig
+
+
+def _on_earlier(
+    runs: Mapping[str, RunLike], same: Sequence[Sequence[int | None]]
+) -> dict[str, str]:
+    """The legend text of each run that lies on one earlier run in every panel
+    (``same``: per panel, :func:`~impedance.plotting.style.coincident` of the
+    runs' signals): ``"classical\n(on adaptive)"``, so that a reader who sees
+    one line where the legend names two knows why (two baselines in free
+    space, each the same law)."""
+    names = list(runs)
+    labels = [n if run.complete else f"{n} (incomplete)" for n, run in runs.items()]
+    relabel = {}
+    for j, label in enumerate(labels):
+        under = {panel[j] for panel in same}
+        if len(under) == 1 and (i := under.pop()) is not None:
+            relabel[label] = f"{label}\n(on {names[i]})"
+    return relabel
 
 
 def _raise_top(ax: Axes, fraction: float) -> None:

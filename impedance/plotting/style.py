@@ -96,23 +96,26 @@ def run_styles(names: Iterable[str]) -> dict[str, dict[str, Any]]:
 
 def coincident(series: Sequence[np.ndarray]) -> list[int | None]:
     """For each series, the index of the first earlier one it cannot be told
-    from when drawn (equal to 1e-6 of the largest magnitude among them), or
-    ``None``: so a legend can say why a line is not seen on its own."""
-    scale = max((float(np.max(np.abs(s))) for s in series if np.size(s)), default=0.0)
+    from when drawn (equal to 1e-6 of the largest magnitude among them, gaps
+    ``nan`` at the same samples), or ``None``: so a legend can say why a line
+    is not seen on its own."""
+    finite = [np.abs(s)[np.isfinite(s)] for s in series]
+    scale = max((float(np.max(f)) for f in finite if f.size), default=0.0)
     same: list[int | None] = []
     for j in range(len(series)):
-        same.append(
-            next(
-                (
-                    i
-                    for i in range(j)
-                    if np.shape(series[i]) == np.shape(series[j])
-                    and bool(np.all(np.abs(series[j] - series[i]) <= 1e-6 * scale))
-                ),
-                None,
-            )
-        )
+        same.append(next((i for i in range(j) if _alike(series[i], series[j], scale)), None))
     return same
+
+
+def _alike(a: np.ndarray, b: np.ndarray, scale: float) -> bool:
+    """Same shape, gaps (nan) at the same samples, equal to 1e-6 of ``scale`` elsewhere."""
+    if np.shape(a) != np.shape(b):
+        return False
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    gaps = np.isnan(a)
+    if not np.array_equal(gaps, np.isnan(b)):
+        return False
+    return bool(np.all(np.abs(a[~gaps] - b[~gaps]) <= 1e-6 * scale))
 
 
 def task_symbol(run: RunLike, base: str, i: int, extra: str = "") -> str:

@@ -380,8 +380,8 @@ def test_error_figure_says_when_the_reference_model_error_is_below_its_floor():
     res = make_result(n_samples=30, e_m=np.full((30, 2), 1e-15))
     fig = plotting.error_figure(res)
     (ax,) = fig.axes
-    bottom = ax.get_ylim()[0]
-    assert f"‖eₘ‖ (reference model):\nbelow {bottom:.0e} m throughout" in legend_texts(ax)
+    assert np.max(np.linalg.norm(res.e_m, axis=1)) < ax.get_ylim()[0]
+    assert "‖eₘ‖ (reference model):\nround-off, below the axis" in legend_texts(ax)
     assert "‖e‖" in legend_texts(ax)  # the error itself is drawn: no such words
     plain = plotting.error_figure(make_result(n_samples=30)).axes[0]
     assert "‖eₘ‖ (reference model)" in legend_texts(plain)

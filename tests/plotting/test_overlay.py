@@ -157,3 +157,35 @@ def test_overlay_panels_and_log():
     assert ax.get_yscale() == "log"
     assert ax.get_ylabel() == "one"
     np.testing.assert_array_equal(ax.get_lines()[0].get_ydata(), runs["a"].t + 1.0)
+
+
+def legend_texts(fig):
+    return [t.get_text() for ax in fig.axes if ax.get_legend() for t in ax.get_legend().get_texts()]
+
+
+def test_a_run_on_an_earlier_one_says_so_in_the_legend():
+    """Two baselines in free space run the same law (the UR5's singular
+    passage): one line is seen where the legend names two, so the second's
+    entry says which it lies on, in every figure where it does throughout
+    (the error's zero at t = 0, a gap on the log axis, included); the lines
+    keep the runs' names, and a run that differs somewhere is not marked."""
+    same = make_result(n_samples=40, seed=2)
+    other = make_result(n_samples=40, r=same.r + 0.01, e=2 * same.e, f=2 * same.f, tau=2 * same.tau)
+    runs = {"adaptive": other, "classical": same, "force-tracking": same}
+    e = np.array(same.e)
+    e[0] = 0.0  # ‖e‖ = 0: nan on the log axis, in both
+    gap = dict(runs, classical=make_result(n_samples=40, seed=2, e=e))
+    gap["force-tracking"] = gap["classical"]
+    for overlaid in (runs, gap):
+        for kind, fig in plotting.overlay_figures(overlaid).items():
+            texts = legend_texts(fig)
+            assert "force-tracking\n(on classical)" in texts, kind
+            assert "classical" in texts, kind
+            assert not any(text.startswith("classical\n") for text in texts), kind
+            labels = {line.get_label() for ax in fig.axes for line in ax.get_lines()}
+            assert {"adaptive", "classical", "force-tracking"} <= labels
+    r = np.array(same.r)
+    r[-1, 0] += 1e-3  # one sample apart by a millimetre: not on each other
+    apart = dict(runs, **{"force-tracking": make_result(n_samples=40, seed=2, r=r)})
+    texts = legend_texts(plotting.overlay_figures(apart)["position"])
+    assert "force-tracking" in texts
