@@ -155,19 +155,18 @@ def torque_figure(result: RunLike, title: str | None = None) -> Figure:
     duration = float(result.t[-1] - result.t[0]) if len(result.t) else 0.0
     for j, ax in enumerate(axes):
         plot_series(ax, result.t, result.tau[:, j], color=f"C{j % 10}", **ACTUAL)
+        peak = float(np.max(np.abs(result.tau[:, j]), initial=0.0))
         limit = limits[j]
-        shown = (
-            limit is not None
-            and np.max(np.abs(result.tau[:, j]), initial=0.0) >= LIMIT_SHOWN * limit
-        )
-        if shown:
+        if limit is not None and peak < LIMIT_SHOWN * limit:
+            limit = None  # far from it: the limits would only flatten the curve
+        if limit is not None:
             for sign in (1.0, -1.0):
                 ax.axhline(sign * limit, color="0.3", linestyle="--", linewidth=1.0)
         spans = [] if saturated is None else _spans(result.t, saturated[:, j] > 0.0)
         for start, end in spans:
             end = max(end, start + SATURATION_MIN_WIDTH * duration)
             ax.axvspan(start, end, **SATURATION_SHADE)
-        note = saturation_note(record, j, limit if shown else None, bool(spans))
+        note = saturation_note(record, j, limit, bool(spans))
         if note:
             ax.set_title(note, loc="right", **NOTE)
         ax.set_ylabel(torque_label(j))
