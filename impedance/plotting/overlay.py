@@ -23,7 +23,14 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from ..errors import InvalidInputError
-from .contact import CONTACT_SHADE, contact_frame_of, regulates_force, split_force
+from .contact import (
+    CONTACT_SHADE,
+    contact_frame_of,
+    never_touched,
+    note_no_contact,
+    regulates_force,
+    split_force,
+)
 from .decimate import plot_series
 from .figures import BAND, LIMIT_SHOWN, effort_limits
 from .layout import column_axes, finish, new_figure
@@ -252,7 +259,8 @@ def _contact_force_overlay(
     ``contact_frame()``), with the desired force of the first run whose
     controller regulates one (:func:`~impedance.plotting.contact.regulates_force`;
     split along that run's normals) as the band, named after it; no band when
-    none does (the adaptive law has no ``f_d`` input)."""
+    none does (the adaptive law has no ``f_d`` input). When no run touched its
+    surface, the axes say so (:func:`~impedance.plotting.contact.note_no_contact`)."""
     source = next((name for name, run in runs.items() if regulates_force(run)), None)
     by_run = {id(run): frame for run, frame in zip(runs.values(), frames.values(), strict=True)}
 
@@ -266,7 +274,7 @@ def _contact_force_overlay(
         return signal
 
     with_target = source is not None
-    return overlay(
+    fig = overlay(
         runs,
         f"{scenario}: contact force in the surface's frame",
         [
@@ -284,3 +292,6 @@ def _contact_force_overlay(
         reference_run=source,
         reference_label=f"desired f_d ({source})",
     )
+    if all(never_touched(run) for run in runs.values()):  # zero forces, for a reason
+        note_no_contact(next(iter(runs.values())), fig.axes, y=0.75)
+    return fig

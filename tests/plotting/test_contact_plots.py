@@ -167,3 +167,6 @@ def test_overlays_of_runs_that_never_touched_keep_no_room_for_strips(untouched_r
     for ax, other in zip(never.axes, plain.axes, strict=True):
         assert not ax.patches
         assert ax.get_ylim() == other.get_ylim()
+    force = overlay_figures({"a": untouched_run, "b": untouched_run})["force"]
+    assert _notes(force) == [NO_CONTACT] * len(force.axes)
+    assert NO_CONTACT not in _notes(overlay_figures({"a": free, "b": free})["force"])
