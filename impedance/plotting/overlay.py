@@ -23,13 +23,20 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from ..errors import InvalidInputError
-from .contact import CONTACT_SHADE, contact_frame_of, regulates_force, split_force
+from .contact import (
+    CONTACT_SHADE,
+    contact_frame_of,
+    never_touched,
+    note_no_contact,
+    regulates_force,
+    split_force,
+)
 from .decimate import plot_series
-from .figures import BAND
+from .figures import BAND, LIMIT_SHOWN, effort_limits
 from .layout import column_axes, finish, new_figure
 from .protocol import RunLike, check_run
-from .span import floor_log_axis
-from .style import REFERENCE, run_styles, torque_label
+from .span import NOTE, floor_log_axis
+from .style import REFERENCE, coincident, run_styles, torque_label
 
 __all__ = ["CONTACT_STRIP", "OVERLAY_KINDS", "overlay", "overlay_figures", "shade_run_contacts"]
 
@@ -51,6 +58,7 @@ def overlay(
     levels: Mapping[str, float] | None = None,
     reference_run: str | None = None,
     reference_label: str = "desired",
+    bounds: Sequence[float | None] | None = None,
 ) -> Figure:
     """One axes per ``(ylabel, signal, reference)``: ``signal(run)`` of every
     run in its own style (:func:`~impedance.plotting.style.run_styles`),
@@ -58,7 +66,9 @@ def overlay(
     (or of ``runs[reference_run]``) as a light band beneath them (when given),
     labelled ``reference_label``; each run's contact intervals as a strip
     along the top (:func:`shade_run_contacts`). ``levels`` ``{label: value}`` are drawn as
-    dotted horizontal lines in every axes. ``log``: a log axis, floored
+    dotted horizontal lines in every axes; ``bounds[i]`` (when not ``None``)
+    as ``±bounds[i]`` dashed in axes ``i`` (an actuator's effort limit [N m]),
+    said in a note above the axes' right end. ``log``: a log axis, floored
     :data:`~impedance.plotting.style.LOG_DECADES` decades below its top."""
     if not runs:
         raise InvalidInputError("overlay: no runs")
@@ -69,7 +79,8 @@ def overlay(
     first = next(iter(runs.values()))
     styles = run_styles(runs)
     source = first if reference_run is None else runs[reference_run]
-    for ax, (ylabel, signal, reference) in zip(axes, panels, strict=True):
+    same: list[list[int | None]] = []  # per panel, the earlier run each run lies on
+    for i, (ax, (ylabel, signal, reference)) in enumerate(zip(axes, panels, strict=True)):
         drawn = []
         if reference is not None:
             plot_series(ax, source.t, reference(source), label=reference_label, **REFERENCE)
@@ -77,19 +88,43 @@ def overlay(
             label = name if run.complete else f"{name} (incomplete)"
             drawn.append(signal(run))
             plot_series(ax, run.t, drawn[-1], label=label, **styles[name])
+        same.append(coincident(drawn))
         for text, value in (levels or {}).items():
             ax.axhline(value, color="0.4", linestyle=":", label=text)
             drawn.append(np.array([value]))
+        bound = None if bounds is None else bounds[i]
+        if bound is not None:
+            for sign in (1.0, -1.0):
+                ax.axhline(sign * bound, color="0.3", linestyle="--", linewidth=1.0)
+            ax.set_title(f"dashed: ±{bound:.4g} N m effort limit", loc="right", **NOTE)
         if log:
             unit = ylabel.rsplit("[", 1)[-1].rstrip("]") if ylabel.endswith("]") else ""
             floor_log_axis(ax, drawn, unit)
         ax.set_ylabel(ylabel)
     rows = shade_run_contacts(runs, axes, styles)
-    finish(fig, axes, title)
+    finish(fig, axes, title, relabel=_on_earlier(runs, same))
     if rows:  # room above the data for the strips
         for ax in axes:
             _raise_top(ax, rows * CONTACT_STRIP)
     return fig
+
+
+def _on_earlier(
+    runs: Mapping[str, RunLike], same: Sequence[Sequence[int | None]]
+) -> dict[str, str]:
+    """The legend text of each run that lies on one earlier run in every panel
+    (``same``: per panel, :func:`~impedance.plotting.style.coincident` of the
+    runs' signals): ``"classical\n(on adaptive)"``, so that a reader who sees
+    one line where the legend names two knows why (two baselines in free
+    space, each the same law)."""
+    names = list(runs)
+    labels = [n if run.complete else f"{n} (incomplete)" for n, run in runs.items()]
+    relabel = {}
+    for j, label in enumerate(labels):
+        under = {panel[j] for panel in same}
+        if len(under) == 1 and (i := under.pop()) is not None:
+            relabel[label] = f"{label}\n(on {names[i]})"
+    return relabel
 
 
 def _raise_top(ax: Axes, fraction: float) -> None:
@@ -103,6 +138,12 @@ def _raise_top(ax: Axes, fraction: float) -> None:
         ax.set_ylim(low, low + (high - low) / (1.0 - fraction))
 
 
+def _spans_of(run: RunLike) -> np.ndarray:
+    """The run's contact intervals [s] (k, 2); (0, 2) for a run without any."""
+    spans = getattr(run, "contact_intervals", None)
+    return np.zeros((0, 2)) if spans is None else np.asarray(spans, dtype=float).reshape(-1, 2)
+
+
 def shade_run_contacts(
     runs: Mapping[str, RunLike], axes: Sequence[Axes], styles: Mapping[str, dict]
 ) -> int:
@@ -110,14 +151,12 @@ def shade_run_contacts(
     ``axes`` (time on x): a strip :data:`CONTACT_STRIP` high along the top, the
     first run's uppermost, in the run's colour (``styles[name]``), labelled
     "<name> in contact" once per axes; nothing for a run without intervals.
-    Returns the number of strip rows (the runs' count when any has intervals, else 0)."""
-    if all(getattr(run, "contact_intervals", None) is None for run in runs.values()):
-        return 0
+    Returns the number of strip rows (the runs' count when any run has a
+    contact interval, else 0)."""
+    if not any(np.size(_spans_of(run)) for run in runs.values()):
+        return 0  # no run recorded, or had, a contact: no strips, no room kept for them
     for k, (name, run) in enumerate(runs.items()):
-        spans = getattr(run, "contact_intervals", None)
-        if spans is None:
-            continue
-        spans = np.asarray(spans, dtype=float).reshape(-1, 2)
+        spans = _spans_of(run)
         top = 1.0 - k * CONTACT_STRIP
         shade = {**CONTACT_SHADE, "color": styles[name]["color"], "alpha": 0.55}
         for ax in axes:
@@ -196,8 +235,21 @@ def overlay_figures(
         runs,
         f"{name}: joint torques",
         [(torque_label(j), _axis("tau", j), None) for j in range(first.n_joints)],
+        bounds=_shown_limits(runs),
     )
     return {kind: figures[kind] for kind in OVERLAY_KINDS}
+
+
+def _shown_limits(runs: Mapping[str, RunLike]) -> list[float | None]:
+    """Per joint, the effort limit [N m] of the first run's actuators when a
+    run's torque reaches :data:`~impedance.plotting.figures.LIMIT_SHOWN` of it
+    (the torque figure's rule), else ``None``."""
+    limits = effort_limits(next(iter(runs.values())))
+    peaks = np.max([np.max(np.abs(run.tau), axis=0, initial=0.0) for run in runs.values()], axis=0)
+    return [
+        None if limit is None or peak < LIMIT_SHOWN * limit else limit
+        for limit, peak in zip(limits, peaks, strict=True)
+    ]
 
 
 def _contact_force_overlay(
@@ -207,7 +259,8 @@ def _contact_force_overlay(
     ``contact_frame()``), with the desired force of the first run whose
     controller regulates one (:func:`~impedance.plotting.contact.regulates_force`;
     split along that run's normals) as the band, named after it; no band when
-    none does (the adaptive law has no ``f_d`` input)."""
+    none does (the adaptive law has no ``f_d`` input). When no run touched its
+    surface, the axes say so (:func:`~impedance.plotting.contact.note_no_contact`)."""
     source = next((name for name, run in runs.items() if regulates_force(run)), None)
     by_run = {id(run): frame for run, frame in zip(runs.values(), frames.values(), strict=True)}
 
@@ -221,7 +274,7 @@ def _contact_force_overlay(
         return signal
 
     with_target = source is not None
-    return overlay(
+    fig = overlay(
         runs,
         f"{scenario}: contact force in the surface's frame",
         [
@@ -239,3 +292,6 @@ def _contact_force_overlay(
         reference_run=source,
         reference_label=f"desired f_d ({source})",
     )
+    if all(never_touched(run) for run in runs.values()):  # zero forces, for a reason
+        note_no_contact(next(iter(runs.values())), fig.axes, y=0.75)
+    return fig
