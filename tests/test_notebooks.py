@@ -1,7 +1,8 @@
 """The notebooks in ``notebooks/`` run top to bottom, and are committed without outputs.
 
 Every ``*.ipynb`` found there is executed (a notebook added later is covered
-without editing this file) by ``nbclient`` in a fresh ``python3`` kernel, with
+without editing this file) by ``nbclient`` in an empty namespace of a
+``python3`` kernel the module's notebooks share (:func:`kernel`), with
 ``notebooks/`` as the working directory; any cell that raises fails the test.
 Execution works on an in-memory copy: the files on disk are never written.
 Every figure a notebook makes must reach the reader as an image: the package
@@ -50,17 +51,59 @@ def _nbformat() -> Any:
     return nbformat
 
 
-def _client(nb: Any) -> Any:
+def _client(nb: Any, km: Any = None) -> Any:
     # nbclient (jupyter_client, zmq, tornado) is imported here, not at the top:
     # every test worker imports this module to collect it, and most never run a kernel.
     import nbclient
 
     return nbclient.NotebookClient(
         nb,
+        km=km,
         timeout=CELL_TIMEOUT,
         kernel_name=KERNEL_NAME,
         resources={"metadata": {"path": str(NOTEBOOKS_DIR)}},
     )
+
+
+RESET = f"%reset -f\n__spec__ = None\nimport os\nos.chdir({str(NOTEBOOKS_DIR)!r})\ndel os"
+"""Run in the shared kernel before each notebook: an empty namespace (a name a
+notebook forgets to define or import is an error) with a fresh kernel's
+``__spec__ = None`` (``%reset`` removes it; multiprocessing reads it),
+``notebooks/`` the working directory."""
+
+
+@pytest.fixture(scope="module")
+def kernel() -> Any:
+    """One ``python3`` kernel for the module's notebooks: each runs in an empty
+    namespace (:data:`RESET`) of the same interpreter, so the imports and the
+    kernel's start (about 3 s a notebook) are paid once. The modules a notebook
+    imported stay imported for the next: that each notebook runs in a fresh
+    kernel of its own is checked by ``make docs``, which executes every
+    notebook so (myst-nb), in CI."""
+    from jupyter_client.utils import run_sync
+
+    client = _client(_nbformat().v4.new_notebook())
+    km = client.create_kernel_manager()
+    client.start_new_kernel(cwd=str(NOTEBOOKS_DIR))
+    client.start_new_kernel_client()
+    try:
+        yield km
+    finally:
+        client.kc.stop_channels()
+        run_sync(km.shutdown_kernel)(now=True)
+
+
+def _execute(nb: Any, km: Any) -> None:
+    """Execute ``nb`` in the kernel of ``km`` after :data:`RESET` (a first cell,
+    taken out again after the run)."""
+    nb.cells.insert(0, _nbformat().v4.new_code_cell(RESET))
+    client = _client(nb, km)
+    try:
+        client.execute()
+    finally:
+        nb.cells.pop(0)
+        if client.kc is not None:
+            client.kc.stop_channels()
 
 
 def _makes_figure(source: str) -> bool:
@@ -155,11 +198,11 @@ def test_expected_notebooks_are_present():
 
 
 @pytest.mark.notebook
-def test_kernel_runs_this_interpreter():
+def test_kernel_runs_this_interpreter(kernel):
     """The ``python3`` kernel is this environment's Python (so it imports this checkout)."""
     nb = _nbformat().v4.new_notebook()
     nb.cells.append(_nbformat().v4.new_code_cell("import sys\nprint(sys.prefix)"))
-    _client(nb).execute()
+    _execute(nb, kernel)
     (output,) = nb.cells[0].outputs
     assert Path(output["text"].strip()).resolve() == Path(sys.prefix).resolve(), (
         f"the {KERNEL_NAME!r} kernel runs in {output['text'].strip()}, the tests in {sys.prefix}; "
@@ -169,12 +212,12 @@ def test_kernel_runs_this_interpreter():
 
 @pytest.mark.notebook
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[path.name for path in NOTEBOOKS])
-def test_notebook_executes(path: Path):
+def test_notebook_executes(path: Path, kernel):
     before = path.read_bytes()
     nb = _nbformat().read(path, as_version=4)
     _nbformat().validate(nb)
     try:
-        _client(nb).execute()
+        _execute(nb, kernel)
     except _cell_error() as exc:
         pytest.fail(f"{path.name}: a cell raised\n{exc}", pytrace=False)
     assert path.read_bytes() == before, f"executing {path.name} modified the file on disk"

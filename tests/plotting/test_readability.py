@@ -34,14 +34,6 @@ from tests.support.result_factory import make_arrays, make_result, truncated
 ABSOLUTE_FLOORS = {"m": 1e-6, "mm": 1e-3, "N": 1e-3, "N m": 1e-3}
 """The smallest span [unit] an axis may show (a micrometre, a millinewton);
 1e-6 for any other unit (gains)."""
-SPHERE = {
-    "environment.kind": "surface",
-    "environment.rest.offset": [0.5, 0.0, 0.1],
-    "environment.shape.kind": "sphere",
-    "environment.shape.radius": 0.15,
-    "simulation.horizon": 6.0,
-}
-"""panda_approach_press_slide over a sphere: in contact from 4.45 to 5.55 s."""
 SATURATING = {"controller.kind": "classical", "simulation.horizon": 0.6}
 """panda_stiff_wall_impact under the classical law: joint 2 saturates at its
 87 N m for two samples at the impact (0.44 s)."""
@@ -76,26 +68,33 @@ def constant_run():
 
 
 @pytest.fixture(scope="module")
-def runs():
+def runs(sphere_run):
     panda = simulate(load_scenario("panda_stiff_wall_impact").with_overrides(SATURATING))
     arm = simulate(load_scenario("stiff_wall_impact"))
-    sphere = simulate(load_scenario("panda_approach_press_slide").with_overrides(SPHERE))
     return {
         "panda stiff wall": panda,
         "arm stiff wall": arm,
-        "panda sphere": sphere,
+        "panda sphere": sphere_run,
         "constant": constant_run(),
         "smooth": make_result(n_samples=300),
     }
 
 
-def all_figures(run, tmp_path, monkeypatch):
-    """Every figure kind that applies, the paper figures and the overlays of ``run``."""
+PAPER_WALK = ("arm stiff wall",)
+"""The runs whose paper figures are walked too: they are the figure kinds' own
+functions with the paper's titles, so one run checks what they add (a third of
+the walk's drawing, 30 figures, when every run's were drawn)."""
+
+
+def all_figures(run, tmp_path, monkeypatch, with_paper=False):
+    """Every figure kind that applies and the overlays of ``run``, and its paper
+    figures ``with_paper``."""
     figures = {kind: plotting.FIGURE_KINDS[kind](run) for kind in plotting.applicable_kinds(run)}
-    saved = []
-    monkeypatch.setattr(paper, "save_figure", lambda fig, *a, **k: saved.append(fig) or [])
-    plotting.paper_figures(run, tmp_path)
-    figures.update({f"paper {i}": fig for i, fig in enumerate(saved)})
+    if with_paper:
+        saved = []
+        monkeypatch.setattr(paper, "save_figure", lambda fig, *a, **k: saved.append(fig) or [])
+        plotting.paper_figures(run, tmp_path)
+        figures.update({f"paper {i}": fig for i, fig in enumerate(saved)})
     normal = run.environment.get("normal") if run.task_dim == 2 else None
     overlays = plotting.overlay_figures({"adaptive": run, "classical": run}, normal)
     figures.update({f"overlay {kind}": fig for kind, fig in overlays.items()})
@@ -109,7 +108,9 @@ def drawn(runs, tmp_path_factory):
     monkeypatch = pytest.MonkeyPatch()
     try:
         return {
-            name: all_figures(run, tmp_path_factory.mktemp("paper"), monkeypatch)
+            name: all_figures(
+                run, tmp_path_factory.mktemp("paper"), monkeypatch, name in PAPER_WALK
+            )
             for name, run in runs.items()
         }
     finally:

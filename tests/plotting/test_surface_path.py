@@ -19,21 +19,6 @@ from impedance.plotting.surface_path import SurfaceChart, surface_chart, surface
 from tests.support.result_factory import make_result
 from tests.support.tolerance import evaluated
 
-SPHERE = {
-    "environment.kind": "surface",
-    "environment.rest.offset": [0.5, 0.0, 0.1],
-    "environment.shape.kind": "sphere",
-    "environment.shape.radius": 0.15,
-    "simulation.horizon": 6.0,
-}
-"""panda_approach_press_slide on a sphere (centre 0.5, 0, 0.1 m, radius 0.15 m):
-the slide crosses it, in contact from 4.45 to 5.55 s."""
-
-
-@pytest.fixture(scope="module")
-def sphere_run():
-    return simulate(load_scenario("panda_approach_press_slide").with_overrides(SPHERE))
-
 
 def lines_by_label(ax):
     return {line.get_label(): line for line in ax.get_lines()}
