@@ -89,7 +89,7 @@ def test_contacts_shorter_than_a_sample_or_a_control_period_are_found(mode, extr
         floor(KelvinVoigt(1e6)), horizon=5.0, sample_period=0.1, mode=mode, **extra
     )
     result = run(problem, check_path=False)
-    reference = reference_crossings(problem, 5.0)
+    reference = reference_crossings(problem, 5.0, scan=1e-3)  # 1 ms: a bounce spans 6
     spans = result.contact_intervals
     assert len(reference) == 2 * len(spans) >= 6  # three bounces
     np.testing.assert_allclose(spans.ravel(), reference, rtol=0.0, atol=1e-5)

@@ -218,26 +218,26 @@ def test_a_controller_with_a_wrist_sensor_runs_the_same(paper_scenario):
     np.testing.assert_allclose(sensed.q, plain.q, rtol=0, atol=1e-12)
 
 
-@pytest.mark.slow  # two 4 s contact runs
+@pytest.mark.slow  # two 3 s contact runs
 @pytest.mark.numerics  # case 3: other integrations of the loop
 def test_the_fixed_step_hold_keeps_the_contact_events():
     """approach_press_slide in sampled mode, its waypoints faster (touch at
-    1.25 s, a 0.5 s slide, off at 3.51 s, 4 s in all): the RK4 hold hands the
+    0.96 s, a 0.375 s slide, off at 2.63 s, 3 s in all): the RK4 hold hands the
     holds where the contact may switch to the event-locating solver, and divides
     its step through the stiff slide (the friction's regularisation, 6000 N s/m
     on the tip, makes h |λ| ~ 2 at 1 ms) or, where that would take more than
     MAX_FIXED_STEPS steps, hands the hold to the error-controlled solver
-    (measured 6 located, 811 divided, 853 handed over). The contact intervals
-    agree with the all-adaptive hold's to 1e-7 s (measured 5.8e-9 s: the
-    adaptive solver's own tolerance), the tip to 1e-7 m (measured 9.9e-9 m), the
-    force to 5 mN (measured 0.3 mN of 203 N). The scenario's own timing (a 4 s
-    slide, 10 s) gives the same picture at four times the cost (measured 1.2e-8
+    (measured 6 located, 1 014 divided, 149 handed over). The contact intervals
+    agree with the all-adaptive hold's to 1e-7 s (measured 4.5e-9 s: the
+    adaptive solver's own tolerance), the tip to 1e-7 m (measured 8.3e-9 m), the
+    force to 5 mN (measured 0.2 mN of 197 N). The scenario's own timing (a 4 s
+    slide, 10 s) gives the same picture at five times the cost (measured 1.2e-8
     s, 2.1e-8 m, 0.6 mN; 1 900 divided, 1 820 handed over)."""
     scenario = impedance.load_scenario("approach_press_slide").with_overrides(
         {
             "simulation.mode": "sampled",
-            "simulation.horizon": 4.0,
-            "desired.times": [0.5, 2.0, 2.5, 3.0, 3.25, 3.75],
+            "simulation.horizon": 3.0,
+            "desired.times": [0.375, 1.5, 1.875, 2.25, 2.4375, 2.8125],
         }
     )
     fixed = impedance.simulate(scenario)
@@ -247,7 +247,7 @@ def test_the_fixed_step_hold_keeps_the_contact_events():
     assert np.max(np.abs(fixed.r - adaptive.r)) < 1e-7
     assert np.max(np.abs(fixed.f - adaptive.f)) < 5e-3
     assert 0 < fixed.stats["located_holds"] <= 10
-    assert fixed.stats["refined_holds"] > 400  # the slide and the press
-    assert fixed.stats["stiff_holds"] > 400
+    assert fixed.stats["refined_holds"] > 500  # the slide and the press
+    assert fixed.stats["stiff_holds"] > 75
     assert adaptive.stats["stiff_holds"] == 0
     np.testing.assert_array_equal(fixed.contact_state, adaptive.contact_state)

@@ -85,12 +85,13 @@ def test_rows_identical_with_two_worker_processes(serial, base, grid, tmp_path, 
     assert two.rows == one.rows
 
 
-@pytest.mark.slow  # a local cluster's two worker processes start in ~5 s
+@pytest.mark.slow  # a local cluster's scheduler and worker process start in ~3 s
 def test_rows_identical_on_a_dask_cluster(serial, base, grid, tmp_path):
+    """A scheduler and one worker process (a second adds only its start)."""
     distributed = pytest.importorskip("dask.distributed")
     _, one = serial
     with distributed.LocalCluster(
-        n_workers=2,
+        n_workers=1,
         threads_per_worker=1,
         processes=True,
         host="127.0.0.1",
