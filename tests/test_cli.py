@@ -788,8 +788,10 @@ def _free_port() -> int:
 
 
 @pytest.mark.slow  # over 0.4 s: left out of make test-fast
-def test_unreachable_scheduler_fails_fast_with_its_address(tmp_path, capsys):
+def test_unreachable_scheduler_fails_fast_with_its_address(tmp_path, capsys, monkeypatch):
     pytest.importorskip("dask.distributed")
+    executors = importlib.import_module("impedance.studies.sweeps.executors")
+    monkeypatch.setattr(executors, "CONNECT_TIMEOUT", "0.5s")  # the package's 3 s, shortened
     address = f"tcp://127.0.0.1:{_free_port()}"
     start = time.monotonic()
     status = main(
