@@ -41,6 +41,14 @@ from .contact import (
 )
 from .decimate import plot_series
 from .layout import column_axes, finish, new_figure
+from .limits import (
+    LIMIT_SHOWN,
+    SATURATION_MIN_WIDTH,
+    SATURATION_SHADE,
+    effort_limits,
+    saturated_spans,
+    saturation_note,
+)
 from .path import path_figure
 from .protocol import RunLike, check_run
 from .span import LOG_DECADES, NOTE, floor_log_axis
@@ -162,7 +170,7 @@ def torque_figure(result: RunLike, title: str | None = None) -> Figure:
         if limit is not None:
             for sign in (1.0, -1.0):
                 ax.axhline(sign * limit, color="0.3", linestyle="--", linewidth=1.0)
-        spans = [] if saturated is None else _spans(result.t, saturated[:, j] > 0.0)
+        spans = [] if saturated is None else saturated_spans(result.t, saturated[:, j] > 0.0)
         for start, end in spans:
             end = max(end, start + SATURATION_MIN_WIDTH * duration)
             ax.axvspan(start, end, **SATURATION_SHADE)
@@ -171,56 +179,6 @@ def torque_figure(result: RunLike, title: str | None = None) -> Figure:
             ax.set_title(note, loc="right", **NOTE)
         ax.set_ylabel(torque_label(j))
     return finish(fig, axes, figure_title(result, "joint torques", title))
-
-
-LIMIT_SHOWN = 0.5
-"""The torque figure draws a joint's effort limits when its torque reaches this
-fraction of them (below, the limits would only flatten the curve)."""
-
-SATURATION_SHADE: dict[str, Any] = {"color": "C3", "alpha": 0.3, "linewidth": 0, "zorder": 0}
-"""How the torque figure shades a saturated interval."""
-
-SATURATION_MIN_WIDTH = 0.01
-"""A saturated interval is shaded at least this fraction of the run wide (one of
-two samples of a 3 s run is 0.3 % of it: 3 pixels, not seen)."""
-
-
-def saturation_note(record: dict[str, Any], j: int, limit: float | None, saturated: bool) -> str:
-    """The note above joint ``j``'s torque axes: ``"dashed: ±87 N m effort limit"``
-    when its ``limit`` [N m] is drawn, and when it ``saturated``, from the run's
-    saturation ``record`` (``stats["saturation"]``), ``"shaded: saturated 0.333 %
-    of the samples from t = 0.44 s, asked 1.5 x"``; ``""`` when neither."""
-    parts = [] if limit is None else [f"dashed: ±{limit:.4g} N m effort limit"]
-    if saturated:
-        fraction = (record.get("fraction") or [0.0] * (j + 1))[j]
-        first = (record.get("first_time") or [None] * (j + 1))[j]
-        peak = (record.get("peak") or [None] * (j + 1))[j]
-        counted = record.get("counted_over", "samples")
-        text = f"shaded: saturated {100 * fraction:.3g} % of the {counted}"
-        if first is not None:
-            text += f" from t = {first:.3g} s"
-        if peak is not None:
-            text += f", asked {peak:.3g} x the limit"
-        parts.append(text)
-    return "; ".join(parts)
-
-
-def effort_limits(run: RunLike) -> list[float | None]:
-    """The actuators' effort limits [N m] per joint the run's saturation record
-    holds (``stats["saturation"]``), ``None`` for a joint without one."""
-    record = getattr(run, "stats", {}).get("saturation") or {}
-    limits = record.get("effort_limit") or [None] * run.n_joints
-    return [None if x is None else float(x) for x in limits]
-
-
-def _spans(t: np.ndarray, mask: np.ndarray) -> list[tuple[float, float]]:
-    """The stretches ``[t_start, t_end]`` [s] where ``mask`` holds, each ending at
-    the next sample (a stretch of one sample is one sample period wide)."""
-    edges = np.flatnonzero(np.diff(np.concatenate(([0], mask.astype(np.int8), [0]))))
-    last = len(t) - 1
-    return [
-        (float(t[a]), float(t[min(b, last)])) for a, b in zip(edges[::2], edges[1::2], strict=True)
-    ]
 
 
 def gains_figure(result: RunLike, title: str | None = None) -> Figure:

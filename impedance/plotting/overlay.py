@@ -32,8 +32,9 @@ from .contact import (
     split_force,
 )
 from .decimate import plot_series
-from .figures import BAND, LIMIT_SHOWN, effort_limits
+from .figures import BAND
 from .layout import column_axes, finish, new_figure
+from .limits import LIMIT_SHOWN, effort_limits
 from .protocol import RunLike, check_run
 from .span import NOTE, floor_log_axis
 from .style import REFERENCE, coincident, run_styles, torque_label
@@ -242,7 +243,7 @@ def overlay_figures(
 
 def _shown_limits(runs: Mapping[str, RunLike]) -> list[float | None]:
     """Per joint, the effort limit [N m] of the first run's actuators when a
-    run's torque reaches :data:`~impedance.plotting.figures.LIMIT_SHOWN` of it
+    run's torque reaches :data:`~impedance.plotting.limits.LIMIT_SHOWN` of it
     (the torque figure's rule), else ``None``."""
     limits = effort_limits(next(iter(runs.values())))
     peaks = np.max([np.max(np.abs(run.tau), axis=0, initial=0.0) for run in runs.values()], axis=0)

@@ -423,7 +423,7 @@ def test_a_saturation_of_one_sample_is_shaded_wide_enough_to_see():
     (shade,) = second.patches
     assert shade.get_x() == run.t[500]
     duration = run.t[-1] - run.t[0]
-    assert shade.get_width() == pytest.approx(plotting.figures.SATURATION_MIN_WIDTH * duration)
+    assert shade.get_width() == pytest.approx(plotting.limits.SATURATION_MIN_WIDTH * duration)
     assert shade.get_width() > 5 * (run.t[501] - run.t[500])
     assert second.get_title(loc="right") == (
         f"dashed: ±{limit:.4g} N m effort limit; shaded: saturated 0.1 % of the samples "
