@@ -29,6 +29,26 @@ LONG_FIRST = ("notebook", "browser")
 load 4-20 s): their modules run first."""
 
 
+def pytest_configure(config):
+    """Under pytest-xdist, the controlling process fills numba's cache before
+    the workers start (a short run of each kind of compiled code: the paper's
+    law, continuous and sampled, and a redundant arm's): on a fresh clone the
+    workers, the notebook kernel and the tests' subprocesses would otherwise
+    each compile the same kernels at once (7 s of CPU apiece). With the cache
+    full this costs about 2 s."""
+    if getattr(config, "workerinput", None) is not None or not config.getoption(
+        "numprocesses", None
+    ):
+        return
+    import impedance
+
+    short = {"simulation.horizon": 0.01}
+    impedance.simulate(impedance.load_scenario("paper").with_overrides(short))
+    sampled = {**short, "simulation.mode": "sampled"}
+    impedance.simulate(impedance.load_scenario("paper").with_overrides(sampled))
+    impedance.simulate(impedance.load_scenario("panda_plane").with_overrides(short))
+
+
 def pytest_collection_modifyitems(config, items):
     """The modules that hold LONG_FIRST tests go to the front, whole (their
     module fixtures are made once), the rest keep their order: under
