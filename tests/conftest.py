@@ -15,6 +15,12 @@ under ``tmp_path`` (no fixed paths or ports), so they run under pytest-xdist.
 
 from __future__ import annotations
 
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
 from pathlib import Path
 
 import numpy as np
@@ -23,30 +29,56 @@ import pytest
 from impedance import RobotModel
 
 RNG_SEED = 20240601
+_WARM = pytest.StashKey[subprocess.Popen]()
 
 LONG_FIRST = ("notebook", "browser")
 """Markers of the suite's longest tests (a notebook's kernel 5-35 s, a page
 load 4-20 s): their modules run first."""
 
 
-def pytest_configure(config):
-    """Under pytest-xdist, the controlling process fills numba's cache before
-    the workers start (a short run of each kind of compiled code: the paper's
-    law, continuous and sampled, and a redundant arm's): on a fresh clone the
-    workers, the notebook kernel and the tests' subprocesses would otherwise
-    each compile the same kernels at once (7 s of CPU apiece). With the cache
-    full this costs about 2 s."""
-    if getattr(config, "workerinput", None) is not None or not config.getoption(
-        "numprocesses", None
-    ):
-        return
-    import impedance
+WARM_MARKER = "IMPEDANCE_TESTS_WARM_MARKER"
+"""The environment variable naming the file :mod:`tests.support.warm_cache`
+writes when numba's cache is full (the workers inherit it)."""
+WARM_WAIT = 300.0
+"""How long a worker waits for the warm-up [s] before it goes on regardless."""
 
-    short = {"simulation.horizon": 0.01}
-    impedance.simulate(impedance.load_scenario("paper").with_overrides(short))
-    sampled = {**short, "simulation.mode": "sampled"}
-    impedance.simulate(impedance.load_scenario("paper").with_overrides(sampled))
-    impedance.simulate(impedance.load_scenario("panda_plane").with_overrides(short))
+
+def _is_worker(config) -> bool:
+    return getattr(config, "workerinput", None) is not None
+
+
+def pytest_configure(config):
+    """Under pytest-xdist, the controlling process starts
+    :mod:`tests.support.warm_cache` in a process of its own while the workers
+    collect (5 s), and each worker waits for it before its first test: the
+    kernels are compiled once, not by every worker, the notebook kernel and
+    the subprocesses at once (a fresh clone's 7 s of CPU apiece; with the
+    cache full the warm-up takes 2 s, within the collection)."""
+    if _is_worker(config) or not config.getoption("numprocesses", None):
+        return
+    marker = Path(tempfile.mkdtemp(prefix="impedance-warm-")) / "done"
+    os.environ[WARM_MARKER] = str(marker)
+    root = Path(__file__).resolve().parents[1]
+    config.stash[_WARM] = subprocess.Popen(
+        [sys.executable, "-m", "tests.support.warm_cache", str(marker)], cwd=root
+    )
+
+
+def pytest_unconfigure(config):
+    warm = config.stash.get(_WARM, None)
+    if warm is not None:
+        warm.wait(timeout=WARM_WAIT)
+        shutil.rmtree(Path(os.environ.pop(WARM_MARKER)).parent, ignore_errors=True)
+
+
+def pytest_collection_finish(session):
+    """A worker waits here (after its collection) for the warm-up's marker."""
+    marker = os.environ.get(WARM_MARKER)
+    if not _is_worker(session.config) or not marker:
+        return
+    deadline = time.monotonic() + WARM_WAIT
+    while not Path(marker).exists() and time.monotonic() < deadline:
+        time.sleep(0.05)
 
 
 def pytest_collection_modifyitems(config, items):
