@@ -35,7 +35,7 @@ import numpy as np
 
 from ..environment.friction import RegularisedCoulomb
 from ..environment.normal_law import HuntCrossley, KelvinVoigt
-from .contact_frame import ContactFrame, surface_geometry
+from .contact_frame import ContactFrame, surface_points
 
 __all__ = ["equilibrium_contact_frame"]
 
@@ -73,23 +73,13 @@ def equilibrium_contact_frame(
     law = _normal_law(environment.get("law") or {})
     if law is None or kind not in ("plane", "surface"):
         return None
-    if kind == "plane":
-        n = np.asarray(environment["normal"], dtype=float)
-        n = n / np.linalg.norm(n)
-        normal = np.broadcast_to(n, r_d.shape).copy()
-        gap = (r_d - r_e) @ n
-        point = r_d - gap[:, None] * n
-        rest_rate = np.gradient(r_e, t, axis=0) if len(t) > 1 else np.zeros_like(r_e)
-        velocity = dr_d - rest_rate
-    else:
-        surface = surface_geometry(environment)
-        if surface is None:
-            return None
-        answers = [surface.query(p) for p in r_d]
-        normal = np.array([a.normal for a in answers])
-        point = np.array([a.point for a in answers])
-        gap = np.array([a.gap for a in answers])
-        velocity = np.asarray(dr_d, dtype=float)
+    at = surface_points(r_d, r_e, environment)
+    if at is None:
+        return None
+    normal, point, gap = at
+    velocity = np.asarray(dr_d, dtype=float)
+    if kind == "plane":  # relative to a moving plane's recorded point
+        velocity = velocity - (np.gradient(r_e, t, axis=0) if len(t) > 1 else np.zeros_like(r_e))
     rate = np.einsum("ij,ij->i", velocity, normal)  # -δ̇_d
     f_n = np.asarray(law.force(-gap, -rate), dtype=float)
     friction = _friction(environment.get("friction"))

@@ -27,7 +27,7 @@ import numpy as np
 from ..environment.geometry import Placement, SurfaceGeometry, make_shape
 from ..errors import InvalidInputError
 
-__all__ = ["ContactFrame", "contact_frame", "surface_geometry"]
+__all__ = ["ContactFrame", "SurfacePoints", "contact_frame", "surface_geometry", "surface_points"]
 
 
 class ContactFrame(NamedTuple):
@@ -73,29 +73,53 @@ def surface_geometry(environment: Mapping[str, Any]) -> SurfaceGeometry | None:
         return None
 
 
+class SurfacePoints(NamedTuple):
+    """The surface at each of N points ``x`` (:func:`surface_points`)."""
+
+    normal: np.ndarray
+    """Outward unit normal at the nearest surface point, (N, m)."""
+    point: np.ndarray
+    """The nearest surface point [m], (N, m)."""
+    gap: np.ndarray
+    """Signed distance of ``x`` from the surface [m] (N,), negative inside."""
+
+
+def surface_points(
+    x: np.ndarray, r_e: np.ndarray, environment: Mapping[str, Any]
+) -> SurfacePoints | None:
+    """The normal, nearest point and signed gap of the surface its
+    ``environment`` records at the points ``x`` [m] (N, m); ``r_e`` [m] (N, m)
+    is a plane's recorded point. ``None`` without a surface, or for a record it
+    cannot rebuild."""
+    kind = environment.get("kind")
+    if kind == "plane":
+        n = np.asarray(environment["normal"], dtype=float)
+        n = n / np.linalg.norm(n)
+        gap = (x - r_e) @ n
+        return SurfacePoints(np.broadcast_to(n, x.shape).copy(), x - gap[:, None] * n, gap)
+    if kind == "surface":
+        surface = surface_geometry(environment)
+        if surface is None:
+            return None
+        answers = [surface.query(p) for p in x]
+        return SurfacePoints(
+            np.array([a.normal for a in answers]),
+            np.array([a.point for a in answers]),
+            np.array([a.gap for a in answers]),
+        )
+    return None
+
+
 def contact_frame(
     r: np.ndarray, r_e: np.ndarray, f: np.ndarray, environment: Mapping[str, Any]
 ) -> ContactFrame | None:
     """The contact force ``f`` [N] (N, m) of a run with tip positions ``r`` and
     the surface's recorded point ``r_e`` [m] (N, m) in the frame of the surface
     its ``environment`` records (module docstring); ``None`` without a surface."""
-    kind = environment.get("kind")
-    if kind == "plane":
-        n = np.asarray(environment["normal"], dtype=float)
-        n = n / np.linalg.norm(n)
-        normal = np.broadcast_to(n, f.shape).copy()
-        height = (r - r_e) @ n
-        point = r - height[:, None] * n
-        penetration = np.maximum(-height, 0.0)
-    elif kind == "surface":
-        surface = surface_geometry(environment)
-        if surface is None:
-            return None
-        answers = [surface.query(tip) for tip in r]
-        normal = np.array([a.normal for a in answers])
-        point = np.array([a.point for a in answers])
-        penetration = np.maximum(-np.array([a.gap for a in answers]), 0.0)
-    else:
+    at = surface_points(r, r_e, environment)
+    if at is None:
         return None
-    f_n = np.einsum("ij,ij->i", f, normal)
-    return ContactFrame(normal, f_n, f - f_n[:, None] * normal, point, penetration)
+    f_n = np.einsum("ij,ij->i", f, at.normal)
+    return ContactFrame(
+        at.normal, f_n, f - f_n[:, None] * at.normal, at.point, np.maximum(-at.gap, 0.0)
+    )
