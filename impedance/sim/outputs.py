@@ -13,6 +13,7 @@ from ..environment.sensor import Reading
 from ..results.result import SimulationResult
 from ..results.saturation import SATURATION_DIAGNOSTICS, saturation_record
 from ..signals import SignalSpec
+from .actuators import saturate
 from .closed_loop import ClosedLoop
 from .integration import ContactTrace, Integration
 
@@ -65,7 +66,7 @@ def assemble(loop: ClosedLoop, run: Integration, start: float) -> SimulationResu
         if effort is not None and np.any(over := np.abs(tau) > effort):  # what the joints got
             recorded["tau_commanded"], recorded["saturated"] = tau, over.astype(float)
             specs.update(SATURATION_DIAGNOSTICS)
-            tau = np.clip(tau, -effort, effort)
+            tau = saturate(tau, effort)
         count = run.saturation
         stats["saturation"] = saturation_record(
             t,

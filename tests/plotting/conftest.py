@@ -6,12 +6,12 @@ import pytest
 
 from impedance import load_scenario, simulate
 from impedance.results import SimulationResult
+from tests.support.surfaces import PANDA_ON_A_SPHERE
 
 SPHERE = {
-    "environment.kind": "surface",
+    **PANDA_ON_A_SPHERE,
     "environment.rest.offset": [0.5, 0.0, 0.1],
-    "environment.shape.kind": "sphere",
-    "environment.shape.radius": 0.15,
+    "environment.shape.tool_radius": 0.0,
     "simulation.horizon": 6.0,
 }
 """panda_approach_press_slide on a sphere (centre 0.5, 0, 0.1 m, radius 0.15 m):

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from impedance import load_scenario, simulate
+from tests.support.surfaces import PANDA_ON_A_SPHERE
 from tests.support.tolerance import evaluated
 
 UNILATERAL = {
@@ -20,14 +21,7 @@ UNILATERAL = {
     "ur5_approach_press_slide": 3.0,
 }
 """The bundled unilateral scenarios, each over a horizon [s] past its touch."""
-SPHERE = {
-    "environment.kind": "surface",
-    "environment.rest.offset": [0.5, 0.0, 0.12],
-    "environment.shape.kind": "sphere",
-    "environment.shape.radius": 0.15,
-    "environment.shape.tool_radius": 0.01,
-    "simulation.horizon": 2.5,
-}
+SPHERE = PANDA_ON_A_SPHERE
 
 
 def _check(result):

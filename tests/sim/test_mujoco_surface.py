@@ -12,18 +12,14 @@ import pytest
 
 from impedance import load_scenario, simulate
 from impedance.errors import ScenarioError, SimulationError
+from tests.support.surfaces import PANDA_ON_A_SPHERE
 
 pytest.importorskip("mujoco")
 
 SPHERE = {
-    "environment.kind": "surface",
-    "environment.rest.offset": [0.5, 0.0, 0.12],
-    "environment.shape.kind": "sphere",
-    "environment.shape.radius": 0.15,
-    "environment.shape.tool_radius": 0.01,
+    **PANDA_ON_A_SPHERE,
     "environment.friction.mu": 0.0,
     "simulation.mode": "sampled",
-    "simulation.horizon": 2.5,
 }
 
 
