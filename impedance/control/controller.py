@@ -20,8 +20,14 @@ in a redundant task's null space, an orientation impedance on a pose's angular
 rows; and the damped inverse near singularities (:class:`SingularityDamping`).
 
 A subclass implements :meth:`TaskSpaceController.law`, a plain function of
-arrays that broadcasts over leading axes, and names what it records in
-:attr:`~TaskSpaceController.DIAGNOSTICS`. A controller holds no mutable state:
+arrays that broadcasts over leading axes, its state's length
+(:attr:`~TaskSpaceController.law_state_size`) and start
+(:meth:`~TaskSpaceController.initial_law_state`), and names what it records in
+:attr:`~TaskSpaceController.DIAGNOSTICS`. The controller's state is the law's
+followed by the task's (:attr:`TaskStrategy.state_size
+<impedance.control.tasks.base.TaskStrategy.state_size>`: the three states of a
+surface-following pose task's normal filter, else none): the law sees its own
+slice, the task its own, and ``dstate`` joins their derivatives. A controller holds no mutable state:
 its state is a flat vector that the simulator integrates with the plant, and
 :meth:`compute` is a pure function of its inputs (the robot model's Pinocchio
 ``Data`` is scratch space, never read before it is written). Two interfaces
@@ -120,6 +126,8 @@ class TaskSpaceController(ABC):
         self._posture, self._orientation, self._damping = options
         self._task: TaskStrategy = choose_task(model, options)
         """The task's torque map, diagnostics and parameters: chosen once, here."""
+        self._task_states = self._task.state_size
+        """The task's states (after the law's in the flat state): 0 but for a filter."""
 
     @property
     def model(self) -> RobotModel:
@@ -168,12 +176,33 @@ class TaskSpaceController(ABC):
 
     @property
     @abstractmethod
-    def state_size(self) -> int:
-        """Length of the controller's flat state vector."""
+    def law_state_size(self) -> int:
+        """Length of the law's state (the first entries of the flat state)."""
 
     @abstractmethod
+    def initial_law_state(self, e0: Any, de0: Any) -> np.ndarray:
+        """The law's state at t = 0, given the initial errors e(0) [m], de(0) [m/s]."""
+
+    @property
+    def state_size(self) -> int:
+        """Length of the controller's flat state vector: the law's, then the
+        task's (:attr:`task_state_size`)."""
+        return self.law_state_size + self._task_states
+
+    @property
+    def task_state_size(self) -> int:
+        """The task's states after the law's: 3 for a pose task whose followed
+        normal is filtered (:mod:`impedance.control.surface_following`), else 0."""
+        return self._task_states
+
     def initial_state(self, e0: Any, de0: Any) -> np.ndarray:
-        """The controller state at t = 0, given the initial errors e(0) [m], de(0) [m/s]."""
+        """The controller state at t = 0, given the initial errors e(0) [m],
+        de(0) [m/s]: :meth:`initial_law_state`, then the task's (zero: the
+        normal filter starts as out of contact)."""
+        x = self.initial_law_state(e0, de0)
+        if not self._task_states:
+            return x
+        return np.concatenate((x, np.zeros(self._task_states)))
 
     @abstractmethod
     def law(
@@ -248,8 +277,19 @@ class TaskSpaceController(ABC):
         """:meth:`compute` without any check (the simulator's hot path); ``kinematics``
         is the controller model's ``kinematics(q, dq)`` when the caller has it."""
         r, dr, J, drift, R = self._model.kinematics(q, dq) if kinematics is None else kinematics
-        law = self.law(reference, r, dr, f, state)
-        return ControlOutput(self._task.torque(q, dq, J, drift, R, law.u0, f), law)
+        if not self._task_states:
+            law = self.law(reference, r, dr, f, state)
+            return ControlOutput(self._task.torque(q, dq, J, drift, R, law.u0, f), law)
+        k = self.law_state_size
+        law = self.law(reference, r, dr, f, state[:k])
+        z = state[k:]
+        tau = self._task.torque(q, dq, J, drift, R, law.u0, f, z)
+        return ControlOutput(tau, self._joined(law, self._task.derivative(dq, J, f, z)))
+
+    @staticmethod
+    def _joined(law: Any, dtask: np.ndarray) -> Any:
+        """The law's output with ``dstate`` the law's then the task's state derivative."""
+        return law._replace(dstate=np.concatenate((law.dstate, dtask), axis=-1))
 
     def reset(self, measurement: Any, reference: Any, t: float = 0.0, tau: Any = None) -> StepState:
         """The controller's state at ``t`` [s]: :meth:`initial_state` of ``e(0) =
@@ -289,6 +329,8 @@ class TaskSpaceController(ABC):
         n = self._model.nq
         state = as_step_state(state, self.state_size, n)
         dt = as_number(dt, "dt [s]", low=0.0, strict_low=True)
+        if self._task_states:
+            self._task.check_period(dt)  # the normal filter's forward Euler: dt <= τ
         measured = as_measurement(measurement, n, self._force_sizes)
         point = as_reference(reference, self.dim, state.t)
         kinematics = self._model.kinematics(measured.q, measured.dq)
@@ -323,6 +365,13 @@ class TaskSpaceController(ABC):
         x = state.x + dt * out.law.dstate
         return Command(tau, StepState(x, state.t + dt, tau), out.law, out.tau, limited)
 
+    def check_period(self, dt: float) -> None:
+        """Refuse a control period ``dt`` [s] that the task's states cannot be
+        stepped at by forward Euler (:class:`InvalidInputError` naming
+        ``orientation.normal_time_constant``: a filter's period must be <= its
+        time constant); :meth:`step` checks it, as does a sampled problem."""
+        self._task.check_period(dt)
+
     def _check_conditioning(self, q: np.ndarray, J: np.ndarray) -> None:
         """cond(J) <= :attr:`max_condition` unless damped (:mod:`~impedance.control.checks`)."""
         if not self._damping.enabled:
@@ -338,7 +387,7 @@ class TaskSpaceController(ABC):
         r, dr = self._model.kinematics(q, np.zeros_like(q))[:2]
         m = self.dim
         point = TrajectoryPoint(r.copy(), np.zeros(m), np.zeros(m))
-        x = np.array(self.initial_state(np.zeros(m), np.zeros(m)), dtype=float)
+        x = np.array(self.initial_law_state(np.zeros(m), np.zeros(m)), dtype=float)
         self.law(point, r, dr, np.zeros(m), x)
         rows = TrajectoryPoint(*(np.tile(a, (2, 1)) for a in point))
         self.law(
@@ -366,16 +415,30 @@ class TaskSpaceController(ABC):
 
         reference_rows = TrajectoryPoint(*(rows(a) for a in reference))
         r, dr, J, drift, R = kinematics
-        law = self.law(reference_rows, rows(r), rows(dr), rows(f), states)
-        return self._task.torques(q, dq, J, drift, R, law.u0, f), law
+        if not self._task_states:
+            law = self.law(reference_rows, rows(r), rows(dr), rows(f), states)
+            return self._task.torques(q, dq, J, drift, R, law.u0, f), law
+        split = self.law_state_size
+        law = self.law(reference_rows, rows(r), rows(dr), rows(f), states[:, :split])
+        z = states[:, split:]
+        tau = self._task.torques(q, dq, J, drift, R, law.u0, f, z)
+        return tau, self._joined(law, self._task.derivative(dq, J, f, z))
 
     def task_diagnostics(
-        self, kinematics: Kinematics, f: np.ndarray | None = None
+        self,
+        kinematics: Kinematics,
+        f: np.ndarray | None = None,
+        states: np.ndarray | None = None,
     ) -> dict[str, np.ndarray]:
         """The torque map's diagnostics over a run (:data:`TASK_DIAGNOSTICS`,
         those of :attr:`diagnostic_specs`) from the controller model's kinematics
-        and the measured force ``f`` [N] (N, m) (read by a task that follows a surface)."""
-        return self._task.diagnostics(kinematics, f)
+        and the measured force ``f`` [N] (N, m) (read by a task that follows a
+        surface), and the run's controller ``states`` (N, state_size): a task
+        with states (the normal's filter) reads its own slice of them."""
+        task_states = None
+        if self._task_states and states is not None:
+            task_states = states[:, self.law_state_size :]
+        return self._task.diagnostics(kinematics, f, task_states)
 
     def kinematics_batch(self, q: np.ndarray, dq: np.ndarray) -> Kinematics:
         """The controller model's kinematics at every sample of a run (N, n)."""
@@ -394,5 +457,11 @@ class TaskSpaceController(ABC):
         and the law's output (one vectorised call of :meth:`law`). ``kinematics`` is
         :meth:`kinematics_batch` of the same ``q, dq``, when the caller has it."""
         kin = self.kinematics_batch(q, dq) if kinematics is None else kinematics
-        law = self.law(reference, kin.r, kin.dr, f, states)
-        return self._task.torque_batch(q, dq, kin, law.u0, f), law
+        if not self._task_states:
+            law = self.law(reference, kin.r, kin.dr, f, states)
+            return self._task.torque_batch(q, dq, kin, law.u0, f), law
+        split = self.law_state_size
+        law = self.law(reference, kin.r, kin.dr, f, states[:, :split])
+        z = states[:, split:]
+        tau = self._task.torque_batch(q, dq, kin, law.u0, f, z)
+        return tau, self._joined(law, self._task.derivative_batch(dq, kin, f, z))

@@ -21,7 +21,8 @@ quaternion sign flip). With an exact model the angular rows obey
 ``[orientation] follow_surface = true``): the target is then ``R_d(f, ṙ)``,
 ``R_d`` turned so that the tool axis points against the normal the measured
 contact force gives, and ``R_d`` itself out of contact (``f = 0``); still
-``ω_d = 0``. The controller still only measures ``f`` (and ``q, q̇``).
+``ω_d = 0``. With ``normal_time_constant > 0`` the normal is low-passed
+through three states of the controller (the task's, after the law's). The controller still only measures ``f`` (and ``q, q̇``).
 """
 
 from __future__ import annotations
@@ -88,26 +89,34 @@ class OrientationImpedance:
         omega: np.ndarray,
         f: np.ndarray | None = None,
         dr: np.ndarray | None = None,
+        z: np.ndarray | None = None,
     ) -> tuple[np.ndarray, np.ndarray]:
         """``(u_ω [rad/s^2], e_R [rad])`` at frame rotation ``R`` and angular
         velocity ``omega`` [rad/s]; with :attr:`follow`, toward the target at the
-        measured force ``f`` [N] and tip velocity ``dr`` [m/s] (x, y, z). No
-        validation (hot path)."""
-        e_R = orientation_error(self.target_at(f, dr), R)
+        measured force ``f`` [N] and tip velocity ``dr`` [m/s] (x, y, z), or at
+        the normal filter's state ``z`` [N] when it has one. No validation (hot path)."""
+        e_R = orientation_error(self.target_at(f, dr, z), R)
         return self.stiffness @ e_R - self.damping @ omega, e_R
 
-    def target_at(self, f: np.ndarray | None, dr: np.ndarray | None) -> np.ndarray:
+    def target_at(
+        self, f: np.ndarray | None, dr: np.ndarray | None, z: np.ndarray | None = None
+    ) -> np.ndarray:
         """The target ``R_d`` (3, 3) at the measured force ``f`` [N] and tip
-        velocity ``dr`` [m/s]: :attr:`target`, or the followed one."""
-        if self.follow is None or f is None or dr is None:
+        velocity ``dr`` [m/s]: :attr:`target`, or the followed one (from the
+        normal filter's state ``z`` [N] (3,) when given)."""
+        if self.follow is None:
+            return self.target
+        if z is not None:
+            return self.follow.filtered_target(self.target, z)
+        if f is None or dr is None:
             return self.target
         return self.follow.target(self.target, f, dr)
 
-    def targets(self, f: np.ndarray, dr: np.ndarray) -> np.ndarray:
-        """:meth:`target_at` at every sample of a run (``f``, ``dr``: (N, 3)): (N, 3, 3)."""
+    def targets(self, f: np.ndarray, dr: np.ndarray, z: np.ndarray | None = None) -> np.ndarray:
+        """:meth:`target_at` at every sample of a run (``f``, ``dr``, ``z``: (N, 3)): (N, 3, 3)."""
         if self.follow is None:
             return np.broadcast_to(self.target, (len(f), 3, 3))
-        return self.follow.targets(self.target, f, dr)
+        return self.follow.targets(self.target, f, dr, z)
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-friendly parameters (stored with results); ``target_rpy`` [rad] too."""

@@ -38,27 +38,54 @@ friction of whatever slip there is. The assumption is a surface at rest (a
 moving one drags the friction off ``-ṙ``). ``slip_speed = 0`` uses
 ``f/‖f‖`` itself.
 
-**Smoothness, and no state.** The target is a function of the measurement at
-the same instant: no filter state, so the continuous mode (ODE) and the
-sampled mode (each control step) evaluate the same function and a result
-recomputes it sample by sample. It is as smooth as ``f`` and ``ṙ``: the blend
-``s`` is the septic of :mod:`impedance.model.waypoints` (C³, flat at 0 and 1),
-so the target leaves ``R_0`` smoothly as the force grows from 0 to ``f_s``
-and comes back to it as the force vanishes (out of contact ``f = 0`` and
-``R_d = R_0`` exactly: the fallback). Where ``f`` jumps (a Kelvin–Voigt law
-at impact jumps to ``D_e δ̇``) the target jumps by at most the blend of that
-force. The tool then turns toward the target through the orientation
-impedance, a critically damped rotation (``K_R = ω_R²``, ``D_R = 2 ω_R``): a
-time constant ``1 / ω_R`` between the target and the tool. A noisy sensor's
-force is low-passed by the sensor model (``[sensor] filter_cutoff``, sampled
-mode) before the law and this target see it. A first-order filter of the
-normal with its own time constant would need a state in every controller's
-state vector; this design needs none.
+**Smoothness.** Without the filter (``normal_time_constant`` 0, the
+default) the target is a function of the measurement at the same instant: no
+filter state, so the continuous mode (ODE) and the sampled mode (each control
+step) evaluate the same function and a result recomputes it sample by sample.
+It is as smooth as ``f`` and ``ṙ``: the blend ``s`` is the septic of
+:mod:`impedance.model.waypoints` (C³, flat at 0 and 1), so the target leaves
+``R_0`` smoothly as the force grows from 0 to ``f_s`` and comes back to it as
+the force vanishes (out of contact ``f = 0`` and ``R_d = R_0`` exactly: the
+fallback). Where ``f`` jumps (a Kelvin–Voigt law at impact jumps to ``D_e
+δ̇``) the target jumps by at most the blend of that force. The tool then
+turns toward the target through the orientation impedance, a critically
+damped rotation (``K_R = ω_R²``, ``D_R = 2 ω_R``): a time constant ``1 /
+ω_R`` between the target and the tool. A noisy sensor's force is low-passed
+by the sensor model (``[sensor] filter_cutoff``, sampled mode) before the law
+and this target see it.
+
+**The normal's filter** (``normal_time_constant`` ``τ`` [s] > 0; scenario key
+``orientation.normal_time_constant``). A first-order low-pass of the
+friction-compensated force, three states ``z`` [N] (world axes) appended to
+the controller's state (:attr:`state_size`; the simulator integrates them
+with the plant, the sampled mode and
+:meth:`~impedance.control.controller.TaskSpaceController.step` by forward
+Euler like the rest of the controller's state)::
+
+    dz/dt = (f_c(f, ṙ) - z) / τ,     z(0) = 0
+    n̂ = z / ‖z‖,   w = s(min(‖z‖ / f_s, 1)),   R_d = exp(w θ k) R_0   (θ, k from n̂ as above)
+
+``z`` replaces ``f_c`` in the normal and ``‖f‖`` in the blend weight, so the
+target is as smooth as ``z`` (continuous: no step at an impact or a lift-off),
+and out of contact (``f = 0``) ``z`` decays as ``e^{-t/τ}``: ``R_d`` returns
+to ``R_0`` (the fallback) within a few ``τ``, exactly once ``‖z‖`` is 0.
+``z(0) = 0``: the run, or :meth:`~impedance.control.controller.TaskSpaceController.reset`,
+starts as if out of contact (the initial state is built from the errors, not
+the force); one that starts in contact turns the target in with ``τ``.
+**What τ means**: a step of the force reaches ``1 - e^{-1}`` (63 %) of its
+new value after ``τ`` (95 % after ``3 τ``); a normal that turns steadily at
+``ω_n`` [rad/s] (sliding along a curved surface at speed ``v`` on radius
+``ρ``: ``ω_n = v / ρ``) is lagged by ``τ ω_n`` rad, on top of the orientation
+impedance's ``(D_R / K_R) ω_n``; a force ripple at ``ω`` is attenuated by
+``1 / √(1 + (ω τ)²)``. Forward Euler (the sampled mode) is stable and
+monotone only for a control period ``T <= τ``: a smaller ``τ`` is refused
+there. ``τ = 0`` is the stateless target above, bit for bit.
 
 **Error it makes.** The target assumes ``ω_d = 0`` (the orientation damping
 acts on ``ω``): while the normal turns at a rate ``ω_n`` the tool lags it by
 about ``(D_R / K_R) ω_n``. With ``v_s`` set the friction tilt left is
-``atan(μ v_s² / (‖ṙ‖² + v_s²))``-sized at the slip speed ``‖ṙ‖``.
+``atan(μ v_s² / (‖ṙ‖² + v_s²))``-sized at the slip speed ``‖ṙ‖``; the
+filter adds ``τ ω_n``.
 
 A tool axis opposite to ``-n̂`` (``θ = π``: the tool upside down on the
 surface) has no shortest rotation; the target is then ``R_0``.
@@ -118,7 +145,8 @@ class SurfaceFollowing:
     measured force's direction (module docstring). ``force_scale`` ``f_s``
     [N] > 0: the force from which the estimate takes over fully;
     ``slip_speed`` ``v_s`` [m/s] >= 0: the friction removal's regularisation
-    (0: none); ``tool_axis``: the axis in the tool frame, a nonzero 3-vector
+    (0: none); ``normal_time_constant`` ``τ`` [s] >= 0: the normal's
+    first-order filter (0: none, the stateless target); ``tool_axis``: the axis in the tool frame, a nonzero 3-vector
     (normalised)."""
 
     force_scale: float = param(
@@ -134,6 +162,13 @@ class SurfaceFollowing:
         "follow_surface: remove f along the tool velocity, weighted |v|^2/(|v|^2+v_s^2); 0 = no",
         unit="[m/s]",
         key="orientation.slip_speed",
+    )
+    normal_time_constant: float = param(
+        0.0,
+        Number(0.0),
+        "follow_surface: first-order filter of the normal (63 % of a step in this time); 0 = none",
+        unit="[s]",
+        key="orientation.normal_time_constant",
     )
     tool_axis: Any = (0.0, 0.0, 1.0)
     """The tool axis ``ê`` in the tool (task) frame; it is aligned with ``-n̂``."""
@@ -166,12 +201,27 @@ class SurfaceFollowing:
 
     def rotation_vector(self, R_0: np.ndarray, f: np.ndarray, dr: np.ndarray) -> np.ndarray:
         """``w θ k`` [rad] (3,), world axes: the rotation that takes the target
-        ``R_0`` to the followed one at the measured ``f`` [N], ``dr`` [m/s]."""
+        ``R_0`` to the followed one at the measured ``f`` [N], ``dr`` [m/s]
+        (the stateless target: the blend of ``‖f‖``, the normal of ``f_c``)."""
         forces = f.tolist()
         size = math.sqrt(forces[0] ** 2 + forces[1] ** 2 + forces[2] ** 2)
         if size == 0.0:
             return np.zeros(3)
-        cx, cy, cz = self._removed(forces, dr.tolist())
+        return self._rotation(R_0, self._removed(forces, dr.tolist()), size)
+
+    def filtered_rotation_vector(self, R_0: np.ndarray, z: np.ndarray) -> np.ndarray:
+        """``w θ k`` [rad] (3,) from the filter's state ``z`` [N] (3,): the normal
+        ``z / ‖z‖`` and the blend of ``‖z‖`` (module docstring, the normal's filter)."""
+        c = z.tolist()
+        size = math.sqrt(c[0] ** 2 + c[1] ** 2 + c[2] ** 2)
+        if size == 0.0:
+            return np.zeros(3)
+        return self._rotation(R_0, c, size)
+
+    def _rotation(self, R_0: np.ndarray, c: list[float], size: float) -> np.ndarray:
+        """``w θ k`` for the force ``c`` [N] whose direction is ``-b`` and the blend's
+        force ``size`` [N] > 0, in Python floats (the hot path)."""
+        cx, cy, cz = c
         length = math.sqrt(cx * cx + cy * cy + cz * cz)
         if length < _TINY:
             return np.zeros(3)
@@ -188,19 +238,73 @@ class SurfaceFollowing:
 
     def target(self, R_0: np.ndarray, f: np.ndarray, dr: np.ndarray) -> np.ndarray:
         """``R_d = exp(w θ k) R_0`` (3, 3) at the measured force ``f`` [N] and tip
-        velocity ``dr`` [m/s] (world axes, the task's x, y, z). No validation."""
-        phi = self.rotation_vector(R_0, f, dr)
-        if not phi.any():
-            return R_0
-        return pin.exp3(phi) @ R_0
+        velocity ``dr`` [m/s] (world axes, the task's x, y, z): the stateless
+        target (whatever :attr:`normal_time_constant` is). No validation."""
+        return _turned(self.rotation_vector(R_0, f, dr), R_0)
 
-    def targets(self, R_0: np.ndarray, f: np.ndarray, dr: np.ndarray) -> np.ndarray:
-        """:meth:`target` at every sample of a run (``f``, ``dr``: (N, 3)): (N, 3, 3)."""
+    def filtered_target(self, R_0: np.ndarray, z: np.ndarray) -> np.ndarray:
+        """``R_d`` (3, 3) from the filter's state ``z`` [N] (3,). No validation."""
+        return _turned(self.filtered_rotation_vector(R_0, z), R_0)
+
+    def targets(
+        self, R_0: np.ndarray, f: np.ndarray, dr: np.ndarray, z: np.ndarray | None = None
+    ) -> np.ndarray:
+        """The target at every sample of a run (``f``, ``dr``: (N, 3)): (N, 3, 3);
+        from the filter's states ``z`` (N, 3) when it has them (:attr:`filtered`)."""
+        if z is not None:
+            return np.array([self.filtered_target(R_0, z_k) for z_k in z]).reshape(-1, 3, 3)
         return np.array([self.target(R_0, f_k, v_k) for f_k, v_k in zip(f, dr, strict=True)])
 
+    @property
+    def filtered(self) -> bool:
+        """Whether the normal is filtered (``normal_time_constant > 0``: 3 states)."""
+        return self.normal_time_constant > 0.0
+
+    @property
+    def state_size(self) -> int:
+        """The filter's states: 3 (``z`` [N], world axes) when :attr:`filtered`, else 0."""
+        return 3 if self.filtered else 0
+
+    def filter_derivative(self, f: np.ndarray, dr: np.ndarray, z: np.ndarray) -> np.ndarray:
+        """``dz/dt = (f_c(f, ṙ) - z) / τ`` [N/s]: ``f`` [N] and ``dr`` [m/s] of one
+        sample (3,) with ``z`` (3,) or k states at it (k, 3), or of N samples
+        (N, 3) with their ``z`` (N, 3). Needs :attr:`filtered`; no validation."""
+        if np.ndim(f) == 1:
+            c = np.array(self._removed(f.tolist(), dr.tolist()))
+        else:
+            c = np.array([self._removed(f_k, v_k) for f_k, v_k in zip(f.tolist(), dr.tolist())])
+            c = c.reshape(-1, 3)
+        return (c - z) / self.normal_time_constant
+
+    def check_period(self, dt: float, name: str = "the control period") -> None:
+        """:class:`GainsError` naming ``orientation.normal_time_constant`` when
+        the control period ``dt`` [s] (``name``: where it is set) exceeds ``τ > 0``:
+        forward Euler of the filter multiplies ``z - f_c`` by ``1 - dt/τ`` per
+        step, monotone only for ``dt <= τ`` (unstable past ``2 τ``)."""
+        tau = self.normal_time_constant
+        if tau > 0.0 and dt > tau:
+            raise GainsError(
+                f"orientation.normal_time_constant = {tau:g} s is shorter than {name} "
+                f"({dt:g} s): the filter's forward-Euler step is monotone only for a period "
+                f"<= its time constant; set orientation.normal_time_constant >= {dt:g} s "
+                "(or 0: no filter)"
+            )
+
     def as_dict(self) -> dict[str, Any]:
-        return {
+        """JSON-friendly parameters; ``normal_time_constant`` only when filtered
+        (the stateless target's records keep their fields)."""
+        out: dict[str, Any] = {
             "force_scale": self.force_scale,
             "slip_speed": self.slip_speed,
             "tool_axis": self.tool_axis.tolist(),
         }
+        if self.filtered:
+            out["normal_time_constant"] = self.normal_time_constant
+        return out
+
+
+def _turned(phi: np.ndarray, R_0: np.ndarray) -> np.ndarray:
+    """``exp(φ) R_0``, ``R_0`` itself for ``φ = 0``."""
+    if not phi.any():
+        return R_0
+    return pin.exp3(phi) @ R_0

@@ -104,7 +104,7 @@ def task_options(data: Mapping[str, Any], model: RobotModel) -> dict[str, Any]:
         raise ScenarioError(f"[posture]: {exc}") from None
     impedance = None
     rpy = orientation["target_rpy"]
-    follow = surface_following(orientation, model)
+    follow = surface_following(orientation, model, data.get("simulation"))
     if model.task.is_pose:
         if not rpy:
             raise ScenarioError(
@@ -139,10 +139,21 @@ def task_options(data: Mapping[str, Any], model: RobotModel) -> dict[str, Any]:
     }
 
 
-def surface_following(orientation: Mapping[str, Any], model: RobotModel) -> Any:
+def surface_following(
+    orientation: Mapping[str, Any], model: RobotModel, simulation: Mapping[str, Any] | None = None
+) -> Any:
     """The ``[orientation]`` table's :class:`SurfaceFollowing` (``follow_surface =
     true``; a pose task with the axes x, y, z), else ``None``; :class:`ScenarioError`
-    naming the key."""
+    naming the key: also for a ``normal_time_constant`` on a position task, or
+    shorter than ``simulation.control_period`` in sampled mode (``simulation``:
+    the ``[simulation]`` table, when the caller has it)."""
+    time_constant = orientation.get("normal_time_constant", 0.0)
+    if time_constant and not model.task.is_pose:
+        raise ScenarioError(
+            f"orientation.normal_time_constant = {time_constant:g} s is set but robot.task = "
+            f"'position' ({model.task.describe()}): it filters the normal a pose task's "
+            "follow_surface turns the tool to; set robot.task = 'pose' or remove it"
+        )
     if not orientation["follow_surface"]:
         return None
     if not model.task.is_pose or tuple(model.task.axes) != ("x", "y", "z"):
@@ -152,11 +163,14 @@ def surface_following(orientation: Mapping[str, Any], model: RobotModel) -> Any:
             "'pose' or follow_surface = false"
         )
     try:
-        return SurfaceFollowing(
+        follow = SurfaceFollowing(
             **scenario_arguments(SurfaceFollowing, {"orientation": orientation})
         )
+        if simulation is not None and simulation["mode"] == "sampled" and follow.filtered:
+            follow.check_period(simulation["control_period"], "simulation.control_period")
     except InvalidInputError as exc:
         raise ScenarioError(f"[orientation]: {exc}") from None
+    return follow
 
 
 def torque_limits(data: Mapping[str, Any], model: RobotModel) -> TorqueLimits | None:

@@ -59,7 +59,7 @@ def assemble(loop: ClosedLoop, run: Integration, start: float) -> SimulationResu
         recorded["limited"] = run.torque.limited.astype(float)
         specs.update(LIMIT_DIAGNOSTICS)
     # the torque map's own (cond(J), damping, orientation error), where they apply
-    recorded.update(p.controller.task_diagnostics(kinematics, measured.f))
+    recorded.update(p.controller.task_diagnostics(kinematics, measured.f, xc))
     stats = dict(run.stats)
     effort, velocity = loop.effort, p.plant.velocity_limit
     if effort is not None or velocity is not None:

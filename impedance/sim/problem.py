@@ -96,6 +96,8 @@ class Problem:
             raise InvalidInputError(f"elbow must be +1 or -1, got {self.elbow!r}")
         if not isinstance(self.scenario, dict):
             raise InvalidInputError(f"Problem.scenario: expected a dict, got {self.scenario!r}")
+        if self.options.mode == "sampled":  # the controller's states' forward Euler
+            self.controller.check_period(self.options.control_period)
         if self.sensor is not None:
             if not isinstance(self.sensor, SensorModel) or self.sensor.dim != m:
                 raise InvalidInputError(f"sensor must be a SensorModel of dimension {m}")

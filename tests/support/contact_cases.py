@@ -39,10 +39,10 @@ class Passive(TaskSpaceController):
     DIAGNOSTICS: ClassVar[dict[str, Any]] = {}
 
     @property
-    def state_size(self) -> int:
+    def law_state_size(self) -> int:
         return 0
 
-    def initial_state(self, e0, de0) -> np.ndarray:
+    def initial_law_state(self, e0, de0) -> np.ndarray:
         return np.zeros(0)
 
     def law(self, reference, r, dr, f, state) -> PassiveOutput:

@@ -99,11 +99,11 @@ class AdaptiveImpedanceController(TaskSpaceController):
         return self._gains
 
     @property
-    def state_size(self) -> int:
-        """Length of the controller's flat state vector, 3m + 2m^2."""
+    def law_state_size(self) -> int:
+        """Length of the law's flat state vector, 3m + 2m^2."""
         return AdaptiveState.size(self._gains.dim)
 
-    def initial_state(self, e0: Any, de0: Any) -> np.ndarray:
+    def initial_law_state(self, e0: Any, de0: Any) -> np.ndarray:
         """``e_m(0) = e(0)``, ``de_m(0) = de(0)``, integrals zero (docs/paper-reading.md)."""
         m = self._gains.dim
         e0 = self._model.check_r(e0, "e(0) [m]")
@@ -112,8 +112,12 @@ class AdaptiveImpedanceController(TaskSpaceController):
         return AdaptiveState(e0, de0, np.zeros(m), zeros, zeros).flat()
 
     def view(self, state: np.ndarray) -> AdaptiveState:
-        """Named views into a flat controller state (or a run of them)."""
-        return AdaptiveState.view(np.asarray(state), self._gains.dim)
+        """Named views into a flat controller state (or a run of them): its
+        law's part (a task's states after it, if any, left out)."""
+        x = np.asarray(state)
+        if self.task_state_size and x.ndim and x.shape[-1] == self.state_size:
+            x = x[..., : self.law_state_size]
+        return AdaptiveState.view(x, self._gains.dim)
 
     def law(self, reference, r, dr, f, state) -> AdaptiveLawOutput:
         """:func:`adaptive_law`; the measured force enters only the torque map (and,

@@ -104,14 +104,14 @@ class ClassicalImpedanceController(TaskSpaceController):
         return self.K_m
 
     @property
-    def state_size(self) -> int:
+    def law_state_size(self) -> int:
         return 0
 
-    def initial_state(self, e0: Any, de0: Any) -> np.ndarray:
+    def initial_law_state(self, e0: Any, de0: Any) -> np.ndarray:
         """Zero (the force integral of force-tracking starts at zero); checks the errors."""
         self._model.check_r(e0, "e(0) [m]")
         self._model.check_r(de0, "de(0) [m/s]")
-        return np.zeros(self.state_size)
+        return np.zeros(self.law_state_size)
 
     def _offset(self, force_error: np.ndarray, state: np.ndarray) -> np.ndarray:
         """``M_m c``: the force the impedance must balance [N]."""

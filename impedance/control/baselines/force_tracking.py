@@ -130,7 +130,7 @@ class ForceTrackingImpedanceController(ClassicalImpedanceController):
         return self.K_m @ (np.eye(self.dim) - self._N)
 
     @property
-    def state_size(self) -> int:
+    def law_state_size(self) -> int:
         return self.dim
 
     def _offset(self, force_error: np.ndarray, state: np.ndarray) -> np.ndarray:

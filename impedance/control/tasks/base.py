@@ -23,6 +23,13 @@ and its parameters (:meth:`TaskStrategy.parameters`). The singularity damping
 (:class:`~impedance.control.operational.SingularityDamping`) is shared: every
 strategy damps the inverse when it is on, and then records ``cond_J`` and
 ``damping``. The strategies hold constants only (like the controllers).
+
+A strategy may have states of its own (:attr:`TaskStrategy.state_size`: a
+pose task's normal filter, :mod:`impedance.control.surface_following`): the
+controller keeps them after the law's in its flat state, passes them to
+:meth:`~TaskStrategy.torque` (``state``) and integrates
+:meth:`~TaskStrategy.derivative`. Without states (every other task) ``state``
+is ``None``.
 """
 
 from __future__ import annotations
@@ -61,6 +68,8 @@ class TaskStrategy(ABC):
 
     names: tuple[str, ...]
     """The diagnostics it records (keys of :data:`TASK_DIAGNOSTICS`), in order."""
+    state_size: int = 0
+    """Its own states (after the law's in the controller's flat state)."""
 
     def __init__(self, model: RobotModel, damping: SingularityDamping) -> None:
         self._model = model
@@ -91,9 +100,11 @@ class TaskStrategy(ABC):
         R: np.ndarray,
         u0: np.ndarray,
         f: np.ndarray,
+        state: np.ndarray | None = None,
     ) -> np.ndarray:
         """The joint torque (n,) [N m] of one sample for the law's ``u0`` (m_t,)
-        on the translation rows; ``R`` is the task frame's rotation (3, 3). A
+        on the translation rows; ``R`` is the task frame's rotation (3, 3),
+        ``state`` the task's own (:attr:`state_size`; ``None`` without). A
         position task's rows are all translation rows."""
         return self.task_torque(q, dq, J, drift, u0, f)
 
@@ -106,23 +117,45 @@ class TaskStrategy(ABC):
         R: np.ndarray,
         u0: np.ndarray,
         f: np.ndarray,
+        state: np.ndarray | None = None,
     ) -> np.ndarray:
         """:meth:`torque` for k controller states at one plant state: ``u0``
-        (k, m_t), the torques (k, n). The map is affine in ``u0``: the k torques
-        share its factorisation."""
+        (k, m_t), the task's ``state`` (k, state_size) or ``None``, the torques
+        (k, n). The map is affine in ``u0``: the k torques share its factorisation."""
         return self.task_torque(q, dq, J, drift, u0, f)
+
+    def derivative(
+        self, dq: np.ndarray, J: np.ndarray, f: np.ndarray, state: np.ndarray
+    ) -> np.ndarray:
+        """The task's state derivative at one plant state (``dq`` [rad/s], ``J``,
+        the measured ``f`` [N]) for its ``state`` (state_size,) or k of them
+        (k, state_size). Only a strategy with states has one."""
+        raise NotImplementedError(f"{type(self).__name__} has no state")
+
+    def derivative_batch(
+        self, dq: np.ndarray, kinematics: Kinematics, f: np.ndarray, state: np.ndarray
+    ) -> np.ndarray:
+        """:meth:`derivative` at every sample of a run (N, ...)."""
+        raise NotImplementedError(f"{type(self).__name__} has no state")
+
+    def check_period(self, dt: float) -> None:
+        """Refuse a control period ``dt`` [s] its states' forward Euler cannot
+        take (a package error naming the parameter); nothing to refuse without states."""
 
     def damping_at(self, J: np.ndarray) -> float:
         """``λ²`` [1/kg] at ``J`` (0 with damping off: no SVD then)."""
         return self._damping.at(singular_values(J)[-1]) if self._damped else 0.0
 
     def diagnostics(
-        self, kinematics: Kinematics, f: np.ndarray | None = None
+        self,
+        kinematics: Kinematics,
+        f: np.ndarray | None = None,
+        state: np.ndarray | None = None,
     ) -> dict[str, np.ndarray]:
         """:attr:`names` over a run, from the controller model's kinematics (and
-        the measured force ``f`` [N] (N, m), which a pose task that follows a
-        surface reads): ``cond_J`` and ``damping`` from the singular values of
-        each ``J``."""
+        the measured force ``f`` [N] (N, m) and the task's states (N,
+        state_size), which a pose task that follows a surface reads): ``cond_J``
+        and ``damping`` from the singular values of each ``J``."""
         if not self.names:
             return {}
         sigma = np.array([singular_values(J) for J in kinematics.J])
@@ -142,8 +175,13 @@ class TaskStrategy(ABC):
         kinematics: Kinematics,
         u0: np.ndarray,
         f: np.ndarray,
+        state: np.ndarray | None = None,
     ) -> np.ndarray:
-        """:meth:`torque` at every sample of a run (N plant states): the torques (N, n)."""
+        """:meth:`torque` at every sample of a run (N plant states): the torques
+        (N, n); ``state`` the task's states (N, state_size) or ``None``."""
         samples = zip(q, dq, kinematics.J, kinematics.drift, kinematics.R, u0, f, strict=True)
-        torques = [self.torque(*sample) for sample in samples]
+        if state is not None:
+            torques = [self.torque(*sample, z) for sample, z in zip(samples, state, strict=True)]
+        else:
+            torques = [self.torque(*sample) for sample in samples]
         return np.array(torques).reshape(len(q), self._model.nq)

@@ -61,9 +61,11 @@ class SquareTask(TaskStrategy):
         kinematics: Kinematics,
         u0: np.ndarray,
         f: np.ndarray,
+        state: np.ndarray | None = None,
     ) -> np.ndarray:
         """:meth:`torque` at every sample of a run: undamped, the square form over
-        the run in one compiled call (the same arithmetic, sample by sample)."""
+        the run in one compiled call (the same arithmetic, sample by sample). A
+        square task has no states (``state`` unused)."""
         if self._damped or not len(q):  # λ² sample by sample
             return super().torque_batch(q, dq, kinematics, u0, f)
         model = self._model
