@@ -15,7 +15,8 @@ bundled scenario, except the keys of a variant the scenario does not use:
   ``robot.example_robot_data`` when it comes from a URDF;
 * the posture task's keys on a square task (m = n: its null space is empty)
   and the orientation's on a position task; the surface-following keys
-  (``orientation.follow_surface``, ``force_scale``, ``slip_speed``) unless
+  (``orientation.follow_surface``, ``force_scale``, ``slip_speed``,
+  ``normal_time_constant``) unless
   the file turns following on (its default, off, is the fixed orientation);
 * the parameters of the other disturbance kinds (all of them for ``"none"``);
 * ``gains.P_0``, completed from ``P_1, P_2`` (optional in the paper too).
@@ -31,7 +32,12 @@ from impedance.scenario.schema import SCHEMA, Key
 COSINE_ONLY = {"offset", "amplitude", "omega", "phase"}
 WAYPOINTS_ONLY = {"times", "points"}
 CIRCLE_ONLY = {"centre", "radius", "axis", "start_direction", "laps", "ramp", "pitch"}
-FOLLOW_KEYS = {"orientation.follow_surface", "orientation.force_scale", "orientation.slip_speed"}
+FOLLOW_KEYS = {
+    "orientation.follow_surface",
+    "orientation.force_scale",
+    "orientation.slip_speed",
+    "orientation.normal_time_constant",
+}
 PLANE_ONLY = {"normal", "law", "damping", "exponent"}
 DISTURBANCE_KEYS = {
     "rotating": {"amplitude", "omega"},
