@@ -27,10 +27,11 @@ arrays that broadcasts over leading axes, its state's length
 followed by the task's (:attr:`TaskStrategy.state_size
 <impedance.control.tasks.base.TaskStrategy.state_size>`: the three states of a
 surface-following pose task's normal filter, else none): the law sees its own
-slice, the task its own, and ``dstate`` joins their derivatives. A controller holds no mutable state:
-its state is a flat vector that the simulator integrates with the plant, and
-:meth:`compute` is a pure function of its inputs (the robot model's Pinocchio
-``Data`` is scratch space, never read before it is written). Two interfaces
+slice, the task its own, and ``dstate`` joins their derivatives. A
+controller holds no mutable state: its state is a flat vector that the
+simulator integrates with the plant, and :meth:`compute` is a pure function
+of its inputs (the robot model's Pinocchio ``Data`` is scratch space, never
+read before it is written). Two interfaces
 share the law: continuous time (:meth:`~TaskSpaceController.compute`, for an
 ODE integrator) and discrete time (:meth:`~TaskSpaceController.reset`,
 :meth:`~TaskSpaceController.step`: a real loop's and the sampled simulation's

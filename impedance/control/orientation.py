@@ -22,7 +22,8 @@ quaternion sign flip). With an exact model the angular rows obey
 ``R_d`` turned so that the tool axis points against the normal the measured
 contact force gives, and ``R_d`` itself out of contact (``f = 0``); still
 ``ω_d = 0``. With ``normal_time_constant > 0`` the normal is low-passed
-through three states of the controller (the task's, after the law's). The controller still only measures ``f`` (and ``q, q̇``).
+through three states of the controller (the task's, after the law's). The
+controller still only measures ``f`` (and ``q, q̇``).
 """
 
 from __future__ import annotations

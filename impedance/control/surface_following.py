@@ -146,8 +146,8 @@ class SurfaceFollowing:
     [N] > 0: the force from which the estimate takes over fully;
     ``slip_speed`` ``v_s`` [m/s] >= 0: the friction removal's regularisation
     (0: none); ``normal_time_constant`` ``τ`` [s] >= 0: the normal's
-    first-order filter (0: none, the stateless target); ``tool_axis``: the axis in the tool frame, a nonzero 3-vector
-    (normalised)."""
+    first-order filter (0: none, the stateless target); ``tool_axis``: the
+    axis in the tool frame, a nonzero 3-vector (normalised)."""
 
     force_scale: float = param(
         2.0,
@@ -272,8 +272,8 @@ class SurfaceFollowing:
         if np.ndim(f) == 1:
             c = np.array(self._removed(f.tolist(), dr.tolist()))
         else:
-            c = np.array([self._removed(f_k, v_k) for f_k, v_k in zip(f.tolist(), dr.tolist())])
-            c = c.reshape(-1, 3)
+            rows = zip(f.tolist(), dr.tolist(), strict=True)
+            c = np.array([self._removed(f_k, v_k) for f_k, v_k in rows]).reshape(-1, 3)
         return (c - z) / self.normal_time_constant
 
     def check_period(self, dt: float, name: str = "the control period") -> None:

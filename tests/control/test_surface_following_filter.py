@@ -52,7 +52,12 @@ def _at_rest(problem):
     y0 = problem.initial_state()
     n = problem.plant.nq
     controller = problem.controller
-    return y0[:n], np.zeros(n), problem.desired.evaluate(0.0), y0[2 * n : 2 * n + controller.law_state_size]
+    return (
+        y0[:n],
+        np.zeros(n),
+        problem.desired.evaluate(0.0),
+        y0[2 * n : 2 * n + controller.law_state_size],
+    )
 
 
 def _z_rhs(problem, f):
@@ -156,9 +161,9 @@ def test_a_saved_run_reloads_with_the_filter_states(touch, tmp_path):
     assert np.array_equal(loaded.controller_state, run.controller_state)
     for name in ("tool_axis", "tool_axis_d", "e_R"):
         assert np.array_equal(loaded.diagnostics[name], run.diagnostics[name])
-    assert loaded.controller_parameters["orientation"]["follow_surface"][
-        "normal_time_constant"
-    ] == TAU
+    assert (
+        loaded.controller_parameters["orientation"]["follow_surface"]["normal_time_constant"] == TAU
+    )
 
 
 @pytest.mark.slow  # the 1.4 s UR5 run
@@ -167,7 +172,7 @@ def test_the_recomputed_outputs_are_the_loops(problem, touch):
     ``tool_axis_d`` are what the loop's single-sample path gives from the stored
     state (``compute``; the target from ``z``), and not the stateless target of ``f``."""
     run, controller = touch, problem.controller
-    orientation, n = controller.orientation, problem.plant.nq
+    orientation = controller.orientation
     samples = np.flatnonzero((run.t > 1.15) & (run.t < 1.3))
     stateless_gap = 0.0
     for k in samples:
@@ -175,10 +180,12 @@ def test_the_recomputed_outputs_are_the_loops(problem, touch):
         out = controller.compute(t, q, dq, run.f[k], problem.desired.evaluate(t), x)
         assert np.max(np.abs(out.tau - run.tau[k])) <= evaluated(np.max(np.abs(out.tau)), 1e4)
         R, J = controller.model.frame_rotation(q), controller.model.jacobian(q)
-        u_omega, e_R = orientation.acceleration(R, J[3:] @ dq, z=x[-3:])
+        _, e_R = orientation.acceleration(R, J[3:] @ dq, z=x[-3:])
         assert np.max(np.abs(e_R - run.diagnostics["e_R"][k])) <= evaluated(1.0)
         target = orientation.target_at(None, None, x[-3:])
-        assert np.array_equal(target @ orientation.follow.tool_axis, run.diagnostics["tool_axis_d"][k])
+        assert np.array_equal(
+            target @ orientation.follow.tool_axis, run.diagnostics["tool_axis_d"][k]
+        )
         stateless = orientation.target_at(run.f[k], run.dr[k])
         stateless_gap = max(stateless_gap, _angle(target, stateless))
     assert math.degrees(stateless_gap) > 1.0  # the filter shows: z is not f
@@ -192,7 +199,9 @@ def test_tau_zero_is_the_stateless_target_bit_for_bit():
     orientation = {k: v for k, v in data["orientation"].items() if k != "normal_time_constant"}
     horizon = {**data["simulation"], "horizon": 1.3}
     absent = simulate(load_scenario({**data, "orientation": orientation, "simulation": horizon}))
-    zero = simulate(_cylinder(**{"orientation.normal_time_constant": 0.0, "simulation.horizon": 1.3}))
+    zero = simulate(
+        _cylinder(**{"orientation.normal_time_constant": 0.0, "simulation.horizon": 1.3})
+    )
     assert absent.controller_state.shape[1] == 27
     for name in ("t", "q", "dq", "tau", "f", "controller_state"):
         assert np.array_equal(getattr(absent, name), getattr(zero, name)), name
@@ -209,21 +218,23 @@ KEY = r"orientation\.normal_time_constant"
 @pytest.mark.parametrize("value", [-0.01, float("nan"), "fast", float("inf")])
 def test_a_bad_time_constant_is_refused_naming_the_key(value):
     with pytest.raises(ScenarioError, match=KEY):
-        _cylinder(**{"orientation.normal_time_constant": value}).problem
+        _ = _cylinder(**{"orientation.normal_time_constant": value}).problem
 
 
 def test_a_time_constant_below_the_control_period_is_refused_in_sampled_mode():
     sampled = {"simulation.mode": "sampled", "simulation.control_period": 0.001}
     with pytest.raises(ScenarioError, match=KEY + r".*simulation\.control_period"):
-        _cylinder(**sampled, **{"orientation.normal_time_constant": 0.0005}).problem
-    _cylinder(**sampled, **{"orientation.normal_time_constant": 0.001}).problem  # dt = τ: taken
-    _cylinder(**{"orientation.normal_time_constant": 0.0005}).problem  # continuous: no period
+        _ = _cylinder(**sampled, **{"orientation.normal_time_constant": 0.0005}).problem
+    taken = _cylinder(**sampled, **{"orientation.normal_time_constant": 0.001}).problem  # dt = τ
+    assert taken.controller.task_state_size == 3
+    continuous = _cylinder(**{"orientation.normal_time_constant": 0.0005}).problem  # no period
+    assert continuous.controller.task_state_size == 3
 
 
 def test_a_time_constant_on_a_position_task_is_refused_naming_the_key():
     scenario = load_scenario("approach_press_slide")
     with pytest.raises(ScenarioError, match=KEY):
-        scenario.with_overrides({"orientation.normal_time_constant": TAU}).problem
+        _ = scenario.with_overrides({"orientation.normal_time_constant": TAU}).problem
 
 
 def test_the_api_refuses_a_period_longer_than_tau(problem):
@@ -253,7 +264,8 @@ def test_the_cli_refuses_a_bad_time_constant_writing_nothing(tmp_path, capsys, i
     out = tmp_path / "never"
     assert main(["run", "ur5_cylinder_polish", "--out", str(out), "--set", item]) == 2
     err = capsys.readouterr().err
-    assert err.startswith("impedance run: error: ") and err.count("\n") == 1, err
+    assert err.startswith("impedance run: error: "), err
+    assert err.count("\n") == 1, err
     assert __import__("re").search(match, err), err
     assert not out.exists()
     assert not any(tmp_path.iterdir())

@@ -138,7 +138,7 @@ class TaskStrategy(ABC):
         """:meth:`derivative` at every sample of a run (N, ...)."""
         raise NotImplementedError(f"{type(self).__name__} has no state")
 
-    def check_period(self, dt: float) -> None:
+    def check_period(self, dt: float) -> None:  # noqa: B027 (a no-op by default)
         """Refuse a control period ``dt`` [s] its states' forward Euler cannot
         take (a package error naming the parameter); nothing to refuse without states."""
 
@@ -180,8 +180,13 @@ class TaskStrategy(ABC):
         """:meth:`torque` at every sample of a run (N plant states): the torques
         (N, n); ``state`` the task's states (N, state_size) or ``None``."""
         samples = zip(q, dq, kinematics.J, kinematics.drift, kinematics.R, u0, f, strict=True)
-        if state is not None:
-            torques = [self.torque(*sample, z) for sample, z in zip(samples, state, strict=True)]
-        else:
+        if state is None:
             torques = [self.torque(*sample) for sample in samples]
+        else:
+            torques = [
+                self.torque(q_k, dq_k, J_k, drift_k, R_k, u0_k, f_k, z_k)
+                for (q_k, dq_k, J_k, drift_k, R_k, u0_k, f_k), z_k in zip(
+                    samples, state, strict=True
+                )
+            ]
         return np.array(torques).reshape(len(q), self._model.nq)

@@ -158,4 +158,3 @@ class PoseTask(TaskStrategy):
 
     def parameters(self) -> dict[str, Any]:
         return {**self._rows.parameters(), "orientation": self._orientation.as_dict()}
-
