@@ -227,7 +227,9 @@ class ClosedLoop:
         ``x_c`` (kinematics, contact force, reference) and evaluate the
         controller for all of them in one batched call
         (:meth:`TaskSpaceController.compute_states`); the laws here are affine
-        in ``x_c``, so those columns are exact up to rounding.
+        in ``x_c``, so those columns are exact up to rounding (a followed
+        normal's filter state enters the torque through the target, smoothly:
+        a forward difference there).
         """
         n, p = self.n, self.p
         f0 = self.rhs(t, y, touching)
