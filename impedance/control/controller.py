@@ -57,8 +57,9 @@ from .checks import DEFAULT_MAX_CONDITION, check_conditioning, check_finite_outp
 from .force_sensor import ForceSensor, as_force_sensor
 from .operational import SingularityDamping
 from .orientation import OrientationImpedance
-from .output import ControlOutput, Kinematics, LawOutput
+from .output import ControlOutput, LawOutput
 from .posture import PostureTask
+from .run_evaluation import RunEvaluation
 from .step import (
     Command,
     StepState,
@@ -75,7 +76,7 @@ from .tasks.choice import choose_task, task_options
 __all__ = ["DEFAULT_MAX_CONDITION", "TASK_DIAGNOSTICS", "TaskSpaceController"]
 
 
-class TaskSpaceController(ABC):
+class TaskSpaceController(RunEvaluation, ABC):
     """Base of the controllers: the torque map around a task-space law.
 
     ``model`` is the controller's model of the robot (it may differ from the
@@ -287,11 +288,6 @@ class TaskSpaceController(ABC):
         tau = self._task.torque(q, dq, J, drift, R, law.u0, f, z)
         return ControlOutput(tau, self._joined(law, self._task.derivative(dq, J, f, z)))
 
-    @staticmethod
-    def _joined(law: Any, dtask: np.ndarray) -> Any:
-        """The law's output with ``dstate`` the law's then the task's state derivative."""
-        return law._replace(dstate=np.concatenate((law.dstate, dtask), axis=-1))
-
     def reset(self, measurement: Any, reference: Any, t: float = 0.0, tau: Any = None) -> StepState:
         """The controller's state at ``t`` [s]: :meth:`initial_state` of ``e(0) =
         r_d - r``, ``de(0) = dr_d - dr`` from the controller model's kinematics at
@@ -394,75 +390,3 @@ class TaskSpaceController(ABC):
         self.law(
             rows, np.tile(r, (2, 1)), np.tile(dr, (2, 1)), np.zeros((2, m)), np.tile(x, (2, 1))
         )
-
-    def compute_states(
-        self,
-        q: np.ndarray,
-        dq: np.ndarray,
-        f: np.ndarray,
-        reference: TrajectoryPoint,
-        states: np.ndarray,
-        kinematics: tuple[np.ndarray, ...],
-    ) -> tuple[np.ndarray, LawOutput]:
-        """:meth:`compute` at one plant state ``(q, dq)`` (measured ``f``, its
-        ``kinematics``) for k controller ``states`` (k, state_size): the torques
-        (k, n) and the law's output (k, ...). The torque map is affine in ``u_0``:
-        its factorisation is shared by the k torques (what the closed loop's
-        Jacobian needs: :meth:`impedance.sim.closed_loop.ClosedLoop.jacobian`)."""
-        k = len(states)
-
-        def rows(a: np.ndarray) -> np.ndarray:
-            return np.broadcast_to(a, (k, *np.shape(a)))
-
-        reference_rows = TrajectoryPoint(*(rows(a) for a in reference))
-        r, dr, J, drift, R = kinematics
-        if not self._task_states:
-            law = self.law(reference_rows, rows(r), rows(dr), rows(f), states)
-            return self._task.torques(q, dq, J, drift, R, law.u0, f), law
-        split = self.law_state_size
-        law = self.law(reference_rows, rows(r), rows(dr), rows(f), states[:, :split])
-        z = states[:, split:]
-        tau = self._task.torques(q, dq, J, drift, R, law.u0, f, z)
-        return tau, self._joined(law, self._task.derivative(dq, J, f, z))
-
-    def task_diagnostics(
-        self,
-        kinematics: Kinematics,
-        f: np.ndarray | None = None,
-        states: np.ndarray | None = None,
-    ) -> dict[str, np.ndarray]:
-        """The torque map's diagnostics over a run (:data:`TASK_DIAGNOSTICS`,
-        those of :attr:`diagnostic_specs`) from the controller model's kinematics
-        and the measured force ``f`` [N] (N, m) (read by a task that follows a
-        surface), and the run's controller ``states`` (N, state_size): a task
-        with states (the normal's filter) reads its own slice of them."""
-        task_states = None
-        if self._task_states and states is not None:
-            task_states = states[:, self.law_state_size :]
-        return self._task.diagnostics(kinematics, f, task_states)
-
-    def kinematics_batch(self, q: np.ndarray, dq: np.ndarray) -> Kinematics:
-        """The controller model's kinematics at every sample of a run (N, n)."""
-        return Kinematics(*self._model.kinematics_batch(q, dq))
-
-    def compute_batch(
-        self,
-        q: np.ndarray,
-        dq: np.ndarray,
-        f: np.ndarray,
-        reference: TrajectoryPoint,
-        states: np.ndarray,
-        kinematics: Kinematics | None = None,
-    ) -> tuple[np.ndarray, LawOutput]:
-        """:meth:`compute` over a run (a leading sample axis N): the torques (N, n)
-        and the law's output (one vectorised call of :meth:`law`). ``kinematics`` is
-        :meth:`kinematics_batch` of the same ``q, dq``, when the caller has it."""
-        kin = self.kinematics_batch(q, dq) if kinematics is None else kinematics
-        if not self._task_states:
-            law = self.law(reference, kin.r, kin.dr, f, states)
-            return self._task.torque_batch(q, dq, kin, law.u0, f), law
-        split = self.law_state_size
-        law = self.law(reference, kin.r, kin.dr, f, states[:, :split])
-        z = states[:, split:]
-        tau = self._task.torque_batch(q, dq, kin, law.u0, f, z)
-        return tau, self._joined(law, self._task.derivative_batch(dq, kin, f, z))
