@@ -6,14 +6,21 @@ It puts together the tracking metrics (:func:`~impedance.results.metrics.compute
 the actuators' saturation cell (:func:`~impedance.results.saturation.saturation_cell`)
 and, for a run on a unilateral surface, the contact metrics
 (:func:`~impedance.results.contact_metrics.compute_contact_metrics`) in the
-surface's frame (the result's ``contact_frame()``).
+surface's frame (the result's ``contact_frame()``). On a unilateral surface a
+controller without a desired force (the adaptive law: ``regulates_force``
+false) has no force error: its ``f_d − f`` numbers are nan (``n/a`` in the
+tables), as its normal-force errors are.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import math
 from typing import Any
 
+import numpy as np
+
+from .._validate import readonly
 from .contact_metrics import compute_contact_metrics, regulates_force
 from .metrics import SETTLING_TOLERANCE, Metrics, compute_metrics
 from .saturation import saturation_cell
@@ -52,6 +59,13 @@ def run_metrics(
     base = dataclasses.replace(base, saturated_run=saturation_cell(run))
     if frame is None:
         return base
+    if not regulates:  # no f_d to err from: ‖f_d − f‖ would be ‖f‖ under another name
+        base = dataclasses.replace(
+            base,
+            force_error_max_window=readonly(np.full(run.task_dim, math.nan)),
+            force_error_norm_max_window=math.nan,
+            force_error_norm_max_run=math.nan,
+        )
     curved = run.environment.get("kind") == "surface"
     contact = compute_contact_metrics(
         run.t,

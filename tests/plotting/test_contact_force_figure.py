@@ -136,6 +136,26 @@ def test_no_f_n_error_against_f_d_for_the_adaptive_law(runs):
     assert all(cell.strip() != "n/a" for cell in rms.split("|")[3:5])
 
 
+def test_no_f_d_minus_f_for_the_adaptive_law_on_a_surface(runs):
+    """Without an ``f_d`` the ‖f_d − f‖ numbers would be ‖f‖ under another
+    name: n/a for the adaptive law, the error against ``f_d`` for the baselines."""
+    metrics = {kind: run.metrics() for kind, run in runs.items()}
+    adaptive = metrics["adaptive"]
+    assert np.isnan(adaptive.force_error_norm_max_window)
+    assert np.isnan(adaptive.force_error_norm_max_run)
+    assert np.isnan(adaptive.force_error_max_window).all()
+    assert adaptive.force_error_max_window.shape == (runs["adaptive"].task_dim,)
+    for kind in ("classical", "force-tracking"):
+        run = runs[kind]
+        assert metrics[kind].force_error_norm_max_run == np.max(
+            np.linalg.norm(run.f_d - run.f, axis=1)
+        )
+    table = metrics_table(metrics, ("force_error_norm_max_run",), label="controller")
+    (line,) = [row for row in table.splitlines() if row.startswith("| ‖f_d − f‖ max")]
+    cells = [cell.strip() for cell in line.split("|")[2:5]]
+    assert cells[0] == "n/a" and "n/a" not in cells[1:]
+
+
 def strips(ax):
     """Each shaded strip of ``ax``: (colour, x0, x1, y0, y1) in axes fractions for y."""
     out = []
