@@ -299,7 +299,7 @@ def test_cli_run_of_a_baseline_writes_no_gains_figure(tmp_path):
 def test_cli_run_html_writes_the_player(tmp_path):
     out = tmp_path / "player"
     argv = ["run", "paper", "--out", str(out), "--set", "simulation.horizon=0.2", "--html"]
-    assert main(argv) == 0
+    assert main([*argv, "--figures", "none"]) == 0  # the player is drawn whatever the figures
     page = (out / "playback.html").read_text(encoding="utf-8")
     assert "<html" in page[:2000].lower()
     assert len(page) > 10_000
@@ -495,7 +495,15 @@ def test_cli_paper_writes_the_figures_players_and_metrics(tmp_path, monkeypatch,
     assert "pass --force to replace it" in err
     assert "overwrite=True" not in err
     _one_line_error(err, "paper")
-    assert main(["paper", "--out", str(out), "--force"]) == 0
+    # (the figures of the first run are this test's; the redo only has to replace the runs)
+    before = {
+        name: (out / name / "result.npz").stat().st_mtime_ns
+        for name in ("paper", "paper_disturbed")
+    }
+    assert main(["paper", "--out", str(out), "--force", "--figures", "none"]) == 0
+    for name, stamp in before.items():
+        assert (out / name / "result.npz").stat().st_mtime_ns != stamp
+        assert (out / name / "playback.html").stat().st_size > 10_000
 
 
 def test_cli_paper_runs_the_two_paper_scenarios():
@@ -662,6 +670,8 @@ def test_a_compare_run_that_stops_early_is_kept_and_reported(tmp_path, monkeypat
             "classical,force-tracking",
             "--set",
             "simulation.horizon=0.5",
+            "--figures",
+            "none",
             "--out",
             str(tmp_path),
         ]

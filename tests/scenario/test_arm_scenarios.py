@@ -98,7 +98,7 @@ def test_nothing_is_written_for_a_scenario_that_fails_to_load(tmp_path, capsys):
 def test_compare_runs_the_three_controllers_on_the_panda(tmp_path, capsys):
     out = tmp_path / "compare"
     args = ["compare", "panda_plane", "--out", str(out), "--set", "simulation.horizon=2.0"]
-    assert main(args) == 0
+    assert main([*args, "--figures", "none"]) == 0  # a Panda's overlays: test_readability.py
     table = capsys.readouterr().out
     for kind in ("adaptive", "classical", "force-tracking"):
         assert (out / kind / "result.npz").is_file()
