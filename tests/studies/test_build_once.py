@@ -87,7 +87,7 @@ def test_a_comparison_builds_each_run_once(built):
 def test_a_sweep_builds_each_run_once(built, tmp_path):
     base = load_scenario("paper").with_overrides(SHORT)
     count = len(built)
-    result = sweep(base, {"gains.Q_a": [1.0, 2.0]}, tmp_path / "out")
+    result = sweep(base, {"gains.Q_a": [1.0, 2.0]}, tmp_path / "out", formats=())
     assert [row["complete"] for row in result.rows] == [True, True]
     assert len(built) - count == 2  # planned (validated) once each, and run from that
 

@@ -71,7 +71,7 @@ def test_a_finished_sweep_reruns_nothing(serial, base, grid, tmp_path):
     files = sorted((out / "runs").glob("*.json"))
     assert len(files) == 4
     stamps = [(p.stat().st_mtime_ns, p.read_bytes()) for p in files]
-    again = sweep(base, grid, out, seeds=2)
+    again = sweep(base, grid, out, seeds=2, formats=())
     assert (again.ran, again.skipped) == (0, 4)
     assert again.rows == first.rows
     # the runs' own times, from their records, not this call's
