@@ -11,6 +11,7 @@ import pytest
 from impedance import load_scenario, simulate
 from impedance.environment.surface_contact import UnilateralSurface
 from impedance.errors import ScenarioError
+from tests.support.shared_runs import PANDA_OVER_A_SPHERE, panda_over_a_sphere
 from tests.support.tolerance import assert_integrated_close
 
 TABLE = {
@@ -53,10 +54,9 @@ def test_a_half_space_surface_is_todays_table():
 def test_a_sphere_is_pressed_on():
     """The Panda's press on a sphere whose top is where the table was: in
     contact, the force points along the sphere's normal at the tool."""
-    scenario = load_scenario("panda_approach_press_slide").with_overrides(
-        {**SPHERE, "simulation.horizon": 5.0}
-    )
-    result = simulate(scenario)
+    scenario = load_scenario("panda_approach_press_slide").with_overrides(PANDA_OVER_A_SPHERE)
+    assert all(scenario[key] == value for key, value in SPHERE.items())
+    result = panda_over_a_sphere()  # that scenario's run (6 s), shared with other modules
     assert len(result.contact_intervals) == 1
     contact = scenario.problem.contact
     inside = np.flatnonzero(result.contact_state)

@@ -12,6 +12,7 @@ import pytest
 import impedance.viewer as viewer
 from impedance import load_scenario, simulate
 from impedance.viewer._compact import TRACK_DTYPE, track_arrays
+from tests.support.shared_runs import panda_over_a_sphere
 from tests.viewer.test_scene_arms import F32
 
 SPHERE = {
@@ -19,14 +20,15 @@ SPHERE = {
     "environment.rest.offset": [0.5, 0.0, 0.1],
     "environment.shape.kind": "sphere",
     "environment.shape.radius": 0.15,
-    "simulation.horizon": 5.5,  # in contact from 4.45 s
 }
 FPS = 10.0
 
 
 @pytest.fixture(scope="module")
 def sphere_run():
-    return simulate(load_scenario("panda_approach_press_slide").with_overrides(SPHERE))
+    """The Panda's press and slide over SPHERE (6 s, in contact from 4.45 to 5.55 s),
+    shared with the plotting and scenario tests (tests/support/shared_runs.py)."""
+    return panda_over_a_sphere()
 
 
 def _tracks(scene, name):
@@ -44,7 +46,7 @@ def _object(scene, path):
     return scene.window.decoded(path)["object"]["object"]
 
 
-@pytest.mark.slow  # a 5.5 s Panda contact run and its scene
+@pytest.mark.slow  # a 6 s Panda contact run and its scene
 def test_the_sphere_and_the_contact_mark(sphere_run):
     scene = viewer.build_scene(sphere_run, fps=FPS)
     wall = _object(scene, scene.nodes["wall"])
