@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from matplotlib.colors import to_rgba
 
-from impedance import load_scenario, plotting, simulate
+from impedance import plotting
 from impedance.errors import InvalidInputError
 from impedance.plotting.contact import contact_force_figure, regulates_force
 from impedance.plotting.overlay import CONTACT_STRIP
@@ -22,6 +22,7 @@ from impedance.plotting.style import run_styles
 from impedance.results import contact_metrics
 from impedance.results.tables import metrics_table
 from tests.support.result_factory import make_result
+from tests.support.shared_runs import shared_run
 
 CONTROLLERS = ("adaptive", "classical", "force-tracking")
 
@@ -31,8 +32,12 @@ pytestmark = pytest.mark.slow
 
 @pytest.fixture(scope="module")
 def runs():
-    base = load_scenario("panda_approach_press_slide").with_overrides({"simulation.horizon": 4.0})
-    return {kind: simulate(base.with_overrides({"controller.kind": kind})) for kind in CONTROLLERS}
+    return {  # the adaptive run is test_surface_path.py's too
+        kind: shared_run(
+            "panda_approach_press_slide", {"simulation.horizon": 4.0, "controller.kind": kind}
+        )
+        for kind in CONTROLLERS
+    }
 
 
 def lines_by_label(ax):

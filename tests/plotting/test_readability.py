@@ -30,6 +30,7 @@ from impedance import plotting, simulate
 from impedance.scenario.controllers import controller_kinds
 from impedance.scenario.scenario import load_scenario
 from tests.support.result_factory import make_arrays, make_result, truncated
+from tests.support.shared_runs import shared_run
 
 ABSOLUTE_FLOORS = {"m": 1e-6, "mm": 1e-3, "N": 1e-3, "N m": 1e-3}
 """The smallest span [unit] an axis may show (a micrometre, a millinewton);
@@ -69,7 +70,7 @@ def constant_run():
 
 @pytest.fixture(scope="module")
 def runs(sphere_run):
-    panda = simulate(load_scenario("panda_stiff_wall_impact").with_overrides(SATURATING))
+    panda = shared_run("panda_stiff_wall_impact", SATURATING)  # test_baselines_hold.py's too
     arm = simulate(load_scenario("stiff_wall_impact"))
     return {
         "panda stiff wall": panda,

@@ -12,11 +12,12 @@ matplotlib.use("Agg")
 import numpy as np
 import pytest
 
-from impedance import load_scenario, plotting, simulate
+from impedance import plotting
 from impedance.errors import InvalidInputError
 from impedance.plotting.contact import NO_CONTACT
 from impedance.plotting.surface_path import SurfaceChart, surface_chart, surface_path_figure
 from tests.support.result_factory import make_result
+from tests.support.shared_runs import shared_run
 from tests.support.tolerance import evaluated
 
 
@@ -100,9 +101,8 @@ def test_the_charts():
 
 @pytest.mark.slow  # a 4 s Panda run on the table
 def test_the_path_on_a_plane_is_in_the_planes_coordinates():
-    run = simulate(
-        load_scenario("panda_approach_press_slide").with_overrides({"simulation.horizon": 4.0})
-    )
+    # (test_contact_force_figure.py's adaptive run)
+    run = shared_run("panda_approach_press_slide", {"simulation.horizon": 4.0})
     chart = surface_chart(run)
     assert chart.kind == "plane"
     # normal +z: u the world x (least aligned with n), v = n x u the world y

@@ -10,9 +10,9 @@ import json
 
 import pytest
 
-import impedance
 from impedance.resources import bundled_scenarios
 from impedance.results.saturation import saturation_of
+from tests.support.shared_runs import shared_run
 from tests.support.tolerance import integrated
 
 ROOT = __import__("pathlib").Path(__file__).resolve().parents[2]
@@ -57,7 +57,7 @@ def test_the_record_covers_every_real_arm_scenario_and_controller(rows):
 @pytest.mark.numerics
 def test_a_run_reproduces_its_row(rows):
     row = next(r for r in rows if (r["scenario"], r["controller"]) == ("panda_plane", "adaptive"))
-    record = saturation_of(impedance.simulate("panda_plane"))
+    record = saturation_of(shared_run("panda_plane"))  # test_arms.py's run
     assert record is not None
     assert record.effort_limit == row["effort_limit"]
     for now, then, limit in zip(record.peak, row["peak"], row["effort_limit"], strict=True):

@@ -20,13 +20,14 @@ import impedance
 from impedance import RobotModel
 from impedance.errors import SimulationError
 from impedance.sim import Problem, run
+from tests.support.shared_runs import shared_run
 
 FIRST_LAP = 4.0  # [s]
 
 
 @pytest.fixture(scope="module")
 def panda():
-    return impedance.simulate("panda_plane")
+    return shared_run("panda_plane")  # test_saturation_table.py's too
 
 
 @pytest.fixture(scope="module")

@@ -28,6 +28,7 @@ import numpy as np
 import pytest
 
 import impedance
+from tests.support.shared_runs import shared_run
 
 TABLE_Z = 0.25  # [m], the three scenarios' table
 TRANSIENT = 0.3  # [s], the initial transient left out
@@ -55,10 +56,9 @@ def _reaches_table(scenario: impedance.Scenario, horizon: float) -> float:
 @pytest.mark.parametrize("kind", ["classical", "force-tracking"])
 @pytest.mark.parametrize(("name", "horizon"), CASES)
 def test_the_baselines_hold_r_d_in_free_space(name, horizon, kind):
-    scenario = impedance.load_scenario(name).with_overrides(
-        {"controller.kind": kind, "simulation.horizon": horizon}
-    )
-    result = impedance.simulate(scenario)
+    overrides = {"controller.kind": kind, "simulation.horizon": horizon}
+    scenario = impedance.load_scenario(name).with_overrides(overrides)
+    result = shared_run(name, overrides)  # the classical impact is test_readability.py's too
     assert result.complete
     intervals = np.asarray(result.contact_intervals).reshape(-1, 2)
     assert len(intervals) >= 1

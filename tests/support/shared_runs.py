@@ -43,11 +43,12 @@ def _read_only(value: Any) -> None:
 
 def shared_run(name: str, overrides: Mapping[str, Any] | None = None) -> SimulationResult:
     """The bundled scenario ``name`` with ``overrides``, simulated once per
-    process; read-only (see the module's docstring)."""
-    values = dict(overrides or {})
-    key = json.dumps([name, values], sort_keys=True)
+    process for every call whose scenario is the same (whatever overrides
+    made it); read-only (see the module's docstring)."""
+    scenario = load_scenario(name).with_overrides(dict(overrides or {}))
+    key = json.dumps(scenario.data, sort_keys=True, default=str)  # equal scenarios share
     if key not in _RUNS:
-        result = simulate(load_scenario(name).with_overrides(values))
+        result = simulate(scenario)
         for field in dataclasses.fields(result):
             _read_only(getattr(result, field.name))
         _RUNS[key] = result
