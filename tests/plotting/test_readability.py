@@ -100,8 +100,18 @@ def all_figures(run, tmp_path, monkeypatch, with_paper=False):
     overlays = plotting.overlay_figures({"adaptive": run, "classical": run}, normal)
     figures.update({f"overlay {kind}": fig for kind, fig in overlays.items()})
     for fig in figures.values():
-        FigureCanvasAgg(fig).draw()
+        lay_out(fig)
     return figures
+
+
+def lay_out(fig):
+    """Draw ``fig`` on an Agg canvas without rasterising it: the same draw (the
+    ticks, the text extents, the legends' places: every number the checks here
+    read, measured equal to a full draw's) with the renderer's pixel operations
+    left out, a third of the walk's time. The pixels are written and checked
+    where the figures are saved (tests/test_cli.py, test_paper_figures.py)."""
+    FigureCanvasAgg(fig)
+    fig.draw_without_rendering()
 
 
 @pytest.fixture(scope="module")
