@@ -50,7 +50,10 @@ def _node(path: str) -> str:
 @pytest.mark.parametrize("arm", ["panda_run", "ur5_run"])
 def test_the_player_is_small_and_embeds_each_mesh_once(arm, request):
     run = request.getfixturevalue(arm)
-    stats = viewer.player_stats(viewer.build_scene(run).html())
+    if arm == "ur5_run":  # the UR5's player as made_cache built it (meshes made afresh)
+        stats = request.getfixturevalue("made_cache")[2]
+    else:
+        stats = viewer.player_stats(viewer.build_scene(run).html())
     assert stats.n_bytes <= MAX_PLAYER_BYTES, f"{run.name}: {stats.n_bytes} bytes"
     files = _mesh_files(run)
     # one buffer per distinct mesh file, and every geometry drawn by a buffer or a share
@@ -90,7 +93,10 @@ def _counting(monkeypatch) -> list[Path]:
 
 
 def _signature(run) -> list[tuple]:
-    stats = viewer.player_stats(viewer.build_scene(run).html())
+    return _signature_of(viewer.player_stats(viewer.build_scene(run).html()))
+
+
+def _signature_of(stats) -> list[tuple]:
     return [
         (m.path, m.n_vertices, m.n_triangles, m.vertices.tobytes(), tuple(m.colours))
         for m in stats.meshes
@@ -98,24 +104,25 @@ def _signature(run) -> list[tuple]:
 
 
 @pytest.fixture(scope="module")
-def made_cache(ur5_run, tmp_path_factory) -> tuple[Path, list[tuple]]:
-    """The UR5 player's meshes made once into an empty cache folder, and the
-    player's signature (each test starts from a copy of that folder)."""
+def made_cache(ur5_run, tmp_path_factory) -> tuple[Path, list[tuple], viewer.PlayerStats]:
+    """The UR5 player's meshes made once into an empty cache folder, the
+    player's signature (each test starts from a copy of that folder) and its
+    stats (the player the size test checks)."""
     folder = tmp_path_factory.mktemp("made") / "cache"
     with pytest.MonkeyPatch.context() as patch:
         patch.setenv("IMPEDANCE_CACHE_DIR", str(folder))
         made = _counting(patch)
-        reference = _signature(ur5_run)
+        stats = viewer.player_stats(viewer.build_scene(ur5_run).html())
         assert len(made) == 7  # the UR5's seven mesh files
         assert len(list(_mesh_cache.cache_dir().glob("*.npz"))) == 7
-    return folder, reference
+    return folder, _signature_of(stats), stats
 
 
 @pytest.fixture
 def fresh(made_cache, tmp_path, monkeypatch):
     """A copy of ``made_cache``'s folder as this test's cache, the signature,
     and the list of meshes made (rather than loaded) from now on."""
-    folder, reference = made_cache
+    folder, reference, _ = made_cache
     shutil.copytree(folder, tmp_path / "cache")
     monkeypatch.setenv("IMPEDANCE_CACHE_DIR", str(tmp_path / "cache"))
     return reference, _counting(monkeypatch)
