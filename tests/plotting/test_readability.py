@@ -30,6 +30,7 @@ from impedance import plotting, simulate
 from impedance.scenario.controllers import controller_kinds
 from impedance.scenario.scenario import load_scenario
 from tests.support.result_factory import make_arrays, make_result, truncated
+from tests.support.shared_runs import shared_run
 
 ABSOLUTE_FLOORS = {"m": 1e-6, "mm": 1e-3, "N": 1e-3, "N m": 1e-3}
 """The smallest span [unit] an axis may show (a micrometre, a millinewton);
@@ -69,7 +70,7 @@ def constant_run():
 
 @pytest.fixture(scope="module")
 def runs(sphere_run):
-    panda = simulate(load_scenario("panda_stiff_wall_impact").with_overrides(SATURATING))
+    panda = shared_run("panda_stiff_wall_impact", SATURATING)  # test_baselines_hold.py's too
     arm = simulate(load_scenario("stiff_wall_impact"))
     return {
         "panda stiff wall": panda,
@@ -99,8 +100,18 @@ def all_figures(run, tmp_path, monkeypatch, with_paper=False):
     overlays = plotting.overlay_figures({"adaptive": run, "classical": run}, normal)
     figures.update({f"overlay {kind}": fig for kind, fig in overlays.items()})
     for fig in figures.values():
-        FigureCanvasAgg(fig).draw()
+        lay_out(fig)
     return figures
+
+
+def lay_out(fig):
+    """Draw ``fig`` on an Agg canvas without rasterising it: the same draw (the
+    ticks, the text extents, the legends' places: every number the checks here
+    read, measured equal to a full draw's) with the renderer's pixel operations
+    left out, a third of the walk's time. The pixels are written and checked
+    where the figures are saved (tests/test_cli.py, test_paper_figures.py)."""
+    FigureCanvasAgg(fig)
+    fig.draw_without_rendering()
 
 
 @pytest.fixture(scope="module")
