@@ -158,7 +158,8 @@ def test_no_f_d_minus_f_for_the_adaptive_law_on_a_surface(runs):
     table = metrics_table(metrics, ("force_error_norm_max_run",), label="controller")
     (line,) = [row for row in table.splitlines() if row.startswith("| ‖f_d − f‖ max")]
     cells = [cell.strip() for cell in line.split("|")[2:5]]
-    assert cells[0] == "n/a" and "n/a" not in cells[1:]
+    assert cells[0] == "n/a"
+    assert "n/a" not in cells[1:]
 
 
 def strips(ax):
