@@ -208,11 +208,15 @@ class PinocchioPlant:
         k1 = derivative(t, y, tau, branch, start)
         nfev = 1 if start is None else 0
         sample = None
+        size, last = y.shape[0], steps - 1
         for i in range(steps):
             ts = t + (i + 1) * h
-            k2 = derivative(ts, axpy(y, h, k1), tau, branch)
-            y = trapezoid(y, half, k1, k2)
-            if i == steps - 1:
+            stage, y_next = np.empty(size), np.empty(size)
+            axpy(y, h, k1, stage)
+            k2 = derivative(ts, stage, tau, branch)
+            trapezoid(y, half, k1, k2, y_next)
+            y = y_next
+            if i == last:
                 sample = sampler(ts, y, branch)
                 k3 = derivative(ts, y, tau, branch, sample)
             else:
@@ -254,13 +258,18 @@ class PinocchioPlant:
         g_old = loop.gap(t, y) if branch is not None else 0.0
         k1 = derivative(t, y, tau, branch, start)
         nfev = 1 if start is None else 0
+        size, empty = y.shape[0], np.empty
         for i in range(steps):
             ts = t + i * h
             if i > 0:
                 k1 = derivative(ts, y, tau, branch)
                 nfev += 1
-            k2 = derivative(ts + half, axpy(y, half, k1), tau, branch)
-            k3 = derivative(ts + half, axpy(y, half, k2), tau, branch)
+            stage = empty(size)
+            axpy(y, half, k1, stage)
+            k2 = derivative(ts + half, stage, tau, branch)
+            stage = empty(size)
+            axpy(y, half, k2, stage)
+            k3 = derivative(ts + half, stage, tau, branch)
             # h |λ| along the stages: k3 - k2 = f(y + h/2 k2) - f(y + h/2 k1) ≈ (h/2) Jf (k2 - k1)
             estimate = stiffness_estimate(k1, k2, k3, 2.0)
             if not estimate <= stiffness:  # larger, or NaN: a derivative is not finite
@@ -269,8 +278,11 @@ class PinocchioPlant:
                 stiffness = estimate
                 if stiffness > STIFFNESS_LIMIT:
                     return Rejected(Guard.STIFF, stiffness, nfev + 2)
-            k4 = derivative(ts + h, axpy(y, h, k3), tau, branch)
-            y = rk4_step(y, h, k1, k2, k3, k4)
+            stage, y_next = empty(size), empty(size)
+            axpy(y, h, k3, stage)
+            k4 = derivative(ts + h, stage, tau, branch)
+            rk4_step(y, h, k1, k2, k3, k4, y_next)
+            y = y_next
             nfev += 3
             if branch is not None:
                 g_new = loop.gap(ts + h, y)

@@ -3,7 +3,10 @@
 A hold of the sampled mode moves ``y = [q, dq]`` (a few entries) through a
 handful of stage updates; NumPy's dispatch of each operation is, on vectors
 this short, the whole cost. These kernels do a stage update, or the step's
-stiffness estimate, in one call each. ``NUMBA_DISABLE_JIT=1`` runs them as plain Python.
+stiffness estimate, in one call each. A stage update writes into an ``out``
+array its caller allocates (``np.empty``): a compiled function that returns an
+array (a new one, or ``out``) spends 0.5 us boxing it, more than the update itself.
+``NUMBA_DISABLE_JIT=1`` runs them as plain Python.
 """
 
 from __future__ import annotations
@@ -17,34 +20,36 @@ __all__ = ["axpy", "rk4_step", "stiffness_estimate", "trapezoid"]
 
 
 @numba.njit(cache=True, nogil=True)
-def axpy(y: np.ndarray, h: float, k: np.ndarray) -> np.ndarray:
-    """``y + h k``, a new array (a stage's state, or an Euler predictor)."""
-    out = np.empty_like(y)
+def axpy(y: np.ndarray, h: float, k: np.ndarray, out: np.ndarray) -> None:
+    """``y + h k`` into ``out`` (a stage's state, or an Euler predictor)."""
     for i in range(y.shape[0]):
         out[i] = y[i] + h * k[i]
-    return out
 
 
 @numba.njit(cache=True, nogil=True)
-def trapezoid(y: np.ndarray, half: float, k1: np.ndarray, k2: np.ndarray) -> np.ndarray:
-    """``y + (h/2) (k1 + k2)`` with ``half = h/2``: Heun's (the explicit
-    trapezoidal rule's) step, a new array."""
-    out = np.empty_like(y)
+def trapezoid(
+    y: np.ndarray, half: float, k1: np.ndarray, k2: np.ndarray, out: np.ndarray
+) -> None:
+    """``y + (h/2) (k1 + k2)`` with ``half = h/2`` into ``out``: Heun's (the
+    explicit trapezoidal rule's) step."""
     for i in range(y.shape[0]):
         out[i] = y[i] + half * (k1[i] + k2[i])
-    return out
 
 
 @numba.njit(cache=True, nogil=True)
 def rk4_step(
-    y: np.ndarray, h: float, k1: np.ndarray, k2: np.ndarray, k3: np.ndarray, k4: np.ndarray
-) -> np.ndarray:
-    """``y + (h/6) (k1 + 2 k2 + 2 k3 + k4)``: the classical RK4 step, a new array."""
-    out = np.empty_like(y)
+    y: np.ndarray,
+    h: float,
+    k1: np.ndarray,
+    k2: np.ndarray,
+    k3: np.ndarray,
+    k4: np.ndarray,
+    out: np.ndarray,
+) -> None:
+    """``y + (h/6) (k1 + 2 k2 + 2 k3 + k4)`` into ``out``: the classical RK4 step."""
     sixth = h / 6.0
     for i in range(y.shape[0]):
         out[i] = y[i] + sixth * (k1[i] + k4[i] + 2.0 * (k2[i] + k3[i]))
-    return out
 
 
 @numba.njit(cache=True, nogil=True)

@@ -18,16 +18,20 @@ def vectors():
 
 
 def test_the_updates_are_numpys(vectors):
+    """Each update writes NumPy's arithmetic, to the bit (the same operations in
+    the same order), into ``out`` and touches no input."""
     y, k1, k2, k3, k4 = vectors
     h = 1e-3
-    np.testing.assert_allclose(axpy(y, h, k1), y + h * k1, rtol=1e-15)
-    np.testing.assert_allclose(trapezoid(y, h / 2, k1, k2), y + h / 2 * (k1 + k2), rtol=1e-15)
-    np.testing.assert_allclose(
-        rk4_step(y, h, k1, k2, k3, k4), y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4), rtol=1e-15
-    )
-    before = y.copy()
-    axpy(y, h, k1)
-    np.testing.assert_array_equal(y, before)  # new arrays: the input is not touched
+    inputs = [v.copy() for v in vectors]
+    out = np.full_like(y, np.nan)
+    axpy(y, h, k1, out)
+    np.testing.assert_array_equal(out, y + h * k1)
+    trapezoid(y, h / 2, k1, k2, out)
+    np.testing.assert_array_equal(out, y + h / 2 * (k1 + k2))
+    rk4_step(y, h, k1, k2, k3, k4, out)
+    np.testing.assert_array_equal(out, y + h / 6 * (k1 + k4 + 2.0 * (k2 + k3)))
+    for before, after in zip(inputs, vectors, strict=True):
+        np.testing.assert_array_equal(after, before)
 
 
 @pytest.mark.parametrize("rate", [-50.0, -3.0, 200.0])
