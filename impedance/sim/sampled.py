@@ -127,6 +127,8 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray, plant: SampledPlant | None = N
     own_force = not pinocchio
     """The plant computes its contact force (MuJoCo's): record it with the states."""
     block = reference_block(desired, np.arange(steps + 1) * T)
+    points = None if block is None else list(map(TrajectoryPoint, *block))
+    """The reference at every control instant (rows of the block, as points)."""
     y = y0[: 2 * n].copy()
     state = StepState(y0[2 * n :].copy(), 0.0, None)
     records = steps // stride + 1
@@ -181,10 +183,7 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray, plant: SampledPlant | None = N
         f_step = f_read
         if force_sensor is not None:  # what a wrist sensor would read (the step converts it back)
             f_step = force_sensor.from_world(p.plant.task.to_world(f_read), _rotation(p, q, held))
-        if block is None:
-            reference = desired.evaluate(t_k)
-        else:
-            reference = TrajectoryPoint(block.p[k], block.v[k], block.a[k])
+        reference = desired.evaluate(t_k) if points is None else points[k]
         try:
             command = step(state, q_read, dq_read, f_step, reference, T, own)
         except ImpedanceError as exc:
@@ -222,10 +221,11 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray, plant: SampledPlant | None = N
         instants += 1
         hold = plant.advance(t_k, y, tau, T, touching, None if unilateral else sample)
         nfev += hold.nfev
-        located += hold.located
-        stiff += hold.stiff
-        refined += hold.refined
-        switches.extend(hold.switches)
+        if hold.switches or hold.located or hold.stiff or hold.refined:  # not one fixed pass
+            located += hold.located
+            stiff += hold.stiff
+            refined += hold.refined
+            switches.extend(hold.switches)
         touching = hold.touching
         if hold.failure is not None:  # the first of what the loop did not check, else the hold's
             failure = _not_finite(loop, t_k, f, command, state, T)
