@@ -118,16 +118,17 @@ def as_accurate(run, reference_r, error, ladder=TOLERANCE_LADDER, methods=PLAIN_
     return found
 
 
-def median_walls(functions, repeats: int) -> list[tuple[float, object]]:
-    """Median wall time [s] and last output of each function, the calls
-    interleaved so that drifting machine load affects all of them alike."""
+def median_walls(functions, repeats: int, clock=time.perf_counter) -> list[tuple[float, object]]:
+    """Median time [s] (wall, or another ``clock``: ``time.process_time`` for
+    the CPU time) and last output of each function, the calls interleaved so
+    that drifting machine load affects all of them alike."""
     times: list[list[float]] = [[] for _ in functions]
     outputs: list[object] = [None] * len(functions)
     for _ in range(repeats):
         for i, fn in enumerate(functions):
-            start = time.perf_counter()
+            start = clock()
             outputs[i] = fn()
-            times[i].append(time.perf_counter() - start)
+            times[i].append(clock() - start)
     return [(statistics.median(ts), out) for ts, out in zip(times, outputs, strict=True)]
 
 

@@ -12,7 +12,7 @@ Prints, measured in one run on this machine:
    construction against the median (the kernel is compiled when the
    controller is built);
 2. the sampled mode on the paper scenario at 1 kHz (10 s, outputs included,
-   median of several runs interleaved) with each hold: the fixed-step RK4
+   CPU time, median of at least five runs interleaved) with each hold: the fixed-step RK4
    and Heun holds against the adaptive hold (``simulation.hold = "adaptive"``:
    ``solve_ivp`` on every hold, the sampled mode before), the ratios (target
    >= 5), each one's tip error against the continuous mode (target: no worse
@@ -35,7 +35,8 @@ The tables go into ``docs/benchmark.md`` (sections ``step``, ``holds``,
 
 Usage: ``make bench`` or ``.venv/bin/python benchmarks/bench_step.py [--steps N] [--repeats N]
 [--only latency,holds,mujoco,peer] [--no-page]``.
-Timings on a shared machine are noisy: compare medians and ratios of one run.
+Timings on a shared machine are noisy: compare medians and ratios of one run
+(sections 2, 3 and 5 in CPU time, ``time.process_time``).
 """
 
 from __future__ import annotations
@@ -64,6 +65,10 @@ PARTS = ("latency", "holds", "mujoco", "peer")
 
 BUDGET_US = 1000.0
 """A 1 kHz loop's period [us]."""
+CPU_REPEATS = 5
+"""The fewest runs of each loop in the sections timed in CPU time (``holds``,
+``peer``: ``time.process_time``, interleaved medians; on a machine shared
+with other jobs wall times drift by 2x, the CPU times and their ratios far less)."""
 
 
 def step_latencies(name: str, steps: int) -> tuple[np.ndarray, float]:
@@ -117,7 +122,8 @@ def sampled_holds(name: str, repeats: int) -> list[str]:
     if plain:
         problem = runs["heun"].build()
         calls.append(lambda: plain_sampled(problem))
-    timed = median_walls(calls, repeats)
+    repeats = max(repeats, CPU_REPEATS)
+    timed = median_walls(calls, repeats, time.process_time)
     walls = {hold: wall for hold, (wall, _) in zip(runs, timed, strict=False)}
     results = {hold: out for hold, (_, out) in zip(runs, timed, strict=False)}
     adaptive = results["adaptive"]
@@ -139,12 +145,13 @@ def sampled_holds(name: str, repeats: int) -> list[str]:
         )
     lines = [
         f"`{name}`, sampled at 1 kHz, {scenario['simulation.horizon']:g} s, outputs included, "
-        f"median of {repeats}, interleaved (ratio: the adaptive hold's time over each's):",
+        f"CPU time, median of {repeats}, interleaved (ratio: the adaptive hold's time over "
+        "each's):",
         "",
         *table(
             [
                 "hold",
-                "wall",
+                "CPU time",
                 "ratio to adaptive",
                 "plant evaluations",
                 "tip vs continuous",
@@ -160,9 +167,10 @@ def sampled_holds(name: str, repeats: int) -> list[str]:
         lines += [
             "",
             f"The same run as one hand-inlined loop (`benchmarks/plain_sampled.py`: Heun's "
-            f"arithmetic, tips only): {wall:.3f} s, {walls['adaptive'] / wall:.2f} times faster "
-            f"than the adaptive hold, tips {np.abs(tips - results['heun'].r).max():.1e} m from "
-            f"the Heun hold's. The package's Heun run over it: **{walls['heun'] / wall:.2f}** "
+            f"arithmetic, tips only): {wall:.3f} s of CPU, {walls['adaptive'] / wall:.2f} "
+            f"times faster than the adaptive hold, tips "
+            f"{np.abs(tips - results['heun'].r).max():.1e} m from the Heun hold's. "
+            f"The package's Heun run over it: **{walls['heun'] / wall:.2f}** "
             f"(RK4: {walls['rk4'] / wall:.2f}; target <= 1.2). Against the adaptive hold (the "
             f"sampled mode before): Heun **{walls['adaptive'] / walls['heun']:.2f}** times "
             f"faster, RK4 {walls['adaptive'] / walls['rk4']:.2f} (target >= 5).",
@@ -215,7 +223,8 @@ def opspace_peer(repeats: int) -> list[str]:
     runs = {hold: scenario.with_overrides({"simulation.hold": hold}) for hold in ("rk4", "heun")}
     calls = [lambda s=run: simulate(s) for run in runs.values()]
     calls.append(lambda: plain_mujoco_opspace(problem, posture, target))
-    timed = median_walls(calls, repeats)
+    repeats = max(repeats, CPU_REPEATS)
+    timed = median_walls(calls, repeats, time.process_time)
     peer_wall, tips = timed[-1]
     peer = 1e6 * peer_wall / steps
     reference = problem.desired.evaluate(np.arange(len(tips)) * problem.options.sample_period).p
@@ -244,8 +253,9 @@ def opspace_peer(repeats: int) -> list[str]:
             )
         )
     return [
-        f"`panda_plane` sampled at 1 kHz, {scenario['simulation.horizon']:g} s, median of "
-        f"{repeats}, interleaved, per control step (target: the package <= 1.5 times the peer):",
+        f"`panda_plane` sampled at 1 kHz, {scenario['simulation.horizon']:g} s, CPU time, "
+        f"median of {repeats}, interleaved, per control step (target: the package <= 1.5 "
+        "times the peer):",
         "",
         *table(["loop", "per step", "ratio to the peer", "notes"], rows, align="lrrl"),
     ]

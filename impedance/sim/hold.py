@@ -80,7 +80,7 @@ from .._validate import all_finite
 from .closed_loop import ClosedLoop, PlantSample
 from .events import NonFiniteDerivativeError, finite_rhs, integrate
 from .hold_result import Guard, Hold, HoldBudgetError, HoldFailure, Rejected, budgeted
-from .stages import axpy, rk4_step, stiffness_estimate, trapezoid
+from .stages import axpy, rk4_step, stiffness_estimate, stiffness_estimate_end, trapezoid
 
 __all__ = ["HOLD_METHODS", "Guard", "Hold", "HoldFailure", "PinocchioPlant", "hold_failure"]
 
@@ -198,7 +198,8 @@ class PinocchioPlant:
         next step's first stage, and at the hold's end the next control
         instant's :class:`PlantSample`). Refused as in :meth:`_rk4`, with
         :data:`HEUN_LIMIT`; the stiffness estimate from the step's three
-        derivatives."""
+        derivatives (of the hold's last one, which only the estimate reads,
+        the acceleration alone: :func:`~impedance.sim.stages.stiffness_estimate_end`)."""
         loop = self.loop
         derivative, sampler = self._stages(tau, branch, checked)
         h = T / steps
@@ -208,7 +209,7 @@ class PinocchioPlant:
         k1 = derivative(t, y, tau, branch, start)
         nfev = 1 if start is None else 0
         sample = None
-        size, last = y.shape[0], steps - 1
+        size, last, n = y.shape[0], steps - 1, loop.n
         for i in range(steps):
             ts = t + (i + 1) * h
             stage, y_next = np.empty(size), np.empty(size)
@@ -216,15 +217,20 @@ class PinocchioPlant:
             k2 = derivative(ts, stage, tau, branch)
             trapezoid(y, half, k1, k2, y_next)
             y = y_next
-            if i == last:
-                sample = sampler(ts, y, branch)
-                k3 = derivative(ts, y, tau, branch, sample)
-            else:
-                k3 = derivative(ts, y, tau, branch)
             nfev += 2
             # h |λ| from the step's derivatives: y_end - (y + h k1) = (h/2)(k2 - k1), so
             # k3 - k2 ≈ (h/2) Jf (k2 - k1), the estimate of the RK4 hold
-            estimate = stiffness_estimate(k1, k2, k3, 2.0)
+            if i < last:
+                k3 = derivative(ts, y, tau, branch)  # the next step's first stage
+                estimate = stiffness_estimate(k1, k2, k3, 2.0)
+                k1 = k3
+            elif (sample := sampler(ts, y, branch)) is not None:
+                # the last stage, only for the estimate: k3 = [dq, ddq] at the end, not joined
+                dq = y[n:]
+                ddq = loop.plant_acceleration(ts, y[:n], dq, tau, sample.J, sample.f)
+                estimate = stiffness_estimate_end(k1, k2, dq, ddq, 2.0)
+            else:  # checked: no sample, the checked derivative
+                estimate = stiffness_estimate(k1, k2, derivative(ts, y, tau, branch), 2.0)
             if not estimate <= stiffness:  # larger, or NaN: a derivative is not finite
                 if estimate != estimate:
                     return Rejected(Guard.NON_FINITE, stiffness, nfev)
@@ -236,7 +242,6 @@ class PinocchioPlant:
                 if _switch_near(g_old, g_new, branch):
                     return Rejected(_switch_guard(g_new, y), stiffness, nfev)
                 g_old = g_new
-            k1 = k3
         if not all_finite(y):
             return Rejected(Guard.NON_FINITE, stiffness, nfev)
         return Hold(y, bool(branch), _NONE, nfev, None, False, False, False, stiffness, sample)

@@ -16,7 +16,7 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["axpy", "rk4_step", "stiffness_estimate", "trapezoid"]
+__all__ = ["axpy", "rk4_step", "stiffness_estimate", "stiffness_estimate_end", "trapezoid"]
 
 
 @numba.njit(cache=True, nogil=True)
@@ -27,9 +27,7 @@ def axpy(y: np.ndarray, h: float, k: np.ndarray, out: np.ndarray) -> None:
 
 
 @numba.njit(cache=True, nogil=True)
-def trapezoid(
-    y: np.ndarray, half: float, k1: np.ndarray, k2: np.ndarray, out: np.ndarray
-) -> None:
+def trapezoid(y: np.ndarray, half: float, k1: np.ndarray, k2: np.ndarray, out: np.ndarray) -> None:
     """``y + (h/2) (k1 + k2)`` with ``half = h/2`` into ``out``: Heun's (the
     explicit trapezoidal rule's) step."""
     for i in range(y.shape[0]):
@@ -58,11 +56,31 @@ def stiffness_estimate(k1: np.ndarray, k2: np.ndarray, k3: np.ndarray, scale: fl
     derivatives whose states differ by ``k3 - k2 ≈ (h / scale) Jf (k2 - k1)``
     (module :mod:`impedance.sim.hold`); 0 when ``k2 = k1``, NaN when a
     derivative is not finite."""
+    return _estimate(k1, k2, k3, k3[:0], scale)
+
+
+@numba.njit(cache=True, nogil=True)
+def stiffness_estimate_end(
+    k1: np.ndarray, k2: np.ndarray, dq: np.ndarray, ddq: np.ndarray, scale: float
+) -> float:
+    """:func:`stiffness_estimate` with ``k3 = [dq, ddq]`` given as its two
+    halves (Heun's last stage: the end state's ``dq`` and the plant's
+    acceleration there, not joined into a new array): the same sums in the
+    same order, so the same number."""
+    return _estimate(k1, k2, dq, ddq, scale)
+
+
+@numba.njit(cache=True, nogil=True)
+def _estimate(
+    k1: np.ndarray, k2: np.ndarray, head: np.ndarray, tail: np.ndarray, scale: float
+) -> float:
+    """The estimate of :func:`stiffness_estimate` with ``k3 = [head, tail]``."""
     spread = 0.0
     change = 0.0
+    split = head.shape[0]
     for i in range(k1.shape[0]):
         d1 = k2[i] - k1[i]
-        d2 = k3[i] - k2[i]
+        d2 = (head[i] if i < split else tail[i - split]) - k2[i]
         spread += d1 * d1
         change += d2 * d2
     if not (math.isfinite(spread) and math.isfinite(change)):

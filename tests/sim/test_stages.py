@@ -8,7 +8,13 @@ import math
 import numpy as np
 import pytest
 
-from impedance.sim.stages import axpy, rk4_step, stiffness_estimate, trapezoid
+from impedance.sim.stages import (
+    axpy,
+    rk4_step,
+    stiffness_estimate,
+    stiffness_estimate_end,
+    trapezoid,
+)
 
 
 @pytest.fixture
@@ -61,3 +67,17 @@ def test_the_estimate_without_spread_or_with_nan():
     assert math.isnan(stiffness_estimate(k, k + 1.0, bad, 2.0))
     bad[2] = math.inf
     assert math.isnan(stiffness_estimate(k, k + 1.0, bad, 2.0))
+
+
+def test_the_estimate_from_halves_is_the_joined_ones(vectors):
+    """Heun's last stage given as ``dq`` and ``ddq`` (not joined) gives the
+    estimate of the joined vector to the bit, NaN included."""
+    k1, k2, k3 = vectors[:3]
+    for split in (0, 2, 3, 6):
+        head, tail = k3[:split].copy(), k3[split:].copy()
+        assert stiffness_estimate_end(k1, k2, head, tail, 2.0) == stiffness_estimate(
+            k1, k2, k3, 2.0
+        )
+    tail = k3[3:].copy()
+    tail[-1] = math.nan
+    assert math.isnan(stiffness_estimate_end(k1, k2, k3[:3].copy(), tail, 2.0))
