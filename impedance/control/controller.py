@@ -118,7 +118,6 @@ class TaskSpaceController(ABC):
         self._unlimited = np.zeros(model.nq, dtype=bool)
         self._unlimited.flags.writeable = False
         self._posture, self._orientation, self._damping = options
-        self._conditioned = not self._damping.enabled  # the undamped inverse: check cond(J)
         self._task: TaskStrategy = choose_task(model, options)
         """The task's torque map, diagnostics and parameters: chosen once, here."""
 
@@ -312,22 +311,21 @@ class TaskSpaceController(ABC):
         conditioning check (:attr:`max_condition`): a real loop's safety check."""
         if kinematics is None:
             kinematics = self._model.kinematics(q, dq)
-        if self._conditioned:  # :meth:`_check_conditioning`, inlined (the 1 kHz path)
-            check_conditioning(q, kinematics[2], self._max_condition)
+        self._check_conditioning(q, kinematics[2])
         if self._force_sensor is not None:  # the sensor's reading to the law's convention
             f = self._force_sensor.to_world(f, kinematics[4])[self._task_axes]
-        t, x = state.t, state.x
-        out = self._compute(t, q, dq, f, reference, x, kinematics)
-        tau, law = out.tau, out.law
+        out = self._compute(state.t, q, dq, f, reference, state.x, kinematics)
+        tau = out.tau
         if self._limits is None:
-            unlimited = self._unlimited
-            return Command(tau, StepState(x + dt * law.dstate, t + dt, tau), law, tau, unlimited)
-        applied, limited = self._limits.apply(tau, state.tau, dt)
-        return Command(applied, StepState(x + dt * law.dstate, t + dt, applied), law, tau, limited)
+            limited = self._unlimited
+        else:
+            tau, limited = self._limits.apply(tau, state.tau, dt)
+        x = state.x + dt * out.law.dstate
+        return Command(tau, StepState(x, state.t + dt, tau), out.law, out.tau, limited)
 
     def _check_conditioning(self, q: np.ndarray, J: np.ndarray) -> None:
         """cond(J) <= :attr:`max_condition` unless damped (:mod:`~impedance.control.checks`)."""
-        if self._conditioned:
+        if not self._damping.enabled:
             check_conditioning(q, J, self._max_condition)
 
     def warm_up(self) -> None:
