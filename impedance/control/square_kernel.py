@@ -9,17 +9,21 @@ state of a run. On the paper's 2 x 2 arrays
 NumPy's and SciPy's per-call overheads (a LAPACK solve through SciPy's wrapper
 alone costs 3 us) would be most of the cost; the kernel does the whole map
 in about 1 us. ``NUMBA_DISABLE_JIT=1`` runs the same code as plain Python.
+One signature each (:mod:`impedance.control.kernel_types`): one compiled version.
 """
 
 from __future__ import annotations
 
 import numba
 import numpy as np
+from numba import types
+
+from .kernel_types import IN1, IN2, IN3, OUT2
 
 __all__ = ["square_torque_rows", "square_torque_run"]
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(types.boolean(IN2, IN1, IN2, IN1, IN2, IN1, OUT2), cache=True, nogil=True)
 def square_torque_rows(M, h, J, drift, u0, f, out):
     """``out[i] = M J⁻¹ (u0[i] - drift) + h - J[:len(f)]ᵀ f`` for every row ``i``.
 
@@ -78,7 +82,7 @@ def square_torque_rows(M, h, J, drift, u0, f, out):
     return True
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(types.int64(IN3, IN2, IN3, IN2, IN2, IN2, OUT2), cache=True, nogil=True)
 def square_torque_run(M, h, J, drift, u0, f, out):
     """:func:`square_torque_rows` at each of N states of a run, one task
     acceleration each: ``M`` (N, n, n), ``h`` (N, n), ``J`` (N, n, n), ``drift``

@@ -4,18 +4,22 @@ On 2 x 2 arrays NumPy's per-call overhead would be most of a controller
 step's cost; the kernel does one sample in a fraction of it (timings on the
 documentation's benchmark page). ``NUMBA_DISABLE_JIT=1`` runs the same code as plain Python for
 debugging. The vectors' layouts come from :mod:`~impedance.control.adaptive.layout`.
+Each kernel has one signature (:mod:`impedance.control.kernel_types`): one
+compiled version, whatever layout and read-only flags its callers' arrays have.
 """
 
 from __future__ import annotations
 
 import numba
+from numba import types
 
+from ..kernel_types import IN1, IN2, IN3, OUT1, OUT2
 from .layout import output_offsets, state_offsets
 
 __all__ = ["law_kernel", "law_rows"]
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(types.void(IN3, IN1, IN1, IN1, IN1, IN1, IN1, IN1, OUT1), cache=True, nogil=True)
 def law_kernel(mats, c_hat0, p_d, v_d, a_d, r, dr, x, out):
     """One sample of the adaptive law: eqs. (8), (21)-(23) and ``u_0``.
 
@@ -76,7 +80,7 @@ def law_kernel(mats, c_hat0, p_d, v_d, a_d, r, dr, x, out):
         out[i] = u0  # u_0 = ddr_d + A_hat de + B_hat e - c_hat
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(types.void(IN3, IN1, IN2, IN2, IN2, IN2, IN2, IN2, OUT2), cache=True, nogil=True)
 def law_rows(mats, c_hat0, p_d, v_d, a_d, r, dr, x, out):
     """:func:`law_kernel` on every row of (N, .) arrays."""
     for n in range(out.shape[0]):
