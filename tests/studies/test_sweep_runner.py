@@ -80,6 +80,34 @@ def test_a_finished_sweep_reruns_nothing(serial, base, grid, tmp_path):
     assert [(p.stat().st_mtime_ns, p.read_bytes()) for p in files] == stamps
 
 
+def test_a_finished_sweep_keeps_its_figures_and_draws_the_missing(serial, base, grid, tmp_path):
+    """Nothing ran: the summary figures drawn from the same records are kept
+    (not drawn again) and returned; a format not there yet, or a figure
+    removed, is drawn."""
+    src, first = serial
+    out = tmp_path / "copy"
+    shutil.copytree(src, out)
+    png = out / "summary_disturbance_kind.png"
+    stamp = (png.stat().st_mtime_ns, png.read_bytes())
+    again = sweep(base, grid, out, seeds=2)
+    assert again.ran == 0
+    assert png in again.paths
+    assert (png.stat().st_mtime_ns, png.read_bytes()) == stamp
+    both = sweep(base, grid, out, seeds=2, formats=("png", "svg"))
+    svg = out / "summary_disturbance_kind.svg"
+    assert svg.stat().st_size > 1000
+    assert {png, svg} <= set(both.paths)
+    assert png.stat().st_mtime_ns != stamp[0]  # drawn with the svg, from the same rows
+    png.unlink()
+    sweep(base, grid, out, seeds=2)
+    assert png.stat().st_size > 1000
+    drawn = png.stat().st_mtime_ns
+    (out / "runs" / f"{first.rows[0]['run_id']}.json").unlink()  # a run to do again
+    rerun = sweep(base, grid, out, seeds=2)
+    assert rerun.ran == 1
+    assert png.stat().st_mtime_ns != drawn  # a run ran: drawn anew
+
+
 @pytest.mark.slow  # sweeps in subprocesses
 def test_a_partly_done_sweep_runs_only_the_rest(serial, base, grid, tmp_path):
     src, first = serial

@@ -14,6 +14,8 @@ different one (another grid, seeds, base scenario, or a sweep of another
 format) is refused with :class:`~impedance.errors.OutputExistsError` unless
 ``overwrite`` is true, which first deletes the files a sweep writes
 (:func:`check_sweep_folder`, :func:`clear_sweep_folder`); other files are left.
+A resumed sweep that runs nothing keeps the summary figures already drawn
+from the same records (it draws those missing, in any format asked for).
 """
 
 from __future__ import annotations
@@ -37,7 +39,7 @@ from .executors import check_executor, records
 from .plan import SweepPlan, plan_sweep
 from .progress import SweepProgress
 from .runs import read_record, record_path
-from .summary import summary_figures
+from .summary import summary_figures, summary_keys, summary_stem
 
 __all__ = [
     "SWEEP_FORMAT",
@@ -222,8 +224,7 @@ def run_sweep(
     if parquet is not None:
         paths.append(parquet)
     if formats:
-        for key, figure in summary_figures(rows, list(plan.grid)).items():
-            paths.extend(save_figure(figure, out / f"summary_{key}", formats))
+        paths.extend(_summary_figures(out, rows, list(plan.grid), formats, redraw=ran > 0))
     return SweepResult(
         out=out,
         rows=rows,
@@ -235,6 +236,22 @@ def run_sweep(
         paths=tuple(paths),
         table=table,
     )
+
+
+def _summary_figures(
+    out: Path, rows: list[Any], keys: list[str], formats: Sequence[str], *, redraw: bool
+) -> list[Path]:
+    """The summary figures' files: drawn, unless nothing ran (``redraw`` false)
+    and every one of them is there already, drawn from the same records."""
+    kept = [
+        out / f"{summary_stem(key)}.{fmt}" for key in summary_keys(rows, keys) for fmt in formats
+    ]
+    if not redraw and all(path.is_file() for path in kept):
+        return kept
+    paths: list[Path] = []
+    for key, figure in summary_figures(rows, keys).items():
+        paths.extend(save_figure(figure, out / f"summary_{key}", formats))
+    return paths
 
 
 def sweep(

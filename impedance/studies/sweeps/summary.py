@@ -19,7 +19,7 @@ from matplotlib.figure import Figure
 from ...results.tables import COLUMNS, COMPARE_COLUMNS
 from .plan import canonical
 
-__all__ = ["FLAT_SPREAD", "summary_figures"]
+__all__ = ["FLAT_SPREAD", "summary_figures", "summary_keys", "summary_stem"]
 
 FLAT_SPREAD = 1e-6
 """A panel whose values spread by less than this fraction of their largest
@@ -31,6 +31,19 @@ def _is_number(value: Any) -> bool:
     return isinstance(value, int | float) and not isinstance(value, bool)
 
 
+def summary_keys(rows: Sequence[Mapping[str, Any]], keys: Sequence[str]) -> list[str]:
+    """The keys :func:`summary_figures` draws a figure for: the grid keys that
+    take more than one value; without any, the seed (or the first key)."""
+    varying = [k for k in keys if len({canonical(row[k]) for row in rows}) > 1]
+    seeded = bool(rows) and "seed" in rows[0]
+    return varying or (["seed"] if seeded or not keys else list(keys)[:1])
+
+
+def summary_stem(key: str) -> str:
+    """The file stem (and the :func:`summary_figures` name) of ``key``'s figure."""
+    return "summary_" + key.replace(".", "_")
+
+
 def summary_figures(rows: Sequence[Mapping[str, Any]], keys: Sequence[str]) -> dict[str, Figure]:
     """For each grid key that takes more than one value, a figure of every
     number of :data:`~impedance.results.tables.COMPARE_COLUMNS` against the key's values
@@ -38,11 +51,8 @@ def summary_figures(rows: Sequence[Mapping[str, Any]], keys: Sequence[str]) -> d
     one line per combination of the other keys, the mean over seeds with a
     min-max band. Without such keys, the numbers against the seed (or, with no
     seeds either, against the first key). Incomplete runs are drawn hollow."""
-    varying = [k for k in keys if len({canonical(row[k]) for row in rows}) > 1]
-    seeded = bool(rows) and "seed" in rows[0]
-    keys = varying or (["seed"] if seeded or not keys else list(keys)[:1])
     figures = {}
-    for key in keys:
+    for key in summary_keys(rows, keys):
         others = [k for k in keys if k != key]
         xs = list(dict.fromkeys(canonical(row[key]) for row in rows))
         labels = [json.loads(x) for x in xs]
@@ -77,7 +87,7 @@ def summary_figures(rows: Sequence[Mapping[str, Any]], keys: Sequence[str]) -> d
         if len(groups) > 1:
             axes[0].legend(fontsize="x-small")
         fig.suptitle(f"sweep over {key}: {len(rows)} runs")
-        figures[key.replace(".", "_")] = fig
+        figures[summary_stem(key).removeprefix("summary_")] = fig
     return figures
 
 
