@@ -13,6 +13,7 @@ import pytest
 from impedance import load_scenario, simulate
 from impedance.errors import ScenarioError
 from impedance.results.saturation import saturation_of
+from tests.support.shared_runs import shared_run
 
 
 def _angles(result, axis_name: str) -> np.ndarray:
@@ -62,7 +63,7 @@ def test_out_of_contact_the_target_is_the_nominal_one(sphere_run):
     assert np.allclose(run.diagnostics["tool_axis_d"][before], [0.0, 0.0, -1.0], atol=1e-15)
 
 
-@pytest.mark.slow  # an 8 s UR5 run (about 2 s)
+@pytest.mark.slow  # the whole UR5 run (about 2 s; shared with the effort limits' test)
 def test_after_the_lift_off_the_target_returns_to_the_nominal_with_tau():
     """The cylinder's lift-off (7.591 s): the normal's filter (tau = 0.03 s)
     decays, and the target's tool axis returns to the nominal one (straight
@@ -70,7 +71,7 @@ def test_after_the_lift_off_the_target_returns_to_the_nominal_with_tau():
     0.5-5 deg one tau after the last contact (measured 1.99 deg) and within
     1e-6 rad of it from 10 tau on (measured: nominal to round-off); unfiltered
     it is exactly nominal once f = 0."""
-    run = simulate(load_scenario("ur5_cylinder_polish").with_overrides({"simulation.horizon": 8.0}))
+    run = shared_run("ur5_cylinder_polish", {"controller.kind": "adaptive"})  # the whole 10 s
     tau = run.scenario["orientation"]["normal_time_constant"]
     assert tau == 0.03
     end = run.contact_intervals[-1, 1]
@@ -100,9 +101,14 @@ def test_without_following_the_tool_stays_vertical():
 @pytest.mark.parametrize("name", ["panda_sphere_wipe", "ur5_cylinder_polish"])
 @pytest.mark.parametrize("kind", ["adaptive", "classical", "force-tracking"])
 def test_the_scenarios_run_and_complete(name, kind):
-    run = simulate(
-        load_scenario(name).with_overrides({"simulation.horizon": 2.5, "controller.kind": kind})
-    )
+    """2.5 s of each baseline's run; the adaptive law's whole run (the one the
+    effort limits' test checks)."""
+    if kind == "adaptive":
+        run = shared_run(name, {"controller.kind": kind})
+    else:
+        run = simulate(
+            load_scenario(name).with_overrides({"simulation.horizon": 2.5, "controller.kind": kind})
+        )
     assert run.complete
     assert len(run.contact_intervals) >= 1
     assert "tool_axis" in run.diagnostics
@@ -178,7 +184,7 @@ def test_the_scenarios_stay_within_the_effort_limits(name, kind):
     and below 0.9 — the margin the scenarios' parameters were chosen for (a
     stiffer orientation impedance, K_R = 144, already brings the adaptive
     sphere wipe to 0.94)."""
-    run = simulate(load_scenario(name).with_overrides({"controller.kind": kind}))
+    run = shared_run(name, {"controller.kind": kind})
     record = saturation_of(run)
     assert run.complete
     assert record is not None
