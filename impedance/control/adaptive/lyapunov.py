@@ -162,6 +162,10 @@ def _complete_P_0(P_1: np.ndarray, P_2: np.ndarray, M_x: np.ndarray) -> np.ndarr
         S[rows, cols] = v
         return S + np.triu(S, 1).T
 
+    # The margin is relative to P's and Q's norms: 1e-6 of it is far below any
+    # margin a design has (measured 4e-4 to 1e-2 on random full-Q designs, the
+    # same to three digits as with 1e-12 and four times the iterations; 0.1 s
+    # a search instead of up to 0.6 s).
     step = 0.1 * max(np.abs(start).max(), scale_P)
     v0 = start[rows, cols]
     simplex = np.vstack([v0, v0 + step * np.eye(len(v0))])
@@ -171,9 +175,9 @@ def _complete_P_0(P_1: np.ndarray, P_2: np.ndarray, M_x: np.ndarray) -> np.ndarr
         method="Nelder-Mead",
         options={
             "initial_simplex": simplex,
-            "xatol": 1e-10 * step,
-            "fatol": 1e-12,
-            "maxiter": 4000,
+            "xatol": 1e-6 * step,
+            "fatol": 1e-6,
+            "maxiter": 1000,
         },
     )
     return to_matrix(best.x) if -best.fun > 0.0 else start
