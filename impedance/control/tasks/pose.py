@@ -96,8 +96,15 @@ class PoseTask(TaskStrategy):
         if state is None:
             u_omega, _ = self._angular(R, J, dq, f)
             angular = np.broadcast_to(u_omega, (len(u0), 3))  # the same rows for every state
-        else:  # the target depends on the filter's state: one row per state
-            angular = np.array([self._angular(R, J, dq, f, z)[0] for z in state])
+        else:  # the target depends on the filter's state: once per distinct one
+            # (a Jacobian's rows differ in one state each: most share the filter's)
+            seen: dict[bytes, np.ndarray] = {}
+            angular = np.empty((len(state), 3))
+            for i, z in enumerate(state):
+                key = z.tobytes()
+                if key not in seen:
+                    seen[key] = self._angular(R, J, dq, f, z)[0]
+                angular[i] = seen[key]
         return self._rows.task_torque(q, dq, J, drift, np.concatenate((u0, angular), axis=1), f)
 
     def _angular(
