@@ -80,7 +80,7 @@ from .._validate import all_finite
 from .closed_loop import ClosedLoop, PlantSample
 from .events import NonFiniteDerivativeError, finite_rhs, integrate
 from .hold_result import Guard, Hold, HoldBudgetError, HoldFailure, Rejected, budgeted
-from .stages import axpy, rk4_step, stiffness_estimate, stiffness_estimate_end, trapezoid
+from .stages import axpy, rk4_step, stiffness_estimate, trapezoid
 
 __all__ = ["HOLD_METHODS", "Guard", "Hold", "HoldFailure", "PinocchioPlant", "hold_failure"]
 
@@ -198,8 +198,7 @@ class PinocchioPlant:
         next step's first stage, and at the hold's end the next control
         instant's :class:`PlantSample`). Refused as in :meth:`_rk4`, with
         :data:`HEUN_LIMIT`; the stiffness estimate from the step's three
-        derivatives (of the hold's last one, which only the estimate reads,
-        the acceleration alone: :func:`~impedance.sim.stages.stiffness_estimate_end`)."""
+        derivatives."""
         loop = self.loop
         derivative, sampler = self._stages(tau, branch, checked)
         h = T / steps
@@ -209,28 +208,19 @@ class PinocchioPlant:
         k1 = derivative(t, y, tau, branch, start)
         nfev = 1 if start is None else 0
         sample = None
-        size, last, n = y.shape[0], steps - 1, loop.n
         for i in range(steps):
             ts = t + (i + 1) * h
-            stage, y_next = np.empty(size), np.empty(size)
-            axpy(y, h, k1, stage)
-            k2 = derivative(ts, stage, tau, branch)
-            trapezoid(y, half, k1, k2, y_next)
-            y = y_next
+            k2 = derivative(ts, axpy(y, h, k1), tau, branch)
+            y = trapezoid(y, half, k1, k2)
+            if i == steps - 1:
+                sample = sampler(ts, y, branch)
+                k3 = derivative(ts, y, tau, branch, sample)
+            else:
+                k3 = derivative(ts, y, tau, branch)
             nfev += 2
             # h |λ| from the step's derivatives: y_end - (y + h k1) = (h/2)(k2 - k1), so
             # k3 - k2 ≈ (h/2) Jf (k2 - k1), the estimate of the RK4 hold
-            if i < last:
-                k3 = derivative(ts, y, tau, branch)  # the next step's first stage
-                estimate = stiffness_estimate(k1, k2, k3, 2.0)
-                k1 = k3
-            elif (sample := sampler(ts, y, branch)) is not None:
-                # the last stage, only for the estimate: k3 = [dq, ddq] at the end, not joined
-                dq = y[n:]
-                ddq = loop.plant_acceleration(ts, y[:n], dq, tau, sample.J, sample.f)
-                estimate = stiffness_estimate_end(k1, k2, dq, ddq, 2.0)
-            else:  # checked: no sample, the checked derivative
-                estimate = stiffness_estimate(k1, k2, derivative(ts, y, tau, branch), 2.0)
+            estimate = stiffness_estimate(k1, k2, k3, 2.0)
             if not estimate <= stiffness:  # larger, or NaN: a derivative is not finite
                 if estimate != estimate:
                     return Rejected(Guard.NON_FINITE, stiffness, nfev)
@@ -242,6 +232,7 @@ class PinocchioPlant:
                 if _switch_near(g_old, g_new, branch):
                     return Rejected(_switch_guard(g_new, y), stiffness, nfev)
                 g_old = g_new
+            k1 = k3
         if not all_finite(y):
             return Rejected(Guard.NON_FINITE, stiffness, nfev)
         return Hold(y, bool(branch), _NONE, nfev, None, False, False, False, stiffness, sample)
@@ -263,18 +254,13 @@ class PinocchioPlant:
         g_old = loop.gap(t, y) if branch is not None else 0.0
         k1 = derivative(t, y, tau, branch, start)
         nfev = 1 if start is None else 0
-        size, empty = y.shape[0], np.empty
         for i in range(steps):
             ts = t + i * h
             if i > 0:
                 k1 = derivative(ts, y, tau, branch)
                 nfev += 1
-            stage = empty(size)
-            axpy(y, half, k1, stage)
-            k2 = derivative(ts + half, stage, tau, branch)
-            stage = empty(size)
-            axpy(y, half, k2, stage)
-            k3 = derivative(ts + half, stage, tau, branch)
+            k2 = derivative(ts + half, axpy(y, half, k1), tau, branch)
+            k3 = derivative(ts + half, axpy(y, half, k2), tau, branch)
             # h |λ| along the stages: k3 - k2 = f(y + h/2 k2) - f(y + h/2 k1) ≈ (h/2) Jf (k2 - k1)
             estimate = stiffness_estimate(k1, k2, k3, 2.0)
             if not estimate <= stiffness:  # larger, or NaN: a derivative is not finite
@@ -283,11 +269,8 @@ class PinocchioPlant:
                 stiffness = estimate
                 if stiffness > STIFFNESS_LIMIT:
                     return Rejected(Guard.STIFF, stiffness, nfev + 2)
-            stage, y_next = empty(size), empty(size)
-            axpy(y, h, k3, stage)
-            k4 = derivative(ts + h, stage, tau, branch)
-            rk4_step(y, h, k1, k2, k3, k4, y_next)
-            y = y_next
+            k4 = derivative(ts + h, axpy(y, h, k3), tau, branch)
+            y = rk4_step(y, h, k1, k2, k3, k4)
             nfev += 3
             if branch is not None:
                 g_new = loop.gap(ts + h, y)

@@ -221,11 +221,10 @@ def run_sampled(loop: ClosedLoop, y0: np.ndarray, plant: SampledPlant | None = N
         instants += 1
         hold = plant.advance(t_k, y, tau, T, touching, None if unilateral else sample)
         nfev += hold.nfev
-        if hold.switches or hold.located or hold.stiff or hold.refined:  # not one fixed pass
-            located += hold.located
-            stiff += hold.stiff
-            refined += hold.refined
-            switches.extend(hold.switches)
+        located += hold.located
+        stiff += hold.stiff
+        refined += hold.refined
+        switches.extend(hold.switches)
         touching = hold.touching
         if hold.failure is not None:  # the first of what the loop did not check, else the hold's
             failure = _not_finite(loop, t_k, f, command, state, T)

@@ -3,10 +3,7 @@
 A hold of the sampled mode moves ``y = [q, dq]`` (a few entries) through a
 handful of stage updates; NumPy's dispatch of each operation is, on vectors
 this short, the whole cost. These kernels do a stage update, or the step's
-stiffness estimate, in one call each. A stage update writes into an ``out``
-array its caller allocates (``np.empty``): a compiled function that returns an
-array (a new one, or ``out``) spends 0.5 us boxing it, more than the update itself.
-``NUMBA_DISABLE_JIT=1`` runs them as plain Python.
+stiffness estimate, in one call each. ``NUMBA_DISABLE_JIT=1`` runs them as plain Python.
 """
 
 from __future__ import annotations
@@ -16,38 +13,38 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["axpy", "rk4_step", "stiffness_estimate", "stiffness_estimate_end", "trapezoid"]
+__all__ = ["axpy", "rk4_step", "stiffness_estimate", "trapezoid"]
 
 
 @numba.njit(cache=True, nogil=True)
-def axpy(y: np.ndarray, h: float, k: np.ndarray, out: np.ndarray) -> None:
-    """``y + h k`` into ``out`` (a stage's state, or an Euler predictor)."""
+def axpy(y: np.ndarray, h: float, k: np.ndarray) -> np.ndarray:
+    """``y + h k``, a new array (a stage's state, or an Euler predictor)."""
+    out = np.empty_like(y)
     for i in range(y.shape[0]):
         out[i] = y[i] + h * k[i]
+    return out
 
 
 @numba.njit(cache=True, nogil=True)
-def trapezoid(y: np.ndarray, half: float, k1: np.ndarray, k2: np.ndarray, out: np.ndarray) -> None:
-    """``y + (h/2) (k1 + k2)`` with ``half = h/2`` into ``out``: Heun's (the
-    explicit trapezoidal rule's) step."""
+def trapezoid(y: np.ndarray, half: float, k1: np.ndarray, k2: np.ndarray) -> np.ndarray:
+    """``y + (h/2) (k1 + k2)`` with ``half = h/2``: Heun's (the explicit
+    trapezoidal rule's) step, a new array."""
+    out = np.empty_like(y)
     for i in range(y.shape[0]):
         out[i] = y[i] + half * (k1[i] + k2[i])
+    return out
 
 
 @numba.njit(cache=True, nogil=True)
 def rk4_step(
-    y: np.ndarray,
-    h: float,
-    k1: np.ndarray,
-    k2: np.ndarray,
-    k3: np.ndarray,
-    k4: np.ndarray,
-    out: np.ndarray,
-) -> None:
-    """``y + (h/6) (k1 + 2 k2 + 2 k3 + k4)`` into ``out``: the classical RK4 step."""
+    y: np.ndarray, h: float, k1: np.ndarray, k2: np.ndarray, k3: np.ndarray, k4: np.ndarray
+) -> np.ndarray:
+    """``y + (h/6) (k1 + 2 k2 + 2 k3 + k4)``: the classical RK4 step, a new array."""
+    out = np.empty_like(y)
     sixth = h / 6.0
     for i in range(y.shape[0]):
         out[i] = y[i] + sixth * (k1[i] + k4[i] + 2.0 * (k2[i] + k3[i]))
+    return out
 
 
 @numba.njit(cache=True, nogil=True)
@@ -56,31 +53,11 @@ def stiffness_estimate(k1: np.ndarray, k2: np.ndarray, k3: np.ndarray, scale: fl
     derivatives whose states differ by ``k3 - k2 ≈ (h / scale) Jf (k2 - k1)``
     (module :mod:`impedance.sim.hold`); 0 when ``k2 = k1``, NaN when a
     derivative is not finite."""
-    return _estimate(k1, k2, k3, k3[:0], scale)
-
-
-@numba.njit(cache=True, nogil=True)
-def stiffness_estimate_end(
-    k1: np.ndarray, k2: np.ndarray, dq: np.ndarray, ddq: np.ndarray, scale: float
-) -> float:
-    """:func:`stiffness_estimate` with ``k3 = [dq, ddq]`` given as its two
-    halves (Heun's last stage: the end state's ``dq`` and the plant's
-    acceleration there, not joined into a new array): the same sums in the
-    same order, so the same number."""
-    return _estimate(k1, k2, dq, ddq, scale)
-
-
-@numba.njit(cache=True, nogil=True)
-def _estimate(
-    k1: np.ndarray, k2: np.ndarray, head: np.ndarray, tail: np.ndarray, scale: float
-) -> float:
-    """The estimate of :func:`stiffness_estimate` with ``k3 = [head, tail]``."""
     spread = 0.0
     change = 0.0
-    split = head.shape[0]
     for i in range(k1.shape[0]):
         d1 = k2[i] - k1[i]
-        d2 = (head[i] if i < split else tail[i - split]) - k2[i]
+        d2 = k3[i] - k2[i]
         spread += d1 * d1
         change += d2 * d2
     if not (math.isfinite(spread) and math.isfinite(change)):

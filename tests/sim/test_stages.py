@@ -8,13 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from impedance.sim.stages import (
-    axpy,
-    rk4_step,
-    stiffness_estimate,
-    stiffness_estimate_end,
-    trapezoid,
-)
+from impedance.sim.stages import axpy, rk4_step, stiffness_estimate, trapezoid
 
 
 @pytest.fixture
@@ -24,18 +18,16 @@ def vectors():
 
 
 def test_the_updates_are_numpys(vectors):
-    """Each update writes NumPy's arithmetic, to the bit (the same operations in
-    the same order), into ``out`` and touches no input."""
+    """Each update is NumPy's arithmetic, to the bit (the same operations in
+    the same order), in a new array, and touches no input."""
     y, k1, k2, k3, k4 = vectors
     h = 1e-3
     inputs = [v.copy() for v in vectors]
-    out = np.full_like(y, np.nan)
-    axpy(y, h, k1, out)
-    np.testing.assert_array_equal(out, y + h * k1)
-    trapezoid(y, h / 2, k1, k2, out)
-    np.testing.assert_array_equal(out, y + h / 2 * (k1 + k2))
-    rk4_step(y, h, k1, k2, k3, k4, out)
-    np.testing.assert_array_equal(out, y + h / 6 * (k1 + k4 + 2.0 * (k2 + k3)))
+    np.testing.assert_array_equal(axpy(y, h, k1), y + h * k1)
+    np.testing.assert_array_equal(trapezoid(y, h / 2, k1, k2), y + h / 2 * (k1 + k2))
+    np.testing.assert_array_equal(
+        rk4_step(y, h, k1, k2, k3, k4), y + h / 6 * (k1 + k4 + 2.0 * (k2 + k3))
+    )
     for before, after in zip(inputs, vectors, strict=True):
         np.testing.assert_array_equal(after, before)
 
@@ -67,17 +59,3 @@ def test_the_estimate_without_spread_or_with_nan():
     assert math.isnan(stiffness_estimate(k, k + 1.0, bad, 2.0))
     bad[2] = math.inf
     assert math.isnan(stiffness_estimate(k, k + 1.0, bad, 2.0))
-
-
-def test_the_estimate_from_halves_is_the_joined_ones(vectors):
-    """Heun's last stage given as ``dq`` and ``ddq`` (not joined) gives the
-    estimate of the joined vector to the bit, NaN included."""
-    k1, k2, k3 = vectors[:3]
-    for split in (0, 2, 3, 6):
-        head, tail = k3[:split].copy(), k3[split:].copy()
-        assert stiffness_estimate_end(k1, k2, head, tail, 2.0) == stiffness_estimate(
-            k1, k2, k3, 2.0
-        )
-    tail = k3[3:].copy()
-    tail[-1] = math.nan
-    assert math.isnan(stiffness_estimate_end(k1, k2, k3[:3].copy(), tail, 2.0))
