@@ -279,13 +279,11 @@ class TaskSpaceController(RunEvaluation, ABC):
         """:meth:`compute` without any check (the simulator's hot path); ``kinematics``
         is the controller model's ``kinematics(q, dq)`` when the caller has it."""
         r, dr, J, drift, R = self._model.kinematics(q, dq) if kinematics is None else kinematics
-        if not self._task_states:
-            law = self.law(reference, r, dr, f, state)
-            return ControlOutput(self._task.torque(q, dq, J, drift, R, law.u0, f), law)
-        k = self.law_state_size
-        law = self.law(reference, r, dr, f, state[:k])
-        z = state[k:]
+        x, z = self._split(state)
+        law = self.law(reference, r, dr, f, x)
         tau = self._task.torque(q, dq, J, drift, R, law.u0, f, z)
+        if z is None:
+            return ControlOutput(tau, law)
         return ControlOutput(tau, self._joined(law, self._task.derivative(dq, J, f, z)))
 
     def reset(self, measurement: Any, reference: Any, t: float = 0.0, tau: Any = None) -> StepState:

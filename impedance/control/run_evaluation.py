@@ -58,12 +58,22 @@ class _Controller(Protocol):
 
     def kinematics_batch(self, q: np.ndarray, dq: np.ndarray) -> Kinematics: ...
 
+    def _split(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]: ...
+
     @staticmethod
     def _joined(law: Any, dtask: np.ndarray) -> Any: ...
 
 
 class RunEvaluation:
     """The controller's law over a run or over many states (module docstring)."""
+
+    def _split(self: _Controller, states: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+        """The law's and the task's parts of a flat state, or of rows of them
+        (last axis); the task's is ``None`` when it has no states."""
+        if not self._task_states:
+            return states, None
+        k = self.law_state_size
+        return states[..., :k], states[..., k:]
 
     @staticmethod
     def _joined(law: Any, dtask: np.ndarray) -> Any:
@@ -91,13 +101,11 @@ class RunEvaluation:
 
         reference_rows = TrajectoryPoint(*(rows(a) for a in reference))
         r, dr, J, drift, R = kinematics
-        if not self._task_states:
-            law = self.law(reference_rows, rows(r), rows(dr), rows(f), states)
-            return self._task.torques(q, dq, J, drift, R, law.u0, f), law
-        split = self.law_state_size
-        law = self.law(reference_rows, rows(r), rows(dr), rows(f), states[:, :split])
-        z = states[:, split:]
+        x, z = self._split(states)
+        law = self.law(reference_rows, rows(r), rows(dr), rows(f), x)
         tau = self._task.torques(q, dq, J, drift, R, law.u0, f, z)
+        if z is None:
+            return tau, law
         return tau, self._joined(law, self._task.derivative(dq, J, f, z))
 
     def task_diagnostics(
@@ -111,9 +119,7 @@ class RunEvaluation:
         and the measured force ``f`` [N] (N, m) (read by a task that follows a
         surface), and the run's controller ``states`` (N, state_size): a task
         with states (the normal's filter) reads its own slice of them."""
-        task_states = None
-        if self._task_states and states is not None:
-            task_states = states[:, self.law_state_size :]
+        task_states = None if states is None else self._split(states)[1]
         return self._task.diagnostics(kinematics, f, task_states)
 
     def kinematics_batch(self: _Controller, q: np.ndarray, dq: np.ndarray) -> Kinematics:
@@ -133,11 +139,9 @@ class RunEvaluation:
         and the law's output (one vectorised call of :meth:`law`). ``kinematics`` is
         :meth:`kinematics_batch` of the same ``q, dq``, when the caller has it."""
         kin = self.kinematics_batch(q, dq) if kinematics is None else kinematics
-        if not self._task_states:
-            law = self.law(reference, kin.r, kin.dr, f, states)
-            return self._task.torque_batch(q, dq, kin, law.u0, f), law
-        split = self.law_state_size
-        law = self.law(reference, kin.r, kin.dr, f, states[:, :split])
-        z = states[:, split:]
+        x, z = self._split(states)
+        law = self.law(reference, kin.r, kin.dr, f, x)
         tau = self._task.torque_batch(q, dq, kin, law.u0, f, z)
+        if z is None:
+            return tau, law
         return tau, self._joined(law, self._task.derivative_batch(dq, kin, f, z))
