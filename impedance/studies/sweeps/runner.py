@@ -39,7 +39,7 @@ from .executors import check_executor, records
 from .plan import SweepPlan, plan_sweep
 from .progress import SweepProgress
 from .runs import read_record, record_path
-from .summary import summary_figures, summary_keys, summary_stem
+from .summary import figure_name, summary_figures, summary_keys
 
 __all__ = [
     "SWEEP_FORMAT",
@@ -244,13 +244,15 @@ def _summary_figures(
     """The summary figures' files: drawn, unless nothing ran (``redraw`` false)
     and every one of them is there already, drawn from the same records."""
     kept = [
-        out / f"{summary_stem(key)}.{fmt}" for key in summary_keys(rows, keys) for fmt in formats
+        out / f"summary_{figure_name(key)}.{fmt}"
+        for key in summary_keys(rows, keys)
+        for fmt in formats
     ]
     if not redraw and all(path.is_file() for path in kept):
         return kept
     paths: list[Path] = []
-    for key, figure in summary_figures(rows, keys).items():
-        paths.extend(save_figure(figure, out / f"summary_{key}", formats))
+    for name, figure in summary_figures(rows, keys).items():
+        paths.extend(save_figure(figure, out / f"summary_{name}", formats))
     return paths
 
 

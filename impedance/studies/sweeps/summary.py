@@ -19,7 +19,7 @@ from matplotlib.figure import Figure
 from ...results.tables import COLUMNS, COMPARE_COLUMNS
 from .plan import canonical
 
-__all__ = ["FLAT_SPREAD", "summary_figures", "summary_keys", "summary_stem"]
+__all__ = ["FLAT_SPREAD", "figure_name", "summary_figures", "summary_keys"]
 
 FLAT_SPREAD = 1e-6
 """A panel whose values spread by less than this fraction of their largest
@@ -39,9 +39,9 @@ def summary_keys(rows: Sequence[Mapping[str, Any]], keys: Sequence[str]) -> list
     return varying or (["seed"] if seeded or not keys else list(keys)[:1])
 
 
-def summary_stem(key: str) -> str:
-    """The file stem (and the :func:`summary_figures` name) of ``key``'s figure."""
-    return "summary_" + key.replace(".", "_")
+def figure_name(key: str) -> str:
+    """The :func:`summary_figures` name of ``key``'s figure (its file: ``summary_<name>``)."""
+    return key.replace(".", "_")
 
 
 def summary_figures(rows: Sequence[Mapping[str, Any]], keys: Sequence[str]) -> dict[str, Figure]:
@@ -87,7 +87,7 @@ def summary_figures(rows: Sequence[Mapping[str, Any]], keys: Sequence[str]) -> d
         if len(groups) > 1:
             axes[0].legend(fontsize="x-small")
         fig.suptitle(f"sweep over {key}: {len(rows)} runs")
-        figures[summary_stem(key).removeprefix("summary_")] = fig
+        figures[figure_name(key)] = fig
     return figures
 
 
