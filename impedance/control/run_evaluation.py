@@ -44,9 +44,6 @@ class _Controller(Protocol):
     _task: TaskStrategy
     _task_states: int
 
-    @property
-    def law_state_size(self) -> int: ...
-
     def law(
         self,
         reference: TrajectoryPoint,
@@ -70,10 +67,10 @@ class RunEvaluation:
     def _split(self: _Controller, states: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
         """The law's and the task's parts of a flat state, or of rows of them
         (last axis); the task's is ``None`` when it has no states."""
-        if not self._task_states:
+        k = self._task_states
+        if not k:
             return states, None
-        k = self.law_state_size
-        return states[..., :k], states[..., k:]
+        return states[..., :-k], states[..., -k:]  # the task's are the last
 
     @staticmethod
     def _joined(law: Any, dtask: np.ndarray) -> Any:

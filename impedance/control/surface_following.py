@@ -113,6 +113,9 @@ __all__ = [
 ]
 
 _TINY = 1e-12
+
+_Turn = tuple[float, float, float]
+"""A rotation vector ``w θ k`` [rad] in Python floats (world axes)."""
 """Below this ``‖a_0 × b‖`` (or ``‖f_c‖`` [N]) the rotation is taken as none."""
 
 
@@ -180,6 +183,7 @@ class SurfaceFollowing:
         if not length > 0.0:
             raise GainsError(f"orientation.tool_axis: must be nonzero, got {axis.tolist()}")
         object.__setattr__(self, "tool_axis", readonly(axis / length))
+        object.__setattr__(self, "_kept_axis", None)  # scratch of _axis
 
     def normal(self, f: np.ndarray, dr: np.ndarray) -> np.ndarray:
         """``f_c`` [N] (3,): the measured force ``f`` with its component along the
@@ -203,48 +207,68 @@ class SurfaceFollowing:
         """``w θ k`` [rad] (3,), world axes: the rotation that takes the target
         ``R_0`` to the followed one at the measured ``f`` [N], ``dr`` [m/s]
         (the stateless target: the blend of ``‖f‖``, the normal of ``f_c``)."""
-        forces = f.tolist()
-        size = math.sqrt(forces[0] ** 2 + forces[1] ** 2 + forces[2] ** 2)
-        if size == 0.0:
-            return np.zeros(3)
-        return self._rotation(R_0, self._removed(forces, dr.tolist()), size)
+        phi = self._stateless(R_0, f, dr)
+        return np.zeros(3) if phi is None else np.array(phi)
 
     def filtered_rotation_vector(self, R_0: np.ndarray, z: np.ndarray) -> np.ndarray:
         """``w θ k`` [rad] (3,) from the filter's state ``z`` [N] (3,): the normal
         ``z / ‖z‖`` and the blend of ``‖z‖`` (module docstring, the normal's filter)."""
+        phi = self._filtered(R_0, z)
+        return np.zeros(3) if phi is None else np.array(phi)
+
+    def _stateless(self, R_0: np.ndarray, f: np.ndarray, dr: np.ndarray) -> _Turn | None:
+        forces = f.tolist()
+        size = math.sqrt(forces[0] ** 2 + forces[1] ** 2 + forces[2] ** 2)
+        if size == 0.0:
+            return None
+        return self._rotation(R_0, self._removed(forces, dr.tolist()), size)
+
+    def _filtered(self, R_0: np.ndarray, z: np.ndarray) -> _Turn | None:
         c = z.tolist()
         size = math.sqrt(c[0] ** 2 + c[1] ** 2 + c[2] ** 2)
         if size == 0.0:
-            return np.zeros(3)
+            return None
         return self._rotation(R_0, c, size)
 
-    def _rotation(self, R_0: np.ndarray, c: list[float], size: float) -> np.ndarray:
+    def _rotation(self, R_0: np.ndarray, c: list[float], size: float) -> _Turn | None:
         """``w θ k`` for the force ``c`` [N] whose direction is ``-b`` and the blend's
-        force ``size`` [N] > 0, in Python floats (the hot path)."""
+        force ``size`` [N] > 0, in Python floats (the hot path); ``None`` for no turn."""
         cx, cy, cz = c
         length = math.sqrt(cx * cx + cy * cy + cz * cz)
         if length < _TINY:
-            return np.zeros(3)
+            return None
         bx, by, bz = -cx / length, -cy / length, -cz / length
-        ax, ay, az = (R_0 @ self.tool_axis).tolist()
+        ax, ay, az = self._axis(R_0)
         kx, ky, kz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
         sin = math.sqrt(kx * kx + ky * ky + kz * kz)
         if sin < _TINY:
-            return np.zeros(3)
+            return None
         x = min(size / self.force_scale, 1.0)
         w = x**4 * (35.0 + x * (-84.0 + x * (70.0 - 20.0 * x)))  # blend_weight, in floats
+        if w == 0.0:
+            return None
         scale = w * math.atan2(sin, ax * bx + ay * by + az * bz) / sin
-        return np.array([scale * kx, scale * ky, scale * kz])
+        return (scale * kx, scale * ky, scale * kz)
+
+    def _axis(self, R_0: np.ndarray) -> tuple[float, float, float]:
+        """The tool axis ``R_0 ê`` (world axes) of the nominal target ``R_0``, kept
+        for the last ``R_0`` seen (a task's is constant: one product a run)."""
+        kept = self._kept_axis
+        if kept is not None and kept[0] is R_0:
+            return kept[1]
+        ax, ay, az = (R_0 @ self.tool_axis).tolist()
+        object.__setattr__(self, "_kept_axis", (R_0, (ax, ay, az)))  # one assignment: thread-safe
+        return ax, ay, az
 
     def target(self, R_0: np.ndarray, f: np.ndarray, dr: np.ndarray) -> np.ndarray:
         """``R_d = exp(w θ k) R_0`` (3, 3) at the measured force ``f`` [N] and tip
         velocity ``dr`` [m/s] (world axes, the task's x, y, z): the stateless
         target (whatever :attr:`normal_time_constant` is). No validation."""
-        return _turned(self.rotation_vector(R_0, f, dr), R_0)
+        return _turned(self._stateless(R_0, f, dr), R_0)
 
     def filtered_target(self, R_0: np.ndarray, z: np.ndarray) -> np.ndarray:
         """``R_d`` (3, 3) from the filter's state ``z`` [N] (3,). No validation."""
-        return _turned(self.filtered_rotation_vector(R_0, z), R_0)
+        return _turned(self._filtered(R_0, z), R_0)
 
     def targets(
         self, R_0: np.ndarray, f: np.ndarray, dr: np.ndarray, z: np.ndarray | None = None
@@ -270,7 +294,11 @@ class SurfaceFollowing:
         sample (3,) with ``z`` (3,) or k states at it (k, 3), or of N samples
         (N, 3) with their ``z`` (N, 3). Needs :attr:`filtered`; no validation."""
         if np.ndim(f) == 1:
-            c = np.array(self._removed(f.tolist(), dr.tolist()))
+            fc = self._removed(f.tolist(), dr.tolist())
+            if np.ndim(z) == 1:  # one state (the simulator's hot path): in floats
+                tau, (zx, zy, zz) = self.normal_time_constant, z.tolist()
+                return np.array(((fc[0] - zx) / tau, (fc[1] - zy) / tau, (fc[2] - zz) / tau))
+            c = np.array(fc)
         else:
             rows = zip(f.tolist(), dr.tolist(), strict=True)
             c = np.array([self._removed(f_k, v_k) for f_k, v_k in rows]).reshape(-1, 3)
@@ -303,8 +331,8 @@ class SurfaceFollowing:
         return out
 
 
-def _turned(phi: np.ndarray, R_0: np.ndarray) -> np.ndarray:
-    """``exp(φ) R_0``, ``R_0`` itself for ``φ = 0``."""
-    if not phi.any():
+def _turned(phi: _Turn | None, R_0: np.ndarray) -> np.ndarray:
+    """``exp(φ) R_0``, ``R_0`` itself for no turn (``None``)."""
+    if phi is None:
         return R_0
-    return pin.exp3(phi) @ R_0
+    return pin.exp3(np.array(phi)) @ R_0

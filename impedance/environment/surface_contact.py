@@ -86,8 +86,11 @@ class UnilateralSurface:
         ).reshape(r.shape)
 
     def _force_one(self, r: np.ndarray, dr: np.ndarray, touching: Any) -> np.ndarray:
-        gap, _, n = self.geometry._query(r)
-        rate = -float(dr @ n)
+        """The force at one tip position and velocity, in Python floats (the hot
+        path: NumPy's overhead on 3-vectors would be most of the cost)."""
+        gap, (nx, ny, nz) = self.geometry._gap_normal(*r.tolist())
+        vx, vy, vz = dr.tolist()
+        rate = -(vx * nx + vy * ny + vz * nz)
         if touching is None:
             f_n = self.law.force(-gap, rate)
         else:
@@ -96,10 +99,11 @@ class UnilateralSurface:
             return np.full(3, math.nan)
         friction = self.friction
         if friction is None or friction.mu == 0.0 or f_n == 0.0:
-            return f_n * n
-        slip = dr + rate * n  # (I - n nᵀ) ṙ
-        speed = math.sqrt(float(slip @ slip) + friction.speed * friction.speed)
-        return f_n * n - (friction.mu * f_n / speed) * slip
+            return np.array((f_n * nx, f_n * ny, f_n * nz))
+        sx, sy, sz = vx + rate * nx, vy + rate * ny, vz + rate * nz  # (I - n nᵀ) ṙ
+        eps = friction.speed
+        k = friction.mu * f_n / math.sqrt(sx * sx + sy * sy + sz * sz + eps * eps)
+        return np.array((f_n * nx - k * sx, f_n * ny - k * sy, f_n * nz - k * sz))
 
     def gap(self, t: Any, r: np.ndarray, dr: np.ndarray) -> Any:
         """The signed contact function [m]: negative exactly where the surface
@@ -107,16 +111,17 @@ class UnilateralSurface:
         r = np.asarray(r, dtype=float)
         dr = np.asarray(dr, dtype=float)
         if r.ndim == 1:
-            g, _, n = self.geometry._query(r)
-            return -self.law.contact(-g, -float(dr @ n))
+            g, (nx, ny, nz) = self.geometry._gap_normal(*r.tolist())
+            vx, vy, vz = dr.tolist()
+            return -self.law.contact(-g, -(vx * nx + vy * ny + vz * nz))
         return np.array([self.gap(t, ri, dri) for ri, dri in zip(r, dr, strict=True)])
 
     def penetration(self, t: Any, r: np.ndarray) -> Any:
         """``δ = max(0, -g)`` [m] at tip position(s) ``r``."""
         r = np.asarray(r, dtype=float)
         if r.ndim == 1:
-            return max(0.0, -self.geometry._query(r).gap)
-        return np.array([max(0.0, -self.geometry._query(ri).gap) for ri in r])
+            return max(0.0, -self.geometry._gap_normal(*r.tolist())[0])
+        return np.array([max(0.0, -self.geometry._gap_normal(*ri.tolist())[0]) for ri in r])
 
     def rest_position(self, t: Any) -> np.ndarray:
         """The shape frame's origin [m] at time(s) ``t`` (what results record as

@@ -70,6 +70,7 @@ class CircleTrajectory:
     ramp: float
     pitch: float = 0.0
     _frame: tuple[np.ndarray, np.ndarray, np.ndarray] = field(init=False, repr=False)
+    _floats: tuple[tuple[float, ...], ...] = field(init=False, repr=False)
     _rate: float = field(init=False, repr=False)
     _span: tuple[float, float] = field(init=False, repr=False)
     _moves: tuple[WaypointTrajectory, WaypointTrajectory] = field(init=False, repr=False)
@@ -120,6 +121,9 @@ class CircleTrajectory:
         for name, number in (("radius", radius), ("laps", laps), ("ramp", ramp), ("pitch", pitch)):
             object.__setattr__(self, name, number)
         object.__setattr__(self, "_frame", (u, np.cross(axis, u), axis))
+        object.__setattr__(
+            self, "_floats", tuple(tuple(x.tolist()) for x in (*self._frame, centre))
+        )
         object.__setattr__(self, "_rate", rate)
         object.__setattr__(self, "_span", (float(times[1]), float(times[2])))
         end = self._on_circle(2.0 * math.pi * laps, 0.0, 0.0).p
@@ -206,14 +210,26 @@ class CircleTrajectory:
             dphi, ddphi = rate * s, -rate / ramp * ds
         else:
             phi, dphi, ddphi = rate * (ramp * 0.5 + tau - ramp), rate, 0.0
-        u, v, a = self._frame
+        (ux, uy, uz), (vx, vy, vz), (ax, ay, az), (cx, cy, cz) = self._floats
+        radius, pitch = self.radius, self.pitch
         cos, sin = math.cos(phi), math.sin(phi)
-        radial = cos * u + sin * v
-        tangent = self.radius * (-sin * u + cos * v) + self.pitch * a
+        # :meth:`_on_circle`'s arithmetic, an axis at a time in floats (NumPy's
+        # overhead on 3-vectors would be most of the cost): the same bits.
+        rx, ry, rz = cos * ux + sin * vx, cos * uy + sin * vy, cos * uz + sin * vz
+        tx = radius * (-sin * ux + cos * vx) + pitch * ax
+        ty = radius * (-sin * uy + cos * vy) + pitch * ay
+        tz = radius * (-sin * uz + cos * vz) + pitch * az
+        lift, bend = pitch * phi, dphi * dphi * radius
         return TrajectoryPoint(
-            self.centre + self.radius * radial + (self.pitch * phi) * a,
-            dphi * tangent,
-            ddphi * tangent - (dphi * dphi * self.radius) * radial,
+            np.array(
+                (
+                    cx + radius * rx + lift * ax,
+                    cy + radius * ry + lift * ay,
+                    cz + radius * rz + lift * az,
+                )
+            ),
+            np.array((dphi * tx, dphi * ty, dphi * tz)),
+            np.array((ddphi * tx - bend * rx, ddphi * ty - bend * ry, ddphi * tz - bend * rz)),
         )
 
     def as_dict(self) -> dict[str, Any]:

@@ -99,20 +99,32 @@ class SurfaceGeometry:
         return self._query(as_vector(p, 3, "p [m] (the tool's centre)"))
 
     def _query(self, p: np.ndarray) -> SurfacePoint:
-        """:meth:`query` without the check (``p`` a float array (3,)). In floats,
-        the rotation's rows by hand: NumPy's overhead on 3-vectors would be most
-        of the cost."""
-        (a, b, c), (d, e, f), (g, h, i) = self._rows
+        """:meth:`query` without the check (``p`` a float array (3,))."""
         px, py, pz = p.tolist()  # Python floats: NumPy scalars' arithmetic is slower
+        distance, (nx, ny, nz) = self._distance_normal(px, py, pz)
+        normal = np.array((nx, ny, nz))
+        point = np.array((px - distance * nx, py - distance * ny, pz - distance * nz))
+        return SurfacePoint(distance - self._tool_radius, point, normal)
+
+    def _gap_normal(self, px: float, py: float, pz: float) -> tuple[float, tuple[float, ...]]:
+        """``(g [m], n)`` for the tool centred at ``(px, py, pz)`` [m], in Python
+        floats (the contact force's hot path: no arrays, no contact point)."""
+        distance, normal = self._distance_normal(px, py, pz)
+        return distance - self._tool_radius, normal
+
+    def _distance_normal(
+        self, px: float, py: float, pz: float
+    ) -> tuple[float, tuple[float, float, float]]:
+        """The centre's signed distance to the shape [m] and the outward normal
+        (world axes), the rotation's rows by hand: NumPy's overhead on
+        3-vectors would be most of the cost."""
+        (a, b, c), (d, e, f), (g, h, i) = self._rows
         ox, oy, oz = self._origin
         x, y, z = px - ox, py - oy, pz - oz
         distance, (u, v, w) = self._distance(
             (a * x + d * y + g * z, b * x + e * y + h * z, c * x + f * y + i * z)
         )
-        nx, ny, nz = a * u + b * v + c * w, d * u + e * v + f * w, g * u + h * v + i * w
-        normal = np.array((nx, ny, nz))
-        point = np.array((px - distance * nx, py - distance * ny, pz - distance * nz))
-        return SurfacePoint(distance - self._tool_radius, point, normal)
+        return distance, (a * u + b * v + c * w, d * u + e * v + f * w, g * u + h * v + i * w)
 
     def gap(self, p: Any) -> float:
         """The signed distance alone [m] (:meth:`query`'s ``gap``)."""
