@@ -31,7 +31,11 @@ from tests.support.processes import alive
 pytestmark = pytest.mark.browser
 
 FORMAT1 = Path(__file__).resolve().parents[1] / "fixtures" / "format1"
-VIEWPORT = {"width": 800, "height": 600}
+VIEWPORT = {"width": 400, "height": 300}
+"""The page's size [px]. Chromium renders here in software (SwiftShader): a
+page's cost grows with its pixels, and 400 x 300 shows every part the tests
+look at (the pixel counts below are fractions of it)."""
+FRAME_PIXELS = VIEWPORT["width"] * VIEWPORT["height"]
 CHROMIUM_ARGS = [
     "--no-sandbox",
     "--enable-unsafe-swiftshader",
@@ -40,8 +44,9 @@ CHROMIUM_ARGS = [
     "--disable-sync",
     "--no-first-run",
 ]
-MIN_PIXELS = 400
-"""Fewest pixels of a link's colour that count as "the link is drawn"."""
+MIN_PIXELS = FRAME_PIXELS // 1200
+"""Fewest pixels of a link's colour that count as "the link is drawn" (1/1200 of
+the frame: 100 px; the 2-link arm's links cover 3 to 10 times that)."""
 
 
 def _chromium() -> str:
@@ -219,7 +224,8 @@ def test_live_server_on_loopback_only(page, run):
 
 
 def test_notebook_cell_plays_inline(page, run):
-    cell = viewer.show(run, fps=10, height=500)
+    height = VIEWPORT["height"] - 50  # the cell's frame, inside the page
+    cell = viewer.show(run, fps=10, height=height)
     page.set_content(f"<!DOCTYPE html><html><body style='margin:0'>{cell.data}</body></html>")
     page.wait_for_function("document.querySelector('iframe') !== null")
     frame = page.frames[1]  # the srcdoc iframe
@@ -228,7 +234,7 @@ def test_notebook_cell_plays_inline(page, run):
     frame.evaluate("viewer.animator.pause(); viewer.animator.seek(0.5)")
     _settle(frame)
     image = _pixels(page.screenshot())
-    assert _mask(image[:500], LINK2).sum() > MIN_PIXELS
+    assert _mask(image[:height], LINK2).sum() > MIN_PIXELS
     assert page.errors == []
 
 
@@ -338,7 +344,8 @@ def _check_meshes_drawn(page, run) -> None:
     _settle(page)
     hidden = _pixels(page.screenshot())
     robot_pixels = np.any(np.abs(shown - hidden) > 0.05, axis=2)
-    assert robot_pixels.sum() > 10_000, f"the arm is not drawn ({robot_pixels.sum()} px)"
+    drawn = robot_pixels.sum()
+    assert drawn > FRAME_PIXELS // 48, f"the arm is not drawn ({drawn} px)"  # 1/48 of the frame
 
 
 def test_the_small_ur5_player_draws_its_meshes(page, ur5_run, tmp_path):
@@ -431,7 +438,7 @@ def test_the_panda_player_plays_by_itself_and_draws_the_robot_where_kinematics_s
         )
         _settle(page)
         robot_pixels = np.any(np.abs(shown - hidden) > 0.05, axis=2)
-        assert robot_pixels.sum() > 20_000, f"the arm is not drawn at t = {t} s"
+        assert robot_pixels.sum() > FRAME_PIXELS // 24, f"the arm is not drawn at t = {t} s"
         k = round(t * PANDA_FPS)
         pin.forwardKinematics(model, data, scene.q_frames[k])
         pin.updateGeometryPlacements(model, data, geometry, gdata)
