@@ -94,7 +94,7 @@ surface) has no shortest rotation; the target is then ``R_0``.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -175,6 +175,10 @@ class SurfaceFollowing:
     )
     tool_axis: Any = (0.0, 0.0, 1.0)
     """The tool axis ``ê`` in the tool (task) frame; it is aligned with ``-n̂``."""
+    _kept_axis: tuple[np.ndarray, tuple[float, float, float]] | None = field(
+        default=None, init=False, repr=False, compare=False
+    )
+    """:meth:`_axis`'s scratch: the last ``R_0`` and its tool axis."""
 
     def __post_init__(self) -> None:
         check_fields(self, error=GainsError)
@@ -183,7 +187,6 @@ class SurfaceFollowing:
         if not length > 0.0:
             raise GainsError(f"orientation.tool_axis: must be nonzero, got {axis.tolist()}")
         object.__setattr__(self, "tool_axis", readonly(axis / length))
-        object.__setattr__(self, "_kept_axis", None)  # scratch of _axis
 
     def normal(self, f: np.ndarray, dr: np.ndarray) -> np.ndarray:
         """``f_c`` [N] (3,): the measured force ``f`` with its component along the
