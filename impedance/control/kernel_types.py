@@ -11,13 +11,21 @@ that takes any layout (``"A"``: numba converts a contiguous array to it) and
 inputs declared read-only (a writable array converts to that too), compiled
 once and cached (``cache=True``); the arithmetic, and so every result, is the
 same.
+
+The version is compiled (or loaded from numba's cache) on demand, by
+:func:`compile_for` when a kernel's module is first used (a controller's
+construction), not when the package is imported: a process that never runs a
+law, and every test worker while it collects, compiles nothing.
 """
 
 from __future__ import annotations
 
-from numba import types
+from typing import Any
 
-__all__ = ["IN1", "IN2", "IN3", "OUT1", "OUT2"]
+from numba import types
+from numba.core.dispatcher import Dispatcher
+
+__all__ = ["IN1", "IN2", "IN3", "OUT1", "OUT2", "compile_for"]
 
 IN1 = types.Array(types.float64, 1, "A", readonly=True)
 """A read-only float vector of any layout."""
@@ -29,3 +37,13 @@ OUT1 = types.Array(types.float64, 1, "A")
 """A writable float vector (a kernel's output) of any layout."""
 OUT2 = types.Array(types.float64, 2, "A")
 """A writable float matrix (a kernel's output) of any layout."""
+
+
+def compile_for(kernel: Any, signature: Any) -> None:
+    """Compile the lazy ``numba.njit`` dispatcher ``kernel`` for ``signature``
+    (or load it from numba's cache) and allow it no other version: what
+    ``numba.njit(signature)`` does at import, done when called. Nothing under
+    ``NUMBA_DISABLE_JIT=1`` (``kernel`` is then the Python function)."""
+    if isinstance(kernel, Dispatcher):
+        kernel.compile(signature)
+        kernel.disable_compile()

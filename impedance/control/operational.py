@@ -74,7 +74,7 @@ from scipy.linalg.lapack import dposv as _dposv
 
 from .._params import Number, check_fields, param
 from ..errors import GainsError, SingularConfigurationError
-from .square_kernel import square_torque_rows, square_torque_run
+from .square_kernel import compile_kernels, square_torque_rows, square_torque_run
 
 __all__ = [
     "OperationalTerms",
@@ -256,6 +256,7 @@ def operational_torque_square(
     (near a singularity it returns an enormous torque: the controller's cond(J)
     check, or damping, is the guard).
     """
+    compile_kernels()  # the first call of a process only
     if M.ndim == 3:  # a run: one state per sample
         tau = np.empty(drift.shape)
         if square_torque_run(M, h, J, drift, u0, f, tau) >= 0:

@@ -9,7 +9,8 @@ state of a run. On the paper's 2 x 2 arrays
 NumPy's and SciPy's per-call overheads (a LAPACK solve through SciPy's wrapper
 alone costs 3 us) would be most of the cost; the kernel does the whole map
 in about 1 us. ``NUMBA_DISABLE_JIT=1`` runs the same code as plain Python.
-One signature each (:mod:`impedance.control.kernel_types`): one compiled version.
+One signature each (:mod:`impedance.control.kernel_types`): one compiled version,
+compiled (or loaded from numba's cache) by :func:`compile_kernels` on first use.
 """
 
 from __future__ import annotations
@@ -18,12 +19,34 @@ import numba
 import numpy as np
 from numba import types
 
-from .kernel_types import IN1, IN2, IN3, OUT2
+from .kernel_types import IN1, IN2, IN3, OUT2, compile_for
 
-__all__ = ["square_torque_rows", "square_torque_run"]
+__all__ = [
+    "SQUARE_TORQUE_ROWS",
+    "SQUARE_TORQUE_RUN",
+    "compile_kernels",
+    "square_torque_rows",
+    "square_torque_run",
+]
+
+SQUARE_TORQUE_ROWS = types.boolean(IN2, IN1, IN2, IN1, IN2, IN1, OUT2)
+""":func:`square_torque_rows`' one signature."""
+SQUARE_TORQUE_RUN = types.int64(IN3, IN2, IN3, IN2, IN2, IN2, OUT2)
+""":func:`square_torque_run`'s one signature."""
+_compiled = False
 
 
-@numba.njit(types.boolean(IN2, IN1, IN2, IN1, IN2, IN1, OUT2), cache=True, nogil=True)
+def compile_kernels() -> None:
+    """Compile both kernels for their signatures, or load them from numba's
+    cache (once a process; then a flag's test): call before the first use."""
+    global _compiled
+    if not _compiled:
+        compile_for(square_torque_rows, SQUARE_TORQUE_ROWS)
+        compile_for(square_torque_run, SQUARE_TORQUE_RUN)
+        _compiled = True
+
+
+@numba.njit(cache=True, nogil=True)
 def square_torque_rows(M, h, J, drift, u0, f, out):
     """``out[i] = M J⁻¹ (u0[i] - drift) + h - J[:len(f)]ᵀ f`` for every row ``i``.
 
@@ -82,7 +105,7 @@ def square_torque_rows(M, h, J, drift, u0, f, out):
     return True
 
 
-@numba.njit(types.int64(IN3, IN2, IN3, IN2, IN2, IN2, OUT2), cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True)
 def square_torque_run(M, h, J, drift, u0, f, out):
     """:func:`square_torque_rows` at each of N states of a run, one task
     acceleration each: ``M`` (N, n, n), ``h`` (N, n), ``J`` (N, n, n), ``drift``

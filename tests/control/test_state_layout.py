@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from impedance.control.adaptive.kernel import law_kernel, law_rows
+from impedance.control.adaptive.kernel import compile_kernels, law_kernel, law_rows
 from impedance.control.adaptive.law import adaptive_law
 from impedance.control.adaptive.layout import (
     output_layout,
@@ -33,6 +33,13 @@ from tests.support.adaptive_cases import (
 )
 
 MS = [1, 2, 3]
+
+
+@pytest.fixture(autouse=True, scope="module")
+def _one_version():
+    """The kernels' one compiled version (what the package calls), not one for
+    these tests' arrays."""
+    compile_kernels()
 
 
 def _gains(rng, m):

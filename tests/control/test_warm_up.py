@@ -51,19 +51,28 @@ def _python(script: str, env: dict[str, str], prefix: tuple[str, ...] = (), **kw
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
+_KERNELS = (
+    "[kernel.law_kernel, kernel.law_rows, square.square_torque_rows, square.square_torque_run]"
+)
 _CACHE = (
-    _FIRST_STEP.rsplit("print(", 1)[0]
-    + """from impedance.control.adaptive import kernel
-print(json.dumps({
+    "from impedance.control.adaptive import kernel\n"
+    "from impedance.control import square_kernel as square\n"
+    f"at_import = [len(k.signatures) for k in {_KERNELS}]\n"
+    + _FIRST_STEP.rsplit("print(", 1)[0]
+    + f"""print(json.dumps({{
     "first": times[0],
     "median": statistics.median(times[1:]),
     "hits": sum(kernel.law_kernel.stats.cache_hits.values()),
     "misses": sum(kernel.law_kernel.stats.cache_misses.values()),
     "module": kernel.__file__,
-}))
+    "at_import": at_import,
+    "versions": [len(k.signatures) for k in {_KERNELS}],
+}}))
 """
 )
-"""The first-step script, reporting numba's cache statistics and where the kernel came from."""
+"""The first-step script, reporting numba's cache statistics, where the kernel
+came from and how many versions of each compiled kernel there are: after the
+import (none: compiled on first use), and after the run (one each)."""
 
 
 def _read_only(folder: Path) -> tuple[str, ...]:
@@ -97,7 +106,9 @@ def test_the_first_step_does_not_compile_and_the_cache_goes_to_a_user_folder():
       noise from failing the test, a compile would be in all three;
     * numba caches the kernel in the user's cache folder ($XDG_CACHE_HOME/numba),
       the package folder stays as it was;
-    * a second process loads the kernel from that cache instead of compiling."""
+    * a second process loads the kernel from that cache instead of compiling;
+    * the import compiles nothing, and each compiled kernel has one version
+      (``impedance/control/kernel_types.py``)."""
     base = Path(tempfile.mkdtemp(prefix="impedance-ro-"))
     try:
         site = base / "site"
@@ -128,6 +139,8 @@ def test_the_first_step_does_not_compile_and_the_cache_goes_to_a_user_folder():
             first = _python(_CACHE, env, prefix, cwd=str(base))
             assert first["module"].startswith(str(site))  # the read-only copy, not the work tree
             assert first["misses"] >= 1  # compiled, at construction
+            assert first["at_import"] == [0, 0, 0, 0]  # nothing compiled by the import
+            assert first["versions"] == [1, 1, 1, 1]  # one version each (kernel_types)
             ratios.append(first["first"] / first["median"])
             if ratios[-1] <= 10:
                 break

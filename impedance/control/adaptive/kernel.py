@@ -5,7 +5,8 @@ step's cost; the kernel does one sample in a fraction of it (timings on the
 documentation's benchmark page). ``NUMBA_DISABLE_JIT=1`` runs the same code as plain Python for
 debugging. The vectors' layouts come from :mod:`~impedance.control.adaptive.layout`.
 Each kernel has one signature (:mod:`impedance.control.kernel_types`): one
-compiled version, whatever layout and read-only flags its callers' arrays have.
+compiled version, whatever layout and read-only flags its callers' arrays have,
+compiled (or loaded from numba's cache) by :func:`compile_kernels` on first use.
 """
 
 from __future__ import annotations
@@ -13,13 +14,29 @@ from __future__ import annotations
 import numba
 from numba import types
 
-from ..kernel_types import IN1, IN2, IN3, OUT1, OUT2
+from ..kernel_types import IN1, IN2, IN3, OUT1, OUT2, compile_for
 from .layout import output_offsets, state_offsets
 
-__all__ = ["law_kernel", "law_rows"]
+__all__ = ["LAW_KERNEL", "LAW_ROWS", "compile_kernels", "law_kernel", "law_rows"]
+
+LAW_KERNEL = types.void(IN3, IN1, IN1, IN1, IN1, IN1, IN1, IN1, OUT1)
+""":func:`law_kernel`'s one signature."""
+LAW_ROWS = types.void(IN3, IN1, IN2, IN2, IN2, IN2, IN2, IN2, OUT2)
+""":func:`law_rows`' one signature."""
+_compiled = False
 
 
-@numba.njit(types.void(IN3, IN1, IN1, IN1, IN1, IN1, IN1, IN1, OUT1), cache=True, nogil=True)
+def compile_kernels() -> None:
+    """Compile both kernels for their signatures, or load them from numba's
+    cache (once a process; then a flag's test): call before the first use."""
+    global _compiled
+    if not _compiled:
+        compile_for(law_kernel, LAW_KERNEL)  # first: law_rows calls it
+        compile_for(law_rows, LAW_ROWS)
+        _compiled = True
+
+
+@numba.njit(cache=True, nogil=True)
 def law_kernel(mats, c_hat0, p_d, v_d, a_d, r, dr, x, out):
     """One sample of the adaptive law: eqs. (8), (21)-(23) and ``u_0``.
 
@@ -80,7 +97,7 @@ def law_kernel(mats, c_hat0, p_d, v_d, a_d, r, dr, x, out):
         out[i] = u0  # u_0 = ddr_d + A_hat de + B_hat e - c_hat
 
 
-@numba.njit(types.void(IN3, IN1, IN2, IN2, IN2, IN2, IN2, IN2, OUT2), cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True)
 def law_rows(mats, c_hat0, p_d, v_d, a_d, r, dr, x, out):
     """:func:`law_kernel` on every row of (N, .) arrays."""
     for n in range(out.shape[0]):

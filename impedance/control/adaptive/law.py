@@ -33,7 +33,7 @@ from ...errors import InvalidInputError
 from ...model.trajectory import TrajectoryPoint
 from .free_space import OutOfContact
 from .gains import AdaptiveGains
-from .kernel import law_kernel, law_rows
+from .kernel import compile_kernels, law_kernel, law_rows
 from .layout import output_layout, state_layout
 
 __all__ = ["AdaptiveLawOutput", "adaptive_law"]
@@ -82,6 +82,7 @@ def adaptive_law(
     ``‖f‖`` is below its threshold; ``None`` or ``"adapt"``: the paper's law.
     Raises :class:`InvalidInputError` on inputs of the wrong length.
     """
+    compile_kernels()  # the first call of a process only
     m = gains.dim
     mats, c_hat0 = gains.law_parameters
     p, v, a, r, dr, x = [
