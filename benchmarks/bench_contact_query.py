@@ -1,10 +1,12 @@
 """Benchmark of one contact query (issue #23: "a contact query costs <= 5 us").
 
-Times ``SurfaceGeometry._query`` (the unchecked call the simulator makes: the
-tool's centre in the world, the placed shape, the gap, contact point and
-normal) for each shape kind, as the median time per call over interleaved
-repeats, at four sets of points in the shape's frame (placed by a pose that
-is neither the identity nor axis-aligned):
+Times ``SurfaceGeometry._gap_normal`` (the unchecked call the simulator's
+contact force and event function make: the tool's centre in the world, the
+placed shape, the gap and the normal) and ``SurfaceGeometry._query`` (the
+contact record's: the contact point too, as arrays) for each shape kind, as
+the median time per call over interleaved repeats, at four sets of points in
+the shape's frame (placed by a pose that is neither the identity nor
+axis-aligned):
 
 * ``slide in`` / ``slide out``: a path 1 mm inside / outside the surface,
   0.1 mm between consecutive queries (a tool sliding at 0.1 m/s at 1 kHz),
@@ -156,9 +158,12 @@ def main(argv: list[str] | None = None) -> None:
     sets: dict[str, dict[str, np.ndarray]] = {}
     for name, shape in shapes().items():
         sets[name] = point_sets(shape, rng)
-        cases.append((name, "now", SurfaceGeometry(shape, PLACEMENT)._query))
+        geometry = SurfaceGeometry(shape, PLACEMENT)
+        cases.append((name, "now", lambda p, g=geometry: g._gap_normal(*p.tolist())))
+        cases.append((name, "record", geometry._query))
         if name.startswith("mesh"):
-            cases.append((name, "coal", coal_geometry(shape)._query))
+            coal_based = coal_geometry(shape)
+            cases.append((name, "coal", lambda p, g=coal_based: g._gap_normal(*p.tolist())))
     kinds = list(next(iter(sets.values())))
     times: dict[tuple[str, str, str], list[float]] = {}
     ratios: dict[tuple[str, str, str], list[float]] = {}
@@ -171,8 +176,9 @@ def main(argv: list[str] | None = None) -> None:
                     base = times["halfspace", "now", kind][-1]
                     ratios.setdefault((name, how, kind), []).append(t / base)
     rows = []
+    labels = {"now": "{}", "record": "{}, with the contact point", "coal": "{}, before: coal's GJK"}
     for name, how, _ in cases:
-        label = name if how == "now" else f"{name}, before: coal's GJK"
+        label = labels[how].format(name)
         cells = [
             f"{1e6 * statistics.median(times[name, how, kind]):.1f} "
             f"({statistics.median(ratios[name, how, kind]):.1f})"
@@ -182,7 +188,9 @@ def main(argv: list[str] | None = None) -> None:
     lines = table(["shape", *(f"{kind} [us] (/ half-space)" for kind in kinds)], rows)
     lines += [
         "",
-        f"*Median time per `SurfaceGeometry._query` over {args.repeats} interleaved "
+        f"*Median time per `SurfaceGeometry._gap_normal` (the force's and the events' "
+        "query; with the contact point: `_query`, the contact record's) over "
+        f"{args.repeats} interleaved "
         f"repeats of {POINTS} points a set (in {CHUNKS} chunks), and in brackets the "
         "median ratio to the half-space's time on the same chunk's kind of points in "
         f"the same round (the stable figure on a loaded machine); a slide moves "
