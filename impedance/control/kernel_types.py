@@ -20,12 +20,13 @@ law, and every test worker while it collects, compiles nothing.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 from numba import types
 from numba.core.dispatcher import Dispatcher
 
-__all__ = ["IN1", "IN2", "IN3", "OUT1", "OUT2", "compile_for"]
+__all__ = ["IN1", "IN2", "IN3", "OUT1", "OUT2", "compile_for", "compiler"]
 
 IN1 = types.Array(types.float64, 1, "A", readonly=True)
 """A read-only float vector of any layout."""
@@ -47,3 +48,19 @@ def compile_for(kernel: Any, signature: Any) -> None:
     if isinstance(kernel, Dispatcher):
         kernel.compile(signature)
         kernel.disable_compile()
+
+
+def compiler(*kernels: tuple[Any, Any]) -> Callable[[], None]:
+    """A function that compiles each ``(kernel, signature)`` with :func:`compile_for`,
+    in order (a kernel another calls first), once a process: its later calls
+    are a flag's test (the hot path calls it before the kernels)."""
+    done = False
+
+    def compile_kernels() -> None:
+        nonlocal done
+        if not done:
+            for kernel, signature in kernels:
+                compile_for(kernel, signature)
+            done = True
+
+    return compile_kernels

@@ -19,7 +19,7 @@ import numba
 import numpy as np
 from numba import types
 
-from .kernel_types import IN1, IN2, IN3, OUT2, compile_for
+from .kernel_types import IN1, IN2, IN3, OUT2, compiler
 
 __all__ = [
     "SQUARE_TORQUE_ROWS",
@@ -33,17 +33,6 @@ SQUARE_TORQUE_ROWS = types.boolean(IN2, IN1, IN2, IN1, IN2, IN1, OUT2)
 """:func:`square_torque_rows`' one signature."""
 SQUARE_TORQUE_RUN = types.int64(IN3, IN2, IN3, IN2, IN2, IN2, OUT2)
 """:func:`square_torque_run`'s one signature."""
-_compiled = False
-
-
-def compile_kernels() -> None:
-    """Compile both kernels for their signatures, or load them from numba's
-    cache (once a process; then a flag's test): call before the first use."""
-    global _compiled
-    if not _compiled:
-        compile_for(square_torque_rows, SQUARE_TORQUE_ROWS)
-        compile_for(square_torque_run, SQUARE_TORQUE_RUN)
-        _compiled = True
 
 
 @numba.njit(cache=True, nogil=True)
@@ -115,3 +104,10 @@ def square_torque_run(M, h, J, drift, u0, f, out):
         if not square_torque_rows(M[k], h[k], J[k], drift[k], u0[k : k + 1], f[k], out[k : k + 1]):
             return k
     return -1
+
+
+compile_kernels = compiler(
+    (square_torque_rows, SQUARE_TORQUE_ROWS), (square_torque_run, SQUARE_TORQUE_RUN)
+)
+"""Compile the kernels for their signatures, or load them from numba's cache
+(once a process): called before their first use."""

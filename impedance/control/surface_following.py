@@ -248,8 +248,6 @@ class SurfaceFollowing:
             return None
         x = min(size / self.force_scale, 1.0)
         w = x**4 * (35.0 + x * (-84.0 + x * (70.0 - 20.0 * x)))  # blend_weight, in floats
-        if w == 0.0:
-            return None
         scale = w * math.atan2(sin, ax * bx + ay * by + az * bz) / sin
         return (scale * kx, scale * ky, scale * kz)
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 import numba
 from numba import types
 
-from ..kernel_types import IN1, IN2, IN3, OUT1, OUT2, compile_for
+from ..kernel_types import IN1, IN2, IN3, OUT1, OUT2, compiler
 from .layout import output_offsets, state_offsets
 
 __all__ = ["LAW_KERNEL", "LAW_ROWS", "compile_kernels", "law_kernel", "law_rows"]
@@ -23,17 +23,6 @@ LAW_KERNEL = types.void(IN3, IN1, IN1, IN1, IN1, IN1, IN1, IN1, OUT1)
 """:func:`law_kernel`'s one signature."""
 LAW_ROWS = types.void(IN3, IN1, IN2, IN2, IN2, IN2, IN2, IN2, OUT2)
 """:func:`law_rows`' one signature."""
-_compiled = False
-
-
-def compile_kernels() -> None:
-    """Compile both kernels for their signatures, or load them from numba's
-    cache (once a process; then a flag's test): call before the first use."""
-    global _compiled
-    if not _compiled:
-        compile_for(law_kernel, LAW_KERNEL)  # first: law_rows calls it
-        compile_for(law_rows, LAW_ROWS)
-        _compiled = True
 
 
 @numba.njit(cache=True, nogil=True)
@@ -102,3 +91,8 @@ def law_rows(mats, c_hat0, p_d, v_d, a_d, r, dr, x, out):
     """:func:`law_kernel` on every row of (N, .) arrays."""
     for n in range(out.shape[0]):
         law_kernel(mats, c_hat0, p_d[n], v_d[n], a_d[n], r[n], dr[n], x[n], out[n])
+
+
+compile_kernels = compiler((law_kernel, LAW_KERNEL), (law_rows, LAW_ROWS))
+"""Compile the kernels for their signatures, or load them from numba's cache
+(once a process): called before their first use."""

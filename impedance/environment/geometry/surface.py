@@ -106,7 +106,9 @@ class SurfaceGeometry:
         point = np.array((px - distance * nx, py - distance * ny, pz - distance * nz))
         return SurfacePoint(distance - self._tool_radius, point, normal)
 
-    def _gap_normal(self, px: float, py: float, pz: float) -> tuple[float, tuple[float, ...]]:
+    def _gap_normal(
+        self, px: float, py: float, pz: float
+    ) -> tuple[float, tuple[float, float, float]]:
         """``(g [m], n)`` for the tool centred at ``(px, py, pz)`` [m], in Python
         floats (the contact force's hot path: no arrays, no contact point)."""
         distance, normal = self._distance_normal(px, py, pz)
