@@ -15,6 +15,7 @@ under ``tmp_path`` (no fixed paths or ports), so they run under pytest-xdist.
 
 from __future__ import annotations
 
+import gc
 import os
 import shutil
 import subprocess
@@ -43,6 +44,17 @@ WARM_WAIT = 300.0
 """How long a worker waits for the warm-up [s] before it goes on regardless."""
 
 
+GC_THRESHOLD = (10_000, 10, 10)
+"""The cyclic garbage collector's thresholds in a process that runs tests
+(Python's default: 700, 10, 10). A worker's heap grows to millions of objects
+(the loaded robots, the compiled kernels, matplotlib, the shared runs), and with
+the default each of its 20-40 full collections traversed all of them: 8-10 s of
+the suite's CPU went to the collector. With a first threshold of 10 000
+allocations the collector runs a fourteenth as often: 4.4 s (measured in one
+session, the suite without notebooks and browser). Cyclic garbage waits longer
+to be freed; no number a test computes changes."""
+
+
 def _is_worker(config) -> bool:
     return getattr(config, "workerinput", None) is not None
 
@@ -53,7 +65,9 @@ def pytest_configure(config):
     collect (5 s), and each worker waits for it before its first test: the
     kernels are compiled once, not by every worker, the notebook kernel and
     the subprocesses at once (a fresh clone's 7 s of CPU apiece; with the
-    cache full the warm-up takes 2 s, within the collection)."""
+    cache full the warm-up takes 2 s, within the collection). Every process
+    that runs tests sets :data:`GC_THRESHOLD`."""
+    gc.set_threshold(*GC_THRESHOLD)
     if _is_worker(config) or not config.getoption("numprocesses", None):
         return
     marker = Path(tempfile.mkdtemp(prefix="impedance-warm-")) / "done"

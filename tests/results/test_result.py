@@ -17,7 +17,7 @@ from impedance.errors import InvalidInputError
 from impedance.model.spec import RobotSpec
 from impedance.results import FIELDS, SimulationResult
 from impedance.results.fields import CONTROLLER_STATE
-from tests.support.result_factory import make_arrays, make_result, robot_spec, truncated
+from tests.support.result_factory import held, make_arrays, make_result, robot_spec, truncated
 
 ARRAY_NAMES = list(FIELDS)
 
@@ -356,3 +356,22 @@ def test_sample_rejects_non_numbers(bad):
     res = make_result(n_samples=11)
     with pytest.raises(InvalidInputError, match="sample"):
         res.sample(bad)
+
+
+def test_a_held_run_is_the_run_then_its_last_sample_repeated():
+    """tests.support's ``held`` (the browser's long Panda animation): every
+    sample kept, the last one repeated at the sample period up to the horizon."""
+    run = make_result(n_samples=101, controller="adaptive")  # 10 s, 0.1 s apart
+    long = held(run, 20.0)
+    assert long.horizon == pytest.approx(20.0)
+    assert long.n_samples == 201
+    np.testing.assert_allclose(np.diff(long.t), 0.1, rtol=1e-12)
+    for name, arr in run.arrays().items():
+        if name != "t":
+            np.testing.assert_array_equal(getattr(long, name)[:101], arr)
+            np.testing.assert_array_equal(getattr(long, name)[101:], np.repeat(arr[-1:], 100, 0))
+    for name, arr in run.diagnostics.items():
+        np.testing.assert_array_equal(long.diagnostics[name][-1], arr[-1])
+    np.testing.assert_array_equal(long.controller_state[-1], run.controller_state[-1])
+    with pytest.raises(ValueError, match="already covers"):
+        held(run, 5.0)

@@ -99,9 +99,10 @@ def test_free_motion_agrees(robots, name):
 
 @pytest.mark.slow  # two engines' runs
 @pytest.mark.numerics
-@pytest.mark.parametrize("steps", [1, 10])
-def test_the_paper_run_on_mujoco_reproduces_the_pinocchio_run(paper_scenario, steps):
-    """The paper's scenario, sampled at 1 kHz, 2 s: MuJoCo stepping the plant at plant.timestep =
+@pytest.mark.parametrize(("steps", "horizon"), [(1, 2.0), (10, 1.0)])
+def test_the_paper_run_on_mujoco_reproduces_the_pinocchio_run(paper_scenario, steps, horizon):
+    """The paper's scenario, sampled at 1 kHz, 2 s (1 s at ten steps a sample:
+    10 000 plant steps): MuJoCo stepping the plant at plant.timestep =
     1 ms / steps (RK4, the spring applied at every stage) against the package's
     hold of as many RK4 steps: tips within 1e-6 m (measured 1e-16 m), forces
     within 1e-6 N. Fixed steps on both sides: the engines differ by rounding
@@ -109,7 +110,11 @@ def test_the_paper_run_on_mujoco_reproduces_the_pinocchio_run(paper_scenario, st
     bodies take the plant's inertias from Pinocchio, the paper arm's runs are
     equal to the bit on this machine; the Panda's differ by 1.7e-16 rad)."""
     scenario = paper_scenario.with_overrides(
-        {"simulation.mode": "sampled", "simulation.horizon": 2.0, "simulation.hold_steps": steps}
+        {
+            "simulation.mode": "sampled",
+            "simulation.horizon": horizon,
+            "simulation.hold_steps": steps,
+        }
     )
     pinocchio = impedance.simulate(scenario)
     on_mujoco = impedance.simulate(

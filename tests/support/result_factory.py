@@ -213,3 +213,36 @@ def truncated(result: SimulationResult, k: int) -> SimulationResult:
         complete=False,
         message="stopped at t_fail",
     )
+
+
+def held(result: SimulationResult, horizon: float) -> SimulationResult:
+    """``result`` held at its last sample until ``horizon`` [s] after its start
+    (every array, diagnostic and the controller's state repeated at the run's
+    sample period): a run that comes to rest, e.g. a long animation for a
+    player, without simulating the rest. A contact on at the end stays on."""
+    t = result.t
+    dt = float(t[1] - t[0])
+    extra = round((t[0] + horizon - t[-1]) / dt)
+    if extra < 1:
+        raise ValueError(f"held: the run already covers {result.horizon} s >= {horizon} s")
+    t_held = t[-1] + dt * np.arange(1, extra + 1)
+
+    def more(a: np.ndarray) -> np.ndarray:
+        return np.concatenate([a, np.repeat(a[-1:], extra, axis=0)])
+
+    arrays = {name: more(arr) for name, arr in result.arrays().items()}
+    arrays["t"] = np.concatenate([t, t_held])
+    intervals = result.contact_intervals
+    if intervals is not None and len(intervals) and intervals[-1, 1] == t[-1]:
+        intervals = intervals.copy()
+        intervals[-1, 1] = t_held[-1]
+    return dataclasses.replace(
+        result,
+        **arrays,
+        diagnostics={
+            n: (more(a), result.diagnostics.spec(n)) for n, a in result.diagnostics.items()
+        },
+        controller_state=more(result.controller_state),
+        contact_state=None if result.contact_state is None else more(result.contact_state),
+        contact_intervals=intervals,
+    )

@@ -27,6 +27,7 @@ from impedance.results import SimulationResult
 from impedance.viewer._animation import CONTACT_COLOR
 from impedance.viewer._nodes import WALL_GREY
 from tests.support.processes import alive
+from tests.support.result_factory import held
 
 pytestmark = pytest.mark.browser
 
@@ -139,15 +140,30 @@ def _show_time(page, t: float) -> np.ndarray:
 
 
 # --------------------------------------------------------------- tests
-def test_player_draws_the_arm_moving_as_kinematics_says(page, run, tmp_path):
-    """The paper run (the session's ``run``: 1 s of the paper scenario)."""
-    horizon = run.horizon
-    assert horizon == pytest.approx(1.0)
-    path = viewer.write_html(run, tmp_path / "playback.html")
+@pytest.fixture(scope="module")
+def paper_player(browser, run, tmp_path_factory):
+    """The paper run's player, loaded once for the tests that read it (a page
+    load costs Chromium 2.5-4 CPU-seconds): the page and the URLs it requested."""
+    path = viewer.write_html(run, tmp_path_factory.mktemp("player") / "playback.html")
+    context = browser.new_context(viewport=VIEWPORT)
+    page = context.new_page()
+    page.errors = []  # type: ignore[attr-defined]
+    page.on("pageerror", lambda exc: page.errors.append(str(exc)))
     requests: list[str] = []
     page.on("request", lambda request: requests.append(request.url))
     page.goto(path.as_uri())
     page.wait_for_function("window.meshcatPlayerReady === true", timeout=20_000)
+    try:
+        yield page, requests
+    finally:
+        context.close()
+
+
+def test_player_draws_the_arm_moving_as_kinematics_says(paper_player, run):
+    """The paper run (the session's ``run``: 1 s of the paper scenario)."""
+    page, requests = paper_player
+    horizon = run.horizon
+    assert horizon == pytest.approx(1.0)
     assert page.errors == []
     # Nothing but the file itself (and data: URLs) is ever requested.
     assert [u for u in requests if not u.startswith(("file://", "data:"))] == []
@@ -271,11 +287,9 @@ def test_player_colours_the_wall_in_contact(page, tmp_path):
     assert page.evaluate(colour, start + 0.3) == pytest.approx(CONTACT_COLOR, abs=1e-6)
 
 
-def test_the_player_shows_the_time_of_the_frame(page, run, tmp_path):
+def test_the_player_shows_the_time_of_the_frame(paper_player, run):
     """The readout follows seeking (the scrubber) and playing: t0 + the clock."""
-    path = viewer.write_html(run, tmp_path / "playback.html")
-    page.goto(path.as_uri())
-    page.wait_for_function("window.meshcatPlayerReady === true", timeout=20_000)
+    page, _ = paper_player
     for t in (0.5, 0.25, run.horizon):
         page.evaluate("t => { viewer.animator.pause(); viewer.animator.seek(t); }", t)
         _settle(page)
@@ -310,16 +324,16 @@ def _readout(page) -> float:
 PANDA_FPS = 20.0
 """Frame rate of the Panda player the browser watches [1/s]."""
 PLAYING_HORIZON = 20.0
-"""Length of the Panda run whose player is watched playing [s]: software rendering
-here takes up to ~3 s a frame on a loaded machine, so a short run ends within a frame
-or two, before the test can read the readout twice."""
+"""Length of the Panda animation watched playing [s]: software rendering here takes
+up to ~3 s a frame on a loaded machine, so a short run ends within a frame or two,
+before the test can read the readout twice."""
 
 
 @pytest.fixture(scope="module")
-def panda_long_run() -> SimulationResult:
-    return simulate(
-        load_scenario("panda_plane").with_overrides({"simulation.horizon": PLAYING_HORIZON})
-    )
+def panda_long_run(panda_run) -> SimulationResult:
+    """The session's 1 s Panda run, held at rest until PLAYING_HORIZON (the
+    animation's length without simulating 19 s more)."""
+    return held(panda_run, PLAYING_HORIZON)
 
 
 def _open_player(page, path: Path) -> list[str]:
