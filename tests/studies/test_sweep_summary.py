@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import pytest
 
+from impedance.errors import InvalidInputError
 from impedance.results.tables import COLUMNS, COMPARE_COLUMNS
 from impedance.studies.sweeps import summary_figures
 
@@ -107,3 +108,51 @@ def test_one_panel_per_column_and_no_empty_ones():
     visible = [ax for ax in figure.axes if ax.get_visible()]
     assert len(visible) == len(COMPARE_COLUMNS)
     assert all(not ax.get_visible() for ax in figure.axes[len(COMPARE_COLUMNS) :])
+
+
+def _lines(figure):
+    return [
+        [(line.get_xdata().tolist(), line.get_ydata().tolist()) for line in ax.get_lines()]
+        for ax in figure.axes
+    ]
+
+
+def test_against_draws_only_the_figures_asked_for(serial):
+    """``against`` draws the named figures alone, the same as the full call's;
+    the sweep's result draws one by its key whatever its formats wrote."""
+    _, result = serial
+    rows = [{**row, "gains.Q_a": 1.5 + (row["seed"] == 1)} for row in result.rows]
+    keys = ["disturbance.kind", "gains.Q_a"]
+    every = summary_figures(rows, keys)
+    assert list(every) == ["disturbance_kind", "gains_Q_a"]
+    only = summary_figures(rows, keys, against=["gains.Q_a"])
+    assert list(only) == ["gains_Q_a"]
+    assert _lines(only["gains_Q_a"]) == _lines(every["gains_Q_a"])
+    assert result.keys == ("disturbance.kind",)
+    figure = result.summary_figure("disturbance.kind")
+    full = summary_figures(result.rows, ["disturbance.kind"])["disturbance_kind"]
+    assert _lines(figure) == _lines(full)
+    assert figure.get_suptitle() == full.get_suptitle()
+
+
+@pytest.mark.parametrize(
+    ("against", "match"),
+    [
+        (["constant.key"], r"no summary figure against \['constant.key'\].*'disturbance.kind'"),
+        (["nope"], r"no summary figure against \['nope'\]"),
+        ("disturbance.kind", r"a list of keys, got the string 'disturbance.kind'"),
+    ],
+)
+def test_against_a_key_without_a_figure_is_refused_naming_those_with_one(serial, against, match):
+    _, result = serial
+    rows = [{**row, "constant.key": 1.0} for row in result.rows]
+    with pytest.raises(InvalidInputError, match=match):
+        summary_figures(rows, ["disturbance.kind", "constant.key"], against=against)
+
+
+def test_the_sweep_result_refuses_a_key_without_a_figure(serial):
+    _, result = serial
+    with pytest.raises(InvalidInputError, match=r"no summary figure against \['gains.Q_a'\]"):
+        result.summary_figure("gains.Q_a")
+    with pytest.raises(InvalidInputError, match="a grid key name, got 3"):
+        result.summary_figure(3)  # type: ignore[arg-type]

@@ -29,8 +29,10 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
+from matplotlib.figure import Figure
+
 from ..._validate import as_path
-from ...errors import OutputError, OutputExistsError
+from ...errors import InvalidInputError, OutputError, OutputExistsError
 from ...io import atomic_write, atomic_write_text, os_reason, remove_stale_temps, write_json
 from ...plotting.save import check_formats, save_figure
 from ...results.tables import COMPARE_COLUMNS, rows_table, write_csv
@@ -78,11 +80,23 @@ class SweepResult:
     """The tables and summary figures written."""
     table: str
     """The rows as a Markdown table (:func:`~impedance.results.tables.rows_table`)."""
+    keys: tuple[str, ...] = ()
+    """The grid's keys, in the grid's order."""
 
     @property
     def throughput(self) -> float:
         """Runs finished by this call per minute of wall time."""
         return 60.0 * self.ran / self.wall_time_s if self.wall_time_s > 0 else math.nan
+
+    def summary_figure(self, key: str) -> Figure:
+        """The summary figure of the rows against grid key ``key`` (or ``"seed"``),
+        drawn now, whatever ``formats`` the sweep wrote: the figure
+        ``summary_<key>.png`` holds (:func:`~.summary.summary_figures`), drawn
+        alone. Raises :class:`~impedance.errors.InvalidInputError` for a key
+        without one (a key that does not vary)."""
+        if not isinstance(key, str):
+            raise InvalidInputError(f"summary_figure: key is a grid key name, got {key!r}")
+        return summary_figures(self.rows, list(self.keys), against=[key])[figure_name(key)]
 
 
 def _plan_record(plan: SweepPlan) -> dict[str, Any]:
@@ -235,6 +249,7 @@ def run_sweep(
         wall_time_s=time.perf_counter() - start,
         paths=tuple(paths),
         table=table,
+        keys=tuple(plan.grid),
     )
 
 

@@ -16,6 +16,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from ...errors import InvalidInputError
 from ...results.tables import COLUMNS, COMPARE_COLUMNS
 from .plan import canonical
 
@@ -44,15 +45,39 @@ def figure_name(key: str) -> str:
     return key.replace(".", "_")
 
 
-def summary_figures(rows: Sequence[Mapping[str, Any]], keys: Sequence[str]) -> dict[str, Figure]:
+def summary_figures(
+    rows: Sequence[Mapping[str, Any]],
+    keys: Sequence[str],
+    *,
+    against: Sequence[str] | None = None,
+) -> dict[str, Figure]:
     """For each grid key that takes more than one value, a figure of every
     number of :data:`~impedance.results.tables.COMPARE_COLUMNS` against the key's values
     (the largest entry of a per-joint or per-axis number):
     one line per combination of the other keys, the mean over seeds with a
     min-max band. Without such keys, the numbers against the seed (or, with no
-    seeds either, against the first key). Incomplete runs are drawn hollow."""
+    seeds either, against the first key). Incomplete runs are drawn hollow.
+
+    ``against``: draw only the figures of these keys (each one of
+    :func:`summary_keys`), in the order given; a figure costs about half a
+    second to draw. Raises :class:`~impedance.errors.InvalidInputError` for
+    a key that has no figure."""
+    chosen = summary_keys(rows, keys)
+    if against is not None:
+        if isinstance(against, str):
+            raise InvalidInputError(
+                f"summary_figures: against is a list of keys, got the string {against!r}; "
+                f"pass [{against!r}]"
+            )
+        missing = [key for key in against if key not in chosen]
+        if missing:
+            raise InvalidInputError(
+                f"summary_figures: no summary figure against {missing} "
+                f"(the keys that vary, or the seed: {chosen})"
+            )
+        chosen = list(against)
     figures = {}
-    for key in summary_keys(rows, keys):
+    for key in chosen:
         others = [k for k in keys if k != key]
         xs = list(dict.fromkeys(canonical(row[key]) for row in rows))
         labels = [json.loads(x) for x in xs]
