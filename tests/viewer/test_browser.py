@@ -80,16 +80,23 @@ def browser():
             instance.close()
 
 
-@pytest.fixture
-def page(browser):
+def _new_page(browser):
+    """A page in a context of its own, at VIEWPORT; its uncaught script errors
+    collect in ``page.errors``."""
     context = browser.new_context(viewport=VIEWPORT)
     page = context.new_page()
     page.errors = []  # type: ignore[attr-defined]
     page.on("pageerror", lambda exc: page.errors.append(str(exc)))
+    return page
+
+
+@pytest.fixture
+def page(browser):
+    page = _new_page(browser)
     try:
         yield page
     finally:
-        context.close()
+        page.context.close()
 
 
 # -------------------------------------------------------------- pixels
@@ -145,18 +152,15 @@ def paper_player(browser, run, tmp_path_factory):
     """The paper run's player, loaded once for the tests that read it (a page
     load costs Chromium 2.5-4 CPU-seconds): the page and the URLs it requested."""
     path = viewer.write_html(run, tmp_path_factory.mktemp("player") / "playback.html")
-    context = browser.new_context(viewport=VIEWPORT)
-    page = context.new_page()
-    page.errors = []  # type: ignore[attr-defined]
-    page.on("pageerror", lambda exc: page.errors.append(str(exc)))
+    page = _new_page(browser)
     requests: list[str] = []
     page.on("request", lambda request: requests.append(request.url))
-    page.goto(path.as_uri())
-    page.wait_for_function("window.meshcatPlayerReady === true", timeout=20_000)
     try:
+        page.goto(path.as_uri())
+        page.wait_for_function("window.meshcatPlayerReady === true", timeout=20_000)
         yield page, requests
     finally:
-        context.close()
+        page.context.close()
 
 
 def test_player_draws_the_arm_moving_as_kinematics_says(paper_player, run):
