@@ -27,8 +27,10 @@ from .figures import path_figure as path_figure
 from .figures import plot as plot
 from .figures import position_figure as position_figure
 from .figures import torque_figure as torque_figure
+from .lazy_overlays import LazyOverlays as LazyOverlays
 from .overlay import OVERLAY_KINDS as OVERLAY_KINDS
 from .overlay import overlay as overlay
+from .overlay import overlay_figure as overlay_figure
 from .overlay import overlay_figures as overlay_figures
 from .paper import paper_figures as paper_figures
 from .protocol import RunLike as RunLike

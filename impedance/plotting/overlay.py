@@ -39,7 +39,15 @@ from .protocol import RunLike, check_run
 from .span import NOTE, floor_log_axis
 from .style import REFERENCE, coincident, run_styles, torque_label
 
-__all__ = ["CONTACT_STRIP", "OVERLAY_KINDS", "overlay", "overlay_figures", "shade_run_contacts"]
+__all__ = [
+    "CONTACT_STRIP",
+    "OVERLAY_KINDS",
+    "check_overlay_runs",
+    "overlay",
+    "overlay_figure",
+    "overlay_figures",
+    "shade_run_contacts",
+]
 
 Signal = Callable[[RunLike], np.ndarray]
 
@@ -47,7 +55,7 @@ CONTACT_STRIP = 0.04
 """Height of one run's contact strip, as a fraction of the axes' height."""
 
 OVERLAY_KINDS = ("position", "error", "force", "torque")
-"""The figures of :func:`overlay_figures`."""
+"""The figures of :func:`overlay_figures`, in its order."""
 
 
 def overlay(
@@ -191,54 +199,76 @@ def overlay_figures(
     task with a constraint ``normal``: the force along the unit normal ``n``
     and the tangent ``t`` [N]; else per task axis; targets as the band) and
     ``"torque"`` (τ_j [N m]). Every figure shows each run's contact intervals
-    (:func:`shade_run_contacts`)."""
+    (:func:`shade_run_contacts`). One figure alone: :func:`overlay_figure`."""
+    check_overlay_runs(runs)
+    return {kind: overlay_figure(runs, kind, normal) for kind in OVERLAY_KINDS}
+
+
+def check_overlay_runs(runs: Mapping[str, RunLike]) -> None:
+    """Raise :class:`~impedance.errors.InvalidInputError` unless ``runs`` is a
+    non-empty mapping whose first value is a run (:func:`overlay_figures`)."""
+    if not isinstance(runs, Mapping):
+        raise InvalidInputError(
+            f"overlay_figures: expected a mapping of names to runs, got {type(runs).__name__}"
+        )
     if not runs:
         raise InvalidInputError("overlay_figures: no runs")
+    check_run(next(iter(runs.values())), "overlay_figures")
+
+
+def overlay_figure(
+    runs: Mapping[str, RunLike], kind: str, normal: np.ndarray | None = None
+) -> Figure:
+    """The :func:`overlay_figures` figure of ``kind`` (one of :data:`OVERLAY_KINDS`),
+    drawn alone."""
+    check_overlay_runs(runs)
     first = next(iter(runs.values()))
-    check_run(first, "overlay_figures")
     name, axes = first.name, first.task_axes
-    figures = {
-        "position": overlay(
+    if kind == "position":
+        return overlay(
             runs,
             f"{name}: position",
             [(f"{a} [m]", _axis("r", i), _axis("r_d", i)) for i, a in enumerate(axes)],
-        ),
-        "error": overlay(
+        )
+    if kind == "error":
+        return overlay(
             runs,
             f"{name}: position error",
             [("‖e‖ [m]", _error_norm, None)],
             log=True,
             levels={f"{1e3 * BAND:g} mm band": BAND},
-        ),
-    }
-    frames = {name: contact_frame_of(run) for name, run in runs.items()}
-    if all(frame is not None for frame in frames.values()):
-        figures["force"] = _contact_force_overlay(runs, frames, name)
-    elif normal is not None and first.task_dim == 2:
-        n = np.asarray(normal, dtype=float)
-        n = n / np.linalg.norm(n)
-        tangent = np.array([-n[1], n[0]])
-        figures["force"] = overlay(
-            runs,
-            f"{name}: contact force along the normal n and the tangent t",
-            [
-                (r"$n^T f$ [N]", _component("f", n), _component("f_d", n)),
-                (r"$t^T f$ [N]", _component("f", tangent), _component("f_d", tangent)),
-            ],
         )
-    else:
-        figures["force"] = overlay(
+    if kind == "force":
+        frames = {name: contact_frame_of(run) for name, run in runs.items()}
+        if all(frame is not None for frame in frames.values()):
+            return _contact_force_overlay(runs, frames, name)
+        if normal is not None and first.task_dim == 2:
+            n = np.asarray(normal, dtype=float)
+            n = n / np.linalg.norm(n)
+            tangent = np.array([-n[1], n[0]])
+            return overlay(
+                runs,
+                f"{name}: contact force along the normal n and the tangent t",
+                [
+                    (r"$n^T f$ [N]", _component("f", n), _component("f_d", n)),
+                    (r"$t^T f$ [N]", _component("f", tangent), _component("f_d", tangent)),
+                ],
+            )
+        return overlay(
             runs,
             f"{name}: contact force",
             [(f"$f_{{{a}}}$ [N]", _axis("f", i), _axis("f_d", i)) for i, a in enumerate(axes)],
         )
-    figures["torque"] = overlay(
-        runs,
-        f"{name}: joint torques",
-        [(torque_label(j), _axis("tau", j), None) for j in range(first.n_joints)],
-        bounds=_shown_limits(runs),
+    if kind == "torque":
+        return overlay(
+            runs,
+            f"{name}: joint torques",
+            [(torque_label(j), _axis("tau", j), None) for j in range(first.n_joints)],
+            bounds=_shown_limits(runs),
+        )
+    raise InvalidInputError(
+        f"overlay_figure: unknown kind {kind!r}; the kinds are {', '.join(OVERLAY_KINDS)}"
     )
-    return {kind: figures[kind] for kind in OVERLAY_KINDS}
 
 
 def _shown_limits(runs: Mapping[str, RunLike]) -> list[float | None]:

@@ -25,7 +25,8 @@ from typing import TYPE_CHECKING, Any
 from .._validate import as_path
 from ..errors import ScenarioError, SimulationError
 from ..io import atomic_write_text, remove_stale_temps
-from ..plotting.overlay import overlay_figures
+from ..plotting.lazy_overlays import LazyOverlays
+from ..plotting.overlay import OVERLAY_KINDS
 from ..plotting.save import check_formats, save_figure
 from ..results.metrics import Metrics
 from ..results.result import SimulationResult
@@ -79,8 +80,11 @@ class Comparison:
     """Every run's metrics (the normal-force error along the constraint normal)."""
     table: str
     """The Markdown table of the metrics (:data:`COMPARE_COLUMNS`)."""
-    figures: dict[str, Figure]
-    """:func:`~impedance.plotting.overlay.overlay_figures`."""
+    figures: Mapping[str, Figure]
+    """The runs overlaid (:func:`~impedance.plotting.overlay.overlay_figures`'
+    kinds and figures), each drawn when first read
+    (:class:`~impedance.plotting.lazy_overlays.LazyOverlays`); empty for
+    ``formats=()``."""
     paths: tuple[Path, ...] = ()
     """Files written (empty without an output folder)."""
 
@@ -106,7 +110,8 @@ def compare(
     files of the module docstring are written; ``overwrite`` replaces earlier
     results there (else :class:`~impedance.errors.OutputError`, raised before
     any run). The overlays are drawn in ``formats`` (``("png", "svg")`` for
-    both; ``()`` draws none, and :attr:`Comparison.figures` is empty).
+    both; ``()`` draws none, and :attr:`Comparison.figures` is empty); in
+    memory (no ``out``) each is drawn when first read.
     """
     default = controller_kinds(ablations=False)
     names = check_controllers(default if controllers is None else controllers)
@@ -137,7 +142,7 @@ def compare(
     normal = scenario.constraint_normal()
     metrics = {name: result.metrics(normal=normal) for name, result in results.items()}
     table = metrics_table(metrics, COMPARE_COLUMNS, label="controller")
-    figures = overlay_figures(results, normal) if formats else {}
+    figures = LazyOverlays(results, normal, OVERLAY_KINDS if formats else ())
     if out is not None:
         out = Path(out)
         paths.append(atomic_write_text(out / "metrics.md", table + "\n"))

@@ -189,3 +189,46 @@ def test_a_run_on_an_earlier_one_says_so_in_the_legend():
     apart = dict(runs, **{"force-tracking": make_result(n_samples=40, seed=2, r=r)})
     texts = legend_texts(plotting.overlay_figures(apart)["position"])
     assert "force-tracking" in texts
+
+
+def _drawn_lines(fig):
+    return [
+        [(ln.get_label(), np.asarray(ln.get_ydata()).tolist()) for ln in ax.get_lines()]
+        for ax in fig.axes
+    ]
+
+
+def test_one_overlay_alone_is_the_one_of_the_set(runs):
+    every = plotting.overlay_figures(runs, np.array([0.0, 1.0]))
+    for kind in plotting.OVERLAY_KINDS:
+        alone = plotting.overlay_figure(runs, kind, np.array([0.0, 1.0]))
+        assert alone.get_suptitle() == every[kind].get_suptitle()
+        assert _drawn_lines(alone) == _drawn_lines(every[kind])
+    with pytest.raises(InvalidInputError, match=r"unknown kind 'forces'.*position, error"):
+        plotting.overlay_figure(runs, "forces")
+    with pytest.raises(InvalidInputError, match="a mapping of names to runs, got list"):
+        plotting.overlay_figures(list(runs.values()))  # type: ignore[arg-type]
+
+
+def test_lazy_overlays_draw_each_figure_when_first_read(runs):
+    """The mapping's keys are overlay_figures' in its order; nothing is drawn
+    until a figure is read, then that one alone, kept for the next read."""
+    lazy = plotting.LazyOverlays(runs)
+    assert tuple(lazy) == plotting.OVERLAY_KINDS
+    assert len(lazy) == 4
+    assert lazy.drawn == ()
+    force = lazy["force"]
+    assert lazy.drawn == ("force",)
+    assert lazy["force"] is force
+    assert _drawn_lines(force) == _drawn_lines(plotting.overlay_figures(runs)["force"])
+    assert "force" in lazy
+    assert "nope" not in lazy
+    with pytest.raises(KeyError):
+        lazy["nope"]
+    assert [kind for kind, _ in lazy.items()] == list(plotting.OVERLAY_KINDS)
+    assert lazy.drawn == ("force", "position", "error", "torque")
+    assert dict(plotting.LazyOverlays(runs, kinds=())) == {}
+    with pytest.raises(InvalidInputError, match=r"unknown kinds \['forces'\]"):
+        plotting.LazyOverlays(runs, kinds=("forces",))
+    with pytest.raises(InvalidInputError, match="no runs"):
+        plotting.LazyOverlays({})

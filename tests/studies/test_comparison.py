@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import impedance
-from impedance import OutputError, ScenarioError, SimulationError
+from impedance import OutputError, ScenarioError, SimulationError, plotting
 from impedance.resources import scenario_dir
 from impedance.results.metrics import Metrics
 from impedance.results.result import SimulationResult
@@ -83,6 +83,7 @@ def test_compare_writes_every_run_the_tables_and_the_overlays(compared):
         assert (out / f"overlay_{kind}.png").stat().st_size > 1000
         assert not (out / f"overlay_{kind}.svg").exists()  # SVG only when asked
     assert set(comparison.figures) == {"position", "error", "force", "torque"}
+    assert comparison.figures.drawn == plotting.OVERLAY_KINDS  # written, so all drawn
     written = {p.relative_to(out).as_posix() for p in comparison.paths}
     assert {"metrics.md", "metrics.csv", "adaptive/result.npz", "overlay_force.png"} <= written
     assert all(p.exists() for p in comparison.paths)
@@ -136,6 +137,8 @@ def _partial_classical() -> dict:
 
 def test_a_scenario_without_a_normal_has_no_normal_force_error():
     comparison = compare(_partial_classical(), ["classical"])
+    assert comparison.figures.drawn == ()  # in memory: drawn when read
+    assert comparison.figures["force"].get_suptitle().endswith("contact force")
     assert math.isnan(comparison.metrics["classical"].normal_force_error_max_window)
     assert comparison.table.splitlines()[0] == "| metric | classical |"
     assert "| normal-force error max, window [N] | n/a |" in comparison.table
