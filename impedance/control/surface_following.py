@@ -113,10 +113,10 @@ __all__ = [
 ]
 
 _TINY = 1e-12
+"""Below this ``‖a_0 × b‖`` (or ``‖f_c‖`` [N]) the rotation is taken as none."""
 
 _Turn = tuple[float, float, float]
 """A rotation vector ``w θ k`` [rad] in Python floats (world axes)."""
-"""Below this ``‖a_0 × b‖`` (or ``‖f_c‖`` [N]) the rotation is taken as none."""
 
 
 def blend_weight(force: Any, force_scale: float) -> Any:

@@ -199,8 +199,8 @@ def overlay_figures(
     task with a constraint ``normal``: the force along the unit normal ``n``
     and the tangent ``t`` [N]; else per task axis; targets as the band) and
     ``"torque"`` (τ_j [N m]). Every figure shows each run's contact intervals
-    (:func:`shade_run_contacts`). One figure alone: :func:`overlay_figure`."""
-    check_overlay_runs(runs)
+    (:func:`shade_run_contacts`). One figure alone: :func:`overlay_figure`
+    (which checks ``runs``)."""
     return {kind: overlay_figure(runs, kind, normal) for kind in OVERLAY_KINDS}
 
 

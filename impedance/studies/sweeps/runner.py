@@ -27,9 +27,7 @@ import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any
-
-from matplotlib.figure import Figure
+from typing import TYPE_CHECKING, Any
 
 from ..._validate import as_path
 from ...errors import InvalidInputError, OutputError, OutputExistsError
@@ -42,6 +40,9 @@ from .plan import SweepPlan, plan_sweep
 from .progress import SweepProgress
 from .runs import read_record, record_path
 from .summary import figure_name, summary_figures, summary_keys
+
+if TYPE_CHECKING:  # pragma: no cover - the annotation only
+    from matplotlib.figure import Figure
 
 __all__ = [
     "SWEEP_FORMAT",
