@@ -214,6 +214,7 @@ def viewer_javascript() -> str:
     )
     if "</script" in source.lower():
         raise OutputError(f"{path} contains '</script' and cannot be inlined")
+    check_self_contained(source)
     return source
 
 
@@ -327,7 +328,7 @@ def player_html(
                 "the HTML player would not be self-contained: a scene command holds the "
                 f"absolute URL {command[match.start() : match.start() + 80]!r}"
             )
-    lines = ",\n".join(f'    "{base64.b64encode(c).decode("ascii")}"' for c in commands)
+    lines = [f'    "{base64.b64encode(c).decode("ascii")}"' for c in commands]
     readout = readout_script = ""
     if time_origin is not None:
         origin = float(time_origin)
@@ -335,17 +336,20 @@ def player_html(
             raise OutputError(f"player_html: time_origin must be finite, got {time_origin!r}")
         readout = _READOUT.format(start=f"{origin:.2f}")
         readout_script = _READOUT_SCRIPT.format(origin=repr(origin))
-    page = _TEMPLATE.format(
-        title=html.escape(strip_urls(title)),
-        caption=html.escape(strip_urls(caption)),
-        viewer=viewer_javascript(),
-        commands=lines,
-        shared=json.dumps([[str(a), str(b)] for a, b in shared]).replace("<", "\\u003c"),
-        readout=readout,
-        readout_script=readout_script,
-    )
-    check_self_contained(page)
-    return page
+    fields = {
+        "title": html.escape(strip_urls(title)),
+        "caption": html.escape(strip_urls(caption)),
+        "shared": json.dumps([[str(a), str(b)] for a, b in shared]).replace("<", "\\u003c"),
+        "readout": readout,
+        "readout_script": readout_script,
+    }
+    # The page is checked without its two large blocks, which cannot hold what the
+    # check looks for (searching 2 MB took 0.2 s a player): the viewer was checked
+    # once, alone, and the commands are base64, whose letters (A-Z a-z 0-9 + / =)
+    # hold neither the ":" of a URL nor the "." of a host name, each line between
+    # spaces and quotes, which no match crosses. One short line stands for them all.
+    check_self_contained(_TEMPLATE.format(viewer="", commands='    "AAAA"', **fields))
+    return _TEMPLATE.format(viewer=viewer_javascript(), commands=",\n".join(lines), **fields)
 
 
 def strip_urls(text: str) -> str:

@@ -80,23 +80,37 @@ def browser():
             instance.close()
 
 
-def _new_page(browser):
-    """A page in a context of its own, at VIEWPORT; its uncaught script errors
-    collect in ``page.errors``."""
+@pytest.fixture(scope="module")
+def tab(browser):
+    """One page, at VIEWPORT, for the module's tests: each test loads its document
+    into it. A navigation within one page keeps its renderer process; a player
+    load then costs Chromium 1.6-2.0 CPU-seconds, against 2.8-3.7 s in a new
+    context (measured here, four players in turn). Its uncaught script errors
+    collect in ``tab.errors`` and the URLs it requests in ``tab.requests``."""
     context = browser.new_context(viewport=VIEWPORT)
-    page = context.new_page()
-    page.errors = []  # type: ignore[attr-defined]
-    page.on("pageerror", lambda exc: page.errors.append(str(exc)))
-    return page
+    try:
+        page = context.new_page()
+        page.errors = []  # type: ignore[attr-defined]
+        page.requests = []  # type: ignore[attr-defined]
+        page.on("pageerror", lambda exc: page.errors.append(str(exc)))
+        page.on("request", lambda request: page.requests.append(request.url))
+        yield page
+    finally:
+        context.close()
+
+
+def _clear(tab) -> None:
+    tab.errors.clear()
+    tab.requests.clear()
 
 
 @pytest.fixture
-def page(browser):
-    page = _new_page(browser)
-    try:
-        yield page
-    finally:
-        page.context.close()
+def page(tab):
+    """The module's page for one test: no errors or requests yet, and left on
+    ``about:blank`` (nothing drawing) after the test."""
+    _clear(tab)
+    yield tab
+    tab.goto("about:blank")
 
 
 # -------------------------------------------------------------- pixels
@@ -148,24 +162,29 @@ def _show_time(page, t: float) -> np.ndarray:
 
 # --------------------------------------------------------------- tests
 @pytest.fixture(scope="module")
-def paper_player(browser, run, tmp_path_factory):
-    """The paper run's player, loaded once for the tests that read it (a page
-    load costs Chromium 2.5-4 CPU-seconds): the page and the URLs it requested."""
-    path = viewer.write_html(run, tmp_path_factory.mktemp("player") / "playback.html")
-    page = _new_page(browser)
-    requests: list[str] = []
-    page.on("request", lambda request: requests.append(request.url))
-    try:
-        page.goto(path.as_uri())
-        page.wait_for_function("window.meshcatPlayerReady === true", timeout=20_000)
-        yield page, requests
-    finally:
-        page.context.close()
+def paper_player_file(run, tmp_path_factory) -> Path:
+    return viewer.write_html(run, tmp_path_factory.mktemp("player") / "playback.html")
+
+
+@pytest.fixture
+def paper_player(tab, paper_player_file):
+    """The paper run's player in the module's page, loaded once for the tests
+    that read it when they run one after the other (they pause it to look; a
+    page load costs Chromium about 2 CPU-seconds). Its ``errors`` and ``requests``
+    are those since the load."""
+    uri = paper_player_file.as_uri()
+    if tab.url != uri:
+        _clear(tab)
+        tab.goto(uri)
+        tab.wait_for_function("window.meshcatPlayerReady === true", timeout=20_000)
+    yield tab
+    tab.evaluate("viewer.animator.pause()")
 
 
 def test_player_draws_the_arm_moving_as_kinematics_says(paper_player, run):
     """The paper run (the session's ``run``: 1 s of the paper scenario)."""
-    page, requests = paper_player
+    page = paper_player
+    requests = page.requests
     horizon = run.horizon
     assert horizon == pytest.approx(1.0)
     assert page.errors == []
@@ -210,37 +229,20 @@ def test_player_draws_the_arm_moving_as_kinematics_says(paper_player, run):
     assert end["link2"][1] > start["link2"][1]
 
 
-def _listening(pid: int) -> list[tuple[str, int]]:
-    """The (address, port) pairs process ``pid`` listens on (TCP)."""
-    connections = psutil.Process(pid).net_connections(kind="inet")
-    return [tuple(c.laddr)[:2] for c in connections if c.status == psutil.CONN_LISTEN]
-
-
-def test_live_server_on_loopback_only(page, run):
-    with viewer.live_server() as (vis, url):
-        process = vis.window.process
-        web_port = int(url.rsplit(":", 1)[1].split("/")[0])
-        listening = _listening(process.pid)
-        assert (("127.0.0.1", web_port)) in listening
-        assert len(listening) >= 2  # the web server and the ZeroMQ socket
-        assert all(ip == "127.0.0.1" for ip, _ in listening), listening
-
-        viewer.build_scene(run, vis)
-        page.goto(url)
-        page.wait_for_function(
-            "typeof viewer !== 'undefined' && viewer.connection"
-            " && viewer.connection.readyState === WebSocket.OPEN"
-            " && viewer.num_messages_received > 10",
-            timeout=20_000,
-        )
-        # The whole scene arrives, animation included; the arm is drawn.
-        page.wait_for_function("viewer.animator.duration > 0.99", timeout=20_000)
-        assert page.evaluate("viewer.animator.duration") == pytest.approx(run.horizon, abs=1e-9)
-        image = _show_time(page, 0.5)
-        assert _mask(image, LINK2).sum() > MIN_PIXELS
-        assert page.errors == []
-    assert process.returncode is not None
-    assert not alive(process.pid), "the meshcat server process is still there"
+def test_the_player_shows_the_time_of_the_frame(paper_player, run):
+    """The readout follows seeking (the scrubber) and playing: t0 + the clock."""
+    page = paper_player
+    for t in (0.5, 0.25, run.horizon):
+        page.evaluate("t => { viewer.animator.pause(); viewer.animator.seek(t); }", t)
+        _settle(page)
+        text = page.evaluate("document.getElementById('time-readout').textContent")
+        assert text == f"t = {run.t[0] + t:.2f} s"
+    page.evaluate("viewer.animator.seek(0); viewer.animator.play()")
+    page.wait_for_function(
+        "parseFloat(document.getElementById('time-readout').textContent.slice(4)) > 0.05",
+        timeout=20_000,
+    )
+    assert page.errors == []
 
 
 def test_notebook_cell_plays_inline(page, run):
@@ -291,22 +293,6 @@ def test_player_colours_the_wall_in_contact(page, tmp_path):
     assert page.evaluate(colour, start + 0.3) == pytest.approx(CONTACT_COLOR, abs=1e-6)
 
 
-def test_the_player_shows_the_time_of_the_frame(paper_player, run):
-    """The readout follows seeking (the scrubber) and playing: t0 + the clock."""
-    page, _ = paper_player
-    for t in (0.5, 0.25, run.horizon):
-        page.evaluate("t => { viewer.animator.pause(); viewer.animator.seek(t); }", t)
-        _settle(page)
-        text = page.evaluate("document.getElementById('time-readout').textContent")
-        assert text == f"t = {run.t[0] + t:.2f} s"
-    page.evaluate("viewer.animator.seek(0); viewer.animator.play()")
-    page.wait_for_function(
-        "parseFloat(document.getElementById('time-readout').textContent.slice(4)) > 0.05",
-        timeout=20_000,
-    )
-    assert page.errors == []
-
-
 # ------------------------------------------------------------ real arms
 def _mesh_vertex_counts(page) -> dict[str, int]:
     """Each arm node's three.js mesh: its vertex count (0 without a position attribute)."""
@@ -341,11 +327,9 @@ def panda_long_run(panda_run) -> SimulationResult:
 
 
 def _open_player(page, path: Path) -> list[str]:
-    requests: list[str] = []
-    page.on("request", lambda request: requests.append(request.url))
     page.goto(path.as_uri())
     page.wait_for_function("window.meshcatPlayerReady === true", timeout=60_000)
-    return requests
+    return page.requests
 
 
 def _check_meshes_drawn(page, run) -> None:
@@ -414,8 +398,6 @@ def test_the_panda_player_plays_by_itself_and_draws_the_robot_where_kinematics_s
     path = tmp_path / "panda.html"
     path.write_text(scene.html(), encoding="utf-8")
     assert path.stat().st_size <= 3_000_000
-    requests: list[str] = []
-    page.on("request", lambda request: requests.append(request.url))
     page.goto(path.as_uri())
     # No click, no play(): a frame while playing whose readout is past the start
     # (polled every frame: rendering here is slow enough that a poll between two
@@ -426,7 +408,7 @@ def test_the_panda_player_plays_by_itself_and_draws_the_robot_where_kinematics_s
         timeout=60_000,
     )
     assert page.errors == []
-    assert [u for u in requests if not u.startswith(("file://", "data:"))] == []
+    assert [u for u in page.requests if not u.startswith(("file://", "data:"))] == []
     counts = _mesh_vertex_counts(page)
     stats = viewer.player_stats(path.read_text())
     expected = {_leaf(m.path): m.n_vertices for m in stats.meshes}
@@ -468,3 +450,37 @@ def test_the_panda_player_plays_by_itself_and_draws_the_robot_where_kinematics_s
         assert window.any(), f"nothing of the robot drawn where the hand is at t = {t} s"
         places.append(drawn[:3, 3])
     assert np.linalg.norm(places[1] - places[0]) > 0.04
+
+
+# ------------------------------------------------------------ live server
+def _listening(pid: int) -> list[tuple[str, int]]:
+    """The (address, port) pairs process ``pid`` listens on (TCP)."""
+    connections = psutil.Process(pid).net_connections(kind="inet")
+    return [tuple(c.laddr)[:2] for c in connections if c.status == psutil.CONN_LISTEN]
+
+
+def test_live_server_on_loopback_only(page, run):
+    with viewer.live_server() as (vis, url):
+        process = vis.window.process
+        web_port = int(url.rsplit(":", 1)[1].split("/")[0])
+        listening = _listening(process.pid)
+        assert (("127.0.0.1", web_port)) in listening
+        assert len(listening) >= 2  # the web server and the ZeroMQ socket
+        assert all(ip == "127.0.0.1" for ip, _ in listening), listening
+
+        viewer.build_scene(run, vis)
+        page.goto(url)
+        page.wait_for_function(
+            "typeof viewer !== 'undefined' && viewer.connection"
+            " && viewer.connection.readyState === WebSocket.OPEN"
+            " && viewer.num_messages_received > 10",
+            timeout=20_000,
+        )
+        # The whole scene arrives, animation included; the arm is drawn.
+        page.wait_for_function("viewer.animator.duration > 0.99", timeout=20_000)
+        assert page.evaluate("viewer.animator.duration") == pytest.approx(run.horizon, abs=1e-9)
+        image = _show_time(page, 0.5)
+        assert _mask(image, LINK2).sum() > MIN_PIXELS
+        assert page.errors == []
+    assert process.returncode is not None
+    assert not alive(process.pid), "the meshcat server process is still there"

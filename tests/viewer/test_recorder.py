@@ -6,11 +6,13 @@ from __future__ import annotations
 import os
 import re
 
+import meshcat
 import numpy as np
 import pytest
 
 import impedance.viewer as viewer
 from impedance.errors import InvalidInputError, OutputError
+from impedance.viewer import _recorder
 
 _ANY_URL = re.compile(r"(?i)\b(?:https?|ftp)://")
 _CDN_NAMES = re.compile(r"(?i)\bcdn[a-z0-9-]*\.|jsdelivr\.|unpkg\.|googleapis\.|cloudflare\.")
@@ -70,6 +72,20 @@ def test_urls_never_reach_the_page():
     with pytest.raises(OutputError, match="scene command"):
         viewer.player_html([b"\x81\xa3url\xb0http://evil.org/"])
     viewer.check_self_contained("<!DOCTYPE html><html></html>")  # a clean page passes
+
+
+def test_every_part_of_the_page_is_checked(tmp_path, monkeypatch):
+    """The page is checked in parts (its base64 commands cannot match): a CDN in
+    the names of shared meshes (not stripped) is refused, and so is an absolute
+    URL in meshcat's viewer, which is checked once, alone."""
+    with pytest.raises(OutputError, match="a CDN"):
+        viewer.player_html([b"\x90"], shared=[("/meshcat/cdn.example.org", "/meshcat/a")])
+    dist = tmp_path / "viewer" / "dist"
+    dist.mkdir(parents=True)
+    (dist / "main.min.js").write_text('var three = "https://example.org/three.js";')
+    monkeypatch.setattr(meshcat, "__file__", str(tmp_path / "__init__.py"))
+    with pytest.raises(OutputError, match="absolute URL"):
+        _recorder.viewer_javascript.__wrapped__()
 
 
 def test_show_embeds_the_player(run):
