@@ -78,7 +78,15 @@ def pytest_configure(config):
     )
 
 
+@pytest.hookimpl(trylast=True)
 def pytest_unconfigure(config):
+    """The controller waits for the warm-up and removes its marker. A worker's
+    last act is ``gc.freeze()``: the collections that follow (pytest's at its
+    cleanup, the interpreter's at exit) then skip its millions of objects, and
+    the controller, which waits for every worker's exit, finishes 0.1 s after
+    the last worker instead of 0.5-2 s (measured at the end of the suite)."""
+    if _is_worker(config):
+        gc.freeze()
     warm = config.stash.get(_WARM, None)
     if warm is not None:
         warm.wait(timeout=WARM_WAIT)
