@@ -202,7 +202,9 @@ def viewer_javascript() -> str:
     Its one absolute URL, the XHTML namespace passed to ``createElementNS``, is
     replaced by the document's own namespace (the same string at run time). Its
     websocket address, ``ws://${location.host}``, is relative to the page and
-    never used by the static player (it does not connect).
+    never used by the static player (it does not connect). Read and checked
+    (:func:`check_self_contained`) once per process: :func:`player_html` checks
+    its pages without it.
     """
     path = Path(meshcat.__file__).parent / "viewer" / "dist" / "main.min.js"
     try:
