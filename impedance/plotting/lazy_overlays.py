@@ -12,8 +12,7 @@ from collections.abc import Iterator, Mapping
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..errors import InvalidInputError
-from .overlay import OVERLAY_KINDS, check_overlay_runs, overlay_figure
+from .overlay import OVERLAY_KINDS, check_overlay_kinds, check_overlay_runs, overlay_figure
 from .protocol import RunLike
 
 __all__ = ["LazyOverlays"]
@@ -32,11 +31,7 @@ class LazyOverlays(Mapping[str, Figure]):
         normal: np.ndarray | None = None,
         kinds: tuple[str, ...] = OVERLAY_KINDS,
     ) -> None:
-        unknown = [kind for kind in kinds if kind not in OVERLAY_KINDS]
-        if unknown:
-            raise InvalidInputError(
-                f"LazyOverlays: unknown kinds {unknown}; the kinds are {', '.join(OVERLAY_KINDS)}"
-            )
+        check_overlay_kinds(kinds, "LazyOverlays")
         if kinds:
             check_overlay_runs(runs)
         self._runs = dict(runs)

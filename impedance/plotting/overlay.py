@@ -42,6 +42,7 @@ from .style import REFERENCE, coincident, run_styles, torque_label
 __all__ = [
     "CONTACT_STRIP",
     "OVERLAY_KINDS",
+    "check_overlay_kinds",
     "check_overlay_runs",
     "overlay",
     "overlay_figure",
@@ -216,11 +217,22 @@ def check_overlay_runs(runs: Mapping[str, RunLike]) -> None:
     check_run(next(iter(runs.values())), "overlay_figures")
 
 
+def check_overlay_kinds(kinds: Sequence[str], where: str) -> None:
+    """Raise :class:`~impedance.errors.InvalidInputError` (from ``where``) for a
+    kind that is not one of :data:`OVERLAY_KINDS`."""
+    unknown = [kind for kind in kinds if kind not in OVERLAY_KINDS]
+    if unknown:
+        raise InvalidInputError(
+            f"{where}: unknown kind(s) {unknown}; the kinds are {', '.join(OVERLAY_KINDS)}"
+        )
+
+
 def overlay_figure(
     runs: Mapping[str, RunLike], kind: str, normal: np.ndarray | None = None
 ) -> Figure:
     """The :func:`overlay_figures` figure of ``kind`` (one of :data:`OVERLAY_KINDS`),
     drawn alone."""
+    check_overlay_kinds([kind], "overlay_figure")
     check_overlay_runs(runs)
     first = next(iter(runs.values()))
     name, axes = first.name, first.task_axes
@@ -259,15 +271,11 @@ def overlay_figure(
             f"{name}: contact force",
             [(f"$f_{{{a}}}$ [N]", _axis("f", i), _axis("f_d", i)) for i, a in enumerate(axes)],
         )
-    if kind == "torque":
-        return overlay(
-            runs,
-            f"{name}: joint torques",
-            [(torque_label(j), _axis("tau", j), None) for j in range(first.n_joints)],
-            bounds=_shown_limits(runs),
-        )
-    raise InvalidInputError(
-        f"overlay_figure: unknown kind {kind!r}; the kinds are {', '.join(OVERLAY_KINDS)}"
+    return overlay(  # "torque"
+        runs,
+        f"{name}: joint torques",
+        [(torque_label(j), _axis("tau", j), None) for j in range(first.n_joints)],
+        bounds=_shown_limits(runs),
     )
 
 

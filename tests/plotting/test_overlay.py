@@ -204,7 +204,7 @@ def test_one_overlay_alone_is_the_one_of_the_set(runs):
         alone = plotting.overlay_figure(runs, kind, np.array([0.0, 1.0]))
         assert alone.get_suptitle() == every[kind].get_suptitle()
         assert _drawn_lines(alone) == _drawn_lines(every[kind])
-    with pytest.raises(InvalidInputError, match=r"unknown kind 'forces'.*position, error"):
+    with pytest.raises(InvalidInputError, match=r"unknown kind\(s\) \['forces'\].*position, error"):
         plotting.overlay_figure(runs, "forces")
     with pytest.raises(InvalidInputError, match="a mapping of names to runs, got list"):
         plotting.overlay_figures(list(runs.values()))  # type: ignore[arg-type]
@@ -228,7 +228,7 @@ def test_lazy_overlays_draw_each_figure_when_first_read(runs):
     assert [kind for kind, _ in lazy.items()] == list(plotting.OVERLAY_KINDS)
     assert lazy.drawn == ("force", "position", "error", "torque")
     assert dict(plotting.LazyOverlays(runs, kinds=())) == {}
-    with pytest.raises(InvalidInputError, match=r"unknown kinds \['forces'\]"):
+    with pytest.raises(InvalidInputError, match=r"unknown kind\(s\) \['forces'\]"):
         plotting.LazyOverlays(runs, kinds=("forces",))
     with pytest.raises(InvalidInputError, match="no runs"):
         plotting.LazyOverlays({})
